@@ -1,0 +1,54 @@
+/* modes.h: poles and modes of the linear(ised) model: eigenvalues of the first-order state matrix,
+ * omega_n = |p|, zeta = -Re(p)/|p|, each mode labelled by where its eigenvector's energy sits.
+ * Non-linear curves enter through their linearisation at v = 0 (ds_damper_linearised).
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_MODES_H
+#define DAMPSPEC_MODES_H
+
+#include <stddef.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/export.h>
+#include <dampspec/model.h>
+#include <dampspec/status.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct ds_mode {
+    const char *label;           /* static: "body", "wheel_hop" (quarter cars); "bounce", "roll", "pitch",
+                                    "hop", "tramp" (half-roll), "front_hop", "rear_hop" (half-pitch);
+                                    "body_and_wheel_on_tyre" when the wheel mode is over-damped and the
+                                    masses move together; real poles: "<label>_real" */
+    int oscillatory;             /* 1: complex pair (reported once, im > 0); 0: real pole */
+    double re, im;               /* pole [rad/s] */
+    double omega_n;              /* |p| [rad/s] */
+    double f_n;                  /* omega_n / (2 pi) [Hz] */
+    double zeta;                 /* -re / |p| (1 for a real pole) */
+    double energy[DS_MAX_DOF];   /* share of the mode's energy in each coordinate, sums to 1 */
+} ds_mode;
+
+typedef struct ds_modes {
+    size_t n;                     /* modes found: pairs count once, real poles each */
+    ds_mode mode[DS_MAX_STATE];   /* sorted by omega_n ascending */
+    int linearised;               /* 1 if any damper curve was non-linear and linearised at v = 0 */
+    double c_mount[DS_MAX_MOUNTS];/* the damping slopes used [N s/m] */
+} ds_modes;
+
+/* Modes of model with dampers[j] at mount j (n_dampers == model->n_mounts, else DS_EBADLEN).
+ * DS_ENUMERIC if the eigen-solver fails. out untouched on failure. */
+DS_API ds_status ds_modes_compute(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                  ds_modes *out, ds_error *err);
+
+/* Same with explicit linear damping slopes per mount [N s/m]. */
+DS_API ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[], ds_modes *out,
+                                         ds_error *err);
+
+/* The mode with a given label, or NULL. */
+DS_API const ds_mode *ds_modes_find(const ds_modes *modes, const char *label);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,101 @@
+/* sim.h: time simulation of a model with its dampers on a road input, exact where the physics is
+ * piecewise linear (DESIGN 4): between breakpoints of every F-v curve the system is linear and is
+ * advanced with its exact transition, with the road represented inside each step by a Hermite
+ * polynomial of its closed-form height, rate and acceleration; a step that crosses a breakpoint is
+ * split at the crossing instant, found on the region's closed-form (modal) solution.
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_SIM_H
+#define DAMPSPEC_SIM_H
+
+#include <stddef.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/export.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/status.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DS_MAX_CHANNELS 48
+
+/* Recorded channels: n samples of n_ch named series, sample i at time i / rate.
+ * Channel 0 is "time" [s]. Names and units are static strings. Free with ds_channels_free. */
+typedef struct ds_channels {
+    size_t n;                          /* samples per channel */
+    size_t n_ch;                       /* number of channels */
+    double rate;                       /* recording rate [Hz] */
+    const char *name[DS_MAX_CHANNELS]; /* e.g. "body_displacement", "left_damper_force" */
+    const char *unit[DS_MAX_CHANNELS]; /* e.g. "m", "m/s^2", "N", "rad", "" (region index) */
+    double *data;                      /* n_ch * n values; channel c starts at data + c * n */
+} ds_channels;
+
+/* Channel by name, NULL if the run has none of that name. */
+DS_API const double *ds_channels_get(const ds_channels *ch, const char *name);
+/* Index of a channel by name, or (size_t)-1. */
+DS_API size_t ds_channels_index(const ds_channels *ch, const char *name);
+DS_API void ds_channels_free(ds_channels *ch);
+
+/* Channels per model (quarter cars; half cars prefix wheel/mount channels with "left_", "right_",
+ * "front_", "rear_" and use "bounce_" and "roll"/"pitch" for the body):
+ *   time, road, road_velocity, body_displacement, body_velocity, body_acceleration, body_jerk,
+ *   wheel_displacement, wheel_velocity, wheel_acceleration, travel, damper_velocity, damper_force,
+ *   damper_region (ds_region as a number), tyre_force.
+ * half-roll body: bounce_displacement, bounce_velocity, bounce_acceleration, bounce_jerk, roll, roll_rate,
+ *   roll_acceleration (half-pitch: pitch, pitch_rate, pitch_acceleration); per wheel <w>_road,
+ *   <w>_road_velocity, <w>_wheel_displacement, <w>_wheel_velocity, <w>_wheel_acceleration, <w>_tyre_force;
+ *   per mount <m>_travel, <m>_damper_velocity, <m>_damper_force, <m>_damper_region. */
+
+typedef struct ds_sim_options {
+    double duration;      /* simulated time [s], > 0 */
+    double rate;          /* recording rate [Hz], > 0 */
+    unsigned substeps;    /* internal steps per recorded sample, >= 1 (1 is exact for piecewise-linear
+                             curves; only the road representation depends on it) */
+    unsigned input_order; /* road polynomial degree inside a step: 1, 3 or 5 (Hermite from y; y, ydot;
+                             y, ydot, yddot at both ends) */
+    size_t max_samples;   /* refuse runs of more samples than this with DS_ETOOBIG (0: 2e7 samples) */
+} ds_sim_options;
+
+/* duration 5 s, rate 1000 Hz, substeps 1, input_order 5, max_samples 0. */
+DS_API void ds_sim_options_default(ds_sim_options *opt);
+
+typedef struct ds_sim_stats {
+    size_t steps;      /* internal steps taken */
+    size_t crossings;  /* breakpoint crossings located (steps split) */
+    size_t events;     /* road discontinuities stepped to */
+    size_t regions;    /* distinct linear regions whose transitions were built */
+} ds_sim_stats;
+
+typedef struct ds_sim ds_sim; /* opaque: workspace, region cache, state */
+
+/* A simulation of model with dampers[j] at mount j (n_dampers == model->n_mounts, else DS_EBADLEN),
+ * on road (copied; a profile's arrays stay borrowed), starting at rest at t = 0. Returns NULL and fills
+ * err on bad options (DS_EINVAL naming "duration", "rate", ...), DS_ETOOBIG, DS_ENOMEM, DS_ENUMERIC. */
+DS_API ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                            const ds_road *road, const ds_sim_options *opt, ds_error *err);
+DS_API void ds_sim_free(ds_sim *sim);
+
+/* Advance by one recording interval 1/rate. The caller owns the loop. */
+DS_API ds_status ds_sim_step(ds_sim *sim, ds_error *err);
+
+/* Current time [s] and state: q and qdot each of model->dof values (caller's arrays). */
+DS_API double ds_sim_time(const ds_sim *sim);
+DS_API void ds_sim_state(const ds_sim *sim, double q[], double qdot[]);
+
+/* Run from the current state to opt->duration, recording every channel at opt->rate (the sample at the
+ * current time included). *out is allocated; free with ds_channels_free. *out untouched on failure. */
+DS_API ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err);
+
+DS_API void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *stats);
+
+/* One call: alloc, run, free. */
+DS_API ds_status ds_simulate(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                             const ds_road *road, const ds_sim_options *opt, ds_channels **out,
+                             ds_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,26 @@
+# Unit tests: every tests/unit/test_<concept>.c is one cmocka executable registered with ctest.
+add_library(ds_check STATIC support/ds_check.c)
+target_include_directories(ds_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_options(ds_check PRIVATE ${DS_WARNINGS})
+target_link_libraries(ds_check PUBLIC PkgConfig::CMOCKA dampspec_io)
+
+file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${unit_tests})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${DS_WARNINGS} -Wno-missing-prototypes)
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
+                             DS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ds_check)
+  if(DS_VALGRIND)
+    add_test(NAME ${name} COMMAND valgrind --error-exitcode=9 --leak-check=full $<TARGET_FILE:${name}>)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endforeach()
+
+# Golden CLI runs and example studies register themselves here.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
