@@ -7,7 +7,7 @@
 
 #include <gsl/gsl_errno.h>
 
-static void fail(const char *file, int line, const char *what, double a, double e, double tol, const char *fmt,
+static void report_failure(const char *file, int line, const char *what, double a, double e, double tol, const char *fmt,
                  va_list ap)
 {
     char desc[512];
@@ -38,7 +38,7 @@ void ds_check_rel_at(double actual, double expected, double rtol, const char *fi
         ok = fabs(actual - expected) <= rtol * fabs(expected);
     }
     if (!ok) {
-        fail(file, line, "relative", actual, expected, rtol, fmt, ap);
+        report_failure(file, line, "relative", actual, expected, rtol, fmt, ap);
     }
     va_end(ap);
 }
@@ -54,7 +54,7 @@ void ds_check_abs_at(double actual, double expected, double atol, const char *fi
         ok = fabs(actual - expected) <= atol;
     }
     if (!ok) {
-        fail(file, line, "absolute", actual, expected, atol, fmt, ap);
+        report_failure(file, line, "absolute", actual, expected, atol, fmt, ap);
     }
     va_end(ap);
 }
@@ -71,7 +71,7 @@ void ds_check_weighted_at(double actual, double ref, double rtol, double atol, c
         ok = fabs(actual - ref) / (rtol * fabs(ref) + atol) < 1.0;
     }
     if (!ok) {
-        fail(file, line, "weighted", actual, ref, rtol, fmt, ap);
+        report_failure(file, line, "weighted", actual, ref, rtol, fmt, ap);
     }
     va_end(ap);
 }
