@@ -1,0 +1,42 @@
+/* args.h: the flags every dampspec subcommand shares (MODEL, DAMPER, INPUT, simulation and output
+ * options), parsed in one place so every command names a bad flag, its value and the accepted range
+ * the same way ("dampspec: error: --ks = -5: must be a number > 0 (N/m)", exit status 2).
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_CLI_ARGS_H
+#define DAMPSPEC_CLI_ARGS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include <dampspec/dampspec.h>
+
+typedef struct cli_common {
+    ds_vehicle vehicle;                 /* model + parameters (defaults: thesis reference car) */
+    ds_model model;                     /* built by cli_common_finish */
+    ds_damper damper;                   /* the damper at every mount (default: linear c_s = 2113.62 N s/m) */
+    int damper_given;                   /* 1 if --cs/--rebound/--compression/--damper-table given */
+    ds_road road; int road_given;       /* --step / --sweep / --profile */
+    double *profile_t, *profile_y;      /* owned storage for --profile */
+    ds_sim_options sim;                 /* --duration --rate (defaults 5 s, 1000 Hz) */
+    int json;                           /* --json */
+    const char *csv_path;               /* --csv FILE or NULL */
+} cli_common;
+
+/* Defaults: quarter2 reference car (thesis Table 3.2), linear c_s = 2113.62 N s/m, no road,
+ * ds_sim_options_default (5 s, 1000 Hz), no --json, no --csv. */
+void cli_common_init(cli_common *c);
+/* Try argv[*i] as a model/damper/input/sim/output flag; on success advance *i past its value.
+   Returns 1 consumed, 0 not a common flag, -1 bad value (message already printed to stderr). */
+int  cli_take_common(cli_common *c, int argc, char **argv, int *i);
+/* After all flags: validate, build c->model. Returns 0 or an exit status (2 bad input). */
+int  cli_common_finish(cli_common *c);
+void cli_common_free(cli_common *c);
+int  cli_parse_double(const char *flag, const char *text, double *out);   /* 0 ok, else prints, returns 2 */
+int  cli_parse_size(const char *flag, const char *text, size_t *out);
+int  cli_error(const ds_error *err, int exit_status);  /* prints "dampspec: error: <msg>", returns exit_status */
+int  cli_unknown_flag(const char *cmd, const char *flag); /* prints message naming the flag + hint, returns 2 */
+void cli_help_common(FILE *out, int with_input);       /* the MODEL / DAMPER / INPUT help text with units */
+/* Writes text to path atomically (path.tmp then rename); 0 or exit status 1 with a message. */
+int  cli_write_file(const char *path, const char *text);
+
+#endif

@@ -1,0 +1,72 @@
+/* json.h: JSON output shared by the CLI and the study report, built on jansson, so every number has one
+ * source of truth. Number policy: a finite double is a JSON real printed with the shortest text that
+ * reads back exactly (15 significant digits if they round-trip through strtod, else 17), with a '.'
+ * decimal point whatever the locale; NaN and +-Inf become JSON null (e.g. a rise time that never happened).
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_JSON_H
+#define DAMPSPEC_JSON_H
+
+#include <stddef.h>
+
+#include <jansson.h>
+
+#include <dampspec/export.h>
+#include <dampspec/freq.h>
+#include <dampspec/model.h>
+#include <dampspec/modes.h>
+#include <dampspec/sim.h>
+#include <dampspec/status.h>
+#include <dampspec/stepinfo.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A new reference: json_real(x) for finite x, json_null() otherwise. NULL only if out of memory. */
+DS_API json_t *ds_json_number(double x);
+
+/* A new array of n numbers (policy above). */
+DS_API json_t *ds_json_array(const double x[], size_t n);
+
+/* Serialise root: keys in insertion order, numbers by the policy above; indent 0 = one line,
+ * else pretty with that many spaces. Ends with no newline. malloc'd: free with free(). NULL on ENOMEM. */
+DS_API char *ds_json_dumps(const json_t *root, int indent);
+
+/* Write ds_json_dumps(root, 2) plus a newline to path atomically (path.tmp, then rename); on failure
+ * no file named path is created or changed and the temporary is removed. DS_EIO names the path. */
+DS_API ds_status ds_json_dump_file(const char *path, const json_t *root, ds_error *err);
+
+/* {"model": "quarter2", "linearised": bool, "damping": [c per mount, N s/m],
+ *  "modes": [{"label", "omega_n" [rad/s], "f_n" [Hz], "zeta", "oscillatory": bool,
+ *             "pole": {"re", "im"} [rad/s], "energy": {"<coordinate>": share, ...}}]}.
+ * model may be NULL: then no "model" key and energy is an array in coordinate order. New reference. */
+DS_API json_t *ds_json_modes(const ds_model *model, const ds_modes *modes);
+
+/* {"linearised": bool, "frequency_hz": [...],
+ *  "transmissibility": {"mag", "phase_deg"}  x_s / y of coordinate 0 (body; half cars: bounce) [m/m],
+ *  "body_acceleration": {"mag", "phase_deg"} -w^2 x_s / y [(m/s^2)/m],
+ *  "tyre_force": {"mag", "phase_deg"} [N/m], "travel": {"mag", "phase_deg"} [m/m]}.
+ * Half cars add "roll" or "pitch" ({"mag","phase_deg"} [rad/m]) and "roll_acceleration"/
+ * "pitch_acceleration", and tyre_force / travel become objects keyed by wheel or mount name
+ * ({"left": {"mag","phase_deg"}, "right": {...}}); every wheel's displacement "<w>_wheel" too.
+ * Quarter cars add "wheel" (x_u / y) when the model has a wheel. Phases in degrees, (-180, 180].
+ * New reference. */
+DS_API json_t *ds_json_frf(const ds_model *model, const ds_frf_point pts[], size_t n, int linearised);
+
+/* {"body": {"final", "peak", "peak_time", "overshoot_pct", "undershoot_pct", "rise_time", "settling_time",
+ *           "settled": bool, "peak_acceleration", "peak_acceleration_time", "peak_jerk",
+ *           "rms_acceleration"}, "wheel": {same keys}, ... one object per ds_step_body by its name,
+ *  then for quarter cars "travel": {"min","max"} [m], "damper_velocity": {"min","max"} [m/s],
+ *  "damper_force": {"min","max"} [N]; for half cars those three are objects keyed by mount name
+ *  ("travel": {"left": {"min","max"}, "right": {...}}). New reference. */
+DS_API json_t *ds_json_step_metrics(const ds_step_metrics *m);
+
+/* Summary of every channel but "time" and the region channels: {"<name>": {"unit", "min", "max", "rms"}}
+ * in channel order, plus for each region channel {"<name>": {"ls_rebound": share, ...}} (fraction of
+ * samples in each region). Used for sweep and profile runs. New reference. */
+DS_API json_t *ds_json_channel_summary(const ds_channels *ch);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
