@@ -1,0 +1,67 @@
+/* compare.h: N named dampers side by side on the same vehicle and load case (thesis section 3.5):
+ * every metric of the catalogue (metrics.h) per damper, absolute and relative to the first damper
+ * (the baseline), and the best damper of each row where "best" is defined (ds_metric.best).
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_COMPARE_H
+#define DAMPSPEC_COMPARE_H
+
+#include <stddef.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/export.h>
+#include <dampspec/metrics.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/sim.h>
+#include <dampspec/status.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DS_COMPARE_MAX_DAMPERS 32
+#define DS_COMPARE_NAME_MAX 48
+#define DS_COMPARE_NO_BEST ((size_t)-1) /* best[] of a row without a "best" */
+
+/* A named candidate: a plain value. */
+typedef struct ds_compare_entry {
+    char name[DS_COMPARE_NAME_MAX]; /* e.g. "asym_knee"; [A-Za-z0-9_.-]+ */
+    ds_damper damper;               /* the damper at every mount */
+} ds_compare_entry;
+
+/* Result of a comparison. Allocated by ds_compare_run; free with ds_compare_result_free. */
+typedef struct ds_compare_result {
+    size_t n_dampers;
+    ds_compare_entry *dampers;  /* n_dampers copies of the inputs, baseline first */
+    size_t n_metrics;
+    ds_metric *metrics;         /* n_metrics rows */
+    double *values;             /* n_metrics * n_dampers, row-major: values[m n_dampers + d] */
+    double *relative_pct;       /* same layout: 100 (value - baseline) / |baseline|; NaN when the
+                                   baseline is 0 or not finite (the baseline's own entry is 0) */
+    size_t *best;               /* n_metrics: index of the damper with the smallest |value| for
+                                   DS_BEST_LOWER rows (ties: the first), DS_COMPARE_NO_BEST for
+                                   DS_BEST_NONE rows or rows where no value is finite */
+} ds_compare_result;
+
+DS_API void ds_compare_result_free(ds_compare_result *r);
+
+/* Split "NAME=SPEC" into a name and its damper SPEC text (the SPEC itself is parsed by the caller with
+ * ds_damper_spec_parse, damper_spec.h, in the io layer). Writes the name into e->name and points *spec
+ * into text just after '='. DS_EPARSE without '=', or with an empty, too long or invalid name (the
+ * message quotes it and says what is accepted). e untouched on failure. */
+DS_API ds_status ds_compare_split(const char *text, ds_compare_entry *e, const char **spec, ds_error *err);
+
+/* Simulate each of n dampers (2 <= n <= DS_COMPARE_MAX_DAMPERS; names distinct) on vehicle and road
+ * with sim options, evaluate metrics[0..n_metrics) (ds_metrics_evaluate) and fill *out. The runs
+ * execute on threads (0 = every online core) into per-damper slots: the result is bit-identical for
+ * any thread count. DS_EINVAL names a duplicate name ("dampers") or a bad count; statuses of
+ * ds_model_build and ds_metrics_evaluate (the lowest failing damper is reported, its name prefixed).
+ * *out is NULL on failure. */
+DS_API ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
+                                const ds_road *road, const ds_sim_options *sim, const ds_metric metrics[],
+                                size_t n_metrics, unsigned threads, ds_compare_result **out, ds_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,180 @@
+/* doe.h: two-level full factorial Design of Experiments (thesis sections 3.3.5, 4.3.2; DESIGN 4):
+ * the design matrix in standard (Yates) order with every interaction column, effects
+ * mean(+1) - mean(-1), magnitudes, normalised magnitudes and Pareto ranks, an optional centre point
+ * for curvature, and the runs of a vehicle + damper + load case executed on N threads.
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_DOE_H
+#define DAMPSPEC_DOE_H
+
+#include <stddef.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/export.h>
+#include <dampspec/metrics.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/sim.h>
+#include <dampspec/status.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DS_DOE_MAX_FACTORS 10 /* k <= 10: 1024 runs, 1023 columns */
+
+/* Design conventions.
+ * Runs: n_runs = 2^k, run r (0-based) sets factor i (0-based) to coded level +1 if bit i of r is set,
+ * else -1: the first factor alternates fastest (standard Yates order, thesis Fig. 3.10).
+ * Columns: n_columns = 2^k - 1, column c (0-based) is the product of the factors whose bits are set in
+ * c + 1; so for factors HS, LS, KP the columns are HS, LS, HS*LS, KP, HS*KP, LS*KP, HS*LS*KP
+ * (Fig. 3.10) and the order generalises to any k. A column's name joins its factors' labels with '*'.
+ * Effect of column c on a response y: mean(y | sign +1) - mean(y | sign -1) = (2 / n_runs) sum_r s_rc y_r.
+ * The centre point (optional) sets every factor to the middle of its levels (coded 0); its curvature
+ * is y(centre) - mean(y over the factorial runs), 0 for a response linear in the factors and their
+ * products. */
+
+/* What a factor changes. Damper factors act on the base damper (a knee curve, or a linear/asymmetric
+ * one when no high-speed slope or knee is involved), vehicle factors on the base vehicle. */
+typedef enum ds_doe_target {
+    DS_DOE_LS,               /* "ls": low-speed slope, both directions; compression = rebound * base ratio */
+    DS_DOE_HS,               /* "hs": high-speed slope, both directions, same rule */
+    DS_DOE_KNEE,             /* "knee": knee velocity [m/s], both directions, same rule */
+    DS_DOE_LS_REBOUND,       /* "ls_rebound" [N s/m] */
+    DS_DOE_LS_COMPRESSION,   /* "ls_compression" [N s/m] */
+    DS_DOE_HS_REBOUND,       /* "hs_rebound" [N s/m] */
+    DS_DOE_HS_COMPRESSION,   /* "hs_compression" [N s/m] */
+    DS_DOE_KNEE_REBOUND,     /* "knee_rebound" [m/s] */
+    DS_DOE_KNEE_COMPRESSION, /* "knee_compression" [m/s] */
+    DS_DOE_RATIO,            /* "ratio": compression slopes = ratio * rebound slopes (LS and HS) [-] */
+    DS_DOE_VEHICLE           /* any parameter ds_vehicle_set knows ("ms", "ks", "ix", ...) of the model */
+} ds_doe_target;
+
+/* One factor: a plain value. */
+typedef struct ds_doe_factor {
+    char name[32];        /* as given: "hs", "ls_rebound", "ms" */
+    char label[32];       /* column label: upper case name, "knee" -> "KP" ("HS", "KP_REBOUND", "MS") */
+    ds_doe_target target;
+    double low, high;     /* physical levels, low < high, in unit */
+    char unit[16];        /* "N s/m", "m/s", "", "kg", "N/m", ... */
+} ds_doe_factor;
+
+/* Parse "NAME=LOW:HIGH" (levels in the factor's unit) for a model kind. DS_EINVAL names the factor
+ * when the name is unknown for that model (the message lists the accepted names), when low >= high,
+ * or when a level is outside the parameter's range (slopes >= 0, knees and ratio > 0, vehicle
+ * parameters as ds_vehicle_check accepts them); DS_EPARSE for text without '=' or ':' or with
+ * numbers that do not parse. *f untouched on failure. */
+DS_API ds_status ds_doe_factor_parse(const char *text, ds_model_kind kind, ds_doe_factor *f, ds_error *err);
+
+/* Check a factor set: 1 <= k <= DS_DOE_MAX_FACTORS, no name twice, no two factors that set the same
+ * quantity ("ls" with "ls_rebound", "ratio" with "ls_compression" or "hs_compression", ...).
+ * DS_EINVAL names the offending factor ("factors" for k). */
+DS_API ds_status ds_doe_factors_check(const ds_doe_factor f[], size_t k, ds_error *err);
+
+/* The vehicle and damper of one run: the factor settings x[i] (physical units) applied to base_vehicle
+ * and base_damper. The base damper's rebound/compression ratio per quantity (compression / rebound
+ * of ls, hs and knee) is kept by the "both directions" factors. Application order: ls/hs/knee, then
+ * ratio, then the per-direction factors. DS_EINVAL when the base damper is a table and a damper factor
+ * is given ("damper factors need a linear, asymmetric or knee base damper"), when a high-speed slope is
+ * set on a base without a knee and no knee factor is given, or when the result fails
+ * ds_damper_knee / ds_vehicle_check. Outputs untouched on failure. */
+DS_API ds_status ds_doe_apply(const ds_doe_factor f[], size_t k, const double x[], const ds_vehicle *base_vehicle,
+                              const ds_damper *base_damper, ds_vehicle *vehicle, ds_damper *damper,
+                              ds_error *err);
+
+/* Design matrix access (pure combinatorics, no allocation). */
+DS_API size_t ds_doe_n_runs(size_t k);                       /* 2^k (0 when k > DS_DOE_MAX_FACTORS) */
+DS_API size_t ds_doe_n_columns(size_t k);                    /* 2^k - 1 */
+DS_API int ds_doe_coded(size_t run, size_t factor);          /* -1 or +1 */
+DS_API int ds_doe_sign(size_t run, size_t column);           /* sign of column in run: -1 or +1 */
+/* Name of column c ("HS*KP") from the factors' labels; returns the length it needs (snprintf rule). */
+DS_API size_t ds_doe_column_name(const ds_doe_factor f[], size_t k, size_t column, char *buf, size_t len);
+
+/* One column's effect on one response. */
+typedef struct ds_doe_effect {
+    double effect;     /* mean(y | +1) - mean(y | -1), in the response's unit */
+    double magnitude;  /* |effect| */
+    double normalised; /* magnitude / largest magnitude of this response (1 for the largest; all 0 when
+                          every effect is 0) */
+    size_t rank;       /* Pareto rank, 1 = largest magnitude; ties keep column order */
+} ds_doe_effect;
+
+/* Effects of every column for k factors from n_runs = 2^k responses y[] in run order; writes
+ * out[0..n_columns) in column order. DS_EINVAL for k outside 1..DS_DOE_MAX_FACTORS, DS_EBADLEN when
+ * n_runs != 2^k or n_columns != 2^k - 1. A non-finite y gives NaN effects and ranks after the finite
+ * ones. out untouched on failure. */
+DS_API ds_status ds_doe_effects(size_t k, const double y[], size_t n_runs, ds_doe_effect out[], size_t n_columns,
+                                ds_error *err);
+
+/* Result of a DoE. Allocated by ds_doe_run / ds_doe_simulate; free with ds_doe_result_free. */
+typedef struct ds_doe_result {
+    size_t k;                               /* factors */
+    ds_doe_factor factors[DS_DOE_MAX_FACTORS];
+    size_t n_runs;                          /* 2^k factorial runs */
+    size_t n_columns;                       /* 2^k - 1 */
+    size_t n_responses;
+    ds_metric *responses;                   /* n_responses metrics (ds_doe_simulate); NULL for ds_doe_run */
+    double *settings;                       /* n_runs * k physical settings, run-major: settings[r k + i] */
+    double *values;                         /* n_runs * n_responses, run-major: values[r n_responses + j] */
+    ds_doe_effect *effects;                 /* n_responses * n_columns, response-major:
+                                               effects[j n_columns + c] */
+    int has_center;                         /* 1 if the centre point was run */
+    double center_settings[DS_DOE_MAX_FACTORS]; /* middle levels */
+    double *center_values;                  /* n_responses (NULL without centre point) */
+    double *curvature;                      /* n_responses: centre minus factorial mean (NULL without) */
+} ds_doe_result;
+
+DS_API void ds_doe_result_free(ds_doe_result *r);
+
+/* Progress report: done of total runs finished. Called from worker threads, one call at a time. */
+typedef void (*ds_doe_progress_fn)(void *user, size_t done, size_t total);
+
+typedef struct ds_doe_options {
+    int center;                  /* 1: add the centre-point run */
+    unsigned threads;            /* worker threads; 0 = every online core; never more than the runs */
+    ds_doe_progress_fn progress; /* NULL for none */
+    void *progress_user;
+} ds_doe_options;
+
+/* center 0, threads 0, no progress. */
+DS_API void ds_doe_options_default(ds_doe_options *opt);
+
+/* Response callback of ds_doe_run: write the n_responses values of the run with physical settings x[k]
+ * and coded levels coded[k] (0 at the centre point) into y[]. run is the run index (n_runs for the
+ * centre point). Called concurrently from several threads with distinct runs: it must not share
+ * mutable state. Returns 0 on success; non-zero stops the DoE (fill err with the reason). */
+typedef int (*ds_doe_response_fn)(void *user, size_t run, const double x[], const double coded[], size_t k,
+                                  double y[], size_t n_responses, ds_error *err);
+
+/* Run the design for factors f[0..k) with fn computing n_responses >= 1 responses per run, then the
+ * effects of every response. Each run writes only its own slot, and the effects are computed after all
+ * runs in run order, so the result is bit-identical whatever opt->threads is. opt may be NULL
+ * (defaults). Statuses: those of ds_doe_factors_check, DS_EINVAL (n_responses 0, fn NULL),
+ * DS_ENOMEM, and the status fn put into its err (DS_ENUMERIC if it returned non-zero without one;
+ * the failing run with the lowest index is reported). *out is NULL on failure. */
+DS_API ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_doe_response_fn fn,
+                            void *user, const ds_doe_options *opt, ds_doe_result **out, ds_error *err);
+
+/* The DoE of a vehicle and damper on one load case: each run applies the settings with ds_doe_apply
+ * (the damper at every mount), simulates road with sim and evaluates responses (ds_metrics_evaluate).
+ * Every run's parameters are validated before any simulation starts (levels low and high of each
+ * factor, and the centre). Statuses: those of ds_doe_run, ds_doe_apply and ds_metrics_evaluate. */
+DS_API ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *base_vehicle,
+                                 const ds_damper *base_damper, const ds_road *road, const ds_sim_options *sim,
+                                 const ds_metric responses[], size_t n_responses, const ds_doe_options *opt,
+                                 ds_doe_result **out, ds_error *err);
+
+/* The sign of column c's effect on response j in words, e.g. "raising HS lowers wheel displacement
+ * time RMS in 8-15 Hz"; interactions read "the HS*KP interaction raises ...", and a zero (or NaN)
+ * effect "HS has no effect on ...". Needs r->responses (else the response is called "response j").
+ * Returns the length it needs (snprintf rule). */
+DS_API size_t ds_doe_sign_text(const ds_doe_result *r, size_t response, size_t column, char *buf, size_t len);
+
+/* Column indices of response j in Pareto order (rank 1 first): order[0..n_columns). DS_EBADLEN when
+ * n != r->n_columns, DS_EINVAL for j out of range. */
+DS_API ds_status ds_doe_pareto_order(const ds_doe_result *r, size_t response, size_t order[], size_t n,
+                                     ds_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

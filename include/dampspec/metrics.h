@@ -1,0 +1,122 @@
+/* metrics.h: the response catalogue: one name per number a run can give ("body.overshoot_pct",
+ * "wheel_displacement.time_rms@8:15"), parsed and checked against a model and a load case, then
+ * evaluated on a simulation. The DoE (doe.h) and the damper comparison (compare.h) are built on it.
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_METRICS_H
+#define DAMPSPEC_METRICS_H
+
+#include <stddef.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/export.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/sim.h>
+#include <dampspec/status.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Grammar of a metric name: CHANNEL.KEY[@LO:HI]  (LO, HI in Hz, 0 <= LO < HI).
+ *
+ * Step metrics (road must be a step; from ds_step_metrics_compute, stepinfo.h):
+ *   CHANNEL is a coordinate of the model (quarter2: "body", "wheel"; quarter1: "body";
+ *   half-roll: "bounce", "roll", "left_wheel", "right_wheel"; half-pitch: "bounce", "pitch",
+ *   "front_wheel", "rear_wheel") with KEY one of
+ *     final peak peak_time overshoot_pct undershoot_pct rise_time settling_time
+ *     peak_acceleration peak_acceleration_time peak_jerk rms_acceleration
+ *   or a damper mount (quarter cars: "damper"; half cars "left_damper", "front_damper", ...) with KEY
+ *     travel_min travel_max velocity_min velocity_max force_min force_max
+ * Sweep band metrics (road must be a sweep; need a band):
+ *   CHANNEL is a recorded channel (sim.h), e.g. "body_acceleration", "wheel_displacement", "roll";
+ *   KEY time_rms      RMS of the channel over the samples whose instantaneous sweep frequency lies
+ *                     in [LO, HI) (bandrms.h time_rms)
+ *       spectral_rms  RMS of the swept-sine estimate |H(f)| of the channel against the road over the
+ *                     estimate's bins in [LO, HI) (bandrms.h spectral_rms)
+ *       peak          max |H(f)| over the band's bins;  peak_hz  its frequency [Hz]
+ * Record metrics (any road; no band):
+ *   CHANNEL a recorded channel; KEY rms (over the whole record) or max_abs (largest |value|).
+ *
+ * "Best" (used by compare.h): DS_BEST_LOWER for every RMS, peak, overshoot, undershoot, settling
+ * time, acceleration, jerk, travel, damper velocity and force (the smallest |value| is best: a calmer
+ * body, a wheel that follows the road, less travel); DS_BEST_NONE for final, peak_time, rise_time,
+ * peak_acceleration_time and peak_hz, which are trade-offs or positions, not goods. */
+
+#define DS_METRIC_NAME_MAX 96 /* longest metric name, with the terminating NUL */
+#define DS_METRICS_MAX 512    /* most metrics one evaluation takes */
+
+typedef enum ds_metric_source {
+    DS_METRIC_STEP,   /* a step-metrics key of a coordinate or a mount */
+    DS_METRIC_SWEEP,  /* a band metric of a sweep run */
+    DS_METRIC_RECORD  /* a whole-record statistic of a channel */
+} ds_metric_source;
+
+typedef enum ds_metric_best {
+    DS_BEST_NONE,  /* no value is better than another */
+    DS_BEST_LOWER  /* the smallest magnitude |value| is best */
+} ds_metric_best;
+
+/* A parsed metric: a plain value. */
+typedef struct ds_metric {
+    char name[DS_METRIC_NAME_MAX]; /* canonical text, e.g. "wheel_displacement.time_rms@8:15" */
+    ds_metric_source source;
+    char channel[48];              /* coordinate, mount or channel name as in the grammar above */
+    char key[32];                  /* metric key */
+    int has_band;                  /* 1 for sweep band metrics */
+    double lo_hz, hi_hz;           /* band [Hz] (NaN when has_band = 0) */
+    ds_metric_best best;           /* what "best" means for this metric */
+    char unit[16];                 /* unit of the value: "m", "m/s^2", "%", "s", "Hz", "N", "" ... */
+} ds_metric;
+
+/* Parse text (grammar above) for model on road and check that it exists there: the channel belongs to
+ * the model, the key to the source, the band is inside [0, +inf) with LO < HI and overlaps the sweep's
+ * [f0, f1], and the source fits the road kind (step metrics need a step, band metrics a sweep).
+ * DS_EINVAL names the text and says what is accepted ("unknown channel 'bdy' for quarter2: body,
+ * wheel, damper"); DS_EPARSE for text that does not follow the grammar. *m untouched on failure. */
+DS_API ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road *road, ds_metric *m,
+                                 ds_error *err);
+
+/* The metric in words, e.g. "wheel displacement time RMS in 8-15 Hz", "body overshoot".
+ * Writes at most len bytes (NUL-terminated when len > 0); returns the length it needs. */
+DS_API size_t ds_metric_describe(const ds_metric *m, char *buf, size_t len);
+
+/* The default bands of the thesis: 0-1, 1-3, 3-8, 8-15 Hz. Writes lo_hz[i], hi_hz[i] for i < 4
+ * (arrays of at least 4), returns 4. */
+DS_API size_t ds_metrics_default_bands(double lo_hz[], double hi_hz[]);
+
+/* The thesis's default response set for a model and road (the DoE default):
+ * sweep: displacement and acceleration of every coordinate (quarter2: body_displacement,
+ *        body_acceleration, wheel_displacement, wheel_acceleration; angles use "roll" and
+ *        "roll_acceleration"), time_rms in each default band that overlaps the sweep;
+ * step:  every coordinate's peak, overshoot_pct, settling_time and peak_acceleration;
+ * profile: rms and max_abs of the same channels.
+ * Writes at most cap metrics and returns how many there are in total. */
+DS_API size_t ds_metrics_default(const ds_model *model, const ds_road *road, ds_metric out[], size_t cap);
+
+/* Every metric of the catalogue for a model and road (the comparison's rows): step: every key of
+ * every coordinate and mount; sweep: time_rms, spectral_rms, peak and peak_hz of the default set's
+ * channels plus travel and tyre force in each default band overlapping the sweep; profile: rms and
+ * max_abs of those channels. Writes at most cap, returns the total. */
+DS_API size_t ds_metrics_all(const ds_model *model, const ds_road *road, ds_metric out[], size_t cap);
+
+/* Values of n metrics from a finished run ch of model with dampers[] on road (the run the metrics were
+ * parsed for). values[i] is written for every i < n (NaN where the quantity is undefined, e.g. the
+ * overshoot of an angle with final value 0). n <= DS_METRICS_MAX. Thread-safe (no shared state; the
+ * spectral estimate's FFTW planning is serialised inside spectral.c).
+ * DS_EINVAL when a metric does not fit the run (channel missing, wrong road kind), DS_ENOMEM, and the
+ * statuses of the step-metric and band-RMS analyses. values untouched on failure. */
+DS_API ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                          const ds_road *road, const ds_channels *ch, const ds_metric m[],
+                                          size_t n, double values[], ds_error *err);
+
+/* Simulate (ds_simulate, sim.h) and evaluate: the values of n metrics for model with dampers[] on road
+ * with options opt. Same contract as ds_metrics_from_channels plus every status of ds_simulate. */
+DS_API ds_status ds_metrics_evaluate(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                     const ds_road *road, const ds_sim_options *opt, const ds_metric m[],
+                                     size_t n, double values[], ds_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
