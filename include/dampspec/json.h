@@ -42,15 +42,15 @@ DS_API ds_status ds_json_dump_file(const char *path, const json_t *root, ds_erro
  * model may be NULL: then no "model" key and energy is an array in coordinate order. New reference. */
 DS_API json_t *ds_json_modes(const ds_model *model, const ds_modes *modes);
 
-/* {"linearised": bool, "frequency_hz": [...],
- *  "transmissibility": {"mag", "phase_deg"}  x_s / y of coordinate 0 (body; half cars: bounce) [m/m],
- *  "body_acceleration": {"mag", "phase_deg"} -w^2 x_s / y [(m/s^2)/m],
- *  "tyre_force": {"mag", "phase_deg"} [N/m], "travel": {"mag", "phase_deg"} [m/m]}.
- * Half cars add "roll" or "pitch" ({"mag","phase_deg"} [rad/m]) and "roll_acceleration"/
- * "pitch_acceleration", and tyre_force / travel become objects keyed by wheel or mount name
- * ({"left": {"mag","phase_deg"}, "right": {...}}); every wheel's displacement "<w>_wheel" too.
- * Quarter cars add "wheel" (x_u / y) when the model has a wheel. Phases in degrees, (-180, 180].
- * New reference. */
+/* {"model": "quarter2", "linearised": bool, "frequency_hz": [...],
+ *  "transmissibility": {"mag", "phase_deg"}  x / y of coordinate 0 (body; half cars: bounce) [m/m],
+ *  "body_acceleration": {"mag", "phase_deg"} -w^2 x / y of coordinate 0 [(m/s^2)/m],
+ *  "tyre_force": {"mag", "phase_deg"} [N/m] (absent for quarter1, which has no tyre),
+ *  "travel": {"mag", "phase_deg"} [m/m],
+ *  then every other coordinate k by its channel stem model->coord[k] ("wheel"; "roll", "left_wheel", ...)
+ *  [m/m or rad/m] and "<stem>_acceleration"}. Half cars: tyre_force and travel are objects keyed by wheel
+ *  or mount name ({"left": {"mag","phase_deg"}, "right": {...}}). Phases in degrees, (-180, 180].
+ *  New reference; NULL on ENOMEM or a NULL model. */
 DS_API json_t *ds_json_frf(const ds_model *model, const ds_frf_point pts[], size_t n, int linearised);
 
 /* {"body": {"final", "peak", "peak_time", "overshoot_pct", "undershoot_pct", "rise_time", "settling_time",

@@ -1,0 +1,314 @@
+/* damper_spec.c: the one-line SPEC text of a damper curve (include/dampspec/damper_spec.h): parse
+ * "C", "linear:C", "rebound:LS[,HS,KNEE]/compression:LS[,HS,KNEE]", "table:PATH" into a ds_damper
+ * through the core constructors, and format a curve back into text that reads back exactly.
+ * SPDX-License-Identifier: MIT */
+#include <dampspec/damper_spec.h>
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#if defined(__has_include)
+#if __has_include(<dampspec/csv.h>)
+#include <dampspec/csv.h>
+#define HAVE_DS_CSV 1
+#endif
+#endif
+
+#define SPEC_FORMS "accepted: C | linear:C | rebound:LS[,HS,KNEE]/compression:LS[,HS,KNEE] | table:PATH"
+#define SPEC_MAX 512 /* longest SPEC text handled (a table path included) */
+
+/* One direction as written: 1 value (LS) or 3 values (LS,HS,KNEE). */
+typedef struct side_text {
+    int given;
+    size_t count;
+    double v[3];
+} side_text;
+
+static const char *skip_space(const char *s)
+{
+    while (*s != '\0' && isspace((unsigned char)*s)) {
+        s++;
+    }
+    return s;
+}
+
+/* Copy s without its leading and trailing white space into out (cap bytes); 0 if it does not fit. */
+static int trimmed(const char *s, size_t n, char *out, size_t cap)
+{
+    while (n > 0 && isspace((unsigned char)s[0])) {
+        s++;
+        n--;
+    }
+    while (n > 0 && isspace((unsigned char)s[n - 1])) {
+        n--;
+    }
+    if (n + 1 > cap) {
+        return 0;
+    }
+    memcpy(out, s, n);
+    out[n] = '\0';
+    return 1;
+}
+
+/* A whole token as a finite decimal number. */
+static int parse_number(const char *token, double *out)
+{
+    char buf[64];
+    if (!trimmed(token, strlen(token), buf, sizeof buf) || buf[0] == '\0') {
+        return 0;
+    }
+    char *end = NULL;
+    double x = strtod(buf, &end);
+    if (end == buf || *end != '\0' || !isfinite(x)) {
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
+static ds_status bad_spec(ds_error *err, const char *text, const char *why)
+{
+    return ds_error_set(err, DS_EPARSE, "damper", NAN, "damper '%s': %s; " SPEC_FORMS, text, why);
+}
+
+/* "LS" or "LS,HS,KNEE" (after the side's "name:"). */
+static ds_status parse_side(const char *whole, const char *name, const char *values, side_text *side,
+                            ds_error *err)
+{
+    char buf[SPEC_MAX];
+    char why[160];
+    if (side->given) {
+        snprintf(why, sizeof why, "%s is given twice", name);
+        return bad_spec(err, whole, why);
+    }
+    if (!trimmed(values, strlen(values), buf, sizeof buf)) {
+        return bad_spec(err, whole, "text too long");
+    }
+    side->given = 1;
+    side->count = 0;
+    char *p = buf;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (side->count == 3) {
+            snprintf(why, sizeof why, "%s takes LS or LS,HS,KNEE (at most 3 numbers)", name);
+            return bad_spec(err, whole, why);
+        }
+        if (!parse_number(p, &side->v[side->count])) {
+            snprintf(why, sizeof why, "%s value '%s' is not a finite number", name, p);
+            return bad_spec(err, whole, why);
+        }
+        side->count++;
+        if (comma == NULL) {
+            break;
+        }
+        p = comma + 1;
+    }
+    if (side->count == 2) {
+        snprintf(why, sizeof why, "%s takes LS or LS,HS,KNEE (2 numbers given)", name);
+        return bad_spec(err, whole, why);
+    }
+    return DS_OK;
+}
+
+/* ds_damper_side of a side as written; an LS-only side is a straight line (HS = LS) whose knee is
+ * borrowed from the other side (or 1 m/s): with equal slopes the knee does not change the force. */
+static ds_damper_side side_of(const side_text *s, const side_text *other)
+{
+    ds_damper_side d;
+    d.ls = s->v[0];
+    if (s->count == 3) {
+        d.hs = s->v[1];
+        d.knee = s->v[2];
+    } else {
+        d.hs = s->v[0];
+        d.knee = (other != NULL && other->given && other->count == 3) ? other->v[2] : 1.0;
+    }
+    return d;
+}
+
+static ds_status parse_sides(const char *whole, const char *body, ds_damper *d, ds_error *err)
+{
+    side_text rebound = {0, 0, {0, 0, 0}}, compression = {0, 0, {0, 0, 0}};
+    char buf[SPEC_MAX];
+    if (!trimmed(body, strlen(body), buf, sizeof buf)) {
+        return bad_spec(err, whole, "text too long");
+    }
+    char *p = buf;
+    for (;;) {
+        char *slash = strchr(p, '/');
+        if (slash != NULL) {
+            *slash = '\0';
+        }
+        const char *part = skip_space(p);
+        ds_status st;
+        if (strncmp(part, "rebound:", 8) == 0) {
+            st = parse_side(whole, "rebound", part + 8, &rebound, err);
+        } else if (strncmp(part, "compression:", 12) == 0) {
+            st = parse_side(whole, "compression", part + 12, &compression, err);
+        } else {
+            char why[160];
+            snprintf(why, sizeof why, "'%s' is not 'rebound:...' or 'compression:...'", part);
+            st = bad_spec(err, whole, why);
+        }
+        if (st != DS_OK) {
+            return st;
+        }
+        if (slash == NULL) {
+            break;
+        }
+        p = slash + 1;
+    }
+    ds_damper tmp;
+    ds_status st;
+    if (rebound.given && compression.given) {
+        if (rebound.count == 1 && compression.count == 1) {
+            st = ds_damper_asymmetric(&tmp, rebound.v[0], compression.v[0], err);
+        } else {
+            ds_damper_side r = side_of(&rebound, &compression);
+            ds_damper_side c = side_of(&compression, &rebound);
+            st = ds_damper_knee(&tmp, &r, &c, err);
+        }
+    } else {
+        /* One side alone: the same curve in both directions. */
+        const side_text *s = rebound.given ? &rebound : &compression;
+        if (s->count == 1) {
+            st = ds_damper_linear(&tmp, s->v[0], err);
+        } else {
+            ds_damper_side both = side_of(s, NULL);
+            st = ds_damper_knee(&tmp, &both, &both, err);
+        }
+    }
+    if (st == DS_OK) {
+        *d = tmp;
+    }
+    return st;
+}
+
+ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
+{
+    if (text == NULL || d == NULL) {
+        return ds_error_set(err, DS_EINVAL, "damper", NAN, "damper SPEC: no text given; " SPEC_FORMS);
+    }
+    const char *s = skip_space(text);
+    if (strlen(s) >= SPEC_MAX) {
+        return ds_error_set(err, DS_EPARSE, "damper", NAN, "damper SPEC of %zu characters is too long (at most %d)",
+                            strlen(s), SPEC_MAX - 1);
+    }
+    if (*s == '\0') {
+        return bad_spec(err, text, "empty");
+    }
+    if (strncmp(s, "table:", 6) == 0) {
+        char path[SPEC_MAX];
+        if (!trimmed(s + 6, strlen(s + 6), path, sizeof path) || path[0] == '\0') {
+            return bad_spec(err, text, "table: needs a file path");
+        }
+#ifdef HAVE_DS_CSV
+        ds_damper tmp;
+        ds_status st = ds_csv_read_damper_table(path, &tmp, err);
+        if (st == DS_OK) {
+            *d = tmp;
+        }
+        return st;
+#else
+        return ds_error_set(err, DS_EIO, "damper", NAN,
+                            "damper '%s': table files need the CSV reader, not in this build", text);
+#endif
+    }
+    if (strstr(s, "rebound:") != NULL || strstr(s, "compression:") != NULL) {
+        return parse_sides(text, s, d, err);
+    }
+    const char *num = s;
+    if (strncmp(s, "linear:", 7) == 0) {
+        num = s + 7;
+    }
+    double c;
+    if (!parse_number(num, &c)) {
+        return bad_spec(err, text, "not a finite number nor a known form");
+    }
+    ds_damper tmp;
+    ds_status st = ds_damper_linear(&tmp, c, err);
+    if (st == DS_OK) {
+        *d = tmp;
+    }
+    return st;
+}
+
+/* ---- formatting ---------------------------------------------------------------------------- */
+
+/* Appends to buf like snprintf at offset *used, counting the full length even past len. */
+static void append(char *buf, size_t len, size_t *used, const char *fmt, double a, double b, double c, int n)
+{
+    char tmp[160];
+    char num[3][32];
+    const double v[3] = {a, b, c};
+    for (int i = 0; i < n; i++) {
+        /* Shortest of 15 / 17 significant digits that reads back exactly. */
+        snprintf(num[i], sizeof num[i], "%.15g", v[i]);
+        if (strtod(num[i], NULL) != v[i]) {
+            snprintf(num[i], sizeof num[i], "%.17g", v[i]);
+        }
+    }
+    int k;
+    if (n == 0) {
+        k = snprintf(tmp, sizeof tmp, "%s", fmt);
+    } else if (n == 1) {
+        k = snprintf(tmp, sizeof tmp, fmt, num[0]);
+    } else if (n == 2) {
+        k = snprintf(tmp, sizeof tmp, fmt, num[0], num[1]);
+    } else {
+        k = snprintf(tmp, sizeof tmp, fmt, num[0], num[1], num[2]);
+    }
+    if (k < 0) {
+        return;
+    }
+    size_t m = (size_t)k;
+    if (*used < len) {
+        size_t room = len - *used - 1;
+        size_t copy = m < room ? m : room;
+        memcpy(buf + *used, tmp, copy);
+        buf[*used + copy] = '\0';
+    }
+    *used += m;
+}
+
+size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len)
+{
+    size_t used = 0;
+    if (buf != NULL && len > 0) {
+        buf[0] = '\0';
+    } else {
+        len = 0;
+    }
+    if (d == NULL) {
+        return 0;
+    }
+    switch (d->kind) {
+    case DS_DAMPER_LINEAR:
+        append(buf, len, &used, "%s", d->rebound.ls, 0, 0, 1);
+        break;
+    case DS_DAMPER_ASYMMETRIC:
+        append(buf, len, &used, "rebound:%s/", d->rebound.ls, 0, 0, 1);
+        append(buf, len, &used, "compression:%s", d->compression.ls, 0, 0, 1);
+        break;
+    case DS_DAMPER_KNEE:
+        append(buf, len, &used, "rebound:%s,%s,%s/", d->rebound.ls, d->rebound.hs, d->rebound.knee, 3);
+        append(buf, len, &used, "compression:%s,%s,%s", d->compression.ls, d->compression.hs,
+               d->compression.knee, 3);
+        break;
+    case DS_DAMPER_TABLE:
+    default:
+        /* The breakpoints with their forces: enough to see the curve, not meant to be read back. */
+        append(buf, len, &used, "table:", 0, 0, 0, 0);
+        for (size_t i = 0; i < d->n_bp && i < DS_DAMPER_MAX_POINTS; i++) {
+            append(buf, len, &used, i ? ";%s=%s" : "%s=%s", d->bp[i], ds_damper_force(d, d->bp[i]), 0, 2);
+        }
+        break;
+    }
+    return used;
+}

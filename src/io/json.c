@@ -1,0 +1,594 @@
+/* json.c: JSON output helpers (include/dampspec/json.h): jansson trees for modes, frequency response,
+ * step metrics and channel summaries, and a serialiser whose numbers are the shortest text that reads
+ * back exactly (15 significant digits when they round-trip through strtod, else 17), NaN/Inf -> null.
+ * SPDX-License-Identifier: MIT */
+#include <dampspec/json.h>
+
+#include <dampspec/damper.h>
+
+#include <errno.h>
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+json_t *ds_json_number(double x)
+{
+    if (!isfinite(x)) {
+        return json_null();
+    }
+    return json_real(x);
+}
+
+json_t *ds_json_array(const double x[], size_t n)
+{
+    json_t *a = json_array();
+    if (a == NULL) {
+        return NULL;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (json_array_append_new(a, ds_json_number(x[i])) != 0) {
+            json_decref(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+/* ---- serialiser ---------------------------------------------------------------------------- */
+
+/* A growable text buffer; ok drops to 0 on the first failed allocation and stays there. */
+typedef struct sbuf {
+    char *s;
+    size_t len, cap;
+    int ok;
+} sbuf;
+
+static void sb_put(sbuf *b, const char *text, size_t n)
+{
+    if (!b->ok) {
+        return;
+    }
+    if (b->len + n + 1 > b->cap) {
+        size_t cap = b->cap ? b->cap : 256;
+        while (b->len + n + 1 > cap) {
+            cap *= 2;
+        }
+        char *s = realloc(b->s, cap);
+        if (s == NULL) {
+            b->ok = 0;
+            return;
+        }
+        b->s = s;
+        b->cap = cap;
+    }
+    memcpy(b->s + b->len, text, n);
+    b->len += n;
+    b->s[b->len] = '\0';
+}
+
+static void sb_puts(sbuf *b, const char *text)
+{
+    sb_put(b, text, strlen(text));
+}
+
+static void sb_indent(sbuf *b, int indent, int depth)
+{
+    sb_put(b, "\n", 1);
+    for (int i = 0; i < indent * depth; i++) {
+        sb_put(b, " ", 1);
+    }
+}
+
+/* The shortest of %.15g / %.17g that strtod reads back to exactly x, with '.' as the decimal point
+ * whatever the locale, and ".0" appended to integral values so a reader keeps them real. */
+static void format_real(double x, char out[40])
+{
+    snprintf(out, 40, "%.15g", x);
+    if (strtod(out, NULL) != x) {
+        snprintf(out, 40, "%.17g", x);
+    }
+    const char *dp = localeconv()->decimal_point;
+    if (dp != NULL && dp[0] != '\0' && strcmp(dp, ".") != 0) {
+        /* Replace the locale's decimal point (possibly multi-byte) by '.'. */
+        char *p = strstr(out, dp);
+        if (p != NULL) {
+            size_t k = strlen(dp);
+            *p = '.';
+            memmove(p + 1, p + k, strlen(p + k) + 1);
+        }
+    }
+    if (strpbrk(out, ".eE") == NULL) {
+        strcat(out, ".0");
+    }
+}
+
+static int is_scalar(const json_t *v)
+{
+    return !json_is_object(v) && !json_is_array(v);
+}
+
+static void dump_value(sbuf *b, const json_t *v, int indent, int depth);
+
+static void dump_string(sbuf *b, const char *s)
+{
+    /* jansson does the escaping (UTF-8 validation, control characters). */
+    json_t *str = json_string(s);
+    char *text = str ? json_dumps(str, JSON_ENCODE_ANY) : NULL;
+    if (text == NULL) {
+        b->ok = 0;
+    } else {
+        sb_puts(b, text);
+    }
+    free(text);
+    json_decref(str);
+}
+
+static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
+{
+    char num[48];
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: {
+        if (json_object_size(v) == 0) {
+            sb_puts(b, "{}");
+            break;
+        }
+        sb_puts(b, "{");
+        const char *key;
+        json_t *item;
+        int first = 1;
+        /* json_object_foreach takes a non-const object but does not modify it. */
+        json_t *obj = (json_t *)v;
+        json_object_foreach (obj, key, item) {
+            if (!first) {
+                sb_puts(b, indent ? "," : ", ");
+            }
+            first = 0;
+            if (indent) {
+                sb_indent(b, indent, depth + 1);
+            }
+            dump_string(b, key);
+            sb_puts(b, ": ");
+            dump_value(b, item, indent, depth + 1);
+        }
+        if (indent) {
+            sb_indent(b, indent, depth);
+        }
+        sb_puts(b, "}");
+        break;
+    }
+    case JSON_ARRAY: {
+        size_t n = json_array_size(v);
+        if (n == 0) {
+            sb_puts(b, "[]");
+            break;
+        }
+        /* Arrays of scalars (number lists) stay on one line even when pretty-printing. */
+        int flat = 1;
+        for (size_t i = 0; i < n; i++) {
+            flat = flat && is_scalar(json_array_get(v, i));
+        }
+        sb_puts(b, "[");
+        for (size_t i = 0; i < n; i++) {
+            if (i > 0) {
+                sb_puts(b, (indent && !flat) ? "," : ", ");
+            }
+            if (indent && !flat) {
+                sb_indent(b, indent, depth + 1);
+            }
+            dump_value(b, json_array_get(v, i), indent, depth + 1);
+        }
+        if (indent && !flat) {
+            sb_indent(b, indent, depth);
+        }
+        sb_puts(b, "]");
+        break;
+    }
+    case JSON_STRING:
+        dump_string(b, json_string_value(v));
+        break;
+    case JSON_INTEGER:
+        snprintf(num, sizeof num, "%" JSON_INTEGER_FORMAT, json_integer_value(v));
+        sb_puts(b, num);
+        break;
+    case JSON_REAL: {
+        double x = json_real_value(v);
+        if (!isfinite(x)) {
+            sb_puts(b, "null");
+        } else {
+            format_real(x, num);
+            sb_puts(b, num);
+        }
+        break;
+    }
+    case JSON_TRUE:
+        sb_puts(b, "true");
+        break;
+    case JSON_FALSE:
+        sb_puts(b, "false");
+        break;
+    case JSON_NULL:
+    default:
+        sb_puts(b, "null");
+        break;
+    }
+}
+
+char *ds_json_dumps(const json_t *root, int indent)
+{
+    sbuf b = {NULL, 0, 0, 1};
+    if (root == NULL) {
+        return NULL;
+    }
+    if (indent < 0) {
+        indent = 0;
+    }
+    dump_value(&b, root, indent, 0);
+    if (!b.ok) {
+        free(b.s);
+        return NULL;
+    }
+    return b.s;
+}
+
+/* Write text to path.tmp, then rename over path; on any failure remove the temporary. */
+static ds_status write_atomic(const char *path, const char *text, ds_error *err)
+{
+    size_t n = strlen(path);
+    char *tmp = malloc(n + 5);
+    if (tmp == NULL) {
+        return ds_error_set(err, DS_ENOMEM, "path", NAN, "%s: out of memory", path);
+    }
+    memcpy(tmp, path, n);
+    memcpy(tmp + n, ".tmp", 5);
+    FILE *f = fopen(tmp, "w");
+    if (f == NULL) {
+        ds_status st = ds_error_set(err, DS_EIO, "path", NAN, "%s: cannot write: %s", path, strerror(errno));
+        free(tmp);
+        return st;
+    }
+    size_t len = strlen(text);
+    int bad = fwrite(text, 1, len, f) != len;
+    bad = (fclose(f) != 0) || bad;
+    if (bad) {
+        ds_status st = ds_error_set(err, DS_EIO, "path", NAN, "%s: write failed: %s", path, strerror(errno));
+        remove(tmp);
+        free(tmp);
+        return st;
+    }
+    if (rename(tmp, path) != 0) {
+        ds_status st = ds_error_set(err, DS_EIO, "path", NAN, "%s: cannot rename %s: %s", path, tmp,
+                                    strerror(errno));
+        remove(tmp);
+        free(tmp);
+        return st;
+    }
+    free(tmp);
+    return DS_OK;
+}
+
+ds_status ds_json_dump_file(const char *path, const json_t *root, ds_error *err)
+{
+    if (path == NULL || path[0] == '\0') {
+        return ds_error_set(err, DS_EINVAL, "path", NAN, "JSON output path is empty: a file name is required");
+    }
+    if (root == NULL) {
+        return ds_error_set(err, DS_EINVAL, "root", NAN, "%s: no JSON value to write", path);
+    }
+    char *text = ds_json_dumps(root, 2);
+    if (text == NULL) {
+        return ds_error_set(err, DS_ENOMEM, "path", NAN, "%s: out of memory serialising JSON", path);
+    }
+    size_t n = strlen(text);
+    char *line = realloc(text, n + 2);
+    if (line == NULL) {
+        free(text);
+        return ds_error_set(err, DS_ENOMEM, "path", NAN, "%s: out of memory serialising JSON", path);
+    }
+    line[n] = '\n';
+    line[n + 1] = '\0';
+    ds_status st = write_atomic(path, line, err);
+    free(line);
+    return st;
+}
+
+/* ---- domain objects ------------------------------------------------------------------------ */
+
+/* Set key to a new value; on allocation failure mark *ok = 0 (the tree is then discarded). */
+static void put(json_t *obj, const char *key, json_t *value, int *ok)
+{
+    if (value == NULL || json_object_set_new(obj, key, value) != 0) {
+        *ok = 0;
+    }
+}
+
+static json_t *finish(json_t *root, int ok)
+{
+    if (!ok) {
+        json_decref(root);
+        return NULL;
+    }
+    return root;
+}
+
+json_t *ds_json_modes(const ds_model *model, const ds_modes *modes)
+{
+    if (modes == NULL) {
+        return NULL;
+    }
+    int ok = 1;
+    json_t *root = json_object();
+    if (root == NULL) {
+        return NULL;
+    }
+    size_t dof = model ? model->dof : DS_MAX_DOF;
+    size_t n_mounts = model ? model->n_mounts : DS_MAX_MOUNTS;
+    if (model != NULL) {
+        put(root, "model", json_string(ds_model_kind_name(model->kind)), &ok);
+    }
+    put(root, "linearised", json_boolean(modes->linearised), &ok);
+    put(root, "damping", ds_json_array(modes->c_mount, n_mounts), &ok);
+    json_t *list = json_array();
+    put(root, "modes", list, &ok);
+    for (size_t i = 0; ok && i < modes->n; i++) {
+        const ds_mode *m = &modes->mode[i];
+        json_t *o = json_object();
+        if (o == NULL || json_array_append_new(list, o) != 0) {
+            ok = 0;
+            break;
+        }
+        put(o, "label", json_string(m->label ? m->label : ""), &ok);
+        put(o, "omega_n", ds_json_number(m->omega_n), &ok);
+        put(o, "f_n", ds_json_number(m->f_n), &ok);
+        put(o, "zeta", ds_json_number(m->zeta), &ok);
+        put(o, "oscillatory", json_boolean(m->oscillatory), &ok);
+        json_t *pole = json_object();
+        put(o, "pole", pole, &ok);
+        if (pole != NULL) {
+            put(pole, "re", ds_json_number(m->re), &ok);
+            put(pole, "im", ds_json_number(m->im), &ok);
+        }
+        if (model != NULL) {
+            json_t *e = json_object();
+            put(o, "energy", e, &ok);
+            for (size_t k = 0; e != NULL && k < dof; k++) {
+                put(e, model->coord[k] ? model->coord[k] : "?", ds_json_number(m->energy[k]), &ok);
+            }
+        } else {
+            put(o, "energy", ds_json_array(m->energy, dof), &ok);
+        }
+    }
+    return finish(root, ok);
+}
+
+/* Reads one complex quantity (coordinate, acceleration, tyre force, travel) of a point, so that one
+ * helper builds the {"mag": [...], "phase_deg": [...]} series of every quantity. */
+typedef void (*frf_get)(const ds_frf_point *p, size_t index, double *re, double *im);
+
+static void get_q(const ds_frf_point *p, size_t k, double *re, double *im)
+{
+    *re = p->q_re[k];
+    *im = p->q_im[k];
+}
+
+/* Acceleration -w^2 X, w = 2 pi f. */
+static void get_acc(const ds_frf_point *p, size_t k, double *re, double *im)
+{
+    double w = 2.0 * PI * p->f_hz;
+    *re = -w * w * p->q_re[k];
+    *im = -w * w * p->q_im[k];
+}
+
+static void get_tyre(const ds_frf_point *p, size_t w, double *re, double *im)
+{
+    *re = p->tyre_re[w];
+    *im = p->tyre_im[w];
+}
+
+static void get_travel(const ds_frf_point *p, size_t j, double *re, double *im)
+{
+    *re = p->travel_re[j];
+    *im = p->travel_im[j];
+}
+
+static json_t *frf_series(const ds_frf_point pts[], size_t n, frf_get get, size_t index)
+{
+    json_t *o = json_object();
+    json_t *mag = json_array();
+    json_t *ph = json_array();
+    int ok = o && mag && ph;
+    for (size_t i = 0; ok && i < n; i++) {
+        double re, im;
+        get(&pts[i], index, &re, &im);
+        /* Magnitude and phase in degrees in (-180, 180]. */
+        double phase = atan2(im, re) * (180.0 / PI);
+        if (phase == -180.0) {
+            phase = 180.0;
+        }
+        ok = json_array_append_new(mag, ds_json_number(hypot(re, im))) == 0 &&
+             json_array_append_new(ph, ds_json_number(phase)) == 0;
+    }
+    if (o != NULL) {
+        put(o, "mag", mag, &ok);
+        put(o, "phase_deg", ph, &ok);
+    } else {
+        json_decref(mag);
+        json_decref(ph);
+    }
+    return finish(o, ok);
+}
+
+json_t *ds_json_frf(const ds_model *model, const ds_frf_point pts[], size_t n, int linearised)
+{
+    if (model == NULL || (pts == NULL && n > 0)) {
+        return NULL;
+    }
+    int ok = 1;
+    json_t *root = json_object();
+    if (root == NULL) {
+        return NULL;
+    }
+    put(root, "model", json_string(ds_model_kind_name(model->kind)), &ok);
+    put(root, "linearised", json_boolean(linearised), &ok);
+    json_t *f = json_array();
+    put(root, "frequency_hz", f, &ok);
+    for (size_t i = 0; ok && i < n; i++) {
+        ok = json_array_append_new(f, ds_json_number(pts[i].f_hz)) == 0;
+    }
+    put(root, "transmissibility", frf_series(pts, n, get_q, 0), &ok);
+    put(root, "body_acceleration", frf_series(pts, n, get_acc, 0), &ok);
+    int half = model->n_mounts > 1 || model->n_wheels > 1;
+    if (model->has_tyre) {
+        if (!half) {
+            put(root, "tyre_force", frf_series(pts, n, get_tyre, 0), &ok);
+        } else {
+            json_t *t = json_object();
+            put(root, "tyre_force", t, &ok);
+            for (size_t w = 0; t != NULL && w < model->n_wheels; w++) {
+                put(t, model->wheel[w], frf_series(pts, n, get_tyre, w), &ok);
+            }
+        }
+    }
+    if (!half) {
+        put(root, "travel", frf_series(pts, n, get_travel, 0), &ok);
+    } else {
+        json_t *t = json_object();
+        put(root, "travel", t, &ok);
+        for (size_t j = 0; t != NULL && j < model->n_mounts; j++) {
+            put(t, model->mount[j], frf_series(pts, n, get_travel, j), &ok);
+        }
+    }
+    /* Every other coordinate by its channel stem, with its acceleration. */
+    for (size_t k = 1; ok && k < model->dof; k++) {
+        char key[96];
+        put(root, model->coord[k], frf_series(pts, n, get_q, k), &ok);
+        snprintf(key, sizeof key, "%s_acceleration", model->coord[k]);
+        put(root, key, frf_series(pts, n, get_acc, k), &ok);
+    }
+    return finish(root, ok);
+}
+
+static json_t *min_max(double lo, double hi)
+{
+    json_t *o = json_object();
+    int ok = o != NULL;
+    if (o != NULL) {
+        put(o, "min", ds_json_number(lo), &ok);
+        put(o, "max", ds_json_number(hi), &ok);
+    }
+    return finish(o, ok);
+}
+
+json_t *ds_json_step_metrics(const ds_step_metrics *m)
+{
+    if (m == NULL) {
+        return NULL;
+    }
+    int ok = 1;
+    json_t *root = json_object();
+    if (root == NULL) {
+        return NULL;
+    }
+    for (size_t i = 0; i < m->n_bodies && i < DS_MAX_DOF; i++) {
+        const ds_step_body *b = &m->body[i];
+        json_t *o = json_object();
+        put(root, b->name ? b->name : "?", o, &ok);
+        if (o == NULL) {
+            break;
+        }
+        put(o, "final", ds_json_number(b->info.final), &ok);
+        put(o, "peak", ds_json_number(b->info.peak), &ok);
+        put(o, "peak_time", ds_json_number(b->info.peak_time), &ok);
+        put(o, "overshoot_pct", ds_json_number(b->info.overshoot_pct), &ok);
+        put(o, "undershoot_pct", ds_json_number(b->info.undershoot_pct), &ok);
+        put(o, "rise_time", ds_json_number(b->info.rise_time), &ok);
+        put(o, "settling_time", ds_json_number(b->info.settling_time), &ok);
+        put(o, "settled", json_boolean(b->info.settled), &ok);
+        put(o, "peak_acceleration", ds_json_number(b->peak_acceleration), &ok);
+        put(o, "peak_acceleration_time", ds_json_number(b->peak_acceleration_time), &ok);
+        put(o, "peak_jerk", ds_json_number(b->peak_jerk), &ok);
+        put(o, "rms_acceleration", ds_json_number(b->rms_acceleration), &ok);
+    }
+    size_t nm = m->n_mounts < DS_MAX_MOUNTS ? m->n_mounts : DS_MAX_MOUNTS;
+    if (nm == 1 && (m->mount[0].name == NULL || m->mount[0].name[0] == '\0')) {
+        const ds_step_mount *d = &m->mount[0];
+        put(root, "travel", min_max(d->travel_min, d->travel_max), &ok);
+        put(root, "damper_velocity", min_max(d->velocity_min, d->velocity_max), &ok);
+        put(root, "damper_force", min_max(d->force_min, d->force_max), &ok);
+    } else {
+        json_t *tr = json_object(), *ve = json_object(), *fo = json_object();
+        put(root, "travel", tr, &ok);
+        put(root, "damper_velocity", ve, &ok);
+        put(root, "damper_force", fo, &ok);
+        for (size_t j = 0; ok && j < nm; j++) {
+            const ds_step_mount *d = &m->mount[j];
+            const char *name = d->name ? d->name : "?";
+            put(tr, name, min_max(d->travel_min, d->travel_max), &ok);
+            put(ve, name, min_max(d->velocity_min, d->velocity_max), &ok);
+            put(fo, name, min_max(d->force_min, d->force_max), &ok);
+        }
+    }
+    return finish(root, ok);
+}
+
+static int is_region_channel(const char *name)
+{
+    size_t n = strlen(name);
+    const char *suffix = "damper_region";
+    size_t k = strlen(suffix);
+    return n >= k && strcmp(name + n - k, suffix) == 0;
+}
+
+json_t *ds_json_channel_summary(const ds_channels *ch)
+{
+    if (ch == NULL) {
+        return NULL;
+    }
+    int ok = 1;
+    json_t *root = json_object();
+    if (root == NULL) {
+        return NULL;
+    }
+    for (size_t c = 0; ok && c < ch->n_ch; c++) {
+        const char *name = ch->name[c];
+        const double *x = ch->data + c * ch->n;
+        if (name == NULL || strcmp(name, "time") == 0) {
+            continue;
+        }
+        json_t *o = json_object();
+        put(root, name, o, &ok);
+        if (o == NULL) {
+            break;
+        }
+        if (is_region_channel(name)) {
+            /* Fraction of the recorded samples spent in each region of the curve. */
+            size_t count[DS_REGION_COUNT] = {0};
+            for (size_t i = 0; i < ch->n; i++) {
+                double r = x[i];
+                if (r >= 0.0 && r < (double)DS_REGION_COUNT) {
+                    count[(size_t)r]++;
+                }
+            }
+            for (size_t r = 0; r < DS_REGION_COUNT; r++) {
+                double share = ch->n ? (double)count[r] / (double)ch->n : NAN;
+                put(o, ds_region_name((ds_region)r), ds_json_number(share), &ok);
+            }
+            continue;
+        }
+        double lo = INFINITY, hi = -INFINITY, ss = 0.0;
+        for (size_t i = 0; i < ch->n; i++) {
+            lo = fmin(lo, x[i]);
+            hi = fmax(hi, x[i]);
+            ss += x[i] * x[i];
+        }
+        double rms = ch->n ? sqrt(ss / (double)ch->n) : NAN;
+        put(o, "unit", json_string(ch->unit[c] ? ch->unit[c] : ""), &ok);
+        put(o, "min", ds_json_number(ch->n ? lo : NAN), &ok);
+        put(o, "max", ds_json_number(ch->n ? hi : NAN), &ok);
+        put(o, "rms", ds_json_number(rms), &ok);
+    }
+    return finish(root, ok);
+}
