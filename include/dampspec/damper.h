@@ -74,6 +74,12 @@ DS_API ds_status ds_damper_knee(ds_damper *d, const ds_damper_side *rebound, con
  * point where the slope drops most (none if the slope never drops). n <= DS_DAMPER_MAX_POINTS. */
 DS_API ds_status ds_damper_table(ds_damper *d, const double v[], const double f[], size_t n, ds_error *err);
 
+/* As ds_damper_table, and when the failure concerns one row, *bad_row (may be NULL) is set to its index
+ * (0-based; rows are named from 1 in messages: "row 3: ..."); otherwise *bad_row = n. Lets a file reader
+ * map the row back to a line of its file. *bad_row is untouched on success. */
+DS_API ds_status ds_damper_table_locate(ds_damper *d, const double v[], const double f[], size_t n, size_t *bad_row,
+                                        ds_error *err);
+
 /* Force [N] at velocity v [m/s]. */
 DS_API double ds_damper_force(const ds_damper *d, double v);
 
