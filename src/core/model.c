@@ -1,0 +1,511 @@
+/* model.c: vehicle parameters and the assembled linear model (M, C, K, road-input matrices, damper
+ * mounts) of the 1-DoF and 2-DoF quarter car (thesis eqs. 2.1-2.3) and the 4-DoF half cars (roll:
+ * eqs. 2.4-2.13 with anti-roll bar; pitch: the same structure with a wheelbase delay).
+ * SPDX-License-Identifier: MIT */
+#include <dampspec/model.h>
+
+#include <assert.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* ---- parameter table ------------------------------------------------------------------------- */
+
+/* One vehicle parameter: CLI short name, field name (thesis notation), unit, offset in ds_vehicle,
+ * and whether zero is allowed (damping and the anti-roll bar may be absent; everything else is a
+ * mass, an inertia, a stiffness, a length or a speed and must be positive). */
+typedef struct param_info {
+    const char *name;
+    const char *field;
+    const char *unit;
+    size_t offset;
+    int zero_ok;
+} param_info;
+
+#define PARAM(short_name, fld, unit, zero_ok) {short_name, #fld, unit, offsetof(ds_vehicle, fld), zero_ok}
+
+static const param_info params[] = {
+    PARAM("ms", m_s, "kg", 0),     PARAM("mu", m_u, "kg", 0),      PARAM("ks", k_s, "N/m", 0),
+    PARAM("kt", k_t, "N/m", 0),    PARAM("ct", c_t, "N s/m", 1),   PARAM("m", m, "kg", 0),
+    PARAM("ix", i_x, "kg m^2", 0), PARAM("iy", i_y, "kg m^2", 0),  PARAM("m1", m_1, "kg", 0),
+    PARAM("m2", m_2, "kg", 0),     PARAM("k", k, "N/m", 0),        PARAM("k1", k_1, "N/m", 0),
+    PARAM("k2", k_2, "N/m", 0),    PARAM("b1", b_1, "m", 0),       PARAM("b2", b_2, "m", 0),
+    PARAM("kr", k_r, "N m/rad", 1), PARAM("a1", a_1, "m", 0),      PARAM("a2", a_2, "m", 0),
+    PARAM("speed", speed, "m/s", 0),
+};
+
+#define N_PARAMS (sizeof params / sizeof params[0])
+
+/* The parameters each kind reads, in display order (indices into params[]). */
+static const char *const kind_params[DS_MODEL_COUNT][12] = {
+    [DS_MODEL_QUARTER1] = {"ms", "ks", NULL},
+    [DS_MODEL_QUARTER2] = {"ms", "mu", "ks", "kt", "ct", NULL},
+    [DS_MODEL_HALF_ROLL] = {"m", "ix", "m1", "m2", "k", "kt", "ct", "b1", "b2", "kr", NULL},
+    [DS_MODEL_HALF_PITCH] = {"m", "iy", "m1", "m2", "k1", "k2", "kt", "ct", "a1", "a2", "speed", NULL},
+};
+
+static const char *const kind_names[DS_MODEL_COUNT] = {
+    [DS_MODEL_QUARTER1] = "quarter1",
+    [DS_MODEL_QUARTER2] = "quarter2",
+    [DS_MODEL_HALF_ROLL] = "half-roll",
+    [DS_MODEL_HALF_PITCH] = "half-pitch",
+};
+
+/* Look a parameter up by its short name ("ms") or its field name ("m_s"). */
+static const param_info *find_param(const char *name)
+{
+    if (name == NULL) {
+        return NULL;
+    }
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        if (strcmp(name, params[i].name) == 0 || strcmp(name, params[i].field) == 0) {
+            return &params[i];
+        }
+    }
+    return NULL;
+}
+
+static double *field_of(ds_vehicle *v, const param_info *p)
+{
+    return (double *)(void *)((char *)v + p->offset);
+}
+
+static double field_value(const ds_vehicle *v, const param_info *p)
+{
+    return *(const double *)(const void *)((const char *)v + p->offset);
+}
+
+static int kind_valid(ds_model_kind kind)
+{
+    return (int)kind >= 0 && kind < DS_MODEL_COUNT;
+}
+
+/* ---- vehicle parameters ---------------------------------------------------------------------- */
+
+void ds_vehicle_default(ds_vehicle *v, ds_model_kind kind)
+{
+    assert(v != NULL);
+    memset(v, 0, sizeof *v);
+    v->kind = kind_valid(kind) ? kind : DS_MODEL_QUARTER2;
+
+    /* Quarter cars, thesis Table 3.2 (c_s = 2113.62 N s/m is the damper's, not the vehicle's). */
+    v->m_s = 439.38;
+    v->m_u = 42.27;
+    v->k_s = 22589.2;
+    v->k_t = 200000.0;
+    v->c_t = 352.27;
+
+    /* Half cars, thesis Table A.1. The table is titled "half-car roll model" but lists I_y and a_1
+     * (pitch notation); we take its 820 kg m^2 as both the roll inertia I_x and the pitch inertia
+     * I_y, and its 0.7 m as b_1 = b_2 (roll) and a_1 = a_2 (pitch): these are the thesis's own
+     * numbers, not measured ones. The table gives no tyre damping, so c_t = 0 for the half cars,
+     * and no anti-roll bar, so k_R = 0. */
+    if (v->kind == DS_MODEL_HALF_ROLL || v->kind == DS_MODEL_HALF_PITCH) {
+        v->c_t = 0.0;
+    }
+    v->m = 878.76;
+    v->i_x = 820.0;
+    v->i_y = 820.0;
+    v->m_1 = 42.27;
+    v->m_2 = 42.27;
+    v->k = 22589.2;
+    v->k_1 = 22589.2;
+    v->k_2 = 22589.2;
+    v->b_1 = 0.7;
+    v->b_2 = 0.7;
+    v->k_r = 0.0;
+    v->a_1 = 0.7;
+    v->a_2 = 0.7;
+    /* Forward speed for the wheelbase delay: 20 m/s (72 km/h) is our choice, the thesis states none. */
+    v->speed = 20.0;
+}
+
+ds_status ds_vehicle_set(ds_vehicle *v, const char *name, double value, ds_error *err)
+{
+    const param_info *p = find_param(name);
+    if (p == NULL) {
+        return ds_error_set(err, DS_EINVAL, name, NAN,
+                            "unknown vehicle parameter '%s': expected one of ms mu ks kt ct m ix iy m1 m2 k k1 k2 "
+                            "b1 b2 kr a1 a2 speed",
+                            name != NULL ? name : "(null)");
+    }
+    *field_of(v, p) = value;
+    return DS_OK;
+}
+
+ds_status ds_vehicle_get(const ds_vehicle *v, const char *name, double *value, ds_error *err)
+{
+    const param_info *p = find_param(name);
+    if (p == NULL) {
+        return ds_error_set(err, DS_EINVAL, name, NAN,
+                            "unknown vehicle parameter '%s': expected one of ms mu ks kt ct m ix iy m1 m2 k k1 k2 "
+                            "b1 b2 kr a1 a2 speed",
+                            name != NULL ? name : "(null)");
+    }
+    *value = field_value(v, p);
+    return DS_OK;
+}
+
+size_t ds_vehicle_param_names(ds_model_kind kind, const char *names[], size_t cap)
+{
+    if (!kind_valid(kind)) {
+        return 0;
+    }
+    size_t n = 0;
+    while (kind_params[kind][n] != NULL) {
+        if (n < cap && names != NULL) {
+            names[n] = kind_params[kind][n];
+        }
+        n++;
+    }
+    return n;
+}
+
+const char *ds_vehicle_param_unit(const char *name)
+{
+    const param_info *p = find_param(name);
+    return p != NULL ? p->unit : "";
+}
+
+ds_status ds_vehicle_check(const ds_vehicle *v, ds_error *err)
+{
+    if (v == NULL) {
+        return ds_error_set(err, DS_EINVAL, "vehicle", NAN, "vehicle is NULL");
+    }
+    if (!kind_valid(v->kind)) {
+        return ds_error_set(err, DS_EINVAL, "kind", (double)v->kind,
+                            "model kind = %d: must be quarter1, quarter2, half-roll or half-pitch", (int)v->kind);
+    }
+    for (size_t i = 0; kind_params[v->kind][i] != NULL; i++) {
+        const param_info *p = find_param(kind_params[v->kind][i]);
+        assert(p != NULL);
+        double x = field_value(v, p);
+        const int bad = p->zero_ok ? !(x >= 0.0) : !(x > 0.0);
+        if (bad || !isfinite(x)) {
+            return ds_error_set(err, DS_EINVAL, p->field, x, "%s = %g %s: must be %s%s", p->field, x, p->unit,
+                                isfinite(x) ? "" : "finite and ", p->zero_ok ? ">= 0" : "> 0");
+        }
+    }
+    return DS_OK;
+}
+
+const char *ds_model_kind_name(ds_model_kind kind)
+{
+    return kind_valid(kind) ? kind_names[kind] : "unknown";
+}
+
+ds_status ds_model_kind_parse(const char *text, ds_model_kind *kind, ds_error *err)
+{
+    for (int k = 0; k < DS_MODEL_COUNT; k++) {
+        if (text != NULL && strcmp(text, kind_names[k]) == 0) {
+            *kind = (ds_model_kind)k;
+            return DS_OK;
+        }
+    }
+    return ds_error_set(err, DS_EINVAL, "model", NAN,
+                        "model = '%s': must be quarter1, quarter2, half-roll or half-pitch",
+                        text != NULL ? text : "(null)");
+}
+
+/* ---- assembly -------------------------------------------------------------------------------- */
+
+/* Add s * a a^T to the dof x dof matrix X: a spring or damper of rate s acting along the kinematic
+ * vector a contributes its energy 1/2 s (a . q)^2, whose Hessian is s a a^T. */
+static void add_outer(double X[DS_MAX_DOF][DS_MAX_DOF], const double a[DS_MAX_DOF], double s, size_t dof)
+{
+    for (size_t i = 0; i < dof; i++) {
+        for (size_t j = 0; j < dof; j++) {
+            X[i][j] += s * a[i] * a[j];
+        }
+    }
+}
+
+/* Tyre w under coordinate d: stiffness and damping on the diagonal, road input into that row. */
+static void add_tyre(ds_model *md, size_t w, size_t d, double k_t, double c_t)
+{
+    md->wheel_dof[w] = d;
+    md->k_tyre[w] = k_t;
+    md->c_tyre[w] = c_t;
+    md->K[d][d] += k_t;
+    md->C[d][d] += c_t;
+    md->Kt[d][w] = k_t;
+    md->Ct[d][w] = c_t;
+}
+
+ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
+{
+    ds_status s = ds_vehicle_check(v, err);
+    if (s != DS_OK) {
+        return s;
+    }
+    ds_model md;
+    memset(&md, 0, sizeof md);
+    md.kind = v->kind;
+    md.vehicle = *v;
+    for (size_t i = 0; i < DS_MAX_MOUNTS; i++) {
+        md.mount[i] = "";
+    }
+    for (size_t i = 0; i < DS_MAX_WHEELS; i++) {
+        md.wheel[i] = "";
+    }
+
+    switch (v->kind) {
+    case DS_MODEL_QUARTER1:
+        /* Eq. 2.1: m xddot + c (xdot - ydot) + k (x - y) = 0. No wheel: spring and damper stand on
+         * the road, so the spring feeds the road height in (Kt = k_s) and the damper sees
+         * v = xdot - ydot (g = [1], gy = [-1]). The single "wheel" is the road contact point. */
+        md.dof = 1;
+        md.n_wheels = 1;
+        md.n_mounts = 1;
+        md.has_tyre = 0;
+        md.M[0][0] = v->m_s;
+        md.K[0][0] = v->k_s;
+        md.Kt[0][0] = v->k_s;
+        md.g[0][0] = 1.0;
+        md.gy[0][0] = -1.0;
+        md.wheel_dof[0] = 0;
+        md.coord[0] = "body";
+        break;
+
+    case DS_MODEL_QUARTER2: {
+        /* Eqs. 2.2-2.3 with tyre damping: q = [x_s, x_u], damper across the two masses. */
+        const double g[DS_MAX_DOF] = {1.0, -1.0, 0.0, 0.0};
+        md.dof = 2;
+        md.n_wheels = 1;
+        md.n_mounts = 1;
+        md.has_tyre = 1;
+        md.M[0][0] = v->m_s;
+        md.M[1][1] = v->m_u;
+        add_outer(md.K, g, v->k_s, md.dof);
+        add_tyre(&md, 0, 1, v->k_t, v->c_t);
+        memcpy(md.g[0], g, sizeof g);
+        md.coord[0] = "body";
+        md.coord[1] = "wheel";
+        break;
+    }
+
+    case DS_MODEL_HALF_ROLL: {
+        /* Eqs. 2.4-2.13: q = [x, phi, x_1, x_2]. The left suspension point moves x + b_1 phi, the
+         * right one x - b_2 phi, so the left damper extends at xdot + b_1 phidot - xdot_1 and the
+         * right at xdot - b_2 phidot - xdot_2. Summing k g g^T over both sides gives eq. 2.11; the
+         * anti-roll bar k_R resists body roll alone (eq. 2.5), as in the thesis. */
+        const double gl[DS_MAX_DOF] = {1.0, v->b_1, -1.0, 0.0};
+        const double gr[DS_MAX_DOF] = {1.0, -v->b_2, 0.0, -1.0};
+        md.dof = 4;
+        md.n_wheels = 2;
+        md.n_mounts = 2;
+        md.has_tyre = 1;
+        md.M[0][0] = v->m;
+        md.M[1][1] = v->i_x;
+        md.M[2][2] = v->m_1;
+        md.M[3][3] = v->m_2;
+        add_outer(md.K, gl, v->k, md.dof);
+        add_outer(md.K, gr, v->k, md.dof);
+        md.K[1][1] += v->k_r;
+        add_tyre(&md, 0, 2, v->k_t, v->c_t);
+        add_tyre(&md, 1, 3, v->k_t, v->c_t);
+        memcpy(md.g[0], gl, sizeof gl);
+        memcpy(md.g[1], gr, sizeof gr);
+        md.coord[0] = "bounce";
+        md.coord[1] = "roll";
+        md.coord[2] = "left_wheel";
+        md.coord[3] = "right_wheel";
+        md.mount[0] = "left";
+        md.mount[1] = "right";
+        md.wheel[0] = "left";
+        md.wheel[1] = "right";
+        md.angular[1] = 1;
+        break;
+    }
+
+    case DS_MODEL_HALF_PITCH: {
+        /* q = [x, theta, x_1, x_2], theta positive nose down: the front suspension point moves
+         * x - a_1 theta, the rear one x + a_2 theta. The rear wheel meets the same road
+         * (a_1 + a_2) / speed seconds after the front one. */
+        const double gf[DS_MAX_DOF] = {1.0, -v->a_1, -1.0, 0.0};
+        const double gb[DS_MAX_DOF] = {1.0, v->a_2, 0.0, -1.0};
+        md.dof = 4;
+        md.n_wheels = 2;
+        md.n_mounts = 2;
+        md.has_tyre = 1;
+        md.M[0][0] = v->m;
+        md.M[1][1] = v->i_y;
+        md.M[2][2] = v->m_1;
+        md.M[3][3] = v->m_2;
+        add_outer(md.K, gf, v->k_1, md.dof);
+        add_outer(md.K, gb, v->k_2, md.dof);
+        add_tyre(&md, 0, 2, v->k_t, v->c_t);
+        add_tyre(&md, 1, 3, v->k_t, v->c_t);
+        memcpy(md.g[0], gf, sizeof gf);
+        memcpy(md.g[1], gb, sizeof gb);
+        md.delay[0] = 0.0;
+        md.delay[1] = (v->a_1 + v->a_2) / v->speed;
+        md.coord[0] = "bounce";
+        md.coord[1] = "pitch";
+        md.coord[2] = "front_wheel";
+        md.coord[3] = "rear_wheel";
+        md.mount[0] = "front";
+        md.mount[1] = "rear";
+        md.wheel[0] = "front";
+        md.wheel[1] = "rear";
+        md.angular[1] = 1;
+        break;
+    }
+
+    default:
+        assert(0 && "kind checked above");
+        return ds_error_set(err, DS_EINVAL, "kind", (double)v->kind, "unknown model kind %d", (int)v->kind);
+    }
+
+    *model = md;
+    return DS_OK;
+}
+
+/* ---- linear(ised) forms ---------------------------------------------------------------------- */
+
+void ds_model_linear_damping(const ds_model *model, const double c_mount[], double C_lin[DS_MAX_DOF][DS_MAX_DOF],
+                             double Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS])
+{
+    const size_t dof = model->dof;
+    /* A damper of slope c along g with road term gy exerts -g c (g . qdot + gy . ydot): the first
+     * part adds c g g^T to the damping matrix, the second moves -c g gy^T to the road-rate side. */
+    for (size_t i = 0; i < dof; i++) {
+        for (size_t j = 0; j < dof; j++) {
+            C_lin[i][j] = model->C[i][j];
+        }
+        for (size_t w = 0; w < model->n_wheels; w++) {
+            Ct_lin[i][w] = model->Ct[i][w];
+        }
+    }
+    for (size_t m = 0; m < model->n_mounts; m++) {
+        const double c = c_mount[m];
+        for (size_t i = 0; i < dof; i++) {
+            for (size_t j = 0; j < dof; j++) {
+                C_lin[i][j] += c * model->g[m][i] * model->g[m][j];
+            }
+            for (size_t w = 0; w < model->n_wheels; w++) {
+                Ct_lin[i][w] -= c * model->g[m][i] * model->gy[m][w];
+            }
+        }
+    }
+}
+
+/* Right-hand-side columns of the state-space solve: -K, -C_lin, Kt, Ct_lin and the offset. */
+#define RHS_COLS (2 * DS_MAX_DOF + 2 * DS_MAX_WHEELS + 1)
+
+/* Solve M X = R in place for ncol <= RHS_COLS right-hand sides (R is dof x ncol) by Gaussian
+ * elimination with partial pivoting. M is diagonal for every model we
+ * build, but a caller may hand us an edited model, so we do not rely on it. M is positive definite
+ * after ds_vehicle_check; a zero pivot is a state our own code must never reach. */
+static void solve_mass(const double M[DS_MAX_DOF][DS_MAX_DOF], size_t dof, double R[DS_MAX_DOF][RHS_COLS],
+                       size_t ncol)
+{
+    double a[DS_MAX_DOF][DS_MAX_DOF];
+    memcpy(a, M, sizeof a);
+    for (size_t k = 0; k < dof; k++) {
+        size_t piv = k;
+        for (size_t i = k + 1; i < dof; i++) {
+            if (fabs(a[i][k]) > fabs(a[piv][k])) {
+                piv = i;
+            }
+        }
+        assert(a[piv][k] != 0.0 && "mass matrix singular");
+        if (piv != k) {
+            for (size_t j = 0; j < dof; j++) {
+                double t = a[k][j];
+                a[k][j] = a[piv][j];
+                a[piv][j] = t;
+            }
+            for (size_t j = 0; j < ncol; j++) {
+                double t = R[k][j];
+                R[k][j] = R[piv][j];
+                R[piv][j] = t;
+            }
+        }
+        for (size_t i = k + 1; i < dof; i++) {
+            double l = a[i][k] / a[k][k];
+            if (l == 0.0) {
+                continue;
+            }
+            for (size_t j = k; j < dof; j++) {
+                a[i][j] -= l * a[k][j];
+            }
+            for (size_t j = 0; j < ncol; j++) {
+                R[i][j] -= l * R[k][j];
+            }
+        }
+    }
+    for (size_t k = dof; k-- > 0;) {
+        for (size_t j = 0; j < ncol; j++) {
+            double s = R[k][j];
+            for (size_t i = k + 1; i < dof; i++) {
+                s -= a[k][i] * R[i][j];
+            }
+            R[k][j] = s / a[k][k];
+        }
+    }
+}
+
+void ds_model_state_space(const ds_model *model, const double c_mount[], const double f_mount[],
+                          double A[DS_MAX_STATE][DS_MAX_STATE], double B0[DS_MAX_STATE][DS_MAX_WHEELS],
+                          double B1[DS_MAX_STATE][DS_MAX_WHEELS], double b[DS_MAX_STATE])
+{
+    const size_t dof = model->dof;
+    const size_t nw = model->n_wheels;
+    double C_lin[DS_MAX_DOF][DS_MAX_DOF];
+    double Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
+    ds_model_linear_damping(model, c_mount, C_lin, Ct_lin);
+
+    /* Right-hand sides of M qddot = -K q - C_lin qdot + Kt y + Ct_lin ydot - sum_j g_j f_j, side by
+     * side: columns [-K | -C_lin | Kt | Ct_lin | -sum g f], solved for M^-1 of each in one go. */
+    double Rw[DS_MAX_DOF][RHS_COLS];
+    const size_t c_k = 0, c_c = dof, c_kt = 2 * dof, c_ct = 2 * dof + nw, c_b = 2 * dof + 2 * nw;
+    const size_t ncol = c_b + 1;
+    assert(ncol <= RHS_COLS);
+    for (size_t i = 0; i < dof; i++) {
+        for (size_t j = 0; j < dof; j++) {
+            Rw[i][c_k + j] = -model->K[i][j];
+            Rw[i][c_c + j] = -C_lin[i][j];
+        }
+        for (size_t w = 0; w < nw; w++) {
+            Rw[i][c_kt + w] = model->Kt[i][w];
+            Rw[i][c_ct + w] = Ct_lin[i][w];
+        }
+        double fsum = 0.0;
+        if (f_mount != NULL) {
+            for (size_t m = 0; m < model->n_mounts; m++) {
+                fsum += model->g[m][i] * f_mount[m];
+            }
+        }
+        Rw[i][c_b] = -fsum;
+    }
+    solve_mass(model->M, dof, Rw, ncol);
+
+    /* xdot = [qdot; qddot]: the upper half is the identity on the velocities. */
+    for (size_t i = 0; i < 2 * dof; i++) {
+        for (size_t j = 0; j < 2 * dof; j++) {
+            A[i][j] = 0.0;
+        }
+        for (size_t w = 0; w < nw; w++) {
+            B0[i][w] = 0.0;
+            B1[i][w] = 0.0;
+        }
+        if (b != NULL) {
+            b[i] = 0.0;
+        }
+    }
+    for (size_t i = 0; i < dof; i++) {
+        A[i][dof + i] = 1.0;
+        for (size_t j = 0; j < dof; j++) {
+            A[dof + i][j] = Rw[i][c_k + j];
+            A[dof + i][dof + j] = Rw[i][c_c + j];
+        }
+        for (size_t w = 0; w < nw; w++) {
+            B0[dof + i][w] = Rw[i][c_kt + w];
+            B1[dof + i][w] = Rw[i][c_ct + w];
+        }
+        if (b != NULL) {
+            b[dof + i] = Rw[i][c_b];
+        }
+    }
+}
