@@ -20,6 +20,21 @@ typedef struct cli_common {
     ds_sim_options sim;                 /* --duration --rate (defaults 5 s, 1000 Hz) */
     int json;                           /* --json */
     const char *csv_path;               /* --csv FILE or NULL */
+    /* Private to args.c: flags remembered until cli_common_finish, so their order does not matter
+       (--ms before --model works). Commands never read these. */
+    struct cli_pending {
+        ds_model_kind kind; int kind_given;
+        size_t n_params;
+        struct { const char *name; double value; } params[24];
+        const char *cs_text, *rebound_text, *compression_text, *table_path;
+        double cs;
+        const char *input_flag;          /* first of --step/--sweep/--profile given */
+        double step, ramp; int ramp_given;
+        double f0, f1, sweep_time; int law_given; ds_sweep_law law;
+        double amplitude, velocity; int amplitude_given, velocity_given;
+        int phase_given, anti_phase;
+        const char *profile_path;
+    } pending;
 } cli_common;
 
 /* Defaults: quarter2 reference car (thesis Table 3.2), linear c_s = 2113.62 N s/m, no road,

@@ -1,0 +1,723 @@
+/* args.c: the flags every dampspec subcommand shares (cli/args.h): model parameters in the thesis's
+ * notation, the damper curve, the road input, simulation and output options. Each bad value gets one
+ * line naming the flag, the value and what is accepted, and exit status 2.
+ * SPDX-License-Identifier: MIT */
+#include "args.h"
+
+#include <dampspec/damper_spec.h>
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#if defined(__has_include)
+#if __has_include(<dampspec/csv.h>)
+#include <dampspec/csv.h>
+#define HAVE_DS_CSV 1
+#endif
+#endif
+
+#define DEFAULT_CS 2113.62 /* thesis Table 3.2 damping [N s/m] */
+
+/* Accepted range of a number. */
+typedef enum rule { POSITIVE, NON_NEGATIVE, NON_ZERO } rule;
+
+static const char *rule_text(rule r)
+{
+    switch (r) {
+    case POSITIVE:
+        return "> 0";
+    case NON_NEGATIVE:
+        return ">= 0";
+    case NON_ZERO:
+    default:
+        return "!= 0";
+    }
+}
+
+static int rule_ok(rule r, double x)
+{
+    switch (r) {
+    case POSITIVE:
+        return x > 0.0;
+    case NON_NEGATIVE:
+        return x >= 0.0;
+    case NON_ZERO:
+    default:
+        return x != 0.0;
+    }
+}
+
+/* strtod over the whole text, finite only. */
+static int to_double(const char *text, double *out)
+{
+    if (text == NULL || text[0] == '\0') {
+        return 0;
+    }
+    char *end = NULL;
+    errno = 0;
+    double x = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(x)) {
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
+int cli_parse_double(const char *flag, const char *text, double *out)
+{
+    double x;
+    if (!to_double(text, &x)) {
+        fprintf(stderr, "dampspec: error: %s = %s: must be a finite number\n", flag, text ? text : "(missing)");
+        return 2;
+    }
+    *out = x;
+    return 0;
+}
+
+int cli_parse_size(const char *flag, const char *text, size_t *out)
+{
+    const char *p = text;
+    if (p == NULL || *p == '\0') {
+        fprintf(stderr, "dampspec: error: %s = %s: must be a whole number >= 0\n", flag, text ? text : "(missing)");
+        return 2;
+    }
+    for (const char *q = p; *q != '\0'; q++) {
+        if (*q < '0' || *q > '9') {
+            fprintf(stderr, "dampspec: error: %s = %s: must be a whole number >= 0\n", flag, text);
+            return 2;
+        }
+    }
+    errno = 0;
+    unsigned long long v = strtoull(p, NULL, 10);
+    if (errno == ERANGE || v > SIZE_MAX) {
+        fprintf(stderr, "dampspec: error: %s = %s: too large\n", flag, text);
+        return 2;
+    }
+    *out = (size_t)v;
+    return 0;
+}
+
+/* A number with a range, the message naming the unit: "--ks = -5: must be a number > 0 (N/m)". */
+static int parse_ranged(const char *flag, const char *text, rule r, const char *unit, double *out)
+{
+    double x;
+    if (!to_double(text, &x) || !rule_ok(r, x)) {
+        fprintf(stderr, "dampspec: error: %s = %s: must be a number %s%s%s%s\n", flag, text, rule_text(r),
+                unit[0] ? " (" : "", unit, unit[0] ? ")" : "");
+        return 2;
+    }
+    *out = x;
+    return 0;
+}
+
+int cli_error(const ds_error *err, int exit_status)
+{
+    if (err == NULL) {
+        fprintf(stderr, "dampspec: error: unknown failure\n");
+    } else if (err->msg[0] != '\0') {
+        fprintf(stderr, "dampspec: error: %s\n", err->msg);
+    } else {
+        fprintf(stderr, "dampspec: error: %s%s%s\n", err->param[0] ? err->param : "", err->param[0] ? ": " : "",
+                ds_status_str(err->code));
+    }
+    return exit_status;
+}
+
+int cli_unknown_flag(const char *cmd, const char *flag)
+{
+    if (flag != NULL && flag[0] == '-') {
+        fprintf(stderr, "dampspec: error: unknown option '%s' for 'dampspec %s'; see 'dampspec %s --help'\n", flag,
+                cmd, cmd);
+    } else {
+        fprintf(stderr, "dampspec: error: unexpected argument '%s' for 'dampspec %s' (options start with --); "
+                        "see 'dampspec %s --help'\n", flag ? flag : "", cmd, cmd);
+    }
+    return 2;
+}
+
+void cli_help_common(FILE *out, int with_input)
+{
+    fprintf(out,
+            "MODEL (SI units; every parameter left out takes the thesis reference value):\n"
+            "  --model quarter1|quarter2|half-roll|half-pitch      (default quarter2)\n"
+            "  quarter1:   --ms kg --ks N/m\n"
+            "  quarter2:   --ms kg --mu kg --ks N/m --kt N/m --ct N s/m\n"
+            "              (reference: 439.38 kg, 42.27 kg, 22589.2 N/m, 200000 N/m, 352.27 N s/m)\n"
+            "  half-roll:  --m kg --ix kg m^2 --m1 kg --m2 kg --k N/m (per side) --kt N/m --ct N s/m\n"
+            "              --b1 m --b2 m (CoG to left/right wheel) --kr N m/rad (anti-roll bar)\n"
+            "  half-pitch: --m kg --iy kg m^2 --m1 kg --m2 kg --k1 N/m --k2 N/m --kt N/m --ct N s/m\n"
+            "              --a1 m --a2 m (CoG to front/rear axle) --speed m/s (wheelbase delay)\n"
+            "DAMPER (the same curve at every mount; default linear 2113.62 N s/m):\n"
+            "  --cs C                               linear, C in N s/m\n"
+            "  --rebound LS[,HS,KNEE] --compression LS[,HS,KNEE]\n"
+            "                                       slopes N s/m, knee m/s; LS alone on both sides is an\n"
+            "                                       asymmetric linear curve; one side alone is symmetric\n"
+            "  --damper-table FILE                  CSV velocity,force (m/s, N), e.g. a dyno export\n");
+    if (with_input) {
+        fprintf(out,
+                "INPUT (road height at every wheel, m, positive up):\n"
+                "  --step A [--ramp T]                  step of A m (ideal, or ramped over T s)\n"
+                "  --sweep F0:F1:T [--sweep-law log|linear] (--amplitude A | --velocity V) [--phase in|anti]\n"
+                "                                       sine sweep F0 -> F1 Hz over T s (default log), constant\n"
+                "                                       displacement A m or constant velocity V m/s; half cars:\n"
+                "                                       second wheel in phase or anti-phase (roll)\n"
+                "  --profile FILE                       CSV time,height (s, m)\n"
+                "SIMULATION AND OUTPUT:\n"
+                "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
+                "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
+    }
+}
+
+void cli_common_init(cli_common *c)
+{
+    memset(c, 0, sizeof *c);
+    ds_vehicle_default(&c->vehicle, DS_MODEL_QUARTER2);
+    ds_damper_linear(&c->damper, DEFAULT_CS, NULL);
+    ds_sim_options_default(&c->sim);
+    c->pending.kind = DS_MODEL_QUARTER2;
+    c->pending.law = DS_SWEEP_LOG;
+}
+
+void cli_common_free(cli_common *c)
+{
+    if (c == NULL) {
+        return;
+    }
+    free(c->profile_t);
+    free(c->profile_y);
+    c->profile_t = NULL;
+    c->profile_y = NULL;
+}
+
+/* The vehicle parameter flags (all models); which apply is checked in cli_common_finish. */
+static const char *const vehicle_flags[] = {"ms", "mu", "ks", "kt", "ct", "m",  "ix", "iy", "m1", "m2",
+                                            "k",  "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed"};
+
+/* "LS" or "LS,HS,KNEE" with slopes >= 0 and knee > 0. */
+static int check_side(const char *flag, const char *text)
+{
+    char buf[256];
+    if (strlen(text) >= sizeof buf) {
+        fprintf(stderr, "dampspec: error: %s: value too long\n", flag);
+        return 2;
+    }
+    strcpy(buf, text);
+    static const char *const what[3] = {"low-speed slope LS", "high-speed slope HS", "knee velocity KNEE"};
+    static const char *const unit[3] = {"N s/m", "N s/m", "m/s"};
+    size_t count = 0;
+    char *p = buf;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        double x;
+        if (count >= 3 || !to_double(p, &x)) {
+            fprintf(stderr, "dampspec: error: %s = %s: must be LS or LS,HS,KNEE (slopes N s/m >= 0, knee m/s > 0)\n",
+                    flag, text);
+            return 2;
+        }
+        rule r = count == 2 ? POSITIVE : NON_NEGATIVE;
+        if (!rule_ok(r, x)) {
+            fprintf(stderr, "dampspec: error: %s = %s: %s = %s must be a number %s (%s)\n", flag, text, what[count],
+                    p, rule_text(r), unit[count]);
+            return 2;
+        }
+        count++;
+        if (comma == NULL) {
+            break;
+        }
+        p = comma + 1;
+    }
+    if (count == 2) {
+        fprintf(stderr, "dampspec: error: %s = %s: must be LS or LS,HS,KNEE (2 numbers given; slopes N s/m, knee m/s)\n",
+                flag, text);
+        return 2;
+    }
+    return 0;
+}
+
+static int set_input(cli_common *c, const char *flag)
+{
+    if (c->pending.input_flag != NULL && strcmp(c->pending.input_flag, flag) != 0) {
+        fprintf(stderr, "dampspec: error: %s and %s are alternatives: give one road input\n", c->pending.input_flag,
+                flag);
+        return 2;
+    }
+    c->pending.input_flag = flag;
+    return 0;
+}
+
+/* Same damper form given twice in different ways. */
+static int damper_conflict(const cli_common *c, const char *flag)
+{
+    const char *other = NULL;
+    int linear = strcmp(flag, "--cs") == 0;
+    int sides = strcmp(flag, "--rebound") == 0 || strcmp(flag, "--compression") == 0;
+    int table = strcmp(flag, "--damper-table") == 0;
+    if (!linear && c->pending.cs_text) {
+        other = "--cs";
+    } else if (!sides && c->pending.rebound_text) {
+        other = "--rebound";
+    } else if (!sides && c->pending.compression_text) {
+        other = "--compression";
+    } else if (!table && c->pending.table_path) {
+        other = "--damper-table";
+    }
+    if (other != NULL) {
+        fprintf(stderr, "dampspec: error: %s and %s are alternatives: give one damper form "
+                        "(--cs C | --rebound ... --compression ... | --damper-table FILE)\n", other, flag);
+        return 2;
+    }
+    return 0;
+}
+
+/* "F0:F1:T" with 0 < F0 < F1 and T > 0. */
+static int parse_sweep(cli_common *c, const char *flag, const char *text)
+{
+    double v[3];
+    char buf[128];
+    if (strlen(text) >= sizeof buf) {
+        fprintf(stderr, "dampspec: error: %s: value too long\n", flag);
+        return 2;
+    }
+    strcpy(buf, text);
+    char *p = buf;
+    size_t count = 0;
+    for (;;) {
+        char *colon = strchr(p, ':');
+        if (colon != NULL) {
+            *colon = '\0';
+        }
+        if (count >= 3 || !to_double(p, &v[count])) {
+            count = 99;
+            break;
+        }
+        count++;
+        if (colon == NULL) {
+            break;
+        }
+        p = colon + 1;
+    }
+    if (count != 3) {
+        fprintf(stderr, "dampspec: error: %s = %s: must be F0:F1:T (start and end frequency Hz, duration s)\n", flag,
+                text);
+        return 2;
+    }
+    if (!(v[0] > 0.0) || !(v[1] > v[0]) || !(v[2] > 0.0)) {
+        fprintf(stderr, "dampspec: error: %s = %s: needs 0 < F0 < F1 (Hz) and T > 0 (s)\n", flag, text);
+        return 2;
+    }
+    c->pending.f0 = v[0];
+    c->pending.f1 = v[1];
+    c->pending.sweep_time = v[2];
+    return 0;
+}
+
+int cli_take_common(cli_common *c, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i];
+    if (arg == NULL || strncmp(arg, "--", 2) != 0) {
+        return 0;
+    }
+    /* "--flag=value" and "--flag value" both work. */
+    char flag[64];
+    const char *value = NULL;
+    const char *eq = strchr(arg, '=');
+    size_t flen = eq ? (size_t)(eq - arg) : strlen(arg);
+    if (flen >= sizeof flag) {
+        return 0;
+    }
+    memcpy(flag, arg, flen);
+    flag[flen] = '\0';
+    int inline_value = eq != NULL;
+    if (inline_value) {
+        value = eq + 1;
+    } else if (*i + 1 < argc) {
+        value = argv[*i + 1];
+    }
+    const char *name = flag + 2;
+
+    /* Flags without a value. */
+    if (strcmp(name, "json") == 0) {
+        if (inline_value) {
+            fprintf(stderr, "dampspec: error: --json takes no value\n");
+            return -1;
+        }
+        c->json = 1;
+        *i += 1;
+        return 1;
+    }
+
+    /* Every other common flag takes a value: recognise it first, then demand the value. */
+    int known = 0;
+    static const char *const valued[] = {"model", "cs", "rebound", "compression", "damper-table", "step", "ramp",
+                                         "sweep", "sweep-law", "amplitude", "velocity", "phase", "profile",
+                                         "duration", "rate", "csv"};
+    for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
+        known = strcmp(name, valued[k]) == 0;
+    }
+    size_t vf = SIZE_MAX;
+    for (size_t k = 0; k < sizeof vehicle_flags / sizeof vehicle_flags[0]; k++) {
+        if (strcmp(name, vehicle_flags[k]) == 0) {
+            vf = k;
+            known = 1;
+        }
+    }
+    if (!known) {
+        return 0;
+    }
+    if (value == NULL || (!inline_value && strncmp(value, "--", 2) == 0 && !isdigit((unsigned char)value[2]))) {
+        fprintf(stderr, "dampspec: error: %s needs a value (see --help)\n", flag);
+        return -1;
+    }
+    /* The flag text stays valid (it points into argv) for messages made after parsing. */
+    const char *flag_stable = NULL;
+    static const char *const stable[] = {"--model", "--cs", "--rebound", "--compression", "--damper-table",
+                                         "--step", "--ramp", "--sweep", "--sweep-law", "--amplitude", "--velocity",
+                                         "--phase", "--profile", "--duration", "--rate", "--csv"};
+    for (size_t k = 0; k < sizeof stable / sizeof stable[0]; k++) {
+        if (strcmp(flag, stable[k]) == 0) {
+            flag_stable = stable[k];
+        }
+    }
+    int rc = 0;
+    struct cli_pending *p = &c->pending;
+
+    if (vf != SIZE_MAX) {
+        const char *pname = vehicle_flags[vf];
+        int zero_ok = strcmp(pname, "ct") == 0 || strcmp(pname, "kr") == 0;
+        double x;
+        rc = parse_ranged(flag, value, zero_ok ? NON_NEGATIVE : POSITIVE, ds_vehicle_param_unit(pname), &x);
+        if (rc == 0) {
+            size_t slot = p->n_params;
+            for (size_t k = 0; k < p->n_params; k++) {
+                if (strcmp(p->params[k].name, pname) == 0) {
+                    slot = k; /* the last value given wins */
+                }
+            }
+            if (slot >= sizeof p->params / sizeof p->params[0]) {
+                fprintf(stderr, "dampspec: error: too many model parameters\n");
+                return -1;
+            }
+            p->params[slot].name = pname;
+            p->params[slot].value = x;
+            if (slot == p->n_params) {
+                p->n_params++;
+            }
+        }
+    } else if (strcmp(name, "model") == 0) {
+        ds_error err;
+        ds_error_clear(&err);
+        if (ds_model_kind_parse(value, &p->kind, &err) != DS_OK) {
+            fprintf(stderr, "dampspec: error: --model = %s: must be quarter1, quarter2, half-roll or half-pitch\n",
+                    value);
+            rc = 2;
+        } else {
+            p->kind_given = 1;
+        }
+    } else if (strcmp(name, "cs") == 0) {
+        rc = damper_conflict(c, flag_stable);
+        if (rc == 0) {
+            rc = parse_ranged(flag, value, NON_NEGATIVE, "N s/m", &p->cs);
+        }
+        if (rc == 0) {
+            p->cs_text = value;
+        }
+    } else if (strcmp(name, "rebound") == 0 || strcmp(name, "compression") == 0) {
+        rc = damper_conflict(c, flag_stable);
+        if (rc == 0) {
+            rc = check_side(flag, value);
+        }
+        if (rc == 0) {
+            if (name[0] == 'r') {
+                p->rebound_text = value;
+            } else {
+                p->compression_text = value;
+            }
+        }
+    } else if (strcmp(name, "damper-table") == 0) {
+        rc = damper_conflict(c, flag_stable);
+        if (rc == 0) {
+            p->table_path = value;
+        }
+    } else if (strcmp(name, "step") == 0) {
+        rc = set_input(c, flag_stable);
+        if (rc == 0) {
+            rc = parse_ranged(flag, value, NON_ZERO, "m", &p->step);
+        }
+    } else if (strcmp(name, "ramp") == 0) {
+        rc = parse_ranged(flag, value, NON_NEGATIVE, "s", &p->ramp);
+        p->ramp_given = rc == 0;
+    } else if (strcmp(name, "sweep") == 0) {
+        rc = set_input(c, flag_stable);
+        if (rc == 0) {
+            rc = parse_sweep(c, flag, value);
+        }
+    } else if (strcmp(name, "sweep-law") == 0) {
+        if (strcmp(value, "log") == 0) {
+            p->law = DS_SWEEP_LOG;
+        } else if (strcmp(value, "linear") == 0) {
+            p->law = DS_SWEEP_LINEAR;
+        } else {
+            fprintf(stderr, "dampspec: error: --sweep-law = %s: must be log or linear\n", value);
+            rc = 2;
+        }
+        p->law_given = rc == 0;
+    } else if (strcmp(name, "amplitude") == 0) {
+        rc = parse_ranged(flag, value, POSITIVE, "m", &p->amplitude);
+        p->amplitude_given = rc == 0;
+    } else if (strcmp(name, "velocity") == 0) {
+        rc = parse_ranged(flag, value, POSITIVE, "m/s", &p->velocity);
+        p->velocity_given = rc == 0;
+    } else if (strcmp(name, "phase") == 0) {
+        if (strcmp(value, "in") == 0) {
+            p->anti_phase = 0;
+        } else if (strcmp(value, "anti") == 0) {
+            p->anti_phase = 1;
+        } else {
+            fprintf(stderr, "dampspec: error: --phase = %s: must be in or anti\n", value);
+            rc = 2;
+        }
+        p->phase_given = rc == 0;
+    } else if (strcmp(name, "profile") == 0) {
+        rc = set_input(c, flag_stable);
+        if (rc == 0) {
+            p->profile_path = value;
+        }
+    } else if (strcmp(name, "duration") == 0) {
+        rc = parse_ranged(flag, value, POSITIVE, "s", &c->sim.duration);
+    } else if (strcmp(name, "rate") == 0) {
+        rc = parse_ranged(flag, value, POSITIVE, "Hz", &c->sim.rate);
+    } else if (strcmp(name, "csv") == 0) {
+        if (value[0] == '\0') {
+            fprintf(stderr, "dampspec: error: --csv needs a file name\n");
+            rc = 2;
+        } else {
+            c->csv_path = value;
+        }
+    }
+    if (rc != 0) {
+        return -1;
+    }
+    *i += inline_value ? 1 : 2;
+    return 1;
+}
+
+/* The list "--ms --mu ..." of the flags a model reads. */
+static void model_flags(ds_model_kind kind, char *out, size_t cap)
+{
+    const char *names[32];
+    size_t n = ds_vehicle_param_names(kind, names, 32);
+    out[0] = '\0';
+    size_t used = 0;
+    for (size_t k = 0; k < n && k < 32; k++) {
+        int w = snprintf(out + used, cap - used, "%s--%s", k ? " " : "", names[k]);
+        if (w < 0 || (size_t)w >= cap - used) {
+            break;
+        }
+        used += (size_t)w;
+    }
+}
+
+static int model_reads(ds_model_kind kind, const char *pname)
+{
+    const char *names[32];
+    size_t n = ds_vehicle_param_names(kind, names, 32);
+    for (size_t k = 0; k < n && k < 32; k++) {
+        if (strcmp(names[k], pname) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static int finish_damper(cli_common *c)
+{
+    struct cli_pending *p = &c->pending;
+    ds_error err;
+    ds_error_clear(&err);
+    if (p->cs_text != NULL) {
+        if (ds_damper_linear(&c->damper, p->cs, &err) != DS_OK) {
+            ds_error_prefix(&err, "--cs");
+            return cli_error(&err, 2);
+        }
+        c->damper_given = 1;
+    } else if (p->rebound_text != NULL || p->compression_text != NULL) {
+        /* The flags mean exactly the SPEC grammar's sides: build its text and parse it once. */
+        char spec[600];
+        if (p->rebound_text && p->compression_text) {
+            snprintf(spec, sizeof spec, "rebound:%s/compression:%s", p->rebound_text, p->compression_text);
+        } else if (p->rebound_text) {
+            snprintf(spec, sizeof spec, "rebound:%s", p->rebound_text);
+        } else {
+            snprintf(spec, sizeof spec, "compression:%s", p->compression_text);
+        }
+        if (ds_damper_spec_parse(spec, &c->damper, &err) != DS_OK) {
+            ds_error_prefix(&err, p->rebound_text ? "--rebound/--compression" : "--compression");
+            return cli_error(&err, 2);
+        }
+        c->damper_given = 1;
+    } else if (p->table_path != NULL) {
+#ifdef HAVE_DS_CSV
+        if (ds_csv_read_damper_table(p->table_path, &c->damper, &err) != DS_OK) {
+            char pre[320];
+            snprintf(pre, sizeof pre, "--damper-table %s", p->table_path);
+            if (strstr(err.msg, p->table_path) != NULL) {
+                snprintf(pre, sizeof pre, "--damper-table");
+            }
+            ds_error_prefix(&err, pre);
+            return cli_error(&err, 2);
+        }
+        c->damper_given = 1;
+#else
+        fprintf(stderr, "dampspec: error: --damper-table %s: the CSV reader is not in this build\n", p->table_path);
+        return 2;
+#endif
+    }
+    return 0;
+}
+
+static int finish_road(cli_common *c)
+{
+    struct cli_pending *p = &c->pending;
+    ds_error err;
+    ds_error_clear(&err);
+    const char *in = p->input_flag;
+    int is_step = in && strcmp(in, "--step") == 0;
+    int is_sweep = in && strcmp(in, "--sweep") == 0;
+    int is_profile = in && strcmp(in, "--profile") == 0;
+    if (p->ramp_given && !is_step) {
+        fprintf(stderr, "dampspec: error: --ramp applies to --step only\n");
+        return 2;
+    }
+    if (!is_sweep && (p->law_given || p->amplitude_given || p->velocity_given)) {
+        fprintf(stderr, "dampspec: error: %s applies to --sweep only\n",
+                p->law_given ? "--sweep-law" : p->amplitude_given ? "--amplitude" : "--velocity");
+        return 2;
+    }
+    int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH;
+    if (p->phase_given && !half) {
+        fprintf(stderr, "dampspec: error: --phase applies to the half cars, not to --model %s\n",
+                ds_model_kind_name(c->vehicle.kind));
+        return 2;
+    }
+    if (p->phase_given && in == NULL) {
+        fprintf(stderr, "dampspec: error: --phase needs a road input (--step, --sweep or --profile)\n");
+        return 2;
+    }
+    ds_status st = DS_OK;
+    const char *flag = in;
+    if (is_step) {
+        st = ds_road_step(&c->road, p->step, p->ramp, &err);
+    } else if (is_sweep) {
+        if (p->amplitude_given == p->velocity_given) {
+            fprintf(stderr, "dampspec: error: --sweep needs exactly one of --amplitude A (m) or --velocity V (m/s)\n");
+            return 2;
+        }
+        ds_amplitude_law al = p->velocity_given ? DS_AMPLITUDE_VELOCITY : DS_AMPLITUDE_DISPLACEMENT;
+        double a = p->velocity_given ? p->velocity : p->amplitude;
+        st = ds_road_sweep(&c->road, p->f0, p->f1, p->sweep_time, p->law, al, a, &err);
+    } else if (is_profile) {
+#ifdef HAVE_DS_CSV
+        size_t n = 0;
+        st = ds_csv_read_profile(p->profile_path, &c->profile_t, &c->profile_y, &n, &err);
+        if (st == DS_OK) {
+            st = ds_road_profile(&c->road, c->profile_t, c->profile_y, n, &err);
+        }
+#else
+        fprintf(stderr, "dampspec: error: --profile %s: the CSV reader is not in this build\n", p->profile_path);
+        return 2;
+#endif
+    } else {
+        return 0;
+    }
+    if (st != DS_OK) {
+        ds_error_prefix(&err, flag);
+        return cli_error(&err, 2);
+    }
+    c->road.anti_phase = p->anti_phase;
+    c->road_given = 1;
+    return 0;
+}
+
+int cli_common_finish(cli_common *c)
+{
+    struct cli_pending *p = &c->pending;
+    ds_error err;
+    ds_error_clear(&err);
+
+    /* Vehicle: the reference car of the chosen kind, then the parameters given. */
+    ds_vehicle_default(&c->vehicle, p->kind);
+    for (size_t k = 0; k < p->n_params; k++) {
+        const char *pname = p->params[k].name;
+        if (!model_reads(p->kind, pname)) {
+            char list[256];
+            model_flags(p->kind, list, sizeof list);
+            fprintf(stderr, "dampspec: error: --%s does not apply to --model %s (its parameters: %s)\n", pname,
+                    ds_model_kind_name(p->kind), list);
+            return 2;
+        }
+        if (ds_vehicle_set(&c->vehicle, pname, p->params[k].value, &err) != DS_OK) {
+            return cli_error(&err, 2);
+        }
+    }
+    if (ds_vehicle_check(&c->vehicle, &err) != DS_OK || ds_model_build(&c->model, &c->vehicle, &err) != DS_OK) {
+        return cli_error(&err, 2);
+    }
+    int rc = finish_damper(c);
+    if (rc == 0) {
+        rc = finish_road(c);
+    }
+    return rc;
+}
+
+static int write_all(const char *path, const char *text)
+{
+    size_t n = strlen(path);
+    char *tmp = malloc(n + 5);
+    if (tmp == NULL) {
+        fprintf(stderr, "dampspec: error: %s: out of memory\n", path);
+        return 1;
+    }
+    memcpy(tmp, path, n);
+    memcpy(tmp + n, ".tmp", 5);
+    FILE *f = fopen(tmp, "w");
+    if (f == NULL) {
+        fprintf(stderr, "dampspec: error: cannot write %s: %s\n", path, strerror(errno));
+        free(tmp);
+        return 1;
+    }
+    size_t len = strlen(text);
+    int bad = fwrite(text, 1, len, f) != len;
+    int saved = errno;
+    if (fclose(f) != 0) {
+        bad = 1;
+        saved = errno;
+    }
+    if (bad || rename(tmp, path) != 0) {
+        if (!bad) {
+            saved = errno;
+        }
+        fprintf(stderr, "dampspec: error: cannot write %s: %s\n", path, strerror(saved));
+        remove(tmp);
+        free(tmp);
+        return 1;
+    }
+    free(tmp);
+    return 0;
+}
+
+int cli_write_file(const char *path, const char *text)
+{
+    if (path == NULL || path[0] == '\0') {
+        fprintf(stderr, "dampspec: error: output file name is empty\n");
+        return 1;
+    }
+    return write_all(path, text ? text : "");
+}
