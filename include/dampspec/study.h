@@ -1,0 +1,123 @@
+/* study.h: a study file (YAML, read with libyaml): the vehicle, its named candidate dampers, named load
+ * cases, the analyses to run and the output folder, with the same names as the CLI flags (DESIGN 2).
+ * Bad input is reported as FILE:LINE:COLUMN plus the key's path in the study ("dampers.soft.rebound.knee").
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_STUDY_H
+#define DAMPSPEC_STUDY_H
+
+#include <stddef.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/export.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/sim.h>
+#include <dampspec/status.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DS_STUDY_NAME_MAX 64    /* longest damper / load-case name, with the NUL */
+#define DS_STUDY_TEXT_MAX 512   /* longest free text (title, description, paths), with the NUL */
+#define DS_STUDY_MAX_DAMPERS 12 /* most named dampers in one study */
+#define DS_STUDY_MAX_CASES 8    /* most named load cases */
+#define DS_STUDY_MAX_RATIOS 32  /* most mass ratios of a matching analysis */
+#define DS_STUDY_MAX_BANDS 8    /* most frequency sectors */
+
+/* One named damper curve; the same curve sits at every mount of the model. */
+typedef struct ds_study_damper {
+    char name[DS_STUDY_NAME_MAX];
+    ds_damper damper;                  /* the curve */
+    char table_path[DS_STUDY_TEXT_MAX];/* resolved CSV path if given as `table:`, else "" */
+} ds_study_damper;
+
+/* One named load case: a road input and how long / how finely to record it. */
+typedef struct ds_study_case {
+    char name[DS_STUDY_NAME_MAX];
+    ds_road road;                        /* a profile borrows profile_t / profile_y below */
+    ds_sim_options sim;                  /* duration [s], rate [Hz] (defaults: 5 s; sweeps T + 3 s; 1000 Hz) */
+    double *profile_t, *profile_y;       /* owned by the study for `profile:` cases, else NULL */
+    char profile_path[DS_STUDY_TEXT_MAX];/* resolved CSV path of a profile, else "" */
+} ds_study_case;
+
+/* The analyses, each off unless the study names it (`modes: true`, `frf: {...}`, ...). */
+typedef struct ds_study_analyses {
+    int modes;                          /* poles and modes of every damper's linearisation */
+    int frf;                            /* frequency response of every damper's linearisation */
+    double frf_fmin_hz, frf_fmax_hz;    /* [Hz], default 0.1 and 20 */
+    size_t frf_points;                  /* log-spaced points, default 300 */
+    int step;                           /* every damper on a step load case, overlaid, with step metrics */
+    char step_case[DS_STUDY_NAME_MAX];  /* load case name (must be a step) */
+    int sweep;                          /* every damper on a sweep: band RMS per sector, estimated Bode */
+    char sweep_case[DS_STUDY_NAME_MAX]; /* load case name (must be a sweep) */
+    size_t n_bands;                     /* sectors: bands[i] .. bands[i+1], default 0, 1, 3, 8, 15 Hz */
+    double bands[DS_STUDY_MAX_BANDS + 1];
+    int doe;                            /* 2^3 full factorial of knee curves: LS slope, HS slope, knee */
+    char doe_case[DS_STUDY_NAME_MAX];   /* load case name (a sweep for band responses, or a step) */
+    double doe_ls[2], doe_hs[2];        /* low / high levels of the slopes [N s/m] */
+    double doe_knee[2];                 /* low / high knee velocity [m/s] */
+    int match;                          /* response matching of the reference damper for other masses */
+    char match_damper[DS_STUDY_NAME_MAX];/* reference damper name (default: the first damper) */
+    size_t n_ratios;                    /* sprung-mass ratios m_s'/m_s */
+    double ratios[DS_STUDY_MAX_RATIOS];
+    int vary;                           /* modes while one vehicle parameter varies */
+    char vary_param[16];                /* CLI short name ("ms", "ks", ...) */
+    double vary_from, vary_to;          /* range in the parameter's unit */
+    size_t vary_points;                 /* >= 2, default 21 */
+    char vary_damper[DS_STUDY_NAME_MAX];/* damper used (default: the first damper) */
+} ds_study_analyses;
+
+/* Output formats, a bit set. results.json and report.html are always written. */
+#define DS_STUDY_OUT_PNG 1u
+#define DS_STUDY_OUT_SVG 2u
+#define DS_STUDY_OUT_CSV 4u
+
+typedef struct ds_study {
+    char title[DS_STUDY_TEXT_MAX];       /* `title:` (default "dampspec study") */
+    char description[DS_STUDY_TEXT_MAX]; /* `description:` free text, shown in the report */
+    char source[DS_STUDY_TEXT_MAX];      /* the file it came from, or "built-in default study" */
+    ds_vehicle vehicle;                  /* `vehicle:` model and parameters (defaults: thesis reference car) */
+    size_t n_dampers;
+    ds_study_damper dampers[DS_STUDY_MAX_DAMPERS];
+    size_t n_cases;
+    ds_study_case cases[DS_STUDY_MAX_CASES];
+    ds_study_analyses analyses;
+    char output_folder[DS_STUDY_TEXT_MAX]; /* `output.folder`, default "dampspec-out" */
+    unsigned output_formats;               /* `output.formats`, default PNG | SVG | CSV */
+} ds_study;
+
+/* Parse a study from YAML text of len bytes. file names the text in messages ("study.yaml");
+ * base_dir (may be NULL = ".") resolves relative table and profile paths.
+ * Returns a new study (free with ds_study_free) or NULL with err filled:
+ *   DS_EPARSE  YAML syntax error: msg "FILE:LINE:COLUMN: <libyaml's problem>";
+ *   DS_EINVAL  unknown key (msg names it and the closest valid key), missing required field, wrong type,
+ *              value out of range; param is the key's path ("dampers.soft.rebound.knee") and msg starts
+ *              with "FILE:LINE:COLUMN: <path>";
+ *   DS_EIO / DS_EPARSE  a table or profile file that does not exist or does not parse (path named);
+ *   DS_ENOMEM. */
+DS_API ds_study *ds_study_parse(const char *text, size_t len, const char *file, const char *base_dir,
+                                ds_error *err);
+
+/* Read and parse a study file (relative paths inside resolve against the file's folder). DS_EIO when
+ * the file cannot be read; then as ds_study_parse. */
+DS_API ds_study *ds_study_load(const char *path, ds_error *err);
+
+/* The built-in default study: the thesis workflow on its reference quarter car (ds_study_default_text).
+ * NULL only on DS_ENOMEM. */
+DS_API ds_study *ds_study_default(ds_error *err);
+
+/* The commented YAML text of the default study (what `dampspec init` writes). Static storage. */
+DS_API const char *ds_study_default_text(void);
+
+/* Frees the study and the profile samples it owns; NULL does nothing. */
+DS_API void ds_study_free(ds_study *study);
+
+/* The load case / damper of a name, or NULL. */
+DS_API const ds_study_case *ds_study_find_case(const ds_study *study, const char *name);
+DS_API const ds_study_damper *ds_study_find_damper(const ds_study *study, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
