@@ -721,3 +721,29 @@ int cli_write_file(const char *path, const char *text)
     }
     return write_all(path, text ? text : "");
 }
+
+const char *const cli_input_flags[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude", "velocity",
+                                       "phase", "profile", "duration", "rate",      NULL};
+
+int cli_flag_in(const char *arg, const char *const names[])
+{
+    if (arg == NULL || strncmp(arg, "--", 2) != 0) {
+        return 0;
+    }
+    const char *name = arg + 2;
+    size_t n = strcspn(name, "=");
+    for (size_t k = 0; names[k] != NULL; k++) {
+        if (strlen(names[k]) == n && strncmp(name, names[k], n) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int cli_not_applicable(const char *cmd, const char *arg)
+{
+    size_t n = strcspn(arg, "=");
+    fprintf(stderr, "dampspec: error: %.*s does not apply to 'dampspec %s'; see 'dampspec %s --help'\n", (int)n, arg,
+            cmd, cmd);
+    return 2;
+}

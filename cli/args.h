@@ -51,6 +51,13 @@ int  cli_parse_size(const char *flag, const char *text, size_t *out);
 int  cli_error(const ds_error *err, int exit_status);  /* prints "dampspec: error: <msg>", returns exit_status */
 int  cli_unknown_flag(const char *cmd, const char *flag); /* prints message naming the flag + hint, returns 2 */
 void cli_help_common(FILE *out, int with_input);       /* the MODEL / DAMPER / INPUT help text with units */
+/* Beyond the agreed interface, for commands that take only some of the common flags:
+   1 if arg is "--name" or "--name=..." for one of the NULL-terminated names ("step", "csv", ...). */
+int  cli_flag_in(const char *arg, const char *const names[]);
+/* Prints "dampspec: error: --step does not apply to 'dampspec modes'" (+ hint), returns 2. */
+int  cli_not_applicable(const char *cmd, const char *arg);
+/* The road-input and simulation flag names (NULL-terminated), for commands without a time run. */
+extern const char *const cli_input_flags[];
 /* Writes text to path atomically (path.tmp then rename); 0 or exit status 1 with a message. */
 int  cli_write_file(const char *path, const char *text);
 

@@ -1,13 +1,419 @@
-/* cmd_frf.c: the `dampspec frf` subcommand (placeholder until its issue lands).
+/* cmd_frf.c: `dampspec frf`: frequency response of the linear(ised) car per unit road height
+ * (issue 2): transmissibility |x_s/y|, body acceleration, tyre-force variation, suspension travel and
+ * every other coordinate, magnitude and phase, over a frequency list or a log grid.
+ * The table and the CSV are both derived from the one JSON tree (ds_json_frf), so they cannot disagree.
  * SPDX-License-Identifier: MIT */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include <dampspec/damper_spec.h>
+#include <dampspec/json.h>
+
+#include "args.h"
 #include "commands.h"
+
+#if defined(__has_include)
+#if __has_include(<dampspec/csv.h>)
+#include <dampspec/csv.h>
+#define HAVE_DS_CSV 1
+#endif
+#endif
+
+#define MAX_POINTS 1000000 /* a frequency list longer than this is refused (memory) */
+#define MAX_COLS 64        /* columns of the flattened response */
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: dampspec frf [MODEL] [DAMPER] (--freq F1,F2,... | --fmin HZ --fmax HZ --points N)\n"
+                 "                    [--phase in|anti] [--json | --csv FILE]\n\n"
+                 "Steady-state response per unit road height (DESIGN 4): transmissibility x_s/y (m/m), body\n"
+                 "acceleration (m/s^2 per m), tyre force variation (N/m), suspension travel (m/m) and every\n"
+                 "other coordinate, magnitude and phase (deg). Non-linear curves are linearised at v = 0.\n\n"
+                 "FREQUENCIES (Hz, > 0):\n"
+                 "  --freq LIST      comma-separated frequencies, e.g. 0.5,1,10\n"
+                 "  --fmin HZ --fmax HZ --points N\n"
+                 "                   N log-spaced frequencies from fmin to fmax (default 0.1, 20, 400)\n"
+                 "  --phase in|anti  half cars: second wheel in phase (default) or anti-phase (roll)\n\n");
+    cli_help_common(out, 0);
+    fprintf(out, "OUTPUT:\n  --json       one JSON object on stdout\n"
+                 "  --csv FILE   one row per frequency: frequency_hz, <quantity>_mag, <quantity>_phase_deg\n");
+}
+
+/* Comma-separated list of positive frequencies into a malloc'd array. */
+static int parse_freq_list(const char *text, double **out, size_t *n)
+{
+    size_t cap = 1;
+    for (const char *p = text; *p; p++) {
+        cap += *p == ',';
+    }
+    if (cap > MAX_POINTS) {
+        fprintf(stderr, "dampspec: error: --freq: %zu frequencies: at most %d accepted\n", cap, MAX_POINTS);
+        return 2;
+    }
+    double *f = malloc(cap * sizeof *f);
+    char *buf = malloc(strlen(text) + 1);
+    if (f == NULL || buf == NULL) {
+        free(f);
+        free(buf);
+        fprintf(stderr, "dampspec: error: --freq: out of memory\n");
+        return 1;
+    }
+    strcpy(buf, text);
+    size_t k = 0;
+    char *p = buf;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        char *end = NULL;
+        double x = strtod(p, &end);
+        if (end == p || *end != '\0' || !isfinite(x) || !(x > 0.0)) {
+            fprintf(stderr, "dampspec: error: --freq = %s: '%s' must be a number > 0 (Hz); "
+                            "accepted: a comma-separated list such as 0.5,1,10\n", text, p);
+            free(f);
+            free(buf);
+            return 2;
+        }
+        f[k++] = x;
+        if (comma == NULL) {
+            break;
+        }
+        p = comma + 1;
+    }
+    free(buf);
+    *out = f;
+    *n = k;
+    return 0;
+}
+
+/* One flattened column of the JSON response. */
+typedef struct column {
+    char name[96];
+    const json_t *values; /* array, borrowed from the tree */
+} column;
+
+/* {"mag": [...], "phase_deg": [...]} objects become two columns "<prefix>_mag", "<prefix>_phase_deg";
+ * objects keyed by wheel or mount name recurse with "<prefix>_<name>". */
+static void flatten(const char *prefix, const json_t *obj, column cols[], size_t *n)
+{
+    const json_t *mag = json_object_get(obj, "mag");
+    const json_t *ph = json_object_get(obj, "phase_deg");
+    if (json_is_array(mag) && json_is_array(ph)) {
+        if (*n + 2 <= MAX_COLS) {
+            snprintf(cols[*n].name, sizeof cols[*n].name, "%s_mag", prefix);
+            cols[(*n)++].values = mag;
+            snprintf(cols[*n].name, sizeof cols[*n].name, "%s_phase_deg", prefix);
+            cols[(*n)++].values = ph;
+        }
+        return;
+    }
+    const char *key;
+    json_t *item;
+    json_object_foreach ((json_t *)obj, key, item) {
+        if (json_is_object(item)) {
+            char sub[96];
+            snprintf(sub, sizeof sub, "%s%s%s", prefix, prefix[0] ? "_" : "", key);
+            flatten(sub, item, cols, n);
+        }
+    }
+}
+
+static double value_at(const json_t *arr, size_t i)
+{
+    const json_t *v = json_array_get(arr, i);
+    return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
+/* Unit of a flattened magnitude column, per unit road height. */
+static const char *mag_unit(const ds_model *model, const char *name)
+{
+    if (strncmp(name, "tyre_force", 10) == 0) {
+        return "N/m";
+    }
+    int angle = 0;
+    for (size_t k = 0; k < model->dof; k++) {
+        size_t n = strlen(model->coord[k]);
+        if (model->angular[k] && strncmp(name, model->coord[k], n) == 0) {
+            angle = 1;
+        }
+    }
+    if (strstr(name, "acceleration") != NULL) {
+        return angle ? "rad/s^2/m" : "m/s^2/m";
+    }
+    return angle ? "rad/m" : "m/m";
+}
+
+static void print_table(const cli_common *c, const json_t *root, const column cols[], size_t ncols, int linearised,
+                        int anti_phase)
+{
+    char spec[256];
+    ds_damper_spec_format(&c->damper, spec, sizeof spec);
+    printf("model %s, damper %s %s%s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec,
+           anti_phase ? ", wheels in anti-phase" : "");
+    if (linearised) {
+        printf("damper curve linearised at v = 0: c = %.6g N s/m\n", ds_damper_linearised(&c->damper));
+    }
+    printf("response per unit road height; magnitudes, and the transmissibility phase\n\n");
+    const json_t *f = json_object_get(root, "frequency_hz");
+    /* Header: the name without "_mag", then its unit. */
+    printf("%10s", "f");
+    for (size_t k = 0; k < ncols; k++) {
+        char head[96];
+        size_t len = strlen(cols[k].name);
+        if (len > 4 && strcmp(cols[k].name + len - 4, "_mag") == 0) {
+            snprintf(head, sizeof head, "%.*s", (int)(len - 4), cols[k].name);
+        } else if (strcmp(cols[k].name, "transmissibility_phase_deg") == 0) {
+            snprintf(head, sizeof head, "phase");
+        } else {
+            continue;
+        }
+        printf(" %*s", (int)(strlen(head) > 13 ? strlen(head) : 13), head);
+    }
+    printf("\n%10s", "[Hz]");
+    for (size_t k = 0; k < ncols; k++) {
+        size_t len = strlen(cols[k].name);
+        const char *unit;
+        size_t width = 13;
+        if (len > 4 && strcmp(cols[k].name + len - 4, "_mag") == 0) {
+            unit = mag_unit(&c->model, cols[k].name);
+            width = len - 4 > 13 ? len - 4 : 13;
+        } else if (strcmp(cols[k].name, "transmissibility_phase_deg") == 0) {
+            unit = "deg";
+        } else {
+            continue;
+        }
+        char u[32];
+        snprintf(u, sizeof u, "[%s]", unit);
+        printf(" %*s", (int)width, u);
+    }
+    printf("\n");
+    size_t n = json_array_size(f);
+    for (size_t i = 0; i < n; i++) {
+        printf("%10.5g", value_at(f, i));
+        for (size_t k = 0; k < ncols; k++) {
+            size_t len = strlen(cols[k].name);
+            size_t width = 13;
+            if (len > 4 && strcmp(cols[k].name + len - 4, "_mag") == 0) {
+                width = len - 4 > 13 ? len - 4 : 13;
+            } else if (strcmp(cols[k].name, "transmissibility_phase_deg") != 0) {
+                continue;
+            }
+            double x = value_at(cols[k].values, i);
+            if (isfinite(x)) {
+                printf(" %*.6g", (int)width, x);
+            } else {
+                printf(" %*s", (int)width, "-");
+            }
+        }
+        printf("\n");
+    }
+}
+
+static int write_csv(const char *path, const json_t *root, const column cols[], size_t ncols)
+{
+#ifdef HAVE_DS_CSV
+    const json_t *f = json_object_get(root, "frequency_hz");
+    size_t n = json_array_size(f);
+    double *data = malloc((ncols + 1) * (n ? n : 1) * sizeof *data);
+    if (data == NULL) {
+        fprintf(stderr, "dampspec: error: --csv %s: out of memory\n", path);
+        return 1;
+    }
+    const char *header[MAX_COLS + 1];
+    const double *colp[MAX_COLS + 1];
+    header[0] = "frequency_hz";
+    for (size_t k = 0; k <= ncols; k++) {
+        const json_t *arr = k == 0 ? f : cols[k - 1].values;
+        for (size_t i = 0; i < n; i++) {
+            data[k * n + i] = value_at(arr, i);
+        }
+        colp[k] = data + k * n;
+        if (k > 0) {
+            header[k] = cols[k - 1].name;
+        }
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    ds_status st = ds_csv_write_table(path, header, ncols + 1, colp, n, &err);
+    free(data);
+    if (st != DS_OK) {
+        return cli_error(&err, 1);
+    }
+    return 0;
+#else
+    (void)root;
+    (void)cols;
+    (void)ncols;
+    fprintf(stderr, "dampspec: error: --csv %s: the CSV writer is not in this build\n", path);
+    return 1;
+#endif
+}
 
 int cmd_frf(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "dampspec: error: 'frf' is not implemented yet\n");
-    return 1;
+    static const char *const input_only[] = {"step",      "ramp",     "sweep",   "sweep-law", "amplitude",
+                                             "velocity",  "profile",  "duration", "rate",     NULL};
+    cli_common c;
+    cli_common_init(&c);
+    int rc = 0;
+    double *freq = NULL;
+    size_t n_freq = 0;
+    double fmin = 0.1, fmax = 20.0;
+    size_t points = 400;
+    int grid_given = 0, anti_phase = 0, phase_given = 0;
+    for (int i = 1; i < argc && rc == 0;) {
+        const char *arg = argv[i];
+        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            free(freq);
+            cli_common_free(&c);
+            return 0;
+        }
+        if (strcmp(arg, "--freq") == 0 || strcmp(arg, "--fmin") == 0 || strcmp(arg, "--fmax") == 0 ||
+            strcmp(arg, "--points") == 0 || strcmp(arg, "--phase") == 0) {
+            if (next == NULL) {
+                fprintf(stderr, "dampspec: error: %s needs a value (see --help)\n", arg);
+                rc = 2;
+                break;
+            }
+            if (strcmp(arg, "--freq") == 0) {
+                if (freq != NULL) {
+                    fprintf(stderr, "dampspec: error: --freq is given twice\n");
+                    rc = 2;
+                } else {
+                    rc = parse_freq_list(next, &freq, &n_freq);
+                }
+            } else if (strcmp(arg, "--points") == 0) {
+                rc = cli_parse_size(arg, next, &points);
+                if (rc == 0 && (points < 2 || points > MAX_POINTS)) {
+                    fprintf(stderr, "dampspec: error: --points = %s: must be a whole number from 2 to %d\n", next,
+                            MAX_POINTS);
+                    rc = 2;
+                }
+                grid_given = 1;
+            } else if (strcmp(arg, "--phase") == 0) {
+                if (strcmp(next, "in") == 0 || strcmp(next, "anti") == 0) {
+                    anti_phase = next[0] == 'a';
+                    phase_given = 1;
+                } else {
+                    fprintf(stderr, "dampspec: error: --phase = %s: must be in or anti\n", next);
+                    rc = 2;
+                }
+            } else {
+                double x;
+                rc = cli_parse_double(arg, next, &x);
+                if (rc == 0 && !(x > 0.0)) {
+                    fprintf(stderr, "dampspec: error: %s = %s: must be a number > 0 (Hz)\n", arg, next);
+                    rc = 2;
+                }
+                if (rc == 0) {
+                    *(strcmp(arg, "--fmin") == 0 ? &fmin : &fmax) = x;
+                }
+                grid_given = 1;
+            }
+            i += 2;
+            continue;
+        }
+        if (cli_flag_in(arg, input_only)) {
+            rc = cli_not_applicable("frf", arg);
+            break;
+        }
+        int took = cli_take_common(&c, argc, argv, &i);
+        if (took < 0) {
+            rc = 2;
+        } else if (took == 0) {
+            rc = cli_unknown_flag("frf", arg);
+        }
+    }
+    if (rc == 0 && freq != NULL && grid_given) {
+        fprintf(stderr, "dampspec: error: --freq and --fmin/--fmax/--points are alternatives: give one\n");
+        rc = 2;
+    }
+    if (rc == 0 && freq == NULL && !(fmin < fmax)) {
+        fprintf(stderr, "dampspec: error: --fmin = %g Hz must be below --fmax = %g Hz\n", fmin, fmax);
+        rc = 2;
+    }
+    if (rc == 0 && c.json && c.csv_path != NULL) {
+        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
+        rc = 2;
+    }
+    if (rc == 0) {
+        rc = cli_common_finish(&c);
+    }
+    if (rc == 0 && phase_given && c.model.n_wheels < 2) {
+        fprintf(stderr, "dampspec: error: --phase applies to the half cars, not to --model %s\n",
+                ds_model_kind_name(c.model.kind));
+        rc = 2;
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    if (rc == 0 && freq == NULL) {
+        freq = malloc(points * sizeof *freq);
+        if (freq == NULL) {
+            fprintf(stderr, "dampspec: error: --points %zu: out of memory\n", points);
+            rc = 1;
+        } else if (ds_frf_log_grid(fmin, fmax, points, freq, &err) != DS_OK) {
+            rc = cli_error(&err, 2);
+        }
+        n_freq = points;
+    }
+    ds_frf_point *pts = NULL;
+    if (rc == 0) {
+        pts = malloc(n_freq * sizeof *pts);
+        if (pts == NULL) {
+            fprintf(stderr, "dampspec: error: %zu frequencies: out of memory\n", n_freq);
+            rc = 1;
+        }
+    }
+    int linearised = 0;
+    if (rc == 0) {
+        ds_damper dampers[DS_MAX_MOUNTS];
+        for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+            dampers[j] = c.damper;
+        }
+        if (ds_frf_compute(&c.model, dampers, c.model.n_mounts, anti_phase, freq, n_freq, pts, &linearised, &err) !=
+            DS_OK) {
+            rc = cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
+        }
+    }
+    json_t *root = NULL;
+    if (rc == 0) {
+        root = ds_json_frf(&c.model, pts, n_freq, linearised);
+        if (root == NULL) {
+            fprintf(stderr, "dampspec: error: out of memory building the response\n");
+            rc = 1;
+        }
+    }
+    if (rc == 0) {
+        char spec[256];
+        ds_damper_spec_format(&c.damper, spec, sizeof spec);
+        json_object_set_new(root, "damper", json_string(spec));
+        json_object_set_new(root, "anti_phase", json_boolean(anti_phase));
+        column cols[MAX_COLS];
+        size_t ncols = 0;
+        flatten("", root, cols, &ncols);
+        if (c.json) {
+            char *text = ds_json_dumps(root, 2);
+            if (text == NULL) {
+                fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
+                rc = 1;
+            } else {
+                printf("%s\n", text);
+                free(text);
+            }
+        } else if (c.csv_path != NULL) {
+            rc = write_csv(c.csv_path, root, cols, ncols);
+        } else {
+            print_table(&c, root, cols, ncols, linearised, anti_phase);
+        }
+    }
+    json_decref(root);
+    free(pts);
+    free(freq);
+    cli_common_free(&c);
+    return rc;
 }

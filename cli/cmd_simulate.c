@@ -1,13 +1,307 @@
-/* cmd_simulate.c: the `dampspec simulate` subcommand (placeholder until its issue lands).
+/* cmd_simulate.c: `dampspec simulate`: time simulation of the car on a step, a sine sweep or a CSV
+ * profile (issue 2). A step reports MATLAB-stepinfo metrics for every body coordinate and wheel plus
+ * damper extremes; a sweep or profile reports min / max / RMS of every channel and the share of time
+ * spent in each region of the damper curve. --csv writes every channel.
  * SPDX-License-Identifier: MIT */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include <dampspec/damper_spec.h>
+#include <dampspec/json.h>
+
+#include "args.h"
 #include "commands.h"
+
+#if defined(__has_include)
+#if __has_include(<dampspec/csv.h>)
+#include <dampspec/csv.h>
+#define HAVE_DS_CSV 1
+#endif
+#endif
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: dampspec simulate [MODEL] [DAMPER] INPUT [--duration S] [--rate HZ] [--csv FILE] [--json]\n\n"
+                 "Simulates the car from rest, exactly between the damper curve's breakpoints (DESIGN 4).\n"
+                 "A step prints stepinfo metrics (final, peak, overshoot %%, rise 10-90 %%, settling 2 %%) for\n"
+                 "body and wheel, peak acceleration and jerk, RMS acceleration, and the extremes of travel,\n"
+                 "damper velocity and force. A sweep or profile prints min / max / RMS of every channel and\n"
+                 "the share of samples in each damper region (ls/hs x rebound/compression).\n\n");
+    cli_help_common(out, 1);
+}
+
+static void cell(double x, int width)
+{
+    if (isfinite(x)) {
+        printf(" %*.6g", width, x);
+    } else {
+        printf(" %*s", width, "-");
+    }
+}
+
+/* What the run was, for both outputs. */
+static json_t *input_json(const cli_common *c, size_t samples)
+{
+    json_t *o = json_object();
+    if (o == NULL) {
+        return NULL;
+    }
+    const ds_road *r = &c->road;
+    switch (r->kind) {
+    case DS_ROAD_STEP:
+        json_object_set_new(o, "kind", json_string("step"));
+        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
+        break;
+    case DS_ROAD_SWEEP:
+        json_object_set_new(o, "kind", json_string("sweep"));
+        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
+        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
+        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
+        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
+        } else {
+            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        }
+        break;
+    case DS_ROAD_PROFILE:
+    default:
+        json_object_set_new(o, "kind", json_string("profile"));
+        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
+        break;
+    }
+    if (c->model.n_wheels > 1) {
+        json_object_set_new(o, "anti_phase", json_boolean(r->anti_phase));
+    }
+    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
+    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
+    json_object_set_new(o, "samples", json_integer((json_int_t)samples));
+    return o;
+}
+
+static void describe(const cli_common *c, size_t samples)
+{
+    char spec[256];
+    ds_damper_spec_format(&c->damper, spec, sizeof spec);
+    printf("model %s, damper %s %s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec);
+    const ds_road *r = &c->road;
+    if (r->kind == DS_ROAD_STEP) {
+        printf("input step %.6g m", r->amplitude);
+        if (r->ramp > 0.0) {
+            printf(" ramped over %.6g s", r->ramp);
+        }
+    } else if (r->kind == DS_ROAD_SWEEP) {
+        printf("input %s sweep %.6g -> %.6g Hz over %.6g s, ", r->law == DS_SWEEP_LOG ? "log" : "linear", r->f0_hz,
+               r->f1_hz, r->sweep_time);
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            printf("constant velocity %.6g m/s", r->velocity);
+        } else {
+            printf("constant amplitude %.6g m", r->amplitude);
+        }
+    } else {
+        printf("input profile of %zu points", r->n);
+    }
+    if (c->model.n_wheels > 1) {
+        printf(r->anti_phase ? ", wheels in anti-phase" : ", wheels in phase");
+    }
+    printf("; %.6g s recorded at %.6g Hz (%zu samples)\n\n", c->sim.duration, c->sim.rate, samples);
+}
+
+static void print_metrics(const cli_common *c, const ds_step_metrics *m)
+{
+    const int w = 14;
+    printf("%-32s", "metric");
+    for (size_t i = 0; i < m->n_bodies; i++) {
+        printf(" %*s", w, m->body[i].name ? m->body[i].name : "?");
+    }
+    printf("\n");
+    /* Each row: label, unit kind (0 displacement, 1 time, 2 percent, 3 acceleration, 4 jerk). */
+    static const struct {
+        const char *label;
+        int unit;
+    } rows[] = {{"final", 0},         {"peak", 0},           {"peak time [s]", 1},
+                {"overshoot [%]", 2}, {"undershoot [%]", 2}, {"rise time 10-90 % [s]", 1},
+                {"settling time 2 % [s]", 1}, {"peak acceleration", 3}, {"peak acceleration time [s]", 1},
+                {"peak jerk", 4},     {"RMS acceleration", 3}};
+    for (size_t r = 0; r < sizeof rows / sizeof rows[0]; r++) {
+        int angular = 0;
+        for (size_t i = 0; i < m->n_bodies && i < c->model.dof; i++) {
+            angular = angular || c->model.angular[i];
+        }
+        char label[64];
+        static const char *const lin[] = {"[m]", "", "", "[m/s^2]", "[m/s^3]"};
+        static const char *const ang[] = {"[m or rad]", "", "", "[m/s^2 or rad/s^2]", "[m/s^3 or rad/s^3]"};
+        snprintf(label, sizeof label, "%s%s%s", rows[r].label, (rows[r].unit == 0 || rows[r].unit >= 3) ? " " : "",
+                 (angular ? ang : lin)[rows[r].unit]);
+        printf("%-32s", label);
+        for (size_t i = 0; i < m->n_bodies; i++) {
+            const ds_step_body *b = &m->body[i];
+            const double x[] = {b->info.final,         b->info.peak,          b->info.peak_time,
+                                b->info.overshoot_pct, b->info.undershoot_pct, b->info.rise_time,
+                                b->info.settling_time, b->peak_acceleration,   b->peak_acceleration_time,
+                                b->peak_jerk,          b->rms_acceleration};
+            cell(x[r], w);
+        }
+        printf("\n");
+    }
+    printf("\n%-10s %14s %14s %16s %16s %14s %14s\n", "mount", "travel min", "travel max", "damper v min",
+           "damper v max", "force min", "force max");
+    printf("%-10s %14s %14s %16s %16s %14s %14s\n", "", "[m]", "[m]", "[m/s]", "[m/s]", "[N]", "[N]");
+    for (size_t j = 0; j < m->n_mounts; j++) {
+        const ds_step_mount *d = &m->mount[j];
+        printf("%-10s", (d->name && d->name[0]) ? d->name : "damper");
+        cell(d->travel_min, 14);
+        cell(d->travel_max, 14);
+        cell(d->velocity_min, 16);
+        cell(d->velocity_max, 16);
+        cell(d->force_min, 14);
+        cell(d->force_max, 14);
+        printf("\n");
+    }
+}
+
+/* The sweep / profile summary table, read back from its JSON tree (one source of truth). */
+static void print_summary(const json_t *summary)
+{
+    printf("%-30s %10s %14s %14s %14s\n", "channel", "unit", "min", "max", "RMS");
+    const char *key;
+    json_t *o;
+    json_object_foreach ((json_t *)summary, key, o) {
+        const json_t *unit = json_object_get(o, "unit");
+        if (unit == NULL) {
+            continue;
+        }
+        printf("%-30s %10s", key, json_string_value(unit));
+        static const char *const fields[] = {"min", "max", "rms"};
+        for (size_t k = 0; k < 3; k++) {
+            const json_t *v = json_object_get(o, fields[k]);
+            cell(json_is_number(v) ? json_number_value(v) : NAN, 14);
+        }
+        printf("\n");
+    }
+    printf("\n%-30s %14s %14s %14s %14s\n", "share of samples in region", "ls_rebound", "hs_rebound",
+           "ls_compression", "hs_compression");
+    json_object_foreach ((json_t *)summary, key, o) {
+        if (json_object_get(o, "unit") != NULL) {
+            continue;
+        }
+        printf("%-30s", key);
+        for (size_t r = 0; r < DS_REGION_COUNT; r++) {
+            const json_t *v = json_object_get(o, ds_region_name((ds_region)r));
+            cell(json_is_number(v) ? json_number_value(v) : NAN, 14);
+        }
+        printf("\n");
+    }
+}
+
+static int write_channels(const char *path, const ds_channels *ch)
+{
+#ifdef HAVE_DS_CSV
+    ds_error err;
+    ds_error_clear(&err);
+    if (ds_csv_write_channels(path, ch, &err) != DS_OK) {
+        return cli_error(&err, 1);
+    }
+    return 0;
+#else
+    (void)ch;
+    fprintf(stderr, "dampspec: error: --csv %s: the CSV writer is not in this build\n", path);
+    return 1;
+#endif
+}
 
 int cmd_simulate(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "dampspec: error: 'simulate' is not implemented yet\n");
-    return 1;
+    cli_common c;
+    cli_common_init(&c);
+    int rc = 0;
+    for (int i = 1; i < argc && rc == 0;) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            cli_common_free(&c);
+            return 0;
+        }
+        int took = cli_take_common(&c, argc, argv, &i);
+        if (took < 0) {
+            rc = 2;
+        } else if (took == 0) {
+            rc = cli_unknown_flag("simulate", arg);
+        }
+    }
+    if (rc == 0) {
+        rc = cli_common_finish(&c);
+    }
+    if (rc == 0 && !c.road_given) {
+        fprintf(stderr, "dampspec: error: simulate needs an INPUT: --step A (m) | --sweep F0:F1:T (Hz, Hz, s) "
+                        "with --amplitude A or --velocity V | --profile FILE\n");
+        rc = 2;
+    }
+    if (rc != 0) {
+        cli_common_free(&c);
+        return rc;
+    }
+
+    ds_damper dampers[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        dampers[j] = c.damper;
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    ds_channels *ch = NULL;
+    if (ds_simulate(&c.model, dampers, c.model.n_mounts, &c.road, &c.sim, &ch, &err) != DS_OK) {
+        cli_common_free(&c);
+        return cli_error(&err, (err.code == DS_EINVAL || err.code == DS_ETOOBIG) ? 2 : 1);
+    }
+
+    json_t *root = json_object();
+    char spec[256];
+    ds_damper_spec_format(&c.damper, spec, sizeof spec);
+    json_object_set_new(root, "model", json_string(ds_model_kind_name(c.model.kind)));
+    json_object_set_new(root, "damper", json_string(spec));
+    json_object_set_new(root, "input", input_json(&c, ch->n));
+    ds_step_metrics metrics;
+    int is_step = c.road.kind == DS_ROAD_STEP;
+    if (is_step) {
+        if (ds_step_metrics_compute(&c.model, ch, c.road.amplitude, &metrics, &err) != DS_OK) {
+            rc = cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
+        } else {
+            json_object_set_new(root, "metrics", ds_json_step_metrics(&metrics));
+        }
+    } else {
+        json_object_set_new(root, "summary", ds_json_channel_summary(ch));
+    }
+    /* The CSV first: if it cannot be written, nothing is printed as if the run had succeeded. */
+    if (rc == 0 && c.csv_path != NULL) {
+        rc = write_channels(c.csv_path, ch);
+    }
+    if (rc == 0) {
+        if (c.json) {
+            char *text = ds_json_dumps(root, 2);
+            if (text == NULL) {
+                fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
+                rc = 1;
+            } else {
+                printf("%s\n", text);
+                free(text);
+            }
+        } else {
+            describe(&c, ch->n);
+            if (is_step) {
+                print_metrics(&c, &metrics);
+            } else {
+                print_summary(json_object_get(root, "summary"));
+            }
+            if (c.csv_path != NULL) {
+                printf("\nwrote %zu channels x %zu samples to %s\n", ch->n_ch, ch->n, c.csv_path);
+            }
+        }
+    }
+    json_decref(root);
+    ds_channels_free(ch);
+    cli_common_free(&c);
+    return rc;
 }
