@@ -197,7 +197,7 @@ ds_spectral *ds_spectral_alloc(size_t n_record, const ds_spectral_options *opt, 
     }
     if (k_hi < k_lo) {
         ds_error_set(err, DS_EINVAL, "bins", 0.0,
-                     "no frequency bin in [%g, %g] Hz: the bin spacing is %g Hz; widen the range", opt->fmin_hz,
+                     "bins: no frequency bin in [%g, %g] Hz: the bin spacing is %g Hz; widen the range", opt->fmin_hz,
                      sp->opt.fmax_hz, df);
         ds_spectral_free(sp);
         return NULL;

@@ -1,0 +1,562 @@
+/* test_spectral.c: the transfer-function estimates against independent truths: the closed-form response
+ * of a digital filter applied here, a straightforward Welch implementation (naive DFT per segment, GSL
+ * least-squares detrend), Parseval's identity, a tone of known amplitude.
+ * SPDX-License-Identifier: MIT */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_fit.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include <dampspec/spectral.h>
+
+#include "ds_check.h"
+
+#define PI 3.14159265358979323846
+
+/* Build with -DDS_SEE_FAIL=1 (e.g. cmake -DCMAKE_C_FLAGS=-DDS_SEE_FAIL=1) to move every expectation by
+ * twice its tolerance: every check below must then fail, which shows none of them can pass vacuously. */
+#ifndef DS_SEE_FAIL
+#define DS_SEE_FAIL 0
+#endif
+#define MOVE(tol) (DS_SEE_FAIL * 2.0 * (tol))
+
+/* The sweep estimate of a record that starts at rest and has rung out is exact algebra: only rounding in
+ * the two FFTs (~ eps log2 N) divided by |U| relative to the record's size, and the IIR tail left in the
+ * record (pole radius^tail = e^-40) remain. */
+static const double TOL_SWEEP_EXACT = 1e-9;
+/* Welch vs the naive implementation: the same sums in another order; rounding only. */
+static const double TOL_WELCH_NAIVE = 1e-9;
+/* Parseval: sum |X_k|^2 = N sum x_n^2 is an identity; rounding of N = 4096-point sums. */
+static const double TOL_PARSEVAL = 1e-10;
+/* A Hann-windowed tone: energy leaked beyond +-15 bins (sidelobes fall as k^-3) and the window's
+ * residual weighting of sin^2 over whole segments, both below 1e-5 relative. */
+static const double TOL_TONE_RMS = 1e-4;
+/* Sine plus Gaussian noise of 2^17 samples: the noise power estimate scatters by ~ sigma^2 sqrt(2/N_eff),
+ * about 0.15 % of the total here; 1 % is over 6 standard deviations. */
+static const double TOL_NOISE_VARIANCE = 1e-2;
+
+/* A resonant second-order digital filter y = H(z) u, poles at radius 0.99, angle theta. */
+typedef struct filter2 {
+    double b0, b1, b2, a1, a2;
+} filter2;
+
+static filter2 make_filter(double theta)
+{
+    filter2 f = {0.0372, 0.0511, -0.0093, -2.0 * 0.99 * cos(theta), 0.99 * 0.99};
+    return f;
+}
+
+static void apply_filter(const filter2 *f, const double u[], double y[], size_t n)
+{
+    double u1 = 0.0, u2 = 0.0, y1 = 0.0, y2 = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double v = f->b0 * u[i] + f->b1 * u1 + f->b2 * u2 - f->a1 * y1 - f->a2 * y2;
+        u2 = u1;
+        u1 = u[i];
+        y2 = y1;
+        y1 = v;
+        y[i] = v;
+    }
+}
+
+static double complex filter_response(const filter2 *f, double f_hz, double rate)
+{
+    double complex z1 = cexp(-I * 2.0 * PI * f_hz / rate); /* z^-1 */
+    return (f->b0 + f->b1 * z1 + f->b2 * z1 * z1) / (1.0 + f->a1 * z1 + f->a2 * z1 * z1);
+}
+
+/* A linear chirp fa -> fb over n_chirp samples, then zeros (the ring-out tail). */
+static void chirp_then_rest(double u[], size_t n, size_t n_chirp, double rate, double fa, double fb)
+{
+    double T = (double)n_chirp / rate;
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i / rate;
+        u[i] = i < n_chirp ? 0.83 * sin(2.0 * PI * (fa * t + 0.5 * (fb - fa) * t * t / T)) : 0.0;
+    }
+}
+
+static void sweep_estimate_of_filter_equals_its_closed_form(void **state)
+{
+    (void)state;
+    const double rate = 437.9;
+    const size_t n_chirp = 6000, n = 10000; /* 4000-sample tail: 0.99^4000 = e^-40 */
+    double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    chirp_then_rest(u, n, n_chirp, rate, 5.0, 150.0);
+    filter2 f = make_filter(2.0 * PI * 41.3 / rate);
+    apply_filter(&f, u, y, n);
+
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.rate = rate;
+    opt.fmin_hz = 10.0;
+    opt.fmax_hz = 140.0;
+    ds_error err;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, &err);
+    assert_non_null(sp);
+    assert_true(ds_spectral_dft_length(sp) >= n);
+    size_t nb = ds_spectral_bins(sp);
+    assert_true(nb > 1000);
+    double *fr = malloc(sizeof(double) * nb), *re = malloc(sizeof(double) * nb), *im = malloc(sizeof(double) * nb);
+    assert_int_equal(ds_spectral_frequencies(sp, fr, nb, &err), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate_complex(sp, y, n, re, im, nb, &err), DS_OK);
+    ds_check_rel(fr[0], 10.0, 1e-2, "first bin at fmin");
+    for (size_t k = 0; k < nb; k++) {
+        double complex h = filter_response(&f, fr[k], rate);
+        double e = cabs((re[k] + I * im[k]) - h) / cabs(h);
+        ds_check_abs(e, MOVE(TOL_SWEEP_EXACT), TOL_SWEEP_EXACT, "relative complex error at %g Hz", fr[k]);
+    }
+    ds_spectral_free(sp);
+    free(u);
+    free(y);
+    free(fr);
+    free(re);
+    free(im);
+}
+
+static void sweep_phase_of_a_delay_is_minus_360_f_d_over_rate(void **state)
+{
+    (void)state;
+    const double rate = 1000.0;
+    const size_t n = 3000, d = 7;
+    double *u = calloc(n, sizeof(double)), *y = calloc(n, sizeof(double));
+    chirp_then_rest(u, n, 2000, rate, 2.0, 100.0);
+    for (size_t i = d; i < n; i++) {
+        y[i] = u[i - d];
+    }
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.rate = rate;
+    opt.fmin_hz = 5.0;
+    opt.fmax_hz = 95.0;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    size_t nb = ds_spectral_bins(sp);
+    double *fr = malloc(sizeof(double) * nb), *mag = malloc(sizeof(double) * nb);
+    double *ph = malloc(sizeof(double) * nb), *coh = malloc(sizeof(double) * nb);
+    assert_int_equal(ds_spectral_frequencies(sp, fr, nb, NULL), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, NULL), DS_OK);
+    assert_int_equal(ds_spectral_estimate(sp, y, n, mag, ph, coh, nb, NULL), DS_OK);
+    for (size_t k = 0; k < nb; k++) {
+        double expect = -360.0 * fr[k] * (double)d / rate;
+        expect = fmod(expect - 180.0, 360.0) + 180.0; /* wrap into (-180, 180] */
+        if (expect <= -180.0) {
+            expect += 360.0;
+        }
+        assert_true(ph[k] > -180.0 && ph[k] <= 180.0);
+        double dph = fmod(ph[k] - expect + 540.0, 360.0) - 180.0;
+        ds_check_abs(dph, MOVE(TOL_SWEEP_EXACT * 360.0), TOL_SWEEP_EXACT * 360.0, "phase at %g Hz", fr[k]);
+        ds_check_rel(mag[k], 1.0 + MOVE(TOL_SWEEP_EXACT), TOL_SWEEP_EXACT, "delay gain at %g Hz", fr[k]);
+        assert_true(isnan(coh[k])); /* the sweep estimate has no coherence */
+    }
+    ds_spectral_free(sp);
+    free(u);
+    free(y);
+    free(fr);
+    free(mag);
+    free(ph);
+    free(coh);
+}
+
+/* ---- Welch against a straightforward implementation ---------------------------------------------- */
+
+/* The naive H1: segments as MATLAB counts them, optional GSL least-squares detrend, the window from its
+ * textbook formula, a direct DFT sum per bin (twiddles by exact index k n mod N). */
+static void naive_welch(const double u[], const double y[], size_t n, size_t nfft, double overlap, int hann,
+                        int detrend_linear, size_t k_lo, size_t nb, double complex h[], double coh[])
+{
+    size_t nov = (size_t)floor(overlap * (double)nfft), step = nfft - nov;
+    size_t nseg = (n - nov) / step;
+    double *cs = malloc(sizeof(double) * nfft), *sn = malloc(sizeof(double) * nfft);
+    double *w = malloc(sizeof(double) * nfft), *xs = malloc(sizeof(double) * nfft), *ys = malloc(sizeof(double) * nfft);
+    double *idx = malloc(sizeof(double) * nfft);
+    for (size_t m = 0; m < nfft; m++) {
+        cs[m] = cos(2.0 * PI * (double)m / (double)nfft);
+        sn[m] = sin(2.0 * PI * (double)m / (double)nfft);
+        w[m] = hann ? 0.5 - 0.5 * cos(2.0 * PI * (double)m / (double)(nfft - 1)) : 1.0;
+        idx[m] = (double)m;
+    }
+    double complex *pxy = calloc(nb, sizeof(double complex));
+    double *pxx = calloc(nb, sizeof(double)), *pyy = calloc(nb, sizeof(double));
+    for (size_t s = 0; s < nseg; s++) {
+        memcpy(xs, u + s * step, sizeof(double) * nfft);
+        memcpy(ys, y + s * step, sizeof(double) * nfft);
+        if (detrend_linear) {
+            double c0, c1, cov00, cov01, cov11, sumsq;
+            gsl_fit_linear(idx, 1, xs, 1, nfft, &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+            for (size_t m = 0; m < nfft; m++) {
+                xs[m] -= c0 + c1 * idx[m];
+            }
+            gsl_fit_linear(idx, 1, ys, 1, nfft, &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+            for (size_t m = 0; m < nfft; m++) {
+                ys[m] -= c0 + c1 * idx[m];
+            }
+        }
+        for (size_t b = 0; b < nb; b++) {
+            size_t k = k_lo + b;
+            double complex X = 0.0, Y = 0.0;
+            for (size_t m = 0; m < nfft; m++) {
+                size_t j = (k * m) % nfft;
+                double complex e = cs[j] - I * sn[j];
+                X += w[m] * xs[m] * e;
+                Y += w[m] * ys[m] * e;
+            }
+            pxy[b] += conj(X) * Y;
+            pxx[b] += creal(X * conj(X));
+            pyy[b] += creal(Y * conj(Y));
+        }
+    }
+    for (size_t b = 0; b < nb; b++) {
+        h[b] = pxy[b] / pxx[b];
+        coh[b] = creal(pxy[b] * conj(pxy[b])) / (pxx[b] * pyy[b]);
+    }
+    free(cs);
+    free(sn);
+    free(w);
+    free(xs);
+    free(ys);
+    free(idx);
+    free(pxy);
+    free(pxx);
+    free(pyy);
+}
+
+static void check_welch_against_naive(double overlap, ds_window_kind window, ds_detrend_kind detrend)
+{
+    const double rate = 437.9;
+    const size_t n = 5003, nfft = 512;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 4391);
+    double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    for (size_t i = 0; i < n; i++) {
+        u[i] = gsl_ran_gaussian(rng, 0.61);
+    }
+    filter2 f = make_filter(2.0 * PI * 41.3 / rate);
+    apply_filter(&f, u, y, n);
+    for (size_t i = 0; i < n; i++) {
+        /* measurement noise (coherence < 1) and, for the detrend case, an offset and a drift */
+        y[i] += gsl_ran_gaussian(rng, 0.05) + (detrend == DS_DETREND_LINEAR ? 0.3 + 1e-4 * (double)i : 0.0);
+        u[i] += detrend == DS_DETREND_LINEAR ? -0.2 + 3e-5 * (double)i : 0.0;
+    }
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.rate = rate;
+    opt.nfft = nfft;
+    opt.overlap = overlap;
+    opt.window = window;
+    opt.detrend = detrend;
+    opt.fmin_hz = 3.0;
+    opt.fmax_hz = 180.0;
+    ds_error err;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, &err);
+    assert_non_null(sp);
+    size_t nov = (size_t)floor(overlap * (double)nfft);
+    assert_int_equal(ds_spectral_segments(sp), (n - nov) / (nfft - nov));
+    size_t nb = ds_spectral_bins(sp);
+    double *fr = malloc(sizeof(double) * nb), *re = malloc(sizeof(double) * nb), *im = malloc(sizeof(double) * nb);
+    double *mag = malloc(sizeof(double) * nb), *coh = malloc(sizeof(double) * nb), *coh_n = malloc(sizeof(double) * nb);
+    double complex *h_n = malloc(sizeof(double complex) * nb);
+    assert_int_equal(ds_spectral_frequencies(sp, fr, nb, &err), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate_complex(sp, y, n, re, im, nb, &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate(sp, y, n, mag, NULL, coh, nb, &err), DS_OK);
+    size_t k_lo = (size_t)llround(fr[0] * (double)nfft / rate);
+    naive_welch(u, y, n, nfft, overlap, window == DS_WINDOW_HANN, detrend == DS_DETREND_LINEAR, k_lo, nb, h_n, coh_n);
+    for (size_t k = 0; k < nb; k++) {
+        double e = cabs((re[k] + I * im[k]) - h_n[k]) / cabs(h_n[k]);
+        ds_check_abs(e, MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "H1 vs naive at %g Hz", fr[k]);
+        ds_check_rel(mag[k], cabs(h_n[k]) * (1.0 + MOVE(TOL_WELCH_NAIVE)), TOL_WELCH_NAIVE, "|H1| vs naive at %g Hz", fr[k]);
+        ds_check_abs(coh[k], coh_n[k] + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "coherence vs naive at %g Hz", fr[k]);
+        assert_true(coh[k] >= 0.0 && coh[k] <= 1.0);
+    }
+    ds_spectral_free(sp);
+    gsl_rng_free(rng);
+    free(u);
+    free(y);
+    free(fr);
+    free(re);
+    free(im);
+    free(mag);
+    free(coh);
+    free(coh_n);
+    free(h_n);
+}
+
+static void welch_equals_naive_implementation_hann_half_overlap(void **state)
+{
+    (void)state;
+    check_welch_against_naive(0.5, DS_WINDOW_HANN, DS_DETREND_NONE);
+}
+
+static void welch_equals_naive_implementation_rect_odd_overlap_linear_detrend(void **state)
+{
+    (void)state;
+    check_welch_against_naive(0.371, DS_WINDOW_RECT, DS_DETREND_LINEAR);
+}
+
+static void welch_coherence_is_one_for_a_pure_gain(void **state)
+{
+    (void)state;
+    const size_t n = 8192;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 77);
+    double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    for (size_t i = 0; i < n; i++) {
+        u[i] = gsl_ran_gaussian(rng, 1.3);
+        y[i] = -2.47 * u[i];
+    }
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.nfft = 1024;
+    opt.fmin_hz = 1.0;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    size_t nb = ds_spectral_bins(sp);
+    double *mag = malloc(sizeof(double) * nb), *ph = malloc(sizeof(double) * nb), *coh = malloc(sizeof(double) * nb);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, NULL), DS_OK);
+    assert_int_equal(ds_spectral_estimate(sp, y, n, mag, ph, coh, nb, NULL), DS_OK);
+    for (size_t k = 0; k < nb; k++) {
+        ds_check_rel(mag[k], 2.47 * (1.0 + MOVE(TOL_WELCH_NAIVE)), TOL_WELCH_NAIVE, "gain at bin %zu", k);
+        ds_check_abs(fabs(ph[k]), 180.0 + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "phase of a negative gain at bin %zu", k);
+        ds_check_abs(coh[k], 1.0 + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "coherence at bin %zu", k);
+    }
+    ds_spectral_free(sp);
+    gsl_rng_free(rng);
+    free(u);
+    free(y);
+    free(mag);
+    free(ph);
+    free(coh);
+}
+
+/* ---- PSD: Parseval and a tone of known amplitude ---------------------------------------------------- */
+
+static double integrate_psd(ds_spectral *sp, const double x[], size_t n, double rate)
+{
+    size_t nb = ds_spectral_bins(sp);
+    double *psd = malloc(sizeof(double) * nb);
+    assert_int_equal(ds_spectral_psd(sp, x, n, psd, nb, NULL), DS_OK);
+    double s = 0.0;
+    for (size_t k = 0; k < nb; k++) {
+        s += psd[k];
+    }
+    free(psd);
+    return s * rate / (double)ds_spectral_dft_length(sp);
+}
+
+static void welch_psd_integrates_to_the_signal_variance(void **state)
+{
+    (void)state;
+    /* One rectangular segment over the whole record with the mean removed: Parseval makes the integrated
+     * one-sided PSD the (1/N) variance of the record exactly. */
+    const size_t n = 4096;
+    const double rate = 512.3;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 2113);
+    double *x = malloc(sizeof(double) * n);
+    double mean = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        x[i] = 0.7 * sin(2.0 * PI * 23.7 * (double)i / rate + 0.4) + gsl_ran_gaussian(rng, 0.3) + 1.9;
+        mean += x[i];
+    }
+    mean /= (double)n;
+    double var = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        var += (x[i] - mean) * (x[i] - mean);
+    }
+    var /= (double)n;
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.rate = rate;
+    opt.nfft = n;
+    opt.window = DS_WINDOW_RECT;
+    opt.detrend = DS_DETREND_MEAN;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    assert_int_equal(ds_spectral_bins(sp), n / 2 + 1);
+    ds_check_rel(integrate_psd(sp, x, n, rate), var * (1.0 + MOVE(TOL_PARSEVAL)), TOL_PARSEVAL, "integrated PSD vs variance");
+    ds_spectral_free(sp);
+    gsl_rng_free(rng);
+    free(x);
+}
+
+static void hann_welch_psd_integrates_to_windowed_power_and_to_a2_over_2_plus_sigma2(void **state)
+{
+    (void)state;
+    const size_t n = 1u << 17, nfft = 4096;
+    const double rate = 1000.0, a = 0.7, sigma = 0.3;
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 42);
+    double *x = malloc(sizeof(double) * n);
+    for (size_t i = 0; i < n; i++) {
+        x[i] = a * sin(2.0 * PI * 61.3 * (double)i / rate) + gsl_ran_gaussian(rng, sigma);
+    }
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.nfft = nfft;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    /* Time-domain side of Parseval: mean over segments of sum (w x)^2 / sum w^2. */
+    size_t step = nfft / 2, nseg = (n - nfft / 2) / step;
+    double wss = 0.0, acc = 0.0;
+    for (size_t m = 0; m < nfft; m++) {
+        double w = 0.5 - 0.5 * cos(2.0 * PI * (double)m / (double)(nfft - 1));
+        wss += w * w;
+    }
+    for (size_t s = 0; s < nseg; s++) {
+        for (size_t m = 0; m < nfft; m++) {
+            double w = 0.5 - 0.5 * cos(2.0 * PI * (double)m / (double)(nfft - 1));
+            double v = w * x[s * step + m];
+            acc += v * v;
+        }
+    }
+    double windowed_power = acc / (wss * (double)nseg);
+    double integral = integrate_psd(sp, x, n, rate);
+    ds_check_rel(integral, windowed_power * (1.0 + MOVE(TOL_PARSEVAL)), TOL_PARSEVAL, "integrated PSD vs windowed power");
+    ds_check_rel(integral, (0.5 * a * a + sigma * sigma) * (1.0 + MOVE(TOL_NOISE_VARIANCE)), TOL_NOISE_VARIANCE, "integrated PSD vs A^2/2 + sigma^2");
+    ds_spectral_free(sp);
+    gsl_rng_free(rng);
+    free(x);
+}
+
+static void tone_band_rms_from_psd_is_amplitude_over_sqrt2_inside_its_band(void **state)
+{
+    (void)state;
+    const size_t n = 1u << 16;
+    const double rate = 1000.0, a = 0.437;
+    double *x = malloc(sizeof(double) * n);
+    for (size_t i = 0; i < n; i++) {
+        x[i] = a * sin(2.0 * PI * 37.3 * (double)i / rate + 1.1);
+    }
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.nfft = 4096;
+    opt.fmin_hz = 30.0;
+    opt.fmax_hz = 45.0; /* the tone's band: +-30 bins around it */
+    ds_spectral *in_band = ds_spectral_alloc(n, &opt, NULL);
+    opt.fmin_hz = 0.0;
+    opt.fmax_hz = 20.0;
+    ds_spectral *below = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(in_band);
+    assert_non_null(below);
+    ds_check_rel(sqrt(integrate_psd(in_band, x, n, rate)), a / sqrt(2.0) * (1.0 + MOVE(TOL_TONE_RMS)), TOL_TONE_RMS, "tone band RMS");
+    ds_check_abs(sqrt(integrate_psd(below, x, n, rate)), MOVE(TOL_TONE_RMS * a), TOL_TONE_RMS * a, "RMS in a band without the tone");
+    ds_spectral_free(in_band);
+    ds_spectral_free(below);
+    free(x);
+}
+
+/* ---- bad input -------------------------------------------------------------------------------------- */
+
+static void expect_alloc_error(size_t n, const ds_spectral_options *opt, const char *param)
+{
+    ds_error err;
+    ds_error_clear(&err);
+    ds_spectral *sp = ds_spectral_alloc(n, opt, &err);
+    assert_null(sp);
+    assert_int_equal(err.code, DS_EINVAL);
+    assert_string_equal(err.param, param);
+    assert_non_null(strstr(err.msg, param));
+}
+
+static void alloc_rejects_bad_options_naming_them(void **state)
+{
+    (void)state;
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    expect_alloc_error(1, &opt, "n_record");
+    opt.rate = -3.0;
+    expect_alloc_error(1000, &opt, "rate");
+    ds_spectral_options_default(&opt);
+    opt.fmax_hz = 600.0;
+    expect_alloc_error(1000, &opt, "fmax_hz");
+    opt.fmax_hz = 0.0;
+    opt.fmin_hz = -1.0;
+    expect_alloc_error(1000, &opt, "fmin_hz");
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.nfft = 1000;
+    expect_alloc_error(5000, &opt, "nfft");
+    opt.nfft = 8192;
+    expect_alloc_error(5000, &opt, "nfft");
+    opt.nfft = 1024;
+    opt.overlap = 1.0;
+    expect_alloc_error(5000, &opt, "overlap");
+    opt.overlap = -0.1;
+    expect_alloc_error(5000, &opt, "overlap");
+    opt.overlap = 0.5;
+    opt.fmin_hz = 100.1;
+    opt.fmax_hz = 100.2; /* between two bins 0.977 Hz apart */
+    expect_alloc_error(5000, &opt, "bins");
+    ds_spectral_free(NULL);
+}
+
+static void estimate_needs_an_input_and_matching_lengths(void **state)
+{
+    (void)state;
+    const size_t n = 2048;
+    double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    chirp_then_rest(u, n, 1500, 1000.0, 5.0, 100.0);
+    memcpy(y, u, sizeof(double) * n);
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    size_t nb = ds_spectral_bins(sp);
+    double *mag = malloc(sizeof(double) * nb);
+    mag[0] = 12.5;
+    ds_error err;
+    assert_int_equal(ds_spectral_estimate(sp, y, n, mag, NULL, NULL, nb, &err), DS_EINVAL);
+    assert_string_equal(err.param, "input");
+    ds_check_rel(mag[0], 12.5, 0.0, "output untouched on failure");
+    double *zero = calloc(n, sizeof(double));
+    assert_int_equal(ds_spectral_set_input(sp, zero, n, &err), DS_EINVAL);
+    assert_string_equal(err.param, "input");
+    assert_int_equal(ds_spectral_set_input(sp, u, n - 1, &err), DS_EBADLEN);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate(sp, y, n, mag, NULL, NULL, nb - 1, &err), DS_EBADLEN);
+    y[100] = NAN;
+    assert_int_equal(ds_spectral_estimate(sp, y, n, mag, NULL, NULL, nb, &err), DS_EINVAL);
+    assert_string_equal(err.param, "output");
+    ds_check_rel(mag[0], 12.5, 0.0, "output untouched on failure");
+    assert_int_equal(ds_spectral_psd(sp, u, n, mag, nb, &err), DS_EINVAL);
+    assert_string_equal(err.param, "method");
+    ds_spectral_method m;
+    assert_int_equal(ds_spectral_method_parse("welch", &m, NULL), DS_OK);
+    assert_int_equal(m, DS_SPECTRAL_WELCH);
+    assert_int_equal(ds_spectral_method_parse("tfestimate", &m, &err), DS_EINVAL);
+    assert_string_equal(err.param, "estimator");
+    assert_string_equal(ds_spectral_method_name(DS_SPECTRAL_SWEEP), "sweep");
+    ds_spectral_free(sp);
+    free(u);
+    free(y);
+    free(zero);
+    free(mag);
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sweep_estimate_of_filter_equals_its_closed_form),
+        cmocka_unit_test(sweep_phase_of_a_delay_is_minus_360_f_d_over_rate),
+        cmocka_unit_test(welch_equals_naive_implementation_hann_half_overlap),
+        cmocka_unit_test(welch_equals_naive_implementation_rect_odd_overlap_linear_detrend),
+        cmocka_unit_test(welch_coherence_is_one_for_a_pure_gain),
+        cmocka_unit_test(welch_psd_integrates_to_the_signal_variance),
+        cmocka_unit_test(hann_welch_psd_integrates_to_windowed_power_and_to_a2_over_2_plus_sigma2),
+        cmocka_unit_test(tone_band_rms_from_psd_is_amplitude_over_sqrt2_inside_its_band),
+        cmocka_unit_test(alloc_rejects_bad_options_naming_them),
+        cmocka_unit_test(estimate_needs_an_input_and_matching_lengths),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
