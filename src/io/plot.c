@@ -1,0 +1,540 @@
+/* plot.c: the house look for every dampspec chart, with PLplot: pngcairo / svg devices, white background
+ * (plscolbg before plinit), light grid, labelled axes, boxed legend, Okabe-Ito colour-blind-safe palette,
+ * translucent region shading, dotted reference lines and grouped bars. Long lines are thinned to their
+ * min/max envelope so a 200 s record stays a small file that still shows every peak.
+ * SPDX-License-Identifier: MIT */
+#include <dampspec/plot.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <plplot.h>
+
+/* cmap0 layout: 0 background, 1 ink, 2 grid, 3 reference lines, then the palette solid and translucent. */
+enum { COL_BG = 0, COL_INK = 1, COL_GRID = 2, COL_REF = 3, COL_SOLID = 4, COL_SHADE = COL_SOLID + DS_PLOT_PALETTE,
+       COL_COUNT = COL_SHADE + DS_PLOT_PALETTE };
+
+/* Okabe & Ito (2008) palette, reordered so the first three read apart in grey too. */
+static const unsigned char palette[DS_PLOT_PALETTE][3] = {
+    {0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167},
+    {230, 159, 0}, {86, 180, 233}, {0, 0, 0},   {120, 120, 120},
+};
+
+#define SHADE_ALPHA 0.16 /* region shading stays behind the data and lets the grid show */
+
+const char *ds_plot_format_ext(ds_plot_format format)
+{
+    return format == DS_PLOT_SVG ? "svg" : "png";
+}
+
+void ds_plot_panel_init(ds_plot_panel *p)
+{
+    memset(p, 0, sizeof *p);
+    p->xmin = p->xmax = p->ymin = p->ymax = NAN;
+    p->legend = DS_LEGEND_TOP_RIGHT;
+}
+
+static int color_of(int c, size_t position)
+{
+    if (c < 0) {
+        c = (int)(position % DS_PLOT_PALETTE);
+    }
+    return c % DS_PLOT_PALETTE;
+}
+
+/* World coordinate of a data value on a (log) axis; NaN if it cannot be drawn. */
+static double axis_value(double v, int log_axis)
+{
+    if (!isfinite(v)) {
+        return NAN;
+    }
+    if (log_axis) {
+        return v > 0 ? log10(v) : NAN;
+    }
+    return v;
+}
+
+typedef struct range {
+    double lo, hi;
+} range;
+
+static void range_add(range *r, double v)
+{
+    if (isfinite(v)) {
+        if (v < r->lo) {
+            r->lo = v;
+        }
+        if (v > r->hi) {
+            r->hi = v;
+        }
+    }
+}
+
+/* Limits of a panel in world coordinates: the given ones, else the data's with a 4 % margin. */
+static void panel_window(const ds_plot_panel *p, double w[4])
+{
+    range rx = {INFINITY, -INFINITY}, ry = {INFINITY, -INFINITY};
+    for (size_t s = 0; s < p->n_series; s++) {
+        for (size_t i = 0; i < p->series[s].n; i++) {
+            double x = axis_value(p->series[s].x[i], p->logx), y = axis_value(p->series[s].y[i], p->logy);
+            if (isfinite(x) && isfinite(y)) {
+                range_add(&rx, x);
+                range_add(&ry, y);
+            }
+        }
+    }
+    if (p->bars != NULL) {
+        rx.lo = -0.5;
+        rx.hi = (double)p->bars->n_groups - 0.5;
+        range_add(&ry, 0);
+        for (size_t i = 0; i < p->bars->n_groups * p->bars->n_sets; i++) {
+            range_add(&ry, p->bars->value[i]);
+        }
+    }
+    for (size_t i = 0; i < p->n_lines; i++) {
+        range_add(p->lines[i].vertical ? &rx : &ry, axis_value(p->lines[i].at, p->lines[i].vertical ? p->logx : p->logy));
+    }
+    if (!(rx.lo <= rx.hi)) {
+        rx.lo = 0;
+        rx.hi = 1;
+    }
+    if (!(ry.lo <= ry.hi)) {
+        ry.lo = 0;
+        ry.hi = 1;
+    }
+    double mx = rx.hi > rx.lo ? 0.0 : 0.5 * (fabs(rx.lo) + 1);
+    double my = ry.hi > ry.lo ? 0.04 * (ry.hi - ry.lo) : 0.5 * (fabs(ry.lo) + 1);
+    if (p->bars != NULL) {
+        mx = 0;
+    }
+    w[0] = rx.lo - mx;
+    w[1] = rx.hi + mx;
+    w[2] = ry.lo - my;
+    w[3] = ry.hi + my;
+    if (p->bars != NULL && ry.lo >= 0) {
+        w[2] = 0; /* bars stand on zero */
+    }
+    double given[4] = {p->xmin, p->xmax, p->ymin, p->ymax};
+    for (int k = 0; k < 4; k++) {
+        double v = axis_value(given[k], k < 2 ? p->logx : p->logy);
+        if (isfinite(v)) {
+            w[k] = v;
+        }
+    }
+}
+
+/* Draw one run of finite points [from, to) as a line. */
+static void draw_run(const double *x, const double *y, size_t n)
+{
+    if (n >= 2) {
+        plline((PLINT)n, x, y);
+    }
+}
+
+/* Series in world coordinates, thinned to the min/max of each bucket when longer than the limit. */
+static ds_status series_points(const ds_plot_series *s, int logx, int logy, double **px, double **py, size_t *pn)
+{
+    size_t n = s->n, cap = n <= DS_PLOT_MAX_POINTS || s->style == DS_PLOT_MARKERS ? n : DS_PLOT_MAX_POINTS + 2;
+    double *x = malloc((cap ? cap : 1) * sizeof *x), *y = malloc((cap ? cap : 1) * sizeof *y);
+    if (x == NULL || y == NULL) {
+        free(x);
+        free(y);
+        return DS_ENOMEM;
+    }
+    size_t m = 0;
+    if (cap == n) {
+        for (size_t i = 0; i < n; i++) {
+            x[m] = axis_value(s->x[i], logx);
+            y[m] = axis_value(s->y[i], logy);
+            m++;
+        }
+    } else {
+        /* Envelope thinning: each bucket of consecutive samples contributes its minimum and its maximum,
+         * in their time order, so oscillations keep their peaks (a plain stride would alias them away). */
+        size_t buckets = DS_PLOT_MAX_POINTS / 2;
+        for (size_t b = 0; b < buckets; b++) {
+            size_t i0 = b * n / buckets, i1 = (b + 1) * n / buckets;
+            size_t imin = i0, imax = i0;
+            for (size_t i = i0; i < i1; i++) {
+                if (!(s->y[i] >= s->y[imin])) {
+                    imin = i;
+                }
+                if (!(s->y[i] <= s->y[imax])) {
+                    imax = i;
+                }
+            }
+            size_t first = imin < imax ? imin : imax, second = imin < imax ? imax : imin;
+            x[m] = axis_value(s->x[first], logx);
+            y[m] = axis_value(s->y[first], logy);
+            m++;
+            if (second != first) {
+                x[m] = axis_value(s->x[second], logx);
+                y[m] = axis_value(s->y[second], logy);
+                m++;
+            }
+        }
+    }
+    *px = x;
+    *py = y;
+    *pn = m;
+    return DS_OK;
+}
+
+static void clamp_window(double v, const double lo, const double hi, double *out)
+{
+    *out = v < lo ? lo : (v > hi ? hi : v);
+}
+
+static void draw_shades(const ds_plot_panel *p, const double w[4])
+{
+    for (size_t i = 0; i < p->n_shades; i++) {
+        const ds_plot_shade *s = &p->shades[i];
+        double x0 = s->x0 == -INFINITY ? w[0] : (s->x0 == INFINITY ? w[1] : axis_value(s->x0, p->logx));
+        double x1 = s->x1 == -INFINITY ? w[0] : (s->x1 == INFINITY ? w[1] : axis_value(s->x1, p->logx));
+        double y0 = s->y0 == -INFINITY ? w[2] : (s->y0 == INFINITY ? w[3] : axis_value(s->y0, p->logy));
+        double y1 = s->y1 == -INFINITY ? w[2] : (s->y1 == INFINITY ? w[3] : axis_value(s->y1, p->logy));
+        if (!isfinite(x0) || !isfinite(x1) || !isfinite(y0) || !isfinite(y1)) {
+            continue;
+        }
+        clamp_window(x0, w[0], w[1], &x0);
+        clamp_window(x1, w[0], w[1], &x1);
+        clamp_window(y0, w[2], w[3], &y0);
+        clamp_window(y1, w[2], w[3], &y1);
+        PLFLT xs[4] = {x0, x1, x1, x0}, ys[4] = {y0, y0, y1, y1};
+        plcol0(COL_SHADE + color_of(s->color, i));
+        plfill(4, xs, ys);
+    }
+}
+
+static void draw_reflines(const ds_plot_panel *p, const double w[4])
+{
+    for (size_t i = 0; i < p->n_lines; i++) {
+        const ds_plot_refline *r = &p->lines[i];
+        double at = axis_value(r->at, r->vertical ? p->logx : p->logy);
+        if (!isfinite(at)) {
+            continue;
+        }
+        plcol0(r->color < 0 ? COL_REF : COL_SOLID + color_of(r->color, 0));
+        pllsty(3);
+        plwidth(1.0);
+        PLFLT xs[2], ys[2];
+        if (r->vertical) {
+            xs[0] = xs[1] = at;
+            ys[0] = w[2];
+            ys[1] = w[3];
+        } else {
+            xs[0] = w[0];
+            xs[1] = w[1];
+            ys[0] = ys[1] = at;
+        }
+        plline(2, xs, ys);
+        pllsty(1);
+        if (r->label != NULL && r->label[0] != '\0') {
+            plschr(0, 0.6);
+            if (r->vertical) {
+                plptex(at, w[2] + 0.97 * (w[3] - w[2]), 0, 1, 1.05, r->label); /* along the line, at the top */
+            } else {
+                plptex(w[0] + 0.01 * (w[1] - w[0]), at + 0.012 * (w[3] - w[2]), 1, 0, 0, r->label);
+            }
+            plschr(0, 0.8);
+        }
+    }
+}
+
+static void draw_bars(const ds_plot_bars *b, const double w[4])
+{
+    double group_width = 0.8, bar = group_width / (double)b->n_sets;
+    for (size_t s = 0; s < b->n_sets; s++) {
+        for (size_t g = 0; g < b->n_groups; g++) {
+            double v = b->value[s * b->n_groups + g];
+            if (!isfinite(v)) {
+                continue;
+            }
+            double x0 = (double)g - group_width / 2 + (double)s * bar, x1 = x0 + bar * 0.92;
+            double base = w[2] > 0 ? w[2] : 0;
+            PLFLT xs[5] = {x0, x1, x1, x0, x0}, ys[5] = {base, base, v, v, base};
+            plcol0(COL_SOLID + color_of(-1, s));
+            plfill(4, xs, ys);
+            plcol0(COL_INK);
+            plwidth(0.5);
+            plline(5, xs, ys);
+        }
+    }
+    plcol0(COL_INK);
+    plschr(0, 0.7);
+    for (size_t g = 0; g < b->n_groups; g++) {
+        double pos = ((double)g + 0.5) / (double)b->n_groups;
+        plmtex("b", 1.4 + (b->n_groups > 8 ? 1.2 * (double)(g % 2) : 0), pos, 0.5,
+               b->group_labels != NULL && b->group_labels[g] != NULL ? b->group_labels[g] : "");
+    }
+    plschr(0, 0.8);
+}
+
+static void draw_legend(const ds_plot_panel *p)
+{
+    if (p->legend == DS_LEGEND_NONE) {
+        return;
+    }
+    enum { MAX_ENTRIES = 40 };
+    PLINT opt[MAX_ENTRIES], tcol[MAX_ENTRIES], bcol[MAX_ENTRIES], bpat[MAX_ENTRIES], lcol[MAX_ENTRIES],
+        lsty[MAX_ENTRIES], scol[MAX_ENTRIES], snum[MAX_ENTRIES];
+    PLFLT bscale[MAX_ENTRIES], bwidth[MAX_ENTRIES], lwidth[MAX_ENTRIES], sscale[MAX_ENTRIES];
+    const char *text[MAX_ENTRIES], *sym[MAX_ENTRIES];
+    PLINT n = 0;
+    for (size_t s = 0; s < p->n_series && n < MAX_ENTRIES; s++) {
+        const ds_plot_series *se = &p->series[s];
+        if (se->label == NULL || se->label[0] == '\0') {
+            continue;
+        }
+        int c = COL_SOLID + color_of(se->color, s);
+        opt[n] = se->style == DS_PLOT_MARKERS ? PL_LEGEND_SYMBOL
+                 : se->style == DS_PLOT_LINE_MARKERS ? (PL_LEGEND_LINE | PL_LEGEND_SYMBOL)
+                                                     : PL_LEGEND_LINE;
+        text[n] = se->label;
+        tcol[n] = COL_INK;
+        lcol[n] = scol[n] = bcol[n] = c;
+        lsty[n] = se->style == DS_PLOT_DASH ? 2 : 1;
+        lwidth[n] = 1.6;
+        sym[n] = "#(850)";
+        sscale[n] = 0.9;
+        snum[n] = 1;
+        bpat[n] = 0;
+        bscale[n] = 0.8;
+        bwidth[n] = 1;
+        n++;
+    }
+    for (size_t i = 0; i < p->n_shades && n < MAX_ENTRIES; i++) {
+        if (p->shades[i].label == NULL || p->shades[i].label[0] == '\0') {
+            continue;
+        }
+        opt[n] = PL_LEGEND_COLOR_BOX;
+        text[n] = p->shades[i].label;
+        tcol[n] = COL_INK;
+        bcol[n] = COL_SHADE + color_of(p->shades[i].color, i);
+        lcol[n] = scol[n] = COL_INK;
+        lsty[n] = 1;
+        lwidth[n] = 1;
+        sym[n] = "";
+        sscale[n] = 1;
+        snum[n] = 0;
+        bpat[n] = 0;
+        bscale[n] = 0.8;
+        bwidth[n] = 1;
+        n++;
+    }
+    if (p->bars != NULL) {
+        for (size_t s = 0; s < p->bars->n_sets && n < MAX_ENTRIES; s++) {
+            if (p->bars->set_labels == NULL || p->bars->set_labels[s] == NULL) {
+                continue;
+            }
+            opt[n] = PL_LEGEND_COLOR_BOX;
+            text[n] = p->bars->set_labels[s];
+            tcol[n] = COL_INK;
+            bcol[n] = COL_SOLID + color_of(-1, s);
+            lcol[n] = scol[n] = COL_INK;
+            lsty[n] = 1;
+            lwidth[n] = 1;
+            sym[n] = "";
+            sscale[n] = 1;
+            snum[n] = 0;
+            bpat[n] = 0;
+            bscale[n] = 0.8;
+            bwidth[n] = 1;
+            n++;
+        }
+    }
+    if (n == 0) {
+        return;
+    }
+    PLINT pos = PL_POSITION_INSIDE;
+    pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_TOP_LEFT) ? PL_POSITION_TOP : PL_POSITION_BOTTOM;
+    pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_BOTTOM_RIGHT) ? PL_POSITION_RIGHT
+                                                                                      : PL_POSITION_LEFT;
+    PLFLT lw, lh;
+    pllsty(1);
+    plwidth(1.0);
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG, COL_GRID, 1, 0,
+             0, n, opt, 0.8, 0.7, 1.8, 0.0, tcol, (const char *const *)text, bcol, bpat, bscale, bwidth, lcol, lsty,
+             lwidth, scol, sscale, snum, (const char *const *)sym);
+}
+
+static ds_status draw_panel(const ds_plot_panel *p)
+{
+    double w[4];
+    panel_window(p, w);
+    pladv(0);
+    plvsta();
+    plwind(w[0], w[1], w[2], w[3]);
+    draw_shades(p, w);
+    /* Grid first, in light grey, so the data and the frame draw over it. */
+    char xo[16], yo[16];
+    snprintf(xo, sizeof xo, "g%s%s", p->logx ? "hl" : "", p->bars != NULL ? "" : "");
+    snprintf(yo, sizeof yo, "g%s", p->logy ? "hl" : "");
+    plcol0(COL_GRID);
+    plwidth(0.5);
+    if (p->bars == NULL) {
+        plbox(xo, 0, 0, yo, 0, 0);
+    } else {
+        plbox("", 0, 0, yo, 0, 0);
+    }
+    draw_reflines(p, w);
+    if (p->bars != NULL) {
+        draw_bars(p->bars, w);
+    }
+    for (size_t s = 0; s < p->n_series; s++) {
+        const ds_plot_series *se = &p->series[s];
+        double *x = NULL, *y = NULL;
+        size_t n = 0;
+        if (series_points(se, p->logx, p->logy, &x, &y, &n) != DS_OK) {
+            return DS_ENOMEM;
+        }
+        plcol0(COL_SOLID + color_of(se->color, s));
+        plwidth(1.6);
+        pllsty(se->style == DS_PLOT_DASH ? 2 : 1);
+        if (se->style != DS_PLOT_MARKERS) {
+            size_t start = 0;
+            for (size_t i = 0; i <= n; i++) {
+                if (i == n || !isfinite(x[i]) || !isfinite(y[i])) {
+                    draw_run(x + start, y + start, i - start);
+                    start = i + 1;
+                }
+            }
+        }
+        if (se->style == DS_PLOT_MARKERS || se->style == DS_PLOT_LINE_MARKERS) {
+            for (size_t i = 0; i < n; i++) {
+                if (isfinite(x[i]) && isfinite(y[i])) {
+                    plstring(1, &x[i], &y[i], "#(850)");
+                }
+            }
+        }
+        pllsty(1);
+        free(x);
+        free(y);
+    }
+    plcol0(COL_INK);
+    plwidth(1.0);
+    char xb[16], yb[16];
+    snprintf(xb, sizeof xb, "bc%s%s", p->bars != NULL ? "" : "nst", p->logx ? "l" : "");
+    snprintf(yb, sizeof yb, "bcnstv%s", p->logy ? "l" : "");
+    plbox(xb, 0, 0, yb, 0, 0);
+    plschr(0, 0.85);
+    pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
+    if (p->bars != NULL && p->xlabel != NULL) {
+        /* pllab puts the x label where the group names go; move it one line lower. */
+    }
+    plschr(0, 1.0);
+    if (p->title != NULL) {
+        plmtex("t", 1.2, 0.5, 0.5, p->title);
+    }
+    plschr(0, 0.8);
+    draw_legend(p);
+    return DS_OK;
+}
+
+/* PLplot reports recoverable problems through plabort; keep the last one instead of printing it. */
+static char plot_problem[256];
+static void on_abort(PLCHAR_VECTOR msg)
+{
+    snprintf(plot_problem, sizeof plot_problem, "%s", msg ? msg : "");
+}
+
+static ds_status check_figure(const ds_plot_figure *fig, ds_error *err)
+{
+    if (fig == NULL || fig->panels == NULL || fig->n_panels == 0) {
+        return ds_error_set(err, DS_EINVAL, "panels", 0, "plot: a figure needs at least one panel");
+    }
+    if (fig->cols == 0 || fig->cols > fig->n_panels) {
+        return ds_error_set(err, DS_EINVAL, "cols", (double)fig->cols, "plot: cols = %zu: must be 1 to %zu", fig->cols,
+                            fig->n_panels);
+    }
+    if (fig->width < 200 || fig->width > 6000 || fig->height < 200 || fig->height > 6000) {
+        return ds_error_set(err, DS_EINVAL, "width", fig->width, "plot: size %d x %d px: each side must be 200 to 6000",
+                            fig->width, fig->height);
+    }
+    for (size_t i = 0; i < fig->n_panels; i++) {
+        const ds_plot_panel *p = &fig->panels[i];
+        if (p->bars != NULL && (p->bars->value == NULL || p->bars->n_groups == 0 || p->bars->n_sets == 0)) {
+            return ds_error_set(err, DS_EINVAL, "bars", (double)i, "plot: panel %zu has a bars block without values", i);
+        }
+        for (size_t s = 0; s < p->n_series; s++) {
+            if (p->series[s].n > 0 && (p->series[s].x == NULL || p->series[s].y == NULL)) {
+                return ds_error_set(err, DS_EINVAL, "series", (double)s, "plot: panel %zu series %zu has no data", i, s);
+            }
+        }
+        if (p->logx || p->logy) {
+            int any = p->n_series == 0;
+            for (size_t s = 0; s < p->n_series && !any; s++) {
+                for (size_t k = 0; k < p->series[s].n && !any; k++) {
+                    any = (!p->logx || p->series[s].x[k] > 0) && (!p->logy || p->series[s].y[k] > 0);
+                }
+            }
+            if (!any) {
+                return ds_error_set(err, DS_EINVAL, p->logx ? "logx" : "logy", (double)i,
+                                    "plot: panel %zu has a log axis but no positive data", i);
+            }
+        }
+    }
+    return DS_OK;
+}
+
+ds_status ds_plot_write(const ds_plot_figure *fig, const char *path, ds_plot_format format, ds_error *err)
+{
+    ds_status st = check_figure(fig, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (path == NULL || path[0] == '\0') {
+        return ds_error_set(err, DS_EINVAL, "path", NAN, "plot: no output path given");
+    }
+    char tmp[4096];
+    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp) {
+        return ds_error_set(err, DS_EINVAL, "path", NAN, "plot: path '%s' is too long", path);
+    }
+    /* PLplot would only warn about an unwritable file; find out first, so the error names the path. */
+    FILE *probe = fopen(tmp, "wb");
+    if (probe == NULL) {
+        return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot write '%s': %s", tmp, strerror(errno));
+    }
+    fclose(probe);
+
+    PLINT old_stream = 0, stream = 0;
+    plgstrm(&old_stream);
+    plmkstrm(&stream);
+    plot_problem[0] = '\0';
+    plsabort(on_abort);
+    plsdev(format == DS_PLOT_SVG ? "svg" : "pngcairo");
+    plsfnam(tmp);
+    plspage(0, 0, fig->width, fig->height, 0, 0);
+    plscmap0n(COL_COUNT);
+    plscolbg(255, 255, 255);
+    plscol0(COL_INK, 20, 20, 20);
+    plscol0(COL_GRID, 215, 215, 215);
+    plscol0(COL_REF, 110, 110, 110);
+    for (int i = 0; i < DS_PLOT_PALETTE; i++) {
+        plscol0(COL_SOLID + i, palette[i][0], palette[i][1], palette[i][2]);
+        plscol0a(COL_SHADE + i, palette[i][0], palette[i][1], palette[i][2], SHADE_ALPHA);
+    }
+    size_t rows = (fig->n_panels + fig->cols - 1) / fig->cols;
+    plssub((PLINT)fig->cols, (PLINT)rows);
+    plinit();
+    plfontld(1);
+    plschr(0, 0.8);
+    for (size_t i = 0; i < fig->n_panels && st == DS_OK; i++) {
+        st = draw_panel(&fig->panels[i]);
+    }
+    plend1();
+    plsstrm(old_stream);
+    if (st != DS_OK) {
+        remove(tmp);
+        return ds_error_set(err, st, "plot", NAN, "plot: out of memory drawing '%s'", path);
+    }
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        remove(tmp);
+        return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot rename '%s' to '%s': %s", tmp, path, strerror(e));
+    }
+    return DS_OK;
+}
