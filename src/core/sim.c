@@ -1,0 +1,963 @@
+/* sim.c: the simulation driver (DESIGN 4). Each internal step advances the state with the exact
+ * transition of the current linear region (every damper on one piece of its curve) and the road as a
+ * Hermite polynomial of its closed-form jets; when a damper velocity leaves its piece, the step is split
+ * at the crossing instant, located by safeguarded Newton iteration on the region's closed-form solution,
+ * and continued in the neighbouring region. Road discontinuities (step edges, ramp corners, the end of a
+ * sweep, profile samples, the wheelbase delay) split steps too; a jump in road height applies the impulse
+ * that the road-rate terms carry.
+ * SPDX-License-Identifier: MIT */
+#include <dampspec/sim.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_impl.h"
+
+#define MAX_CROSSINGS_PER_STEP 256   /* a step needing more is a numerical failure, not physics */
+#define EVENT_TIME_TOLERANCE 1e-9    /* events this close to a step end (in steps) count as at the end */
+#define NEWTON_MAX_ITERATIONS 60
+#define CROSSING_SIGMA_TOLERANCE 1e-14 /* crossing instant resolved to this fraction of a segment */
+#define DEFAULT_MAX_DOUBLES 400000000.0 /* 3.2 GB of recorded channels */
+#define MAX_REGION_POOL 4096
+
+/* What a recorded channel measures. */
+typedef enum ch_kind {
+    CH_TIME,
+    CH_ROAD,
+    CH_ROAD_RATE,
+    CH_Q,
+    CH_QDOT,
+    CH_QDDOT,
+    CH_JERK,
+    CH_TRAVEL,
+    CH_DAMPER_VELOCITY,
+    CH_DAMPER_FORCE,
+    CH_DAMPER_REGION,
+    CH_TYRE_FORCE
+} ch_kind;
+
+typedef struct ch_desc {
+    const char *name;
+    const char *unit;
+    ch_kind kind;
+    size_t index; /* coordinate, mount or wheel */
+} ch_desc;
+
+static const ch_desc channels_quarter1[] = {
+    {"time", "s", CH_TIME, 0},
+    {"road", "m", CH_ROAD, 0},
+    {"road_velocity", "m/s", CH_ROAD_RATE, 0},
+    {"body_displacement", "m", CH_Q, 0},
+    {"body_velocity", "m/s", CH_QDOT, 0},
+    {"body_acceleration", "m/s^2", CH_QDDOT, 0},
+    {"body_jerk", "m/s^3", CH_JERK, 0},
+    {"travel", "m", CH_TRAVEL, 0},
+    {"damper_velocity", "m/s", CH_DAMPER_VELOCITY, 0},
+    {"damper_force", "N", CH_DAMPER_FORCE, 0},
+    {"damper_region", "", CH_DAMPER_REGION, 0},
+};
+
+static const ch_desc channels_quarter2[] = {
+    {"time", "s", CH_TIME, 0},
+    {"road", "m", CH_ROAD, 0},
+    {"road_velocity", "m/s", CH_ROAD_RATE, 0},
+    {"body_displacement", "m", CH_Q, 0},
+    {"body_velocity", "m/s", CH_QDOT, 0},
+    {"body_acceleration", "m/s^2", CH_QDDOT, 0},
+    {"body_jerk", "m/s^3", CH_JERK, 0},
+    {"wheel_displacement", "m", CH_Q, 1},
+    {"wheel_velocity", "m/s", CH_QDOT, 1},
+    {"wheel_acceleration", "m/s^2", CH_QDDOT, 1},
+    {"travel", "m", CH_TRAVEL, 0},
+    {"damper_velocity", "m/s", CH_DAMPER_VELOCITY, 0},
+    {"damper_force", "N", CH_DAMPER_FORCE, 0},
+    {"damper_region", "", CH_DAMPER_REGION, 0},
+    {"tyre_force", "N", CH_TYRE_FORCE, 0},
+};
+
+#define HALF_CAR_CHANNELS(ANGLE, ANGLE_RATE, ANGLE_ACC, W0, W1)                                                  \
+    {                                                                                                         \
+        {"time", "s", CH_TIME, 0}, {W0 "_road", "m", CH_ROAD, 0}, {W0 "_road_velocity", "m/s", CH_ROAD_RATE, 0}, \
+            {W1 "_road", "m", CH_ROAD, 1}, {W1 "_road_velocity", "m/s", CH_ROAD_RATE, 1},                        \
+            {"bounce_displacement", "m", CH_Q, 0}, {"bounce_velocity", "m/s", CH_QDOT, 0},                      \
+            {"bounce_acceleration", "m/s^2", CH_QDDOT, 0}, {"bounce_jerk", "m/s^3", CH_JERK, 0},                \
+            {ANGLE, "rad", CH_Q, 1}, {ANGLE_RATE, "rad/s", CH_QDOT, 1}, {ANGLE_ACC, "rad/s^2", CH_QDDOT, 1},    \
+            {W0 "_wheel_displacement", "m", CH_Q, 2}, {W0 "_wheel_velocity", "m/s", CH_QDOT, 2},                \
+            {W0 "_wheel_acceleration", "m/s^2", CH_QDDOT, 2}, {W1 "_wheel_displacement", "m", CH_Q, 3},         \
+            {W1 "_wheel_velocity", "m/s", CH_QDOT, 3}, {W1 "_wheel_acceleration", "m/s^2", CH_QDDOT, 3},        \
+            {W0 "_travel", "m", CH_TRAVEL, 0}, {W0 "_damper_velocity", "m/s", CH_DAMPER_VELOCITY, 0},           \
+            {W0 "_damper_force", "N", CH_DAMPER_FORCE, 0}, {W0 "_damper_region", "", CH_DAMPER_REGION, 0},      \
+            {W1 "_travel", "m", CH_TRAVEL, 1}, {W1 "_damper_velocity", "m/s", CH_DAMPER_VELOCITY, 1},           \
+            {W1 "_damper_force", "N", CH_DAMPER_FORCE, 1}, {W1 "_damper_region", "", CH_DAMPER_REGION, 1},      \
+            {W0 "_tyre_force", "N", CH_TYRE_FORCE, 0}, {W1 "_tyre_force", "N", CH_TYRE_FORCE, 1},               \
+    }
+
+static const ch_desc channels_half_roll[] = HALF_CAR_CHANNELS("roll", "roll_rate", "roll_acceleration", "left", "right");
+static const ch_desc channels_half_pitch[] =
+    HALF_CAR_CHANNELS("pitch", "pitch_rate", "pitch_acceleration", "front", "rear");
+
+struct ds_sim {
+    ds_model model;
+    ds_damper damper[DS_MAX_MOUNTS];
+    ds_road road;
+    ds_sim_options opt;
+    ds_region_ws ws;
+    size_t n;                  /* state dimension */
+    double h;                  /* internal step [s] */
+    size_t step_index;         /* internal steps done: t = step_index h (plus the split within) */
+    size_t steps_per_sample;
+    double x[DS_MAX_STATE];    /* state [q; qdot] */
+    size_t region;             /* index into the pool map */
+    double J[DS_MAX_WHEELS][3]; /* road y, ydot, yddot per wheel at the current time (right limits) */
+    size_t n_region_slots;     /* product of piece counts */
+    size_t radix[DS_MAX_MOUNTS];
+    int32_t *slot;             /* region slot -> pool index, -1 unbuilt */
+    ds_region_sys *pool;
+    size_t pool_used, pool_cap;
+    const ch_desc *ch;
+    size_t n_ch;
+    ds_sim_stats stats;
+    int started;
+};
+
+void ds_sim_options_default(ds_sim_options *opt)
+{
+    opt->duration = 5.0;
+    opt->rate = 1000.0;
+    opt->substeps = 1;
+    opt->input_order = 5;
+    opt->max_samples = 0;
+}
+
+const double *ds_channels_get(const ds_channels *ch, const char *name)
+{
+    size_t i = ds_channels_index(ch, name);
+    return i == (size_t)-1 ? NULL : ch->data + i * ch->n;
+}
+
+size_t ds_channels_index(const ds_channels *ch, const char *name)
+{
+    if (ch == NULL || name == NULL) {
+        return (size_t)-1;
+    }
+    for (size_t i = 0; i < ch->n_ch; i++) {
+        if (strcmp(ch->name[i], name) == 0) {
+            return i;
+        }
+    }
+    return (size_t)-1;
+}
+
+void ds_channels_free(ds_channels *ch)
+{
+    if (ch == NULL) {
+        return;
+    }
+    free(ch->data);
+    free(ch);
+}
+
+/* ---- road jets per wheel ---- */
+
+static void wheel_jet(const ds_sim *s, size_t w, double t, int left, double jet_out[3])
+{
+    double sign = (w == 1 && s->road.anti_phase) ? -1.0 : 1.0;
+    ds_road_jet jet;
+    double tw = t - s->model.delay[w];
+    if (left) {
+        ds_road_eval_left(&s->road, tw, &jet);
+    } else {
+        ds_road_eval(&s->road, tw, &jet);
+    }
+    jet_out[0] = sign * jet.y;
+    jet_out[1] = sign * jet.ydot;
+    jet_out[2] = sign * jet.yddot;
+}
+
+/* Hermite data for the segment [ta, tb] from the jets at both ends (ja right limits at ta, jb left at tb). */
+static void segment_jets(const ds_sim *s, const double ja[DS_MAX_WHEELS][3], const double jb[DS_MAX_WHEELS][3],
+                         double J[DS_MAX_WHEELS][DS_SIM_MAX_JET])
+{
+    unsigned order = s->opt.input_order;
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        if (order == 1) {
+            J[w][0] = ja[w][0];
+            J[w][1] = jb[w][0];
+        } else if (order == 3) {
+            J[w][0] = ja[w][0];
+            J[w][1] = ja[w][1];
+            J[w][2] = jb[w][0];
+            J[w][3] = jb[w][1];
+        } else {
+            for (size_t m = 0; m < 3; m++) {
+                J[w][m] = ja[w][m];
+                J[w][3 + m] = jb[w][m];
+            }
+        }
+    }
+}
+
+static void jets_at(const ds_sim *s, double t, int left, double j[DS_MAX_WHEELS][3])
+{
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        wheel_jet(s, w, t, left, j[w]);
+    }
+}
+
+/* ---- regions ---- */
+
+static size_t slot_of(const ds_sim *s, const size_t piece[])
+{
+    size_t idx = 0;
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        idx += piece[j] * s->radix[j];
+    }
+    return idx;
+}
+
+static ds_status region_get(ds_sim *s, const size_t piece[], size_t *pool_index, ds_error *err)
+{
+    size_t slot = slot_of(s, piece);
+    if (s->slot[slot] >= 0) {
+        *pool_index = (size_t)s->slot[slot];
+        return DS_OK;
+    }
+    if (s->pool_used == s->pool_cap) {
+        return ds_error_set(err, DS_ENOMEM, NULL, (double)s->pool_cap,
+                            "more than %zu linear regions visited; use curves with fewer breakpoints", s->pool_cap);
+    }
+    ds_region_sys *sys = &s->pool[s->pool_used];
+    memset(sys, 0, sizeof *sys);
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        sys->piece[j] = piece[j];
+    }
+    ds_status st = ds_region_build(sys, &s->ws, &s->model, s->damper, s->h, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    s->slot[slot] = (int32_t)s->pool_used;
+    *pool_index = s->pool_used++;
+    s->stats.regions++;
+    return DS_OK;
+}
+
+/* Damper velocity of mount j for state x and road rates yd. */
+static double damper_velocity(const ds_sim *s, size_t j, const double x[], const double yd[])
+{
+    size_t dof = s->model.dof;
+    double v = 0.0;
+    for (size_t i = 0; i < dof; i++) {
+        v += s->model.g[j][i] * x[dof + i];
+    }
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        v += s->model.gy[j][w] * yd[w];
+    }
+    return v;
+}
+
+/* xdot = A x + B0 y + B1 yd + b for region sys. */
+static void state_derivative(const ds_sim *s, const ds_region_sys *sys, const double x[], const double y[],
+                             const double yd[], double xd[])
+{
+    size_t n = s->n;
+    for (size_t i = 0; i < n; i++) {
+        double v = sys->b[i];
+        for (size_t k = 0; k < n; k++) {
+            v += sys->A[i][k] * x[k];
+        }
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            v += sys->B0[i][w] * y[w] + sys->B1[i][w] * yd[w];
+        }
+        xd[i] = v;
+    }
+}
+
+/* Damper acceleration dv/dt of mount j, from the full (piece-independent) force balance. */
+static double damper_acceleration(const ds_sim *s, const ds_region_sys *sys, size_t j, const double x[],
+                                  const double y[], const double yd[], const double ydd[])
+{
+    double xd[DS_MAX_STATE];
+    state_derivative(s, sys, x, y, yd, xd);
+    size_t dof = s->model.dof;
+    double a = 0.0;
+    for (size_t i = 0; i < dof; i++) {
+        a += s->model.g[j][i] * xd[dof + i];
+    }
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        a += s->model.gy[j][w] * ydd[w];
+    }
+    return a;
+}
+
+/* The piece of each damper for state x: by velocity, ties at a breakpoint broken by the direction of
+ * motion (F is continuous, so the acceleration there does not depend on the piece chosen). */
+static ds_status select_region(ds_sim *s, const double x[], const double y[], const double yd[],
+                               const double ydd[], size_t *pool_index, ds_error *err)
+{
+    size_t piece[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        double v = damper_velocity(s, j, x, yd);
+        piece[j] = ds_damper_piece(&s->damper[j], v);
+    }
+    size_t idx;
+    ds_status st = region_get(s, piece, &idx, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    int changed = 0;
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        const ds_damper *d = &s->damper[j];
+        double v = damper_velocity(s, j, x, yd);
+        size_t p = piece[j];
+        if (p > 0 && v == d->bp[p - 1]) {
+            double a = damper_acceleration(s, &s->pool[idx], j, x, y, yd, ydd);
+            if (a < 0.0) {
+                piece[j] = p - 1;
+                changed = 1;
+            }
+        }
+    }
+    if (changed) {
+        st = region_get(s, piece, &idx, err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    *pool_index = idx;
+    return DS_OK;
+}
+
+/* ---- one segment with crossings ---- */
+
+static void poly_rates(const ds_sim *s, const ds_road_poly *p, double sigma, double y[], double yd[], double ydd[])
+{
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        ds_road_poly_eval(p, w, s->opt.input_order, sigma, &y[w], &yd[w], &ydd[w]);
+    }
+}
+
+/* g(sigma) = side (v_j(sigma) - B) and its derivative, from the exact solution. */
+static void crossing_function(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
+                              const ds_road_poly *p, size_t j, double B, double side, double sigma, double *g,
+                              double *dg, double x[])
+{
+    ds_modal_eval(mf, sys, &s->ws, p, sigma, x);
+    double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
+    poly_rates(s, p, sigma, y, yd, ydd);
+    double v = damper_velocity(s, j, x, yd);
+    double a = damper_acceleration(s, sys, j, x, y, yd, ydd);
+    *g = side * (v - B);
+    *dg = side * a * p->length; /* d/dsigma */
+}
+
+/* Earliest sigma in (lo, hi] where g crosses zero, with g(lo) <= 0 < g(hi): safeguarded Newton. */
+static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
+                              const ds_road_poly *p, size_t j, double B, double side, double lo, double hi,
+                              double glo, double ghi)
+{
+    double x[DS_MAX_STATE];
+    /* Secant start inside the bracket. */
+    double sig = lo - glo * (hi - lo) / (ghi - glo);
+    if (!(sig > lo && sig < hi)) {
+        sig = 0.5 * (lo + hi);
+    }
+    for (int it = 0; it < NEWTON_MAX_ITERATIONS; it++) {
+        double g, dg;
+        crossing_function(s, sys, mf, p, j, B, side, sig, &g, &dg, x);
+        if (g > 0.0) {
+            hi = sig;
+        } else {
+            lo = sig;
+        }
+        if (g == 0.0) {
+            return sig;
+        }
+        double next = dg != 0.0 ? sig - g / dg : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) {
+            next = 0.5 * (lo + hi);
+        }
+        double step = fabs(next - sig);
+        sig = next;
+        if (step <= CROSSING_SIGMA_TOLERANCE || hi - lo <= CROSSING_SIGMA_TOLERANCE) {
+            break;
+        }
+    }
+    return sig;
+}
+
+/* Advance x over one segment of length L = p->length from sigma = 0 to 1 in region *ridx, splitting at
+ * every breakpoint crossing. */
+static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], size_t *ridx, ds_error *err)
+{
+    double sigma0 = 0.0;
+    double xa[DS_MAX_STATE];
+    memcpy(xa, x, sizeof xa);
+    for (int pass = 0; pass < MAX_CROSSINGS_PER_STEP; pass++) {
+        ds_region_sys *sys = &s->pool[*ridx];
+        ds_modal_forcing mf;
+        ds_modal_forcing_init(&mf, sys, &s->ws, p, sigma0, xa);
+        double xe[DS_MAX_STATE];
+        ds_modal_eval(&mf, sys, &s->ws, p, 1.0, xe);
+        double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
+        poly_rates(s, p, 1.0, y, yd, ydd);
+
+        double best = INFINITY;
+        size_t best_j = 0;
+        double best_side = 0.0;
+        for (size_t j = 0; j < s->model.n_mounts; j++) {
+            double v = damper_velocity(s, j, xe, yd);
+            double B, side;
+            if (v > sys->hi[j]) {
+                B = sys->hi[j];
+                side = 1.0;
+            } else if (v < sys->lo[j]) {
+                B = sys->lo[j];
+                side = -1.0;
+            } else {
+                continue;
+            }
+            double xt[DS_MAX_STATE];
+            double glo, dglo, ghi, dghi;
+            crossing_function(s, sys, &mf, p, j, B, side, sigma0, &glo, &dglo, xt);
+            crossing_function(s, sys, &mf, p, j, B, side, 1.0, &ghi, &dghi, xt);
+            double lo = sigma0;
+            if (glo >= 0.0) {
+                /* We start on (or, by rounding, just past) this boundary, having just come in through it:
+                 * find an instant strictly inside before searching for the exit. */
+                int found = 0;
+                for (int k = 1; k <= 50; k++) {
+                    double cand = sigma0 + (1.0 - sigma0) * ldexp(1.0, -k);
+                    double gc, dgc;
+                    crossing_function(s, sys, &mf, p, j, B, side, cand, &gc, &dgc, xt);
+                    if (gc < 0.0) {
+                        /* The latest inside instant below the first sampled point outside. */
+                        lo = cand;
+                        glo = gc;
+                        found = 1;
+                        break;
+                    }
+                }
+                if (!found) {
+                    lo = sigma0; /* tangential: cross at once */
+                    glo = 0.0;
+                }
+            }
+            double sc = glo == 0.0 && lo == sigma0 ? sigma0
+                                                    : locate_crossing(s, sys, &mf, p, j, B, side, lo, 1.0, glo, ghi);
+            if (sc < best) {
+                best = sc;
+                best_j = j;
+                best_side = side;
+            }
+        }
+        if (best == INFINITY) {
+            memcpy(x, xe, sizeof xe);
+            return DS_OK;
+        }
+        /* Move to the crossing and switch the damper to its neighbouring piece. */
+        ds_modal_eval(&mf, sys, &s->ws, p, best, xa);
+        size_t piece[DS_MAX_MOUNTS];
+        for (size_t j = 0; j < s->model.n_mounts; j++) {
+            piece[j] = sys->piece[j];
+        }
+        piece[best_j] = best_side > 0.0 ? piece[best_j] + 1 : piece[best_j] - 1;
+        ds_status st = region_get(s, piece, ridx, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        s->stats.crossings++;
+        sigma0 = best;
+    }
+    return ds_error_set(err, DS_ENUMERIC, NULL, (double)MAX_CROSSINGS_PER_STEP,
+                        "more than %d breakpoint crossings in one step at t = %.9g s", MAX_CROSSINGS_PER_STEP,
+                        (double)s->step_index * s->h);
+}
+
+/* Velocity jump from a jump dy of the road heights at one instant: the road-rate terms carry dy delta(t).
+ * A damper tied to the road (quarter1) sees an unbounded velocity during the impulse, so it acts with the
+ * slope of its outermost piece in that direction. */
+static ds_status apply_jump(ds_sim *s, const double dy[], ds_error *err)
+{
+    double c[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        const ds_damper *d = &s->damper[j];
+        double dv = 0.0;
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            dv += s->model.gy[j][w] * dy[w];
+        }
+        c[j] = dv > 0.0 ? d->slope[d->n_bp] : d->slope[0];
+    }
+    double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
+    ds_model_state_space(&s->model, c, NULL, A, B0, B1, NULL);
+    for (size_t i = 0; i < s->n; i++) {
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            s->x[i] += B1[i][w] * dy[w];
+        }
+    }
+    (void)err;
+    return DS_OK;
+}
+
+/* Process the road events at time t: jets jump from left limits to right limits. */
+static ds_status cross_event(ds_sim *s, double t, ds_error *err)
+{
+    double jl[DS_MAX_WHEELS][3], jr[DS_MAX_WHEELS][3];
+    jets_at(s, t, 1, jl);
+    jets_at(s, t, 0, jr);
+    double dy[DS_MAX_WHEELS];
+    int jump = 0;
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        dy[w] = jr[w][0] - jl[w][0];
+        jump |= dy[w] != 0.0;
+    }
+    if (jump) {
+        ds_status st = apply_jump(s, dy, err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    s->stats.events++;
+    double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        y[w] = jr[w][0];
+        yd[w] = jr[w][1];
+        ydd[w] = jr[w][2];
+    }
+    return select_region(s, s->x, y, yd, ydd, &s->region, err);
+}
+
+/* Road events of every wheel that belong to the step (ta, tb]: those in (ta + tol, tb + tol], so an
+ * event that rounding puts a hair after tb is still handled at tb, and never twice. Sorted, duplicates
+ * dropped, clamped to tb; returns the count. */
+static size_t step_events(const ds_sim *s, double ta, double tb, double ev[], size_t cap)
+{
+    size_t n = 0;
+    double tol = EVENT_TIME_TOLERANCE * s->h;
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        double buf[64];
+        double d = s->model.delay[w];
+        size_t k = ds_road_events(&s->road, ta + tol - d, tb + tol - d, buf, 64);
+        if (k > 64) {
+            k = 64;
+        }
+        for (size_t i = 0; i < k && n < cap; i++) {
+            ev[n++] = fmin(buf[i] + d, tb);
+        }
+    }
+    for (size_t i = 1; i < n; i++) {
+        double v = ev[i];
+        size_t k = i;
+        while (k > 0 && ev[k - 1] > v) {
+            ev[k] = ev[k - 1];
+            k--;
+        }
+        ev[k] = v;
+    }
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (m == 0 || ev[i] - ev[m - 1] > tol) {
+            ev[m++] = ev[i];
+        }
+    }
+    return m;
+}
+
+/* One internal step from t = step_index h to (step_index + 1) h. */
+static ds_status internal_step(ds_sim *s, ds_error *err)
+{
+    double ta = (double)s->step_index * s->h;
+    double tb = (double)(s->step_index + 1) * s->h;
+    double ev[130];
+    size_t n_ev = step_events(s, ta, tb, ev, 128);
+    ds_status st;
+    if (n_ev == 0) {
+        /* Fast path: the precomputed exact transition of the region, then check every damper stayed on
+         * its piece; if not, redo the step with crossings located. */
+        double jb[DS_MAX_WHEELS][3];
+        jets_at(s, tb, 1, jb);
+        double Jseg[DS_MAX_WHEELS][DS_SIM_MAX_JET];
+        double ja[DS_MAX_WHEELS][3];
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            for (size_t m = 0; m < 3; m++) {
+                ja[w][m] = s->J[w][m];
+            }
+        }
+        segment_jets(s, ja, jb, Jseg);
+        const ds_region_sys *sys = &s->pool[s->region];
+        double xe[DS_MAX_STATE];
+        size_t n = s->n;
+        for (size_t i = 0; i < n; i++) {
+            double v = sys->Gam[i];
+            for (size_t k = 0; k < n; k++) {
+                v += sys->Phi[i][k] * s->x[k];
+            }
+            for (size_t w = 0; w < s->model.n_wheels; w++) {
+                for (size_t m = 0; m < s->ws.n_jet; m++) {
+                    v += sys->G[w][m][i] * Jseg[w][m];
+                }
+            }
+            xe[i] = v;
+        }
+        double yd[DS_MAX_WHEELS];
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            yd[w] = jb[w][1];
+        }
+        int inside = 1;
+        for (size_t j = 0; j < s->model.n_mounts; j++) {
+            double v = damper_velocity(s, j, xe, yd);
+            if (v > sys->hi[j] || v < sys->lo[j]) {
+                inside = 0;
+            }
+        }
+        if (inside) {
+            memcpy(s->x, xe, sizeof xe);
+        } else {
+            ds_road_poly p;
+            ds_road_poly_from_jets(&p, &s->ws, Jseg, s->h);
+            st = advance_segment(s, &p, s->x, &s->region, err);
+            if (st != DS_OK) {
+                return st;
+            }
+        }
+        memcpy(s->J, jb, sizeof jb); /* no event: left and right limits agree */
+    } else {
+        double t = ta;
+        double tol = EVENT_TIME_TOLERANCE * s->h;
+        for (size_t e = 0; e <= n_ev; e++) {
+            double tn = e < n_ev ? ev[e] : tb;
+            if (e == n_ev && tb - t <= tol) {
+                break; /* the last event was the step end itself */
+            }
+            if (tn > t) {
+                double jb[DS_MAX_WHEELS][3], ja[DS_MAX_WHEELS][3];
+                jets_at(s, tn, 1, jb);
+                for (size_t w = 0; w < s->model.n_wheels; w++) {
+                    for (size_t m = 0; m < 3; m++) {
+                        ja[w][m] = s->J[w][m];
+                    }
+                }
+                double Jseg[DS_MAX_WHEELS][DS_SIM_MAX_JET];
+                segment_jets(s, ja, jb, Jseg);
+                ds_road_poly p;
+                ds_road_poly_from_jets(&p, &s->ws, Jseg, tn - t);
+                st = advance_segment(s, &p, s->x, &s->region, err);
+                if (st != DS_OK) {
+                    return st;
+                }
+                t = tn;
+            }
+            if (e < n_ev) {
+                st = cross_event(s, ev[e], err);
+                if (st != DS_OK) {
+                    return st;
+                }
+                jets_at(s, ev[e], 0, s->J);
+            }
+        }
+        jets_at(s, tb, 0, s->J);
+    }
+    s->step_index++;
+    s->stats.steps++;
+    return DS_OK;
+}
+
+/* ---- public API ---- */
+
+static ds_status check_options(const ds_sim_options *opt, size_t n_ch, ds_error *err)
+{
+    if (!(opt->duration > 0.0) || !isfinite(opt->duration)) {
+        return ds_error_set(err, DS_EINVAL, "duration", opt->duration,
+                            "duration = %g s: must be a finite number > 0", opt->duration);
+    }
+    if (!(opt->rate > 0.0) || !isfinite(opt->rate)) {
+        return ds_error_set(err, DS_EINVAL, "rate", opt->rate, "rate = %g Hz: must be a finite number > 0",
+                            opt->rate);
+    }
+    if (opt->substeps < 1 || opt->substeps > 10000) {
+        return ds_error_set(err, DS_EINVAL, "substeps", (double)opt->substeps,
+                            "substeps = %u: must be 1 to 10000", opt->substeps);
+    }
+    if (opt->input_order != 1 && opt->input_order != 3 && opt->input_order != 5) {
+        return ds_error_set(err, DS_EINVAL, "input_order", (double)opt->input_order,
+                            "input_order = %u: must be 1, 3 or 5", opt->input_order);
+    }
+    double samples = floor(opt->duration * opt->rate + 1e-9) + 1.0;
+    double limit = opt->max_samples ? (double)opt->max_samples : DEFAULT_MAX_DOUBLES / (double)n_ch;
+    if (samples > limit) {
+        return ds_error_set(err, DS_ETOOBIG, "duration", opt->duration,
+                            "duration %g s at rate %g Hz is %.0f samples of %zu channels: more than the %.0f "
+                            "samples allowed; shorten the run or lower the rate",
+                            opt->duration, opt->rate, samples, n_ch, limit);
+    }
+    return DS_OK;
+}
+
+ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_dampers, const ds_road *road,
+                     const ds_sim_options *opt, ds_error *err)
+{
+    if (model == NULL || dampers == NULL || road == NULL || opt == NULL) {
+        ds_error_set(err, DS_EINVAL, NULL, NAN, "ds_sim_alloc: model, dampers, road and options are required");
+        return NULL;
+    }
+    if (n_dampers != model->n_mounts) {
+        ds_error_set(err, DS_EBADLEN, "dampers", (double)n_dampers,
+                     "%zu dampers given: the %s model has %zu damper mounts", n_dampers,
+                     ds_model_kind_name(model->kind), model->n_mounts);
+        return NULL;
+    }
+    const ch_desc *ch;
+    size_t n_ch;
+    switch (model->kind) {
+    case DS_MODEL_QUARTER1:
+        ch = channels_quarter1;
+        n_ch = sizeof channels_quarter1 / sizeof channels_quarter1[0];
+        break;
+    case DS_MODEL_QUARTER2:
+        ch = channels_quarter2;
+        n_ch = sizeof channels_quarter2 / sizeof channels_quarter2[0];
+        break;
+    case DS_MODEL_HALF_ROLL:
+        ch = channels_half_roll;
+        n_ch = sizeof channels_half_roll / sizeof channels_half_roll[0];
+        break;
+    default:
+        ch = channels_half_pitch;
+        n_ch = sizeof channels_half_pitch / sizeof channels_half_pitch[0];
+        break;
+    }
+    if (check_options(opt, n_ch, err) != DS_OK) {
+        return NULL;
+    }
+    ds_sim *s = calloc(1, sizeof *s);
+    if (s == NULL) {
+        ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the simulation");
+        return NULL;
+    }
+    s->model = *model;
+    for (size_t j = 0; j < n_dampers; j++) {
+        s->damper[j] = dampers[j];
+    }
+    s->road = *road;
+    s->opt = *opt;
+    s->ch = ch;
+    s->n_ch = n_ch;
+    s->n = 2 * model->dof;
+    s->steps_per_sample = opt->substeps;
+    s->h = 1.0 / (opt->rate * (double)opt->substeps);
+    s->n_region_slots = 1;
+    for (size_t j = 0; j < model->n_mounts; j++) {
+        s->radix[j] = s->n_region_slots;
+        s->n_region_slots *= s->damper[j].n_bp + 1;
+    }
+    s->pool_cap = s->n_region_slots < MAX_REGION_POOL ? s->n_region_slots : MAX_REGION_POOL;
+    s->slot = malloc(s->n_region_slots * sizeof *s->slot);
+    s->pool = malloc(s->pool_cap * sizeof *s->pool);
+    if (s->slot == NULL || s->pool == NULL) {
+        ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the damper regions");
+        ds_sim_free(s);
+        return NULL;
+    }
+    for (size_t i = 0; i < s->n_region_slots; i++) {
+        s->slot[i] = -1;
+    }
+    if (ds_region_ws_init(&s->ws, s->n, model->n_wheels, opt->input_order, err) != DS_OK) {
+        ds_sim_free(s);
+        return NULL;
+    }
+    /* At rest at t = 0; the road's events at t = 0 (a step edge) are applied at once, so the first
+     * recorded sample is the state just after them. */
+    jets_at(s, 0.0, 1, s->J);
+    double y[DS_MAX_WHEELS] = {0}, yd[DS_MAX_WHEELS] = {0}, ydd[DS_MAX_WHEELS] = {0};
+    for (size_t w = 0; w < model->n_wheels; w++) {
+        y[w] = s->J[w][0];
+        yd[w] = s->J[w][1];
+        ydd[w] = s->J[w][2];
+    }
+    if (select_region(s, s->x, y, yd, ydd, &s->region, err) != DS_OK) {
+        ds_sim_free(s);
+        return NULL;
+    }
+    double ev[8];
+    size_t n0 = 0;
+    for (size_t w = 0; w < model->n_wheels; w++) {
+        double d = model->delay[w];
+        n0 += ds_road_events(road, -1.0 - d, EVENT_TIME_TOLERANCE * s->h - d, ev, 8);
+    }
+    if (n0 > 0) {
+        if (cross_event(s, 0.0, err) != DS_OK) {
+            ds_sim_free(s);
+            return NULL;
+        }
+        jets_at(s, 0.0, 0, s->J);
+    }
+    return s;
+}
+
+void ds_sim_free(ds_sim *sim)
+{
+    if (sim == NULL) {
+        return;
+    }
+    ds_region_ws_free(&sim->ws);
+    free(sim->slot);
+    free(sim->pool);
+    free(sim);
+}
+
+ds_status ds_sim_step(ds_sim *sim, ds_error *err)
+{
+    for (size_t k = 0; k < sim->steps_per_sample; k++) {
+        ds_status st = internal_step(sim, err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    return DS_OK;
+}
+
+double ds_sim_time(const ds_sim *sim)
+{
+    return (double)sim->step_index * sim->h;
+}
+
+void ds_sim_state(const ds_sim *sim, double q[], double qdot[])
+{
+    size_t dof = sim->model.dof;
+    for (size_t i = 0; i < dof; i++) {
+        q[i] = sim->x[i];
+        qdot[i] = sim->x[dof + i];
+    }
+}
+
+void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *stats)
+{
+    *stats = sim->stats;
+}
+
+/* Write every channel's value at the current instant into column i. */
+static void record(const ds_sim *s, ds_channels *out, size_t i)
+{
+    const ds_model *m = &s->model;
+    size_t dof = m->dof;
+    double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
+    for (size_t w = 0; w < m->n_wheels; w++) {
+        y[w] = s->J[w][0];
+        yd[w] = s->J[w][1];
+        ydd[w] = s->J[w][2];
+    }
+    const ds_region_sys *sys = &s->pool[s->region];
+    double xd[DS_MAX_STATE], xdd[DS_MAX_STATE];
+    state_derivative(s, sys, s->x, y, yd, xd);
+    /* jerk: d/dt (A x + B0 y + B1 yd + b) = A xd + B0 yd + B1 ydd */
+    for (size_t r = 0; r < s->n; r++) {
+        double v = 0.0;
+        for (size_t k = 0; k < s->n; k++) {
+            v += sys->A[r][k] * xd[k];
+        }
+        for (size_t w = 0; w < m->n_wheels; w++) {
+            v += sys->B0[r][w] * yd[w] + sys->B1[r][w] * ydd[w];
+        }
+        xdd[r] = v;
+    }
+    for (size_t c = 0; c < s->n_ch; c++) {
+        const ch_desc *d = &s->ch[c];
+        double v = 0.0;
+        size_t k = d->index;
+        switch (d->kind) {
+        case CH_TIME:
+            v = ds_sim_time(s);
+            break;
+        case CH_ROAD:
+            v = y[k];
+            break;
+        case CH_ROAD_RATE:
+            v = yd[k];
+            break;
+        case CH_Q:
+            v = s->x[k];
+            break;
+        case CH_QDOT:
+            v = s->x[dof + k];
+            break;
+        case CH_QDDOT:
+            v = xd[dof + k];
+            break;
+        case CH_JERK:
+            v = xdd[dof + k];
+            break;
+        case CH_TRAVEL:
+            for (size_t q = 0; q < dof; q++) {
+                v += m->g[k][q] * s->x[q];
+            }
+            for (size_t w = 0; w < m->n_wheels; w++) {
+                v += m->gy[k][w] * y[w];
+            }
+            break;
+        case CH_DAMPER_VELOCITY:
+            v = damper_velocity(s, k, s->x, yd);
+            break;
+        case CH_DAMPER_FORCE:
+            v = ds_damper_force(&s->damper[k], damper_velocity(s, k, s->x, yd));
+            break;
+        case CH_DAMPER_REGION:
+            v = (double)ds_damper_region(&s->damper[k], damper_velocity(s, k, s->x, yd));
+            break;
+        case CH_TYRE_FORCE: {
+            size_t q = m->wheel_dof[k];
+            v = m->k_tyre[k] * (y[k] - s->x[q]) + m->c_tyre[k] * (yd[k] - s->x[dof + q]);
+            break;
+        }
+        }
+        out->data[c * out->n + i] = v;
+    }
+}
+
+ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err)
+{
+    double t0 = ds_sim_time(sim);
+    double remaining = sim->opt.duration - t0;
+    size_t n = (size_t)floor(remaining * sim->opt.rate + 1e-9) + 1;
+    ds_channels *ch = calloc(1, sizeof *ch);
+    if (ch == NULL) {
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the channels");
+    }
+    ch->n = n;
+    ch->n_ch = sim->n_ch;
+    ch->rate = sim->opt.rate;
+    for (size_t c = 0; c < sim->n_ch; c++) {
+        ch->name[c] = sim->ch[c].name;
+        ch->unit[c] = sim->ch[c].unit;
+    }
+    ch->data = malloc(n * sim->n_ch * sizeof *ch->data);
+    if (ch->data == NULL) {
+        free(ch);
+        return ds_error_set(err, DS_ETOOBIG, "duration", sim->opt.duration,
+                            "cannot allocate %zu samples of %zu channels", n, sim->n_ch);
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (i > 0) {
+            ds_status st = ds_sim_step(sim, err);
+            if (st != DS_OK) {
+                ds_channels_free(ch);
+                return st;
+            }
+        }
+        record(sim, ch, i);
+    }
+    *out = ch;
+    return DS_OK;
+}
+
+ds_status ds_simulate(const ds_model *model, const ds_damper dampers[], size_t n_dampers, const ds_road *road,
+                      const ds_sim_options *opt, ds_channels **out, ds_error *err)
+{
+    ds_sim *s = ds_sim_alloc(model, dampers, n_dampers, road, opt, err);
+    if (s == NULL) {
+        return err ? err->code : DS_EINVAL;
+    }
+    ds_status st = ds_sim_run(s, out, err);
+    ds_sim_free(s);
+    return st;
+}

@@ -1,0 +1,394 @@
+/* sim_region.c: one linear region of the piecewise-linear car (every damper on one straight piece of
+ * its F-v curve): modal decomposition A = V diag(lam) V^-1, exact transition over the nominal step with
+ * the road as a Hermite polynomial, and the closed-form solution at any instant, used to locate
+ * breakpoint crossings. With the forcing written in modal coordinates as a polynomial g(u),
+ *   xi(u) = e^{lam L u} xi(0) + L sum_k g_k u^(k+1) phi_k(lam L u),  phi_k(z) = int_0^1 e^{z(1-v)} v^k dv,
+ * which is exact for polynomial input (the only approximation is the road's polynomial representation).
+ * SPDX-License-Identifier: MIT */
+#include "sim_impl.h"
+
+#include <math.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+
+/* Largest accepted condition estimate of the eigenvector matrix: beyond it the region is too close to a
+ * defective (critically damped) system for the modal form to keep 1e-9 accuracy. */
+#define MAX_EIGENVECTOR_CONDITION 1e12
+
+/* Below this |z| phi_k is summed as a series (downward recurrence is then stable); above, the forward
+ * recurrence from phi_0 = (e^z - 1)/z loses at most a factor k/|z| < 2 per order. */
+#define PHI_SERIES_RADIUS 4.0
+
+void ds_phi_functions(double complex z, size_t kmax, double complex phi[])
+{
+    if (cabs(z) < PHI_SERIES_RADIUS) {
+        /* phi_K(z) = K! sum_m z^m / (m + K + 1)!  */
+        double complex term = 1.0 / (double)(kmax + 1);
+        double complex sum = term;
+        for (size_t m = 1; m < 200; m++) {
+            term *= z / (double)(m + kmax + 1);
+            sum += term;
+            if (cabs(term) <= 1e-17 * cabs(sum)) {
+                break;
+            }
+        }
+        phi[kmax] = sum;
+        for (size_t k = kmax; k > 0; k--) {
+            phi[k - 1] = (z * phi[k] + 1.0) / (double)k;
+        }
+    } else {
+        phi[0] = (cexp(z) - 1.0) / z;
+        for (size_t k = 1; k <= kmax; k++) {
+            phi[k] = ((double)k * phi[k - 1] - 1.0) / z;
+        }
+    }
+}
+
+/* Order of the derivative that Hermite datum m carries (layout in sim_impl.h). */
+static unsigned jet_derivative(unsigned order, size_t m)
+{
+    size_t per_end = (order + 1) / 2;
+    return (unsigned)(m % per_end);
+}
+
+static double falling(unsigned k, unsigned d)
+{
+    double r = 1.0;
+    for (unsigned i = 0; i < d; i++) {
+        r *= (double)(k - i);
+    }
+    return r;
+}
+
+ds_status ds_region_ws_init(ds_region_ws *ws, size_t n, size_t n_wheels, unsigned order, ds_error *err)
+{
+    memset(ws, 0, sizeof *ws);
+    ws->n = n;
+    ws->n_wheels = n_wheels;
+    ws->order = order;
+    ws->n_jet = order + 1;
+    ws->A = gsl_matrix_alloc(n, n);
+    ws->eval = gsl_vector_complex_alloc(n);
+    ws->evec = gsl_matrix_complex_alloc(n, n);
+    ws->lu = gsl_matrix_complex_alloc(n, n);
+    ws->inv = gsl_matrix_complex_alloc(n, n);
+    ws->perm = gsl_permutation_alloc(n);
+    ws->eig = gsl_eigen_nonsymmv_alloc(n);
+    if (!ws->A || !ws->eval || !ws->evec || !ws->lu || !ws->inv || !ws->perm || !ws->eig) {
+        ds_region_ws_free(ws);
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the eigen-solver workspace");
+    }
+    gsl_eigen_nonsymmv_params(1, ws->eig); /* balance: positions [m] and rates [m/s] differ in scale */
+
+    /* Hermite interpolation on [0, 1]: the polynomial sum_k a_k sigma^k matches the value and the first
+     * (order-1)/2 derivatives at both ends. Row m of the constraint matrix evaluates datum m. */
+    size_t nj = ws->n_jet;
+    size_t per_end = nj / 2;
+    gsl_matrix *C = gsl_matrix_calloc(nj, nj);
+    gsl_matrix *Ci = gsl_matrix_alloc(nj, nj);
+    gsl_permutation *p = gsl_permutation_alloc(nj);
+    if (!C || !Ci || !p) {
+        gsl_matrix_free(C);
+        gsl_matrix_free(Ci);
+        gsl_permutation_free(p);
+        ds_region_ws_free(ws);
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the Hermite matrix");
+    }
+    for (size_t m = 0; m < nj; m++) {
+        unsigned d = jet_derivative(order, m);
+        int at_one = m >= per_end;
+        for (unsigned k = 0; k < nj; k++) {
+            double v = 0.0;
+            if (k >= d) {
+                v = at_one ? falling(k, d) : (k == d ? falling(k, d) : 0.0);
+            }
+            gsl_matrix_set(C, m, k, v);
+        }
+    }
+    int sign = 0;
+    int rc = gsl_linalg_LU_decomp(C, p, &sign);
+    if (rc == GSL_SUCCESS) {
+        rc = gsl_linalg_LU_invert(C, p, Ci);
+    }
+    for (size_t k = 0; k < nj; k++) {
+        for (size_t m = 0; m < nj; m++) {
+            ws->H[k][m] = gsl_matrix_get(Ci, k, m);
+        }
+    }
+    gsl_matrix_free(C);
+    gsl_matrix_free(Ci);
+    gsl_permutation_free(p);
+    if (rc != GSL_SUCCESS) {
+        ds_region_ws_free(ws);
+        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "Hermite matrix is singular (%s)", gsl_strerror(rc));
+    }
+    return DS_OK;
+}
+
+void ds_region_ws_free(ds_region_ws *ws)
+{
+    if (ws == NULL) {
+        return;
+    }
+    gsl_matrix_free(ws->A);
+    gsl_vector_complex_free(ws->eval);
+    gsl_matrix_complex_free(ws->evec);
+    gsl_matrix_complex_free(ws->lu);
+    gsl_matrix_complex_free(ws->inv);
+    gsl_permutation_free(ws->perm);
+    if (ws->eig) {
+        gsl_eigen_nonsymmv_free(ws->eig);
+    }
+    memset(ws, 0, sizeof *ws);
+}
+
+void ds_road_poly_from_jets(ds_road_poly *p, const ds_region_ws *ws, const double J[DS_MAX_WHEELS][DS_SIM_MAX_JET],
+                            double length)
+{
+    size_t nj = ws->n_jet;
+    double scale[DS_SIM_MAX_JET];
+    for (size_t m = 0; m < nj; m++) {
+        unsigned d = jet_derivative(ws->order, m);
+        scale[m] = d == 0 ? 1.0 : (d == 1 ? length : length * length);
+    }
+    p->length = length;
+    for (size_t w = 0; w < ws->n_wheels; w++) {
+        for (size_t k = 0; k < nj; k++) {
+            double s = 0.0;
+            for (size_t m = 0; m < nj; m++) {
+                s += ws->H[k][m] * J[w][m] * scale[m];
+            }
+            p->a[w][k] = s;
+        }
+    }
+}
+
+void ds_road_poly_eval(const ds_road_poly *p, size_t w, unsigned order, double sigma, double *y, double *ydot,
+                       double *yddot)
+{
+    double y0 = 0.0, y1 = 0.0, y2 = 0.0;
+    for (size_t k = order + 1; k-- > 0;) {
+        y2 = y2 * sigma + 2.0 * y1;
+        y1 = y1 * sigma + y0;
+        y0 = y0 * sigma + p->a[w][k];
+    }
+    /* Horner with derivatives: y1 = dy/dsigma, y2 = d2y/dsigma2 (the 2 y1 update gives the factor 2). */
+    *y = y0;
+    *ydot = y1 / p->length;
+    *yddot = y2 / (p->length * p->length);
+}
+
+/* Coefficients of the forcing f(sigma) = sum_k F_k sigma^k for the road polynomial p (with b in F_0). */
+static void forcing_coefficients(const ds_region_sys *sys, const ds_region_ws *ws, const ds_road_poly *p,
+                                 double F[DS_SIM_MAX_JET][DS_MAX_STATE])
+{
+    size_t n = ws->n;
+    size_t nj = ws->n_jet;
+    for (size_t k = 0; k < nj; k++) {
+        for (size_t i = 0; i < n; i++) {
+            double s = k == 0 ? sys->b[i] : 0.0;
+            for (size_t w = 0; w < ws->n_wheels; w++) {
+                double a_next = k + 1 < nj ? p->a[w][k + 1] : 0.0;
+                s += sys->B0[i][w] * p->a[w][k] + sys->B1[i][w] * (double)(k + 1) * a_next / p->length;
+            }
+            F[k][i] = s;
+        }
+    }
+}
+
+void ds_modal_forcing_init(ds_modal_forcing *mf, const ds_region_sys *sys, const ds_region_ws *ws,
+                           const ds_road_poly *p, double sigma_a, const double x_a[])
+{
+    size_t n = ws->n;
+    size_t nj = ws->n_jet;
+    double F[DS_SIM_MAX_JET][DS_MAX_STATE];
+    forcing_coefficients(sys, ws, p, F);
+    mf->sigma_a = sigma_a;
+    for (size_t i = 0; i < n; i++) {
+        double complex xi = 0.0;
+        for (size_t j = 0; j < n; j++) {
+            xi += sys->W[i][j] * x_a[j];
+        }
+        mf->xi_a[i] = xi;
+        double complex g[DS_SIM_MAX_JET];
+        for (size_t k = 0; k < nj; k++) {
+            double complex s = 0.0;
+            for (size_t j = 0; j < n; j++) {
+                s += sys->W[i][j] * F[k][j];
+            }
+            g[k] = s;
+        }
+        /* Taylor shift to u = sigma - sigma_a: repeated synthetic division (Horner). */
+        for (size_t k = 0; k < nj; k++) {
+            for (size_t j = nj - 1; j > k; j--) {
+                g[j - 1] += sigma_a * g[j];
+            }
+        }
+        for (size_t k = 0; k < nj; k++) {
+            mf->gh[i][k] = g[k];
+        }
+    }
+}
+
+void ds_modal_eval(const ds_modal_forcing *mf, const ds_region_sys *sys, const ds_region_ws *ws,
+                   const ds_road_poly *p, double sigma, double x[])
+{
+    size_t n = ws->n;
+    size_t nj = ws->n_jet;
+    double u = sigma - mf->sigma_a;
+    double L = p->length;
+    double complex xi[DS_MAX_STATE];
+    for (size_t i = 0; i < n; i++) {
+        double complex z = sys->lam[i] * L * u;
+        double complex phi[DS_SIM_MAX_JET];
+        ds_phi_functions(z, nj - 1, phi);
+        double complex forced = 0.0;
+        double upow = u;
+        for (size_t k = 0; k < nj; k++) {
+            forced += mf->gh[i][k] * upow * phi[k];
+            upow *= u;
+        }
+        xi[i] = cexp(z) * mf->xi_a[i] + L * forced;
+    }
+    for (size_t r = 0; r < n; r++) {
+        double complex s = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            s += sys->V[r][i] * xi[i];
+        }
+        x[r] = creal(s);
+    }
+}
+
+ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *model, const ds_damper dampers[],
+                          double h, ds_error *err)
+{
+    size_t n = ws->n;
+    size_t nj = ws->n_jet;
+    double c[DS_MAX_MOUNTS], f[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < model->n_mounts; j++) {
+        const ds_damper *d = &dampers[j];
+        size_t pc = sys->piece[j];
+        c[j] = d->slope[pc];
+        f[j] = d->offset[pc];
+        sys->lo[j] = pc == 0 ? -INFINITY : d->bp[pc - 1];
+        sys->hi[j] = pc == d->n_bp ? INFINITY : d->bp[pc];
+    }
+    ds_model_state_space(model, c, f, sys->A, sys->B0, sys->B1, sys->b);
+
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < n; j++) {
+            gsl_matrix_set(ws->A, i, j, sys->A[i][j]);
+        }
+    }
+    int rc = gsl_eigen_nonsymmv(ws->A, ws->eval, ws->evec, ws->eig);
+    if (rc != GSL_SUCCESS) {
+        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigen-solver failed on a damper region (%s)",
+                            gsl_strerror(rc));
+    }
+    gsl_matrix_complex_memcpy(ws->lu, ws->evec);
+    int sign = 0;
+    rc = gsl_linalg_complex_LU_decomp(ws->lu, ws->perm, &sign);
+    if (rc == GSL_SUCCESS) {
+        rc = gsl_linalg_complex_LU_invert(ws->lu, ws->perm, ws->inv);
+    }
+    if (rc != GSL_SUCCESS) {
+        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigenvectors of a damper region are singular (%s)",
+                            gsl_strerror(rc));
+    }
+    double vmax = 0.0, wmax = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        gsl_complex e = gsl_vector_complex_get(ws->eval, i);
+        sys->lam[i] = GSL_REAL(e) + I * GSL_IMAG(e);
+        for (size_t j = 0; j < n; j++) {
+            gsl_complex v = gsl_matrix_complex_get(ws->evec, i, j);
+            gsl_complex w = gsl_matrix_complex_get(ws->inv, i, j);
+            sys->V[i][j] = GSL_REAL(v) + I * GSL_IMAG(v);
+            sys->W[i][j] = GSL_REAL(w) + I * GSL_IMAG(w);
+            vmax = fmax(vmax, cabs(sys->V[i][j]));
+            wmax = fmax(wmax, cabs(sys->W[i][j]));
+        }
+    }
+    if (!(vmax * wmax * (double)n < MAX_EIGENVECTOR_CONDITION)) {
+        return ds_error_set(err, DS_ENUMERIC, NULL, vmax * wmax * (double)n,
+                            "a damper region is too close to critically damped for the modal solution "
+                            "(eigenvector condition %.3g)",
+                            vmax * wmax * (double)n);
+    }
+    for (size_t i = 0; i < n; i++) {
+        for (size_t w = 0; w < ws->n_wheels; w++) {
+            double complex s0 = 0.0, s1 = 0.0;
+            for (size_t j = 0; j < n; j++) {
+                s0 += sys->W[i][j] * sys->B0[j][w];
+                s1 += sys->W[i][j] * sys->B1[j][w];
+            }
+            sys->WB0[i][w] = s0;
+            sys->WB1[i][w] = s1;
+        }
+        double complex sb = 0.0;
+        for (size_t j = 0; j < n; j++) {
+            sb += sys->W[i][j] * sys->b[j];
+        }
+        sys->Wb[i] = sb;
+    }
+
+    /* Nominal transition: Phi = V e^{lam h} W, and the forced response to each unit Hermite datum, the
+     * polynomial it defines pushed through the modal formula at u = 1. */
+    double complex ez[DS_MAX_STATE];
+    double complex phi[DS_MAX_STATE][DS_SIM_MAX_JET];
+    for (size_t i = 0; i < n; i++) {
+        ez[i] = cexp(sys->lam[i] * h);
+        ds_phi_functions(sys->lam[i] * h, nj - 1, phi[i]);
+    }
+    for (size_t r = 0; r < n; r++) {
+        for (size_t col = 0; col < n; col++) {
+            double complex s = 0.0;
+            for (size_t i = 0; i < n; i++) {
+                s += sys->V[r][i] * ez[i] * sys->W[i][col];
+            }
+            sys->Phi[r][col] = creal(s);
+        }
+    }
+    /* Mk[r][col] = Re(V diag(h phi_k) W) applied to forcing coefficient vectors. */
+    double Mk[DS_SIM_MAX_JET][DS_MAX_STATE][DS_MAX_STATE];
+    for (size_t k = 0; k < nj; k++) {
+        for (size_t r = 0; r < n; r++) {
+            for (size_t col = 0; col < n; col++) {
+                double complex s = 0.0;
+                for (size_t i = 0; i < n; i++) {
+                    s += sys->V[r][i] * h * phi[i][k] * sys->W[i][col];
+                }
+                Mk[k][r][col] = creal(s);
+            }
+        }
+    }
+    for (size_t r = 0; r < n; r++) {
+        double s = 0.0;
+        for (size_t col = 0; col < n; col++) {
+            s += Mk[0][r][col] * sys->b[col];
+        }
+        sys->Gam[r] = s;
+    }
+    for (size_t w = 0; w < ws->n_wheels; w++) {
+        for (size_t m = 0; m < nj; m++) {
+            double J[DS_MAX_WHEELS][DS_SIM_MAX_JET] = {{0}};
+            J[w][m] = 1.0;
+            ds_road_poly p;
+            ds_road_poly_from_jets(&p, ws, J, h);
+            for (size_t r = 0; r < n; r++) {
+                double s = 0.0;
+                for (size_t k = 0; k < nj; k++) {
+                    double a_next = k + 1 < nj ? p.a[w][k + 1] : 0.0;
+                    for (size_t col = 0; col < n; col++) {
+                        double Fk = sys->B0[col][w] * p.a[w][k] + sys->B1[col][w] * (double)(k + 1) * a_next / h;
+                        s += Mk[k][r][col] * Fk;
+                    }
+                }
+                sys->G[w][m][r] = s;
+            }
+        }
+    }
+    sys->built = 1;
+    return DS_OK;
+}
