@@ -1,0 +1,465 @@
+/* test_match.c: response matching (match.h) against independent truths: the 1-DoF closed form (eq. 4.1),
+ * the 2-DoF characteristic quartic solved with gsl_poly_complex_solve, and its pole condition solved in
+ * closed form for (k', c'); verification runs bound body and wheel differences.
+ * SPDX-License-Identifier: MIT */
+#include "ds_check.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <gsl/gsl_poly.h>
+
+#include <dampspec/dampspec.h>
+#include <dampspec/match.h>
+
+/* The 1dof rule is two multiplications: a few ulps. */
+#define TOL_CLOSED_FORM (4.0 * DBL_EPSILON)
+/* Eigenvalues of an 8x8 state matrix whose norm is ~1e4 rad/s against poles ~7 rad/s: rounding reaches
+ * ~1e-13 relative in the body pole. */
+#define TOL_EIGEN 1e-12
+/* What the issue asks of the 2dof match. */
+#define TOL_MATCH 1e-10
+/* The closed-form (k', c') of the quartic vs the root finder's: both ride on pole accuracy ~1e-13, and
+ * the map pole -> (k, c) amplifies by the conditioning of the 2x2 system (~1e2). */
+#define TOL_KC 1e-9
+/* The exact integrator reproduces a linear response to rounding; both cars are simulated alike. */
+#define TOL_STEP_1DOF 1e-9
+
+static const double M_S = 439.38, M_U = 42.27, K_S = 22589.2, K_T = 200000.0, C_T = 352.27, C_S = 2113.62;
+
+static void quarter(ds_vehicle *v, ds_model_kind kind)
+{
+    ds_vehicle_default(v, kind);
+}
+
+static void check_ok(ds_status st, const ds_error *err)
+{
+    if (st != DS_OK) {
+        fprintf(stderr, "unexpected failure: %s (%s)\n", err->msg, ds_status_str(st));
+    }
+    assert_int_equal(st, DS_OK);
+}
+
+/* Coefficients (ascending) of det(M s^2 + C s + K) of the 2-DoF quarter car, derived by hand:
+ * (m_s s^2 + c s + k)(m_u s^2 + (c + c_t) s + k + k_t) - (c s + k)^2. */
+static void quartic(double ms, double mu, double k, double c, double kt, double ct, double a[5])
+{
+    a[4] = ms * mu;
+    a[3] = ms * (c + ct) + mu * c;
+    a[2] = ms * (k + kt) + mu * k + c * ct;
+    a[1] = c * kt + k * ct;
+    a[0] = k * kt;
+}
+
+/* The body pole (the slow complex pair, im > 0) of a quarter2 car from its quartic. */
+static void body_pole_quartic(double ms, double mu, double k, double c, double kt, double ct, double *re,
+                              double *im)
+{
+    double a[5], z[8];
+    quartic(ms, mu, k, c, kt, ct, a);
+    gsl_poly_complex_workspace *w = gsl_poly_complex_workspace_alloc(5);
+    assert_non_null(w);
+    assert_int_equal(gsl_poly_complex_solve(a, 5, w, z), 0);
+    gsl_poly_complex_workspace_free(w);
+    double best = INFINITY;
+    for (size_t i = 0; i < 4; i++) {
+        double zr = z[2 * i], zi = z[2 * i + 1];
+        if (zi > 0.0 && hypot(zr, zi) < best) {
+            best = hypot(zr, zi);
+            *re = zr;
+            *im = zi;
+        }
+    }
+    assert_true(isfinite(best));
+}
+
+/* The pole condition solved for (k, c): with s the target pole, T = m_u s^2 + c_t s + k_t, the quartic
+ * vanishes iff P = c s + k = -m_s s^2 T / (m_s s^2 + T); P is linear in (k, c), so
+ * c = Im P / Im s, k = Re P - c Re s. An independent closed form the root finder never sees. */
+static void pole_placement(double ms, double mu, double kt, double ct, double sre, double sim, double *k,
+                           double *c)
+{
+    double s2r = sre * sre - sim * sim, s2i = 2.0 * sre * sim; /* s^2 */
+    double tr = mu * s2r + ct * sre + kt, ti = mu * s2i + ct * sim;
+    double nr = -ms * (s2r * tr - s2i * ti), ni = -ms * (s2r * ti + s2i * tr); /* -m_s s^2 T */
+    double dr = ms * s2r + tr, di = ms * s2i + ti;                            /* m_s s^2 + T */
+    double den = dr * dr + di * di;
+    double pr = (nr * dr + ni * di) / den, pim = (ni * dr - nr * di) / den;
+    *c = pim / sim;
+    *k = pr - *c * sre;
+}
+
+static void one_dof_rule_reproduces_closed_form_exactly(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_options opt;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER1);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    const double ratio = 1.3717;
+    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
+    ds_match_options_default(&opt);
+    opt.method = DS_MATCH_1DOF;
+    check_ok(ds_match_compute(&ref, &d, &target, &opt, &r, &err), &err);
+    ds_check_rel(r.vehicle.m_s, M_S * ratio, TOL_CLOSED_FORM, "new m_s");
+    ds_check_rel(r.k_new, K_S * ratio, TOL_CLOSED_FORM, "k' = k m'/m");
+    ds_check_rel(r.c_new, C_S * ratio, TOL_CLOSED_FORM, "c' = c m'/m (eq. 4.1)");
+    ds_check_rel(r.damper.slope[0], C_S * ratio, TOL_CLOSED_FORM, "damper slope");
+    /* Poles of m s^2 + c s + k: -c/2m +- i sqrt(k/m - (c/2m)^2); the ratio cancels. */
+    double sigma = C_S / (2.0 * M_S), wd = sqrt(K_S / M_S - sigma * sigma);
+    ds_check_rel(r.target_re, -sigma, TOL_EIGEN, "reference body pole re");
+    ds_check_rel(r.target_im, wd, TOL_EIGEN, "reference body pole im");
+    ds_check_rel(r.pole_re, -sigma, TOL_EIGEN, "new body pole re");
+    ds_check_rel(r.pole_im, wd, TOL_EIGEN, "new body pole im");
+    assert_true(r.residual <= TOL_EIGEN);
+    assert_int_equal(r.iterations, 0);
+}
+
+static void one_dof_step_response_of_new_car_equals_reference(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_options opt;
+    ds_match_result r;
+    ds_match_verification v;
+    ds_road road;
+    ds_sim_options so;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER1);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 0.6183, &target, &err), &err);
+    ds_match_options_default(&opt);
+    opt.method = DS_MATCH_1DOF;
+    check_ok(ds_match_compute(&ref, &d, &target, &opt, &r, &err), &err);
+    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
+    ds_sim_options_default(&so);
+    so.duration = 4.0;
+    check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
+    assert_int_equal(v.has_wheel, 0);
+    assert_true(v.body.peak_ref > 0.05);
+    ds_check_abs(v.body.peak_diff / v.body.peak_ref, 0.0, TOL_STEP_1DOF, "1dof step: max |x' - x| / max |x|");
+    ds_check_abs(v.body.rms_rel, 0.0, TOL_STEP_1DOF, "1dof step: RMS relative difference");
+}
+
+static void two_dof_body_pole_matches_target_to_1e10(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    const double ratio = 1.2;
+    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    assert_int_equal(r.method, DS_MATCH_2DOF);
+    assert_string_equal(r.body_label, "body");
+
+    /* Target from the quartic, independently of the eigen-solver. */
+    double tre = 0.0, tim = 0.0;
+    body_pole_quartic(M_S, M_U, K_S, C_S, K_T, C_T, &tre, &tim);
+    ds_check_rel(r.target_re, tre, TOL_EIGEN, "target re vs quartic");
+    ds_check_rel(r.target_im, tim, TOL_EIGEN, "target im vs quartic");
+
+    /* The new car's body pole, again from its quartic. */
+    double nre = 0.0, nim = 0.0;
+    body_pole_quartic(M_S * ratio, M_U, r.k_new, r.c_new, K_T, C_T, &nre, &nim);
+    double rel = hypot(nre - tre, nim - tim) / hypot(tre, tim);
+    printf("    2dof ratio 1.2: k' = %.10g N/m, c' = %.10g N s/m, %zu iterations, residual %.3g, quartic %.3g\n",
+           r.k_new, r.c_new, r.iterations, r.residual, rel);
+    ds_check_abs(rel, 0.0, TOL_MATCH, "new body pole from the quartic vs target (relative)");
+    ds_check_abs(r.residual, 0.0, TOL_MATCH, "reported residual");
+    assert_true(r.iterations >= 1 && r.iterations <= 50);
+
+    /* And (k', c') themselves from the closed-form pole placement. */
+    double k = 0.0, c = 0.0;
+    pole_placement(M_S * ratio, M_U, K_T, C_T, tre, tim, &k, &c);
+    ds_check_rel(r.k_new, k, TOL_KC, "k' vs closed-form pole placement");
+    ds_check_rel(r.c_new, c, TOL_KC, "c' vs closed-form pole placement");
+    /* The 2dof answer differs from the 1dof rule: the wheel carries part of the spring. */
+    assert_true(fabs(r.k_new / (K_S * ratio) - 1.0) > 1e-4);
+}
+
+static void two_dof_matching_moves_the_wheel_hop_mode(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 1.5, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    assert_string_equal(r.wheel_label, "wheel_hop");
+    const ds_mode *w0 = ds_modes_find(&r.reference_modes, "wheel_hop");
+    const ds_mode *w1 = ds_modes_find(&r.new_modes, "wheel_hop");
+    assert_non_null(w0);
+    assert_non_null(w1);
+    ds_check_rel(r.wheel_domega_n, w1->omega_n - w0->omega_n, TOL_CLOSED_FORM, "reported wheel shift");
+    /* Thesis Fig. 4.4: heavier car, body matched: wheel hop faster and more damped. */
+    assert_true(r.wheel_domega_n > 0.0);
+    assert_true(r.wheel_dzeta > 0.0);
+}
+
+static void one_dof_rule_on_a_two_dof_car_misses_the_pole(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_options opt;
+    ds_match_result r1, r2;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
+    ds_match_options_default(&opt);
+    opt.method = DS_MATCH_1DOF;
+    check_ok(ds_match_compute(&ref, &d, &target, &opt, &r1, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r2, &err), &err);
+    printf("    quarter2 ratio 1.2: 1dof residual %.3g, 2dof residual %.3g\n", r1.residual, r2.residual);
+    /* The 1dof rule is a close first guess on the 2-DoF car (thesis 4.1.2: dominant poles lie near the
+     * 1-DoF poles), not an exact match. */
+    assert_true(r1.residual > 1e-4 && r1.residual < 0.1);
+    assert_true(r2.residual < TOL_MATCH);
+}
+
+static void unreachable_target_names_the_closest_pair(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    /* A car ten times heavier cannot bounce at 1.14 Hz on a 200 kN/m tyre: even a rigid suspension gives
+     * sqrt(k_t / m_s') = 2.1 rad/s. The closed form confirms no positive (k, c) exists. */
+    const double ratio = 10.0;
+    double tre = 0.0, tim = 0.0, k = 0.0, c = 0.0;
+    body_pole_quartic(M_S, M_U, K_S, C_S, K_T, C_T, &tre, &tim);
+    pole_placement(M_S * ratio, M_U, K_T, C_T, tre, tim, &k, &c);
+    assert_true(k <= 0.0 || c < 0.0);
+    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
+    ds_error_clear(&err);
+    ds_status st = ds_match_compute(&ref, &d, &target, NULL, &r, &err);
+    printf("    %s\n", err.msg);
+    assert_int_equal(st, DS_EUNREACHABLE);
+    assert_string_equal(err.param, "ms");
+    assert_non_null(strstr(err.msg, "closest"));
+    assert_non_null(strstr(err.msg, "4393.8"));
+    /* The closest car is filled in, and it is not the target. */
+    assert_true(r.residual > 1e-3);
+    assert_true(r.k_new > 0.0 && r.c_new >= 0.0);
+}
+
+static void mass_ratio_must_be_positive(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    target = ref;
+    target.m_s = 123.0;
+    const double bad[] = {0.0, -0.5, NAN, INFINITY};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        ds_error_clear(&err);
+        assert_int_equal(ds_match_scale_mass(&ref, bad[i], &target, &err), DS_EINVAL);
+        assert_string_equal(err.param, "mass_ratio");
+        assert_non_null(strstr(err.msg, "> 0"));
+        ds_check_rel(target.m_s, 123.0, 0.0, "target untouched on failure");
+    }
+}
+
+static void bad_options_and_mismatched_cars_are_refused(void **state)
+{
+    (void)state;
+    ds_vehicle ref, other;
+    ds_damper d, zero;
+    ds_match_options opt;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    quarter(&other, DS_MODEL_QUARTER1);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_damper_linear(&zero, 0.0, &err), &err);
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&ref, &d, &other, NULL, &r, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&ref, &zero, &ref, NULL, &r, &err), DS_EINVAL);
+    assert_string_equal(err.param, "c_s");
+    ds_match_options_default(&opt);
+    opt.epsrel = 0.0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&ref, &d, &ref, &opt, &r, &err), DS_EINVAL);
+    assert_string_equal(err.param, "epsrel");
+    ds_match_method m = DS_MATCH_2DOF;
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_method_parse("3dof", &m, &err), DS_EINVAL);
+    assert_string_equal(err.param, "method");
+    assert_non_null(strstr(err.msg, "3dof"));
+    assert_int_equal(ds_match_method_parse("1dof", &m, &err), DS_OK);
+    assert_int_equal(m, DS_MATCH_1DOF);
+}
+
+static void knee_curve_is_scaled_by_the_low_speed_gain_with_knees_kept(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    const ds_damper_side reb = {C_S, 0.37 * C_S, 0.13}, comp = {C_S, 0.41 * C_S, 0.11};
+    check_ok(ds_damper_knee(&d, &reb, &comp, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    /* The low-speed slope plays the linear car's c (thesis 3.3.1): gain = c_LS'/c_LS (eq. 3.9). */
+    ds_check_rel(r.gain, r.c_new / C_S, TOL_CLOSED_FORM, "gain = c_LS'/c_LS");
+    assert_int_equal(r.damper.n_bp, d.n_bp);
+    for (size_t i = 0; i < d.n_bp; i++) {
+        ds_check_rel(r.damper.bp[i], d.bp[i], 0.0, "knee %zu kept", i);
+    }
+    for (size_t i = 0; i <= d.n_bp; i++) {
+        ds_check_rel(r.damper.slope[i], r.gain * d.slope[i], TOL_CLOSED_FORM, "slope %zu scaled", i);
+    }
+    ds_check_rel(r.damper.rebound.hs, r.gain * 0.37 * C_S, TOL_CLOSED_FORM, "rebound HS scaled");
+    ds_check_abs(r.residual, 0.0, TOL_MATCH, "linearised body pole matched");
+}
+
+/* Bound on the body-step difference of the scaled knee curve: measured 3.2e-3 relative RMS and 7.0e-3
+ * relative peak at ratio 1.2 (the linearised poles match; the cars cross the knee at different instants,
+ * so the match is close, not exact). About 3x margin. */
+#define KNEE_BODY_RMS_BOUND 0.01
+
+static void knee_curve_match_keeps_the_body_step_close(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_match_verification v;
+    ds_road road;
+    ds_sim_options so;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    const ds_damper_side side = {C_S, 0.35 * C_S, 0.1};
+    check_ok(ds_damper_knee(&d, &side, &side, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
+    ds_sim_options_default(&so);
+    check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
+    printf("    knee curve ratio 1.2 step: body RMS diff %.3g (rel %.3g), peak diff %.3g (rel %.3g); wheel RMS rel "
+           "%.3g, peak rel %.3g\n",
+           v.body.rms_diff, v.body.rms_rel, v.body.peak_diff, v.body.peak_rel, v.wheel.rms_rel, v.wheel.peak_rel);
+    assert_true(v.body.rms_rel < KNEE_BODY_RMS_BOUND);
+    assert_true(v.body.peak_rel < 2.0 * KNEE_BODY_RMS_BOUND);
+}
+
+/* Linear quarter2, ratio 1.2, 0.05 m step: the matched body pole pair leaves only the (small, fast)
+ * wheel-mode residue and the moved zero in the body response; measured body RMS rel 1.4e-3, the wheel's
+ * 7.7e-3. About 3x margin. */
+#define LINEAR_BODY_RMS_BOUND 0.005
+
+static void two_dof_match_keeps_the_body_step_and_moves_the_wheel(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_match_verification v, vs;
+    ds_road road, sweep;
+    ds_sim_options so;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
+    ds_sim_options_default(&so);
+    check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
+    assert_string_equal(v.body.channel, "body_displacement");
+    assert_string_equal(v.wheel.channel, "wheel_displacement");
+    check_ok(ds_road_sweep(&sweep, 0.5, 15.0, 30.0, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, &err), &err);
+    so.duration = 32.0;
+    check_ok(ds_match_verify(&r, &sweep, &so, &vs, &err), &err);
+    printf("    quarter2 ratio 1.2 step: body RMS rel %.3g peak rel %.3g; wheel RMS rel %.3g peak rel %.3g\n",
+           v.body.rms_rel, v.body.peak_rel, v.wheel.rms_rel, v.wheel.peak_rel);
+    printf("    quarter2 ratio 1.2 sweep: body RMS rel %.3g peak rel %.3g; wheel RMS rel %.3g peak rel %.3g\n",
+           vs.body.rms_rel, vs.body.peak_rel, vs.wheel.rms_rel, vs.wheel.peak_rel);
+    assert_true(v.body.rms_rel < LINEAR_BODY_RMS_BOUND);
+    assert_true(v.wheel.rms_rel > v.body.rms_rel);
+    assert_true(vs.wheel.rms_rel > vs.body.rms_rel);
+}
+
+static void half_roll_matches_the_bounce_pole_like_a_quarter_car(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    ds_vehicle_default(&ref, DS_MODEL_HALF_ROLL);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    const double ratio = 1.25;
+    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
+    ds_check_rel(target.i_x, ref.i_x * ratio, TOL_CLOSED_FORM, "inertia scaled with the mass");
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    assert_string_equal(r.body_label, "bounce");
+    ds_check_abs(r.residual, 0.0, TOL_MATCH, "bounce pole matched");
+    /* A symmetric half car's bounce is a quarter car of half the body on one side: the closed-form pole
+     * placement of that quarter car gives the same k per side and c per mount. */
+    assert_true(ref.b_1 == ref.b_2 && ref.m_1 == ref.m_2);
+    double tre = 0.0, tim = 0.0, k = 0.0, c = 0.0;
+    body_pole_quartic(ref.m / 2.0, ref.m_1, ref.k, C_S, ref.k_t, ref.c_t, &tre, &tim);
+    ds_check_rel(r.target_re, tre, TOL_EIGEN, "bounce pole = quarter-car body pole (re)");
+    pole_placement(target.m / 2.0, ref.m_1, ref.k_t, ref.c_t, tre, tim, &k, &c);
+    ds_check_rel(r.k_new, k, TOL_KC, "k per side vs quarter-car pole placement");
+    ds_check_rel(r.c_new, c, TOL_KC, "c per mount vs quarter-car pole placement");
+}
+
+static void half_pitch_matches_its_bounce_pole(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    ds_vehicle_default(&ref, DS_MODEL_HALF_PITCH);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 0.85, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    assert_string_equal(r.body_label, "bounce");
+    ds_check_abs(r.residual, 0.0, TOL_MATCH, "bounce pole matched");
+    ds_check_rel(r.vehicle.k_2 / r.vehicle.k_1, ref.k_2 / ref.k_1, TOL_CLOSED_FORM, "front/rear split kept");
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(one_dof_rule_reproduces_closed_form_exactly),
+        cmocka_unit_test(one_dof_step_response_of_new_car_equals_reference),
+        cmocka_unit_test(two_dof_body_pole_matches_target_to_1e10),
+        cmocka_unit_test(two_dof_matching_moves_the_wheel_hop_mode),
+        cmocka_unit_test(one_dof_rule_on_a_two_dof_car_misses_the_pole),
+        cmocka_unit_test(unreachable_target_names_the_closest_pair),
+        cmocka_unit_test(mass_ratio_must_be_positive),
+        cmocka_unit_test(bad_options_and_mismatched_cars_are_refused),
+        cmocka_unit_test(knee_curve_is_scaled_by_the_low_speed_gain_with_knees_kept),
+        cmocka_unit_test(knee_curve_match_keeps_the_body_step_close),
+        cmocka_unit_test(two_dof_match_keeps_the_body_step_and_moves_the_wheel),
+        cmocka_unit_test(half_roll_matches_the_bounce_pole_like_a_quarter_car),
+        cmocka_unit_test(half_pitch_matches_its_bounce_pole),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

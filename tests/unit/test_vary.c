@@ -1,0 +1,413 @@
+/* test_vary.c: parameter studies (vary.h): range parsing and spacing, the thesis trends of Figs. 4.4 and
+ * 4.5, the over-damping point against the sign change of the characteristic quartic's discriminant
+ * (found independently with a GSL bracketing solver), and the tyre-mode limit sqrt(k_t/(m_s+m_u)).
+ * SPDX-License-Identifier: MIT */
+#include "ds_check.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include <dampspec/dampspec.h>
+#include <dampspec/match.h>
+#include <dampspec/vary.h>
+
+/* Range arithmetic is one multiply-add (or pow) per point: a few ulps. */
+#define TOL_SPACING (8.0 * DBL_EPSILON)
+/* The 2dof match at each point (match.h): what the issue asks. */
+#define TOL_MATCH 1e-10
+/* Bisection stops at 1e-13 relative, but near a coalescence the eigenvalues' imaginary part is
+ * sqrt-sensitive to rounding; 1e-9 relative is a comfortable ceiling on both. */
+#define TOL_CROSSING 1e-9
+/* Brent on the discriminant: converged far beyond the tolerance above. */
+#define BRENT_EPSREL 1e-14
+/* A symmetric half car's bounce does not see the anti-roll bar: equal up to eigen-solver rounding. */
+#define TOL_DECOUPLED 1e-12
+
+static const double M_S = 439.38, M_U = 42.27, K_S = 22589.2, K_T = 200000.0, C_T = 352.27, C_S = 2113.62;
+
+static void check_ok(ds_status st, const ds_error *err)
+{
+    if (st != DS_OK) {
+        fprintf(stderr, "unexpected failure: %s (%s)\n", err->msg, ds_status_str(st));
+    }
+    assert_int_equal(st, DS_OK);
+}
+
+static const ds_mode *find_osc(const ds_modes *m, const char *label)
+{
+    const ds_mode *x = ds_modes_find(m, label);
+    return (x != NULL && x->oscillatory) ? x : NULL;
+}
+
+static void range_text_is_parsed_with_default_points(void **state)
+{
+    (void)state;
+    ds_vary_spec s;
+    ds_error err;
+    memset(&s, 0, sizeof s);
+    s.spacing = DS_VARY_LOG;
+    s.keep_body = 1;
+    check_ok(ds_vary_parse("cs=512.5:8000:41", &s, &err), &err);
+    assert_string_equal(s.param, "cs");
+    ds_check_rel(s.from, 512.5, 0.0, "from");
+    ds_check_rel(s.to, 8000.0, 0.0, "to");
+    assert_int_equal(s.points, 41);
+    assert_int_equal(s.spacing, DS_VARY_LOG); /* left as it was */
+    assert_int_equal(s.keep_body, 1);
+    check_ok(ds_vary_parse("ms=300:900", &s, &err), &err);
+    assert_string_equal(s.param, "ms");
+    assert_int_equal(s.points, DS_VARY_DEFAULT_POINTS);
+}
+
+static void bad_ranges_name_the_problem(void **state)
+{
+    (void)state;
+    ds_vary_spec s;
+    ds_error err;
+    memset(&s, 0, sizeof s);
+    s.points = 7;
+    static const struct {
+        const char *text;
+        ds_status code;
+        const char *needle;
+    } cases[] = {
+        {"cs=8000:500", DS_EINVAL, "FROM must be < TO"},
+        {"cs=500:500:3", DS_EINVAL, "FROM must be < TO"},
+        {"cs=500:8000:1", DS_EINVAL, "POINTS = 1"},
+        {"cs=500:8000:2.5", DS_EINVAL, "whole number"},
+        {"cs", DS_EPARSE, "NAME=FROM:TO"},
+        {"=1:2", DS_EPARSE, "NAME=FROM:TO"},
+        {"cs=a:2", DS_EPARSE, "FROM"},
+        {"cs=1:b", DS_EPARSE, "TO"},
+        {"cs=1:2:x", DS_EPARSE, "POINTS"},
+        {"averyveryverylongname=1:2", DS_EINVAL, "too long"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ds_error_clear(&err);
+        ds_status st = ds_vary_parse(cases[i].text, &s, &err);
+        if (st != cases[i].code || strstr(err.msg, cases[i].needle) == NULL) {
+            fprintf(stderr, "'%s': status %d, message '%s'\n", cases[i].text, (int)st, err.msg);
+        }
+        assert_int_equal(st, cases[i].code);
+        assert_non_null(strstr(err.msg, cases[i].needle));
+        assert_int_equal(s.points, 7); /* untouched */
+    }
+}
+
+static void linear_and_log_spacing_hit_both_ends(void **state)
+{
+    (void)state;
+    ds_vary_spec s;
+    memset(&s, 0, sizeof s);
+    s.from = 317.3;
+    s.to = 4519.9;
+    s.points = 9;
+    s.spacing = DS_VARY_LINEAR;
+    ds_check_rel(ds_vary_value(&s, 0), 317.3, 0.0, "first point");
+    ds_check_rel(ds_vary_value(&s, 8), 4519.9, 0.0, "last point");
+    ds_check_rel(ds_vary_value(&s, 3), 317.3 + 3.0 * (4519.9 - 317.3) / 8.0, TOL_SPACING, "linear step");
+    s.spacing = DS_VARY_LOG;
+    ds_check_rel(ds_vary_value(&s, 8), 4519.9, 0.0, "last point (log)");
+    double q = pow(4519.9 / 317.3, 1.0 / 8.0);
+    for (size_t i = 1; i < 9; i++) {
+        ds_check_rel(ds_vary_value(&s, i) / ds_vary_value(&s, i - 1), q, TOL_SPACING, "constant ratio %zu", i);
+    }
+}
+
+static void unknown_parameter_and_bad_combinations_are_refused(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_point pts[3];
+    ds_vary_result res;
+    ds_error err;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "ix"); /* a half-car parameter: quarter2 does not read it */
+    s.from = 1.0;
+    s.to = 2.0;
+    s.points = 3;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "'ix'"));
+    assert_non_null(strstr(err.msg, "cs, ms, mu"));
+    strcpy(s.param, "cs");
+    s.keep_body = 1;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
+    assert_string_equal(err.param, "keep_body");
+    s.keep_body = 0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 2, &res, &err), DS_EBADLEN);
+    strcpy(s.param, "mu");
+    s.from = -5.0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "-5"));
+}
+
+/* Thesis Fig. 4.4: sprung mass 0.6..2.5 times the reference with the body pole re-matched at every point:
+ * the wheel-hop mode gets faster and more damped, monotonically. */
+static void heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_result res;
+    ds_error err;
+    enum { N = 12 };
+    ds_vary_point pts[N];
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "ms");
+    s.from = 0.6 * M_S;
+    s.to = 2.5 * M_S;
+    s.points = N;
+    s.keep_body = 1;
+    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    const ds_mode *b0 = find_osc(&pts[0].modes, "body");
+    assert_non_null(b0);
+    double prev_w = 0.0, prev_z = 0.0;
+    for (size_t i = 0; i < N; i++) {
+        const ds_mode *b = find_osc(&pts[i].modes, "body");
+        const ds_mode *w = find_osc(&pts[i].modes, "wheel_hop");
+        assert_non_null(b);
+        ds_check_abs(pts[i].residual, 0.0, TOL_MATCH, "body matched at point %zu", i);
+        ds_check_rel(b->omega_n, b0->omega_n, TOL_MATCH, "body omega_n constant at point %zu", i);
+        if (w == NULL) {
+            break; /* a very heavy car may over-damp its wheel (thesis 5: "numerically larger") */
+        }
+        if (i > 0) {
+            assert_true(w->omega_n > prev_w);
+            assert_true(w->zeta > prev_z);
+        }
+        prev_w = w->omega_n;
+        prev_z = w->zeta;
+    }
+    printf("    ms %.4g -> %.4g kg: wheel hop %.4g Hz -> %.4g Hz, zeta %.4g -> %.4g\n", s.from, s.to,
+           find_osc(&pts[0].modes, "wheel_hop")->f_n, prev_w / (2.0 * 3.141592653589793),
+           find_osc(&pts[0].modes, "wheel_hop")->zeta, prev_z);
+}
+
+/* Coefficients (ascending) of det(M s^2 + C s + K) of the 2-DoF quarter car, by hand, with s = w0 z
+ * and divided by m_s m_u w0^4 so all are O(1): sign and zeros of the discriminant are unchanged. */
+static void scaled_quartic(double c, double a[5])
+{
+    const double w0 = sqrt(K_T / M_U);
+    double r[5];
+    r[4] = M_S * M_U;
+    r[3] = M_S * (c + C_T) + M_U * c;
+    r[2] = M_S * (K_S + K_T) + M_U * K_S + c * C_T;
+    r[1] = c * K_T + K_S * C_T;
+    r[0] = K_S * K_T;
+    double p = 1.0;
+    for (size_t i = 0; i < 5; i++) {
+        a[i] = r[i] * p / (M_S * M_U * pow(w0, 4));
+        p *= w0;
+    }
+}
+
+/* Discriminant of a4 x^4 + a3 x^3 + a2 x^2 + a1 x + a0: > 0 for two complex pairs (or four real roots),
+ * < 0 for one complex pair and two real roots. */
+static double discriminant(double c, void *params)
+{
+    (void)params;
+    double q[5];
+    scaled_quartic(c, q);
+    const double a = q[4], b = q[3], cc = q[2], d = q[1], e = q[0];
+    return 256 * a * a * a * e * e * e - 192 * a * a * b * d * e * e - 128 * a * a * cc * cc * e * e +
+           144 * a * a * cc * d * d * e - 27 * a * a * d * d * d * d + 144 * a * b * b * cc * e * e -
+           6 * a * b * b * d * d * e - 80 * a * b * cc * cc * d * e + 18 * a * b * cc * d * d * d +
+           16 * a * cc * cc * cc * cc * e - 4 * a * cc * cc * cc * d * d - 27 * b * b * b * b * e * e +
+           18 * b * b * b * cc * d * e - 4 * b * b * b * d * d * d - 4 * b * b * cc * cc * cc * e +
+           b * b * cc * cc * d * d;
+}
+
+static double discriminant_root(double lo, double hi)
+{
+    gsl_function fn = {discriminant, NULL};
+    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    assert_non_null(s);
+    assert_int_equal(gsl_root_fsolver_set(s, &fn, lo, hi), GSL_SUCCESS);
+    double root = NAN;
+    for (int it = 0; it < 200; it++) {
+        assert_int_equal(gsl_root_fsolver_iterate(s), GSL_SUCCESS);
+        root = gsl_root_fsolver_root(s);
+        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 0.0, BRENT_EPSREL) ==
+            GSL_SUCCESS) {
+            break;
+        }
+    }
+    gsl_root_fsolver_free(s);
+    return root;
+}
+
+/* Thesis Fig. 4.5 and section 5: raising c_s raises the body frequency, lowers the wheel-hop frequency
+ * and raises its damping until the wheel mode turns real; the point is where the discriminant of the
+ * characteristic quartic changes sign. */
+static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_result res;
+    ds_error err;
+    enum { N = 61 };
+    ds_vary_point pts[N];
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "cs");
+    s.from = 300.0;
+    s.to = 30000.0;
+    s.points = N;
+    s.spacing = DS_VARY_LOG;
+    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    assert_int_equal(res.n_crossings, 1);
+    const ds_vary_crossing *x = &res.crossing[0];
+    assert_string_equal(x->mode, "wheel_hop");
+    assert_int_equal(x->overdamped_above, 1);
+
+    /* Independent: bracket the sign change of the discriminant on the grid, then Brent. */
+    double lo = NAN, hi = NAN;
+    for (size_t i = 0; i + 1 < N; i++) {
+        if (discriminant(pts[i].value, NULL) > 0.0 && discriminant(pts[i + 1].value, NULL) < 0.0) {
+            lo = pts[i].value;
+            hi = pts[i + 1].value;
+            break;
+        }
+    }
+    assert_true(isfinite(lo));
+    double c_star = discriminant_root(lo, hi);
+    const ds_mode *body = find_osc(&x->modes, "body");
+    assert_non_null(body);
+    printf("    wheel hop over-damped at c_s = %.15g N s/m (discriminant: %.15g, rel diff %.2g), body zeta "
+           "there %.4f\n", x->at, c_star, fabs(x->at / c_star - 1.0), body->zeta);
+    ds_check_rel(x->at, c_star, TOL_CROSSING, "over-damping point vs discriminant root");
+
+    /* Trends on each side of it. */
+    double prev_b = 0.0, prev_w = INFINITY, prev_z = 0.0;
+    for (size_t i = 0; i < N && pts[i].value < x->at; i++) {
+        const ds_mode *b = find_osc(&pts[i].modes, "body");
+        const ds_mode *w = find_osc(&pts[i].modes, "wheel_hop");
+        assert_non_null(b);
+        assert_non_null(w);
+        assert_true(b->omega_n > prev_b);
+        assert_true(w->omega_n < prev_w);
+        assert_true(w->zeta > prev_z);
+        prev_b = b->omega_n;
+        prev_w = w->omega_n;
+        prev_z = w->zeta;
+    }
+    for (size_t i = 0; i < N; i++) {
+        if (pts[i].value > x->at) {
+            /* Past it, one oscillatory mode remains: the two masses moving together on the tyre. */
+            size_t n_osc = 0;
+            for (size_t k = 0; k < pts[i].modes.n; k++) {
+                n_osc += pts[i].modes.mode[k].oscillatory != 0;
+            }
+            assert_int_equal(n_osc, 1);
+            assert_null(find_osc(&pts[i].modes, "wheel_hop"));
+        }
+    }
+}
+
+/* As c_s -> infinity the damper locks the masses together: one mass m_s + m_u on the tyre, whose poles
+ * solve (m_s + m_u) s^2 + c_t s + k_t = 0, so omega_n -> sqrt(k_t / (m_s + m_u)); the gap shrinks ~1/c_s. */
+static void past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_result res;
+    ds_error err;
+    enum { N = 4 };
+    ds_vary_point pts[N];
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "cs");
+    s.from = 1e4;
+    s.to = 1e7;
+    s.points = N;
+    s.spacing = DS_VARY_LOG;
+    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    const double limit = sqrt(K_T / (M_S + M_U));
+    double prev_gap = INFINITY;
+    for (size_t i = 0; i < N; i++) {
+        const ds_mode *m = find_osc(&pts[i].modes, "body_and_wheel_on_tyre");
+        assert_non_null(m);
+        assert_null(find_osc(&pts[i].modes, "body"));
+        double gap = fabs(m->omega_n / limit - 1.0);
+        printf("    c_s = %.3g N s/m: tyre mode %.10g rad/s, limit %.10g, gap %.3g\n", pts[i].value, m->omega_n,
+               limit, gap);
+        if (i > 0) {
+            /* Tenfold c_s: the gap must shrink at least fivefold (it is O(1/c_s)). */
+            assert_true(gap < prev_gap / 5.0);
+        }
+        prev_gap = gap;
+    }
+    /* At c_s = 1e7 N s/m the gap is O(1e-4) or less. */
+    assert_true(prev_gap < 1e-3);
+}
+
+static void half_roll_tracks_all_four_modes(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_result res;
+    ds_error err;
+    enum { N = 5 };
+    ds_vary_point pts[N];
+    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
+    check_ok(ds_damper_linear(&d, 1500.0, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "kr");
+    s.from = 0.0;
+    s.to = 40000.0;
+    s.points = N;
+    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    static const char *const labels[] = {"bounce", "roll", "hop", "tramp"};
+    double prev_roll = 0.0, bounce0 = find_osc(&pts[0].modes, "bounce")->omega_n;
+    for (size_t i = 0; i < N; i++) {
+        for (size_t k = 0; k < 4; k++) {
+            assert_non_null(find_osc(&pts[i].modes, labels[k]));
+        }
+        /* An anti-roll bar stiffens roll only: roll gets faster, bounce is untouched (symmetric car). */
+        double roll = find_osc(&pts[i].modes, "roll")->omega_n;
+        assert_true(roll > prev_roll);
+        prev_roll = roll;
+        ds_check_rel(find_osc(&pts[i].modes, "bounce")->omega_n, bounce0, TOL_DECOUPLED, "bounce independent of k_r");
+    }
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(range_text_is_parsed_with_default_points),
+        cmocka_unit_test(bad_ranges_name_the_problem),
+        cmocka_unit_test(linear_and_log_spacing_hit_both_ends),
+        cmocka_unit_test(unknown_parameter_and_bad_combinations_are_refused),
+        cmocka_unit_test(heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping),
+        cmocka_unit_test(raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign),
+        cmocka_unit_test(past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit),
+        cmocka_unit_test(half_roll_tracks_all_four_modes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
