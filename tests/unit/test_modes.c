@@ -1,0 +1,509 @@
+/* test_modes.c: poles of the linear models against independent closed forms: the roots of the
+ * thesis's characteristic polynomial (eq. 3.6) by gsl_poly_complex_solve, the 1-DoF formulas, and the
+ * bounce/roll decoupling of a symmetric half car; plus labels, energy shares and every error path.
+ * SPDX-License-Identifier: MIT */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include <gsl/gsl_poly.h>
+
+#include <dampspec/damper.h>
+#include <dampspec/modes.h>
+
+#include "ds_check.h"
+
+/* Eigenvalues of an 8 x 8 real matrix against companion-matrix polynomial roots: both backward
+ * stable, poles well separated here, so agreement to 1e-9 relative is the bar (DESIGN 6). */
+#define TOL_POLE 1e-9
+/* 1-DoF: the eigenvalues of a 2 x 2 matrix come from one quadratic; |p| and -re/|p| then take a
+ * few more roundings. */
+#define TOL_ULP (8 * DBL_EPSILON)
+/* Energy shares are normalised by their sum: they sum to 1 up to the rounding of 4 additions. */
+#define TOL_SHARE_SUM (8 * DBL_EPSILON)
+/* Decoupled coordinates of a symmetric half car hold no energy up to the eigenvector's rounding. */
+#define TOL_DECOUPLED 1e-20
+/* The locked pair approaches sqrt(k_t / (m_s + m_u)) like 1/c_s: at c_s = 1e6 N s/m the offset is
+ * 1.5e-4 relative for Table 3.2, so 2e-4 is a bound it must meet. */
+#define TOL_LOCKED_1E6 2e-4
+/* The first-order perturbation of that pole leaves an O(1/c_s^2) remainder, 9.7e-6 relative at
+ * c_s = 1e6 (it is 1e-3 at 1e5): 2e-5 bounds it without hiding a first-order error (1.5e-4). */
+#define TOL_LOCKED_FIRST_ORDER 2e-5
+
+typedef struct poly4 {
+    double a[5]; /* a[0] + a[1] s + ... + a[4] s^4 */
+} poly4;
+
+/* Product of two quadratics p0 + p1 s + p2 s^2 and q0 + q1 s + q2 s^2. */
+static poly4 quad_product(double p0, double p1, double p2, double q0, double q1, double q2)
+{
+    poly4 r = {{p0 * q0, p0 * q1 + p1 * q0, p0 * q2 + p1 * q1 + p2 * q0, p1 * q2 + p2 * q1, p2 * q2}};
+    return r;
+}
+
+/* The four roots of a quartic (gsl_poly_complex_solve: eigenvalues of the companion matrix). */
+static void quartic_roots(const poly4 *p, double complex z[4])
+{
+    double packed[8];
+    gsl_poly_complex_workspace *w = gsl_poly_complex_workspace_alloc(5);
+    assert_non_null(w);
+    assert_int_equal(gsl_poly_complex_solve(p->a, 5, w, packed), 0);
+    gsl_poly_complex_workspace_free(w);
+    for (size_t i = 0; i < 4; i++) {
+        z[i] = packed[2 * i] + I * packed[2 * i + 1];
+    }
+}
+
+/* Every mode's pole must be one of the roots (im >= 0 half), and the modes must use them all. */
+static void check_modes_are_roots(const ds_modes *ms, const double complex roots[], size_t n_roots, double tol,
+                                  const char *what)
+{
+    size_t used = 0;
+    for (size_t i = 0; i < ms->n; i++) {
+        double complex p = ms->mode[i].re + I * ms->mode[i].im;
+        size_t best = 0;
+        for (size_t r = 1; r < n_roots; r++) {
+            if (cabs(roots[r] - p) < cabs(roots[best] - p)) {
+                best = r;
+            }
+        }
+        ds_check_abs(cabs(roots[best] - p) / cabs(roots[best]), 0.0, tol, "%s: mode %zu (%s) pole vs root", what, i,
+                     ms->mode[i].label);
+        used += ms->mode[i].oscillatory ? 2 : 1;
+    }
+    assert_int_equal(used, n_roots);
+}
+
+static ds_model quarter2_model(double c_t)
+{
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    v.c_t = c_t;
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    return md;
+}
+
+static void quarter2_poles_are_roots_of_eq_3_6(void **state)
+{
+    (void)state;
+    const double c_s_list[] = {317.3, 2113.62, 4123.9, 5290.0, 7311.4, 25000.0};
+    const double c_t_list[] = {0.0, 352.27};
+    for (size_t t = 0; t < 2; t++) {
+        ds_model md = quarter2_model(c_t_list[t]);
+        const double ms = md.vehicle.m_s, mu = md.vehicle.m_u, ks = md.vehicle.k_s, kt = md.vehicle.k_t;
+        const double ct = c_t_list[t];
+        for (size_t k = 0; k < sizeof c_s_list / sizeof c_s_list[0]; k++) {
+            const double cs = c_s_list[k];
+            /* Eq. 3.6, coefficients from s^0 up. */
+            poly4 p = {{ks * kt, cs * kt + ct * ks, (ms + mu) * ks + ms * kt + cs * ct, (ms + mu) * cs + ms * ct,
+                        ms * mu}};
+            double complex roots[4];
+            quartic_roots(&p, roots);
+            ds_modes res;
+            assert_int_equal(ds_modes_compute_linear(&md, &cs, &res, NULL), DS_OK);
+            check_modes_are_roots(&res, roots, 4, TOL_POLE, "quarter2");
+        }
+    }
+}
+
+static void quarter1_matches_the_closed_form(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER1);
+    v.m_s = 437.91;
+    v.k_s = 23117.3;
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const double c_list[] = {0.0, 411.7, 2113.62, 5871.3};
+    for (size_t k = 0; k < 4; k++) {
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, &c_list[k], &res, NULL), DS_OK);
+        assert_int_equal(res.n, 1);
+        const ds_mode *m = &res.mode[0];
+        assert_string_equal(m->label, "body");
+        assert_int_equal(m->oscillatory, 1);
+        ds_check_rel(m->omega_n, sqrt(v.k_s / v.m_s), TOL_ULP, "omega_n = sqrt(k/m), c = %g", c_list[k]);
+        ds_check_rel(m->f_n, sqrt(v.k_s / v.m_s) / (2.0 * 3.14159265358979323846), TOL_ULP, "f_n");
+        double zeta = c_list[k] / (2.0 * sqrt(v.k_s * v.m_s));
+        ds_check_weighted(m->zeta, zeta, TOL_ULP, TOL_ULP, "zeta = c / (2 sqrt(k m)), c = %g", c_list[k]);
+        ds_check_rel(m->energy[0], 1.0, TOL_SHARE_SUM, "all energy in the body");
+    }
+}
+
+static void quarter1_overdamped_gives_two_real_poles_obeying_vieta(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER1);
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const double c = 3.7 * sqrt(v.k_s * v.m_s); /* zeta = 1.85 */
+    ds_modes res;
+    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, NULL), DS_OK);
+    assert_int_equal(res.n, 2);
+    for (size_t i = 0; i < 2; i++) {
+        assert_int_equal(res.mode[i].oscillatory, 0);
+        assert_string_equal(res.mode[i].label, "body_real");
+        ds_check_rel(res.mode[i].zeta, 1.0, 0.0, "real pole zeta");
+        ds_check_rel(res.mode[i].im, 0.0, 0.0, "real pole im");
+    }
+    /* m s^2 + c s + k: product of roots k/m, sum -c/m. */
+    ds_check_rel(res.mode[0].re * res.mode[1].re, v.k_s / v.m_s, TOL_ULP * 4, "product of poles");
+    ds_check_rel(res.mode[0].re + res.mode[1].re, -c / v.m_s, TOL_ULP * 4, "sum of poles");
+    assert_true(res.mode[0].omega_n <= res.mode[1].omega_n);
+}
+
+static ds_model symmetric_roll_model(void)
+{
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
+    v.m = 903.17;
+    v.i_x = 811.3;
+    v.m_1 = v.m_2 = 43.9;
+    v.k = 23117.5;
+    v.k_t = 187345.0;
+    v.c_t = 213.4;
+    v.b_1 = v.b_2 = 0.731;
+    v.k_r = 5231.7;
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    return md;
+}
+
+/* A symmetric half car splits into a bounce-hop pair (x, x_1 = x_2 = w, phi = 0) and a roll-tramp
+ * pair (phi, x_1 = -x_2 = u, x = 0). From eqs. 2.4-2.7 with tyre damping:
+ *   bounce: (m s^2 + 2cs + 2k)(m_1 s^2 + (c + c_t)s + k + k_t) - 2 (cs + k)^2 = 0,
+ *   roll:   (I_x s^2 + 2cb^2 s + 2kb^2 + k_R)(m_1 s^2 + (c + c_t)s + k + k_t) - 2b^2 (cs + k)^2 = 0. */
+static void symmetric_half_roll_decouples_into_bounce_and_roll(void **state)
+{
+    (void)state;
+    ds_model md = symmetric_roll_model();
+    const ds_vehicle *v = &md.vehicle;
+    const double c = 1873.4, b = v->b_1, m1 = v->m_1, k = v->k, kt = v->k_t, ct = v->c_t;
+    const double c_mount[2] = {c, c};
+    ds_modes res;
+    assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+    assert_int_equal(res.n, 4);
+
+    poly4 pb = quad_product(2 * k, 2 * c, v->m, k + kt, c + ct, m1);
+    poly4 pr = quad_product(2 * k * b * b + v->k_r, 2 * c * b * b, v->i_x, k + kt, c + ct, m1);
+    /* Subtract 2 (cs + k)^2 and 2 b^2 (cs + k)^2. */
+    const double sq[3] = {k * k, 2 * c * k, c * c};
+    for (size_t i = 0; i < 3; i++) {
+        pb.a[i] -= 2.0 * sq[i];
+        pr.a[i] -= 2.0 * b * b * sq[i];
+    }
+    double complex rb[4], rr[4];
+    quartic_roots(&pb, rb);
+    quartic_roots(&pr, rr);
+    const char *bounce_side[] = {"bounce", "hop"}, *roll_side[] = {"roll", "tramp"};
+    for (size_t s = 0; s < 2; s++) {
+        for (size_t side = 0; side < 2; side++) {
+            const ds_mode *m = ds_modes_find(&res, side == 0 ? bounce_side[s] : roll_side[s]);
+            assert_non_null(m);
+            const double complex *roots = side == 0 ? rb : rr;
+            double complex p = m->re + I * m->im;
+            double err = INFINITY;
+            for (size_t r = 0; r < 4; r++) {
+                err = fmin(err, cabs(roots[r] - p) / cabs(roots[r]));
+            }
+            ds_check_abs(err, 0.0, TOL_POLE, "%s pole vs its 2-DoF polynomial", m->label);
+            if (side == 0) {
+                ds_check_abs(m->energy[1], 0.0, TOL_DECOUPLED, "%s has no roll", m->label);
+                ds_check_rel(m->energy[2], m->energy[3], 1e-9, "%s wheels share equally", m->label);
+            } else {
+                ds_check_abs(m->energy[0], 0.0, TOL_DECOUPLED, "%s has no bounce", m->label);
+            }
+        }
+    }
+    /* The roll frequency sits well below the bounce frequency for this car (I_x < m b^2 (1 + ...)). */
+    assert_true(ds_modes_find(&res, "roll")->f_n < ds_modes_find(&res, "bounce")->f_n);
+}
+
+static void energy_shares_sum_to_one_for_every_model(void **state)
+{
+    (void)state;
+    const double c_list[] = {0.0, 1311.7, 2113.62, 6000.0, 1e5};
+    for (int kind = 0; kind < DS_MODEL_COUNT; kind++) {
+        ds_vehicle v;
+        ds_vehicle_default(&v, (ds_model_kind)kind);
+        if (kind == DS_MODEL_HALF_PITCH) {
+            v.m_1 = 37.3; /* break the front/rear symmetry too */
+            v.a_2 = 0.913;
+        }
+        ds_model md;
+        assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+        for (size_t k = 0; k < 5; k++) {
+            const double c_mount[2] = {c_list[k], 0.9 * c_list[k]};
+            ds_modes res;
+            assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+            size_t n_poles = 0;
+            for (size_t i = 0; i < res.n; i++) {
+                double sum = 0.0;
+                for (size_t d = 0; d < DS_MAX_DOF; d++) {
+                    assert_true(res.mode[i].energy[d] >= 0.0);
+                    sum += res.mode[i].energy[d];
+                }
+                ds_check_rel(sum, 1.0, TOL_SHARE_SUM, "%s c=%g mode %zu shares", ds_model_kind_name(md.kind),
+                             c_list[k], i);
+                if (i > 0) {
+                    assert_true(res.mode[i - 1].omega_n <= res.mode[i].omega_n);
+                }
+                assert_non_null(res.mode[i].label);
+                n_poles += res.mode[i].oscillatory ? 2 : 1;
+            }
+            assert_int_equal(n_poles, 2 * md.dof);
+        }
+    }
+}
+
+static void quarter2_reference_car_has_body_and_wheel_hop(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    const double c_s = 2113.62;
+    ds_modes res;
+    assert_int_equal(ds_modes_compute_linear(&md, &c_s, &res, NULL), DS_OK);
+    assert_int_equal(res.n, 2);
+    assert_string_equal(res.mode[0].label, "body");
+    assert_string_equal(res.mode[1].label, "wheel_hop");
+    /* Thesis Fig. 2.4: peaks near 1 Hz and 10 Hz. */
+    assert_true(res.mode[0].f_n > 0.9 && res.mode[0].f_n < 1.3);
+    assert_true(res.mode[1].f_n > 9.0 && res.mode[1].f_n < 13.0);
+    assert_true(res.mode[0].energy[0] > 0.99);
+    assert_true(res.mode[1].energy[1] > 0.9);
+    assert_null(ds_modes_find(&res, "body_and_wheel_on_tyre"));
+    ds_check_rel(res.c_mount[0], c_s, 0.0, "c_mount recorded");
+    assert_int_equal(res.linearised, 0);
+}
+
+static void very_stiff_damper_locks_body_and_wheel_on_the_tyre(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    const ds_vehicle *v = &md.vehicle;
+    const double omega_lock = sqrt(v->k_t / (v->m_s + v->m_u));
+    const double c_list[] = {1e5, 1e6, 1e7};
+    double rel_err[3], remainder[3];
+    for (size_t k = 0; k < 3; k++) {
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, &c_list[k], &res, NULL), DS_OK);
+        size_t n_osc = 0;
+        for (size_t i = 0; i < res.n; i++) {
+            n_osc += (size_t)res.mode[i].oscillatory;
+        }
+        assert_int_equal(n_osc, 1);
+        const ds_mode *m = ds_modes_find(&res, "body_and_wheel_on_tyre");
+        assert_non_null(m);
+        assert_null(ds_modes_find(&res, "body"));
+        assert_non_null(ds_modes_find(&res, "wheel_hop_real"));
+        rel_err[k] = fabs(m->omega_n - omega_lock) / omega_lock;
+
+        /* Eq. 3.6 is P0(s) + c_s P1(s) with P1 = s Q(s), Q = (m_s + m_u) s^2 + c_t s + k_t. Near the
+         * root s0 of Q the pole moves by ds = -P0(s0) / (c_s s0 Q'(s0)) to first order. */
+        const double ms = v->m_s, mu = v->m_u, ks = v->k_s, kt = v->k_t, ct = v->c_t;
+        double complex s0 = (-ct + I * sqrt(4.0 * (ms + mu) * kt - ct * ct)) / (2.0 * (ms + mu));
+        double complex p0 = ms * mu * cpow(s0, 4) + ms * ct * cpow(s0, 3) + ((ms + mu) * ks + ms * kt) * s0 * s0 +
+                            ct * ks * s0 + ks * kt;
+        double complex dq = 2.0 * (ms + mu) * s0 + ct;
+        double complex predicted = s0 - p0 / (c_list[k] * s0 * dq);
+        double complex p = m->re + I * m->im;
+        remainder[k] = cabs(p - predicted) / cabs(s0);
+    }
+    ds_check_abs(remainder[1], 0.0, TOL_LOCKED_FIRST_ORDER, "locked pole vs first-order perturbation at 1e6");
+    ds_check_abs(rel_err[1], 0.0, TOL_LOCKED_1E6, "locked frequency at c_s = 1e6");
+    /* O(1/c_s) approach: each decade of c_s cuts the offset by about 10. */
+    for (size_t k = 1; k < 3; k++) {
+        double ratio = rel_err[k - 1] / rel_err[k];
+        assert_true(ratio > 8.0 && ratio < 12.5);
+        /* ... and the first-order remainder by about 100. */
+        double ratio2 = remainder[k - 1] / remainder[k];
+        assert_true(ratio2 > 64.0 && ratio2 < 156.0);
+    }
+}
+
+static void half_cars_name_each_mode_once(void **state)
+{
+    (void)state;
+    const char *roll[] = {"bounce", "roll", "hop", "tramp"};
+    const char *pitch[] = {"bounce", "pitch", "front_hop", "rear_hop"};
+    for (int kind = DS_MODEL_HALF_ROLL; kind <= DS_MODEL_HALF_PITCH; kind++) {
+        ds_vehicle v;
+        ds_vehicle_default(&v, (ds_model_kind)kind);
+        ds_model md;
+        assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+        const double c_mount[2] = {2113.62, 2113.62};
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        assert_int_equal(res.n, 4);
+        const char **names = kind == DS_MODEL_HALF_ROLL ? roll : pitch;
+        for (size_t l = 0; l < 4; l++) {
+            size_t count = 0;
+            for (size_t i = 0; i < 4; i++) {
+                count += strcmp(res.mode[i].label, names[l]) == 0;
+            }
+            assert_int_equal(count, 1);
+        }
+    }
+}
+
+static void half_pitch_wheel_modes_are_named_by_their_axle(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
+    v.m_1 = 36.2;  /* light front wheel: higher front hop frequency */
+    v.m_2 = 51.7;
+    v.a_1 = 1.17;
+    v.a_2 = 1.43;
+    v.i_y = 1315.0;
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const double c_mount[2] = {1900.0, 2300.0};
+    ds_modes res;
+    assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+    const ds_mode *f = ds_modes_find(&res, "front_hop"), *r = ds_modes_find(&res, "rear_hop");
+    assert_non_null(f);
+    assert_non_null(r);
+    assert_true(f->energy[2] > 0.8);
+    assert_true(r->energy[3] > 0.8);
+    assert_true(f->f_n > r->f_n);
+    /* Uncoupled estimate sqrt((k + k_t)/m_wheel) brackets each hop frequency within 10 %. */
+    ds_check_rel(f->omega_n, sqrt((v.k_1 + v.k_t) / v.m_1), 0.1, "front hop near its wheel-on-springs value");
+    ds_check_rel(r->omega_n, sqrt((v.k_2 + v.k_t) / v.m_2), 0.1, "rear hop near its wheel-on-springs value");
+}
+
+static void symmetric_half_pitch_labels_are_reproducible(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const double c_list[] = {0.0, 300.0, 1000.0, 2113.62, 4000.0};
+    for (size_t k = 0; k < 5; k++) {
+        const double c_mount[2] = {c_list[k], c_list[k]};
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        const ds_mode *f = ds_modes_find(&res, "front_hop"), *r = ds_modes_find(&res, "rear_hop");
+        assert_non_null(f);
+        assert_non_null(r);
+        /* Equal axles: the tie goes to frequency order. */
+        assert_true(f->omega_n < r->omega_n);
+    }
+}
+
+static void dampers_enter_through_their_linearisation(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    ds_damper d;
+    assert_int_equal(ds_damper_asymmetric(&d, 2871.3, 1433.9, NULL), DS_OK);
+    ds_modes a, b;
+    assert_int_equal(ds_modes_compute(&md, &d, 1, &a, NULL), DS_OK);
+    const double c_mean = 0.5 * (2871.3 + 1433.9);
+    assert_int_equal(ds_modes_compute_linear(&md, &c_mean, &b, NULL), DS_OK);
+    assert_int_equal(a.linearised, 1);
+    ds_check_rel(a.c_mount[0], c_mean, 4 * DBL_EPSILON, "linearised slope is the mean at v = 0");
+    for (size_t i = 0; i < a.n; i++) {
+        ds_check_rel(a.mode[i].omega_n, b.mode[i].omega_n, 0.0, "same poles");
+    }
+    ds_damper lin;
+    assert_int_equal(ds_damper_linear(&lin, 2113.62, NULL), DS_OK);
+    assert_int_equal(ds_modes_compute(&md, &lin, 1, &a, NULL), DS_OK);
+    assert_int_equal(a.linearised, 0);
+}
+
+static void wrong_damper_count_is_a_length_error(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_damper d;
+    assert_int_equal(ds_damper_linear(&d, 2113.62, NULL), DS_OK);
+    ds_modes res, before;
+    memset(&res, 0x3c, sizeof res);
+    before = res;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_compute(&md, &d, 1, &res, &err), DS_EBADLEN);
+    assert_string_equal(err.param, "dampers");
+    assert_non_null(strstr(err.msg, "2 damper mounts"));
+    assert_memory_equal(&res, &before, sizeof res);
+}
+
+static void negative_or_nan_damping_is_rejected_naming_the_mount(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    const double bad[] = {-5.0, NAN, INFINITY};
+    for (size_t k = 0; k < 3; k++) {
+        ds_modes res, before;
+        memset(&res, 0x3c, sizeof res);
+        before = res;
+        ds_error err;
+        ds_error_clear(&err);
+        assert_int_equal(ds_modes_compute_linear(&md, &bad[k], &res, &err), DS_EINVAL);
+        assert_string_equal(err.param, "c_mount");
+        assert_non_null(strstr(err.msg, "c_mount[0]"));
+        assert_non_null(strstr(err.msg, ">= 0"));
+        assert_memory_equal(&res, &before, sizeof res);
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_compute_linear(&md, NULL, NULL, &err), DS_EINVAL);
+}
+
+static void a_broken_model_is_a_numerical_failure(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    md.K[0][0] = NAN; /* a hand-edited model no ds_vehicle_check would have passed */
+    const double c = 2113.62;
+    ds_modes res;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, &err), DS_ENUMERIC);
+    assert_true(strlen(err.msg) > 0);
+}
+
+static void find_returns_null_for_an_unknown_label(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    const double c = 2113.62;
+    ds_modes res;
+    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, NULL), DS_OK);
+    assert_null(ds_modes_find(&res, "pitch"));
+    assert_null(ds_modes_find(&res, NULL));
+    assert_null(ds_modes_find(NULL, "body"));
+    assert_ptr_equal(ds_modes_find(&res, "body"), &res.mode[0]);
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(quarter2_poles_are_roots_of_eq_3_6),
+        cmocka_unit_test(quarter1_matches_the_closed_form),
+        cmocka_unit_test(quarter1_overdamped_gives_two_real_poles_obeying_vieta),
+        cmocka_unit_test(symmetric_half_roll_decouples_into_bounce_and_roll),
+        cmocka_unit_test(energy_shares_sum_to_one_for_every_model),
+        cmocka_unit_test(quarter2_reference_car_has_body_and_wheel_hop),
+        cmocka_unit_test(very_stiff_damper_locks_body_and_wheel_on_the_tyre),
+        cmocka_unit_test(half_cars_name_each_mode_once),
+        cmocka_unit_test(half_pitch_wheel_modes_are_named_by_their_axle),
+        cmocka_unit_test(symmetric_half_pitch_labels_are_reproducible),
+        cmocka_unit_test(dampers_enter_through_their_linearisation),
+        cmocka_unit_test(wrong_damper_count_is_a_length_error),
+        cmocka_unit_test(negative_or_nan_damping_is_rejected_naming_the_mount),
+        cmocka_unit_test(a_broken_model_is_a_numerical_failure),
+        cmocka_unit_test(find_returns_null_for_an_unknown_label),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
