@@ -861,56 +861,65 @@ static void record(const ds_sim *s, ds_channels *out, size_t i)
         }
         xdd[r] = v;
     }
-    for (size_t c = 0; c < s->n_ch; c++) {
+    double vel[DS_MAX_MOUNTS], force[DS_MAX_MOUNTS], region[DS_MAX_MOUNTS], travel[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < m->n_mounts; j++) {
+        vel[j] = damper_velocity(s, j, s->x, yd);
+        force[j] = ds_damper_force(&s->damper[j], vel[j]);
+        region[j] = (double)ds_damper_region(&s->damper[j], vel[j]);
+        double tr = 0.0;
+        for (size_t q = 0; q < dof; q++) {
+            tr += m->g[j][q] * s->x[q];
+        }
+        for (size_t w = 0; w < m->n_wheels; w++) {
+            tr += m->gy[j][w] * y[w];
+        }
+        travel[j] = tr;
+    }
+    double *col = out->data + i;
+    size_t stride = out->n;
+    for (size_t c = 0; c < s->n_ch; c++, col += stride) {
         const ch_desc *d = &s->ch[c];
-        double v = 0.0;
         size_t k = d->index;
         switch (d->kind) {
         case CH_TIME:
-            v = ds_sim_time(s);
+            *col = ds_sim_time(s);
             break;
         case CH_ROAD:
-            v = y[k];
+            *col = y[k];
             break;
         case CH_ROAD_RATE:
-            v = yd[k];
+            *col = yd[k];
             break;
         case CH_Q:
-            v = s->x[k];
+            *col = s->x[k];
             break;
         case CH_QDOT:
-            v = s->x[dof + k];
+            *col = s->x[dof + k];
             break;
         case CH_QDDOT:
-            v = xd[dof + k];
+            *col = xd[dof + k];
             break;
         case CH_JERK:
-            v = xdd[dof + k];
+            *col = xdd[dof + k];
             break;
         case CH_TRAVEL:
-            for (size_t q = 0; q < dof; q++) {
-                v += m->g[k][q] * s->x[q];
-            }
-            for (size_t w = 0; w < m->n_wheels; w++) {
-                v += m->gy[k][w] * y[w];
-            }
+            *col = travel[k];
             break;
         case CH_DAMPER_VELOCITY:
-            v = damper_velocity(s, k, s->x, yd);
+            *col = vel[k];
             break;
         case CH_DAMPER_FORCE:
-            v = ds_damper_force(&s->damper[k], damper_velocity(s, k, s->x, yd));
+            *col = force[k];
             break;
         case CH_DAMPER_REGION:
-            v = (double)ds_damper_region(&s->damper[k], damper_velocity(s, k, s->x, yd));
+            *col = region[k];
             break;
         case CH_TYRE_FORCE: {
             size_t q = m->wheel_dof[k];
-            v = m->k_tyre[k] * (y[k] - s->x[q]) + m->c_tyre[k] * (yd[k] - s->x[dof + q]);
+            *col = m->k_tyre[k] * (y[k] - s->x[q]) + m->c_tyre[k] * (yd[k] - s->x[dof + q]);
             break;
         }
         }
-        out->data[c * out->n + i] = v;
     }
 }
 

@@ -21,16 +21,21 @@
  * recurrence from phi_0 = (e^z - 1)/z loses at most a factor k/|z| < 2 per order. */
 #define PHI_SERIES_RADIUS 4.0
 
+static double cnorm2(double complex z)
+{
+    return creal(z) * creal(z) + cimag(z) * cimag(z);
+}
+
 void ds_phi_functions(double complex z, size_t kmax, double complex phi[])
 {
-    if (cabs(z) < PHI_SERIES_RADIUS) {
-        /* phi_K(z) = K! sum_m z^m / (m + K + 1)!  */
+    if (cnorm2(z) < PHI_SERIES_RADIUS * PHI_SERIES_RADIUS) {
+        /* phi_K(z) = K! sum_m z^m / (m + K + 1)!, summed until a term is below 1e-17 of the sum */
         double complex term = 1.0 / (double)(kmax + 1);
         double complex sum = term;
         for (size_t m = 1; m < 200; m++) {
             term *= z / (double)(m + kmax + 1);
             sum += term;
-            if (cabs(term) <= 1e-17 * cabs(sum)) {
+            if (cnorm2(term) <= 1e-34 * cnorm2(sum)) {
                 break;
             }
         }
