@@ -45,11 +45,10 @@ ds_status ds_stepinfo_compute(const double t[], const double y[], size_t n, doub
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(t[i]) || (i > 0 && !(t[i] > t[i - 1]))) {
             return ds_error_set(err, DS_EINVAL, "t", t[i],
-                                "stepinfo: sample %zu: time %g s must be finite and above the previous sample", i,
-                                t[i]);
+                                "stepinfo: t[%zu] = %g s: must be finite and above the previous sample", i, t[i]);
         }
         if (!isfinite(y[i])) {
-            return ds_error_set(err, DS_EINVAL, "y", y[i], "stepinfo: sample %zu: value %g is not finite", i, y[i]);
+            return ds_error_set(err, DS_EINVAL, "y", y[i], "stepinfo: y[%zu] = %g: must be finite", i, y[i]);
         }
     }
 
