@@ -240,10 +240,12 @@ ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road
     }
     const key_def *kd = find_key(out.key, out.has_band);
     if (kd == NULL) {
-        return ds_error_set(err, DS_EINVAL, "response", NAN,
-                            "response '%s': unknown metric '%s'; accepted: step %s; mounts %s; sweep (with "
-                            "@LO:HI) time_rms, spectral_rms, peak, peak_hz; any run rms, max_abs",
-                            text, out.key, body_keys, mount_keys);
+        const char *accepted = out.has_band ? "time_rms, spectral_rms, peak, peak_hz (band metrics of a sweep)"
+                               : road->kind == DS_ROAD_STEP ? body_keys
+                                                            : "rms, max_abs (or a band metric with @LO:HI)";
+        return ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': unknown metric '%s'; accepted: %s%s%s",
+                            text, out.key, accepted, road->kind == DS_ROAD_STEP && !out.has_band ? "; mounts: " : "",
+                            road->kind == DS_ROAD_STEP && !out.has_band ? mount_keys : "");
     }
     if (kd->band != out.has_band) {
         return ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': metric %s %s", text, out.key,
