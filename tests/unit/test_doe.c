@@ -605,6 +605,154 @@ static void sign_text_reads_the_effect_in_words(void **state)
     ds_doe_result_free(NULL);
 }
 
+/* ---------------------------------------------------------------- physics on the thesis's quarter car */
+
+/* The 2^3 knee-curve DoE of the thesis (Table 3.4 with stated N s/m levels) on a log sweep strong enough
+ * to drive the damper past its knee: constant velocity amplitude 0.3 m/s against 0.05-0.15 m/s knees. */
+static ds_doe_result *sweep_doe(unsigned threads, ds_metric m[2])
+{
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper base;
+    ds_damper_side side = {2113.62, 1000.0, 0.1};
+    assert_int_equal(ds_damper_knee(&base, &side, &side, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_sweep(&road, 0.5, 20.0, 60.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.3, NULL), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    opt.duration = 65.0;
+    assert_int_equal(ds_metric_parse("body_acceleration.time_rms@8:15", &model, &road, &m[0], NULL), DS_OK);
+    assert_int_equal(ds_metric_parse("wheel_displacement.time_rms@8:15", &model, &road, &m[1], NULL), DS_OK);
+    ds_doe_factor f[3];
+    assert_int_equal(ds_doe_factor_parse("hs=500:2000", DS_MODEL_QUARTER2, &f[0], NULL), DS_OK);
+    assert_int_equal(ds_doe_factor_parse("ls=1500:4000", DS_MODEL_QUARTER2, &f[1], NULL), DS_OK);
+    assert_int_equal(ds_doe_factor_parse("knee=0.05:0.15", DS_MODEL_QUARTER2, &f[2], NULL), DS_OK);
+    ds_doe_options o;
+    ds_doe_options_default(&o);
+    o.threads = threads;
+    ds_doe_result *r = NULL;
+    ds_error err;
+    ds_error_clear(&err);
+    ds_status st = ds_doe_simulate(f, 3, &v, &base, &road, &opt, m, 2, &o, &r, &err);
+    if (st != DS_OK) {
+        print_error("doe: %s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    return r;
+}
+
+static void raising_hs_raises_body_acceleration_and_lowers_wheel_displacement_in_8_15_hz(void **state)
+{
+    (void)state;
+    ds_metric m[2];
+    ds_doe_result *r = sweep_doe(0, m);
+    /* Thesis Figs. 4.19-4.20: HS is the dominant factor in 8-15 Hz, with opposite signs for the masses. */
+    const ds_doe_effect *body = r->effects;
+    const ds_doe_effect *wheel = r->effects + r->n_columns;
+    assert_true(body[0].effect > 0.0);
+    assert_true(wheel[0].effect < 0.0);
+    assert_int_equal(body[0].rank, 1);
+    assert_int_equal(wheel[0].rank, 1);
+    char buf[160];
+    ds_doe_sign_text(r, 1, 0, buf, sizeof buf);
+    assert_string_equal(buf, "raising HS lowers wheel displacement time RMS in 8-15 Hz");
+    ds_doe_sign_text(r, 0, 0, buf, sizeof buf);
+    assert_string_equal(buf, "raising HS raises body acceleration time RMS in 8-15 Hz");
+    ds_doe_result_free(r);
+}
+
+static void simulated_effects_equal_a_recomputation_from_the_run_table(void **state)
+{
+    (void)state;
+    ds_metric m[2];
+    ds_doe_result *r = sweep_doe(2, m);
+    double y[8];
+    for (size_t j = 0; j < 2; j++) {
+        double scale = 0.0;
+        for (size_t run = 0; run < 8; run++) {
+            y[run] = r->values[run * 2 + j];
+            scale = fmax(scale, fabs(y[run]));
+        }
+        for (size_t c = 0; c < 7; c++) {
+            ds_check_abs(r->effects[j * 7 + c].effect, direct_effect(3, y, c), EXACT_TOL * scale,
+                         "response %zu column %zu", j, c);
+        }
+    }
+    ds_doe_result_free(r);
+}
+
+static void simulated_doe_is_bit_identical_for_one_and_four_threads(void **state)
+{
+    (void)state;
+    ds_metric m[2];
+    ds_doe_result *a = sweep_doe(1, m);
+    ds_doe_result *b = sweep_doe(4, m);
+    assert_memory_equal(a->values, b->values, 8 * 2 * sizeof(double));
+    assert_memory_equal(a->effects, b->effects, 7 * 2 * sizeof(ds_doe_effect));
+    assert_memory_equal(a->settings, b->settings, 8 * 3 * sizeof(double));
+    ds_doe_result_free(a);
+    ds_doe_result_free(b);
+}
+
+static void raising_rebound_damping_lowers_the_body_step_overshoot(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper base;
+    ds_damper_side reb = {3000.0, 1200.0, 0.1}, comp = {1500.0, 600.0, 0.1};
+    assert_int_equal(ds_damper_knee(&base, &reb, &comp, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_step(&road, 0.05, 0.0, NULL), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    ds_metric m[1];
+    assert_int_equal(ds_metric_parse("body.overshoot_pct", &model, &road, &m[0], NULL), DS_OK);
+    ds_doe_factor f[2];
+    assert_int_equal(ds_doe_factor_parse("ls_rebound=1500:4000", DS_MODEL_QUARTER2, &f[0], NULL), DS_OK);
+    assert_int_equal(ds_doe_factor_parse("ls_compression=800:2000", DS_MODEL_QUARTER2, &f[1], NULL), DS_OK);
+    ds_doe_options o;
+    ds_doe_options_default(&o);
+    o.center = 1;
+    ds_doe_result *r = NULL;
+    assert_int_equal(ds_doe_simulate(f, 2, &v, &base, &road, &opt, m, 1, &o, &r, NULL), DS_OK);
+    /* Thesis Fig. 4.6: more rebound damping, less overshoot; every run with the higher rebound level
+     * overshoots less than its partner at the lower level. */
+    assert_true(r->effects[0].effect < 0.0);
+    assert_true(r->values[1] < r->values[0]);
+    assert_true(r->values[3] < r->values[2]);
+    assert_true(isfinite(r->curvature[0]));
+    ds_doe_result_free(r);
+}
+
+static void simulated_doe_refuses_hs_on_a_base_without_knee_before_running(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_damper base;
+    assert_int_equal(ds_damper_linear(&base, 2113.62, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_step(&road, 0.05, 0.0, NULL), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_metric m;
+    assert_int_equal(ds_metric_parse("body.peak", &model, &road, &m, NULL), DS_OK);
+    ds_doe_factor f[1];
+    assert_int_equal(ds_doe_factor_parse("hs=500:2000", DS_MODEL_QUARTER2, &f[0], NULL), DS_OK);
+    ds_doe_result *r = NULL;
+    ds_error err;
+    assert_int_equal(ds_doe_simulate(f, 1, &v, &base, &road, &opt, &m, 1, NULL, &r, &err), DS_EINVAL);
+    assert_null(r);
+    assert_string_equal(err.param, "hs");
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -626,6 +774,11 @@ int main(void)
         cmocka_unit_test(both_direction_factors_keep_the_base_ratio),
         cmocka_unit_test(straight_bases_stay_straight_and_need_a_knee_for_hs),
         cmocka_unit_test(sign_text_reads_the_effect_in_words),
+        cmocka_unit_test(raising_hs_raises_body_acceleration_and_lowers_wheel_displacement_in_8_15_hz),
+        cmocka_unit_test(simulated_effects_equal_a_recomputation_from_the_run_table),
+        cmocka_unit_test(simulated_doe_is_bit_identical_for_one_and_four_threads),
+        cmocka_unit_test(raising_rebound_damping_lowers_the_body_step_overshoot),
+        cmocka_unit_test(simulated_doe_refuses_hs_on_a_base_without_knee_before_running),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
