@@ -1,0 +1,171 @@
+/* test_compare.c: the damper comparison: values equal single runs, relative values and the best of each
+ * row equal their definitions recomputed here, thread count does not change a bit, the thesis's
+ * section 3.5 trend (more rebound damping, less body overshoot), and bad input named.
+ * SPDX-License-Identifier: MIT */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <dampspec/compare.h>
+
+#include "ds_check.h"
+
+typedef struct setup {
+    ds_vehicle vehicle;
+    ds_model model;
+    ds_road road;
+    ds_sim_options opt;
+    ds_compare_entry e[3];
+    ds_metric m[DS_METRICS_MAX];
+    size_t n_metrics;
+} setup;
+
+/* Thesis section 3.5: a linear, an asymmetric and an asymmetric knee-point damper on a step. */
+static void make_setup(setup *s)
+{
+    ds_vehicle_default(&s->vehicle, DS_MODEL_QUARTER2);
+    assert_int_equal(ds_model_build(&s->model, &s->vehicle, NULL), DS_OK);
+    assert_int_equal(ds_road_step(&s->road, 0.05, 0.0, NULL), DS_OK);
+    ds_sim_options_default(&s->opt);
+    snprintf(s->e[0].name, sizeof s->e[0].name, "linear");
+    assert_int_equal(ds_damper_linear(&s->e[0].damper, 2113.62, NULL), DS_OK);
+    snprintf(s->e[1].name, sizeof s->e[1].name, "asym");
+    assert_int_equal(ds_damper_asymmetric(&s->e[1].damper, 3000.0, 1500.0, NULL), DS_OK);
+    snprintf(s->e[2].name, sizeof s->e[2].name, "asym_knee");
+    ds_damper_side reb = {3000.0, 1200.0, 0.1}, comp = {1500.0, 600.0, 0.1};
+    assert_int_equal(ds_damper_knee(&s->e[2].damper, &reb, &comp, NULL), DS_OK);
+    s->n_metrics = ds_metrics_all(&s->model, &s->road, s->m, DS_METRICS_MAX);
+    assert_true(s->n_metrics > 20);
+}
+
+static void values_relative_values_and_best_follow_their_definitions(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    ds_compare_result *r = NULL;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 0, &r, &err), DS_OK);
+    assert_int_equal(r->n_dampers, 3);
+    assert_int_equal(r->n_metrics, s.n_metrics);
+    assert_string_equal(r->dampers[2].name, "asym_knee");
+    double single[3][DS_METRICS_MAX];
+    for (size_t d = 0; d < 3; d++) {
+        assert_int_equal(ds_metrics_evaluate(&s.model, &s.e[d].damper, 1, &s.road, &s.opt, s.m, s.n_metrics,
+                                             single[d], NULL),
+                         DS_OK);
+    }
+    size_t marked = 0;
+    for (size_t m = 0; m < s.n_metrics; m++) {
+        size_t best = DS_COMPARE_NO_BEST;
+        for (size_t d = 0; d < 3; d++) {
+            const double v = r->values[m * 3 + d];
+            /* Same run, same arithmetic: identical. */
+            assert_memory_equal(&v, &single[d][m], sizeof v);
+            const double base = single[0][m];
+            if (isfinite(base) && base != 0.0 && isfinite(v)) {
+                ds_check_rel(r->relative_pct[m * 3 + d], 100.0 * (v / base - 1.0) * (base > 0 ? 1.0 : -1.0), 1e-12,
+                             "%s %zu", s.m[m].name, d);
+            }
+            if (s.m[m].best == DS_BEST_LOWER && isfinite(v) && (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(single[best][m]))) {
+                best = d;
+            }
+        }
+        assert_int_equal(r->best[m], best);
+        marked += best != DS_COMPARE_NO_BEST;
+        if (s.m[m].best == DS_BEST_NONE) {
+            assert_int_equal(r->best[m], DS_COMPARE_NO_BEST);
+        }
+    }
+    assert_true(marked > 10);
+    ds_compare_result_free(r);
+    ds_compare_result_free(NULL);
+}
+
+static void more_rebound_damping_gives_less_body_overshoot(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    ds_metric m;
+    assert_int_equal(ds_metric_parse("body.overshoot_pct", &s.model, &s.road, &m, NULL), DS_OK);
+    ds_compare_result *r = NULL;
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 2, &s.road, &s.opt, &m, 1, 1, &r, NULL), DS_OK);
+    /* linear 2113.62 N s/m vs rebound 3000 / compression 1500 N s/m (thesis Fig. 4.6 trend). */
+    assert_true(r->values[1] < r->values[0]);
+    assert_int_equal(r->best[0], 1);
+    assert_true(r->relative_pct[1] < 0.0);
+    ds_check_abs(r->relative_pct[0], 0.0, 0.0, "baseline relative to itself");
+    ds_compare_result_free(r);
+}
+
+static void comparison_is_bit_identical_for_one_and_four_threads(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    ds_compare_result *a = NULL, *b = NULL;
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 1, &a, NULL), DS_OK);
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 4, &b, NULL), DS_OK);
+    assert_memory_equal(a->values, b->values, 3 * s.n_metrics * sizeof(double));
+    assert_memory_equal(a->relative_pct, b->relative_pct, 3 * s.n_metrics * sizeof(double));
+    assert_memory_equal(a->best, b->best, s.n_metrics * sizeof(size_t));
+    ds_compare_result_free(a);
+    ds_compare_result_free(b);
+}
+
+static void name_spec_text_splits_at_the_first_equals_sign(void **state)
+{
+    (void)state;
+    ds_compare_entry e;
+    const char *spec = NULL;
+    assert_int_equal(ds_compare_split("asym_knee=rebound:3000,1200,0.1/compression:1500,600,0.1", &e, &spec, NULL),
+                     DS_OK);
+    assert_string_equal(e.name, "asym_knee");
+    assert_string_equal(spec, "rebound:3000,1200,0.1/compression:1500,600,0.1");
+    assert_int_equal(ds_compare_split("t=table:a=b.csv", &e, &spec, NULL), DS_OK);
+    assert_string_equal(spec, "table:a=b.csv");
+    ds_error err;
+    assert_int_equal(ds_compare_split("2113.62", &e, &spec, &err), DS_EPARSE);
+    assert_string_equal(err.param, "damper");
+    assert_non_null(strstr(err.msg, "NAME=SPEC"));
+    assert_int_equal(ds_compare_split("=2113.62", &e, &spec, &err), DS_EPARSE);
+    assert_int_equal(ds_compare_split("so ft=2113.62", &e, &spec, &err), DS_EPARSE);
+    assert_non_null(strstr(err.msg, "so ft"));
+}
+
+static void bad_comparisons_are_refused_naming_the_problem(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    ds_compare_result *r = (ds_compare_result *)&s; /* must be reset to NULL */
+    ds_error err;
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 1, &s.road, &s.opt, s.m, s.n_metrics, 0, &r, &err), DS_EINVAL);
+    assert_null(r);
+    assert_string_equal(err.param, "dampers");
+    snprintf(s.e[2].name, sizeof s.e[2].name, "linear");
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 0, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "'linear' is given twice"));
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 2, &s.road, &s.opt, s.m, 0, 0, &r, &err), DS_EINVAL);
+    assert_string_equal(err.param, "metrics");
+    /* A run failure names the damper. */
+    s.opt.rate = -5.0;
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 2, &s.road, &s.opt, s.m, 1, 0, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "damper linear"));
+    assert_null(r);
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(values_relative_values_and_best_follow_their_definitions),
+        cmocka_unit_test(more_rebound_damping_gives_less_body_overshoot),
+        cmocka_unit_test(comparison_is_bit_identical_for_one_and_four_threads),
+        cmocka_unit_test(name_spec_text_splits_at_the_first_equals_sign),
+        cmocka_unit_test(bad_comparisons_are_refused_naming_the_problem),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
