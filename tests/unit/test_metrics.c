@@ -18,9 +18,10 @@
 
 /* A sum of n squares in a different order than the library's: rounding of n terms. */
 #define SUM_TOL(n) (4.0 * (double)(n) * DBL_EPSILON)
-/* The swept-sine estimate of a linear car matches the analytic response to 0.2 % over 0.5-15 Hz
- * (DESIGN 6); an RMS or a peak over a band inherits that bound. */
-#define SWEEP_ESTIMATE_RTOL 2e-3
+/* The swept-sine estimate of a rung-out linear car is exact up to aliasing and rounding (DESIGN 4;
+ * measured 1.7e-7 on the 1-3 Hz body RMS), far inside DESIGN 6's 0.2 %: 1e-5 leaves room for the
+ * residue of the 10 s ring-out, and a band RMS or peak inherits the bound of its bins. */
+#define SWEEP_ESTIMATE_RTOL 1e-5
 
 typedef struct run {
     ds_model model;
