@@ -15,6 +15,12 @@
 #define MAX_POINTS 1000000u   /* a range of more points is a typo, not a study */
 #define BISECT_RELTOL 1e-13   /* stop bisecting when the bracket is this small relative to |at| */
 #define BISECT_MAX_ITER 200   /* a bracket halves each step: 200 is far beyond double resolution */
+/* Neighbours with as many oscillatory pairs but different labels may hide a window where a pair is real
+ * (quarter2: the body pair is real for c_s in about 5862..5953 N s/m, between the wheel hop turning real
+ * and the masses locking together): such an interval is cut into SUBDIVISIONS parts, up to SUB_DEPTH
+ * times (a window down to 1/512 of the grid step is found). */
+#define SUBDIVISIONS 8
+#define SUB_DEPTH 3
 
 static int skip_space(const char **p)
 {
@@ -258,6 +264,60 @@ static ds_status locate(const study *s, const ds_vary_point *p_lo, const ds_vary
     return DS_OK;
 }
 
+/* 1 if both have the same oscillatory labels (as a multiset). */
+static int same_oscillatory_labels(const ds_modes *a, const ds_modes *b)
+{
+    if (count_oscillatory(a) != count_oscillatory(b)) {
+        return 0;
+    }
+    for (size_t i = 0; i < a->n; i++) {
+        if (!a->mode[i].oscillatory) {
+            continue;
+        }
+        size_t na = 0, nb = 0;
+        for (size_t k = 0; k < a->n; k++) {
+            na += a->mode[k].oscillatory && strcmp(a->mode[k].label, a->mode[i].label) == 0;
+        }
+        for (size_t k = 0; k < b->n; k++) {
+            nb += b->mode[k].oscillatory && strcmp(b->mode[k].label, a->mode[i].label) == 0;
+        }
+        if (na != nb) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Transitions between neighbouring points: bisection where the count changes; a finer look where the
+ * count is equal but the oscillatory labels differ. */
+static ds_status scan(const study *s, const ds_vary_point *p_lo, const ds_vary_point *p_hi, unsigned depth,
+                      ds_vary_result *out, ds_error *err)
+{
+    if (count_oscillatory(&p_lo->modes) != count_oscillatory(&p_hi->modes)) {
+        return locate(s, p_lo, p_hi, out, err);
+    }
+    if (depth >= SUB_DEPTH || same_oscillatory_labels(&p_lo->modes, &p_hi->modes)) {
+        return DS_OK;
+    }
+    ds_vary_point sub[SUBDIVISIONS + 1];
+    sub[0] = *p_lo;
+    sub[SUBDIVISIONS] = *p_hi;
+    for (size_t k = 1; k < SUBDIVISIONS; k++) {
+        double x = p_lo->value + (p_hi->value - p_lo->value) * (double)k / SUBDIVISIONS;
+        ds_status st = eval_point(s, x, &sub[k], err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    for (size_t k = 0; k < SUBDIVISIONS; k++) {
+        ds_status st = scan(s, &sub[k], &sub[k + 1], depth + 1, out, err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    return DS_OK;
+}
+
 /* 1 if the model kind reads parameter name. */
 static int model_reads(ds_model_kind kind, const char *name)
 {
@@ -335,7 +395,7 @@ ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_var
         }
     }
     for (size_t i = 0; i + 1 < spec->points; i++) {
-        st = locate(&s, &points[i], &points[i + 1], out, err);
+        st = scan(&s, &points[i], &points[i + 1], 0, out, err);
         if (st != DS_OK) {
             return st;
         }

@@ -21,9 +21,9 @@
 #define TOL_SPACING (8.0 * DBL_EPSILON)
 /* The 2dof match at each point (match.h): what the issue asks. */
 #define TOL_MATCH 1e-10
-/* Bisection stops at 1e-13 relative, but near a coalescence the eigenvalues' imaginary part is
- * sqrt-sensitive to rounding; 1e-9 relative is a comfortable ceiling on both. */
-#define TOL_CROSSING 1e-9
+/* Bisection stops at 1e-13 relative; near a coalescence the eigenvalues' imaginary part is
+ * sqrt-sensitive to rounding (measured agreement 1e-15..4e-14): 1e-11 leaves margin for both. */
+#define TOL_CROSSING 1e-11
 /* Brent on the discriminant: converged far beyond the tolerance above. */
 #define BRENT_EPSREL 1e-14
 /* A symmetric half car's bounce does not see the anti-roll bar: equal up to eigen-solver rounding. */
@@ -253,9 +253,37 @@ static double discriminant_root(double lo, double hi)
     return root;
 }
 
+/* Every sign change of the discriminant over [lo, hi], from a dense log scan refined by Brent. */
+static size_t discriminant_roots(double lo, double hi, double roots[], size_t cap)
+{
+    enum { SCAN = 20000 };
+    size_t n = 0;
+    double x0 = lo, d0 = discriminant(lo, NULL);
+    for (size_t i = 1; i <= SCAN; i++) {
+        double x1 = lo * pow(hi / lo, (double)i / SCAN), d1 = discriminant(x1, NULL);
+        if ((d0 > 0.0) != (d1 > 0.0) && n < cap) {
+            roots[n++] = discriminant_root(x0, x1);
+        }
+        x0 = x1;
+        d0 = d1;
+    }
+    return n;
+}
+
+static size_t n_oscillatory(const ds_modes *m)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < m->n; k++) {
+        n += m->mode[k].oscillatory != 0;
+    }
+    return n;
+}
+
 /* Thesis Fig. 4.5 and section 5: raising c_s raises the body frequency, lowers the wheel-hop frequency
- * and raises its damping until the wheel mode turns real; the point is where the discriminant of the
- * characteristic quartic changes sign. */
+ * and raises its damping until the wheel mode turns real; every over-damping point is where the
+ * discriminant of the characteristic quartic changes sign. For this car there are three: the wheel hop
+ * turns real, then the body pair too (all four poles real), then the two masses locked together on the
+ * tyre form a new pair, the one oscillatory mode left. */
 static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(void **state)
 {
     (void)state;
@@ -275,31 +303,29 @@ static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(v
     s.points = N;
     s.spacing = DS_VARY_LOG;
     check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
-    assert_int_equal(res.n_crossings, 1);
-    const ds_vary_crossing *x = &res.crossing[0];
-    assert_string_equal(x->mode, "wheel_hop");
-    assert_int_equal(x->overdamped_above, 1);
 
-    /* Independent: bracket the sign change of the discriminant on the grid, then Brent. */
-    double lo = NAN, hi = NAN;
-    for (size_t i = 0; i + 1 < N; i++) {
-        if (discriminant(pts[i].value, NULL) > 0.0 && discriminant(pts[i + 1].value, NULL) < 0.0) {
-            lo = pts[i].value;
-            hi = pts[i + 1].value;
-            break;
-        }
+    /* Independent: the discriminant's sign changes, by a dense scan and Brent. */
+    double roots[8];
+    size_t n_roots = discriminant_roots(s.from, s.to, roots, 8);
+    assert_int_equal(n_roots, 3);
+    assert_int_equal(res.n_crossings, n_roots);
+    static const char *const label[3] = {"wheel_hop", "body", "body_and_wheel_on_tyre"};
+    static const int above[3] = {1, 1, 0};
+    for (size_t i = 0; i < 3; i++) {
+        const ds_vary_crossing *x = &res.crossing[i];
+        printf("    %s turns real %s c_s = %.15g N s/m (discriminant: %.15g, rel diff %.2g)\n", x->mode,
+               x->overdamped_above ? "above" : "below", x->at, roots[i], fabs(x->at / roots[i] - 1.0));
+        ds_check_rel(x->at, roots[i], TOL_CROSSING, "over-damping point %zu vs discriminant root", i);
+        assert_string_equal(x->mode, label[i]);
+        assert_int_equal(x->overdamped_above, above[i]);
     }
-    assert_true(isfinite(lo));
-    double c_star = discriminant_root(lo, hi);
-    const ds_mode *body = find_osc(&x->modes, "body");
+    const ds_mode *body = find_osc(&res.crossing[0].modes, "body");
     assert_non_null(body);
-    printf("    wheel hop over-damped at c_s = %.15g N s/m (discriminant: %.15g, rel diff %.2g), body zeta "
-           "there %.4f\n", x->at, c_star, fabs(x->at / c_star - 1.0), body->zeta);
-    ds_check_rel(x->at, c_star, TOL_CROSSING, "over-damping point vs discriminant root");
+    printf("    body zeta where the wheel hop turns real: %.4f\n", body->zeta);
 
-    /* Trends on each side of it. */
+    /* Trends before the first point. */
     double prev_b = 0.0, prev_w = INFINITY, prev_z = 0.0;
-    for (size_t i = 0; i < N && pts[i].value < x->at; i++) {
+    for (size_t i = 0; i < N && pts[i].value < res.crossing[0].at; i++) {
         const ds_mode *b = find_osc(&pts[i].modes, "body");
         const ds_mode *w = find_osc(&pts[i].modes, "wheel_hop");
         assert_non_null(b);
@@ -311,15 +337,18 @@ static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(v
         prev_w = w->omega_n;
         prev_z = w->zeta;
     }
+    /* Between and past them: which pairs oscillate. */
     for (size_t i = 0; i < N; i++) {
-        if (pts[i].value > x->at) {
-            /* Past it, one oscillatory mode remains: the two masses moving together on the tyre. */
-            size_t n_osc = 0;
-            for (size_t k = 0; k < pts[i].modes.n; k++) {
-                n_osc += pts[i].modes.mode[k].oscillatory != 0;
-            }
-            assert_int_equal(n_osc, 1);
-            assert_null(find_osc(&pts[i].modes, "wheel_hop"));
+        double c = pts[i].value;
+        const ds_modes *m = &pts[i].modes;
+        if (c > res.crossing[0].at && c < res.crossing[1].at) {
+            assert_int_equal(n_oscillatory(m), 1);
+            assert_non_null(find_osc(m, "body"));
+        } else if (c > res.crossing[1].at && c < res.crossing[2].at) {
+            assert_int_equal(n_oscillatory(m), 0);
+        } else if (c > res.crossing[2].at) {
+            assert_int_equal(n_oscillatory(m), 1);
+            assert_non_null(find_osc(m, "body_and_wheel_on_tyre"));
         }
     }
 }
