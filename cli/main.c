@@ -1,4 +1,5 @@
-/* main.c: the dampspec command: dispatch to a subcommand, usage, exit codes.
+/* main.c: the dampspec command: dispatch to a subcommand, usage, exit codes
+ * (0 ok, 1 runtime failure, 2 bad input, 3 unreachable target; see commands.h).
  * SPDX-License-Identifier: MIT */
 #include <stdio.h>
 #include <string.h>
@@ -26,15 +27,34 @@ static const command commands[] = {
     {"init", cmd_init, "write a commented example study file"},
 };
 
+#define N_COMMANDS (sizeof commands / sizeof commands[0])
+
 static void usage(FILE *out)
 {
     fprintf(out, "usage: dampspec COMMAND [OPTIONS]   (dampspec COMMAND --help for its options)\n\n");
     fprintf(out, "dampspec gives objective numbers for a damper specification: quarter- and half-car\n"
-                 "models with linear, asymmetric and knee-point damper curves (SI units throughout).\n\n"
+                 "models with linear, asymmetric and knee-point damper curves.\n\n"
                  "commands:\n");
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+    for (size_t i = 0; i < N_COMMANDS; i++) {
         fprintf(out, "  %-9s %s\n", commands[i].name, commands[i].summary);
     }
+    fprintf(out, "\nunits: SI throughout: m, s, kg, N, N/m, N s/m (damping), m/s (damper velocity, positive in\n"
+                 "rebound), rad, Hz. Displacements are positive up, from static equilibrium.\n"
+                 "common options: --model quarter1|quarter2|half-roll|half-pitch (default quarter2, the thesis\n"
+                 "reference car), --ms kg --ks N/m ..., --cs N s/m | --rebound LS[,HS,KNEE] --compression\n"
+                 "LS[,HS,KNEE] | --damper-table FILE, --json.\n"
+                 "example: dampspec modes --rebound 3000,1200,0.15 --compression 1500,800,0.1\n"
+                 "exit status: 0 ok, 1 runtime failure, 2 bad input, 3 target cannot be reached.\n");
+}
+
+static const command *find(const char *name)
+{
+    for (size_t i = 0; i < N_COMMANDS; i++) {
+        if (strcmp(name, commands[i].name) == 0) {
+            return &commands[i];
+        }
+    }
+    return NULL;
 }
 
 int main(int argc, char **argv)
@@ -44,16 +64,34 @@ int main(int argc, char **argv)
         usage(stdout);
         return 0;
     }
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
+    const char *name = argv[1];
+    if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0) {
         usage(stdout);
         return 0;
     }
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
-        if (strcmp(argv[1], commands[i].name) == 0) {
-            return commands[i].run(argc - 1, argv + 1);
+    if (strcmp(name, "help") == 0) {
+        /* "dampspec help CMD" is "dampspec CMD --help". */
+        if (argc < 3) {
+            usage(stdout);
+            return 0;
+        }
+        const command *cmd = find(argv[2]);
+        if (cmd != NULL) {
+            char help[] = "--help";
+            char *args[] = {argv[2], help, NULL};
+            return cmd->run(2, args);
+        }
+        name = argv[2];
+    } else {
+        const command *cmd = find(name);
+        if (cmd != NULL) {
+            return cmd->run(argc - 1, argv + 1);
         }
     }
-    fprintf(stderr, "dampspec: error: unknown command '%s'; accepted: modes, frf, simulate, sweep, doe, "
-                    "compare, match, vary, run, init\n", argv[1]);
+    fprintf(stderr, "dampspec: error: unknown command '%s'; accepted:", name);
+    for (size_t i = 0; i < N_COMMANDS; i++) {
+        fprintf(stderr, "%s %s", i ? "," : "", commands[i].name);
+    }
+    fprintf(stderr, " (dampspec --help lists them)\n");
     return 2;
 }
