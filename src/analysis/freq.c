@@ -87,8 +87,8 @@ static ds_status check_common(const ds_model *model, const double c_mount[], con
     }
     for (size_t i = 0; i < n; i++) {
         if (!(f_hz[i] > 0.0) || !isfinite(f_hz[i])) {
-            return ds_error_set(err, DS_EINVAL, "f_hz", f_hz[i],
-                                "frequency f_hz[%zu] = %g Hz: must be finite and > 0", i, f_hz[i]);
+            return ds_error_set(err, DS_EINVAL, "f_hz", f_hz[i], "frequency f_hz[%zu] = %g Hz: must be finite and > 0",
+                                i, f_hz[i]);
         }
     }
     return DS_OK;

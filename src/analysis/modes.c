@@ -28,9 +28,11 @@ typedef struct label_set {
 static const label_set labels_of[DS_MODEL_COUNT] = {
     [DS_MODEL_QUARTER1] = {1, {"body"}, {"body_real"}},
     [DS_MODEL_QUARTER2] = {2, {"body", "wheel_hop"}, {"body_real", "wheel_hop_real"}},
-    [DS_MODEL_HALF_ROLL] = {4, {"bounce", "roll", "hop", "tramp"},
+    [DS_MODEL_HALF_ROLL] = {4,
+                            {"bounce", "roll", "hop", "tramp"},
                             {"bounce_real", "roll_real", "hop_real", "tramp_real"}},
-    [DS_MODEL_HALF_PITCH] = {4, {"bounce", "pitch", "front_hop", "rear_hop"},
+    [DS_MODEL_HALF_PITCH] = {4,
+                             {"bounce", "pitch", "front_hop", "rear_hop"},
                              {"bounce_real", "pitch_real", "front_hop_real", "rear_hop_real"}},
 };
 
@@ -165,8 +167,8 @@ static ds_status check_inputs(const ds_model *model, const double c_mount[], ds_
         return ds_error_set(err, DS_EINVAL, model == NULL ? "model" : "out", NAN, "%s is NULL",
                             model == NULL ? "model" : "out");
     }
-    if (model->dof < 1 || model->dof > DS_MAX_DOF || model->n_mounts > DS_MAX_MOUNTS ||
-        (int)model->kind < 0 || model->kind >= DS_MODEL_COUNT) {
+    if (model->dof < 1 || model->dof > DS_MAX_DOF || model->n_mounts > DS_MAX_MOUNTS || (int)model->kind < 0 ||
+        model->kind >= DS_MODEL_COUNT) {
         return ds_error_set(err, DS_EINVAL, "model", (double)model->dof,
                             "model has dof = %zu and %zu mounts: build it with ds_model_build", model->dof,
                             model->n_mounts);
@@ -174,8 +176,8 @@ static ds_status check_inputs(const ds_model *model, const double c_mount[], ds_
     for (size_t j = 0; j < model->n_mounts; j++) {
         if (c_mount == NULL || !(c_mount[j] >= 0.0) || !isfinite(c_mount[j])) {
             double c = c_mount == NULL ? NAN : c_mount[j];
-            return ds_error_set(err, DS_EINVAL, "c_mount", c, "damping c_mount[%zu] = %g N s/m: must be finite and >= 0",
-                                j, c);
+            return ds_error_set(err, DS_EINVAL, "c_mount", c,
+                                "damping c_mount[%zu] = %g N s/m: must be finite and >= 0", j, c);
         }
     }
     return DS_OK;

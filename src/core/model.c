@@ -22,15 +22,18 @@ typedef struct param_info {
     int zero_ok;
 } param_info;
 
-#define PARAM(short_name, fld, unit, zero_ok) {short_name, #fld, unit, offsetof(ds_vehicle, fld), zero_ok}
+#define PARAM(short_name, fld, unit, zero_ok)                                                                          \
+    {                                                                                                                  \
+        short_name, #fld, unit, offsetof(ds_vehicle, fld), zero_ok                                                     \
+    }
 
 static const param_info params[] = {
-    PARAM("ms", m_s, "kg", 0),     PARAM("mu", m_u, "kg", 0),      PARAM("ks", k_s, "N/m", 0),
-    PARAM("kt", k_t, "N/m", 0),    PARAM("ct", c_t, "N s/m", 1),   PARAM("m", m, "kg", 0),
-    PARAM("ix", i_x, "kg m^2", 0), PARAM("iy", i_y, "kg m^2", 0),  PARAM("m1", m_1, "kg", 0),
-    PARAM("m2", m_2, "kg", 0),     PARAM("k", k, "N/m", 0),        PARAM("k1", k_1, "N/m", 0),
-    PARAM("k2", k_2, "N/m", 0),    PARAM("b1", b_1, "m", 0),       PARAM("b2", b_2, "m", 0),
-    PARAM("kr", k_r, "N m/rad", 1), PARAM("a1", a_1, "m", 0),      PARAM("a2", a_2, "m", 0),
+    PARAM("ms", m_s, "kg", 0),       PARAM("mu", m_u, "kg", 0),     PARAM("ks", k_s, "N/m", 0),
+    PARAM("kt", k_t, "N/m", 0),      PARAM("ct", c_t, "N s/m", 1),  PARAM("m", m, "kg", 0),
+    PARAM("ix", i_x, "kg m^2", 0),   PARAM("iy", i_y, "kg m^2", 0), PARAM("m1", m_1, "kg", 0),
+    PARAM("m2", m_2, "kg", 0),       PARAM("k", k, "N/m", 0),       PARAM("k1", k_1, "N/m", 0),
+    PARAM("k2", k_2, "N/m", 0),      PARAM("b1", b_1, "m", 0),      PARAM("b2", b_2, "m", 0),
+    PARAM("kr", k_r, "N m/rad", 1),  PARAM("a1", a_1, "m", 0),      PARAM("a2", a_2, "m", 0),
     PARAM("speed", speed, "m/s", 0),
 };
 
@@ -397,8 +400,7 @@ void ds_model_linear_damping(const ds_model *model, const double c_mount[], doub
  * elimination with partial pivoting. M is diagonal for every model we
  * build, but a caller may hand us an edited model, so we do not rely on it. M is positive definite
  * after ds_vehicle_check; a zero pivot is a state our own code must never reach. */
-static void solve_mass(const double M[DS_MAX_DOF][DS_MAX_DOF], size_t dof, double R[DS_MAX_DOF][RHS_COLS],
-                       size_t ncol)
+static void solve_mass(const double M[DS_MAX_DOF][DS_MAX_DOF], size_t dof, double R[DS_MAX_DOF][RHS_COLS], size_t ncol)
 {
     double a[DS_MAX_DOF][DS_MAX_DOF];
     memcpy(a, M, sizeof a);

@@ -52,10 +52,12 @@ static cplx point_travel(const ds_frf_point *p, size_t j)
     return p->travel_re[j] + I * p->travel_im[j];
 }
 
-static void check_complex(cplx actual, cplx expected, double rtol, const char *what, double f)
+/* Checks |actual - expected| / |expected| <= rtol and returns that relative error. */
+static double check_complex(cplx actual, cplx expected, double rtol, const char *what, double f)
 {
-    ds_check_abs(cabs(actual - expected) / cabs(expected), 0.0, rtol, "%s at %g Hz (|expected| %g)", what, f,
-                 cabs(expected));
+    double e = cabs(actual - expected) / cabs(expected);
+    ds_check_abs(e, 0.0, rtol, "%s at %g Hz (|expected| %g)", what, f, cabs(expected));
+    return e;
 }
 
 #define N_GRID 61
@@ -86,6 +88,7 @@ static void quarter2_transmissibility_is_the_polynomial_ratio(void **state)
     const double cs_list[] = {517.3, 2113.62, 6381.1};
     double f[N_GRID];
     grid(f);
+    double worst = 0.0;
     for (size_t t = 0; t < 2; t++) {
         v.c_t = ct_list[t];
         ds_model md = build(DS_MODEL_QUARTER2, &v);
@@ -103,16 +106,17 @@ static void quarter2_transmissibility_is_the_polynomial_ratio(void **state)
                 cplx d = poly_eval(den, 4, s);
                 cplx hs = poly_eval(spring, 1, s) * poly_eval(tyre, 1, s) / d;
                 cplx hu = poly_eval(body, 2, s) * poly_eval(tyre, 1, s) / d;
-                check_complex(point_q(&out[i], 0), hs, TOL_FRF, "x_s / y", f[i]);
-                check_complex(point_q(&out[i], 1), hu, TOL_FRF, "x_u / y", f[i]);
+                worst = fmax(worst, check_complex(point_q(&out[i], 0), hs, TOL_FRF, "x_s / y", f[i]));
+                worst = fmax(worst, check_complex(point_q(&out[i], 1), hu, TOL_FRF, "x_u / y", f[i]));
                 /* Eq. 2.16 with tyre damping: (k_t + c_t s)(1 - H_u). */
-                check_complex(point_tyre(&out[i], 0), poly_eval(tyre, 1, s) * (1.0 - hu), TOL_FRF, "tyre force",
-                              f[i]);
-                check_complex(point_travel(&out[i], 0), hs - hu, TOL_FRF, "travel", f[i]);
+                worst = fmax(worst, check_complex(point_tyre(&out[i], 0), poly_eval(tyre, 1, s) * (1.0 - hu), TOL_FRF,
+                                                  "tyre force", f[i]));
+                worst = fmax(worst, check_complex(point_travel(&out[i], 0), hs - hu, TOL_FRF, "travel", f[i]));
                 ds_check_rel(out[i].f_hz, f[i], 0.0, "f_hz echoed");
             }
         }
     }
+    print_message("measured: quarter2 x_s, x_u, tyre, travel vs eq. 3.6 ratios, 0.05-60 Hz: max rel err %.2e\n", worst);
 }
 
 static void quarter1_is_c_s_plus_k_over_m_s2_plus_c_s_plus_k(void **state)
@@ -129,14 +133,17 @@ static void quarter1_is_c_s_plus_k_over_m_s2_plus_c_s_plus_k(void **state)
     ds_frf_point out[N_GRID];
     assert_int_equal(ds_frf_compute_linear(&md, &c, 0, f, N_GRID, out, NULL), DS_OK);
     const double num[2] = {v.k_s, c}, den[3] = {v.k_s, c, v.m_s};
+    double worst = 0.0;
     for (size_t i = 0; i < N_GRID; i++) {
         cplx s = I * 2.0 * PI * f[i];
         cplx h = poly_eval(num, 1, s) / poly_eval(den, 2, s);
-        check_complex(point_q(&out[i], 0), h, TOL_FRF, "x / y", f[i]);
+        worst = fmax(worst, check_complex(point_q(&out[i], 0), h, TOL_FRF, "x / y", f[i]));
         /* Travel x - y = -m s^2 / (m s^2 + c s + k). */
-        check_complex(point_travel(&out[i], 0), -v.m_s * s * s / poly_eval(den, 2, s), TOL_FRF, "travel", f[i]);
+        worst = fmax(worst, check_complex(point_travel(&out[i], 0), -v.m_s * s * s / poly_eval(den, 2, s), TOL_FRF,
+                                          "travel", f[i]));
         assert_true(isnan(out[i].tyre_re[0]) && isnan(out[i].tyre_im[0]));
     }
+    print_message("measured: quarter1 x/y and travel vs (cs + k)/(ms^2 + cs + k): max rel err %.2e\n", worst);
 }
 
 /* Newton on the body, m_s xddot_s = -(k_s + i w c_s)(x_s - x_u): the acceleration -w^2 X from the
@@ -194,8 +201,7 @@ static void tyre_forces_carry_the_whole_car(void **state)
                 for (size_t wh = 0; wh < md.n_wheels; wh++) {
                     tyres += point_tyre(&out[i], wh);
                 }
-                ds_check_abs(cabs(-w * w * momentum - tyres), 0.0,
-                             TOL_BALANCE * (w * w * scale + md.vehicle.k_t * 2.0),
+                ds_check_abs(cabs(-w * w * momentum - tyres), 0.0, TOL_BALANCE * (w * w * scale + md.vehicle.k_t * 2.0),
                              "%s anti=%d: sum of tyre forces = total mass x acceleration at %g Hz",
                              ds_model_kind_name(md.kind), anti, f[i]);
             }
@@ -231,10 +237,12 @@ static void symmetric_half_roll_is_two_quarter_cars_or_pure_roll(void **state)
     const double den[5] = {ks * kt, c * kt + ct * ks, (ms + mu) * ks + ms * kt + c * ct, (ms + mu) * c + ms * ct,
                            ms * mu};
     const double spring[2] = {ks, c}, tyre[2] = {kt, ct};
+    double worst = 0.0;
     for (size_t i = 0; i < N_GRID; i++) {
         cplx s = I * 2.0 * PI * f[i];
         cplx hs = poly_eval(spring, 1, s) * poly_eval(tyre, 1, s) / poly_eval(den, 4, s);
-        check_complex(point_q(&in[i], 0), hs, TOL_FRF, "in-phase bounce = quarter car of m/2", f[i]);
+        worst =
+            fmax(worst, check_complex(point_q(&in[i], 0), hs, TOL_FRF, "in-phase bounce = quarter car of m/2", f[i]));
         ds_check_abs(cabs(point_q(&in[i], 1)), 0.0, TOL_ZERO, "in-phase: no roll at %g Hz", f[i]);
         ds_check_abs(cabs(point_q(&anti[i], 0)), 0.0, TOL_ZERO, "anti-phase: no bounce at %g Hz", f[i]);
 
@@ -243,9 +251,10 @@ static void symmetric_half_roll_is_two_quarter_cars_or_pure_roll(void **state)
         cplx a22 = mu * s * s + (c + ct) * s + v.k + kt;
         cplx rhs = kt + ct * s;
         cplx phi = -a12 * rhs / (a11 * a22 - a12 * a21);
-        check_complex(point_q(&anti[i], 1), phi, TOL_FRF, "anti-phase roll / y", f[i]);
+        worst = fmax(worst, check_complex(point_q(&anti[i], 1), phi, TOL_FRF, "anti-phase roll / y", f[i]));
         check_complex(point_q(&anti[i], 3), -point_q(&anti[i], 2), TOL_FRF, "anti-phase wheels opposite", f[i]);
     }
+    print_message("measured: symmetric half-roll bounce and roll vs 2-DoF closed forms: max rel err %.2e\n", worst);
 }
 
 /* Symmetric half-pitch car: the rear axle sees the front's input tau = (a_1 + a_2)/speed later.
@@ -262,6 +271,8 @@ static void wheelbase_delay_filters_bounce_and_pitch(void **state)
     const double f[2] = {1.0 / (2.0 * tau), 1.0 / tau};
     ds_frf_point out[2];
     assert_int_equal(ds_frf_compute_linear(&md, c_mount, 0, f, 2, out, NULL), DS_OK);
+    print_message("measured: half-pitch |bounce| at 1/(2 tau) %.2e, |pitch| at 1/tau %.2e (per unit road)\n",
+                  cabs(point_q(&out[0], 0)), cabs(point_q(&out[1], 1)));
     ds_check_abs(cabs(point_q(&out[0], 0)), 0.0, TOL_ZERO, "no bounce at f = 1/(2 tau)");
     assert_true(cabs(point_q(&out[0], 1)) > 1e-3);
     ds_check_abs(cabs(point_q(&out[1], 1)), 0.0, TOL_ZERO, "no pitch at f = 1/tau");
@@ -302,8 +313,8 @@ static void delay_is_a_rear_only_phase_shift(void **state)
         for (size_t d = 0; d < md.dof; d++) {
             cplx expect = point_q(&pf[i], d) + shift * point_q(&pr[i], d);
             ds_check_abs(cabs(point_q(&full[i], d) - expect), 0.0,
-                         TOL_FRF * (cabs(point_q(&pf[i], d)) + cabs(point_q(&pr[i], d))), "coordinate %zu at %g Hz",
-                         d, f[i]);
+                         TOL_FRF * (cabs(point_q(&pf[i], d)) + cabs(point_q(&pr[i], d))), "coordinate %zu at %g Hz", d,
+                         f[i]);
         }
         cplx tyre_rear = (v.k_t + I * w * v.c_t) * (shift - point_q(&full[i], 3));
         check_complex(point_tyre(&full[i], 1), tyre_rear, TOL_FRF, "rear tyre with its own delayed input", f[i]);

@@ -231,8 +231,7 @@ static void half_pitch_matrices_follow_the_nose_down_convention(void **state)
                             {-k2, -k2 * a2, 0, k2 + kt}};
     for (size_t i = 0; i < 4; i++) {
         for (size_t j = 0; j < 4; j++) {
-            ds_check_weighted(md.K[i][j], K[i][j], TOL_ASSEMBLY, TOL_ASSEMBLY * (k1 + k2 + kt), "K[%zu][%zu]", i,
-                              j);
+            ds_check_weighted(md.K[i][j], K[i][j], TOL_ASSEMBLY, TOL_ASSEMBLY * (k1 + k2 + kt), "K[%zu][%zu]", i, j);
         }
     }
     ds_check_rel(md.M[1][1], v.i_y, 0.0, "I_y");
@@ -344,8 +343,8 @@ static void state_space_of_half_roll_satisfies_the_equations_of_motion(void **st
 static void set_and_get_round_trip_every_name(void **state)
 {
     (void)state;
-    const char *names[] = {"ms", "mu", "ks", "kt", "ct", "m", "ix", "iy", "m1", "m2",
-                           "k", "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed"};
+    const char *names[] = {"ms", "mu", "ks", "kt", "ct", "m",  "ix", "iy", "m1",   "m2",
+                           "k",  "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed"};
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_QUARTER2);
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {

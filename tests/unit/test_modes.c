@@ -55,11 +55,13 @@ static void quartic_roots(const poly4 *p, double complex z[4])
     }
 }
 
-/* Every mode's pole must be one of the roots (im >= 0 half), and the modes must use them all. */
-static void check_modes_are_roots(const ds_modes *ms, const double complex roots[], size_t n_roots, double tol,
-                                  const char *what)
+/* Every mode's pole must be one of the roots (im >= 0 half), and the modes must use them all.
+ * Returns the largest relative distance. */
+static double check_modes_are_roots(const ds_modes *ms, const double complex roots[], size_t n_roots, double tol,
+                                    const char *what)
 {
     size_t used = 0;
+    double worst = 0.0;
     for (size_t i = 0; i < ms->n; i++) {
         double complex p = ms->mode[i].re + I * ms->mode[i].im;
         size_t best = 0;
@@ -68,11 +70,13 @@ static void check_modes_are_roots(const ds_modes *ms, const double complex roots
                 best = r;
             }
         }
-        ds_check_abs(cabs(roots[best] - p) / cabs(roots[best]), 0.0, tol, "%s: mode %zu (%s) pole vs root", what, i,
-                     ms->mode[i].label);
+        double e = cabs(roots[best] - p) / cabs(roots[best]);
+        ds_check_abs(e, 0.0, tol, "%s: mode %zu (%s) pole vs root", what, i, ms->mode[i].label);
+        worst = fmax(worst, e);
         used += ms->mode[i].oscillatory ? 2 : 1;
     }
     assert_int_equal(used, n_roots);
+    return worst;
 }
 
 static ds_model quarter2_model(double c_t)
@@ -90,6 +94,7 @@ static void quarter2_poles_are_roots_of_eq_3_6(void **state)
     (void)state;
     const double c_s_list[] = {317.3, 2113.62, 4123.9, 5290.0, 7311.4, 25000.0};
     const double c_t_list[] = {0.0, 352.27};
+    double worst = 0.0;
     for (size_t t = 0; t < 2; t++) {
         ds_model md = quarter2_model(c_t_list[t]);
         const double ms = md.vehicle.m_s, mu = md.vehicle.m_u, ks = md.vehicle.k_s, kt = md.vehicle.k_t;
@@ -97,15 +102,16 @@ static void quarter2_poles_are_roots_of_eq_3_6(void **state)
         for (size_t k = 0; k < sizeof c_s_list / sizeof c_s_list[0]; k++) {
             const double cs = c_s_list[k];
             /* Eq. 3.6, coefficients from s^0 up. */
-            poly4 p = {{ks * kt, cs * kt + ct * ks, (ms + mu) * ks + ms * kt + cs * ct, (ms + mu) * cs + ms * ct,
-                        ms * mu}};
+            poly4 p = {
+                {ks * kt, cs * kt + ct * ks, (ms + mu) * ks + ms * kt + cs * ct, (ms + mu) * cs + ms * ct, ms * mu}};
             double complex roots[4];
             quartic_roots(&p, roots);
             ds_modes res;
             assert_int_equal(ds_modes_compute_linear(&md, &cs, &res, NULL), DS_OK);
-            check_modes_are_roots(&res, roots, 4, TOL_POLE, "quarter2");
+            worst = fmax(worst, check_modes_are_roots(&res, roots, 4, TOL_POLE, "quarter2"));
         }
     }
+    print_message("measured: quarter2 poles vs eq. 3.6 roots (12 cars): max rel err %.2e\n", worst);
 }
 
 static void quarter1_matches_the_closed_form(void **state)
@@ -118,6 +124,7 @@ static void quarter1_matches_the_closed_form(void **state)
     ds_model md;
     assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
     const double c_list[] = {0.0, 411.7, 2113.62, 5871.3};
+    double worst_w = 0.0, worst_z = 0.0;
     for (size_t k = 0; k < 4; k++) {
         ds_modes res;
         assert_int_equal(ds_modes_compute_linear(&md, &c_list[k], &res, NULL), DS_OK);
@@ -130,7 +137,13 @@ static void quarter1_matches_the_closed_form(void **state)
         double zeta = c_list[k] / (2.0 * sqrt(v.k_s * v.m_s));
         ds_check_weighted(m->zeta, zeta, TOL_ULP, TOL_ULP, "zeta = c / (2 sqrt(k m)), c = %g", c_list[k]);
         ds_check_rel(m->energy[0], 1.0, TOL_SHARE_SUM, "all energy in the body");
+        worst_w = fmax(worst_w, fabs(m->omega_n / sqrt(v.k_s / v.m_s) - 1.0) / DBL_EPSILON);
+        if (zeta > 0.0) {
+            worst_z = fmax(worst_z, fabs(m->zeta / zeta - 1.0) / DBL_EPSILON);
+        }
     }
+    print_message("measured: quarter1 omega_n within %.1f ulp, zeta within %.1f ulp of the closed form\n", worst_w,
+                  worst_z);
 }
 
 static void quarter1_overdamped_gives_two_real_poles_obeying_vieta(void **state)
@@ -211,6 +224,7 @@ static void symmetric_half_roll_decouples_into_bounce_and_roll(void **state)
                 err = fmin(err, cabs(roots[r] - p) / cabs(roots[r]));
             }
             ds_check_abs(err, 0.0, TOL_POLE, "%s pole vs its 2-DoF polynomial", m->label);
+            print_message("measured: symmetric half-roll %s pole vs 2-DoF polynomial: rel err %.2e\n", m->label, err);
             if (side == 0) {
                 ds_check_abs(m->energy[1], 0.0, TOL_DECOUPLED, "%s has no roll", m->label);
                 ds_check_rel(m->energy[2], m->energy[3], 1e-9, "%s wheels share equally", m->label);
@@ -247,8 +261,8 @@ static void energy_shares_sum_to_one_for_every_model(void **state)
                     assert_true(res.mode[i].energy[d] >= 0.0);
                     sum += res.mode[i].energy[d];
                 }
-                ds_check_rel(sum, 1.0, TOL_SHARE_SUM, "%s c=%g mode %zu shares", ds_model_kind_name(md.kind),
-                             c_list[k], i);
+                ds_check_rel(sum, 1.0, TOL_SHARE_SUM, "%s c=%g mode %zu shares", ds_model_kind_name(md.kind), c_list[k],
+                             i);
                 if (i > 0) {
                     assert_true(res.mode[i - 1].omega_n <= res.mode[i].omega_n);
                 }
@@ -314,6 +328,9 @@ static void very_stiff_damper_locks_body_and_wheel_on_the_tyre(void **state)
         remainder[k] = cabs(p - predicted) / cabs(s0);
     }
     ds_check_abs(remainder[1], 0.0, TOL_LOCKED_FIRST_ORDER, "locked pole vs first-order perturbation at 1e6");
+    print_message("measured: locked-pair offset from sqrt(k_t/(m_s+m_u)) at c_s = 1e5, 1e6, 1e7: %.2e %.2e %.2e; "
+                  "first-order remainder %.2e %.2e %.2e\n",
+                  rel_err[0], rel_err[1], rel_err[2], remainder[0], remainder[1], remainder[2]);
     ds_check_abs(rel_err[1], 0.0, TOL_LOCKED_1E6, "locked frequency at c_s = 1e6");
     /* O(1/c_s) approach: each decade of c_s cuts the offset by about 10. */
     for (size_t k = 1; k < 3; k++) {
@@ -355,7 +372,7 @@ static void half_pitch_wheel_modes_are_named_by_their_axle(void **state)
     (void)state;
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
-    v.m_1 = 36.2;  /* light front wheel: higher front hop frequency */
+    v.m_1 = 36.2; /* light front wheel: higher front hop frequency */
     v.m_2 = 51.7;
     v.a_1 = 1.17;
     v.a_2 = 1.43;
