@@ -337,18 +337,21 @@ static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(v
         prev_w = w->omega_n;
         prev_z = w->zeta;
     }
-    /* Between and past them: which pairs oscillate. */
-    for (size_t i = 0; i < N; i++) {
-        double c = pts[i].value;
-        const ds_modes *m = &pts[i].modes;
-        if (c > res.crossing[0].at && c < res.crossing[1].at) {
-            assert_int_equal(n_oscillatory(m), 1);
-            assert_non_null(find_osc(m, "body"));
-        } else if (c > res.crossing[1].at && c < res.crossing[2].at) {
-            assert_int_equal(n_oscillatory(m), 0);
-        } else if (c > res.crossing[2].at) {
-            assert_int_equal(n_oscillatory(m), 1);
-            assert_non_null(find_osc(m, "body_and_wheel_on_tyre"));
+    /* Between and past them: which pairs oscillate, at the middle of each window (the grid may have no
+     * point inside the narrow all-real window). */
+    ds_model model;
+    check_ok(ds_model_build(&model, &v, &err), &err);
+    const double probe[3] = {0.5 * (res.crossing[0].at + res.crossing[1].at),
+                             0.5 * (res.crossing[1].at + res.crossing[2].at), 1.5 * res.crossing[2].at};
+    static const size_t expect_osc[3] = {1, 0, 1};
+    static const char *const expect_label[3] = {"body", NULL, "body_and_wheel_on_tyre"};
+    for (size_t i = 0; i < 3; i++) {
+        ds_modes m;
+        const double c_mount[DS_MAX_MOUNTS] = {probe[i], probe[i]};
+        check_ok(ds_modes_compute_linear(&model, c_mount, &m, &err), &err);
+        assert_int_equal(n_oscillatory(&m), expect_osc[i]);
+        if (expect_label[i] != NULL) {
+            assert_non_null(find_osc(&m, expect_label[i]));
         }
     }
 }
