@@ -1,13 +1,518 @@
-/* cmd_doe.c: the `dampspec doe` subcommand (placeholder until its issue lands).
+/* cmd_doe.c: `dampspec doe`: two-level full-factorial Design of Experiments over damper and vehicle
+ * parameters on one load case (issue 4; thesis 3.3.5, 4.3.2): the design with every interaction column
+ * in Yates order, the run table, effects mean(+1) - mean(-1) per column, Pareto ranks and their signs
+ * in words, an optional centre point for curvature. Runs execute on threads; output is thread-independent.
  * SPDX-License-Identifier: MIT */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
+#include <dampspec/damper_spec.h>
+#include <dampspec/doe.h>
+#include <dampspec/json.h>
+
+#include "args.h"
 #include "commands.h"
+
+#define RING_OUT_S 10.0 /* default record after a sweep ends: the body mode rings out (e^-x of ~30) */
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: dampspec doe [MODEL] [BASE DAMPER] (--step A | --sweep F0:F1:T ...) --factor NAME=LOW:HIGH ...\n"
+            "                    [--center] [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
+            "Two-level full factorial (2^k runs, 1 <= k <= 10). Runs are in standard (Yates) order: the first\n"
+            "factor alternates fastest; columns are every product of factors in the order of the thesis's\n"
+            "Fig. 3.10 (HS, LS, HS*LS, KP, HS*KP, LS*KP, HS*LS*KP). Effect of a column = mean(response | +1)\n"
+            "- mean(response | -1); Pareto rank by |effect|, normalised by the largest (= 1).\n\n"
+            "factors (levels in physical units):\n"
+            "  ls hs knee             low-speed slope, high-speed slope [N s/m], knee velocity [m/s], both\n"
+            "                         directions; compression = rebound x the base damper's ratio\n"
+            "  ls_rebound ls_compression hs_rebound hs_compression knee_rebound knee_compression\n"
+            "  ratio                  compression / rebound slopes (LS and HS) [-]\n"
+            "  ms mu ks kt ct | m ix m1 m2 k kt ct b1 b2 kr | m iy m1 m2 k1 k2 kt ct a1 a2 speed\n"
+            "                         every parameter of the chosen MODEL (flags of the same name)\n"
+            "  hs or knee need a base damper with a knee (--rebound LS,HS,KNEE) or a knee factor.\n"
+            "  --center               add a centre run (every factor at mid level): curvature = centre\n"
+            "                         response - mean of the factorial runs (0 for a response linear in the\n"
+            "                         factors and their products)\n\n"
+            "responses (default: displacement and acceleration of every coordinate, time_rms in each of the\n"
+            "bands 0:1 1:3 3:8 8:15 Hz the sweep reaches; step: peak, overshoot_pct, settling_time,\n"
+            "peak_acceleration of every coordinate):\n"
+            "  step:  body.KEY wheel.KEY (half cars: bounce roll|pitch left_wheel ...), KEY one of final peak\n"
+            "         peak_time overshoot_pct undershoot_pct rise_time settling_time peak_acceleration\n"
+            "         peak_acceleration_time peak_jerk rms_acceleration; damper.travel_min|travel_max|\n"
+            "         velocity_min|velocity_max|force_min|force_max (half cars: left_damper, ...)\n"
+            "  sweep: CHANNEL.time_rms@LO:HI  RMS of the channel over the samples whose sweep frequency is in\n"
+            "         [LO, HI) Hz;  CHANNEL.spectral_rms@LO:HI  RMS of the swept-sine estimate |H| (whole-record\n"
+            "         spectra, per m of road) over its bins in the band;  CHANNEL.peak@LO:HI, peak_hz@LO:HI\n"
+            "  any:   CHANNEL.rms, CHANNEL.max_abs over the whole record\n"
+            "  CHANNEL: body_displacement body_acceleration wheel_displacement wheel_acceleration travel\n"
+            "  tyre_force damper_force ... (every channel of `dampspec simulate --csv`)\n\n"
+            "  --threads N            worker threads (default 0 = every core); results do not depend on it\n"
+            "  A sweep without --duration records T + %g s so the response rings out.\n"
+            "  --csv FILE             the run table: run, the sign of every column, factor settings, responses\n"
+            "  --json                 {\"factors\", \"columns\", \"runs\": [{\"coded\" (one sign per column),\n"
+            "                         \"values\" (settings), \"responses\"}], \"center\", \"effects\": {\"<response>\":\n"
+            "                         [{\"column\", \"effect\", \"magnitude\", \"normalised\", \"rank\", \"reading\"}]\n"
+            "                         in Pareto order}}\n\n",
+            RING_OUT_S);
+    cli_help_common(out, 1);
+}
+
+/* Shortest text that reads back exactly (15 digits if they round-trip, else 17); "nan" for non-finite. */
+static void num(char *buf, size_t len, double x)
+{
+    if (!isfinite(x)) {
+        snprintf(buf, len, "nan");
+        return;
+    }
+    snprintf(buf, len, "%.15g", x);
+    if (strtod(buf, NULL) != x) {
+        snprintf(buf, len, "%.17g", x);
+    }
+}
+
+static void progress_line(void *user, size_t done, size_t total)
+{
+    (void)user;
+    fprintf(stderr, "\rdoe: %zu/%zu runs done", done, total);
+    if (done == total) {
+        fprintf(stderr, "\r%40s\r", "");
+    }
+    fflush(stderr);
+}
+
+static json_t *input_json(const cli_common *c)
+{
+    json_t *o = json_object();
+    const ds_road *r = &c->road;
+    if (r->kind == DS_ROAD_STEP) {
+        json_object_set_new(o, "kind", json_string("step"));
+        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
+    } else if (r->kind == DS_ROAD_SWEEP) {
+        json_object_set_new(o, "kind", json_string("sweep"));
+        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
+        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
+        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
+        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
+        } else {
+            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        }
+    } else {
+        json_object_set_new(o, "kind", json_string("profile"));
+        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
+    }
+    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
+    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
+    return o;
+}
+
+static json_t *result_json(const cli_common *c, const ds_doe_result *r, const char *spec)
+{
+    json_t *root = json_object();
+    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
+    json_object_set_new(root, "base_damper", json_string(spec));
+    json_object_set_new(root, "input", input_json(c));
+    json_t *factors = json_array();
+    for (size_t i = 0; i < r->k; i++) {
+        json_t *f = json_object();
+        json_object_set_new(f, "name", json_string(r->factors[i].name));
+        json_object_set_new(f, "label", json_string(r->factors[i].label));
+        json_object_set_new(f, "low", ds_json_number(r->factors[i].low));
+        json_object_set_new(f, "high", ds_json_number(r->factors[i].high));
+        json_object_set_new(f, "unit", json_string(r->factors[i].unit));
+        json_array_append_new(factors, f);
+    }
+    json_object_set_new(root, "factors", factors);
+    char col[DS_DOE_MAX_FACTORS * 34];
+    json_t *columns = json_array();
+    for (size_t c2 = 0; c2 < r->n_columns; c2++) {
+        ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
+        json_array_append_new(columns, json_string(col));
+    }
+    json_object_set_new(root, "columns", columns);
+    json_t *runs = json_array();
+    for (size_t run = 0; run < r->n_runs; run++) {
+        json_t *o = json_object();
+        json_t *coded = json_array();
+        for (size_t c2 = 0; c2 < r->n_columns; c2++) {
+            json_array_append_new(coded, json_integer(ds_doe_sign(run, c2)));
+        }
+        json_object_set_new(o, "coded", coded);
+        json_t *values = json_object();
+        for (size_t i = 0; i < r->k; i++) {
+            json_object_set_new(values, r->factors[i].name, ds_json_number(r->settings[run * r->k + i]));
+        }
+        json_object_set_new(o, "values", values);
+        json_t *resp = json_object();
+        for (size_t j = 0; j < r->n_responses; j++) {
+            json_object_set_new(resp, r->responses[j].name, ds_json_number(r->values[run * r->n_responses + j]));
+        }
+        json_object_set_new(o, "responses", resp);
+        json_array_append_new(runs, o);
+    }
+    json_object_set_new(root, "runs", runs);
+    if (r->has_center) {
+        json_t *o = json_object();
+        json_t *values = json_object();
+        for (size_t i = 0; i < r->k; i++) {
+            json_object_set_new(values, r->factors[i].name, ds_json_number(r->center_settings[i]));
+        }
+        json_object_set_new(o, "values", values);
+        json_t *resp = json_object(), *curv = json_object();
+        for (size_t j = 0; j < r->n_responses; j++) {
+            json_object_set_new(resp, r->responses[j].name, ds_json_number(r->center_values[j]));
+            json_object_set_new(curv, r->responses[j].name, ds_json_number(r->curvature[j]));
+        }
+        json_object_set_new(o, "responses", resp);
+        json_object_set_new(o, "curvature", curv);
+        json_object_set_new(root, "center", o);
+    }
+    json_t *effects = json_object();
+    size_t *order = malloc(r->n_columns * sizeof *order);
+    for (size_t j = 0; order && j < r->n_responses; j++) {
+        ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
+        json_t *list = json_array();
+        for (size_t p = 0; p < r->n_columns; p++) {
+            const size_t c2 = order[p];
+            const ds_doe_effect *e = &r->effects[j * r->n_columns + c2];
+            char reading[320];
+            ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
+            ds_doe_sign_text(r, j, c2, reading, sizeof reading);
+            json_t *o = json_object();
+            json_object_set_new(o, "column", json_string(col));
+            json_object_set_new(o, "effect", ds_json_number(e->effect));
+            json_object_set_new(o, "magnitude", ds_json_number(e->magnitude));
+            json_object_set_new(o, "normalised", ds_json_number(e->normalised));
+            json_object_set_new(o, "rank", json_integer((json_int_t)e->rank));
+            json_object_set_new(o, "reading", json_string(reading));
+            json_array_append_new(list, o);
+        }
+        json_object_set_new(effects, r->responses[j].name, list);
+    }
+    free(order);
+    json_object_set_new(root, "effects", effects);
+    return root;
+}
+
+/* The run table as CSV text (malloc'd). */
+static char *result_csv(const ds_doe_result *r)
+{
+    size_t cap = 4096, len = 0;
+    char *s = malloc(cap);
+    char col[DS_DOE_MAX_FACTORS * 34], n[40];
+#define PUT(...)                                                                                     \
+    do {                                                                                             \
+        int w_ = snprintf(NULL, 0, __VA_ARGS__);                                                     \
+        if (s && len + (size_t)w_ + 1 > cap) {                                                       \
+            while (len + (size_t)w_ + 1 > cap) {                                                     \
+                cap *= 2;                                                                            \
+            }                                                                                        \
+            char *t_ = realloc(s, cap);                                                              \
+            if (t_ == NULL) {                                                                        \
+                free(s);                                                                             \
+            }                                                                                        \
+            s = t_;                                                                                  \
+        }                                                                                            \
+        if (s) {                                                                                     \
+            snprintf(s + len, cap - len, __VA_ARGS__);                                               \
+            len += (size_t)w_;                                                                       \
+        }                                                                                            \
+    } while (0)
+    PUT("run");
+    for (size_t c = 0; c < r->n_columns; c++) {
+        ds_doe_column_name(r->factors, r->k, c, col, sizeof col);
+        PUT(",%s", col);
+    }
+    for (size_t i = 0; i < r->k; i++) {
+        PUT(",%s [%s]", r->factors[i].name, r->factors[i].unit);
+    }
+    for (size_t j = 0; j < r->n_responses; j++) {
+        PUT(",%s [%s]", r->responses[j].name, r->responses[j].unit);
+    }
+    PUT("\n");
+    for (size_t run = 0; run <= r->n_runs; run++) {
+        if (run == r->n_runs && !r->has_center) {
+            break;
+        }
+        const int centre = run == r->n_runs;
+        if (centre) {
+            PUT("centre");
+        } else {
+            PUT("%zu", run + 1);
+        }
+        for (size_t c = 0; c < r->n_columns; c++) {
+            PUT(",%d", centre ? 0 : ds_doe_sign(run, c));
+        }
+        for (size_t i = 0; i < r->k; i++) {
+            num(n, sizeof n, centre ? r->center_settings[i] : r->settings[run * r->k + i]);
+            PUT(",%s", n);
+        }
+        for (size_t j = 0; j < r->n_responses; j++) {
+            num(n, sizeof n, centre ? r->center_values[j] : r->values[run * r->n_responses + j]);
+            PUT(",%s", n);
+        }
+        PUT("\n");
+    }
+#undef PUT
+    return s;
+}
+
+static void print_text(const cli_common *c, const ds_doe_result *r, const char *spec)
+{
+    char col[DS_DOE_MAX_FACTORS * 34], reading[320];
+    printf("doe: %s, base damper %s, %zu factors, %zu runs%s\n", ds_model_kind_name(c->model.kind), spec, r->k,
+           r->n_runs, r->has_center ? " + centre" : "");
+    printf("\nfactors:\n");
+    for (size_t i = 0; i < r->k; i++) {
+        printf("  %-12s %-18s low %-10.6g high %-10.6g %s\n", r->factors[i].label, r->factors[i].name,
+               r->factors[i].low, r->factors[i].high, r->factors[i].unit);
+    }
+    printf("\nruns (coded levels, then settings):\n  run");
+    for (size_t i = 0; i < r->k; i++) {
+        printf(" %5.5s", r->factors[i].label);
+    }
+    for (size_t i = 0; i < r->k; i++) {
+        printf(" %12.12s", r->factors[i].name);
+    }
+    printf("\n");
+    for (size_t run = 0; run < r->n_runs; run++) {
+        printf("  %3zu", run + 1);
+        for (size_t i = 0; i < r->k; i++) {
+            printf(" %5d", ds_doe_coded(run, i));
+        }
+        for (size_t i = 0; i < r->k; i++) {
+            printf(" %12.6g", r->settings[run * r->k + i]);
+        }
+        printf("\n");
+    }
+    if (r->has_center) {
+        printf("  ctr");
+        for (size_t i = 0; i < r->k; i++) {
+            printf(" %5d", 0);
+        }
+        for (size_t i = 0; i < r->k; i++) {
+            printf(" %12.6g", r->center_settings[i]);
+        }
+        printf("\n");
+    }
+    size_t *order = malloc(r->n_columns * sizeof *order);
+    for (size_t j = 0; order && j < r->n_responses; j++) {
+        const ds_metric *m = &r->responses[j];
+        printf("\n%s [%s]\n  runs:", m->name, m->unit);
+        for (size_t run = 0; run < r->n_runs; run++) {
+            printf(" %.6g", r->values[run * r->n_responses + j]);
+        }
+        printf("\n");
+        if (r->has_center) {
+            printf("  centre: %.6g, curvature (centre - factorial mean): %.6g\n", r->center_values[j],
+                   r->curvature[j]);
+        }
+        printf("  rank %-16s %13s %10s\n", "column", "effect", "normalised");
+        ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
+        for (size_t p = 0; p < r->n_columns; p++) {
+            const size_t cc = order[p];
+            const ds_doe_effect *e = &r->effects[j * r->n_columns + cc];
+            ds_doe_column_name(r->factors, r->k, cc, col, sizeof col);
+            ds_doe_sign_text(r, j, cc, reading, sizeof reading);
+            printf("  %4zu %-16s %13.6g %10.4f  %s\n", e->rank, col, e->effect, e->normalised, reading);
+        }
+    }
+    free(order);
+}
 
 int cmd_doe(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "dampspec: error: 'doe' is not implemented yet\n");
-    return 1;
+    cli_common c;
+    cli_common_init(&c);
+    const char *factor_text[DS_DOE_MAX_FACTORS + 1];
+    size_t n_factors = 0;
+    const char **response_text = calloc((size_t)argc + 1, sizeof *response_text);
+    size_t n_resp_text = 0;
+    int center = 0, duration_given = 0;
+    size_t threads = 0;
+    int rc = response_text ? 0 : 1;
+    for (int i = 1; i < argc && rc == 0;) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            cli_common_free(&c);
+            free(response_text);
+            return 0;
+        }
+        if (strcmp(arg, "--center") == 0 || strcmp(arg, "--centre") == 0) {
+            center = 1;
+            i++;
+            continue;
+        }
+        if (strcmp(arg, "--factor") == 0 || strcmp(arg, "--response") == 0 || strcmp(arg, "--threads") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "dampspec: error: %s needs a value (see dampspec doe --help)\n", arg);
+                rc = 2;
+                break;
+            }
+            const char *value = argv[i + 1];
+            if (strcmp(arg, "--factor") == 0) {
+                if (n_factors == DS_DOE_MAX_FACTORS) {
+                    fprintf(stderr, "dampspec: error: --factor %s: more than %d factors (2^%d runs); accepted 1 to %d\n",
+                            value, DS_DOE_MAX_FACTORS, DS_DOE_MAX_FACTORS + 1, DS_DOE_MAX_FACTORS);
+                    rc = 2;
+                    break;
+                }
+                factor_text[n_factors++] = value;
+            } else if (strcmp(arg, "--response") == 0) {
+                response_text[n_resp_text++] = value;
+            } else {
+                rc = cli_parse_size("--threads", value, &threads);
+                if (rc == 0 && threads > 256) {
+                    fprintf(stderr, "dampspec: error: --threads = %zu: accepted 0 (every core) to 256\n", threads);
+                    rc = 2;
+                }
+            }
+            i += 2;
+            continue;
+        }
+        static const char *const duration_flag[] = {"duration", NULL};
+        duration_given |= cli_flag_in(arg, duration_flag);
+        int took = cli_take_common(&c, argc, argv, &i);
+        if (took < 0) {
+            rc = 2;
+        } else if (took == 0) {
+            rc = cli_unknown_flag("doe", arg);
+        }
+    }
+    if (rc == 0) {
+        rc = cli_common_finish(&c);
+    }
+    if (rc == 0 && !c.road_given) {
+        fprintf(stderr, "dampspec: error: doe needs a load case: --step A (m) | --sweep F0:F1:T (Hz, Hz, s) with "
+                        "--amplitude A or --velocity V | --profile FILE\n");
+        rc = 2;
+    }
+    if (rc == 0 && n_factors == 0) {
+        fprintf(stderr, "dampspec: error: doe needs at least one --factor NAME=LOW:HIGH (e.g. --factor hs=500:2000)\n");
+        rc = 2;
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    ds_doe_factor factors[DS_DOE_MAX_FACTORS];
+    for (size_t i = 0; rc == 0 && i < n_factors; i++) {
+        if (ds_doe_factor_parse(factor_text[i], c.vehicle.kind, &factors[i], &err) != DS_OK) {
+            ds_error_prefix(&err, "--factor");
+            rc = cli_error(&err, 2);
+        }
+    }
+    if (rc == 0 && ds_doe_factors_check(factors, n_factors, &err) != DS_OK) {
+        ds_error_prefix(&err, "--factor");
+        rc = cli_error(&err, 2);
+    }
+    if (rc == 0 && c.road.kind == DS_ROAD_SWEEP && !duration_given) {
+        c.sim.duration = c.road.sweep_time + RING_OUT_S;
+    }
+    ds_metric *responses = NULL;
+    size_t n_responses = 0;
+    if (rc == 0) {
+        size_t cap = n_resp_text ? n_resp_text : DS_METRICS_MAX;
+        responses = malloc(cap * sizeof *responses);
+        if (responses == NULL) {
+            fprintf(stderr, "dampspec: error: out of memory\n");
+            rc = 1;
+        } else if (n_resp_text == 0) {
+            n_responses = ds_metrics_default(&c.model, &c.road, responses, cap);
+            n_responses = n_responses > cap ? cap : n_responses;
+        } else {
+            for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
+                if (ds_metric_parse(response_text[i], &c.model, &c.road, &responses[i], &err) != DS_OK) {
+                    ds_error_prefix(&err, "--response");
+                    rc = cli_error(&err, 2);
+                    break;
+                }
+                for (size_t j = 0; j < i; j++) {
+                    if (strcmp(responses[j].name, responses[i].name) == 0) {
+                        fprintf(stderr, "dampspec: error: --response %s is given twice\n", response_text[i]);
+                        rc = 2;
+                    }
+                }
+                n_responses++;
+            }
+            if (rc == 0 && n_responses > DS_METRICS_MAX) {
+                fprintf(stderr, "dampspec: error: %zu responses: accepted at most %d\n", n_responses, DS_METRICS_MAX);
+                rc = 2;
+            }
+        }
+    }
+    for (size_t j = 0; rc == 0 && j < n_responses; j++) {
+        if (responses[j].has_band && responses[j].hi_hz > 0.5 * c.sim.rate) {
+            fprintf(stderr, "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
+                            "of --rate %g\n",
+                    responses[j].name, responses[j].hi_hz, 0.5 * c.sim.rate, c.sim.rate);
+            rc = 2;
+        }
+    }
+    if (rc == 0 && n_responses == 0) {
+        fprintf(stderr, "dampspec: error: no default response fits this load case; give --response CHANNEL.KEY\n");
+        rc = 2;
+    }
+    ds_doe_result *r = NULL;
+    if (rc == 0) {
+        ds_doe_options opt;
+        ds_doe_options_default(&opt);
+        opt.center = center;
+        opt.threads = (unsigned)threads;
+        if (isatty(2)) {
+            opt.progress = progress_line;
+        }
+        ds_status st = ds_doe_simulate(factors, n_factors, &c.vehicle, &c.damper, &c.road, &c.sim, responses,
+                                       n_responses, &opt, &r, &err);
+        if (st != DS_OK) {
+            if (err.param[0] != '\0' && strcmp(err.param, "response") != 0 && strcmp(err.param, "run") != 0 &&
+                st == DS_EINVAL) {
+                ds_error_prefix(&err, "--factor");
+            }
+            rc = cli_error(&err, (st == DS_EINVAL || st == DS_ETOOBIG) ? 2 : 1);
+        }
+    }
+    if (rc == 0) {
+        char spec[256];
+        ds_damper_spec_format(&c.damper, spec, sizeof spec);
+        if (c.csv_path != NULL) {
+            char *text = result_csv(r);
+            if (text == NULL) {
+                fprintf(stderr, "dampspec: error: out of memory writing %s\n", c.csv_path);
+                rc = 1;
+            } else {
+                rc = cli_write_file(c.csv_path, text);
+                free(text);
+            }
+        }
+        if (rc == 0 && c.json) {
+            json_t *root = result_json(&c, r, spec);
+            char *text = root ? ds_json_dumps(root, 2) : NULL;
+            if (text == NULL) {
+                fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
+                rc = 1;
+            } else {
+                printf("%s\n", text);
+            }
+            free(text);
+            json_decref(root);
+        } else if (rc == 0) {
+            print_text(&c, r, spec);
+            if (c.csv_path != NULL) {
+                printf("\nwrote the run table (%zu runs x %zu responses) to %s\n", r->n_runs + (size_t)r->has_center,
+                       r->n_responses, c.csv_path);
+            }
+        }
+    }
+    ds_doe_result_free(r);
+    free(responses);
+    free(response_text);
+    cli_common_free(&c);
+    return rc;
 }
