@@ -4,6 +4,8 @@
  * SPDX-License-Identifier: MIT */
 #include "args.h"
 
+#include <dampspec/atomic_file.h>
+#include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 
 #include <ctype.h>
@@ -14,12 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__has_include)
-#if __has_include(<dampspec/csv.h>)
-#include <dampspec/csv.h>
-#define HAVE_DS_CSV 1
-#endif
-#endif
 
 #define DEFAULT_CS 2113.62 /* thesis Table 3.2 damping [N s/m] */
 
@@ -564,7 +560,6 @@ static int finish_damper(cli_common *c)
         }
         c->damper_given = 1;
     } else if (p->table_path != NULL) {
-#ifdef HAVE_DS_CSV
         if (ds_csv_read_damper_table(p->table_path, &c->damper, &err) != DS_OK) {
             char pre[320];
             snprintf(pre, sizeof pre, "--damper-table %s", p->table_path);
@@ -575,10 +570,6 @@ static int finish_damper(cli_common *c)
             return cli_error(&err, 2);
         }
         c->damper_given = 1;
-#else
-        fprintf(stderr, "dampspec: error: --damper-table %s: the CSV reader is not in this build\n", p->table_path);
-        return 2;
-#endif
     }
     return 0;
 }
@@ -624,16 +615,11 @@ static int finish_road(cli_common *c)
         double a = p->velocity_given ? p->velocity : p->amplitude;
         st = ds_road_sweep(&c->road, p->f0, p->f1, p->sweep_time, p->law, al, a, &err);
     } else if (is_profile) {
-#ifdef HAVE_DS_CSV
         size_t n = 0;
         st = ds_csv_read_profile(p->profile_path, &c->profile_t, &c->profile_y, &n, &err);
         if (st == DS_OK) {
             st = ds_road_profile(&c->road, c->profile_t, c->profile_y, n, &err);
         }
-#else
-        fprintf(stderr, "dampspec: error: --profile %s: the CSV reader is not in this build\n", p->profile_path);
-        return 2;
-#endif
     } else {
         return 0;
     }
@@ -677,49 +663,18 @@ int cli_common_finish(cli_common *c)
     return rc;
 }
 
-static int write_all(const char *path, const char *text)
-{
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 5);
-    if (tmp == NULL) {
-        fprintf(stderr, "dampspec: error: %s: out of memory\n", path);
-        return 1;
-    }
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".tmp", 5);
-    FILE *f = fopen(tmp, "w");
-    if (f == NULL) {
-        fprintf(stderr, "dampspec: error: cannot write %s: %s\n", path, strerror(errno));
-        free(tmp);
-        return 1;
-    }
-    size_t len = strlen(text);
-    int bad = fwrite(text, 1, len, f) != len;
-    int saved = errno;
-    if (fclose(f) != 0) {
-        bad = 1;
-        saved = errno;
-    }
-    if (bad || rename(tmp, path) != 0) {
-        if (!bad) {
-            saved = errno;
-        }
-        fprintf(stderr, "dampspec: error: cannot write %s: %s\n", path, strerror(saved));
-        remove(tmp);
-        free(tmp);
-        return 1;
-    }
-    free(tmp);
-    return 0;
-}
-
 int cli_write_file(const char *path, const char *text)
 {
     if (path == NULL || path[0] == '\0') {
         fprintf(stderr, "dampspec: error: output file name is empty\n");
         return 1;
     }
-    return write_all(path, text ? text : "");
+    ds_error err;
+    ds_error_clear(&err);
+    if (ds_atomic_write_text(path, text ? text : "", &err) != DS_OK) {
+        return cli_error(&err, 1);
+    }
+    return 0;
 }
 
 const char *const cli_input_flags[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude", "velocity",

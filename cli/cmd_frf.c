@@ -8,18 +8,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
 
 #include "args.h"
 #include "commands.h"
 
-#if defined(__has_include)
-#if __has_include(<dampspec/csv.h>)
-#include <dampspec/csv.h>
-#define HAVE_DS_CSV 1
-#endif
-#endif
 
 #define MAX_POINTS 1000000 /* a frequency list longer than this is refused (memory) */
 #define MAX_COLS 64        /* columns of the flattened response */
@@ -214,7 +209,6 @@ static void print_table(const cli_common *c, const json_t *root, const column co
 
 static int write_csv(const char *path, const json_t *root, const column cols[], size_t ncols)
 {
-#ifdef HAVE_DS_CSV
     const json_t *f = json_object_get(root, "frequency_hz");
     size_t n = json_array_size(f);
     double *data = malloc((ncols + 1) * (n ? n : 1) * sizeof *data);
@@ -240,16 +234,10 @@ static int write_csv(const char *path, const json_t *root, const column cols[], 
     ds_status st = ds_csv_write_table(path, header, ncols + 1, colp, n, &err);
     free(data);
     if (st != DS_OK) {
+        ds_error_prefix(&err, "--csv");
         return cli_error(&err, 1);
     }
     return 0;
-#else
-    (void)root;
-    (void)cols;
-    (void)ncols;
-    fprintf(stderr, "dampspec: error: --csv %s: the CSV writer is not in this build\n", path);
-    return 1;
-#endif
 }
 
 int cmd_frf(int argc, char **argv)

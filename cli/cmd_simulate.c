@@ -8,18 +8,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
 
 #include "args.h"
 #include "commands.h"
 
-#if defined(__has_include)
-#if __has_include(<dampspec/csv.h>)
-#include <dampspec/csv.h>
-#define HAVE_DS_CSV 1
-#endif
-#endif
 
 static void usage(FILE *out)
 {
@@ -199,18 +194,13 @@ static void print_summary(const json_t *summary)
 
 static int write_channels(const char *path, const ds_channels *ch)
 {
-#ifdef HAVE_DS_CSV
     ds_error err;
     ds_error_clear(&err);
     if (ds_csv_write_channels(path, ch, &err) != DS_OK) {
+        ds_error_prefix(&err, "--csv");
         return cli_error(&err, 1);
     }
     return 0;
-#else
-    (void)ch;
-    fprintf(stderr, "dampspec: error: --csv %s: the CSV writer is not in this build\n", path);
-    return 1;
-#endif
 }
 
 int cmd_simulate(int argc, char **argv)
@@ -253,6 +243,11 @@ int cmd_simulate(int argc, char **argv)
     ds_error_clear(&err);
     ds_channels *ch = NULL;
     if (ds_simulate(&c.model, dampers, c.model.n_mounts, &c.road, &c.sim, &ch, &err) != DS_OK) {
+        if (err.code == DS_ETOOBIG) {
+            char pre[96];
+            snprintf(pre, sizeof pre, "--duration %g --rate %g", c.sim.duration, c.sim.rate);
+            ds_error_prefix(&err, pre);
+        }
         cli_common_free(&c);
         return cli_error(&err, (err.code == DS_EINVAL || err.code == DS_ETOOBIG) ? 2 : 1);
     }

@@ -4,18 +4,14 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/damper_spec.h>
 
+#include <dampspec/csv.h>
+
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__has_include)
-#if __has_include(<dampspec/csv.h>)
-#include <dampspec/csv.h>
-#define HAVE_DS_CSV 1
-#endif
-#endif
 
 #define SPEC_FORMS "accepted: C | linear:C | rebound:LS[,HS,KNEE]/compression:LS[,HS,KNEE] | table:PATH"
 #define SPEC_MAX 512 /* longest SPEC text handled (a table path included) */
@@ -208,17 +204,12 @@ ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
         if (!trimmed(s + 6, strlen(s + 6), path, sizeof path) || path[0] == '\0') {
             return bad_spec(err, text, "table: needs a file path");
         }
-#ifdef HAVE_DS_CSV
         ds_damper tmp;
         ds_status st = ds_csv_read_damper_table(path, &tmp, err);
         if (st == DS_OK) {
             *d = tmp;
         }
         return st;
-#else
-        return ds_error_set(err, DS_EIO, "damper", NAN,
-                            "damper '%s': table files need the CSV reader, not in this build", text);
-#endif
     }
     if (strstr(s, "rebound:") != NULL || strstr(s, "compression:") != NULL) {
         return parse_sides(text, s, d, err);

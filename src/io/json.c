@@ -4,9 +4,9 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/json.h>
 
+#include <dampspec/atomic_file.h>
 #include <dampspec/damper.h>
 
-#include <errno.h>
 #include <locale.h>
 #include <math.h>
 #include <stdio.h>
@@ -234,42 +234,6 @@ char *ds_json_dumps(const json_t *root, int indent)
     return b.s;
 }
 
-/* Write text to path.tmp, then rename over path; on any failure remove the temporary. */
-static ds_status write_atomic(const char *path, const char *text, ds_error *err)
-{
-    size_t n = strlen(path);
-    char *tmp = malloc(n + 5);
-    if (tmp == NULL) {
-        return ds_error_set(err, DS_ENOMEM, "path", NAN, "%s: out of memory", path);
-    }
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".tmp", 5);
-    FILE *f = fopen(tmp, "w");
-    if (f == NULL) {
-        ds_status st = ds_error_set(err, DS_EIO, "path", NAN, "%s: cannot write: %s", path, strerror(errno));
-        free(tmp);
-        return st;
-    }
-    size_t len = strlen(text);
-    int bad = fwrite(text, 1, len, f) != len;
-    bad = (fclose(f) != 0) || bad;
-    if (bad) {
-        ds_status st = ds_error_set(err, DS_EIO, "path", NAN, "%s: write failed: %s", path, strerror(errno));
-        remove(tmp);
-        free(tmp);
-        return st;
-    }
-    if (rename(tmp, path) != 0) {
-        ds_status st = ds_error_set(err, DS_EIO, "path", NAN, "%s: cannot rename %s: %s", path, tmp,
-                                    strerror(errno));
-        remove(tmp);
-        free(tmp);
-        return st;
-    }
-    free(tmp);
-    return DS_OK;
-}
-
 ds_status ds_json_dump_file(const char *path, const json_t *root, ds_error *err)
 {
     if (path == NULL || path[0] == '\0') {
@@ -290,7 +254,7 @@ ds_status ds_json_dump_file(const char *path, const json_t *root, ds_error *err)
     }
     line[n] = '\n';
     line[n + 1] = '\0';
-    ds_status st = write_atomic(path, line, err);
+    ds_status st = ds_atomic_write_text(path, line, err);
     free(line);
     return st;
 }
