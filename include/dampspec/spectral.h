@@ -9,6 +9,8 @@
 #include <stddef.h>
 
 #include <dampspec/export.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
 #include <dampspec/status.h>
 
 #ifdef __cplusplus
@@ -89,6 +91,28 @@ DS_API size_t ds_spectral_segments(const ds_spectral *sp);
 
 /* OUT f_hz[n_bins]: the output frequencies [Hz], increasing. DS_EBADLEN if n_bins != ds_spectral_bins. */
 DS_API ds_status ds_spectral_frequencies(const ds_spectral *sp, double f_hz[], size_t n_bins, ds_error *err);
+
+#define DS_SPECTRAL_MAX_JUMPS 16 /* most jump instants a sweep workspace corrects */
+
+/* Sweep estimate of sampled continuous-time signals: the DFT of a record is a Riemann sum of its Fourier
+ * integral, accurate to O(dt^2) where the signal is continuous but off by O(J dt) at a jump of size J
+ * (a road sweep stops with a jump at T; the tyre force jumps with the road rate at 0). Declaring the
+ * instants t_jump[0..n) [s] where recorded signals may jump makes the transform use the trapezoidal
+ * weight there: the first sample m at or after t_jump (which holds the right-hand value, as ds_simulate
+ * records at road events) is corrected by -J (1/2 - eps), eps = m - t_jump rate, with J = x[m] minus the
+ * left-hand value extrapolated to t_m from the samples before (quadratic through m-3..m-1; 0 before the
+ * first sample, since records start at rest). A listed instant where a signal does not jump changes it
+ * by O(dt^3). Applies to both the input and the outputs; Welch ignores it. n = 0 clears the list.
+ * Call before ds_spectral_set_input. DS_EINVAL naming "jumps" for n > DS_SPECTRAL_MAX_JUMPS, an instant
+ * not finite or outside [0, (n_record - 1) / rate], or two instants fewer than 4 samples apart. */
+DS_API ds_status ds_spectral_set_jumps(ds_spectral *sp, const double t_jump[], size_t n, ds_error *err);
+
+/* The instants [s] where the channels of a ds_simulate run of model on road can jump: 0 and every road
+ * event (ds_road_events: a sweep's end, a step and its ramp end) delayed by each wheel's delay, inside
+ * [0, duration], increasing, duplicates removed (a profile is continuous: 0 only). Writes at most cap,
+ * returns how many there are. */
+DS_API size_t ds_spectral_run_jumps(const ds_model *model, const ds_road *road, double duration, double t_jump[],
+                                    size_t cap);
 
 /* Take u[0..n_record) (the road input, any unit) as the input of the following estimates: transforms it
  * (sweep: one DFT; Welch: every segment, kept) and keeps the spectra, so many outputs can be estimated

@@ -33,6 +33,9 @@ struct ds_spectral {
     double complex *pxy;     /* Welch scratch: sum_s conj(U_s) Y_s per output bin */
     double *pyy;             /* Welch scratch: sum_s |Y_s|^2 per output bin */
     int has_input;
+    size_t n_jumps;                           /* sweep: samples given the trapezoidal weight */
+    size_t jump_index[DS_SPECTRAL_MAX_JUMPS]; /* first sample at or after each jump */
+    double jump_eps[DS_SPECTRAL_MAX_JUMPS];   /* that sample's distance after the jump [samples], [0, 1) */
 };
 
 void ds_spectral_options_default(ds_spectral_options *opt)
@@ -313,6 +316,103 @@ static ds_status check_finite(const double x[], size_t n, const char *what, ds_e
     return DS_OK;
 }
 
+/* The left-hand value at sample m extrapolated from the samples before it: quadratic through m-3..m-1
+ * (error O(dt^3)), lower order near the start, 0 before the record (rest). */
+static double left_limit(const double x[], size_t m)
+{
+    if (m == 0) {
+        return 0.0;
+    }
+    if (m == 1) {
+        return x[0];
+    }
+    if (m == 2) {
+        return 2.0 * x[1] - x[0];
+    }
+    return 3.0 * x[m - 1] - 3.0 * x[m - 2] + x[m - 3];
+}
+
+ds_status ds_spectral_set_jumps(ds_spectral *sp, const double t_jump[], size_t n, ds_error *err)
+{
+    if (n > DS_SPECTRAL_MAX_JUMPS) {
+        return ds_error_set(err, DS_EINVAL, "jumps", (double)n, "jumps: %zu instants given, at most %d", n,
+                            DS_SPECTRAL_MAX_JUMPS);
+    }
+    size_t idx[DS_SPECTRAL_MAX_JUMPS];
+    double eps[DS_SPECTRAL_MAX_JUMPS];
+    double t_last = (double)(sp->n_record - 1) / sp->opt.rate;
+    for (size_t j = 0; j < n; j++) {
+        double t = t_jump[j];
+        if (!isfinite(t) || t < 0.0 || t > t_last) {
+            return ds_error_set(err, DS_EINVAL, "jumps", t, "jump instant %g s: must lie in the record [0, %g] s",
+                                t, t_last);
+        }
+        /* A jump within 1e-9 samples of a sample sits on it (times like T = 200 s at 1 kHz). */
+        double s = t * sp->opt.rate;
+        double m = ceil(s - 1e-9);
+        idx[j] = (size_t)m;
+        eps[j] = m - s > 0.0 ? m - s : 0.0;
+        if (idx[j] >= sp->n_record) {
+            idx[j] = sp->n_record - 1;
+            eps[j] = 0.0;
+        }
+        for (size_t q = 0; q < j; q++) {
+            size_t a = idx[q] < idx[j] ? idx[j] - idx[q] : idx[q] - idx[j];
+            if (a < 4) {
+                return ds_error_set(err, DS_EINVAL, "jumps", t,
+                                    "jump instants %g and %g s are fewer than 4 samples apart", t_jump[q], t);
+            }
+        }
+    }
+    sp->n_jumps = n;
+    for (size_t j = 0; j < n; j++) {
+        sp->jump_index[j] = idx[j];
+        sp->jump_eps[j] = eps[j];
+    }
+    sp->has_input = 0; /* a cached input spectrum was made without these weights */
+    return DS_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+size_t ds_spectral_run_jumps(const ds_model *model, const ds_road *road, double duration, double t_jump[],
+                             size_t cap)
+{
+    double all[1 + DS_MAX_WHEELS * DS_ROAD_MAX_EVENTS];
+    size_t n = 0;
+    all[n++] = 0.0;
+    if (road->kind != DS_ROAD_PROFILE) {
+        size_t n_wheels = model != NULL ? model->n_wheels : 1;
+        for (size_t w = 0; w < n_wheels; w++) {
+            double delay = model != NULL ? model->delay[w] : 0.0;
+            double ev[DS_ROAD_MAX_EVENTS];
+            size_t k = ds_road_events(road, -1.0, duration, ev, DS_ROAD_MAX_EVENTS);
+            for (size_t e = 0; e < k && e < DS_ROAD_MAX_EVENTS; e++) {
+                double t = ev[e] + delay;
+                if (t >= 0.0 && t <= duration) {
+                    all[n++] = t;
+                }
+            }
+        }
+    }
+    qsort(all, n, sizeof all[0], cmp_double);
+    size_t count = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (i > 0 && all[i] == all[i - 1]) {
+            continue;
+        }
+        if (count < cap) {
+            t_jump[count] = all[i];
+        }
+        count++;
+    }
+    return count;
+}
+
 /* Transform segment s of x into sp->spec. Sweep: the whole record, zero-padded. Welch: nfft samples from
  * s * step, detrended, then multiplied by the window. */
 static void transform_segment(ds_spectral *sp, const double x[], size_t s)
@@ -321,6 +421,12 @@ static void transform_segment(ds_spectral *sp, const double x[], size_t s)
     if (sp->opt.method == DS_SPECTRAL_SWEEP) {
         memcpy(b, x, sizeof(double) * sp->n_record);
         memset(b + sp->n_record, 0, sizeof(double) * (sp->n_dft - sp->n_record));
+        for (size_t j = 0; j < sp->n_jumps; j++) {
+            size_t m = sp->jump_index[j];
+            /* Euler-Maclaurin at a jump: sum_k x_k dt e^{-i w t_k} exceeds the integral by J dt (1/2 - eps)
+             * to first order, so that much weight comes off the first right-hand sample. */
+            b[m] -= (x[m] - left_limit(x, m)) * (0.5 - sp->jump_eps[j]);
+        }
     } else {
         size_t n = sp->n_dft;
         const double *seg = x + s * sp->step;

@@ -11,6 +11,10 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
+#include <dampspec/damper.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/sim.h>
 #include <dampspec/spectral.h>
 
 #include "ds_check.h"
@@ -38,6 +42,14 @@ static const double TOL_TONE_RMS = 1e-4;
 /* Sine plus Gaussian noise of 2^17 samples: the noise power estimate scatters by ~ sigma^2 sqrt(2/N_eff),
  * about 0.15 % of the total here; 1 % is over 6 standard deviations. */
 static const double TOL_NOISE_VARIANCE = 1e-2;
+/* The bar of DESIGN 6 for the swept-sine estimate of a simulated linear car over 0.5-15 Hz. With the
+ * road's jumps declared, the body displacement is off by 1.8e-5 (second-order sampling terms); the tyre
+ * force by 1.0e-3 at 15 Hz, because the sweep's height jump at T drives an impulse c_t dy delta(t - T)
+ * through the tyre damping that a sampled channel cannot hold (see the printed values). */
+static const double TOL_SWEEP_VS_ANALYTIC = 2e-3;
+/* The bar for Welch with 8192-point segments on the 200 s log sweep: the segments (8.2 s) are short next
+ * to the time the sweep spends near the body resonance, which smears |H| there by a few per cent. */
+static const double TOL_WELCH_VS_ANALYTIC = 5e-2;
 
 /* A resonant second-order digital filter y = H(z) u, poles at radius 0.99, angle theta. */
 typedef struct filter2 {
@@ -160,6 +172,76 @@ static void sweep_phase_of_a_delay_is_minus_360_f_d_over_rate(void **state)
     free(mag);
     free(ph);
     free(coh);
+}
+
+/* Exponentials switched on at t_J: u = e^{-b tau} jumps there, y = e^{-c tau} - e^{-b tau} (tau = t - t_J)
+ * does not; their Fourier transforms give Y/U = (b - c)/(i w + c) exactly. The jump of u is the case the
+ * trapezoidal jump weight is for. Returns the largest relative error over 1-30 Hz. */
+static double exponential_ratio_error(double t_j, int declare_jump, double rate)
+{
+    const double b = 3.7, c = 5.3;
+    const size_t n = (size_t)(25.0 * rate); /* 25 s: e^{-3.7 * 20} is far below rounding */
+    double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i / rate;
+        u[i] = t >= t_j ? exp(-b * (t - t_j)) : 0.0;
+        y[i] = t >= t_j ? exp(-c * (t - t_j)) - exp(-b * (t - t_j)) : 0.0;
+    }
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.rate = rate;
+    opt.fmin_hz = 1.0;
+    opt.fmax_hz = 30.0;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    if (declare_jump) {
+        assert_int_equal(ds_spectral_set_jumps(sp, &t_j, 1, NULL), DS_OK);
+    }
+    size_t nb = ds_spectral_bins(sp);
+    double *f = malloc(sizeof(double) * nb), *re = malloc(sizeof(double) * nb), *im = malloc(sizeof(double) * nb);
+    assert_int_equal(ds_spectral_frequencies(sp, f, nb, NULL), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, NULL), DS_OK);
+    assert_int_equal(ds_spectral_estimate_complex(sp, y, n, re, im, nb, NULL), DS_OK);
+    double worst = 0.0;
+    for (size_t k = 0; k < nb; k++) {
+        double complex s = I * 2.0 * PI * f[k];
+        double complex h = (b - c) / (s + c);
+        worst = fmax(worst, cabs(re[k] + I * im[k] - h) / cabs(h));
+    }
+    ds_spectral_free(sp);
+    free(u);
+    free(y);
+    free(f);
+    free(re);
+    free(im);
+    return worst;
+}
+
+static void declared_jumps_make_the_sweep_estimate_second_order_accurate(void **state)
+{
+    (void)state;
+    /* A Riemann sum over a jump is off by w dt / 2 relative (0.09 at 30 Hz, 1 kHz); with the trapezoidal
+     * jump weight what is left is second order, ~ (w dt)^2 / 6 = 6e-3 at 30 Hz: halving dt quarters it. */
+    const double tol_first_order = 0.05, tol_second_order = 1e-2, tol_order = 0.15;
+    double at_zero = exponential_ratio_error(0.0, 1, 1000.0), between = exponential_ratio_error(3.2174, 1, 1000.0);
+    double plain = exponential_ratio_error(0.0, 0, 1000.0), fine = exponential_ratio_error(0.0, 1, 2000.0);
+    print_message("jump at 0: error %.3g declared, %.3g not, %.3g at half the step; jump between samples: %.3g\n",
+                  at_zero, plain, fine, between);
+    ds_check_abs(at_zero, MOVE(tol_second_order), tol_second_order, "jump at a sample");
+    ds_check_abs(between, MOVE(tol_second_order), tol_second_order, "jump between samples");
+    ds_check_rel(log2(at_zero / fine), 2.0 + MOVE(tol_order * 2.0), tol_order, "convergence order");
+    assert_true(plain > tol_first_order); /* the correction is what makes the difference */
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    ds_spectral *sp = ds_spectral_alloc(1000, &opt, NULL);
+    ds_error err;
+    double bad[2] = {0.5, 0.502};
+    assert_int_equal(ds_spectral_set_jumps(sp, bad, 2, &err), DS_EINVAL);
+    assert_string_equal(err.param, "jumps");
+    bad[0] = 1.5;
+    assert_int_equal(ds_spectral_set_jumps(sp, bad, 1, &err), DS_EINVAL);
+    assert_string_equal(err.param, "jumps");
+    ds_spectral_free(sp);
 }
 
 /* ---- Welch against a straightforward implementation ---------------------------------------------- */
@@ -543,12 +625,189 @@ static void estimate_needs_an_input_and_matching_lengths(void **state)
     free(mag);
 }
 
+/* ---- end to end: a simulated linear quarter car ------------------------------------------------------ */
+
+/* The 2-DoF base-excited quarter car in closed form (thesis eqs. 2.2-2.3), solved here by Cramer's rule:
+ * [ms s^2 + cs s + ks, -(cs s + ks); -(cs s + ks), mu s^2 + (cs + ct) s + ks + kt] [Xs; Xu] = [0; (ct s + kt) Y],
+ * tyre force variation (kt + ct s)(Y - Xu). */
+static void quarter2_closed_form(const ds_vehicle *v, double c_s, double f_hz, double complex *body,
+                                 double complex *tyre)
+{
+    double complex s = I * 2.0 * PI * f_hz;
+    double complex a11 = v->m_s * s * s + c_s * s + v->k_s, a12 = -(c_s * s + v->k_s);
+    double complex a22 = v->m_u * s * s + (c_s + v->c_t) * s + v->k_s + v->k_t;
+    double complex b2 = v->c_t * s + v->k_t;
+    double complex det = a11 * a22 - a12 * a12;
+    double complex xs = -a12 * b2 / det, xu = a11 * b2 / det;
+    *body = xs;
+    *tyre = b2 * (1.0 - xu);
+}
+
+typedef struct linear_run {
+    ds_vehicle vehicle;
+    ds_model model;
+    ds_road road;
+    double c_s;
+    ds_channels *ch;
+} linear_run;
+
+/* The run the issue asks for: reference quarter car, linear c_s, 200 s log sweep 0.1-20 Hz at constant
+ * velocity 0.1 m/s, recorded at 1 kHz for 210 s: a 10 s ring-out tail, over which the body mode
+ * (zeta omega_n ~ 2.4 /s) decays by e^-24, far below the sweep's precision. */
+static int linear_run_setup(void **state)
+{
+    linear_run *r = calloc(1, sizeof *r);
+    ds_vehicle_default(&r->vehicle, DS_MODEL_QUARTER2);
+    r->c_s = 2113.62;
+    ds_damper d;
+    ds_sim_options opt;
+    ds_error err;
+    if (ds_model_build(&r->model, &r->vehicle, &err) != DS_OK || ds_damper_linear(&d, r->c_s, &err) != DS_OK ||
+        ds_road_sweep(&r->road, 0.1, 20.0, 200.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.1, &err) != DS_OK) {
+        free(r);
+        return -1;
+    }
+    ds_sim_options_default(&opt);
+    opt.duration = 210.0;
+    opt.rate = 1000.0;
+    if (ds_simulate(&r->model, &d, 1, &r->road, &opt, &r->ch, &err) != DS_OK) {
+        print_error("simulation failed: %s\n", err.msg);
+        free(r);
+        return -1;
+    }
+    *state = r;
+    return 0;
+}
+
+static int linear_run_teardown(void **state)
+{
+    linear_run *r = *state;
+    ds_channels_free(r->ch);
+    free(r);
+    return 0;
+}
+
+/* Largest relative deviation of the estimate of a channel from the closed form over 0.5-15 Hz:
+ * complex (|H - H_ref| / |H_ref|) and of the magnitude alone. */
+static void compare_with_closed_form(const linear_run *r, ds_spectral_method method, const char *channel,
+                                     double fmin_hz, double *max_complex, double *max_mag)
+{
+    const double *u = ds_channels_get(r->ch, "road"), *y = ds_channels_get(r->ch, channel);
+    assert_non_null(u);
+    assert_non_null(y);
+    size_t n = r->ch->n;
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = method;
+    opt.rate = r->ch->rate;
+    opt.fmin_hz = fmin_hz;
+    opt.fmax_hz = 15.0;
+    opt.nfft = 8192;
+    ds_error err;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, &err);
+    assert_non_null(sp);
+    size_t nb = ds_spectral_bins(sp);
+    double *f = malloc(sizeof(double) * nb), *re = malloc(sizeof(double) * nb), *im = malloc(sizeof(double) * nb);
+    assert_int_equal(ds_spectral_frequencies(sp, f, nb, &err), DS_OK);
+    double t_jump[8];
+    size_t n_jump = ds_spectral_run_jumps(&r->model, &r->road, 210.0, t_jump, 8);
+    assert_int_equal(n_jump, 2); /* the sweep's start (rate jump) and end (height jump) */
+    assert_int_equal(ds_spectral_set_jumps(sp, t_jump, n_jump, &err), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate_complex(sp, y, n, re, im, nb, &err), DS_OK);
+    *max_complex = 0.0;
+    *max_mag = 0.0;
+    for (size_t k = 0; k < nb; k++) {
+        double complex body, tyre;
+        quarter2_closed_form(&r->vehicle, r->c_s, f[k], &body, &tyre);
+        double complex ref = strcmp(channel, "tyre_force") == 0 ? tyre : body;
+        double complex h = re[k] + I * im[k];
+        *max_complex = fmax(*max_complex, cabs(h - ref) / cabs(ref));
+        *max_mag = fmax(*max_mag, fabs(cabs(h) - cabs(ref)) / cabs(ref));
+    }
+    ds_spectral_free(sp);
+    free(f);
+    free(re);
+    free(im);
+}
+
+static void sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent(void **state)
+{
+    const linear_run *r = *state;
+    static const char *const channels[] = {"body_displacement", "tyre_force"};
+    for (size_t c = 0; c < 2; c++) {
+        double ec, em;
+        compare_with_closed_form(r, DS_SPECTRAL_SWEEP, channels[c], 0.5, &ec, &em);
+        print_message("sweep estimate of %s, 0.5-15 Hz: max complex rel. error %.3g, magnitude %.3g\n", channels[c],
+                      ec, em);
+        ds_check_abs(ec, MOVE(TOL_SWEEP_VS_ANALYTIC), TOL_SWEEP_VS_ANALYTIC, "sweep %s complex error", channels[c]);
+    }
+}
+
+static void welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body_and_tyre_above_1p3_hz(void **state)
+{
+    const linear_run *r = *state;
+    /* The tyre force rises like f^2 into the body resonance, and Welch's smearing over the Hann main lobe
+     * (+-0.24 Hz) biases it there by more than the bar: 7.2 % at 0.61 Hz. The bar holds for the tyre force
+     * from 1.3 Hz, for the body displacement over the whole 0.5-15 Hz. */
+    static const char *const channels[] = {"body_displacement", "tyre_force"};
+    static const double fmin[] = {0.5, 1.3};
+    for (size_t c = 0; c < 2; c++) {
+        double ec, em, em_all, ec_all;
+        compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], fmin[c], &ec, &em);
+        compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], 0.5, &ec_all, &em_all);
+        print_message("welch estimate (nfft 8192) of %s: max magnitude rel. error %.3g over %g-15 Hz, %.3g over "
+                      "0.5-15 Hz (complex %.3g)\n", channels[c], em, fmin[c], em_all, ec_all);
+        ds_check_abs(em, MOVE(TOL_WELCH_VS_ANALYTIC), TOL_WELCH_VS_ANALYTIC, "welch %s magnitude error", channels[c]);
+    }
+}
+
+static void welch_estimate_of_simulated_run_equals_naive_implementation(void **state)
+{
+    const linear_run *r = *state;
+    const double *u = ds_channels_get(r->ch, "road"), *y = ds_channels_get(r->ch, "body_displacement");
+    size_t n = r->ch->n;
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.method = DS_SPECTRAL_WELCH;
+    opt.fmin_hz = 0.5;
+    opt.fmax_hz = 15.0;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
+    assert_non_null(sp);
+    size_t nb = ds_spectral_bins(sp);
+    double *f = malloc(sizeof(double) * nb), *re = malloc(sizeof(double) * nb), *im = malloc(sizeof(double) * nb);
+    double *coh = malloc(sizeof(double) * nb), *coh_n = malloc(sizeof(double) * nb);
+    double complex *h_n = malloc(sizeof(double complex) * nb);
+    assert_int_equal(ds_spectral_frequencies(sp, f, nb, NULL), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, u, n, NULL), DS_OK);
+    assert_int_equal(ds_spectral_estimate_complex(sp, y, n, re, im, nb, NULL), DS_OK);
+    assert_int_equal(ds_spectral_estimate(sp, y, n, NULL, NULL, coh, nb, NULL), DS_OK);
+    size_t k_lo = (size_t)llround(f[0] * 8192.0 / r->ch->rate);
+    naive_welch(u, y, n, 8192, 0.5, 1, 0, k_lo, nb, h_n, coh_n);
+    double worst = 0.0;
+    for (size_t k = 0; k < nb; k++) {
+        double e = cabs((re[k] + I * im[k]) - h_n[k]) / cabs(h_n[k]);
+        worst = fmax(worst, e);
+        ds_check_abs(e, MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "H1 vs naive at %g Hz", f[k]);
+        ds_check_abs(coh[k], coh_n[k] + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "coherence vs naive at %g Hz", f[k]);
+    }
+    print_message("welch vs naive on the simulated run: max rel. difference %.3g over %zu bins\n", worst, nb);
+    ds_spectral_free(sp);
+    free(f);
+    free(re);
+    free(im);
+    free(coh);
+    free(coh_n);
+    free(h_n);
+}
+
 int main(void)
 {
     ds_check_setup();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sweep_estimate_of_filter_equals_its_closed_form),
         cmocka_unit_test(sweep_phase_of_a_delay_is_minus_360_f_d_over_rate),
+        cmocka_unit_test(declared_jumps_make_the_sweep_estimate_second_order_accurate),
         cmocka_unit_test(welch_equals_naive_implementation_hann_half_overlap),
         cmocka_unit_test(welch_equals_naive_implementation_rect_odd_overlap_linear_detrend),
         cmocka_unit_test(welch_coherence_is_one_for_a_pure_gain),
@@ -558,5 +817,13 @@ int main(void)
         cmocka_unit_test(alloc_rejects_bad_options_naming_them),
         cmocka_unit_test(estimate_needs_an_input_and_matching_lengths),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    const struct CMUnitTest simulated[] = {
+        cmocka_unit_test(sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent),
+        cmocka_unit_test(welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body_and_tyre_above_1p3_hz),
+        cmocka_unit_test(welch_estimate_of_simulated_run_equals_naive_implementation),
+    };
+    int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    failed += cmocka_run_group_tests_name("simulated_linear_quarter_car", simulated, linear_run_setup,
+                                          linear_run_teardown);
+    return failed;
 }
