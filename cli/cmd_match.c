@@ -291,6 +291,27 @@ static void print_mode_row(const ds_mode *a, const ds_mode *b, const char *label
     printf("  %-24s %14s %10s %14s %10s\n", label, fa, za, fb, zb);
 }
 
+/* The k-th mode labelled `label` (labels of real poles repeat), or NULL. */
+static const ds_mode *nth_mode(const ds_modes *m, const char *label, size_t k)
+{
+    for (size_t i = 0; i < m->n; i++) {
+        if (strcmp(m->mode[i].label, label) == 0 && k-- == 0) {
+            return &m->mode[i];
+        }
+    }
+    return NULL;
+}
+
+/* How many modes before index i share its label. */
+static size_t rank_of(const ds_modes *m, size_t i)
+{
+    size_t k = 0;
+    for (size_t j = 0; j < i; j++) {
+        k += strcmp(m->mode[j].label, m->mode[i].label) == 0;
+    }
+    return k;
+}
+
 static void print_text(const ds_match_result *r, const verify_case cases[], size_t n_cases)
 {
     const char *mass = ds_match_mass_name(r->reference.kind);
@@ -322,17 +343,30 @@ static void print_text(const ds_match_result *r, const verify_case cases[], size
            "zeta new");
     for (size_t i = 0; i < r->reference_modes.n; i++) {
         const ds_mode *a = &r->reference_modes.mode[i];
-        const ds_mode *b = ds_modes_find(&r->new_modes, a->label);
-        print_mode_row(a->oscillatory ? a : NULL, b != NULL && b->oscillatory ? b : NULL, a->label);
+        print_mode_row(a, nth_mode(&r->new_modes, a->label, rank_of(&r->reference_modes, i)), a->label);
     }
     for (size_t i = 0; i < r->new_modes.n; i++) {
         const ds_mode *b = &r->new_modes.mode[i];
-        if (ds_modes_find(&r->reference_modes, b->label) == NULL) {
-            print_mode_row(NULL, b->oscillatory ? b : NULL, b->label);
+        if (nth_mode(&r->reference_modes, b->label, rank_of(&r->new_modes, i)) == NULL) {
+            print_mode_row(NULL, b, b->label);
         }
     }
-    if (r->wheel_label != NULL && isfinite(r->wheel_domega_n)) {
-        printf("  %s shift: %+.6f Hz, zeta %+.6f\n", r->wheel_label, r->wheel_domega_n / TWO_PI, r->wheel_dzeta);
+    printf("  (a real pole shows |p| / 2 pi and zeta 1)\n");
+    /* Say when the matched pair carries another label in the new car (its wheel hop over-damped). */
+    for (size_t i = 0; i < r->new_modes.n; i++) {
+        const ds_mode *b = &r->new_modes.mode[i];
+        if (b->oscillatory && b->re == r->pole_re && b->im == r->pole_im && strcmp(b->label, r->body_label) != 0) {
+            printf("  the matched %s pair is labelled %s in the new car\n", r->body_label, b->label);
+        }
+    }
+    if (r->wheel_label != NULL) {
+        if (isfinite(r->wheel_domega_n)) {
+            printf("  %s shift: %+.6f Hz, zeta %+.6f\n", r->wheel_label, r->wheel_domega_n / TWO_PI,
+                   r->wheel_dzeta);
+        } else {
+            printf("  %s is over-damped in %s car: no shift to report\n", r->wheel_label,
+                   ds_modes_find(&r->new_modes, r->wheel_label) == NULL ? "the new" : "one");
+        }
     }
     if (n_cases > 0) {
         printf("\nverification: x_new(t) - x_ref(t), RMS and peak over the run (rel = / reference RMS, peak)\n");

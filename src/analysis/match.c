@@ -533,13 +533,23 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
     r.iterations = iter;
     *out = r;
     if (unreachable) {
+        /* The closest point often lies on the edge of the search box (k -> 0: the body hangs on the
+         * damper alone; c -> infinity): say so rather than print a meaningless 1e-7 N/m. */
         double mag = hypot(r.pole_re, r.pole_im);
+        char kc[80];
+        if (r.spring_gain < ratio * exp(-0.9 * LOG_GAIN_LIMIT)) {
+            snprintf(kc, sizeof kc, "k -> 0, c = %.6g N s/m", r.c_new);
+        } else if (r.gain > ratio * exp(0.9 * LOG_GAIN_LIMIT)) {
+            snprintf(kc, sizeof kc, "k = %.6g N/m, c -> infinity", r.k_new);
+        } else {
+            snprintf(kc, sizeof kc, "k = %.6g N/m, c = %.6g N s/m", r.k_new, r.c_new);
+        }
         return ds_error_set(err, DS_EUNREACHABLE, ds_match_mass_name(ref->kind), sprung_mass(target),
-                            "%s = %g kg: no k > 0, c >= 0 reach the %s pole %.4g%+.4gi rad/s (%.4g Hz, zeta %.4g); "
-                            "closest %.4g%+.4gi (%.4g Hz, zeta %.4g) at k = %.6g N/m, c = %.6g N s/m",
-                            ds_match_mass_name(ref->kind), sprung_mass(target),
-                            r.body_label, r.target_re, r.target_im, pb.tmag / TWO_PI, -r.target_re / pb.tmag, r.pole_re, r.pole_im,
-                            mag / TWO_PI, -r.pole_re / mag, r.k_new, r.c_new);
+                            "%s = %g kg: no k > 0, c >= 0 give the %s pole %.4g%+.4gi rad/s (%.4g Hz, zeta %.4g); "
+                            "closest %.4g%+.4gi (%.4g Hz, zeta %.4g) at %s",
+                            ds_match_mass_name(ref->kind), sprung_mass(target), r.body_label, r.target_re,
+                            r.target_im, pb.tmag / TWO_PI, -r.target_re / pb.tmag, r.pole_re, r.pole_im,
+                            mag / TWO_PI, -r.pole_re / mag, kc);
     }
     return DS_OK;
 }
