@@ -74,6 +74,14 @@ static ds_status check_common(const ds_model *model, const double c_mount[], con
                             "model has dof = %zu, %zu wheels, %zu mounts: build it with ds_model_build", model->dof,
                             model->n_wheels, model->n_mounts);
     }
+    for (size_t i = 0; i < model->dof; i++) {
+        if (!(model->M[i][i] > 0.0) || !isfinite(model->M[i][i])) {
+            return ds_error_set(err, DS_EINVAL, "model", model->M[i][i],
+                                "mass matrix entry M[%zu][%zu] = %g: must be finite and > 0 (build the model with "
+                                "ds_model_build)",
+                                i, i, model->M[i][i]);
+        }
+    }
     for (size_t j = 0; j < model->n_mounts; j++) {
         if (c_mount == NULL || !(c_mount[j] >= 0.0) || !isfinite(c_mount[j])) {
             double c = c_mount == NULL ? NAN : c_mount[j];

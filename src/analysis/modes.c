@@ -60,7 +60,7 @@ typedef struct pole {
  * qdot = p q, so the |p|^2 cancels. As a lightly damped mode passes through equilibrium all of its
  * energy is kinetic, so this is the share of the mode's whole energy held by each coordinate; it is
  * also well defined for real poles. For a diagonal M it is M_ii |q_i|^2 / sum_j M_jj |q_j|^2. */
-static void energy_shares(const ds_model *model, pole *pl)
+static int energy_shares(const ds_model *model, pole *pl)
 {
     const size_t dof = model->dof;
     double total = 0.0;
@@ -73,14 +73,17 @@ static void energy_shares(const ds_model *model, pole *pl)
         total += pl->energy[i];
     }
     /* M is positive definite and the eigenvector non-zero in q (p != 0 because K is positive
-     * definite for every valid vehicle), so the total is positive. */
-    assert(total > 0.0);
+     * definite for every valid vehicle), so the total is positive; a hand-edited model may not be. */
+    if (!(total > 0.0) || !isfinite(total)) {
+        return -1;
+    }
     for (size_t i = 0; i < dof; i++) {
         pl->energy[i] /= total;
     }
     for (size_t i = dof; i < DS_MAX_DOF; i++) {
         pl->energy[i] = 0.0;
     }
+    return 0;
 }
 
 /* Score of each label of the model kind for one pole (how well the label describes it). Half-roll
@@ -173,6 +176,14 @@ static ds_status check_inputs(const ds_model *model, const double c_mount[], ds_
                             "model has dof = %zu and %zu mounts: build it with ds_model_build", model->dof,
                             model->n_mounts);
     }
+    for (size_t i = 0; i < model->dof; i++) {
+        if (!(model->M[i][i] > 0.0) || !isfinite(model->M[i][i])) {
+            return ds_error_set(err, DS_EINVAL, "model", model->M[i][i],
+                                "mass matrix entry M[%zu][%zu] = %g: must be finite and > 0 (build the model with "
+                                "ds_model_build)",
+                                i, i, model->M[i][i]);
+        }
+    }
     for (size_t j = 0; j < model->n_mounts; j++) {
         if (c_mount == NULL || !(c_mount[j] >= 0.0) || !isfinite(c_mount[j])) {
             double c = c_mount == NULL ? NAN : c_mount[j];
@@ -238,7 +249,12 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
             gsl_complex e = gsl_matrix_complex_get(evec, k, i);
             pl->q[k] = GSL_REAL(e) + I * GSL_IMAG(e);
         }
-        energy_shares(model, pl);
+        if (energy_shares(model, pl) != 0) {
+            st = ds_error_set(err, DS_ENUMERIC, NULL, NAN,
+                              "mode at %g%+gi rad/s has no kinetic energy: the model's mass matrix is not positive", re,
+                              im);
+            goto done;
+        }
     }
     if (n_pos != n_neg) {
         st = ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigen-solver returned %zu upper and %zu lower complex poles",

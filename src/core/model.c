@@ -370,6 +370,7 @@ void ds_model_linear_damping(const ds_model *model, const double c_mount[], doub
                              double Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS])
 {
     const size_t dof = model->dof;
+    assert(c_mount != NULL || model->n_mounts == 0);
     /* A damper of slope c along g with road term gy exerts -g c (g . qdot + gy . ydot): the first
      * part adds c g g^T to the damping matrix, the second moves -c g gy^T to the road-rate side. */
     for (size_t i = 0; i < dof; i++) {

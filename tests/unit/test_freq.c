@@ -389,6 +389,11 @@ static void bad_frequencies_are_rejected_and_out_untouched(void **state)
     assert_int_equal(ds_frf_compute_linear(&md, &neg, 0, &f1, 1, &one, &err), DS_EINVAL);
     assert_string_equal(err.param, "c_mount");
     assert_int_equal(ds_frf_compute_linear(&md, &c, 0, NULL, 1, &one, NULL), DS_EINVAL);
+    ds_model massless = md;
+    massless.M[0][0] = NAN;
+    ds_error_clear(&err);
+    assert_int_equal(ds_frf_compute_linear(&massless, &c, 0, &f1, 1, &one, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
     assert_int_equal(ds_frf_compute_linear(&md, &c, 0, &f1, 0, NULL, NULL), DS_OK);
 }
 

@@ -489,6 +489,20 @@ static void a_broken_model_is_a_numerical_failure(void **state)
     assert_true(strlen(err.msg) > 0);
 }
 
+static void a_model_without_mass_is_rejected_not_asserted(void **state)
+{
+    (void)state;
+    ds_model md = quarter2_model(352.27);
+    md.M[1][1] = 0.0;
+    const double c = 2113.62;
+    ds_modes res;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
+    assert_non_null(strstr(err.msg, "M[1][1] = 0"));
+}
+
 static void find_returns_null_for_an_unknown_label(void **state)
 {
     (void)state;
@@ -520,6 +534,7 @@ int main(void)
         cmocka_unit_test(wrong_damper_count_is_a_length_error),
         cmocka_unit_test(negative_or_nan_damping_is_rejected_naming_the_mount),
         cmocka_unit_test(a_broken_model_is_a_numerical_failure),
+        cmocka_unit_test(a_model_without_mass_is_rejected_not_asserted),
         cmocka_unit_test(find_returns_null_for_an_unknown_label),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
