@@ -1,13 +1,388 @@
-/* cmd_compare.c: the `dampspec compare` subcommand (placeholder until its issue lands).
+/* cmd_compare.c: `dampspec compare`: N named dampers on the same car and load case (issue 4; thesis
+ * section 3.5): every metric side by side, absolute and relative to the first damper (the baseline),
+ * with the best of each row marked (smallest magnitude where lower is better; see --help).
  * SPDX-License-Identifier: MIT */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include <dampspec/compare.h>
+#include <dampspec/damper_spec.h>
+#include <dampspec/json.h>
+
+#include "args.h"
 #include "commands.h"
+
+#define RING_OUT_S 10.0 /* default record after a sweep ends, so the response rings out */
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: dampspec compare [MODEL] (--step A | --sweep F0:F1:T ...) --damper NAME=SPEC --damper NAME=SPEC ...\n"
+            "                        [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
+            "Simulates each damper (2 to %d; the first is the baseline) at every mount of the same car on the same\n"
+            "load case and lists every metric side by side: the value, and in brackets the change relative to the\n"
+            "baseline, 100 (value - baseline) / |baseline| %%. '*' marks the best damper of a row.\n\n"
+            "  --damper NAME=SPEC     NAME: letters, digits, '_', '.', '-'. SPEC (N s/m, m/s, compression as\n"
+            "                         magnitudes): C | linear:C | rebound:LS[,HS,KNEE]/compression:LS[,HS,KNEE]\n"
+            "                         | rebound:... alone (symmetric) | table:PATH (CSV velocity,force), e.g.\n"
+            "                         asym_knee=rebound:3000,1200,0.1/compression:1500,600,0.1\n"
+            "  --response ...         only these rows (grammar as in dampspec doe --help); default every metric:\n"
+            "                         step: every stepinfo key of every coordinate and the damper extremes;\n"
+            "                         sweep: time_rms, spectral_rms, peak, peak_hz of displacement, acceleration,\n"
+            "                         travel and tyre force in each default band (0:1 1:3 3:8 8:15 Hz) it reaches\n"
+            "  best: the smallest |value| for RMS, peaks, overshoot, undershoot, settling time, accelerations,\n"
+            "        jerk, travel, damper velocity and force (calmer body, better road holding, less travel);\n"
+            "        no best for final value, peak time, rise time, peak_hz (positions and trade-offs).\n"
+            "  A sweep without --duration records T + %g s so the response rings out.\n"
+            "  --threads N            worker threads (0 = every core); results do not depend on it\n"
+            "  --csv FILE             one row per metric: metric, unit, each damper's value, each relative %%, best\n"
+            "  --json                 {\"model\", \"input\", \"dampers\": [{\"name\", \"spec\"}], \"metrics\": [{\"name\",\n"
+            "                         \"unit\", \"best_rule\": \"lower\"|\"none\", \"values\": {NAME: v}, \"relative_pct\":\n"
+            "                         {NAME: r}, \"best\": NAME | null}]}\n\n",
+            DS_COMPARE_MAX_DAMPERS, RING_OUT_S);
+    cli_help_common(out, 1);
+}
+
+static void num(char *buf, size_t len, double x)
+{
+    if (!isfinite(x)) {
+        snprintf(buf, len, "nan");
+        return;
+    }
+    snprintf(buf, len, "%.15g", x);
+    if (strtod(buf, NULL) != x) {
+        snprintf(buf, len, "%.17g", x);
+    }
+}
+
+static json_t *input_json(const cli_common *c)
+{
+    json_t *o = json_object();
+    const ds_road *r = &c->road;
+    if (r->kind == DS_ROAD_STEP) {
+        json_object_set_new(o, "kind", json_string("step"));
+        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
+    } else if (r->kind == DS_ROAD_SWEEP) {
+        json_object_set_new(o, "kind", json_string("sweep"));
+        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
+        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
+        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
+        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
+        } else {
+            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        }
+    } else {
+        json_object_set_new(o, "kind", json_string("profile"));
+        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
+    }
+    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
+    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
+    return o;
+}
+
+static json_t *result_json(const cli_common *c, const ds_compare_result *r, char specs[][256])
+{
+    json_t *root = json_object();
+    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
+    json_object_set_new(root, "input", input_json(c));
+    json_t *dampers = json_array();
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(r->dampers[d].name));
+        json_object_set_new(o, "spec", json_string(specs[d]));
+        json_array_append_new(dampers, o);
+    }
+    json_object_set_new(root, "dampers", dampers);
+    json_t *rows = json_array();
+    for (size_t m = 0; m < r->n_metrics; m++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(r->metrics[m].name));
+        json_object_set_new(o, "unit", json_string(r->metrics[m].unit));
+        json_object_set_new(o, "best_rule", json_string(r->metrics[m].best == DS_BEST_LOWER ? "lower" : "none"));
+        json_t *values = json_object(), *rel = json_object();
+        for (size_t d = 0; d < r->n_dampers; d++) {
+            json_object_set_new(values, r->dampers[d].name, ds_json_number(r->values[m * r->n_dampers + d]));
+            json_object_set_new(rel, r->dampers[d].name, ds_json_number(r->relative_pct[m * r->n_dampers + d]));
+        }
+        json_object_set_new(o, "values", values);
+        json_object_set_new(o, "relative_pct", rel);
+        json_object_set_new(o, "best", r->best[m] == DS_COMPARE_NO_BEST ? json_null()
+                                                                       : json_string(r->dampers[r->best[m]].name));
+        json_array_append_new(rows, o);
+    }
+    json_object_set_new(root, "metrics", rows);
+    return root;
+}
+
+static int append(char **s, size_t *len, size_t *cap, const char *text)
+{
+    size_t n = strlen(text);
+    if (*s == NULL) {
+        return -1;
+    }
+    if (*len + n + 1 > *cap) {
+        while (*len + n + 1 > *cap) {
+            *cap *= 2;
+        }
+        char *t = realloc(*s, *cap);
+        if (t == NULL) {
+            free(*s);
+            *s = NULL;
+            return -1;
+        }
+        *s = t;
+    }
+    memcpy(*s + *len, text, n + 1);
+    *len += n;
+    return 0;
+}
+
+static char *result_csv(const ds_compare_result *r)
+{
+    size_t cap = 4096, len = 0;
+    char *s = malloc(cap);
+    char cell[128];
+    if (s) {
+        s[0] = '\0';
+    }
+    append(&s, &len, &cap, "metric,unit");
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        snprintf(cell, sizeof cell, ",%s", r->dampers[d].name);
+        append(&s, &len, &cap, cell);
+    }
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        snprintf(cell, sizeof cell, ",%s_relative_pct", r->dampers[d].name);
+        append(&s, &len, &cap, cell);
+    }
+    append(&s, &len, &cap, ",best\n");
+    for (size_t m = 0; m < r->n_metrics; m++) {
+        snprintf(cell, sizeof cell, "%s,%s", r->metrics[m].name, r->metrics[m].unit);
+        append(&s, &len, &cap, cell);
+        for (size_t k = 0; k < 2 * r->n_dampers; k++) {
+            const double x = k < r->n_dampers ? r->values[m * r->n_dampers + k]
+                                              : r->relative_pct[m * r->n_dampers + k - r->n_dampers];
+            char n[40];
+            num(n, sizeof n, x);
+            snprintf(cell, sizeof cell, ",%s", n);
+            append(&s, &len, &cap, cell);
+        }
+        snprintf(cell, sizeof cell, ",%s\n", r->best[m] == DS_COMPARE_NO_BEST ? "" : r->dampers[r->best[m]].name);
+        append(&s, &len, &cap, cell);
+    }
+    return s;
+}
+
+static void print_text(const cli_common *c, const ds_compare_result *r, char specs[][256])
+{
+    printf("compare: %s, %zu dampers, baseline %s\n", ds_model_kind_name(c->model.kind), r->n_dampers,
+           r->dampers[0].name);
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        printf("  %-16s %s\n", r->dampers[d].name, specs[d]);
+    }
+    printf("\n%-36s %-8s", "metric", "unit");
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        printf(" %22.22s", r->dampers[d].name);
+    }
+    printf("  best\n");
+    for (size_t m = 0; m < r->n_metrics; m++) {
+        printf("%-36s %-8s", r->metrics[m].name, r->metrics[m].unit);
+        for (size_t d = 0; d < r->n_dampers; d++) {
+            const double v = r->values[m * r->n_dampers + d];
+            const double rel = r->relative_pct[m * r->n_dampers + d];
+            char cell[64];
+            if (!isfinite(v)) {
+                snprintf(cell, sizeof cell, "-");
+            } else if (d == 0 || !isfinite(rel)) {
+                snprintf(cell, sizeof cell, "%.6g", v);
+            } else {
+                snprintf(cell, sizeof cell, "%.6g (%+.1f%%)", v, rel);
+            }
+            printf(" %21s%c", cell, r->best[m] == d ? '*' : ' ');
+        }
+        printf("  %s\n", r->best[m] == DS_COMPARE_NO_BEST ? "-" : r->dampers[r->best[m]].name);
+    }
+}
 
 int cmd_compare(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "dampspec: error: 'compare' is not implemented yet\n");
-    return 1;
+    cli_common c;
+    cli_common_init(&c);
+    const char *damper_text[DS_COMPARE_MAX_DAMPERS + 1];
+    size_t n_dampers = 0;
+    const char **response_text = calloc((size_t)argc + 1, sizeof *response_text);
+    size_t n_resp_text = 0, threads = 0;
+    int duration_given = 0;
+    int rc = response_text ? 0 : 1;
+    for (int i = 1; i < argc && rc == 0;) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            cli_common_free(&c);
+            free(response_text);
+            return 0;
+        }
+        if (strcmp(arg, "--damper") == 0 || strcmp(arg, "--response") == 0 || strcmp(arg, "--threads") == 0) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "dampspec: error: %s needs a value (see dampspec compare --help)\n", arg);
+                rc = 2;
+                break;
+            }
+            const char *value = argv[i + 1];
+            if (strcmp(arg, "--damper") == 0) {
+                if (n_dampers == DS_COMPARE_MAX_DAMPERS) {
+                    fprintf(stderr, "dampspec: error: --damper %s: more than %d dampers\n", value,
+                            DS_COMPARE_MAX_DAMPERS);
+                    rc = 2;
+                    break;
+                }
+                damper_text[n_dampers++] = value;
+            } else if (strcmp(arg, "--response") == 0) {
+                response_text[n_resp_text++] = value;
+            } else {
+                rc = cli_parse_size("--threads", value, &threads);
+                if (rc == 0 && threads > 256) {
+                    fprintf(stderr, "dampspec: error: --threads = %zu: accepted 0 (every core) to 256\n", threads);
+                    rc = 2;
+                }
+            }
+            i += 2;
+            continue;
+        }
+        static const char *const damper_flags[] = {"cs", "rebound", "compression", "damper-table", NULL};
+        if (cli_flag_in(arg, damper_flags)) {
+            size_t n = strcspn(arg, "=");
+            fprintf(stderr, "dampspec: error: %.*s does not apply to 'dampspec compare': give each candidate as "
+                            "--damper NAME=SPEC\n",
+                    (int)n, arg);
+            rc = 2;
+            break;
+        }
+        static const char *const duration_flag[] = {"duration", NULL};
+        duration_given |= cli_flag_in(arg, duration_flag);
+        int took = cli_take_common(&c, argc, argv, &i);
+        if (took < 0) {
+            rc = 2;
+        } else if (took == 0) {
+            rc = cli_unknown_flag("compare", arg);
+        }
+    }
+    if (rc == 0) {
+        rc = cli_common_finish(&c);
+    }
+    if (rc == 0 && !c.road_given) {
+        fprintf(stderr, "dampspec: error: compare needs a load case: --step A (m) | --sweep F0:F1:T (Hz, Hz, s) "
+                        "with --amplitude A or --velocity V | --profile FILE\n");
+        rc = 2;
+    }
+    if (rc == 0 && n_dampers < 2) {
+        fprintf(stderr, "dampspec: error: compare needs at least 2 dampers, got %zu: --damper NAME=SPEC "
+                        "--damper NAME=SPEC ...\n",
+                n_dampers);
+        rc = 2;
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    ds_compare_entry entries[DS_COMPARE_MAX_DAMPERS];
+    static char specs[DS_COMPARE_MAX_DAMPERS][256];
+    for (size_t d = 0; rc == 0 && d < n_dampers; d++) {
+        const char *spec = NULL;
+        if (ds_compare_split(damper_text[d], &entries[d], &spec, &err) != DS_OK ||
+            ds_damper_spec_parse(spec, &entries[d].damper, &err) != DS_OK) {
+            char prefix[300];
+            snprintf(prefix, sizeof prefix, "--damper %s", damper_text[d]);
+            ds_error_prefix(&err, prefix);
+            rc = cli_error(&err, 2);
+            break;
+        }
+        ds_damper_spec_format(&entries[d].damper, specs[d], sizeof specs[d]);
+        for (size_t e = 0; e < d; e++) {
+            if (strcmp(entries[e].name, entries[d].name) == 0) {
+                fprintf(stderr, "dampspec: error: --damper %s: the name '%s' is given twice\n", damper_text[d],
+                        entries[d].name);
+                rc = 2;
+            }
+        }
+    }
+    if (rc == 0 && c.road.kind == DS_ROAD_SWEEP && !duration_given) {
+        c.sim.duration = c.road.sweep_time + RING_OUT_S;
+    }
+    ds_metric *metrics = NULL;
+    size_t n_metrics = 0;
+    if (rc == 0) {
+        size_t cap = n_resp_text ? n_resp_text : DS_METRICS_MAX;
+        metrics = malloc(cap * sizeof *metrics);
+        if (metrics == NULL) {
+            fprintf(stderr, "dampspec: error: out of memory\n");
+            rc = 1;
+        } else if (n_resp_text == 0) {
+            n_metrics = ds_metrics_all(&c.model, &c.road, metrics, cap);
+            n_metrics = n_metrics > cap ? cap : n_metrics;
+        } else {
+            for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
+                if (ds_metric_parse(response_text[i], &c.model, &c.road, &metrics[i], &err) != DS_OK) {
+                    ds_error_prefix(&err, "--response");
+                    rc = cli_error(&err, 2);
+                    break;
+                }
+                n_metrics++;
+            }
+        }
+    }
+    for (size_t j = 0; rc == 0 && j < n_metrics; j++) {
+        if (metrics[j].has_band && metrics[j].hi_hz > 0.5 * c.sim.rate) {
+            fprintf(stderr, "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
+                            "of --rate %g\n",
+                    metrics[j].name, metrics[j].hi_hz, 0.5 * c.sim.rate, c.sim.rate);
+            rc = 2;
+        }
+    }
+    if (rc == 0 && (n_metrics == 0 || n_metrics > DS_METRICS_MAX)) {
+        fprintf(stderr, "dampspec: error: %zu metrics: accepted 1 to %d\n", n_metrics, DS_METRICS_MAX);
+        rc = 2;
+    }
+    ds_compare_result *r = NULL;
+    if (rc == 0) {
+        ds_status st = ds_compare_run(&c.vehicle, entries, n_dampers, &c.road, &c.sim, metrics, n_metrics,
+                                      (unsigned)threads, &r, &err);
+        if (st != DS_OK) {
+            rc = cli_error(&err, (st == DS_EINVAL || st == DS_ETOOBIG) ? 2 : 1);
+        }
+    }
+    if (rc == 0 && c.csv_path != NULL) {
+        char *text = result_csv(r);
+        if (text == NULL) {
+            fprintf(stderr, "dampspec: error: out of memory writing %s\n", c.csv_path);
+            rc = 1;
+        } else {
+            rc = cli_write_file(c.csv_path, text);
+            free(text);
+        }
+    }
+    if (rc == 0 && c.json) {
+        json_t *root = result_json(&c, r, specs);
+        char *text = root ? ds_json_dumps(root, 2) : NULL;
+        if (text == NULL) {
+            fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
+            rc = 1;
+        } else {
+            printf("%s\n", text);
+        }
+        free(text);
+        json_decref(root);
+    } else if (rc == 0) {
+        print_text(&c, r, specs);
+        if (c.csv_path != NULL) {
+            printf("\nwrote %zu metrics x %zu dampers to %s\n", r->n_metrics, r->n_dampers, c.csv_path);
+        }
+    }
+    ds_compare_result_free(r);
+    free(metrics);
+    free(response_text);
+    cli_common_free(&c);
+    return rc;
 }
