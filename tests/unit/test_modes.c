@@ -24,6 +24,9 @@
 #define TOL_SHARE_SUM (8 * DBL_EPSILON)
 /* Decoupled coordinates of a symmetric half car hold no energy up to the eigenvector's rounding. */
 #define TOL_DECOUPLED 1e-20
+/* A pole accurate to ~1e-13 relative leaves a last pivot of that order times the matrix's spread of
+ * scales (k_t vs m p^2, ~1e2): 1e-9 is the bar; 1 % off a pole gives > 1e-4. */
+#define TOL_SINGULAR 1e-9
 /* The locked pair approaches sqrt(k_t / (m_s + m_u)) like 1/c_s: at c_s = 1e6 N s/m the offset is
  * 1.5e-4 relative for Table 3.2, so 2e-4 is a bound it must meet. */
 #define TOL_LOCKED_1E6 2e-4
@@ -235,6 +238,98 @@ static void symmetric_half_roll_decouples_into_bounce_and_roll(void **state)
     }
     /* The roll frequency sits well below the bounce frequency for this car (I_x < m b^2 (1 + ...)). */
     assert_true(ds_modes_find(&res, "roll")->f_n < ds_modes_find(&res, "bounce")->f_n);
+}
+
+/* Smallest pivot of complete-pivoting elimination on Z (n x n), relative to the largest entry: ~0
+ * exactly when Z is singular. Complete pivoting makes the last pivot a reliable singularity gauge. */
+static double relative_last_pivot(double complex Z[DS_MAX_DOF][DS_MAX_DOF], size_t n)
+{
+    double big = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < n; j++) {
+            big = fmax(big, cabs(Z[i][j]));
+        }
+    }
+    double last = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        size_t pi = k, pj = k;
+        for (size_t i = k; i < n; i++) {
+            for (size_t j = k; j < n; j++) {
+                if (cabs(Z[i][j]) > cabs(Z[pi][pj])) {
+                    pi = i;
+                    pj = j;
+                }
+            }
+        }
+        for (size_t j = 0; j < n; j++) {
+            double complex t = Z[k][j];
+            Z[k][j] = Z[pi][j];
+            Z[pi][j] = t;
+        }
+        for (size_t i = 0; i < n; i++) {
+            double complex t = Z[i][k];
+            Z[i][k] = Z[i][pj];
+            Z[i][pj] = t;
+        }
+        last = cabs(Z[k][k]);
+        for (size_t i = k + 1; i < n && last > 0.0; i++) {
+            double complex l = Z[i][k] / Z[k][k];
+            for (size_t j = k; j < n; j++) {
+                Z[i][j] -= l * Z[k][j];
+            }
+        }
+    }
+    return last / big;
+}
+
+/* Asymmetric half cars have no closed form: check each pole p against the second-order equations
+ * directly, without the eigen-solver: the dynamic stiffness M p^2 + C_lin p + K is singular there,
+ * and is not 1 % away from it. */
+static void asymmetric_half_car_poles_make_the_dynamic_stiffness_singular(void **state)
+{
+    (void)state;
+    for (int kind = DS_MODEL_HALF_ROLL; kind <= DS_MODEL_HALF_PITCH; kind++) {
+        ds_vehicle v;
+        ds_vehicle_default(&v, (ds_model_kind)kind);
+        v.m_1 = 37.3;
+        v.m_2 = 46.1;
+        v.b_2 = 0.617;
+        v.a_2 = 1.377;
+        v.k_2 = 26011.0;
+        v.k_r = 4411.0;
+        v.c_t = 157.3;
+        v.i_y = 1237.0;
+        ds_model md;
+        assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+        const double c_mount[2] = {1733.1, 2519.4};
+        double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
+        ds_model_linear_damping(&md, c_mount, C_lin, Ct_lin);
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        assert_int_equal(res.n, 4);
+        double worst = 0.0;
+        for (size_t m = 0; m < res.n; m++) {
+            for (int off = 0; off < 2; off++) {
+                double complex p = (res.mode[m].re + I * res.mode[m].im) * (off ? 1.01 : 1.0);
+                double complex Z[DS_MAX_DOF][DS_MAX_DOF];
+                for (size_t i = 0; i < 4; i++) {
+                    for (size_t j = 0; j < 4; j++) {
+                        Z[i][j] = md.M[i][j] * p * p + C_lin[i][j] * p + md.K[i][j];
+                    }
+                }
+                double r = relative_last_pivot(Z, 4);
+                if (off) {
+                    assert_true(r > 1e-4);
+                } else {
+                    ds_check_abs(r, 0.0, TOL_SINGULAR, "%s %s: M p^2 + C p + K singular", ds_model_kind_name(md.kind),
+                                 res.mode[m].label);
+                    worst = fmax(worst, r);
+                }
+            }
+        }
+        print_message("measured: %s asymmetric poles: smallest pivot of M p^2 + C p + K at most %.2e of its size\n",
+                      ds_model_kind_name(md.kind), worst);
+    }
 }
 
 static void energy_shares_sum_to_one_for_every_model(void **state)
@@ -524,6 +619,7 @@ int main(void)
         cmocka_unit_test(quarter1_matches_the_closed_form),
         cmocka_unit_test(quarter1_overdamped_gives_two_real_poles_obeying_vieta),
         cmocka_unit_test(symmetric_half_roll_decouples_into_bounce_and_roll),
+        cmocka_unit_test(asymmetric_half_car_poles_make_the_dynamic_stiffness_singular),
         cmocka_unit_test(energy_shares_sum_to_one_for_every_model),
         cmocka_unit_test(quarter2_reference_car_has_body_and_wheel_hop),
         cmocka_unit_test(very_stiff_damper_locks_body_and_wheel_on_the_tyre),
