@@ -56,7 +56,8 @@ DS_API ds_status ds_road_step(ds_road *r, double amplitude, double ramp, ds_erro
 DS_API ds_status ds_road_sweep(ds_road *r, double f0_hz, double f1_hz, double sweep_time, ds_sweep_law law,
                                ds_amplitude_law amplitude_law, double amplitude, ds_error *err);
 
-/* Profile from n >= 2 samples (borrowed); t strictly increasing, t[0] >= 0, all finite. */
+/* Profile from n >= 2 samples (borrowed); t strictly increasing, t[0] >= 0, all finite.
+ * Between 0 and t[0] the height is held at y[0] (a jump at t = 0 unless y[0] = 0); t < 0 is rest. */
 DS_API ds_status ds_road_profile(ds_road *r, const double t[], const double y[], size_t n, ds_error *err);
 
 /* Base signal at time t [s] (t < 0: at rest, zero). */
@@ -71,7 +72,8 @@ DS_API double ds_road_time_at_frequency(const ds_road *r, double f_hz);
 
 /* The instants where the base signal or its derivatives jump, in increasing order, strictly
  * inside (t_from, t_to]; at most cap written, returns how many there are in total. A step has 0 (and the
- * ramp's end), a sweep its end T, a profile each sample time. */
+ * ramp's end), a sweep its end T, a profile each sample time. Also listed: 0 for a sweep (its rate
+ * jumps from rest to 2 pi f0 A(f0)) and for a profile with t[0] > 0 (it leaves rest there). */
 DS_API size_t ds_road_events(const ds_road *r, double t_from, double t_to, double events[], size_t cap);
 
 #ifdef __cplusplus
