@@ -51,6 +51,13 @@ typedef struct ds_plot_refline {
     int color;            /* palette index, or -1 for grey */
 } ds_plot_refline;
 
+/* A short text at a data point (x, y), e.g. "zeta = 0.3" beside a constant-damping ray. */
+typedef struct ds_plot_note {
+    double x, y;
+    const char *text;
+    double just;          /* 0 = text starts at x, 0.5 centred, 1 ends at x */
+} ds_plot_note;
+
 /* Grouped bars: for each group g (a category on the x axis) one bar per set s, value[s * n_groups + g]. */
 typedef struct ds_plot_bars {
     size_t n_groups;
@@ -81,6 +88,8 @@ typedef struct ds_plot_panel {
     size_t n_shades;
     const ds_plot_refline *lines;
     size_t n_lines;
+    const ds_plot_note *notes;
+    size_t n_notes;
     const ds_plot_bars *bars;  /* non-NULL: a bar chart (series still drawn over it) */
     ds_plot_legend legend;
 } ds_plot_panel;

@@ -415,6 +415,14 @@ static ds_status draw_panel(const ds_plot_panel *p)
         free(y);
     }
     plcol0(COL_INK);
+    plschr(0, 0.65);
+    for (size_t i = 0; i < p->n_notes; i++) {
+        double x = axis_value(p->notes[i].x, p->logx), y = axis_value(p->notes[i].y, p->logy);
+        if (isfinite(x) && isfinite(y) && p->notes[i].text != NULL) {
+            plptex(x, y, 1, 0, p->notes[i].just, p->notes[i].text);
+        }
+    }
+    plschr(0, 0.8);
     plwidth(1.0);
     char xb[16], yb[16];
     snprintf(xb, sizeof xb, "bc%s%s", p->bars != NULL ? "" : "nst", p->logx ? "l" : "");
@@ -422,9 +430,6 @@ static ds_status draw_panel(const ds_plot_panel *p)
     plbox(xb, 0, 0, yb, 0, 0);
     plschr(0, 0.85);
     pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
-    if (p->bars != NULL && p->xlabel != NULL) {
-        /* pllab puts the x label where the group names go; move it one line lower. */
-    }
     plschr(0, 1.0);
     if (p->title != NULL) {
         plmtex("t", 1.2, 0.5, 0.5, p->title);

@@ -1,0 +1,2482 @@
+/* report.c: runs a study's analyses with the library (modes, parameter study, frequency response, step
+ * comparison, sweep sectors, DoE, matching, requirement chart) and writes the output folder: results.json
+ * through the json.h helpers the CLI uses, CSV, PLplot charts and one self-contained report.html in the
+ * thesis's order (chapters 3-5, Fig. 5.1 last), all inside a temporary folder renamed at the end.
+ * SPDX-License-Identifier: MIT */
+#include <dampspec/report.h>
+
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <jansson.h>
+
+#include <dampspec/bandrms.h>
+#include <dampspec/damper.h>
+#include <dampspec/damper_spec.h>
+#include <dampspec/doe.h>
+#include <dampspec/freq.h>
+#include <dampspec/json.h>
+#include <dampspec/match.h>
+#include <dampspec/metrics.h>
+#include <dampspec/model.h>
+#include <dampspec/modes.h>
+#include <dampspec/plot.h>
+#include <dampspec/sim.h>
+#include <dampspec/spectral.h>
+#include <dampspec/stepinfo.h>
+#include <dampspec/vary.h>
+
+#define PI 3.14159265358979323846
+#define FIG_W 1200 /* default figure size [px]: readable at 100 % zoom in the report's 1240 px column */
+#define FIG_H 760
+
+/* ---- small growable string ---------------------------------------------------------------------- */
+
+typedef struct sbuf {
+    char *s;
+    size_t len, cap;
+    int failed;
+} sbuf;
+
+static void sb_put(sbuf *b, const char *text, size_t n)
+{
+    if (b->failed) {
+        return;
+    }
+    if (b->len + n + 1 > b->cap) {
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap < b->len + n + 1) {
+            cap *= 2;
+        }
+        char *s = realloc(b->s, cap);
+        if (s == NULL) {
+            b->failed = 1;
+            return;
+        }
+        b->s = s;
+        b->cap = cap;
+    }
+    memcpy(b->s + b->len, text, n);
+    b->len += n;
+    b->s[b->len] = '\0';
+}
+
+static void sb_printf(sbuf *b, const char *fmt, ...)
+#ifdef __GNUC__
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+static void sb_printf(sbuf *b, const char *fmt, ...)
+{
+    char small[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+        return;
+    }
+    if ((size_t)n < sizeof small) {
+        sb_put(b, small, (size_t)n);
+        return;
+    }
+    char *big = malloc((size_t)n + 1);
+    if (big == NULL) {
+        b->failed = 1;
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(big, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    sb_put(b, big, (size_t)n);
+    free(big);
+}
+
+/* Text into HTML: the five characters that matter escaped. */
+static void sb_html(sbuf *b, const char *text)
+{
+    for (const char *p = text ? text : ""; *p; p++) {
+        switch (*p) {
+        case '<':
+            sb_put(b, "&lt;", 4);
+            break;
+        case '>':
+            sb_put(b, "&gt;", 4);
+            break;
+        case '&':
+            sb_put(b, "&amp;", 5);
+            break;
+        case '"':
+            sb_put(b, "&quot;", 6);
+            break;
+        case '\'':
+            sb_put(b, "&#39;", 5);
+            break;
+        default:
+            sb_put(b, p, 1);
+        }
+    }
+}
+
+/* ---- numbers ------------------------------------------------------------------------------------ */
+
+/* Shortest text that reads back exactly (15 digits if they round-trip, else 17); "" for NaN / Inf in CSV. */
+static void num_exact(double x, char out[40])
+{
+    if (!isfinite(x)) {
+        out[0] = '\0';
+        return;
+    }
+    snprintf(out, 40, "%.15g", x);
+    if (strtod(out, NULL) != x) {
+        snprintf(out, 40, "%.17g", x);
+    }
+}
+
+/* A number for a table cell: 5 significant digits, "-" when undefined. */
+static const char *cell(double x, char out[40])
+{
+    if (!isfinite(x)) {
+        snprintf(out, 40, "-");
+    } else {
+        snprintf(out, 40, "%.5g", x);
+    }
+    return out;
+}
+
+size_t ds_report_base64(const unsigned char *data, size_t n, char *out, size_t cap)
+{
+    static const char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    size_t need = 4 * ((n + 2) / 3);
+    if (out == NULL || cap < need + 1) {
+        if (out != NULL && cap > 0) {
+            out[0] = '\0';
+        }
+        return need;
+    }
+    size_t o = 0;
+    for (size_t i = 0; i < n; i += 3) {
+        unsigned v = (unsigned)data[i] << 16;
+        if (i + 1 < n) {
+            v |= (unsigned)data[i + 1] << 8;
+        }
+        if (i + 2 < n) {
+            v |= data[i + 2];
+        }
+        out[o++] = alphabet[(v >> 18) & 63];
+        out[o++] = alphabet[(v >> 12) & 63];
+        out[o++] = i + 1 < n ? alphabet[(v >> 6) & 63] : '=';
+        out[o++] = i + 2 < n ? alphabet[v & 63] : '=';
+    }
+    out[o] = '\0';
+    return need;
+}
+
+/* ---- the run context ------------------------------------------------------------------------------ */
+
+typedef struct rctx {
+    const ds_study *s;
+    ds_model model;
+    char dir[4096];      /* the temporary output folder */
+    json_t *root;        /* results.json */
+    json_t *files;       /* list of written files */
+    sbuf html;
+    const ds_report_options *opt;
+    double done, total;  /* progress units */
+    ds_error *err;
+    ds_doe_result *doe;  /* kept for the requirement chart */
+    double doe_knee_mid; /* middle knee level of the DoE [m/s] */
+    ds_damper doe_mid;   /* the DoE's centre curve */
+} rctx;
+
+static void progress(rctx *c, double units, const char *stage)
+{
+    c->done += units;
+    if (c->opt != NULL && c->opt->progress != NULL) {
+        double f = c->total > 0 ? c->done / c->total : 1;
+        c->opt->progress(c->opt->progress_user, f > 1 ? 1 : f, stage);
+    }
+}
+
+static ds_status oom(rctx *c, const char *what)
+{
+    return ds_error_set(c->err, DS_ENOMEM, what, NAN, "%s: out of memory", what);
+}
+
+static void path_of(const rctx *c, const char *name, char *out, size_t cap)
+{
+    snprintf(out, cap, "%s/%s", c->dir, name);
+}
+
+static void note_file(rctx *c, const char *name)
+{
+    json_array_append_new(c->files, json_string(name));
+}
+
+/* The same curve at every mount of the model. */
+static void fill_mounts(const rctx *c, const ds_damper *d, ds_damper out[DS_MAX_MOUNTS])
+{
+    for (size_t j = 0; j < c->model.n_mounts; j++) {
+        out[j] = *d;
+    }
+}
+
+/* Mount-prefixed channel name: "damper_velocity" (quarter cars) or "left_damper_velocity". */
+static void mount_channel(const ds_model *m, size_t j, const char *stem, char *out, size_t cap)
+{
+    if (m->mount[j] != NULL && m->mount[j][0] != '\0') {
+        snprintf(out, cap, "%s_%s", m->mount[j], stem);
+    } else {
+        snprintf(out, cap, "%s", stem);
+    }
+}
+
+/* "body_displacement" -> "body displacement". */
+static void words(const char *name, char *out, size_t cap)
+{
+    snprintf(out, cap, "%s", name);
+    for (char *p = out; *p; p++) {
+        if (*p == '_') {
+            *p = ' ';
+        }
+    }
+}
+
+/* ---- files ---------------------------------------------------------------------------------------- */
+
+/* A CSV table: header cells (name [unit]) and n_cols columns of n_rows values each. */
+static ds_status write_csv(rctx *c, const char *name, const char *const header[], const double *const cols[],
+                           size_t n_cols, size_t n_rows)
+{
+    if (!(c->s->output_formats & DS_STUDY_OUT_CSV)) {
+        return DS_OK;
+    }
+    char path[4200];
+    path_of(c, name, path, sizeof path);
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot write '%s': %s", path, strerror(errno));
+    }
+    for (size_t k = 0; k < n_cols; k++) {
+        fprintf(f, "%s%s", k ? "," : "", header[k]);
+    }
+    fputc('\n', f);
+    char num[40];
+    for (size_t i = 0; i < n_rows; i++) {
+        for (size_t k = 0; k < n_cols; k++) {
+            num_exact(cols[k][i], num);
+            fprintf(f, "%s%s", k ? "," : "", num);
+        }
+        fputc('\n', f);
+    }
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot write '%s'", path);
+    }
+    note_file(c, name);
+    return DS_OK;
+}
+
+/* Every channel of a run as CSV: time first, "name [unit]" headers. */
+static ds_status write_channels_csv(rctx *c, const char *name, const ds_channels *ch)
+{
+    const char *header[DS_MAX_CHANNELS];
+    const double *cols[DS_MAX_CHANNELS];
+    char text[DS_MAX_CHANNELS][80];
+    for (size_t k = 0; k < ch->n_ch; k++) {
+        if (ch->unit[k] != NULL && ch->unit[k][0] != '\0') {
+            snprintf(text[k], sizeof text[k], "%s [%s]", ch->name[k], ch->unit[k]);
+        } else {
+            snprintf(text[k], sizeof text[k], "%s", ch->name[k]);
+        }
+        header[k] = text[k];
+        cols[k] = ch->data + k * ch->n;
+    }
+    return write_csv(c, name, header, cols, ch->n_ch, ch->n);
+}
+
+static ds_status embed_png(rctx *c, const char *path, const char *alt, const char *caption)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot read back '%s': %s", path, strerror(errno));
+    }
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    unsigned char *data = size > 0 ? malloc((size_t)size) : NULL;
+    size_t got = data ? fread(data, 1, (size_t)size, f) : 0;
+    fclose(f);
+    if (data == NULL || got != (size_t)size) {
+        free(data);
+        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot read back '%s'", path);
+    }
+    size_t need = ds_report_base64(data, got, NULL, 0);
+    char *b64 = malloc(need + 1);
+    if (b64 == NULL) {
+        free(data);
+        return oom(c, "report");
+    }
+    ds_report_base64(data, got, b64, need + 1);
+    free(data);
+    sb_printf(&c->html, "<figure><img alt=\"");
+    sb_html(&c->html, alt);
+    sb_printf(&c->html, "\" src=\"data:image/png;base64,");
+    sb_put(&c->html, b64, need);
+    sb_printf(&c->html, "\"><figcaption>");
+    sb_html(&c->html, caption);
+    sb_printf(&c->html, "</figcaption></figure>\n");
+    free(b64);
+    return c->html.failed ? oom(c, "report") : DS_OK;
+}
+
+/* Draw a figure as name.png (always: the report embeds it; removed afterwards if PNG is not an output
+ * format) and name.svg (when asked), then embed it with its caption. */
+static ds_status figure(rctx *c, const char *name, const ds_plot_figure *fig, const char *caption)
+{
+    char file[128], path[4300];
+    snprintf(file, sizeof file, "%s.png", name);
+    path_of(c, file, path, sizeof path);
+    ds_status st = ds_plot_write(fig, path, DS_PLOT_PNG, c->err);
+    if (st != DS_OK) {
+        ds_error_prefix(c->err, name);
+        return st;
+    }
+    st = embed_png(c, path, name, caption);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (c->s->output_formats & DS_STUDY_OUT_PNG) {
+        note_file(c, file);
+    } else {
+        remove(path);
+    }
+    if (c->s->output_formats & DS_STUDY_OUT_SVG) {
+        snprintf(file, sizeof file, "%s.svg", name);
+        path_of(c, file, path, sizeof path);
+        st = ds_plot_write(fig, path, DS_PLOT_SVG, c->err);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, name);
+            return st;
+        }
+        note_file(c, file);
+    }
+    return DS_OK;
+}
+
+static void section(rctx *c, const char *id, const char *title, const char *read)
+{
+    sb_printf(&c->html, "<section id=\"%s\"><h2>", id);
+    sb_html(&c->html, title);
+    sb_printf(&c->html, "</h2>\n<p class=\"read\">");
+    sb_html(&c->html, read);
+    sb_printf(&c->html, "</p>\n");
+}
+
+static void section_end(rctx *c)
+{
+    sb_printf(&c->html, "</section>\n");
+}
+
+static void para(rctx *c, const char *text)
+{
+    sb_printf(&c->html, "<p>");
+    sb_html(&c->html, text);
+    sb_printf(&c->html, "</p>\n");
+}
+
+/* ---- vehicle and dampers ------------------------------------------------------------------------- */
+
+static ds_status do_vehicle(rctx *c)
+{
+    const ds_vehicle *v = &c->s->vehicle;
+    json_t *o = json_object();
+    json_object_set_new(o, "model", json_string(ds_model_kind_name(v->kind)));
+    section(c, "vehicle", "Vehicle",
+            "The car every analysis below uses: model and parameters in thesis notation, SI units.");
+    sb_printf(&c->html, "<table><tr><th>parameter</th><th>value</th><th>unit</th></tr>\n"
+                        "<tr><td>model</td><td>%s</td><td></td></tr>\n",
+              ds_model_kind_name(v->kind));
+    const char *names[24];
+    size_t n = ds_vehicle_param_names(v->kind, names, 24);
+    for (size_t i = 0; i < n; i++) {
+        double x = NAN;
+        ds_vehicle_get(v, names[i], &x, NULL);
+        json_object_set_new(o, names[i], ds_json_number(x));
+        char t[40];
+        sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td></tr>\n", names[i], cell(x, t),
+                  ds_vehicle_param_unit(names[i]));
+    }
+    sb_printf(&c->html, "</table>\n");
+    section_end(c);
+    json_object_set_new(c->root, "vehicle", o);
+    return DS_OK;
+}
+
+static ds_status do_dampers(rctx *c)
+{
+    const ds_study *s = c->s;
+    json_t *arr = json_array();
+    json_object_set_new(c->root, "dampers", arr);
+    section(c, "dampers", "Dampers",
+            "The candidate F-v curves: read the slopes in each region and where the knees sit; the shaded band "
+            "is the low-speed region of each knee curve.");
+    sb_printf(&c->html, "<table><tr><th>damper</th><th>kind</th><th>SPEC (N s/m, m/s)</th>"
+                        "<th>linearised at v = 0 [N s/m]</th><th>knees [m/s]</th></tr>\n");
+    double vmax = 0.5;
+    for (size_t i = 0; i < s->n_dampers; i++) {
+        const ds_damper *d = &s->dampers[i].damper;
+        if (isfinite(d->knee_rebound) && 1.6 * d->knee_rebound > vmax) {
+            vmax = 1.6 * d->knee_rebound;
+        }
+        if (isfinite(d->knee_compression) && -1.6 * d->knee_compression > vmax) {
+            vmax = -1.6 * d->knee_compression;
+        }
+    }
+    enum { NV = 801 };
+    double *v = malloc(NV * sizeof *v), *f = malloc(NV * s->n_dampers * sizeof *f);
+    if (v == NULL || f == NULL) {
+        free(v);
+        free(f);
+        return oom(c, "dampers");
+    }
+    ds_plot_series series[DS_STUDY_MAX_DAMPERS * 2];
+    ds_plot_shade shades[DS_STUDY_MAX_DAMPERS];
+    ds_plot_refline lines[DS_STUDY_MAX_DAMPERS * 2];
+    double kx[DS_STUDY_MAX_DAMPERS][2], ky[DS_STUDY_MAX_DAMPERS][2];
+    char shade_label[DS_STUDY_MAX_DAMPERS][96], line_label[DS_STUDY_MAX_DAMPERS * 2][48];
+    size_t ns = 0, nsh = 0, nl = 0;
+    for (size_t k = 0; k < NV; k++) {
+        v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
+    }
+    for (size_t i = 0; i < s->n_dampers; i++) {
+        const ds_study_damper *sd = &s->dampers[i];
+        const ds_damper *d = &sd->damper;
+        for (size_t k = 0; k < NV; k++) {
+            f[i * NV + k] = ds_damper_force(d, v[k]);
+        }
+        char spec[512];
+        ds_damper_spec_format(d, spec, sizeof spec);
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(sd->name));
+        json_object_set_new(o, "kind", json_string(ds_damper_kind_name(d->kind)));
+        json_object_set_new(o, "spec", json_string(spec));
+        json_object_set_new(o, "linearised", ds_json_number(ds_damper_linearised(d)));
+        json_t *sides = json_object();
+        json_t *rb = json_object(), *cp = json_object();
+        json_object_set_new(rb, "ls", ds_json_number(d->rebound.ls));
+        json_object_set_new(rb, "hs", ds_json_number(d->rebound.hs));
+        json_object_set_new(rb, "knee", ds_json_number(d->knee_rebound));
+        json_object_set_new(cp, "ls", ds_json_number(d->compression.ls));
+        json_object_set_new(cp, "hs", ds_json_number(d->compression.hs));
+        json_object_set_new(cp, "knee", ds_json_number(d->knee_compression));
+        json_object_set_new(sides, "rebound", rb);
+        json_object_set_new(sides, "compression", cp);
+        json_object_set_new(o, "curve", sides);
+        json_object_set_new(o, "breakpoints", ds_json_array(d->bp, d->n_bp));
+        if (sd->table_path[0] != '\0') {
+            json_object_set_new(o, "table", json_string(sd->table_path));
+        }
+        json_array_append_new(arr, o);
+        char t1[40], t2[40], t3[40];
+        sb_printf(&c->html, "<tr><td>");
+        sb_html(&c->html, sd->name);
+        sb_printf(&c->html, "</td><td>%s</td><td><code>", ds_damper_kind_name(d->kind));
+        sb_html(&c->html, spec);
+        sb_printf(&c->html, "</code></td><td>%s</td><td>%s / %s</td></tr>\n", cell(ds_damper_linearised(d), t1),
+                  cell(d->knee_rebound, t2), cell(d->knee_compression, t3));
+        series[ns++] = (ds_plot_series){sd->name, v, f + i * NV, NV, DS_PLOT_LINE, (int)i};
+        int has_knees = isfinite(d->knee_rebound) && isfinite(d->knee_compression) && d->kind != DS_DAMPER_LINEAR &&
+                        d->kind != DS_DAMPER_ASYMMETRIC;
+        if (has_knees) {
+            kx[i][0] = d->knee_rebound;
+            kx[i][1] = d->knee_compression;
+            ky[i][0] = ds_damper_force(d, d->knee_rebound);
+            ky[i][1] = ds_damper_force(d, d->knee_compression);
+            series[ns++] = (ds_plot_series){NULL, kx[i], ky[i], 2, DS_PLOT_MARKERS, (int)i};
+            snprintf(shade_label[nsh], sizeof shade_label[nsh], "low-speed region of %s", sd->name);
+            shades[nsh] = (ds_plot_shade){d->knee_compression, d->knee_rebound, -INFINITY, INFINITY, (int)i,
+                                          shade_label[nsh]};
+            nsh++;
+            snprintf(line_label[nl], sizeof line_label[nl], "knee %.3g m/s", d->knee_rebound);
+            lines[nl] = (ds_plot_refline){1, d->knee_rebound, line_label[nl], (int)i};
+            nl++;
+            snprintf(line_label[nl], sizeof line_label[nl], "knee %.3g m/s", d->knee_compression);
+            lines[nl] = (ds_plot_refline){1, d->knee_compression, line_label[nl], (int)i};
+            nl++;
+        }
+    }
+    sb_printf(&c->html, "</table>\n");
+    ds_plot_panel p;
+    ds_plot_panel_init(&p);
+    p.title = "Damper force-velocity curves (rebound v > 0, force positive in rebound)";
+    p.xlabel = "damper velocity v = xdot_s - xdot_u [m/s]";
+    p.ylabel = "damper force F [N]";
+    p.series = series;
+    p.n_series = ns;
+    p.shades = shades;
+    p.n_shades = nsh;
+    p.lines = lines;
+    p.n_lines = nl;
+    p.legend = DS_LEGEND_TOP_LEFT;
+    ds_plot_figure fig = {&p, 1, 1, FIG_W, 640};
+    ds_status st = figure(c, "fv_curves", &fig,
+                          "F-v curves of all dampers; dots mark the knees, dotted lines their velocities.");
+    if (st == DS_OK) {
+        const char *header[1 + DS_STUDY_MAX_DAMPERS];
+        const double *cols[1 + DS_STUDY_MAX_DAMPERS];
+        char text[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX + 8];
+        header[0] = "velocity [m/s]";
+        cols[0] = v;
+        for (size_t i = 0; i < s->n_dampers; i++) {
+            snprintf(text[i], sizeof text[i], "%s [N]", s->dampers[i].name);
+            header[i + 1] = text[i];
+            cols[i + 1] = f + i * NV;
+        }
+        st = write_csv(c, "fv_curves.csv", header, cols, s->n_dampers + 1, NV);
+    }
+    free(v);
+    free(f);
+    section_end(c);
+    return st;
+}
+
+/* ---- modes ---------------------------------------------------------------------------------------- */
+
+static ds_status do_modes(rctx *c)
+{
+    const ds_study *s = c->s;
+    json_t *o = json_object();
+    json_object_set_new(c->root, "modes", o);
+    section(c, "modes", "Modes",
+            "Natural frequency and damping ratio of each mode with each damper linearised at v = 0: the body "
+            "mode near 1 Hz sets ride, the wheel-hop mode near 10 Hz sets road holding; zeta near 0.3 is "
+            "well damped, below 0.2 the mode rings.");
+    sb_printf(&c->html, "<table><tr><th>damper</th><th>mode</th><th>f_n [Hz]</th><th>zeta [-]</th>"
+                        "<th>omega_n [rad/s]</th><th>pole [rad/s]</th></tr>\n");
+    ds_modes *all = malloc(s->n_dampers * sizeof *all);
+    if (all == NULL) {
+        return oom(c, "modes");
+    }
+    ds_status st = DS_OK;
+    double rmax = 1;
+    for (size_t i = 0; i < s->n_dampers && st == DS_OK; i++) {
+        ds_damper m[DS_MAX_MOUNTS];
+        fill_mounts(c, &s->dampers[i].damper, m);
+        st = ds_modes_compute(&c->model, m, c->model.n_mounts, &all[i], c->err);
+        if (st != DS_OK) {
+            break;
+        }
+        json_object_set_new(o, s->dampers[i].name, ds_json_modes(&c->model, &all[i]));
+        for (size_t k = 0; k < all[i].n; k++) {
+            const ds_mode *md = &all[i].mode[k];
+            char a[40], b[40], w[40], re[40], im[40];
+            sb_printf(&c->html, "<tr><td>");
+            sb_html(&c->html, s->dampers[i].name);
+            sb_printf(&c->html, "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td></tr>\n",
+                      md->label, cell(md->f_n, a), cell(md->zeta, b), cell(md->omega_n, w), cell(md->re, re),
+                      md->im < 0 ? "-" : "&plusmn;", cell(fabs(md->im), im));
+            if (md->omega_n > rmax) {
+                rmax = md->omega_n;
+            }
+        }
+    }
+    sb_printf(&c->html, "</table>\n");
+    if (st != DS_OK) {
+        free(all);
+        return st;
+    }
+    if (all[0].linearised) {
+        para(c, "Non-linear curves enter through their slope at v = 0 (the mean of the two slopes where v = 0 is "
+                "a breakpoint, as for asymmetric curves).");
+    }
+    /* Pole map: each pair at re +- i im; rays of constant zeta at angle acos(zeta) from the negative real axis. */
+    enum { NZ = 5 };
+    static const double zetas[NZ] = {0.1, 0.2, 0.3, 0.5, 0.7};
+    double px[DS_STUDY_MAX_DAMPERS][2 * DS_MAX_STATE], py[DS_STUDY_MAX_DAMPERS][2 * DS_MAX_STATE];
+    double rx[NZ][3], ry[NZ][3];
+    char ztext[NZ][24];
+    ds_plot_series series[DS_STUDY_MAX_DAMPERS + NZ];
+    ds_plot_note notes[NZ];
+    size_t ns = 0;
+    double r = 1.08 * rmax;
+    for (size_t z = 0; z < NZ; z++) {
+        double re = -zetas[z] * r, im = sqrt(1 - zetas[z] * zetas[z]) * r;
+        rx[z][0] = re;
+        ry[z][0] = im;
+        rx[z][1] = 0;
+        ry[z][1] = 0;
+        rx[z][2] = re;
+        ry[z][2] = -im;
+        series[ns++] = (ds_plot_series){z == 0 ? "constant zeta" : NULL, rx[z], ry[z], 3, DS_PLOT_DASH, 7};
+        snprintf(ztext[z], sizeof ztext[z], "zeta %.1f", zetas[z]);
+        notes[z] = (ds_plot_note){re, im * 0.97, ztext[z], 1.0};
+    }
+    for (size_t i = 0; i < s->n_dampers; i++) {
+        size_t n = 0;
+        for (size_t k = 0; k < all[i].n; k++) {
+            px[i][n] = all[i].mode[k].re;
+            py[i][n++] = all[i].mode[k].im;
+            if (all[i].mode[k].oscillatory) {
+                px[i][n] = all[i].mode[k].re;
+                py[i][n++] = -all[i].mode[k].im;
+            }
+        }
+        series[ns++] = (ds_plot_series){s->dampers[i].name, px[i], py[i], n, DS_PLOT_MARKERS, (int)i};
+    }
+    ds_plot_panel p;
+    ds_plot_panel_init(&p);
+    p.title = "Poles in the s-plane (dampers linearised at v = 0)";
+    p.xlabel = "Re p [rad/s]";
+    p.ylabel = "Im p [rad/s]";
+    p.series = series;
+    p.n_series = ns;
+    p.notes = notes;
+    p.n_notes = NZ;
+    p.xmax = 0.02 * r;
+    p.legend = DS_LEGEND_BOTTOM_LEFT;
+    ds_plot_figure fig = {&p, 1, 1, 1000, 760};
+    st = figure(c, "pole_map", &fig,
+                "Pole map: poles further left decay faster; the closer a pole lies to the imaginary axis "
+                "(small zeta), the longer that mode rings.");
+    /* CSV table of every mode. */
+    if (st == DS_OK) {
+        size_t rows = 0;
+        for (size_t i = 0; i < s->n_dampers; i++) {
+            rows += all[i].n;
+        }
+        double *cols = malloc(6 * (rows ? rows : 1) * sizeof *cols);
+        if (cols == NULL) {
+            free(all);
+            return oom(c, "modes");
+        }
+        size_t r0 = 0;
+        for (size_t i = 0; i < s->n_dampers; i++) {
+            for (size_t k = 0; k < all[i].n; k++, r0++) {
+                cols[0 * rows + r0] = (double)i;
+                cols[1 * rows + r0] = all[i].mode[k].f_n;
+                cols[2 * rows + r0] = all[i].mode[k].zeta;
+                cols[3 * rows + r0] = all[i].mode[k].omega_n;
+                cols[4 * rows + r0] = all[i].mode[k].re;
+                cols[5 * rows + r0] = all[i].mode[k].im;
+            }
+        }
+        static const char *const header[] = {"damper index (order of results.json dampers)", "f_n [Hz]", "zeta [-]",
+                                             "omega_n [rad/s]", "re [rad/s]", "im [rad/s]"};
+        const double *cp[6] = {cols, cols + rows, cols + 2 * rows, cols + 3 * rows, cols + 4 * rows, cols + 5 * rows};
+        st = write_csv(c, "modes.csv", header, cp, 6, rows);
+        free(cols);
+    }
+    free(all);
+    section_end(c);
+    progress(c, 1, "modes");
+    return st;
+}
+
+/* ---- parameter study ------------------------------------------------------------------------------ */
+
+static ds_status do_vary(rctx *c)
+{
+    const ds_study_analyses *a = &c->s->analyses;
+    const ds_study_damper *sd = ds_study_find_damper(c->s, a->vary_damper);
+    ds_vary_spec spec;
+    memset(&spec, 0, sizeof spec);
+    snprintf(spec.param, sizeof spec.param, "%s", a->vary_param);
+    spec.from = a->vary_from;
+    spec.to = a->vary_to;
+    spec.points = a->vary_points;
+    spec.spacing = DS_VARY_LINEAR;
+    ds_vary_point *pts = calloc(spec.points, sizeof *pts);
+    if (pts == NULL) {
+        return oom(c, "vary");
+    }
+    ds_vary_result res;
+    ds_status st = ds_vary_run(&c->s->vehicle, &sd->damper, &spec, pts, spec.points, &res, c->err);
+    if (st != DS_OK) {
+        free(pts);
+        return st;
+    }
+    /* Collect modes by label across the range (a pair that turns real changes label: NaN elsewhere). */
+    enum { MAXL = 16 };
+    const char *labels[MAXL];
+    size_t nl = 0;
+    for (size_t i = 0; i < spec.points; i++) {
+        for (size_t k = 0; k < pts[i].modes.n; k++) {
+            const char *l = pts[i].modes.mode[k].label;
+            size_t j = 0;
+            while (j < nl && strcmp(labels[j], l) != 0) {
+                j++;
+            }
+            if (j == nl && nl < MAXL) {
+                labels[nl++] = l;
+            }
+        }
+    }
+    double *x = malloc(spec.points * sizeof *x), *fn = malloc(nl * spec.points * sizeof *fn),
+           *zt = malloc(nl * spec.points * sizeof *zt);
+    if (x == NULL || fn == NULL || zt == NULL) {
+        free(x);
+        free(fn);
+        free(zt);
+        free(pts);
+        return oom(c, "vary");
+    }
+    for (size_t i = 0; i < spec.points; i++) {
+        x[i] = pts[i].value;
+        for (size_t j = 0; j < nl; j++) {
+            const ds_mode *m = ds_modes_find(&pts[i].modes, labels[j]);
+            fn[j * spec.points + i] = m ? m->f_n : NAN;
+            zt[j * spec.points + i] = m ? m->zeta : NAN;
+        }
+    }
+    json_t *o = json_object();
+    json_object_set_new(o, "param", json_string(spec.param));
+    json_object_set_new(o, "unit", json_string(ds_vehicle_param_unit(spec.param)));
+    json_object_set_new(o, "damper", json_string(sd->name));
+    json_object_set_new(o, "values", ds_json_array(x, spec.points));
+    json_t *mo = json_object();
+    for (size_t j = 0; j < nl; j++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "f_n", ds_json_array(fn + j * spec.points, spec.points));
+        json_object_set_new(e, "zeta", ds_json_array(zt + j * spec.points, spec.points));
+        json_object_set_new(mo, labels[j], e);
+    }
+    json_object_set_new(o, "modes", mo);
+    json_t *cr = json_array();
+    for (size_t i = 0; i < res.n_crossings; i++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "mode", json_string(res.crossing[i].mode));
+        json_object_set_new(e, "at", ds_json_number(res.crossing[i].at));
+        json_object_set_new(e, "overdamped_above", json_boolean(res.crossing[i].overdamped_above));
+        json_array_append_new(cr, e);
+    }
+    json_object_set_new(o, "overdamped_at", cr);
+    json_object_set_new(c->root, "vary", o);
+
+    char title[160], read[320], xl[64];
+    snprintf(title, sizeof title, "Modes against %s", spec.param);
+    snprintf(read, sizeof read,
+             "How each mode's frequency and damping ratio move as %s goes from %g to %g %s with damper %s: "
+             "a falling zeta means the same damper controls that mode less.",
+             spec.param, spec.from, spec.to, ds_vehicle_param_unit(spec.param), sd->name);
+    section(c, "vary", title, read);
+    for (size_t i = 0; i < res.n_crossings; i++) {
+        char t[200];
+        snprintf(t, sizeof t, "The %s pair turns real (over-damped) at %s = %.6g %s.", res.crossing[i].mode,
+                 spec.param, res.crossing[i].at, ds_vehicle_param_unit(spec.param));
+        para(c, t);
+    }
+    snprintf(xl, sizeof xl, "%s [%s]", spec.param, ds_vehicle_param_unit(spec.param));
+    ds_plot_series sf[MAXL], sz[MAXL];
+    for (size_t j = 0; j < nl; j++) {
+        sf[j] = (ds_plot_series){labels[j], x, fn + j * spec.points, spec.points, DS_PLOT_LINE_MARKERS, (int)j};
+        sz[j] = (ds_plot_series){labels[j], x, zt + j * spec.points, spec.points, DS_PLOT_LINE_MARKERS, (int)j};
+    }
+    ds_plot_panel p[2];
+    ds_plot_panel_init(&p[0]);
+    ds_plot_panel_init(&p[1]);
+    p[0].title = "Natural frequency";
+    p[0].xlabel = xl;
+    p[0].ylabel = "f_n [Hz]";
+    p[0].logy = 1;
+    p[0].series = sf;
+    p[0].n_series = nl;
+    p[1].title = "Damping ratio";
+    p[1].xlabel = xl;
+    p[1].ylabel = "zeta [-]";
+    p[1].series = sz;
+    p[1].n_series = nl;
+    ds_plot_figure fig = {p, 2, 2, FIG_W, 520};
+    st = figure(c, "modes_vary", &fig, "Every mode's f_n and zeta over the parameter range.");
+    if (st == DS_OK) {
+        const char *header[1 + 2 * MAXL];
+        const double *cols[1 + 2 * MAXL];
+        char text[2 * MAXL][64];
+        header[0] = xl;
+        cols[0] = x;
+        for (size_t j = 0; j < nl; j++) {
+            snprintf(text[2 * j], sizeof text[0], "%s f_n [Hz]", labels[j]);
+            snprintf(text[2 * j + 1], sizeof text[0], "%s zeta [-]", labels[j]);
+            header[1 + 2 * j] = text[2 * j];
+            header[2 + 2 * j] = text[2 * j + 1];
+            cols[1 + 2 * j] = fn + j * spec.points;
+            cols[2 + 2 * j] = zt + j * spec.points;
+        }
+        st = write_csv(c, "modes_vary.csv", header, cols, 1 + 2 * nl, spec.points);
+    }
+    section_end(c);
+    free(x);
+    free(fn);
+    free(zt);
+    free(pts);
+    progress(c, 1, "vary");
+    return st;
+}
+
+/* ---- frequency response ---------------------------------------------------------------------------- */
+
+static ds_status do_frf(rctx *c)
+{
+    const ds_study *s = c->s;
+    const ds_study_analyses *a = &s->analyses;
+    size_t n = a->frf_points, nd = s->n_dampers;
+    double *f = malloc(n * sizeof *f);
+    double *mag = malloc(4 * nd * n * sizeof *mag), *ph = malloc(nd * n * sizeof *ph);
+    ds_frf_point *pts = malloc(n * sizeof *pts);
+    if (f == NULL || mag == NULL || ph == NULL || pts == NULL) {
+        free(f);
+        free(mag);
+        free(ph);
+        free(pts);
+        return oom(c, "frf");
+    }
+    ds_status st = ds_frf_log_grid(a->frf_fmin_hz, a->frf_fmax_hz, n, f, c->err);
+    json_t *o = json_object();
+    json_object_set_new(c->root, "frf", o);
+    int has_tyre = c->model.has_tyre;
+    /* Four responses per damper: body transmissibility |x/y|, body acceleration |-w^2 x / y|, tyre force
+     * (quarter1: none, so suspension travel instead) and phase of the transmissibility. */
+    for (size_t i = 0; i < nd && st == DS_OK; i++) {
+        ds_damper m[DS_MAX_MOUNTS];
+        fill_mounts(c, &s->dampers[i].damper, m);
+        int lin = 0;
+        st = ds_frf_compute(&c->model, m, c->model.n_mounts, 0, f, n, pts, &lin, c->err);
+        if (st != DS_OK) {
+            break;
+        }
+        json_object_set_new(o, s->dampers[i].name, ds_json_frf(&c->model, pts, n, lin));
+        for (size_t k = 0; k < n; k++) {
+            double w = 2 * PI * f[k];
+            double *row = mag + (i * 4) * n;
+            row[k] = ds_frf_mag(pts[k].q_re[0], pts[k].q_im[0]);
+            row[n + k] = w * w * ds_frf_mag(pts[k].q_re[0], pts[k].q_im[0]);
+            row[2 * n + k] = has_tyre ? ds_frf_mag(pts[k].tyre_re[0], pts[k].tyre_im[0])
+                                      : ds_frf_mag(pts[k].travel_re[0], pts[k].travel_im[0]);
+            row[3 * n + k] = c->model.dof > 1 && has_tyre
+                                 ? ds_frf_mag(pts[k].q_re[c->model.wheel_dof[0]], pts[k].q_im[c->model.wheel_dof[0]])
+                                 : NAN;
+            ph[i * n + k] = ds_frf_phase_deg(pts[k].q_re[0], pts[k].q_im[0]);
+        }
+    }
+    if (st == DS_OK) {
+        section(c, "frf", "Frequency response",
+                "Analytic response per unit road height of the linearised car: the body peak near 1 Hz and the "
+                "wheel-hop peak near 10 Hz; a lower body peak means better motion control, lower acceleration "
+                "above 3 Hz better isolation, lower tyre-force peak better road holding.");
+        ds_plot_series s0[DS_STUDY_MAX_DAMPERS], s1[DS_STUDY_MAX_DAMPERS], s2[DS_STUDY_MAX_DAMPERS],
+            s3[DS_STUDY_MAX_DAMPERS], s4[DS_STUDY_MAX_DAMPERS];
+        for (size_t i = 0; i < nd; i++) {
+            const char *nm = s->dampers[i].name;
+            double *row = mag + (i * 4) * n;
+            s0[i] = (ds_plot_series){nm, f, row, n, DS_PLOT_LINE, (int)i};
+            s1[i] = (ds_plot_series){nm, f, ph + i * n, n, DS_PLOT_LINE, (int)i};
+            s2[i] = (ds_plot_series){nm, f, row + n, n, DS_PLOT_LINE, (int)i};
+            s3[i] = (ds_plot_series){nm, f, row + 2 * n, n, DS_PLOT_LINE, (int)i};
+            s4[i] = (ds_plot_series){nm, f, row + 3 * n, n, DS_PLOT_LINE, (int)i};
+        }
+        int wheel = c->model.dof > 1 && has_tyre;
+        ds_plot_panel p[5];
+        for (int k = 0; k < 5; k++) {
+            ds_plot_panel_init(&p[k]);
+            p[k].logx = 1;
+            p[k].xlabel = "frequency f [Hz]";
+            p[k].n_series = nd;
+        }
+        char y0[64], y2[64];
+        const char *stem = c->model.coord[0];
+        snprintf(y0, sizeof y0, "|x_%s / y| [%s/m]", stem, c->model.angular[0] ? "rad" : "m");
+        snprintf(y2, sizeof y2, "|xddot_%s / y| [%s/m]", stem, c->model.angular[0] ? "(rad/s^2)" : "(m/s^2)");
+        p[0].title = "Body transmissibility (magnitude)";
+        p[0].ylabel = y0;
+        p[0].logy = 1;
+        p[0].series = s0;
+        p[1].title = "Body transmissibility (phase)";
+        p[1].ylabel = "phase [deg]";
+        p[1].series = s1;
+        p[1].legend = DS_LEGEND_BOTTOM_LEFT;
+        p[2].title = "Body acceleration per unit road height";
+        p[2].ylabel = y2;
+        p[2].logy = 1;
+        p[2].series = s2;
+        p[2].legend = DS_LEGEND_BOTTOM_RIGHT;
+        p[3].title = has_tyre ? "Tyre force variation per unit road height" : "Suspension travel per unit road height";
+        p[3].ylabel = has_tyre ? "|dF_tyre / y| [N/m]" : "|travel / y| [m/m]";
+        p[3].logy = 1;
+        p[3].series = s3;
+        p[4].title = "Wheel transmissibility";
+        p[4].ylabel = "|x_wheel / y| [m/m]";
+        p[4].logy = 1;
+        p[4].series = s4;
+        p[4].legend = DS_LEGEND_BOTTOM_LEFT;
+        ds_plot_figure fig = {p, wheel ? 4 : 4, 2, FIG_W, 900};
+        if (wheel) {
+            /* Magnitude and phase of the body, then acceleration, tyre force and the wheel. */
+            ds_plot_panel q[6] = {p[0], p[1], p[2], p[3], p[4], p[4]};
+            q[5].title = NULL;
+            ds_plot_figure f2 = {q, 5, 2, FIG_W, 1150};
+            st = figure(c, "frf_bode", &f2,
+                        "Bode magnitude and phase (log frequency) of the linearised car, all dampers overlaid.");
+        } else {
+            st = figure(c, "frf_bode", &fig,
+                        "Bode magnitude and phase (log frequency) of the linearised car, all dampers overlaid.");
+        }
+        for (size_t i = 0; i < nd && st == DS_OK; i++) {
+            char name[DS_STUDY_NAME_MAX + 16];
+            snprintf(name, sizeof name, "frf_%s.csv", s->dampers[i].name);
+            double *row = mag + (i * 4) * n;
+            const char *header[] = {"frequency [Hz]", "body transmissibility [m/m]", "body phase [deg]",
+                                    "body acceleration [(m/s^2)/m]",
+                                    has_tyre ? "tyre force [N/m]" : "travel [m/m]", "wheel transmissibility [m/m]"};
+            const double *cols[] = {f, row, ph + i * n, row + n, row + 2 * n, row + 3 * n};
+            st = write_csv(c, name, header, cols, 6, n);
+        }
+        section_end(c);
+    }
+    free(f);
+    free(mag);
+    free(ph);
+    free(pts);
+    progress(c, 1, "frf");
+    return st;
+}
+
+/* ---- time histories shared by the step and sweep sections ------------------------------------------ */
+
+/* The channels shown in time-history figures, in order, those the model records. */
+static size_t history_channels(const ds_channels *ch, const char *out[], size_t cap)
+{
+    static const char *const want[] = {
+        "body_displacement", "bounce_displacement", "roll", "pitch", "wheel_displacement",
+        "left_wheel_displacement", "front_wheel_displacement", "body_acceleration", "bounce_acceleration",
+        "roll_acceleration", "pitch_acceleration", "wheel_acceleration", "left_wheel_acceleration",
+        "front_wheel_acceleration", "body_jerk", "bounce_jerk", "travel", "left_travel", "front_travel"};
+    size_t n = 0;
+    for (size_t i = 0; i < sizeof want / sizeof want[0] && n < cap; i++) {
+        if (ds_channels_get(ch, want[i]) != NULL) {
+            out[n++] = want[i];
+        }
+    }
+    return n;
+}
+
+static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const runs[], size_t nd, const char *caption,
+                                double t_max)
+{
+    const char *chans[8];
+    size_t nc = history_channels(runs[0], chans, 6);
+    ds_plot_panel p[8];
+    ds_plot_series *series = malloc(nc * nd * sizeof *series + 1);
+    char (*titles)[64] = malloc(nc * sizeof *titles + 1), (*ylab)[80] = malloc(nc * sizeof *ylab + 1);
+    if (series == NULL || titles == NULL || ylab == NULL) {
+        free(series);
+        free(titles);
+        free(ylab);
+        return oom(c, name);
+    }
+    const double *t = ds_channels_get(runs[0], "time");
+    for (size_t k = 0; k < nc; k++) {
+        ds_plot_panel_init(&p[k]);
+        size_t idx = ds_channels_index(runs[0], chans[k]);
+        words(chans[k], titles[k], sizeof titles[k]);
+        snprintf(ylab[k], sizeof ylab[k], "%s [%s]", chans[k], runs[0]->unit[idx]);
+        for (size_t i = 0; i < nd; i++) {
+            series[k * nd + i] = (ds_plot_series){c->s->dampers[i].name, t, ds_channels_get(runs[i], chans[k]),
+                                                  runs[i]->n, DS_PLOT_LINE, (int)i};
+        }
+        p[k].title = titles[k];
+        p[k].xlabel = "time t [s]";
+        p[k].ylabel = ylab[k];
+        p[k].series = series + k * nd;
+        p[k].n_series = nd;
+        p[k].xmax = t_max;
+        p[k].legend = k == 0 ? DS_LEGEND_BOTTOM_RIGHT : DS_LEGEND_NONE;
+    }
+    ds_plot_figure fig = {p, nc, 2, FIG_W, 330 * (int)((nc + 1) / 2) + 40};
+    ds_status st = figure(c, name, &fig, caption);
+    free(series);
+    free(titles);
+    free(ylab);
+    return st;
+}
+
+/* Damper velocity of each damper over time, knee velocities drawn, the time in each high-speed region
+ * shaded (rebound and compression in two colours) and its share in the legend. */
+static ds_status velocity_figure(rctx *c, const char *name, ds_channels *const runs[], size_t nd, double t_max,
+                                 const ds_plot_refline *extra, size_t n_extra)
+{
+    enum { MAX_SPANS = 1500 };
+    char vname[64], rname[64];
+    mount_channel(&c->model, 0, "damper_velocity", vname, sizeof vname);
+    mount_channel(&c->model, 0, "damper_region", rname, sizeof rname);
+    ds_plot_panel *p = calloc(nd, sizeof *p);
+    ds_plot_series *series = calloc(nd, sizeof *series);
+    ds_plot_shade *shades = calloc(nd * MAX_SPANS, sizeof *shades);
+    ds_plot_refline *lines = calloc(nd * (2 + n_extra), sizeof *lines);
+    char (*labels)[2][96] = calloc(nd, sizeof *labels), (*titles)[96] = calloc(nd, sizeof *titles);
+    char (*klab)[2][40] = calloc(nd, sizeof *klab);
+    ds_status st = DS_OK;
+    if (p == NULL || series == NULL || shades == NULL || lines == NULL || labels == NULL || titles == NULL ||
+        klab == NULL) {
+        st = oom(c, name);
+    }
+    for (size_t i = 0; i < nd && st == DS_OK; i++) {
+        const ds_damper *d = &c->s->dampers[i].damper;
+        const double *t = ds_channels_get(runs[i], "time"), *v = ds_channels_get(runs[i], vname);
+        const double *reg = ds_channels_get(runs[i], rname);
+        ds_plot_panel_init(&p[i]);
+        series[i] = (ds_plot_series){"damper velocity", t, v, runs[i]->n, DS_PLOT_LINE, (int)i};
+        size_t nl = 0;
+        for (size_t k = 0; k < n_extra; k++) {
+            lines[i * (2 + n_extra) + nl++] = extra[k];
+        }
+        int knees = d->kind == DS_DAMPER_KNEE || (d->kind == DS_DAMPER_TABLE && isfinite(d->knee_rebound));
+        size_t nsh = 0;
+        if (knees && v != NULL && reg != NULL) {
+            snprintf(klab[i][0], sizeof klab[i][0], "knee %.3g m/s", d->knee_rebound);
+            snprintf(klab[i][1], sizeof klab[i][1], "knee %.3g m/s", d->knee_compression);
+            lines[i * (2 + n_extra) + nl++] = (ds_plot_refline){0, d->knee_rebound, klab[i][0], -1};
+            lines[i * (2 + n_extra) + nl++] = (ds_plot_refline){0, d->knee_compression, klab[i][1], -1};
+            /* Spans of consecutive samples in a high-speed region; spans closer than a 500th of the record
+             * are merged so a 200 s sweep stays drawable (the shares below are exact sample counts). */
+            size_t count[DS_REGION_COUNT] = {0};
+            double gap = t_max / 500;
+            ds_plot_shade *sh = shades + i * MAX_SPANS;
+            for (size_t k = 0; k < runs[i]->n; k++) {
+                int r = (int)reg[k];
+                if (r >= 0 && r < DS_REGION_COUNT) {
+                    count[r]++;
+                }
+                if (r != DS_REGION_HS_REBOUND && r != DS_REGION_HS_COMPRESSION) {
+                    continue;
+                }
+                int color = r == DS_REGION_HS_REBOUND ? 1 : 0;
+                double t0 = t[k] - 0.5 / runs[i]->rate, t1 = t[k] + 0.5 / runs[i]->rate;
+                if (nsh > 0 && sh[nsh - 1].color == color && t0 - sh[nsh - 1].x1 < gap) {
+                    sh[nsh - 1].x1 = t1;
+                } else if (nsh < MAX_SPANS) {
+                    sh[nsh++] = (ds_plot_shade){t0, t1, -INFINITY, INFINITY, color, NULL};
+                }
+            }
+            double total = (double)runs[i]->n;
+            snprintf(labels[i][0], sizeof labels[i][0], "high-speed rebound: %.1f %% of the time",
+                     100 * (double)count[DS_REGION_HS_REBOUND] / total);
+            snprintf(labels[i][1], sizeof labels[i][1], "high-speed compression: %.1f %% of the time",
+                     100 * (double)count[DS_REGION_HS_COMPRESSION] / total);
+            /* Label the first span of each colour for the legend. */
+            int seen[2] = {0, 0};
+            for (size_t k = 0; k < nsh; k++) {
+                int col = sh[k].color;
+                if (!seen[col]) {
+                    sh[k].label = labels[i][col == 1 ? 0 : 1];
+                    seen[col] = 1;
+                }
+            }
+            snprintf(titles[i], sizeof titles[i], "Damper velocity: %s", c->s->dampers[i].name);
+        } else {
+            snprintf(titles[i], sizeof titles[i], "Damper velocity: %s (no knee)", c->s->dampers[i].name);
+        }
+        p[i].title = titles[i];
+        p[i].xlabel = "time t [s]";
+        p[i].ylabel = "damper velocity v [m/s]";
+        p[i].series = &series[i];
+        p[i].n_series = 1;
+        p[i].shades = shades + i * MAX_SPANS;
+        p[i].n_shades = nsh;
+        p[i].lines = lines + i * (2 + n_extra);
+        p[i].n_lines = nl;
+        p[i].xmax = t_max;
+        p[i].legend = DS_LEGEND_BOTTOM_RIGHT;
+    }
+    if (st == DS_OK) {
+        ds_plot_figure fig = {p, nd, 1, FIG_W, 300 * (int)nd + 40};
+        st = figure(c, name, &fig,
+                    "Damper velocity over time with the knee velocities dotted; shading marks the time spent in "
+                    "the high-speed rebound (orange) and compression (blue) regions.");
+    }
+    free(p);
+    free(series);
+    free(shades);
+    free(lines);
+    free(labels);
+    free(titles);
+    free(klab);
+    return st;
+}
+
+/* ---- step comparison ------------------------------------------------------------------------------ */
+
+static ds_status do_step(rctx *c)
+{
+    const ds_study *s = c->s;
+    const ds_study_case *lc = ds_study_find_case(s, s->analyses.step_case);
+    size_t nd = s->n_dampers;
+    ds_channels *runs[DS_STUDY_MAX_DAMPERS] = {0};
+    ds_step_metrics *met = calloc(nd, sizeof *met);
+    if (met == NULL) {
+        return oom(c, "step");
+    }
+    ds_status st = DS_OK;
+    json_t *o = json_object();
+    json_object_set_new(c->root, "step", o);
+    json_object_set_new(o, "load_case", json_string(lc->name));
+    json_object_set_new(o, "amplitude", ds_json_number(lc->road.amplitude));
+    json_object_set_new(o, "ramp", ds_json_number(lc->road.ramp));
+    json_object_set_new(o, "duration", ds_json_number(lc->sim.duration));
+    json_object_set_new(o, "rate", ds_json_number(lc->sim.rate));
+    json_t *md = json_object();
+    json_object_set_new(o, "dampers", md);
+    for (size_t i = 0; i < nd && st == DS_OK; i++) {
+        char stage[96];
+        snprintf(stage, sizeof stage, "step: %s", s->dampers[i].name);
+        ds_damper m[DS_MAX_MOUNTS];
+        fill_mounts(c, &s->dampers[i].damper, m);
+        st = ds_simulate(&c->model, m, c->model.n_mounts, &lc->road, &lc->sim, &runs[i], c->err);
+        if (st == DS_OK) {
+            st = ds_step_metrics_compute(&c->model, runs[i], lc->road.amplitude, &met[i], c->err);
+        }
+        if (st == DS_OK) {
+            json_object_set_new(md, s->dampers[i].name, ds_json_step_metrics(&met[i]));
+            char name[DS_STUDY_NAME_MAX + 16];
+            snprintf(name, sizeof name, "step_%s.csv", s->dampers[i].name);
+            st = write_channels_csv(c, name, runs[i]);
+        }
+        progress(c, 1, stage);
+    }
+    if (st == DS_OK) {
+        char read[400];
+        snprintf(read, sizeof read,
+                 "Every damper on the %.3g m step of load case '%s': lower body overshoot and shorter settling "
+                 "mean better motion control, lower peak acceleration and jerk a softer first hit, and the wheel "
+                 "rows show how quickly the tyre regains steady contact.",
+                 lc->road.amplitude, lc->name);
+        section(c, "step", "Step comparison", read);
+        sb_printf(&c->html, "<table><tr><th>damper</th>");
+        const ds_step_metrics *m0 = &met[0];
+        for (size_t b = 0; b < m0->n_bodies; b++) {
+            sb_printf(&c->html, "<th>%s overshoot [%%]</th><th>%s settling 2 %% [s]</th><th>%s peak acc.</th>",
+                      m0->body[b].name, m0->body[b].name, m0->body[b].name);
+        }
+        sb_printf(&c->html, "<th>body peak jerk [m/s^3]</th><th>travel min / max [m]</th>"
+                            "<th>damper v min / max [m/s]</th></tr>\n");
+        for (size_t i = 0; i < nd; i++) {
+            char t1[40], t2[40], t3[40];
+            sb_printf(&c->html, "<tr><td>");
+            sb_html(&c->html, s->dampers[i].name);
+            sb_printf(&c->html, "</td>");
+            for (size_t b = 0; b < met[i].n_bodies; b++) {
+                sb_printf(&c->html, "<td>%s</td><td>%s</td><td>%s</td>", cell(met[i].body[b].info.overshoot_pct, t1),
+                          cell(met[i].body[b].info.settling_time, t2), cell(met[i].body[b].peak_acceleration, t3));
+            }
+            char t4[40], t5[40], t6[40], t7[40];
+            sb_printf(&c->html, "<td>%s</td><td>%s / %s</td><td>%s / %s</td></tr>\n",
+                      cell(met[i].body[0].peak_jerk, t1), cell(met[i].mount[0].travel_min, t4),
+                      cell(met[i].mount[0].travel_max, t5), cell(met[i].mount[0].velocity_min, t6),
+                      cell(met[i].mount[0].velocity_max, t7));
+        }
+        sb_printf(&c->html, "</table>\n");
+        st = overlay_figure(c, "step_time_histories", runs, nd,
+                            "Time histories on the step, all dampers overlaid: displacements, accelerations, jerk "
+                            "and suspension travel.",
+                            lc->sim.duration);
+        if (st == DS_OK) {
+            st = velocity_figure(c, "step_damper_velocity", runs, nd, lc->sim.duration, NULL, 0);
+        }
+        section_end(c);
+    }
+    for (size_t i = 0; i < nd; i++) {
+        ds_channels_free(runs[i]);
+    }
+    free(met);
+    return st;
+}
+
+/* ---- sweep sectors ---------------------------------------------------------------------------------- */
+
+static void study_bands(const ds_study_analyses *a, ds_bands *b)
+{
+    b->n = a->n_bands;
+    for (size_t i = 0; i < a->n_bands && i < DS_BANDS_MAX; i++) {
+        b->band[i].lo_hz = a->bands[i];
+        b->band[i].hi_hz = a->bands[i + 1];
+    }
+}
+
+static ds_status do_sweep(rctx *c)
+{
+    const ds_study *s = c->s;
+    const ds_study_case *lc = ds_study_find_case(s, s->analyses.sweep_case);
+    const ds_road *road = &lc->road;
+    size_t nd = s->n_dampers;
+    ds_bands bands;
+    study_bands(&s->analyses, &bands);
+    ds_status st = ds_bandrms_check(&bands, lc->sim.rate / 2, road->f0_hz, road->f1_hz, c->err);
+    if (st != DS_OK) {
+        return st;
+    }
+    size_t nb = bands.n;
+    ds_channels *runs[DS_STUDY_MAX_DAMPERS] = {0};
+    /* Responses judged per sector: displacement and acceleration of the body and of the first wheel. */
+    const char *resp[4];
+    size_t nr = 0;
+    double *rms = NULL, *est = NULL, *fbin = NULL, *ana = NULL;
+    ds_spectral *sp = NULL;
+    size_t nbins = 0;
+    char vname[64];
+    mount_channel(&c->model, 0, "damper_velocity", vname, sizeof vname);
+    json_t *o = json_object();
+    json_object_set_new(c->root, "sweep", o);
+    json_object_set_new(o, "load_case", json_string(lc->name));
+    json_t *jb = json_array();
+    for (size_t b = 0; b < nb; b++) {
+        json_array_append_new(jb, ds_json_array(&bands.band[b].lo_hz, 2));
+    }
+    json_object_set_new(o, "bands_hz", jb);
+    json_t *md = json_object();
+    json_object_set_new(o, "dampers", md);
+    const char *est_ch[2] = {NULL, NULL};
+    for (size_t i = 0; i < nd && st == DS_OK; i++) {
+        char stage[96];
+        snprintf(stage, sizeof stage, "sweep: %s", s->dampers[i].name);
+        ds_damper m[DS_MAX_MOUNTS];
+        fill_mounts(c, &s->dampers[i].damper, m);
+        st = ds_simulate(&c->model, m, c->model.n_mounts, road, &lc->sim, &runs[i], c->err);
+        if (st != DS_OK) {
+            break;
+        }
+        ds_channels *ch = runs[i];
+        if (i == 0) {
+            const char *cand[] = {"body_displacement", "bounce_displacement", "body_acceleration",
+                                  "bounce_acceleration", "wheel_displacement", "left_wheel_displacement",
+                                  "front_wheel_displacement", "wheel_acceleration", "left_wheel_acceleration",
+                                  "front_wheel_acceleration"};
+            for (size_t k = 0; k < sizeof cand / sizeof cand[0] && nr < 4; k++) {
+                if (ds_channels_get(ch, cand[k]) != NULL) {
+                    resp[nr++] = cand[k];
+                }
+            }
+            est_ch[0] = resp[0];
+            est_ch[1] = nr > 2 ? resp[2] : NULL;
+            rms = malloc(nr * nd * nb * 2 * sizeof *rms);
+            ds_spectral_options so;
+            ds_spectral_options_default(&so);
+            so.method = DS_SPECTRAL_SWEEP;
+            so.rate = ch->rate;
+            so.fmin_hz = road->f0_hz;
+            so.fmax_hz = road->f1_hz < ch->rate / 2 ? road->f1_hz : ch->rate / 2;
+            sp = rms != NULL ? ds_spectral_alloc(ch->n, &so, c->err) : NULL;
+            if (rms == NULL) {
+                st = oom(c, "sweep");
+                break;
+            }
+            if (sp == NULL) {
+                st = c->err ? c->err->code : DS_ENUMERIC;
+                break;
+            }
+            nbins = ds_spectral_bins(sp);
+            fbin = malloc(nbins * sizeof *fbin);
+            est = malloc(2 * nd * nbins * sizeof *est);
+            ana = malloc(2 * nd * nbins * sizeof *ana);
+            if (fbin == NULL || est == NULL || ana == NULL) {
+                st = oom(c, "sweep");
+                break;
+            }
+            st = ds_spectral_frequencies(sp, fbin, nbins, c->err);
+            if (st != DS_OK) {
+                break;
+            }
+        }
+        json_t *dj = json_object();
+        json_object_set_new(md, s->dampers[i].name, dj);
+        json_t *tr = json_object(), *srm = json_object();
+        st = ds_spectral_set_input(sp, ds_channels_get(ch, "road"), ch->n, c->err);
+        for (size_t r = 0; r < nr && st == DS_OK; r++) {
+            double *row = rms + ((r * nd + i) * nb) * 2;
+            st = ds_bandrms_time(road, ch->rate, ds_channels_get(ch, resp[r]), ch->n, &bands, row, nb, c->err);
+            json_object_set_new(tr, resp[r], ds_json_array(row, nb));
+        }
+        /* Swept-sine estimate (whole-record spectra) of body and wheel displacement against the road,
+         * with the analytic response of the linearised curve on the same bins. */
+        for (size_t e = 0; e < 2 && st == DS_OK; e++) {
+            if (est_ch[e] == NULL) {
+                continue;
+            }
+            double *me = est + (e * nd + i) * nbins;
+            st = ds_spectral_estimate(sp, ds_channels_get(ch, est_ch[e]), ch->n, me, NULL, NULL, nbins, c->err);
+            double *sr = rms + ((e * 2 * nd + i) * nb) * 2 + nb; /* spectral RMS beside the time RMS */
+            if (st == DS_OK) {
+                st = ds_bandrms_spectral(fbin, me, nbins, &bands, sr, nb, c->err);
+            }
+            if (st == DS_OK) {
+                json_object_set_new(srm, est_ch[e], ds_json_array(sr, nb));
+            }
+        }
+        if (st == DS_OK) {
+            ds_frf_point *pts = malloc(nbins * sizeof *pts);
+            if (pts == NULL) {
+                st = oom(c, "sweep");
+                break;
+            }
+            st = ds_frf_compute(&c->model, m, c->model.n_mounts, road->anti_phase, fbin, nbins, pts, NULL, c->err);
+            for (size_t k = 0; k < nbins && st == DS_OK; k++) {
+                ana[(0 * nd + i) * nbins + k] = ds_frf_mag(pts[k].q_re[0], pts[k].q_im[0]);
+                size_t wd = c->model.has_tyre ? c->model.wheel_dof[0] : 0;
+                ana[(1 * nd + i) * nbins + k] = ds_frf_mag(pts[k].q_re[wd], pts[k].q_im[wd]);
+            }
+            free(pts);
+        }
+        json_object_set_new(dj, "time_rms", tr);
+        json_object_set_new(dj, "spectral_rms", srm);
+        if (st == DS_OK) {
+            ds_band_regions reg[DS_BANDS_MAX];
+            st = ds_bandrms_regions(road, ch->rate, ds_channels_get(ch, vname), ch->n, &s->dampers[i].damper, &bands,
+                                    reg, nb, c->err);
+            json_t *ja = json_array();
+            for (size_t b = 0; b < nb && st == DS_OK; b++) {
+                json_t *e = json_object();
+                json_object_set_new(e, "samples", json_integer((json_int_t)reg[b].samples));
+                for (int r = 0; r < DS_REGION_COUNT; r++) {
+                    json_object_set_new(e, ds_region_name((ds_region)r), ds_json_number(reg[b].fraction[r]));
+                }
+                json_array_append_new(ja, e);
+            }
+            json_object_set_new(dj, "regions", ja);
+        }
+        if (st == DS_OK) {
+            size_t count = 0;
+            double t_leave = NAN;
+            st = ds_bandrms_knee_crossings(road, ch->rate, ds_channels_get(ch, vname), ch->n, &s->dampers[i].damper, NULL,
+                                           0, &count, &t_leave, c->err);
+            json_object_set_new(dj, "knee_crossings", json_integer((json_int_t)count));
+            json_object_set_new(dj, "t_leave_low_speed", ds_json_number(t_leave));
+            json_object_set_new(dj, "f_leave_low_speed_hz", ds_json_number(ds_road_frequency(road, t_leave)));
+        }
+        if (st == DS_OK) {
+            json_object_set_new(dj, "summary", ds_json_channel_summary(ch));
+            char name[DS_STUDY_NAME_MAX + 16];
+            snprintf(name, sizeof name, "sweep_%s.csv", s->dampers[i].name);
+            st = write_channels_csv(c, name, ch);
+        }
+        progress(c, 1, stage);
+    }
+    if (st == DS_OK) {
+        section(c, "sectors", "Frequency sectors (sine sweep)",
+                "Band RMS of each response per frequency sector of the sweep: compare the bars within a sector; "
+                "a damper that lowers the body bars below 3 Hz controls the body, one that lowers the wheel bars "
+                "at 8-15 Hz holds the road; the estimated Bode should sit on the analytic one for linear curves.");
+        char t[300];
+        snprintf(t, sizeof t,
+                 "Load case '%s': %s sweep %.3g to %.3g Hz over %.4g s, recorded at %.4g Hz. Time RMS: RMS of the "
+                 "signal over the part of the sweep whose instantaneous frequency lies in the sector. Spectral "
+                 "RMS: RMS of the swept-sine estimate |H(f)| over the sector's bins.",
+                 lc->name, road->law == DS_SWEEP_LOG ? "log" : "linear", road->f0_hz, road->f1_hz, road->sweep_time,
+                 lc->sim.rate);
+        para(c, t);
+        /* Table: rows damper x response, columns bands (time RMS). */
+        sb_printf(&c->html, "<table><tr><th>damper</th><th>response (time RMS)</th>");
+        const char *glabels[DS_BANDS_MAX];
+        char gtext[DS_BANDS_MAX][32];
+        for (size_t b = 0; b < nb; b++) {
+            snprintf(gtext[b], sizeof gtext[b], "%g-%g Hz", bands.band[b].lo_hz, bands.band[b].hi_hz);
+            glabels[b] = gtext[b];
+            sb_printf(&c->html, "<th>%s</th>", gtext[b]);
+        }
+        sb_printf(&c->html, "</tr>\n");
+        for (size_t i = 0; i < nd; i++) {
+            for (size_t r = 0; r < nr; r++) {
+                sb_printf(&c->html, "<tr><td>");
+                sb_html(&c->html, s->dampers[i].name);
+                size_t idx = ds_channels_index(runs[i], resp[r]);
+                sb_printf(&c->html, "</td><td>%s [%s]</td>", resp[r], runs[i]->unit[idx]);
+                for (size_t b = 0; b < nb; b++) {
+                    char x[40];
+                    sb_printf(&c->html, "<td>%s</td>", cell(rms[((r * nd + i) * nb) * 2 + b], x));
+                }
+                sb_printf(&c->html, "</tr>\n");
+            }
+        }
+        sb_printf(&c->html, "</table>\n");
+        /* Band RMS bars: one panel per response, sectors on the x axis, one bar per damper. */
+        ds_plot_panel p[4];
+        ds_plot_bars bars[4];
+        double *vals = malloc(4 * nd * nb * sizeof *vals);
+        const char *set_labels[DS_STUDY_MAX_DAMPERS];
+        char titles[4][96];
+        if (vals == NULL) {
+            st = oom(c, "sweep");
+        }
+        for (size_t i = 0; i < nd; i++) {
+            set_labels[i] = s->dampers[i].name;
+        }
+        for (size_t r = 0; r < nr && st == DS_OK; r++) {
+            for (size_t i = 0; i < nd; i++) {
+                for (size_t b = 0; b < nb; b++) {
+                    vals[(r * nd + i) * nb + b] = rms[((r * nd + i) * nb) * 2 + b];
+                }
+            }
+            bars[r] = (ds_plot_bars){nb, glabels, nd, set_labels, vals + r * nd * nb};
+            ds_plot_panel_init(&p[r]);
+            size_t idx = ds_channels_index(runs[0], resp[r]);
+            snprintf(titles[r], sizeof titles[r], "%s", resp[r]);
+            p[r].title = titles[r];
+            static char yl[4][64];
+            snprintf(yl[r], sizeof yl[r], "band RMS [%s]", runs[0]->unit[idx]);
+            p[r].ylabel = yl[r];
+            p[r].xlabel = "";
+            p[r].bars = &bars[r];
+            p[r].legend = r == 0 ? DS_LEGEND_TOP_RIGHT : DS_LEGEND_NONE;
+        }
+        if (st == DS_OK) {
+            ds_plot_figure fig = {p, nr, 2, FIG_W, 800};
+            st = figure(c, "band_rms", &fig, "Band RMS (time RMS) per frequency sector, one bar per damper.");
+        }
+        free(vals);
+        /* Estimated vs analytic Bode magnitude. */
+        if (st == DS_OK) {
+            ds_plot_series se[2][2 * DS_STUDY_MAX_DAMPERS];
+            char lab[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX + 24];
+            ds_plot_panel q[2];
+            ds_plot_refline edges[DS_BANDS_MAX + 1];
+            size_t ne = 0;
+            for (size_t b = 0; b <= nb; b++) {
+                double e = b < nb ? bands.band[b].lo_hz : bands.band[nb - 1].hi_hz;
+                if (e > 0) {
+                    edges[ne++] = (ds_plot_refline){1, e, NULL, -1};
+                }
+            }
+            size_t ne_used = 0;
+            for (size_t e = 0; e < 2; e++) {
+                if (est_ch[e] == NULL) {
+                    continue;
+                }
+                for (size_t i = 0; i < nd; i++) {
+                    snprintf(lab[i], sizeof lab[i], "%s (linearised, analytic)", s->dampers[i].name);
+                    se[e][2 * i] = (ds_plot_series){s->dampers[i].name, fbin, est + (e * nd + i) * nbins, nbins,
+                                                    DS_PLOT_LINE, (int)i};
+                    se[e][2 * i + 1] = (ds_plot_series){e == 0 ? lab[i] : NULL, fbin, ana + (e * nd + i) * nbins, nbins,
+                                                        DS_PLOT_DASH, (int)i};
+                }
+                ds_plot_panel_init(&q[ne_used]);
+                q[ne_used].title = e == 0 ? "Body: swept-sine estimate vs analytic" : "Wheel: swept-sine estimate vs analytic";
+                q[ne_used].xlabel = "frequency f [Hz]";
+                q[ne_used].ylabel = e == 0 ? "|x_body / y| [m/m]" : "|x_wheel / y| [m/m]";
+                q[ne_used].logx = 1;
+                q[ne_used].logy = 1;
+                q[ne_used].series = se[e];
+                q[ne_used].n_series = 2 * nd;
+                q[ne_used].lines = edges;
+                q[ne_used].n_lines = ne;
+                q[ne_used].legend = e == 0 ? DS_LEGEND_BOTTOM_LEFT : DS_LEGEND_NONE;
+                ne_used++;
+            }
+            ds_plot_figure fig = {q, ne_used, 1, FIG_W, 420 * (int)ne_used + 40};
+            st = figure(c, "sweep_bode", &fig,
+                        "Bode magnitude estimated from the sweep (solid, ratio of whole-record spectra) against the "
+                        "analytic response of each curve linearised at v = 0 (dashed); dotted lines are the sector "
+                        "edges. Where they part, the curve's non-linearity matters.");
+        }
+        if (st == DS_OK) {
+            ds_plot_refline edges[DS_BANDS_MAX + 1];
+            char elab[DS_BANDS_MAX + 1][24];
+            size_t ne = 0;
+            for (size_t b = 0; b <= nb; b++) {
+                double e = b < nb ? bands.band[b].lo_hz : bands.band[nb - 1].hi_hz;
+                double te = ds_road_time_at_frequency(road, e);
+                if (isfinite(te)) {
+                    snprintf(elab[ne], sizeof elab[ne], "%g Hz", e);
+                    edges[ne] = (ds_plot_refline){1, te, elab[ne], -1};
+                    ne++;
+                }
+            }
+            st = velocity_figure(c, "sweep_damper_velocity", runs, nd, lc->sim.duration, edges, ne);
+        }
+        if (st == DS_OK) {
+            const char *header[1 + 2 * DS_STUDY_MAX_DAMPERS * 2];
+            const double *cols[1 + 2 * DS_STUDY_MAX_DAMPERS * 2];
+            char text[2 * DS_STUDY_MAX_DAMPERS * 2][96];
+            size_t k = 0;
+            header[0] = "frequency [Hz]";
+            cols[0] = fbin;
+            for (size_t e = 0; e < 2; e++) {
+                for (size_t i = 0; i < nd && est_ch[e] != NULL; i++) {
+                    snprintf(text[k], sizeof text[k], "%s %s estimate [m/m]", s->dampers[i].name, est_ch[e]);
+                    header[1 + k] = text[k];
+                    cols[1 + k] = est + (e * nd + i) * nbins;
+                    k++;
+                    snprintf(text[k], sizeof text[k], "%s %s analytic linearised [m/m]", s->dampers[i].name, est_ch[e]);
+                    header[1 + k] = text[k];
+                    cols[1 + k] = ana + (e * nd + i) * nbins;
+                    k++;
+                }
+            }
+            st = write_csv(c, "sweep_estimate.csv", header, cols, 1 + k, nbins);
+        }
+        section_end(c);
+    }
+    for (size_t i = 0; i < nd; i++) {
+        ds_channels_free(runs[i]);
+    }
+    ds_spectral_free(sp);
+    free(rms);
+    free(est);
+    free(ana);
+    free(fbin);
+    return st;
+}
+
+/* ---- DoE -------------------------------------------------------------------------------------------- */
+
+typedef struct doe_relay {
+    rctx *c;
+    double base;
+} doe_relay;
+
+static void doe_progress(void *user, size_t done, size_t total)
+{
+    doe_relay *r = user;
+    if (r->c->opt != NULL && r->c->opt->progress != NULL) {
+        double f = (r->base + (double)done) / r->c->total;
+        r->c->opt->progress(r->c->opt->progress_user, f > 1 ? 1 : f, "doe");
+    }
+    (void)total;
+}
+
+static ds_status do_doe(rctx *c)
+{
+    const ds_study *s = c->s;
+    const ds_study_analyses *a = &s->analyses;
+    const ds_study_case *lc = ds_study_find_case(s, a->doe_case);
+    /* Factor order HS, LS, KP as thesis Fig. 3.10, so the columns read HS, LS, HS*LS, KP, ... */
+    ds_doe_factor f[3];
+    char text[3][128];
+    snprintf(text[0], sizeof text[0], "hs=%.17g:%.17g", a->doe_hs[0], a->doe_hs[1]);
+    snprintf(text[1], sizeof text[1], "ls=%.17g:%.17g", a->doe_ls[0], a->doe_ls[1]);
+    snprintf(text[2], sizeof text[2], "knee=%.17g:%.17g", a->doe_knee[0], a->doe_knee[1]);
+    ds_status st = DS_OK;
+    for (int k = 0; k < 3 && st == DS_OK; k++) {
+        st = ds_doe_factor_parse(text[k], s->vehicle.kind, &f[k], c->err);
+    }
+    /* Base curve: symmetric knee curve at the middle levels (its rebound/compression ratio, 1, is kept). */
+    ds_damper_side mid = {0.5 * (a->doe_ls[0] + a->doe_ls[1]), 0.5 * (a->doe_hs[0] + a->doe_hs[1]),
+                          0.5 * (a->doe_knee[0] + a->doe_knee[1])};
+    if (st == DS_OK) {
+        st = ds_damper_knee(&c->doe_mid, &mid, &mid, c->err);
+    }
+    c->doe_knee_mid = mid.knee;
+    ds_metric *m = malloc(DS_METRICS_MAX * sizeof *m);
+    if (m == NULL) {
+        return oom(c, "doe");
+    }
+    size_t nm = st == DS_OK ? ds_metrics_default(&c->model, &lc->road, m, DS_METRICS_MAX) : 0;
+    if (nm > DS_METRICS_MAX) {
+        nm = DS_METRICS_MAX;
+    }
+    ds_doe_options dopt;
+    ds_doe_options_default(&dopt);
+    dopt.threads = c->opt ? c->opt->threads : 0;
+    doe_relay relay = {c, c->done};
+    dopt.progress = doe_progress;
+    dopt.progress_user = &relay;
+    if (st == DS_OK) {
+        st = ds_doe_simulate(f, 3, &s->vehicle, &c->doe_mid, &lc->road, &lc->sim, m, nm, &dopt, &c->doe, c->err);
+    }
+    free(m);
+    if (st != DS_OK) {
+        return st;
+    }
+    c->done += (double)c->doe->n_runs;
+    const ds_doe_result *r = c->doe;
+    char colname[DS_DOE_MAX_FACTORS * 8][48];
+    json_t *o = json_object();
+    json_object_set_new(c->root, "doe", o);
+    json_object_set_new(o, "load_case", json_string(lc->name));
+    json_t *jf = json_array();
+    for (size_t k = 0; k < r->k; k++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "name", json_string(r->factors[k].name));
+        json_object_set_new(e, "label", json_string(r->factors[k].label));
+        json_object_set_new(e, "low", ds_json_number(r->factors[k].low));
+        json_object_set_new(e, "high", ds_json_number(r->factors[k].high));
+        json_object_set_new(e, "unit", json_string(r->factors[k].unit));
+        json_array_append_new(jf, e);
+    }
+    json_object_set_new(o, "factors", jf);
+    json_t *jc = json_array();
+    for (size_t col = 0; col < r->n_columns; col++) {
+        ds_doe_column_name(r->factors, r->k, col, colname[col], sizeof colname[col]);
+        json_array_append_new(jc, json_string(colname[col]));
+    }
+    json_object_set_new(o, "columns", jc);
+    json_t *jr = json_array();
+    for (size_t run = 0; run < r->n_runs; run++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "settings", ds_json_array(r->settings + run * r->k, r->k));
+        json_object_set_new(e, "values", ds_json_array(r->values + run * r->n_responses, r->n_responses));
+        json_array_append_new(jr, e);
+    }
+    json_object_set_new(o, "runs", jr);
+    json_t *jresp = json_array();
+    for (size_t j = 0; j < r->n_responses; j++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "name", json_string(r->responses[j].name));
+        json_object_set_new(e, "unit", json_string(r->responses[j].unit));
+        double eff[DS_DOE_MAX_FACTORS * 8], nrm[DS_DOE_MAX_FACTORS * 8];
+        json_t *rk = json_array();
+        for (size_t col = 0; col < r->n_columns; col++) {
+            eff[col] = r->effects[j * r->n_columns + col].effect;
+            nrm[col] = r->effects[j * r->n_columns + col].normalised;
+            json_array_append_new(rk, json_integer((json_int_t)r->effects[j * r->n_columns + col].rank));
+        }
+        json_object_set_new(e, "effects", ds_json_array(eff, r->n_columns));
+        json_object_set_new(e, "normalised", ds_json_array(nrm, r->n_columns));
+        json_object_set_new(e, "rank", rk);
+        json_array_append_new(jresp, e);
+    }
+    json_object_set_new(o, "responses", jresp);
+
+    section(c, "doe", "Design of experiments (2^3 full factorial)",
+            "Which damper parameter moves each response most, per sector: the longest bar is the factor to tune; "
+            "'+' means raising it raises the response (worse for RMS values), '-' that it lowers it.");
+    char t[600];
+    snprintf(t, sizeof t,
+             "Factors: HS slope %g / %g N s/m, LS slope %g / %g N s/m, knee %g / %g m/s (symmetric knee curves), "
+             "on load case '%s'. Effect = mean(response | +1) - mean(response | -1); bars are |effect| divided "
+             "by the largest of that response, in Pareto order.",
+             a->doe_hs[0], a->doe_hs[1], a->doe_ls[0], a->doe_ls[1], a->doe_knee[0], a->doe_knee[1], lc->name);
+    para(c, t);
+    sb_printf(&c->html, "<table><tr><th>response</th><th>unit</th><th>largest effect</th><th>in words</th></tr>\n");
+    for (size_t j = 0; j < r->n_responses; j++) {
+        size_t order[DS_DOE_MAX_FACTORS * 8];
+        ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
+        char words_buf[256], x[40];
+        ds_doe_sign_text(r, j, order[0], words_buf, sizeof words_buf);
+        sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s = %s</td><td>", r->responses[j].name,
+                  r->responses[j].unit, colname[order[0]], cell(r->effects[j * r->n_columns + order[0]].effect, x));
+        sb_html(&c->html, words_buf);
+        sb_printf(&c->html, "</td></tr>\n");
+    }
+    sb_printf(&c->html, "</table>\n");
+    /* Pareto charts: one figure per response channel, one panel per band (or per key for steps). */
+    size_t j0 = 0;
+    size_t fig_no = 0;
+    while (j0 < r->n_responses && st == DS_OK) {
+        size_t j1 = j0;
+        while (j1 < r->n_responses && strcmp(r->responses[j1].channel, r->responses[j0].channel) == 0 && j1 - j0 < 6) {
+            j1++;
+        }
+        size_t np = j1 - j0;
+        ds_plot_panel p[6];
+        ds_plot_bars bars[6];
+        double vals[6][DS_DOE_MAX_FACTORS * 8];
+        char glab[6][DS_DOE_MAX_FACTORS * 8][56];
+        const char *gptr[6][DS_DOE_MAX_FACTORS * 8];
+        char titles[6][128];
+        for (size_t q = 0; q < np; q++) {
+            size_t j = j0 + q;
+            size_t order[DS_DOE_MAX_FACTORS * 8];
+            ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
+            for (size_t col = 0; col < r->n_columns; col++) {
+                const ds_doe_effect *e = &r->effects[j * r->n_columns + order[col]];
+                vals[q][col] = e->normalised;
+                snprintf(glab[q][col], sizeof glab[q][col], "%s %s", colname[order[col]], e->effect > 0 ? "+" : "-");
+                gptr[q][col] = glab[q][col];
+            }
+            bars[q] = (ds_plot_bars){r->n_columns, gptr[q], 1, NULL, vals[q]};
+            ds_plot_panel_init(&p[q]);
+            ds_metric_describe(&r->responses[j], titles[q], sizeof titles[q]);
+            p[q].title = titles[q];
+            p[q].ylabel = "|effect| / largest [-]";
+            p[q].xlabel = "";
+            p[q].bars = &bars[q];
+            p[q].ymax = 1.05;
+            p[q].legend = DS_LEGEND_NONE;
+        }
+        char name[96], cap[200];
+        snprintf(name, sizeof name, "pareto_%s", r->responses[j0].channel);
+        snprintf(cap, sizeof cap, "Pareto charts of %s: normalised |effect| per column, sign after the name.",
+                 r->responses[j0].channel);
+        ds_plot_figure fig = {p, np, np > 1 ? 2 : 1, FIG_W, 330 * (int)((np + 1) / 2) + 40};
+        st = figure(c, name, &fig, cap);
+        j0 = j1;
+        fig_no++;
+    }
+    if (st == DS_OK) {
+        /* Effects table as CSV: one row per response, one column per design column. */
+        size_t nr = r->n_responses, ncol = r->n_columns;
+        double *cols = malloc((ncol + 1) * (nr ? nr : 1) * sizeof *cols);
+        if (cols == NULL) {
+            return oom(c, "doe");
+        }
+        const char *header[DS_DOE_MAX_FACTORS * 8 + 1];
+        const double *cp[DS_DOE_MAX_FACTORS * 8 + 1];
+        header[0] = "response index (order of results.json doe.responses)";
+        for (size_t j = 0; j < nr; j++) {
+            cols[j] = (double)j;
+            for (size_t col = 0; col < ncol; col++) {
+                cols[(col + 1) * nr + j] = r->effects[j * ncol + col].effect;
+            }
+        }
+        for (size_t col = 0; col <= ncol; col++) {
+            cp[col] = cols + col * nr;
+            if (col > 0) {
+                header[col] = colname[col - 1];
+            }
+        }
+        st = write_csv(c, "doe_effects.csv", header, cp, ncol + 1, nr);
+        free(cols);
+    }
+    section_end(c);
+    return st;
+}
+
+/* ---- matching ---------------------------------------------------------------------------------------- */
+
+static ds_status do_match(rctx *c)
+{
+    const ds_study *s = c->s;
+    const ds_study_analyses *a = &s->analyses;
+    const ds_study_damper *sd = ds_study_find_damper(s, a->match_damper);
+    size_t n = a->n_ratios;
+    ds_match_result *res = calloc(n, sizeof *res);
+    int *reached = calloc(n, sizeof *reached);
+    char (*why)[256] = calloc(n, sizeof *why);
+    double *col = calloc(8 * n, sizeof *col);
+    if (res == NULL || reached == NULL || why == NULL || col == NULL) {
+        free(res);
+        free(reached);
+        free(why);
+        free(col);
+        return oom(c, "match");
+    }
+    ds_match_options mo;
+    ds_match_options_default(&mo);
+    const ds_study_case *step = s->analyses.step ? ds_study_find_case(s, s->analyses.step_case) : NULL;
+    for (size_t i = 0; i < s->n_cases && step == NULL; i++) {
+        if (s->cases[i].road.kind == DS_ROAD_STEP) {
+            step = &s->cases[i];
+        }
+    }
+    ds_status st = DS_OK;
+    json_t *o = json_object();
+    json_object_set_new(c->root, "match", o);
+    json_object_set_new(o, "damper", json_string(sd->name));
+    json_object_set_new(o, "method", json_string(ds_match_method_name(mo.method)));
+    json_t *jp = json_array();
+    json_object_set_new(o, "points", jp);
+    ds_channels *runs[DS_STUDY_MAX_RATIOS] = {0};
+    for (size_t i = 0; i < n && st == DS_OK; i++) {
+        ds_vehicle target;
+        ds_error e;
+        ds_error_clear(&e);
+        st = ds_match_scale_mass(&s->vehicle, a->ratios[i], &target, c->err);
+        if (st != DS_OK) {
+            break;
+        }
+        ds_status ms = ds_match_compute(&s->vehicle, &sd->damper, &target, &mo, &res[i], &e);
+        json_t *pj = json_object();
+        json_object_set_new(pj, "mass_ratio", ds_json_number(a->ratios[i]));
+        if (ms == DS_OK || ms == DS_EUNREACHABLE) {
+            reached[i] = ms == DS_OK;
+            if (ms != DS_OK) {
+                snprintf(why[i], sizeof why[i], "%s", e.msg);
+                json_object_set_new(pj, "unreachable", json_string(e.msg));
+            }
+            const ds_match_result *m = &res[i];
+            double sprung = NAN;
+            ds_vehicle_get(&m->vehicle, ds_match_mass_name(m->vehicle.kind), &sprung, NULL);
+            json_object_set_new(pj, "reached", json_boolean(reached[i]));
+            json_object_set_new(pj, "sprung_mass", ds_json_number(sprung));
+            json_object_set_new(pj, "k_new", ds_json_number(m->k_new));
+            json_object_set_new(pj, "c_new", ds_json_number(m->c_new));
+            json_object_set_new(pj, "spring_gain", ds_json_number(m->spring_gain));
+            json_object_set_new(pj, "gain", ds_json_number(m->gain));
+            json_object_set_new(pj, "residual", ds_json_number(m->residual));
+            json_object_set_new(pj, "iterations", json_integer((json_int_t)m->iterations));
+            json_object_set_new(pj, "wheel_domega_n", ds_json_number(m->wheel_domega_n));
+            json_object_set_new(pj, "wheel_dzeta", ds_json_number(m->wheel_dzeta));
+            const ds_mode *body = ds_modes_find(&m->new_modes, m->body_label);
+            const ds_mode *wr = m->wheel_label ? ds_modes_find(&m->reference_modes, m->wheel_label) : NULL;
+            const ds_mode *wn = m->wheel_label ? ds_modes_find(&m->new_modes, m->wheel_label) : NULL;
+            json_object_set_new(pj, "body_f_n", ds_json_number(body ? body->f_n : NAN));
+            json_object_set_new(pj, "body_zeta", ds_json_number(body ? body->zeta : NAN));
+            col[0 * n + i] = a->ratios[i];
+            col[1 * n + i] = m->k_new;
+            col[2 * n + i] = m->c_new;
+            col[3 * n + i] = body ? body->zeta : NAN;
+            col[4 * n + i] = wr ? wr->zeta : NAN;
+            col[5 * n + i] = wn ? wn->zeta : NAN;
+            col[6 * n + i] = NAN;
+            col[7 * n + i] = NAN;
+            if (step != NULL && reached[i]) {
+                ds_match_verification ver;
+                st = ds_match_verify(m, &step->road, &step->sim, &ver, c->err);
+                if (st == DS_OK) {
+                    json_t *vj = json_object();
+                    json_object_set_new(vj, "load_case", json_string(step->name));
+                    json_object_set_new(vj, "body_rms_rel", ds_json_number(ver.body.rms_rel));
+                    json_object_set_new(vj, "body_peak_rel", ds_json_number(ver.body.peak_rel));
+                    json_object_set_new(vj, "wheel_rms_rel", ds_json_number(ver.has_wheel ? ver.wheel.rms_rel : NAN));
+                    json_object_set_new(pj, "verification", vj);
+                    col[6 * n + i] = ver.body.rms_rel;
+                    col[7 * n + i] = ver.has_wheel ? ver.wheel.rms_rel : NAN;
+                    ds_damper dm[DS_MAX_MOUNTS];
+                    ds_model nm;
+                    fill_mounts(c, &m->damper, dm);
+                    st = ds_model_build(&nm, &m->vehicle, c->err);
+                    if (st == DS_OK) {
+                        st = ds_simulate(&nm, dm, nm.n_mounts, &step->road, &step->sim, &runs[i], c->err);
+                    }
+                }
+            }
+        } else {
+            st = ms;
+            if (c->err != NULL) {
+                *c->err = e;
+            }
+        }
+        json_array_append_new(jp, pj);
+    }
+    if (st == DS_OK) {
+        char read[400];
+        snprintf(read, sizeof read,
+                 "Spring rate and damping that give a car of another sprung mass the same body pole as the "
+                 "reference (damper '%s', %s method, thesis eq. 3.9 scaling every slope): the body lines "
+                 "should coincide; what is left over shows in the wheel-hop damping.",
+                 sd->name, ds_match_method_name(mo.method));
+        section(c, "match", "Response matching", read);
+        sb_printf(&c->html, "<table><tr><th>m_s' / m_s</th><th>k' [N/m]</th><th>c' [N s/m]</th><th>gain [-]</th>"
+                            "<th>body zeta</th><th>wheel-hop zeta ref / new</th><th>body RMS diff (step) [-]</th>"
+                            "<th>wheel RMS diff (step) [-]</th></tr>\n");
+        for (size_t i = 0; i < n; i++) {
+            char t[8][40];
+            sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td>"
+                                "<td>%s</td><td>%s</td></tr>\n",
+                      cell(col[i], t[0]), cell(col[n + i], t[1]), cell(col[2 * n + i], t[2]), cell(res[i].gain, t[3]),
+                      cell(col[3 * n + i], t[4]), cell(col[4 * n + i], t[5]), cell(col[5 * n + i], t[6]),
+                      cell(col[6 * n + i], t[7]), cell(col[7 * n + i], t[7]));
+            if (!reached[i]) {
+                para(c, why[i]);
+            }
+        }
+        sb_printf(&c->html, "</table>\n");
+        ds_plot_series s1 = {"k' (matched)", col, col + n, n, DS_PLOT_LINE_MARKERS, 0};
+        ds_plot_series s2 = {"c' (matched)", col, col + 2 * n, n, DS_PLOT_LINE_MARKERS, 1};
+        ds_plot_series s3[3] = {{"body (kept)", col, col + 3 * n, n, DS_PLOT_LINE_MARKERS, 0},
+                                {"wheel hop, reference car", col, col + 4 * n, n, DS_PLOT_DASH, 7},
+                                {"wheel hop, matched car", col, col + 5 * n, n, DS_PLOT_LINE_MARKERS, 2}};
+        ds_plot_panel p[5];
+        for (int k = 0; k < 3; k++) {
+            ds_plot_panel_init(&p[k]);
+            p[k].xlabel = "sprung mass ratio m_s' / m_s [-]";
+        }
+        p[0].title = "Matched spring rate";
+        p[0].ylabel = "k' [N/m]";
+        p[0].series = &s1;
+        p[0].n_series = 1;
+        p[0].legend = DS_LEGEND_TOP_LEFT;
+        p[1].title = "Matched damping (linearised)";
+        p[1].ylabel = "c' [N s/m]";
+        p[1].series = &s2;
+        p[1].n_series = 1;
+        p[1].legend = DS_LEGEND_TOP_LEFT;
+        p[2].title = "Damping ratios";
+        p[2].ylabel = "zeta [-]";
+        p[2].series = s3;
+        p[2].n_series = 3;
+        size_t np = 3;
+        /* Step responses of the matched cars (thesis Fig. 4.10): body lines coincide, wheels differ. */
+        ds_plot_series bs[DS_STUDY_MAX_RATIOS], ws[DS_STUDY_MAX_RATIOS];
+        char lab[DS_STUDY_MAX_RATIOS][32];
+        size_t nruns = 0;
+        for (size_t i = 0; i < n; i++) {
+            if (runs[i] == NULL) {
+                continue;
+            }
+            snprintf(lab[i], sizeof lab[i], "%.3g m_s", a->ratios[i]);
+            const char *b = ds_channels_get(runs[i], "body_displacement") ? "body_displacement" : "bounce_displacement";
+            const char *w = ds_channels_get(runs[i], "wheel_displacement") ? "wheel_displacement"
+                                                                           : "left_wheel_displacement";
+            bs[nruns] = (ds_plot_series){lab[i], ds_channels_get(runs[i], "time"), ds_channels_get(runs[i], b),
+                                         runs[i]->n, DS_PLOT_LINE, (int)nruns};
+            ws[nruns] = (ds_plot_series){lab[i], ds_channels_get(runs[i], "time"), ds_channels_get(runs[i], w),
+                                         runs[i]->n, DS_PLOT_LINE, (int)nruns};
+            if (ws[nruns].y == NULL) {
+                ws[nruns].n = 0;
+                ws[nruns].x = ws[nruns].y = bs[nruns].y;
+            }
+            nruns++;
+        }
+        if (nruns > 0) {
+            ds_plot_panel_init(&p[3]);
+            ds_plot_panel_init(&p[4]);
+            p[3].title = "Body displacement of the matched cars (step)";
+            p[3].xlabel = "time t [s]";
+            p[3].ylabel = "x_body [m]";
+            p[3].series = bs;
+            p[3].n_series = nruns;
+            p[3].legend = DS_LEGEND_BOTTOM_RIGHT;
+            p[4].title = "Wheel displacement of the matched cars (step)";
+            p[4].xlabel = "time t [s]";
+            p[4].ylabel = "x_wheel [m]";
+            p[4].series = ws;
+            p[4].n_series = nruns;
+            p[4].legend = DS_LEGEND_NONE;
+            np = 5;
+        }
+        ds_plot_figure fig = {p, np, 2, FIG_W, np > 3 ? 1000 : 680};
+        st = figure(c, "matching", &fig,
+                    "Matched spring rate and damping against the sprung-mass ratio, the damping ratios they give, and "
+                    "the step responses of the matched cars.");
+        if (st == DS_OK) {
+            static const char *const header[] = {"mass ratio [-]", "k_new [N/m]", "c_new [N s/m]", "body zeta [-]",
+                                                 "wheel hop zeta reference [-]", "wheel hop zeta matched [-]",
+                                                 "body displacement RMS diff / RMS (step) [-]",
+                                                 "wheel displacement RMS diff / RMS (step) [-]"};
+            const double *cp[8] = {col, col + n, col + 2 * n, col + 3 * n, col + 4 * n, col + 5 * n, col + 6 * n,
+                                   col + 7 * n};
+            st = write_csv(c, "matching.csv", header, cp, 8, n);
+        }
+        section_end(c);
+    }
+    for (size_t i = 0; i < n; i++) {
+        ds_channels_free(runs[i]);
+    }
+    free(res);
+    free(reached);
+    free(why);
+    free(col);
+    progress(c, (double)n, "match");
+    return st;
+}
+
+/* ---- requirement chart (thesis Fig. 5.1) ------------------------------------------------------------- */
+
+/* Index of the DoE response CHANNEL.time_rms over [lo, hi), or (size_t)-1. */
+static size_t find_response(const ds_doe_result *r, const char *channel, double lo, double hi)
+{
+    for (size_t j = 0; j < r->n_responses; j++) {
+        const ds_metric *m = &r->responses[j];
+        if (strcmp(m->channel, channel) == 0 && strcmp(m->key, "time_rms") == 0 && m->has_band && m->lo_hz == lo &&
+            m->hi_hz == hi) {
+            return j;
+        }
+    }
+    return (size_t)-1;
+}
+
+static ds_status do_requirement(rctx *c)
+{
+    const ds_doe_result *r = c->doe;
+    const ds_study_case *lc = ds_study_find_case(c->s, c->s->analyses.doe_case);
+    if (r == NULL || lc->road.kind != DS_ROAD_SWEEP) {
+        section(c, "requirement", "Damping requirement (thesis Fig. 5.1)",
+                "Needs a DoE on a sweep load case: not part of this study.");
+        section_end(c);
+        return DS_OK;
+    }
+    /* Bands of the DoE responses, in order of appearance. */
+    double lo[DS_BANDS_MAX], hi[DS_BANDS_MAX];
+    size_t nb = 0;
+    for (size_t j = 0; j < r->n_responses && nb < DS_BANDS_MAX; j++) {
+        const ds_metric *m = &r->responses[j];
+        int seen = !m->has_band;
+        for (size_t b = 0; b < nb && !seen; b++) {
+            seen = lo[b] == m->lo_hz && hi[b] == m->hi_hz;
+        }
+        if (!seen) {
+            lo[nb] = m->lo_hz;
+            hi[nb] = m->hi_hz;
+            nb++;
+        }
+    }
+    /* Typical damper velocity per band: RMS of the damper velocity of the DoE's centre curve. */
+    ds_damper dm[DS_MAX_MOUNTS];
+    fill_mounts(c, &c->doe_mid, dm);
+    ds_channels *ch = NULL;
+    ds_status st = ds_simulate(&c->model, dm, c->model.n_mounts, &lc->road, &lc->sim, &ch, c->err);
+    if (st != DS_OK) {
+        return st;
+    }
+    ds_bands bands = {nb, {{0, 0}}};
+    for (size_t b = 0; b < nb; b++) {
+        bands.band[b].lo_hz = lo[b];
+        bands.band[b].hi_hz = hi[b];
+    }
+    char vname[64];
+    mount_channel(&c->model, 0, "damper_velocity", vname, sizeof vname);
+    double vrms[DS_BANDS_MAX];
+    st = ds_bandrms_time(&lc->road, ch->rate, ds_channels_get(ch, vname), ch->n, &bands, vrms, nb, c->err);
+    ds_channels_free(ch);
+    if (st != DS_OK) {
+        return st;
+    }
+    /* Judging rule (thesis 4.3 and 5.6): the body by its displacement below 3 Hz (motion control) and by its
+     * acceleration above (isolation); the wheel by its displacement (road holding). The governing factor
+     * of a band is LS when its typical damper velocity is below the centre knee, else HS. A negative effect
+     * (raising the slope lowers the RMS) means that mass wants more damping there. */
+    char body_d[48], body_a[48], wheel_d[48];
+    snprintf(body_d, sizeof body_d, "%s_displacement", c->model.coord[0]);
+    snprintf(body_a, sizeof body_a, "%s_acceleration", c->model.coord[0]);
+    int has_wheel = c->model.has_tyre && c->model.dof > 1;
+    snprintf(wheel_d, sizeof wheel_d, "%s_displacement", has_wheel ? c->model.coord[c->model.wheel_dof[0]] : "");
+    size_t col_ls = 1, col_hs = 0; /* factor order HS, LS, KP: columns HS = 0, LS = 1 */
+    int body_more[DS_BANDS_MAX], wheel_more[DS_BANDS_MAX], use_ls[DS_BANDS_MAX];
+    double body_eff[DS_BANDS_MAX], wheel_eff[DS_BANDS_MAX];
+    json_t *o = json_array();
+    for (size_t b = 0; b < nb; b++) {
+        use_ls[b] = vrms[b] < c->doe_knee_mid;
+        size_t colx = use_ls[b] ? col_ls : col_hs;
+        size_t jb = find_response(r, hi[b] <= 3 ? body_d : body_a, lo[b], hi[b]);
+        size_t jw = has_wheel ? find_response(r, wheel_d, lo[b], hi[b]) : (size_t)-1;
+        body_eff[b] = jb != (size_t)-1 ? r->effects[jb * r->n_columns + colx].effect : NAN;
+        wheel_eff[b] = jw != (size_t)-1 ? r->effects[jw * r->n_columns + colx].effect : NAN;
+        body_more[b] = body_eff[b] < 0;
+        wheel_more[b] = wheel_eff[b] < 0;
+        json_t *e = json_object();
+        json_object_set_new(e, "band_hz", ds_json_array((double[]){lo[b], hi[b]}, 2));
+        json_object_set_new(e, "damper_velocity_rms", ds_json_number(vrms[b]));
+        json_object_set_new(e, "factor", json_string(use_ls[b] ? "LS" : "HS"));
+        json_object_set_new(e, "body_response", json_string(hi[b] <= 3 ? body_d : body_a));
+        json_object_set_new(e, "body_effect", ds_json_number(body_eff[b]));
+        json_object_set_new(e, "body_wants", isfinite(body_eff[b]) ? json_string(body_more[b] ? "more" : "less")
+                                                                     : json_null());
+        json_object_set_new(e, "wheel_response", has_wheel ? json_string(wheel_d) : json_null());
+        json_object_set_new(e, "wheel_effect", ds_json_number(wheel_eff[b]));
+        json_object_set_new(e, "wheel_wants", isfinite(wheel_eff[b]) ? json_string(wheel_more[b] ? "more" : "less")
+                                                                       : json_null());
+        json_array_append_new(o, e);
+    }
+    json_object_set_new(c->root, "requirement", o);
+    section(c, "requirement", "Damping requirement (thesis Fig. 5.1)",
+            "Per frequency sector, whether the body (green) and the wheel (red) want more damping (line above the "
+            "reference curve) or less (below): where they disagree, a passive damper must compromise.");
+    para(c, "Rule: the body is judged by its displacement RMS below 3 Hz and its acceleration RMS above, the wheel by "
+            "its displacement RMS; a sector's governing factor is the LS slope when its RMS damper velocity (centre "
+            "curve of the DoE) is below the centre knee, else the HS slope; a negative DoE effect means more "
+            "damping helps. Line offsets (20 % body, 35 % wheel) are schematic: only above/below carries meaning.");
+    sb_printf(&c->html, "<table><tr><th>sector</th><th>RMS damper velocity [m/s]</th><th>factor</th>"
+                        "<th>body effect</th><th>body wants</th><th>wheel effect</th><th>wheel wants</th></tr>\n");
+    for (size_t b = 0; b < nb; b++) {
+        char t1[40], t2[40], t3[40];
+        sb_printf(&c->html, "<tr><td>%g-%g Hz</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>"
+                            "</tr>\n",
+                  lo[b], hi[b], cell(vrms[b], t1), use_ls[b] ? "LS" : "HS", cell(body_eff[b], t2),
+                  isfinite(body_eff[b]) ? (body_more[b] ? "more" : "less") : "-", cell(wheel_eff[b], t3),
+                  isfinite(wheel_eff[b]) ? (wheel_more[b] ? "more" : "less") : "-");
+    }
+    sb_printf(&c->html, "</table>\n");
+    /* The F-v plane: the DoE centre curve, and per sector a segment on each side of the origin. */
+    enum { NV = 401, NSEG = 24 };
+    double vmax = 0;
+    double edge[DS_BANDS_MAX + 1];
+    edge[0] = 0;
+    for (size_t b = 0; b < nb; b++) {
+        double e = vrms[b] > edge[b] + 0.01 ? vrms[b] : edge[b] + 0.01; /* keep sectors ordered and visible */
+        edge[b + 1] = e;
+    }
+    vmax = 1.15 * edge[nb];
+    double v[NV], fref[NV];
+    for (size_t k = 0; k < NV; k++) {
+        v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
+        fref[k] = ds_damper_force(&c->doe_mid, v[k]);
+    }
+    static double sx[2 * DS_BANDS_MAX][2][NSEG], sy[2 * DS_BANDS_MAX][2][NSEG];
+    ds_plot_series series[1 + 4 * DS_BANDS_MAX];
+    ds_plot_refline lines[2 * DS_BANDS_MAX + 2];
+    ds_plot_note notes[2 * DS_BANDS_MAX];
+    char ntext[DS_BANDS_MAX][32], ltext[DS_BANDS_MAX + 1][24];
+    size_t ns = 0, nl = 0, nn = 0;
+    series[ns++] = (ds_plot_series){"DoE centre curve (reference)", v, fref, NV, DS_PLOT_LINE, 7};
+    for (size_t b = 0; b < nb; b++) {
+        for (int side = 0; side < 2; side++) {
+            double sign = side == 0 ? 1 : -1;
+            for (int who = 0; who < 2; who++) {
+                int more = who == 0 ? body_more[b] : wheel_more[b];
+                double eff = who == 0 ? body_eff[b] : wheel_eff[b];
+                double off = who == 0 ? 0.20 : 0.35;
+                double scale = isfinite(eff) ? (more ? 1 + off : 1 - off) : NAN;
+                for (size_t k = 0; k < NSEG; k++) {
+                    double vv = sign * (edge[b] + (edge[b + 1] - edge[b]) * (double)k / (NSEG - 1));
+                    sx[2 * b + (size_t)side][who][k] = vv;
+                    sy[2 * b + (size_t)side][who][k] = scale * ds_damper_force(&c->doe_mid, vv);
+                }
+                const char *label = NULL;
+                if (b == 0 && side == 0) {
+                    label = who == 0 ? "body (sprung mass) requirement" : "wheel (unsprung mass) requirement";
+                }
+                series[ns++] = (ds_plot_series){label, sx[2 * b + (size_t)side][who], sy[2 * b + (size_t)side][who],
+                                                NSEG, DS_PLOT_LINE, who == 0 ? 2 : 1};
+            }
+        }
+        snprintf(ntext[b], sizeof ntext[b], "%g-%g Hz", lo[b], hi[b]);
+        double vm = 0.5 * (edge[b] + edge[b + 1]);
+        notes[nn++] = (ds_plot_note){vm, 0.55 * ds_damper_force(&c->doe_mid, vm), ntext[b], 0.5};
+        notes[nn++] = (ds_plot_note){-vm, 0.55 * ds_damper_force(&c->doe_mid, -vm), ntext[b], 0.5};
+    }
+    for (size_t b = 1; b <= nb; b++) {
+        snprintf(ltext[b], sizeof ltext[b], "%.3g m/s", edge[b]);
+        lines[nl++] = (ds_plot_refline){1, edge[b], NULL, -1};
+        lines[nl++] = (ds_plot_refline){1, -edge[b], NULL, -1};
+    }
+    ds_plot_panel p;
+    ds_plot_panel_init(&p);
+    p.title = "Damping requirement per frequency sector on the F-v plane";
+    p.xlabel = "damper velocity v [m/s] (sector widths: RMS damper velocity of the DoE centre curve)";
+    p.ylabel = "damper force F [N]";
+    p.series = series;
+    p.n_series = ns;
+    p.lines = lines;
+    p.n_lines = nl;
+    p.notes = notes;
+    p.n_notes = nn;
+    p.legend = DS_LEGEND_TOP_LEFT;
+    ds_plot_figure fig = {&p, 1, 1, FIG_W, 700};
+    st = figure(c, "requirement", &fig,
+                "Requirement chart: green above the grey reference curve = the body wants more damping in that "
+                "sector, below = less; red likewise for the wheel.");
+    section_end(c);
+    progress(c, 1, "requirement");
+    return st;
+}
+
+/* ---- folder handling ------------------------------------------------------------------------------------ */
+
+/* Remove a flat folder we made (files only, no recursion). */
+static void remove_flat(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d != NULL) {
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) {
+                continue;
+            }
+            char p[4400];
+            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+            remove(p);
+        }
+        closedir(d);
+    }
+    rmdir(dir);
+}
+
+/* May an existing dir be replaced? Only an empty folder or one holding results.json. */
+static ds_status check_target(const char *dir, int *exists, ds_error *err)
+{
+    struct stat sb;
+    *exists = 0;
+    if (stat(dir, &sb) != 0) {
+        return DS_OK;
+    }
+    if (!S_ISDIR(sb.st_mode)) {
+        return ds_error_set(err, DS_EINVAL, "output", NAN, "output '%s' exists and is not a folder", dir);
+    }
+    *exists = 1;
+    char p[4200];
+    snprintf(p, sizeof p, "%s/results.json", dir);
+    if (stat(p, &sb) == 0) {
+        return DS_OK;
+    }
+    DIR *d = opendir(dir);
+    int empty = 1;
+    if (d != NULL) {
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+                empty = 0;
+            }
+        }
+        closedir(d);
+    }
+    if (!empty) {
+        return ds_error_set(err, DS_EINVAL, "output", NAN,
+                            "output folder '%s' exists and is not a dampspec output (no results.json): choose "
+                            "another folder with -o, or empty it",
+                            dir);
+    }
+    return DS_OK;
+}
+
+/* ---- the page ------------------------------------------------------------------------------------------- */
+
+static const char css[] =
+    "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;max-width:1240px;"
+    "margin:2em auto;padding:0 1em;color:#1a1a1a;line-height:1.45}"
+    "h1{font-size:1.7em;margin-bottom:.2em}h2{border-bottom:2px solid #0072b2;padding-bottom:.2em;margin-top:2em}"
+    "p.read{font-style:italic;color:#333;background:#f3f7fb;border-left:4px solid #0072b2;padding:.4em .8em}"
+    "table{border-collapse:collapse;margin:.8em 0;font-size:.92em}"
+    "th,td{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f0f0f0}"
+    "td:first-child,th:first-child{text-align:left}code{font-size:.9em}"
+    "figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}"
+    "figcaption{font-size:.9em;color:#444}nav a{margin-right:1em}.meta{color:#555}";
+
+static void page_head(rctx *c)
+{
+    const ds_study *s = c->s;
+    sb_printf(&c->html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+                        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>");
+    sb_html(&c->html, s->title);
+    sb_printf(&c->html, "</title><style>%s</style></head><body>\n<h1>", css);
+    sb_html(&c->html, s->title);
+    sb_printf(&c->html, "</h1>\n<p class=\"meta\">dampspec report of ");
+    sb_html(&c->html, s->source);
+    sb_printf(&c->html, ". Every number here is also in results.json; SI units throughout.</p>\n");
+    if (s->description[0] != '\0') {
+        para(c, s->description);
+    }
+    const ds_study_analyses *a = &s->analyses;
+    sb_printf(&c->html, "<nav><a href=\"#vehicle\">vehicle</a><a href=\"#dampers\">dampers</a>");
+    if (a->modes) {
+        sb_printf(&c->html, "<a href=\"#modes\">modes</a>");
+    }
+    if (a->vary) {
+        sb_printf(&c->html, "<a href=\"#vary\">parameter study</a>");
+    }
+    if (a->frf) {
+        sb_printf(&c->html, "<a href=\"#frf\">frequency response</a>");
+    }
+    if (a->step) {
+        sb_printf(&c->html, "<a href=\"#step\">step</a>");
+    }
+    if (a->sweep) {
+        sb_printf(&c->html, "<a href=\"#sectors\">sectors</a>");
+    }
+    if (a->doe) {
+        sb_printf(&c->html, "<a href=\"#doe\">DoE</a>");
+    }
+    if (a->match) {
+        sb_printf(&c->html, "<a href=\"#match\">matching</a>");
+    }
+    if (a->doe) {
+        sb_printf(&c->html, "<a href=\"#requirement\">requirement</a>");
+    }
+    sb_printf(&c->html, "</nav>\n");
+}
+
+static json_t *cases_json(const ds_study *s)
+{
+    json_t *o = json_object();
+    for (size_t i = 0; i < s->n_cases; i++) {
+        const ds_study_case *lc = &s->cases[i];
+        const ds_road *r = &lc->road;
+        json_t *e = json_object();
+        if (r->kind == DS_ROAD_STEP) {
+            json_object_set_new(e, "kind", json_string("step"));
+            json_object_set_new(e, "amplitude", ds_json_number(r->amplitude));
+            json_object_set_new(e, "ramp", ds_json_number(r->ramp));
+        } else if (r->kind == DS_ROAD_SWEEP) {
+            json_object_set_new(e, "kind", json_string("sweep"));
+            json_object_set_new(e, "f0_hz", ds_json_number(r->f0_hz));
+            json_object_set_new(e, "f1_hz", ds_json_number(r->f1_hz));
+            json_object_set_new(e, "sweep_time", ds_json_number(r->sweep_time));
+            json_object_set_new(e, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
+            if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+                json_object_set_new(e, "velocity", ds_json_number(r->velocity));
+            } else {
+                json_object_set_new(e, "amplitude", ds_json_number(r->amplitude));
+            }
+        } else {
+            json_object_set_new(e, "kind", json_string("profile"));
+            json_object_set_new(e, "file", json_string(lc->profile_path));
+            json_object_set_new(e, "points", json_integer((json_int_t)r->n));
+        }
+        json_object_set_new(e, "anti_phase", json_boolean(r->anti_phase));
+        json_object_set_new(e, "duration", ds_json_number(lc->sim.duration));
+        json_object_set_new(e, "rate", ds_json_number(lc->sim.rate));
+        json_object_set_new(o, lc->name, e);
+    }
+    return o;
+}
+
+void ds_report_options_default(ds_report_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+}
+
+static ds_status run_all(rctx *c)
+{
+    const ds_study_analyses *a = &c->s->analyses;
+    ds_status st = ds_model_build(&c->model, &c->s->vehicle, c->err);
+    page_head(c);
+    if (st == DS_OK) {
+        st = do_vehicle(c);
+    }
+    if (st == DS_OK) {
+        st = do_dampers(c);
+        progress(c, 1, "dampers");
+    }
+    json_object_set_new(c->root, "load_cases", cases_json(c->s));
+    /* Thesis order: modes (and their parameter study), frequency response, step comparison, sectors,
+     * DoE, matching, requirement chart. */
+    if (st == DS_OK && a->modes) {
+        st = do_modes(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "modes");
+        }
+    }
+    if (st == DS_OK && a->vary) {
+        st = do_vary(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "vary");
+        }
+    }
+    if (st == DS_OK && a->frf) {
+        st = do_frf(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "frf");
+        }
+    }
+    if (st == DS_OK && a->step) {
+        st = do_step(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "step");
+        }
+    }
+    if (st == DS_OK && a->sweep) {
+        st = do_sweep(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "sweep");
+        }
+    }
+    if (st == DS_OK && a->doe) {
+        st = do_doe(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "doe");
+        }
+    }
+    if (st == DS_OK && a->match) {
+        st = do_match(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "match");
+        }
+    }
+    if (st == DS_OK && a->doe) {
+        st = do_requirement(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "requirement");
+        }
+    }
+    sb_printf(&c->html, "<footer class=\"meta\"><p>Files in this folder: results.json (every number), CSV tables "
+                        "and time series, PNG/SVG plots. Made by dampspec.</p></footer>\n</body></html>\n");
+    if (st == DS_OK && c->html.failed) {
+        st = oom(c, "report");
+    }
+    return st;
+}
+
+static double total_units(const ds_study *s)
+{
+    const ds_study_analyses *a = &s->analyses;
+    double t = 2;
+    t += a->modes ? 1 : 0;
+    t += a->vary ? 1 : 0;
+    t += a->frf ? 1 : 0;
+    t += a->step ? (double)s->n_dampers : 0;
+    t += a->sweep ? (double)s->n_dampers : 0;
+    t += a->doe ? 9 : 0;
+    t += a->match ? (double)a->n_ratios : 0;
+    return t + 1;
+}
+
+ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_options *opt, ds_error *err)
+{
+    if (study == NULL) {
+        return ds_error_set(err, DS_EINVAL, "study", NAN, "report: no study given");
+    }
+    if (dir == NULL || dir[0] == '\0') {
+        dir = study->output_folder;
+    }
+    if (strlen(dir) > 3000) {
+        return ds_error_set(err, DS_EINVAL, "output", NAN, "output folder name of %zu characters is too long",
+                            strlen(dir));
+    }
+    int exists = 0;
+    ds_status st = check_target(dir, &exists, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    rctx *c = calloc(1, sizeof *c);
+    if (c == NULL) {
+        return ds_error_set(err, DS_ENOMEM, "report", NAN, "report: out of memory");
+    }
+    c->s = study;
+    c->opt = opt;
+    c->err = err;
+    c->total = total_units(study);
+    /* The temporary folder is a sibling of dir, so the final rename stays on one file system. */
+    snprintf(c->dir, sizeof c->dir, "%s.tmp-XXXXXX", dir);
+    if (mkdtemp(c->dir) == NULL) {
+        int e = errno;
+        free(c);
+        return ds_error_set(err, DS_EIO, "output", NAN, "cannot create a temporary folder beside '%s': %s", dir,
+                            strerror(e));
+    }
+    c->root = json_object();
+    c->files = json_array();
+    json_t *meta = json_object();
+    json_object_set_new(meta, "title", json_string(study->title));
+    json_object_set_new(meta, "description", json_string(study->description));
+    json_object_set_new(meta, "source", json_string(study->source));
+    json_object_set_new(c->root, "study", meta);
+    st = run_all(c);
+    if (st == DS_OK) {
+        char p[4200];
+        path_of(c, "report.html", p, sizeof p);
+        FILE *f = fopen(p, "w");
+        if (f == NULL || fwrite(c->html.s, 1, c->html.len, f) != c->html.len) {
+            st = ds_error_set(err, DS_EIO, "output", NAN, "cannot write '%s'", p);
+        }
+        if (f != NULL && fclose(f) != 0 && st == DS_OK) {
+            st = ds_error_set(err, DS_EIO, "output", NAN, "cannot write '%s'", p);
+        }
+        note_file(c, "report.html");
+    }
+    if (st == DS_OK) {
+        note_file(c, "results.json");
+        json_object_set_new(c->root, "files", c->files);
+        c->files = NULL;
+        char p[4200];
+        path_of(c, "results.json", p, sizeof p);
+        st = ds_json_dump_file(p, c->root, err);
+    }
+    if (st == DS_OK) {
+        /* Swap: an old output moves aside (rename onto a fresh empty folder), the new one takes its name,
+         * then the old one is removed. */
+        char old[4200] = "";
+        if (exists) {
+            snprintf(old, sizeof old, "%s.old-XXXXXX", dir);
+            if (mkdtemp(old) == NULL || rename(dir, old) != 0) {
+                st = ds_error_set(err, DS_EIO, "output", NAN, "cannot move the old '%s' aside: %s", dir, strerror(errno));
+                if (old[0] != '\0') {
+                    rmdir(old);
+                }
+            }
+        }
+        if (st == DS_OK && rename(c->dir, dir) != 0) {
+            st = ds_error_set(err, DS_EIO, "output", NAN, "cannot rename '%s' to '%s': %s", c->dir, dir,
+                              strerror(errno));
+            if (exists) {
+                rename(old, dir);
+            }
+        } else if (st == DS_OK && exists) {
+            remove_flat(old);
+        }
+    }
+    if (st != DS_OK) {
+        remove_flat(c->dir);
+    }
+    progress(c, 1, "done");
+    json_decref(c->root);
+    json_decref(c->files);
+    free(c->html.s);
+    ds_doe_result_free(c->doe);
+    free(c);
+    return st;
+}
