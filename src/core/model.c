@@ -39,7 +39,7 @@ static const param_info params[] = {
 
 #define N_PARAMS (sizeof params / sizeof params[0])
 
-/* The parameters each kind reads, in display order (indices into params[]). */
+/* The parameters each kind reads (CLI short names), in display order. */
 static const char *const kind_params[DS_MODEL_COUNT][12] = {
     [DS_MODEL_QUARTER1] = {"ms", "ks", NULL},
     [DS_MODEL_QUARTER2] = {"ms", "mu", "ks", "kt", "ct", NULL},
@@ -85,6 +85,8 @@ static int kind_valid(ds_model_kind kind)
 
 /* ---- vehicle parameters ---------------------------------------------------------------------- */
 
+/* Every field is filled, whatever the kind, so switching kind later keeps thesis values. An unknown
+ * kind gives the quarter2 reference car (the header's contract has no error path here). */
 void ds_vehicle_default(ds_vehicle *v, ds_model_kind kind)
 {
     assert(v != NULL);
