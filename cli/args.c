@@ -54,6 +54,10 @@ static int to_double(const char *text, double *out)
     if (text == NULL || text[0] == '\0') {
         return 0;
     }
+    /* C decimals only ("-1.25e-3"): strtod would also take hex, "inf" and "nan". */
+    if (strspn(text, "0123456789+-.eE") != strlen(text)) {
+        return 0;
+    }
     char *end = NULL;
     errno = 0;
     double x = strtod(text, &end);

@@ -24,14 +24,16 @@ extern "C" {
  * Sides may come in either order. Numbers are C-locale decimals; NaN and Inf are rejected.
  * Fills *d on success; *d untouched on failure. DS_EPARSE for text that does not follow the grammar
  * (param "damper", msg quoting the text and the accepted forms); DS_EINVAL from the damper constructors
- * (param "rebound.ls", "compression.knee", ...); DS_EIO / DS_EPARSE / DS_EINVAL from the table reader. */
+ * (param "c", "c_rebound", "rebound.ls", "compression.knee", ..., msg prefixed "damper '<text>': ");
+ * DS_EIO / DS_EPARSE / DS_EINVAL from the table reader (ds_csv_read_damper_table, names file and line). */
 DS_API ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err);
 
 /* The SPEC text of d into buf (len bytes, always NUL-terminated when len > 0), numbers printed so they
- * read back exactly ("2113.62", "rebound:3000,1200,0.15/compression:1500,800,0.1"); a table is written
- * as "table:" followed by its points "v=f;v=f;..." which ds_damper_spec_parse does not read back (tables
- * come from files). Returns the length the full text needs (like snprintf), so a result >= len means
- * it was truncated. */
+ * read back exactly ("2113.62", "rebound:3000,1200,0.15/compression:1500,800,0.1"; a knee-curve side with
+ * equal slopes is written as LS alone), so ds_damper_spec_parse gives back a curve with the same forces.
+ * A table is written as "table:" followed by its breakpoints "v=F;v=F;..." [m/s, N], for display: it is
+ * not read back (tables come from files). Returns the length the full text needs (like snprintf), so a
+ * result >= len means it was truncated. d NULL: returns 0 and writes "". */
 DS_API size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len);
 
 #ifdef __cplusplus

@@ -56,6 +56,10 @@ static int parse_number(const char *token, double *out)
     if (!trimmed(token, strlen(token), buf, sizeof buf) || buf[0] == '\0') {
         return 0;
     }
+    /* C decimals only ("-1.25e-3"): strtod would also take hex, "inf" and "nan". */
+    if (strspn(buf, "0123456789+-.eE") != strlen(buf)) {
+        return 0;
+    }
     char *end = NULL;
     double x = strtod(buf, &end);
     if (end == buf || *end != '\0' || !isfinite(x)) {
@@ -128,6 +132,14 @@ static ds_damper_side side_of(const side_text *s, const side_text *other)
     return d;
 }
 
+/* Give a constructor's message ("rebound.knee = 0 m/s: must be finite and > 0") the SPEC it came from. */
+static void prefix_spec(ds_error *err, const char *text)
+{
+    char pre[96];
+    snprintf(pre, sizeof pre, "damper '%.80s'", text);
+    ds_error_prefix(err, pre);
+}
+
 static ds_status parse_sides(const char *whole, const char *body, ds_damper *d, ds_error *err)
 {
     side_text rebound = {0, 0, {0, 0, 0}}, compression = {0, 0, {0, 0, 0}};
@@ -182,6 +194,8 @@ static ds_status parse_sides(const char *whole, const char *body, ds_damper *d, 
     }
     if (st == DS_OK) {
         *d = tmp;
+    } else {
+        prefix_spec(err, whole);
     }
     return st;
 }
@@ -226,6 +240,8 @@ ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
     ds_status st = ds_damper_linear(&tmp, c, err);
     if (st == DS_OK) {
         *d = tmp;
+    } else {
+        prefix_spec(err, text);
     }
     return st;
 }
@@ -288,9 +304,18 @@ size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len)
         append(buf, len, &used, "compression:%s", d->compression.ls, 0, 0, 1);
         break;
     case DS_DAMPER_KNEE:
-        append(buf, len, &used, "rebound:%s,%s,%s/", d->rebound.ls, d->rebound.hs, d->rebound.knee, 3);
-        append(buf, len, &used, "compression:%s,%s,%s", d->compression.ls, d->compression.hs,
-               d->compression.knee, 3);
+        /* A side whose two slopes are equal is a straight line: written as LS alone, as it was given. */
+        if (d->rebound.hs == d->rebound.ls) {
+            append(buf, len, &used, "rebound:%s/", d->rebound.ls, 0, 0, 1);
+        } else {
+            append(buf, len, &used, "rebound:%s,%s,%s/", d->rebound.ls, d->rebound.hs, d->rebound.knee, 3);
+        }
+        if (d->compression.hs == d->compression.ls) {
+            append(buf, len, &used, "compression:%s", d->compression.ls, 0, 0, 1);
+        } else {
+            append(buf, len, &used, "compression:%s,%s,%s", d->compression.ls, d->compression.hs,
+                   d->compression.knee, 3);
+        }
         break;
     case DS_DAMPER_TABLE:
     default:

@@ -419,7 +419,8 @@ def main():
                ["# the record is sampled every h = 1e-5 s: the largest sample misses the continuous peak by at",
                 "# most x''(t_p) (h/2)^2 / 2, i.e. (w_n h)^2 / 8 = %.1e of A, and its time by h/2" % ((wn * h) ** 2 / 8),
                 "at metrics.body.peak rtol 1e-9",
-                "at metrics.body.overshoot_pct rtol 1e-7",
+                "# overshoot = 100 (peak - A)/A: the same miss relative to peak - A = 0.48 A is 1e-9",
+                "at metrics.body.overshoot_pct rtol 1e-8",
                 "at metrics.body.peak_time rtol %.1e" % (0.5 * h / tp * 1.01)],
                "closed-form peak of (c s + k)/(m s^2 + c s + k) for a step")
 
