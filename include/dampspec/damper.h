@@ -56,6 +56,11 @@ typedef struct ds_damper {
     double offset[DS_DAMPER_MAX_POINTS + 1];  /* force at v = 0 of each piece's line [N] */
 } ds_damper;
 
+/* Every constructor merges neighbouring pieces that are the same line, so a breakpoint is always a kink
+ * (asymmetric with equal slopes, or a knee with ls == hs, drops that breakpoint; the regions still use the
+ * knees as given). Tables keep their interior points as breakpoints; their sides report ls = the slope next
+ * to v = 0, hs = the outermost slope, knee = the detected LS/HS boundary (+inf if none). */
+
 /* Linear damper F = c v. c [N s/m] >= 0. Returns DS_EINVAL (param "c") otherwise; d untouched on failure. */
 DS_API ds_status ds_damper_linear(ds_damper *d, double c, ds_error *err);
 

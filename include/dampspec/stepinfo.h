@@ -59,6 +59,11 @@ typedef struct ds_step_metrics {
 /* Metrics of a step run of model with step height amplitude (the final value of every translational
  * coordinate; angles use the settled value of a ramp-free static analysis: 0 for symmetric steps, then
  * overshoot etc. are NaN and the peak is reported). */
+/* The final values are the static equilibrium K q = Kt y_end of the model, with y_end each wheel's last
+ * recorded road height (channels "road" / "<w>_road"; amplitude where none is recorded): amplitude for
+ * every translational coordinate of an in-phase step, and the rigid-body roll 2A/(b_1+b_2) of an anti-phase
+ * one. A coordinate whose final is ~0 (|q| <= 1e-9 max|q|) gets final 0, NaN overshoot/rise/settling and its
+ * peak. A missing channel is DS_EINVAL naming it; a singular K is DS_ENUMERIC. out untouched on failure. */
 DS_API ds_status ds_step_metrics_compute(const ds_model *model, const ds_channels *ch, double amplitude,
                                          ds_step_metrics *out, ds_error *err);
 
