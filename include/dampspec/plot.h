@@ -65,6 +65,7 @@ typedef struct ds_plot_bars {
     size_t n_sets;
     const char *const *set_labels;   /* legend text per set (NULL allowed) */
     const double *value;             /* n_sets * n_groups */
+    const int *color;                /* NULL: colour by set; else a palette index per value (same layout) */
 } ds_plot_bars;
 
 typedef enum ds_plot_legend {

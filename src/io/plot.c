@@ -256,7 +256,7 @@ static void draw_bars(const ds_plot_bars *b, const double w[4])
             double x0 = (double)g - group_width / 2 + (double)s * bar, x1 = x0 + bar * 0.92;
             double base = w[2] > 0 ? w[2] : 0;
             PLFLT xs[5] = {x0, x1, x1, x0, x0}, ys[5] = {base, base, v, v, base};
-            plcol0(COL_SOLID + color_of(-1, s));
+            plcol0(COL_SOLID + color_of(b->color != NULL ? b->color[s * b->n_groups + g] : -1, s));
             plfill(4, xs, ys);
             plcol0(COL_INK);
             plwidth(0.5);

@@ -549,6 +549,27 @@ static ds_status do_dampers(rctx *c)
     return st;
 }
 
+/* When every damper has the same slope at v = 0 the linear analyses cannot tell them apart: say so. */
+static void same_linearisation_note(rctx *c)
+{
+    const ds_study *s = c->s;
+    if (s->n_dampers < 2) {
+        return;
+    }
+    double c0 = ds_damper_linearised(&s->dampers[0].damper);
+    for (size_t i = 1; i < s->n_dampers; i++) {
+        if (fabs(ds_damper_linearised(&s->dampers[i].damper) - c0) > 1e-9 * fabs(c0)) {
+            return;
+        }
+    }
+    char t[300];
+    snprintf(t, sizeof t,
+             "All %zu dampers have the same slope at v = 0 (%.6g N s/m), so their linearised modes and analytic "
+             "responses coincide: the curves differ only in the time runs (step, sweep) below.",
+             s->n_dampers, c0);
+    para(c, t);
+}
+
 /* ---- modes ---------------------------------------------------------------------------------------- */
 
 static ds_status do_modes(rctx *c)
@@ -594,6 +615,7 @@ static ds_status do_modes(rctx *c)
         free(all);
         return st;
     }
+    same_linearisation_note(c);
     if (all[0].linearised) {
         para(c, "Non-linear curves enter through their slope at v = 0 (the mean of the two slopes where v = 0 is "
                 "a breakpoint, as for asymmetric curves).");
@@ -865,12 +887,23 @@ static ds_status do_frf(rctx *c)
                                  : NAN;
             ph[i * n + k] = ds_frf_phase_deg(pts[k].q_re[0], pts[k].q_im[0]);
         }
+        /* Unwrap the phase for the plot and CSV (results.json keeps ds_json_frf's (-180, 180]). */
+        for (size_t k = 1; k < n; k++) {
+            double *q = ph + i * n;
+            while (q[k] - q[k - 1] > 180) {
+                q[k] -= 360;
+            }
+            while (q[k] - q[k - 1] < -180) {
+                q[k] += 360;
+            }
+        }
     }
     if (st == DS_OK) {
         section(c, "frf", "Frequency response",
                 "Analytic response per unit road height of the linearised car: the body peak near 1 Hz and the "
                 "wheel-hop peak near 10 Hz; a lower body peak means better motion control, lower acceleration "
                 "above 3 Hz better isolation, lower tyre-force peak better road holding.");
+        same_linearisation_note(c);
         ds_plot_series s0[DS_STUDY_MAX_DAMPERS], s1[DS_STUDY_MAX_DAMPERS], s2[DS_STUDY_MAX_DAMPERS],
             s3[DS_STUDY_MAX_DAMPERS], s4[DS_STUDY_MAX_DAMPERS];
         for (size_t i = 0; i < nd; i++) {
@@ -898,7 +931,7 @@ static ds_status do_frf(rctx *c)
         p[0].ylabel = y0;
         p[0].logy = 1;
         p[0].series = s0;
-        p[1].title = "Body transmissibility (phase)";
+        p[1].title = "Body transmissibility (phase, unwrapped)";
         p[1].ylabel = "phase [deg]";
         p[1].series = s1;
         p[1].legend = DS_LEGEND_BOTTOM_LEFT;
@@ -911,6 +944,7 @@ static ds_status do_frf(rctx *c)
         p[3].ylabel = has_tyre ? "|dF_tyre / y| [N/m]" : "|travel / y| [m/m]";
         p[3].logy = 1;
         p[3].series = s3;
+        p[3].legend = DS_LEGEND_BOTTOM_RIGHT;
         p[4].title = "Wheel transmissibility";
         p[4].ylabel = "|x_wheel / y| [m/m]";
         p[4].logy = 1;
@@ -1007,20 +1041,21 @@ static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const ru
     return st;
 }
 
-/* Damper velocity of each damper over time, knee velocities drawn, the time in each high-speed region
- * shaded (rebound and compression in two colours) and its share in the legend. */
+/* Damper velocity of each damper over time with its knee velocities drawn and its three regions shaded as
+ * bands of velocity (high-speed rebound above the rebound knee, low speed between, high-speed compression
+ * below the compression knee); the legend gives the share of the record spent in each (from the recorded
+ * region channel, so it is an exact count of samples). */
 static ds_status velocity_figure(rctx *c, const char *name, ds_channels *const runs[], size_t nd, double t_max,
                                  const ds_plot_refline *extra, size_t n_extra)
 {
-    enum { MAX_SPANS = 1500 };
     char vname[64], rname[64];
     mount_channel(&c->model, 0, "damper_velocity", vname, sizeof vname);
     mount_channel(&c->model, 0, "damper_region", rname, sizeof rname);
     ds_plot_panel *p = calloc(nd, sizeof *p);
     ds_plot_series *series = calloc(nd, sizeof *series);
-    ds_plot_shade *shades = calloc(nd * MAX_SPANS, sizeof *shades);
+    ds_plot_shade *shades = calloc(nd * 3, sizeof *shades);
     ds_plot_refline *lines = calloc(nd * (2 + n_extra), sizeof *lines);
-    char (*labels)[2][96] = calloc(nd, sizeof *labels), (*titles)[96] = calloc(nd, sizeof *titles);
+    char (*labels)[3][96] = calloc(nd, sizeof *labels), (*titles)[96] = calloc(nd, sizeof *titles);
     char (*klab)[2][40] = calloc(nd, sizeof *klab);
     ds_status st = DS_OK;
     if (p == NULL || series == NULL || shades == NULL || lines == NULL || labels == NULL || titles == NULL ||
@@ -1032,63 +1067,47 @@ static ds_status velocity_figure(rctx *c, const char *name, ds_channels *const r
         const double *t = ds_channels_get(runs[i], "time"), *v = ds_channels_get(runs[i], vname);
         const double *reg = ds_channels_get(runs[i], rname);
         ds_plot_panel_init(&p[i]);
-        series[i] = (ds_plot_series){"damper velocity", t, v, runs[i]->n, DS_PLOT_LINE, (int)i};
-        size_t nl = 0;
+        series[i] = (ds_plot_series){"damper velocity", t, v, runs[i]->n, DS_PLOT_LINE, 6};
+        size_t nl = 0, nsh = 0;
         for (size_t k = 0; k < n_extra; k++) {
             lines[i * (2 + n_extra) + nl++] = extra[k];
         }
-        int knees = d->kind == DS_DAMPER_KNEE || (d->kind == DS_DAMPER_TABLE && isfinite(d->knee_rebound));
-        size_t nsh = 0;
+        int knees = isfinite(d->knee_rebound) && isfinite(d->knee_compression) && d->kind != DS_DAMPER_LINEAR &&
+                    d->kind != DS_DAMPER_ASYMMETRIC;
         if (knees && v != NULL && reg != NULL) {
-            snprintf(klab[i][0], sizeof klab[i][0], "knee %.3g m/s", d->knee_rebound);
-            snprintf(klab[i][1], sizeof klab[i][1], "knee %.3g m/s", d->knee_compression);
-            lines[i * (2 + n_extra) + nl++] = (ds_plot_refline){0, d->knee_rebound, klab[i][0], -1};
-            lines[i * (2 + n_extra) + nl++] = (ds_plot_refline){0, d->knee_compression, klab[i][1], -1};
-            /* Spans of consecutive samples in a high-speed region; spans closer than a 500th of the record
-             * are merged so a 200 s sweep stays drawable (the shares below are exact sample counts). */
             size_t count[DS_REGION_COUNT] = {0};
-            double gap = t_max / 500;
-            ds_plot_shade *sh = shades + i * MAX_SPANS;
             for (size_t k = 0; k < runs[i]->n; k++) {
                 int r = (int)reg[k];
                 if (r >= 0 && r < DS_REGION_COUNT) {
                     count[r]++;
                 }
-                if (r != DS_REGION_HS_REBOUND && r != DS_REGION_HS_COMPRESSION) {
-                    continue;
-                }
-                int color = r == DS_REGION_HS_REBOUND ? 1 : 0;
-                double t0 = t[k] - 0.5 / runs[i]->rate, t1 = t[k] + 0.5 / runs[i]->rate;
-                if (nsh > 0 && sh[nsh - 1].color == color && t0 - sh[nsh - 1].x1 < gap) {
-                    sh[nsh - 1].x1 = t1;
-                } else if (nsh < MAX_SPANS) {
-                    sh[nsh++] = (ds_plot_shade){t0, t1, -INFINITY, INFINITY, color, NULL};
-                }
             }
             double total = (double)runs[i]->n;
+            snprintf(klab[i][0], sizeof klab[i][0], "knee %.3g m/s", d->knee_rebound);
+            snprintf(klab[i][1], sizeof klab[i][1], "knee %.3g m/s", d->knee_compression);
+            lines[i * (2 + n_extra) + nl++] = (ds_plot_refline){0, d->knee_rebound, klab[i][0], -1};
+            lines[i * (2 + n_extra) + nl++] = (ds_plot_refline){0, d->knee_compression, klab[i][1], -1};
             snprintf(labels[i][0], sizeof labels[i][0], "high-speed rebound: %.1f %% of the time",
                      100 * (double)count[DS_REGION_HS_REBOUND] / total);
-            snprintf(labels[i][1], sizeof labels[i][1], "high-speed compression: %.1f %% of the time",
+            snprintf(labels[i][1], sizeof labels[i][1], "low speed: %.1f %% of the time",
+                     100 * (double)(count[DS_REGION_LS_REBOUND] + count[DS_REGION_LS_COMPRESSION]) / total);
+            snprintf(labels[i][2], sizeof labels[i][2], "high-speed compression: %.1f %% of the time",
                      100 * (double)count[DS_REGION_HS_COMPRESSION] / total);
-            /* Label the first span of each colour for the legend. */
-            int seen[2] = {0, 0};
-            for (size_t k = 0; k < nsh; k++) {
-                int col = sh[k].color;
-                if (!seen[col]) {
-                    sh[k].label = labels[i][col == 1 ? 0 : 1];
-                    seen[col] = 1;
-                }
-            }
+            ds_plot_shade *sh = shades + i * 3;
+            sh[nsh++] = (ds_plot_shade){-INFINITY, INFINITY, d->knee_rebound, INFINITY, 1, labels[i][0]};
+            sh[nsh++] = (ds_plot_shade){-INFINITY, INFINITY, d->knee_compression, d->knee_rebound, 2, labels[i][1]};
+            sh[nsh++] = (ds_plot_shade){-INFINITY, INFINITY, -INFINITY, d->knee_compression, 0, labels[i][2]};
             snprintf(titles[i], sizeof titles[i], "Damper velocity: %s", c->s->dampers[i].name);
         } else {
-            snprintf(titles[i], sizeof titles[i], "Damper velocity: %s (no knee)", c->s->dampers[i].name);
+            snprintf(titles[i], sizeof titles[i], "Damper velocity: %s (no knee: one region per direction)",
+                     c->s->dampers[i].name);
         }
         p[i].title = titles[i];
         p[i].xlabel = "time t [s]";
         p[i].ylabel = "damper velocity v [m/s]";
         p[i].series = &series[i];
         p[i].n_series = 1;
-        p[i].shades = shades + i * MAX_SPANS;
+        p[i].shades = shades + i * 3;
         p[i].n_shades = nsh;
         p[i].lines = lines + i * (2 + n_extra);
         p[i].n_lines = nl;
@@ -1098,8 +1117,9 @@ static ds_status velocity_figure(rctx *c, const char *name, ds_channels *const r
     if (st == DS_OK) {
         ds_plot_figure fig = {p, nd, 1, FIG_W, 300 * (int)nd + 40};
         st = figure(c, name, &fig,
-                    "Damper velocity over time with the knee velocities dotted; shading marks the time spent in "
-                    "the high-speed rebound (orange) and compression (blue) regions.");
+                    "Damper velocity over time with the knee velocities dotted; the shaded bands are the high-speed "
+                    "rebound (orange), low-speed (green) and high-speed compression (blue) regions, with the share "
+                    "of the record spent in each.");
     }
     free(p);
     free(series);
@@ -1421,7 +1441,7 @@ static ds_status do_sweep(rctx *c)
                     vals[(r * nd + i) * nb + b] = rms[((r * nd + i) * nb) * 2 + b];
                 }
             }
-            bars[r] = (ds_plot_bars){nb, glabels, nd, set_labels, vals + r * nd * nb};
+            bars[r] = (ds_plot_bars){nb, glabels, nd, set_labels, vals + r * nd * nb, NULL};
             ds_plot_panel_init(&p[r]);
             size_t idx = ds_channels_index(runs[0], resp[r]);
             snprintf(titles[r], sizeof titles[r], "%s", resp[r]);
@@ -1677,6 +1697,7 @@ static ds_status do_doe(rctx *c)
         double vals[6][DS_DOE_MAX_FACTORS * 8];
         char glab[6][DS_DOE_MAX_FACTORS * 8][56];
         const char *gptr[6][DS_DOE_MAX_FACTORS * 8];
+        int bcol[6][DS_DOE_MAX_FACTORS * 8];
         char titles[6][128];
         for (size_t q = 0; q < np; q++) {
             size_t j = j0 + q;
@@ -1685,10 +1706,11 @@ static ds_status do_doe(rctx *c)
             for (size_t col = 0; col < r->n_columns; col++) {
                 const ds_doe_effect *e = &r->effects[j * r->n_columns + order[col]];
                 vals[q][col] = e->normalised;
+                bcol[q][col] = e->effect > 0 ? 1 : 0; /* raises the response: orange; lowers it: blue */
                 snprintf(glab[q][col], sizeof glab[q][col], "%s %s", colname[order[col]], e->effect > 0 ? "+" : "-");
                 gptr[q][col] = glab[q][col];
             }
-            bars[q] = (ds_plot_bars){r->n_columns, gptr[q], 1, NULL, vals[q]};
+            bars[q] = (ds_plot_bars){r->n_columns, gptr[q], 1, NULL, vals[q], bcol[q]};
             ds_plot_panel_init(&p[q]);
             ds_metric_describe(&r->responses[j], titles[q], sizeof titles[q]);
             p[q].title = titles[q];
@@ -1700,7 +1722,8 @@ static ds_status do_doe(rctx *c)
         }
         char name[96], cap[200];
         snprintf(name, sizeof name, "pareto_%s", r->responses[j0].channel);
-        snprintf(cap, sizeof cap, "Pareto charts of %s: normalised |effect| per column, sign after the name.",
+        snprintf(cap, sizeof cap, "Pareto charts of %s: normalised |effect| per column; orange bars (+) raise the "
+                 "response, blue bars (-) lower it.",
                  r->responses[j0].channel);
         ds_plot_figure fig = {p, np, np > 1 ? 2 : 1, FIG_W, 330 * (int)((np + 1) / 2) + 40};
         st = figure(c, name, &fig, cap);
@@ -1921,12 +1944,14 @@ static ds_status do_match(rctx *c)
             p[3].ylabel = "x_body [m]";
             p[3].series = bs;
             p[3].n_series = nruns;
+            p[3].xmax = step->sim.duration < 2 ? step->sim.duration : 2;
             p[3].legend = DS_LEGEND_BOTTOM_RIGHT;
             p[4].title = "Wheel displacement of the matched cars (step)";
             p[4].xlabel = "time t [s]";
             p[4].ylabel = "x_wheel [m]";
             p[4].series = ws;
             p[4].n_series = nruns;
+            p[4].xmax = step->sim.duration < 2 ? step->sim.duration : 1;
             p[4].legend = DS_LEGEND_NONE;
             np = 5;
         }
@@ -1996,151 +2021,121 @@ static ds_status do_requirement(rctx *c)
             nb++;
         }
     }
-    /* Typical damper velocity per band: RMS of the damper velocity of the DoE's centre curve. */
-    ds_damper dm[DS_MAX_MOUNTS];
-    fill_mounts(c, &c->doe_mid, dm);
-    ds_channels *ch = NULL;
-    ds_status st = ds_simulate(&c->model, dm, c->model.n_mounts, &lc->road, &lc->sim, &ch, c->err);
-    if (st != DS_OK) {
-        return st;
-    }
-    ds_bands bands = {nb, {{0, 0}}};
-    for (size_t b = 0; b < nb; b++) {
-        bands.band[b].lo_hz = lo[b];
-        bands.band[b].hi_hz = hi[b];
-    }
-    char vname[64];
-    mount_channel(&c->model, 0, "damper_velocity", vname, sizeof vname);
-    double vrms[DS_BANDS_MAX];
-    st = ds_bandrms_time(&lc->road, ch->rate, ds_channels_get(ch, vname), ch->n, &bands, vrms, nb, c->err);
-    ds_channels_free(ch);
-    if (st != DS_OK) {
-        return st;
-    }
-    /* Judging rule (thesis 4.3 and 5.6): the body by its displacement below 3 Hz (motion control) and by its
-     * acceleration above (isolation); the wheel by its displacement (road holding). The governing factor
-     * of a band is LS when its typical damper velocity is below the centre knee, else HS. A negative effect
-     * (raising the slope lowers the RMS) means that mass wants more damping there. */
+    /* Judging rule (thesis 4.3 and 5.6): the body by its displacement RMS below 3 Hz (motion control) and by
+     * its acceleration RMS above (isolation); the wheel by its displacement RMS (road holding). In each
+     * sector the LS effect says what the low-speed slope should do and the HS effect what the high-speed
+     * slope should do: a negative effect (raising the slope lowers the RMS) means that mass wants more. */
     char body_d[48], body_a[48], wheel_d[48];
     snprintf(body_d, sizeof body_d, "%s_displacement", c->model.coord[0]);
     snprintf(body_a, sizeof body_a, "%s_acceleration", c->model.coord[0]);
     int has_wheel = c->model.has_tyre && c->model.dof > 1;
     snprintf(wheel_d, sizeof wheel_d, "%s_displacement", has_wheel ? c->model.coord[c->model.wheel_dof[0]] : "");
-    size_t col_ls = 1, col_hs = 0; /* factor order HS, LS, KP: columns HS = 0, LS = 1 */
-    int body_more[DS_BANDS_MAX], wheel_more[DS_BANDS_MAX], use_ls[DS_BANDS_MAX];
-    double body_eff[DS_BANDS_MAX], wheel_eff[DS_BANDS_MAX];
+    enum { COL_HS = 0, COL_LS = 1 }; /* factor order HS, LS, KP */
+    double eff[DS_BANDS_MAX][2][2];  /* [band][body, wheel][LS, HS] */
     json_t *o = json_array();
     for (size_t b = 0; b < nb; b++) {
-        use_ls[b] = vrms[b] < c->doe_knee_mid;
-        size_t colx = use_ls[b] ? col_ls : col_hs;
         size_t jb = find_response(r, hi[b] <= 3 ? body_d : body_a, lo[b], hi[b]);
         size_t jw = has_wheel ? find_response(r, wheel_d, lo[b], hi[b]) : (size_t)-1;
-        body_eff[b] = jb != (size_t)-1 ? r->effects[jb * r->n_columns + colx].effect : NAN;
-        wheel_eff[b] = jw != (size_t)-1 ? r->effects[jw * r->n_columns + colx].effect : NAN;
-        body_more[b] = body_eff[b] < 0;
-        wheel_more[b] = wheel_eff[b] < 0;
+        for (int f = 0; f < 2; f++) {
+            size_t col = f == 0 ? COL_LS : COL_HS;
+            eff[b][0][f] = jb != (size_t)-1 ? r->effects[jb * r->n_columns + col].effect : NAN;
+            eff[b][1][f] = jw != (size_t)-1 ? r->effects[jw * r->n_columns + col].effect : NAN;
+        }
         json_t *e = json_object();
         json_object_set_new(e, "band_hz", ds_json_array((double[]){lo[b], hi[b]}, 2));
-        json_object_set_new(e, "damper_velocity_rms", ds_json_number(vrms[b]));
-        json_object_set_new(e, "factor", json_string(use_ls[b] ? "LS" : "HS"));
-        json_object_set_new(e, "body_response", json_string(hi[b] <= 3 ? body_d : body_a));
-        json_object_set_new(e, "body_effect", ds_json_number(body_eff[b]));
-        json_object_set_new(e, "body_wants", isfinite(body_eff[b]) ? json_string(body_more[b] ? "more" : "less")
-                                                                     : json_null());
-        json_object_set_new(e, "wheel_response", has_wheel ? json_string(wheel_d) : json_null());
-        json_object_set_new(e, "wheel_effect", ds_json_number(wheel_eff[b]));
-        json_object_set_new(e, "wheel_wants", isfinite(wheel_eff[b]) ? json_string(wheel_more[b] ? "more" : "less")
+        static const char *const who[2] = {"body", "wheel"};
+        for (int w = 0; w < 2; w++) {
+            json_t *x = json_object();
+            json_object_set_new(x, "response", w == 0 ? json_string(hi[b] <= 3 ? body_d : body_a)
+                                                      : (has_wheel ? json_string(wheel_d) : json_null()));
+            json_object_set_new(x, "ls_effect", ds_json_number(eff[b][w][0]));
+            json_object_set_new(x, "hs_effect", ds_json_number(eff[b][w][1]));
+            json_object_set_new(x, "ls_wants", isfinite(eff[b][w][0]) ? json_string(eff[b][w][0] < 0 ? "more" : "less")
                                                                        : json_null());
+            json_object_set_new(x, "hs_wants", isfinite(eff[b][w][1]) ? json_string(eff[b][w][1] < 0 ? "more" : "less")
+                                                                       : json_null());
+            json_object_set_new(e, who[w], x);
+        }
         json_array_append_new(o, e);
     }
     json_object_set_new(c->root, "requirement", o);
     section(c, "requirement", "Damping requirement (thesis Fig. 5.1)",
-            "Per frequency sector, whether the body (green) and the wheel (red) want more damping (line above the "
-            "reference curve) or less (below): where they disagree, a passive damper must compromise.");
+            "Per frequency sector, the F-v curve the body (green) and the wheel (red, dashed) would each prefer "
+            "against the DoE centre curve (grey): above it = more damping in that speed range, below = less; "
+            "where green and red part, a passive damper must compromise.");
     para(c, "Rule: the body is judged by its displacement RMS below 3 Hz and its acceleration RMS above, the wheel by "
-            "its displacement RMS; a sector's governing factor is the LS slope when its RMS damper velocity (centre "
-            "curve of the DoE) is below the centre knee, else the HS slope; a negative DoE effect means more "
-            "damping helps. Line offsets (20 % body, 35 % wheel) are schematic: only above/below carries meaning.");
-    sb_printf(&c->html, "<table><tr><th>sector</th><th>RMS damper velocity [m/s]</th><th>factor</th>"
-                        "<th>body effect</th><th>body wants</th><th>wheel effect</th><th>wheel wants</th></tr>\n");
+            "its displacement RMS; in each sector the DoE effect of the LS slope sets the low-speed part (|v| below "
+            "the centre knee) and the effect of the HS slope the high-speed part; a negative effect means more "
+            "damping helps. The 30 % change of slope is schematic: only above/below carries meaning.");
+    sb_printf(&c->html, "<table><tr><th>sector</th><th>body response</th><th>body LS effect</th><th>body HS effect</th>"
+                        "<th>body wants (LS / HS)</th><th>wheel LS effect</th><th>wheel HS effect</th>"
+                        "<th>wheel wants (LS / HS)</th></tr>\n");
     for (size_t b = 0; b < nb; b++) {
-        char t1[40], t2[40], t3[40];
-        sb_printf(&c->html, "<tr><td>%g-%g Hz</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>"
-                            "</tr>\n",
-                  lo[b], hi[b], cell(vrms[b], t1), use_ls[b] ? "LS" : "HS", cell(body_eff[b], t2),
-                  isfinite(body_eff[b]) ? (body_more[b] ? "more" : "less") : "-", cell(wheel_eff[b], t3),
-                  isfinite(wheel_eff[b]) ? (wheel_more[b] ? "more" : "less") : "-");
+        char t[4][40];
+        sb_printf(&c->html, "<tr><td>%g-%g Hz</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td><td>%s</td>"
+                            "<td>%s</td><td>%s / %s</td></tr>\n",
+                  lo[b], hi[b], hi[b] <= 3 ? body_d : body_a, cell(eff[b][0][0], t[0]), cell(eff[b][0][1], t[1]),
+                  isfinite(eff[b][0][0]) ? (eff[b][0][0] < 0 ? "more" : "less") : "-",
+                  isfinite(eff[b][0][1]) ? (eff[b][0][1] < 0 ? "more" : "less") : "-", cell(eff[b][1][0], t[2]),
+                  cell(eff[b][1][1], t[3]), isfinite(eff[b][1][0]) ? (eff[b][1][0] < 0 ? "more" : "less") : "-",
+                  isfinite(eff[b][1][1]) ? (eff[b][1][1] < 0 ? "more" : "less") : "-");
     }
     sb_printf(&c->html, "</table>\n");
-    /* The F-v plane: the DoE centre curve, and per sector a segment on each side of the origin. */
-    enum { NV = 401, NSEG = 24 };
-    double vmax = 0;
-    double edge[DS_BANDS_MAX + 1];
-    edge[0] = 0;
-    for (size_t b = 0; b < nb; b++) {
-        double e = vrms[b] > edge[b] + 0.01 ? vrms[b] : edge[b] + 0.01; /* keep sectors ordered and visible */
-        edge[b + 1] = e;
-    }
-    vmax = 1.15 * edge[nb];
+    /* One F-v panel per sector: the centre curve and each mass's preferred curve, whose low-speed slope is
+     * the centre's times 1.3 (more) or 0.7 (less) and whose high-speed slope likewise, continuous at the knee. */
+    enum { NV = 241 };
+    const ds_damper *mid = &c->doe_mid;
+    double knee = c->doe_knee_mid, vmax = 3 * knee;
     double v[NV], fref[NV];
     for (size_t k = 0; k < NV; k++) {
         v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
-        fref[k] = ds_damper_force(&c->doe_mid, v[k]);
+        fref[k] = ds_damper_force(mid, v[k]);
     }
-    static double sx[2 * DS_BANDS_MAX][2][NSEG], sy[2 * DS_BANDS_MAX][2][NSEG];
-    ds_plot_series series[1 + 4 * DS_BANDS_MAX];
-    ds_plot_refline lines[2 * DS_BANDS_MAX + 2];
-    ds_plot_note notes[2 * DS_BANDS_MAX];
-    char ntext[DS_BANDS_MAX][32], ltext[DS_BANDS_MAX + 1][24];
-    size_t ns = 0, nl = 0, nn = 0;
-    series[ns++] = (ds_plot_series){"DoE centre curve (reference)", v, fref, NV, DS_PLOT_LINE, 7};
+    double (*freq)[2][NV] = calloc(nb, sizeof *freq);
+    ds_plot_panel *p = calloc(nb, sizeof *p);
+    ds_plot_series (*se)[3] = calloc(nb, sizeof *se);
+    char (*titles)[48] = calloc(nb, sizeof *titles);
+    if (freq == NULL || p == NULL || se == NULL || titles == NULL) {
+        free(freq);
+        free(p);
+        free(se);
+        free(titles);
+        return oom(c, "requirement");
+    }
+    ds_plot_refline knees[2] = {{1, knee, "knee", -1}, {1, -knee, "knee", -1}};
     for (size_t b = 0; b < nb; b++) {
-        for (int side = 0; side < 2; side++) {
-            double sign = side == 0 ? 1 : -1;
-            for (int who = 0; who < 2; who++) {
-                int more = who == 0 ? body_more[b] : wheel_more[b];
-                double eff = who == 0 ? body_eff[b] : wheel_eff[b];
-                double off = who == 0 ? 0.20 : 0.35;
-                double scale = isfinite(eff) ? (more ? 1 + off : 1 - off) : NAN;
-                for (size_t k = 0; k < NSEG; k++) {
-                    double vv = sign * (edge[b] + (edge[b + 1] - edge[b]) * (double)k / (NSEG - 1));
-                    sx[2 * b + (size_t)side][who][k] = vv;
-                    sy[2 * b + (size_t)side][who][k] = scale * ds_damper_force(&c->doe_mid, vv);
-                }
-                const char *label = NULL;
-                if (b == 0 && side == 0) {
-                    label = who == 0 ? "body (sprung mass) requirement" : "wheel (unsprung mass) requirement";
-                }
-                series[ns++] = (ds_plot_series){label, sx[2 * b + (size_t)side][who], sy[2 * b + (size_t)side][who],
-                                                NSEG, DS_PLOT_LINE, who == 0 ? 2 : 1};
+        for (int w = 0; w < 2; w++) {
+            double g_ls = isfinite(eff[b][w][0]) ? (eff[b][w][0] < 0 ? 1.3 : 0.7) : NAN;
+            double g_hs = isfinite(eff[b][w][1]) ? (eff[b][w][1] < 0 ? 1.3 : 0.7) : NAN;
+            for (size_t k = 0; k < NV; k++) {
+                double a = fabs(v[k]), sgn = v[k] < 0 ? -1 : 1;
+                double f = a <= knee ? g_ls * mid->rebound.ls * a
+                                     : g_ls * mid->rebound.ls * knee + g_hs * mid->rebound.hs * (a - knee);
+                freq[b][w][k] = sgn * f;
             }
         }
-        snprintf(ntext[b], sizeof ntext[b], "%g-%g Hz", lo[b], hi[b]);
-        double vm = 0.5 * (edge[b] + edge[b + 1]);
-        notes[nn++] = (ds_plot_note){vm, 0.55 * ds_damper_force(&c->doe_mid, vm), ntext[b], 0.5};
-        notes[nn++] = (ds_plot_note){-vm, 0.55 * ds_damper_force(&c->doe_mid, -vm), ntext[b], 0.5};
+        se[b][0] = (ds_plot_series){"DoE centre curve", v, fref, NV, DS_PLOT_LINE, 7};
+        se[b][1] = (ds_plot_series){"body wants", v, freq[b][0], NV, DS_PLOT_LINE, 2};
+        se[b][2] = (ds_plot_series){"wheel wants", v, freq[b][1], has_wheel ? NV : 0, DS_PLOT_DASH, 1};
+        ds_plot_panel_init(&p[b]);
+        snprintf(titles[b], sizeof titles[b], "sector %g-%g Hz", lo[b], hi[b]);
+        p[b].title = titles[b];
+        p[b].xlabel = "damper velocity v [m/s]";
+        p[b].ylabel = "damper force F [N]";
+        p[b].series = se[b];
+        p[b].n_series = 3;
+        p[b].lines = knees;
+        p[b].n_lines = 2;
+        p[b].legend = b == 0 ? DS_LEGEND_TOP_LEFT : DS_LEGEND_NONE;
     }
-    for (size_t b = 1; b <= nb; b++) {
-        snprintf(ltext[b], sizeof ltext[b], "%.3g m/s", edge[b]);
-        lines[nl++] = (ds_plot_refline){1, edge[b], NULL, -1};
-        lines[nl++] = (ds_plot_refline){1, -edge[b], NULL, -1};
-    }
-    ds_plot_panel p;
-    ds_plot_panel_init(&p);
-    p.title = "Damping requirement per frequency sector on the F-v plane";
-    p.xlabel = "damper velocity v [m/s] (sector widths: RMS damper velocity of the DoE centre curve)";
-    p.ylabel = "damper force F [N]";
-    p.series = series;
-    p.n_series = ns;
-    p.lines = lines;
-    p.n_lines = nl;
-    p.notes = notes;
-    p.n_notes = nn;
-    p.legend = DS_LEGEND_TOP_LEFT;
-    ds_plot_figure fig = {&p, 1, 1, FIG_W, 700};
-    st = figure(c, "requirement", &fig,
-                "Requirement chart: green above the grey reference curve = the body wants more damping in that "
-                "sector, below = less; red likewise for the wheel.");
+    ds_plot_figure fig = {p, nb, nb > 1 ? 2 : 1, FIG_W, 360 * (int)((nb + 1) / 2) + 40};
+    ds_status st = figure(c, "requirement", &fig,
+                          "Requirement chart per frequency sector: green above the grey curve = the body wants more "
+                          "damping in that speed range, below = less; red dashed likewise for the wheel.");
+    free(freq);
+    free(p);
+    free(se);
+    free(titles);
     section_end(c);
     progress(c, 1, "requirement");
     return st;
@@ -2418,6 +2413,7 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
         return ds_error_set(err, DS_EIO, "output", NAN, "cannot create a temporary folder beside '%s': %s", dir,
                             strerror(e));
     }
+    chmod(c->dir, 0755); /* mkdtemp makes it private; the output is an ordinary folder */
     c->root = json_object();
     c->files = json_array();
     json_t *meta = json_object();
