@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+# doe_and_compare_gen.py: writes the expected values of the golden cases doe_quarter1_closed_form and
+# compare_quarter1_closed_form, independently of libdampspec: the step response of the 1-DoF car
+# (c s + k)/(m s^2 + c s + k) in closed form, x/A = 1 - exp(-s t) (cos(wd t) - (s/wd) sin(wd t)) with
+# s = c/(2m), wd = sqrt(k/m - s^2), whose first maximum is at wd t_p = atan2(2 s wd, s^2 - wd^2); then
+# the two-level effects mean(+1) - mean(-1) from the corner values (runs in Yates order).
+# Run: python3 tests/cli/cases/doe_and_compare_gen.py   (not run by CI; re-run after changing a case)
+# SPDX-License-Identifier: MIT
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOOL = "tests/cli/cases/doe_and_compare_gen.py (Python %d.%d, closed-form 1-DoF step peak)" % sys.version_info[:2]
+A = 0.05
+
+
+def peak(m, k, c):
+    s = c / (2.0 * m)
+    wd = math.sqrt(k / m - s * s)
+    tp = math.atan2(2.0 * s * wd, s * s - wd * wd) / wd
+    x = A * (1.0 - math.exp(-s * tp) * (math.cos(wd * tp) - (s / wd) * math.sin(wd * tp)))
+    return x, tp
+
+
+def overshoot(m, k, c):
+    return 100.0 * (peak(m, k, c)[0] - A) / A
+
+
+def write(name, obj):
+    obj["_provenance"] = TOOL
+    with open(os.path.join(HERE, name + ".expected.json"), "w") as f:
+        json.dump(obj, f, indent=1)
+        f.write("\n")
+
+
+# DoE: factors ms 450:520 kg (fastest) and ks 18000:21000 N/m, linear c = 1733 N s/m.
+C = 1733.0
+levels = {"ms": (450.0, 520.0), "ks": (18000.0, 21000.0)}
+runs = []
+for r in range(4):
+    ms = levels["ms"][r & 1]
+    ks = levels["ks"][(r >> 1) & 1]
+    coded = [1 if r & 1 else -1, 1 if r & 2 else -1]
+    runs.append({"coded": [coded[0], coded[1], coded[0] * coded[1]], "values": {"ms": ms, "ks": ks},
+                 "responses": {"body.overshoot_pct": overshoot(ms, ks, C), "body.peak": peak(ms, ks, C)[0]}})
+effects = {}
+for resp in ("body.overshoot_pct", "body.peak"):
+    y = [run["responses"][resp] for run in runs]
+    e = []
+    for col, name in enumerate(("MS", "KS", "MS*KS")):
+        plus = [y[r] for r in range(4) if runs[r]["coded"][col] > 0]
+        minus = [y[r] for r in range(4) if runs[r]["coded"][col] < 0]
+        e.append((name, sum(plus) / 2.0 - sum(minus) / 2.0))
+    big = max(abs(v) for _, v in e)
+    order = sorted(range(3), key=lambda i: (-abs(e[i][1]), i))
+    effects[resp] = [{"column": e[i][0], "effect": e[i][1], "magnitude": abs(e[i][1]),
+                      "normalised": abs(e[i][1]) / big, "rank": rank + 1} for rank, i in enumerate(order)]
+write("doe_quarter1_closed_form", {"model": "quarter1", "columns": ["MS", "KS", "MS*KS"], "runs": runs,
+                                    "effects": effects})
+
+# Compare: three linear dampers on the quarter1 car of the simulate golden (m 512.7 kg, k 19350 N/m).
+M, K = 512.7, 19350.0
+dampers = [("soft", 1300.0), ("mid", 1733.0), ("firm", 2600.0)]
+rows = []
+for key in ("overshoot_pct", "peak"):
+    vals = {n: (overshoot(M, K, c) if key == "overshoot_pct" else peak(M, K, c)[0]) for n, c in dampers}
+    base = vals["soft"]
+    rel = {n: 100.0 * (v - base) / abs(base) for n, v in vals.items()}
+    best = min(vals, key=lambda n: abs(vals[n]))
+    rows.append({"name": "body." + key, "best_rule": "lower", "values": vals, "relative_pct": rel, "best": best})
+write("compare_quarter1_closed_form", {"model": "quarter1", "metrics": rows})
