@@ -325,7 +325,6 @@ int cmd_compare(int argc, char **argv)
         } else {
             for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
                 if (ds_metric_parse(response_text[i], &c.model, &c.road, &metrics[i], &err) != DS_OK) {
-                    ds_error_prefix(&err, "--response");
                     rc = cli_error(&err, 2);
                     break;
                 }

@@ -404,7 +404,9 @@ int cmd_doe(int argc, char **argv)
     ds_doe_factor factors[DS_DOE_MAX_FACTORS];
     for (size_t i = 0; rc == 0 && i < n_factors; i++) {
         if (ds_doe_factor_parse(factor_text[i], c.vehicle.kind, &factors[i], &err) != DS_OK) {
-            ds_error_prefix(&err, "--factor");
+            char prefix[160];
+            snprintf(prefix, sizeof prefix, "--factor %s", factor_text[i]);
+            ds_error_prefix(&err, prefix);
             rc = cli_error(&err, 2);
         }
     }
@@ -429,7 +431,6 @@ int cmd_doe(int argc, char **argv)
         } else {
             for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
                 if (ds_metric_parse(response_text[i], &c.model, &c.road, &responses[i], &err) != DS_OK) {
-                    ds_error_prefix(&err, "--response");
                     rc = cli_error(&err, 2);
                     break;
                 }

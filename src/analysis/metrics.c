@@ -53,9 +53,8 @@ static const key_def key_defs[] = {
 #define N_KEYS (sizeof key_defs / sizeof key_defs[0])
 
 static const char *const body_keys = "final, peak, peak_time, overshoot_pct, undershoot_pct, rise_time, "
-                                     "settling_time, peak_acceleration, peak_acceleration_time, peak_jerk, "
-                                     "rms_acceleration";
-static const char *const mount_keys = "travel_min, travel_max, velocity_min, velocity_max, force_min, force_max";
+                                     "settling_time, peak_acceleration[_time], peak_jerk, rms_acceleration";
+static const char *const mount_keys = "travel_min/max, velocity_min/max, force_min/max";
 
 /* "peak" is both a step key (a coordinate) and a band key (a channel); the band decides. */
 static const key_def *find_key(const char *key, int has_band)
@@ -243,8 +242,8 @@ ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road
         const char *accepted = out.has_band ? "time_rms, spectral_rms, peak, peak_hz (band metrics of a sweep)"
                                : road->kind == DS_ROAD_STEP ? body_keys
                                                             : "rms, max_abs (or a band metric with @LO:HI)";
-        return ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': unknown metric '%s'; accepted: %s%s%s",
-                            text, out.key, accepted, road->kind == DS_ROAD_STEP && !out.has_band ? "; mounts: " : "",
+        return ds_error_set(err, DS_EINVAL, "response", NAN, "unknown metric '%s' in '%s'; accepted: %s%s%s",
+                            out.key, text, accepted, road->kind == DS_ROAD_STEP && !out.has_band ? "; mounts: " : "",
                             road->kind == DS_ROAD_STEP && !out.has_band ? mount_keys : "");
     }
     if (kd->band != out.has_band) {
