@@ -55,6 +55,20 @@ static void usage(FILE *out)
     cli_help_common(out, 1);
 }
 
+/* Name the CLI option in a library message: "nfft = 1000: ..." becomes "--nfft = 1000: ..."; a message
+ * that does not start with the parameter's name gets "--flag: " in front. */
+static void name_option(ds_error *err, const char *param, const char *flag)
+{
+    size_t n = strlen(param);
+    if (strncmp(err->msg, param, n) == 0 && (err->msg[n] == ' ' || err->msg[n] == ':')) {
+        char msg[sizeof err->msg];
+        snprintf(msg, sizeof msg, "%s%s", flag, err->msg + n);
+        memcpy(err->msg, msg, sizeof msg);
+    } else {
+        ds_error_prefix(err, flag);
+    }
+}
+
 typedef struct sweep_args {
     ds_spectral_options spec;
     ds_bands bands;
@@ -154,7 +168,7 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
             return 2;
         }
         if (ds_bandrms_parse(v, &a->bands, &err) != DS_OK) {
-            ds_error_prefix(&err, "--bands");
+            name_option(&err, "bands", "--bands");
             return cli_error(&err, 2);
         }
         return 1;
@@ -210,7 +224,7 @@ static int spectral_error(ds_error *err)
                {"bins", "--sweep"}, {"window", "--window"}, {"detrend", "--detrend"}};
     for (size_t k = 0; k < sizeof map / sizeof map[0]; k++) {
         if (strcmp(err->param, map[k].param) == 0) {
-            ds_error_prefix(err, map[k].flag);
+            name_option(err, map[k].param, map[k].flag);
             break;
         }
     }
@@ -486,7 +500,7 @@ static int run(cli_common *c, sweep_args *a)
         return 2;
     }
     if (ds_bandrms_check(&a->bands, nyquist, road->f0_hz, road->f1_hz, &err) != DS_OK) {
-        ds_error_prefix(&err, "--bands");
+        name_option(&err, "bands", "--bands");
         return cli_error(&err, 2);
     }
     ds_damper dampers[DS_MAX_MOUNTS];

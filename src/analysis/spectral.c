@@ -140,7 +140,7 @@ static ds_status check_options(size_t n_record, const ds_spectral_options *opt, 
     if (opt->method == DS_SPECTRAL_WELCH) {
         if (!is_power_of_two(opt->nfft) || opt->nfft > n_record) {
             return ds_error_set(err, DS_EINVAL, "nfft", (double)opt->nfft,
-                                "nfft = %zu: must be a power of two in [2, n_record = %zu]", opt->nfft, n_record);
+                                "nfft = %zu: must be a power of two in [2, %zu] (the record length in samples)", opt->nfft, n_record);
         }
         if (!(opt->overlap >= 0.0 && opt->overlap < 1.0)) {
             return ds_error_set(err, DS_EINVAL, "overlap", opt->overlap, "overlap = %g: must lie in [0, 1)",
