@@ -3,6 +3,7 @@
  * write leaves no file (nor a stray .tmp) and an existing output unchanged.
  * SPDX-License-Identifier: MIT */
 #include <float.h>
+#include <locale.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -365,6 +366,46 @@ static void header_only_table_and_bad_table_arguments(void **state)
     assert_string_equal(slurp(path), "frequency_hz,gain\n"); /* untouched by the refused calls */
 }
 
+static void numbers_ignore_a_comma_decimal_locale(void **state)
+{
+    (void)state;
+    /* The library must read and write '.' whatever the process locale (it never calls setlocale itself; a
+     * caller may). Needs a locale whose decimal point is ',': skipped where none is installed (to run it,
+     * `localedef -i de_DE -f UTF-8 DIR/de_DE.UTF-8` and set LOCPATH=DIR). */
+    const char *names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8", "nl_NL.UTF-8"};
+    const char *got = NULL;
+    for (size_t i = 0; i < sizeof names / sizeof names[0] && got == NULL; i++) {
+        got = setlocale(LC_NUMERIC, names[i]);
+    }
+    if (got == NULL || localeconv()->decimal_point[0] != ',') {
+        setlocale(LC_NUMERIC, "C");
+        skip();
+    }
+    char path[128];
+    in_dir(path, sizeof path, "locale.csv");
+    const double a[] = {0.1, -2113.62, 1e-300}, b[] = {439.38, 0.5, -3.25e7};
+    const double *cols[] = {a, b};
+    const char *header[] = {"velocity", "force"};
+    ds_error err;
+    const ds_status ws = ds_csv_write_table(path, header, 2, cols, 3, &err);
+    double *ra = NULL, *rb = NULL;
+    size_t n = 0;
+    const ds_status rs = ds_csv_read_columns(path, NULL, NULL, &ra, &rb, &n, &err);
+    char text[256];
+    snprintf(text, sizeof text, "%s", slurp(path));
+    setlocale(LC_NUMERIC, "C");
+    assert_int_equal(ws, DS_OK);
+    assert_string_equal(text, "velocity,force\n0.1,439.38\n-2113.62,0.5\n1e-300,-32500000\n");
+    assert_int_equal(rs, DS_OK);
+    assert_int_equal(n, 3);
+    for (size_t i = 0; i < 3; i++) {
+        ds_check_rel(ra[i], a[i], 0.0, "a[%zu] read back", i);
+        ds_check_rel(rb[i], b[i], 0.0, "b[%zu] read back", i);
+    }
+    free(ra);
+    free(rb);
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -379,6 +420,7 @@ int main(void)
         cmocka_unit_test(failed_rename_removes_the_temporary_file),
         cmocka_unit_test(existing_output_survives_a_failed_write),
         cmocka_unit_test(header_only_table_and_bad_table_arguments),
+        cmocka_unit_test(numbers_ignore_a_comma_decimal_locale),
     };
     return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
 }
