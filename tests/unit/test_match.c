@@ -301,6 +301,16 @@ static void bad_options_and_mismatched_cars_are_refused(void **state)
     ds_error_clear(&err);
     assert_int_equal(ds_match_compute(&ref, &d, &ref, &opt, &r, &err), DS_EINVAL);
     assert_string_equal(err.param, "epsrel");
+    ds_match_options_default(&opt);
+    opt.max_iter = 0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&ref, &d, &ref, &opt, &r, &err), DS_EINVAL);
+    assert_string_equal(err.param, "max_iter");
+    ds_vehicle bad = ref;
+    bad.m_u = -4.2;
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&ref, &d, &bad, NULL, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "-4.2"));
     ds_match_method m = DS_MATCH_2DOF;
     ds_error_clear(&err);
     assert_int_equal(ds_match_method_parse("3dof", &m, &err), DS_EINVAL);
@@ -401,6 +411,51 @@ static void two_dof_match_keeps_the_body_step_and_moves_the_wheel(void **state)
     assert_true(vs.wheel.rms_rel > vs.body.rms_rel);
 }
 
+static void table_curve_is_scaled_point_by_point(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    const double v[] = {-1.3, -0.1, 0.0, 0.13, 1.1};
+    const double f[] = {-1812.0, -171.3, 0.0, 301.7, 1433.9};
+    check_ok(ds_damper_table(&d, v, f, 5, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 0.83, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    ds_check_abs(r.residual, 0.0, TOL_MATCH, "linearised body pole matched");
+    ds_check_rel(r.gain, r.c_new / ds_damper_linearised(&d), TOL_CLOSED_FORM, "gain = c'/c at v = 0");
+    for (size_t i = 0; i < 5; i++) {
+        ds_check_rel(ds_damper_force(&r.damper, v[i]), r.gain * f[i], TOL_CLOSED_FORM, "force at point %zu", i);
+    }
+}
+
+static void verification_passes_simulator_errors_through(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_match_verification v;
+    ds_road road;
+    ds_sim_options so;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    check_ok(ds_match_scale_mass(&ref, 1.1, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
+    ds_sim_options_default(&so);
+    so.duration = -1.0;
+    memset(&v, 0x5a, sizeof v);
+    ds_match_verification before = v;
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_verify(&r, &road, &so, &v, &err), DS_EINVAL);
+    assert_string_equal(err.param, "duration");
+    assert_memory_equal(&v, &before, sizeof v);
+}
+
 static void half_roll_matches_the_bounce_pole_like_a_quarter_car(void **state)
 {
     (void)state;
@@ -458,6 +513,8 @@ int main(void)
         cmocka_unit_test(knee_curve_is_scaled_by_the_low_speed_gain_with_knees_kept),
         cmocka_unit_test(knee_curve_match_keeps_the_body_step_close),
         cmocka_unit_test(two_dof_match_keeps_the_body_step_and_moves_the_wheel),
+        cmocka_unit_test(table_curve_is_scaled_point_by_point),
+        cmocka_unit_test(verification_passes_simulator_errors_through),
         cmocka_unit_test(half_roll_matches_the_bounce_pole_like_a_quarter_car),
         cmocka_unit_test(half_pitch_matches_its_bounce_pole),
     };

@@ -153,6 +153,52 @@ static void unknown_parameter_and_bad_combinations_are_refused(void **state)
     ds_error_clear(&err);
     assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
     assert_non_null(strstr(err.msg, "-5"));
+    strcpy(s.param, "cs");
+    s.from = -100.0;
+    s.to = 100.0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
+    assert_string_equal(err.param, "cs");
+    assert_non_null(strstr(err.msg, ">= 0"));
+    s.spacing = DS_VARY_LOG;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "log spacing"));
+    s.spacing = DS_VARY_LINEAR;
+    s.from = 100.0;
+    s.points = 1;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 1, &res, &err), DS_EINVAL);
+    assert_string_equal(err.param, "points");
+}
+
+static void keep_body_names_the_point_it_cannot_match(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_point pts[4];
+    ds_vary_result res;
+    ds_error err;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "ms");
+    s.from = 200.0;
+    s.to = 5000.0;
+    s.points = 4;
+    s.keep_body = 1;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 4, &res, &err), DS_EUNREACHABLE);
+    assert_non_null(strstr(err.msg, "ms = 5000 kg"));
+    /* Another parameter: the message says which value of it failed. */
+    strcpy(s.param, "kt");
+    s.from = 2000.0;
+    s.to = 200000.0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 4, &res, &err), DS_EUNREACHABLE);
+    assert_non_null(strstr(err.msg, "kt = 2000"));
 }
 
 /* Thesis Fig. 4.4: sprung mass 0.6..2.5 times the reference with the body pole re-matched at every point:
@@ -436,6 +482,7 @@ int main(void)
         cmocka_unit_test(bad_ranges_name_the_problem),
         cmocka_unit_test(linear_and_log_spacing_hit_both_ends),
         cmocka_unit_test(unknown_parameter_and_bad_combinations_are_refused),
+        cmocka_unit_test(keep_body_names_the_point_it_cannot_match),
         cmocka_unit_test(heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping),
         cmocka_unit_test(raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign),
         cmocka_unit_test(past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit),
