@@ -142,6 +142,8 @@ static void one_dof_step_response_of_new_car_equals_reference(void **state)
     so.duration = 4.0;
     check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
     assert_int_equal(v.has_wheel, 0);
+    printf("    quarter1 ratio 0.6183 step: max |x' - x| = %.3g m (rel %.3g), RMS rel %.3g\n", v.body.peak_diff,
+           v.body.peak_rel, v.body.rms_rel);
     assert_true(v.body.peak_ref > 0.05);
     ds_check_abs(v.body.peak_diff / v.body.peak_ref, 0.0, TOL_STEP_1DOF, "1dof step: max |x' - x| / max |x|");
     ds_check_abs(v.body.rms_rel, 0.0, TOL_STEP_1DOF, "1dof step: RMS relative difference");
