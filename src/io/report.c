@@ -18,6 +18,7 @@
 #include <jansson.h>
 
 #include <dampspec/bandrms.h>
+#include <dampspec/csv.h>
 #include <dampspec/damper.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/doe.h>
@@ -127,19 +128,6 @@ static void sb_html(sbuf *b, const char *text)
 }
 
 /* ---- numbers ------------------------------------------------------------------------------------ */
-
-/* Shortest text that reads back exactly (15 digits if they round-trip, else 17); "" for NaN / Inf in CSV. */
-static void num_exact(double x, char out[40])
-{
-    if (!isfinite(x)) {
-        out[0] = '\0';
-        return;
-    }
-    snprintf(out, 40, "%.15g", x);
-    if (strtod(out, NULL) != x) {
-        snprintf(out, 40, "%.17g", x);
-    }
-}
 
 /* A number for a table cell: 5 significant digits, "-" when undefined. */
 static const char *cell(double x, char out[40])
@@ -252,7 +240,7 @@ static void words(const char *name, char *out, size_t cap)
 
 /* ---- files ---------------------------------------------------------------------------------------- */
 
-/* A CSV table: header cells (name [unit]) and n_cols columns of n_rows values each. */
+/* A CSV table (csv.h: shortest exact numbers, NaN as an empty field) when CSV is an output format. */
 static ds_status write_csv(rctx *c, const char *name, const char *const header[], const double *const cols[],
                            size_t n_cols, size_t n_rows)
 {
@@ -261,46 +249,26 @@ static ds_status write_csv(rctx *c, const char *name, const char *const header[]
     }
     char path[4200];
     path_of(c, name, path, sizeof path);
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot write '%s': %s", path, strerror(errno));
+    ds_status st = ds_csv_write_table(path, header, n_cols, cols, n_rows, c->err);
+    if (st == DS_OK) {
+        note_file(c, name);
     }
-    for (size_t k = 0; k < n_cols; k++) {
-        fprintf(f, "%s%s", k ? "," : "", header[k]);
-    }
-    fputc('\n', f);
-    char num[40];
-    for (size_t i = 0; i < n_rows; i++) {
-        for (size_t k = 0; k < n_cols; k++) {
-            num_exact(cols[k][i], num);
-            fprintf(f, "%s%s", k ? "," : "", num);
-        }
-        fputc('\n', f);
-    }
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot write '%s'", path);
-    }
-    note_file(c, name);
-    return DS_OK;
+    return st;
 }
 
-/* Every channel of a run as CSV: time first, "name [unit]" headers. */
+/* Every channel of a run as CSV (csv.h): time first, "name [unit]" headers. */
 static ds_status write_channels_csv(rctx *c, const char *name, const ds_channels *ch)
 {
-    const char *header[DS_MAX_CHANNELS];
-    const double *cols[DS_MAX_CHANNELS];
-    char text[DS_MAX_CHANNELS][80];
-    for (size_t k = 0; k < ch->n_ch; k++) {
-        if (ch->unit[k] != NULL && ch->unit[k][0] != '\0') {
-            snprintf(text[k], sizeof text[k], "%s [%s]", ch->name[k], ch->unit[k]);
-        } else {
-            snprintf(text[k], sizeof text[k], "%s", ch->name[k]);
-        }
-        header[k] = text[k];
-        cols[k] = ch->data + k * ch->n;
+    if (!(c->s->output_formats & DS_STUDY_OUT_CSV)) {
+        return DS_OK;
     }
-    return write_csv(c, name, header, cols, ch->n_ch, ch->n);
+    char path[4200];
+    path_of(c, name, path, sizeof path);
+    ds_status st = ds_csv_write_channels(path, ch, c->err);
+    if (st == DS_OK) {
+        note_file(c, name);
+    }
+    return st;
 }
 
 static ds_status embed_png(rctx *c, const char *path, const char *alt, const char *caption)
@@ -703,6 +671,11 @@ static ds_status do_modes(rctx *c)
     return st;
 }
 
+static const char *param_unit(const char *name)
+{
+    return strcmp(name, "cs") == 0 ? "N s/m" : ds_vehicle_param_unit(name);
+}
+
 /* ---- parameter study ------------------------------------------------------------------------------ */
 
 static ds_status do_vary(rctx *c)
@@ -761,7 +734,7 @@ static ds_status do_vary(rctx *c)
     }
     json_t *o = json_object();
     json_object_set_new(o, "param", json_string(spec.param));
-    json_object_set_new(o, "unit", json_string(ds_vehicle_param_unit(spec.param)));
+    json_object_set_new(o, "unit", json_string(param_unit(spec.param)));
     json_object_set_new(o, "damper", json_string(sd->name));
     json_object_set_new(o, "values", ds_json_array(x, spec.points));
     json_t *mo = json_object();
@@ -788,15 +761,15 @@ static ds_status do_vary(rctx *c)
     snprintf(read, sizeof read,
              "How each mode's frequency and damping ratio move as %s goes from %g to %g %s with damper %s: "
              "a falling zeta means the same damper controls that mode less.",
-             spec.param, spec.from, spec.to, ds_vehicle_param_unit(spec.param), sd->name);
+             spec.param, spec.from, spec.to, param_unit(spec.param), sd->name);
     section(c, "vary", title, read);
     for (size_t i = 0; i < res.n_crossings; i++) {
         char t[200];
         snprintf(t, sizeof t, "The %s pair turns real (over-damped) at %s = %.6g %s.", res.crossing[i].mode,
-                 spec.param, res.crossing[i].at, ds_vehicle_param_unit(spec.param));
+                 spec.param, res.crossing[i].at, param_unit(spec.param));
         para(c, t);
     }
-    snprintf(xl, sizeof xl, "%s [%s]", spec.param, ds_vehicle_param_unit(spec.param));
+    snprintf(xl, sizeof xl, "%s [%s]", spec.param, param_unit(spec.param));
     ds_plot_series sf[MAXL], sz[MAXL];
     for (size_t j = 0; j < nl; j++) {
         sf[j] = (ds_plot_series){labels[j], x, fn + j * spec.points, spec.points, DS_PLOT_LINE_MARKERS, (int)j};

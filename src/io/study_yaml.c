@@ -14,6 +14,7 @@
 
 #include <yaml.h>
 
+#include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 
 /* ---- the default study -------------------------------------------------------------------------- */
@@ -716,80 +717,22 @@ static ds_status parse_dampers(const pctx *c, const yaml_node_t *n, ds_study *s)
 
 /* ---- load cases ----------------------------------------------------------------------------------- */
 
-/* A profile CSV: two numeric columns time [s], height [m]; an optional header line; '#' comments. */
+/* A profile CSV (csv.h: header time,height in s and m), borrowed by the case's road. */
 static ds_status read_profile(const pctx *c, const yaml_node_t *at, const char *path, const char *file,
                               ds_study_case *out)
 {
-    FILE *f = fopen(file, "r");
-    if (f == NULL) {
-        return fail(c, DS_EIO, at, path, NAN, "cannot open profile file '%s': %s", file, strerror(errno));
-    }
-    size_t cap = 1024, n = 0, line_no = 0;
-    double *t = malloc(cap * sizeof *t), *y = malloc(cap * sizeof *y);
-    char line[512];
-    ds_status st = (t == NULL || y == NULL) ? DS_ENOMEM : DS_OK;
-    while (st == DS_OK && fgets(line, sizeof line, f) != NULL) {
-        line_no++;
-        char *p = line;
-        while (isspace((unsigned char)*p)) {
-            p++;
-        }
-        if (*p == '\0' || *p == '#') {
-            continue;
-        }
-        char *end = NULL;
-        double a = strtod(p, &end);
-        char *q = end;
-        while (q != NULL && (isspace((unsigned char)*q) || *q == ',' || *q == ';')) {
-            q++;
-        }
-        char *end2 = NULL;
-        double b = q ? strtod(q, &end2) : 0;
-        int ok = end != p && end2 != q && isfinite(a) && isfinite(b);
-        if (ok) {
-            while (isspace((unsigned char)*end2)) {
-                end2++;
-            }
-            ok = *end2 == '\0' || *end2 == ',';
-        }
-        if (!ok) {
-            if (n == 0 && isalpha((unsigned char)*p)) {
-                continue; /* header line */
-            }
-            st = fail(c, DS_EPARSE, at, path, NAN, "profile file '%s' line %zu: expected two numbers time,height",
-                      file, line_no);
-            break;
-        }
-        if (n == cap) {
-            cap *= 2;
-            double *t2 = realloc(t, cap * sizeof *t), *y2 = realloc(y, cap * sizeof *y);
-            if (t2 != NULL) {
-                t = t2;
-            }
-            if (y2 != NULL) {
-                y = y2;
-            }
-            if (t2 == NULL || y2 == NULL) {
-                st = DS_ENOMEM;
-                break;
-            }
-        }
-        t[n] = a;
-        y[n] = b;
-        n++;
-    }
-    fclose(f);
-    if (st == DS_ENOMEM) {
-        st = fail(c, DS_ENOMEM, at, path, NAN, "out of memory reading '%s'", file);
-    }
     ds_error e;
-    if (st == DS_OK && ds_road_profile(&out->road, t, y, n, &e) != DS_OK) {
-        st = fail(c, DS_EPARSE, at, path, NAN, "profile file '%s': %s", file, e.msg);
-    }
+    ds_error_clear(&e);
+    double *t = NULL, *y = NULL;
+    size_t n = 0;
+    ds_status st = ds_csv_read_profile(file, &t, &y, &n, &e);
     if (st != DS_OK) {
+        return fail(c, st, at, path, NAN, "profile file: %s", e.msg);
+    }
+    if (ds_road_profile(&out->road, t, y, n, &e) != DS_OK) {
         free(t);
         free(y);
-        return st;
+        return fail(c, DS_EPARSE, at, path, NAN, "profile file '%s': %s", file, e.msg);
     }
     out->profile_t = t;
     out->profile_y = y;
@@ -1084,6 +1027,11 @@ static ds_status get_count(const pctx *c, const yaml_node_t *m, const char *path
     return DS_OK;
 }
 
+static const char *param_unit(const char *name)
+{
+    return strcmp(name, "cs") == 0 ? "N s/m" : ds_vehicle_param_unit(name);
+}
+
 static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s)
 {
     static const char *const keys[] = {"modes", "frf", "step", "sweep", "doe", "match", "vary"};
@@ -1229,8 +1177,9 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             st = get_string(c, o, "analyses.vary", "param", 1, a->vary_param, sizeof a->vary_param, &where);
         }
         if (st == DS_OK) {
-            const char *names[24];
+            const char *names[25];
             size_t np = ds_vehicle_param_names(s->vehicle.kind, names, 24);
+            names[np++] = "cs"; /* the linear damping at every mount (vary.h) */
             int known = 0;
             for (size_t i = 0; i < np; i++) {
                 known |= strcmp(names[i], a->vary_param) == 0;
@@ -1244,12 +1193,12 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             }
         }
         if (st == DS_OK) {
-            st = get_number(c, o, "analyses.vary", "from", 1, POSITIVE, ds_vehicle_param_unit(a->vary_param),
-                            &a->vary_from, NULL);
+            st = get_number(c, o, "analyses.vary", "from", 1, POSITIVE, param_unit(a->vary_param), &a->vary_from,
+                            NULL);
         }
         if (st == DS_OK) {
-            st = get_number(c, o, "analyses.vary", "to", 1, POSITIVE, ds_vehicle_param_unit(a->vary_param),
-                            &a->vary_to, NULL);
+            st = get_number(c, o, "analyses.vary", "to", 1, POSITIVE, param_unit(a->vary_param), &a->vary_to,
+                            NULL);
         }
         if (st == DS_OK && !(a->vary_from < a->vary_to)) {
             st = fail(c, DS_EINVAL, map_find(c, o, "to"), "analyses.vary.to", a->vary_to, "= %g: must be above from = %g",
