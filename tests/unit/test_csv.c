@@ -366,6 +366,43 @@ static void header_only_table_and_bad_table_arguments(void **state)
     assert_string_equal(slurp(path), "frequency_hz,gain\n"); /* untouched by the refused calls */
 }
 
+static void reference_dyno_table_equals_its_knee_curve(void **state)
+{
+    (void)state;
+    ds_damper table, knee;
+    ds_error err;
+    assert_int_equal(ds_csv_read_damper_table(DS_TEST_DATA_DIR "/ref/damper_knee_dyno.csv", &table, &err), DS_OK);
+    const ds_damper_side r = {.ls = 3000.0, .hs = 1200.0, .knee = 0.15};
+    const ds_damper_side c = {.ls = 1500.0, .hs = 800.0, .knee = 0.1};
+    assert_int_equal(ds_damper_knee(&knee, &r, &c, &err), DS_OK);
+    /* Both knees are samples and the end slopes are the HS slopes: the curves agree everywhere, to the
+     * rounding of the decimal samples (a few ulps of the force). */
+    for (double v = -1.5; v <= 1.5; v += 0.00937) {
+        ds_check_weighted(ds_damper_force(&table, v), ds_damper_force(&knee, v), 16 * DBL_EPSILON, 1e-12, "F(%g)", v);
+    }
+    ds_check_rel(table.knee_rebound, 0.15, 0.0, "detected rebound knee");
+    ds_check_rel(table.knee_compression, -0.1, 0.0, "detected compression knee");
+}
+
+static void reference_profile_matches_its_formula(void **state)
+{
+    (void)state;
+    double *t = NULL, *y = NULL;
+    size_t n = 0;
+    ds_error err;
+    assert_int_equal(ds_csv_read_profile(DS_TEST_DATA_DIR "/ref/profile_bump.csv", &t, &y, &n, &err), DS_OK);
+    assert_int_equal(n, 101);
+    const double h = 0.05, t0 = 0.2, len = 0.5;
+    for (size_t i = 0; i < n; i++) {
+        ds_check_rel(t[i], (double)i / 100.0, DBL_EPSILON, "t[%zu]", i);
+        const double ref = t[i] >= t0 && t[i] <= t0 + len ? 0.5 * h * (1.0 - cos(2.0 * M_PI * (t[i] - t0) / len)) : 0.0;
+        /* Python's and C's cos may differ by an ulp: 4 eps of the bump height. */
+        ds_check_abs(y[i], ref, 4 * DBL_EPSILON * h, "y[%zu]", i);
+    }
+    free(t);
+    free(y);
+}
+
 static void numbers_ignore_a_comma_decimal_locale(void **state)
 {
     (void)state;
@@ -420,6 +457,8 @@ int main(void)
         cmocka_unit_test(failed_rename_removes_the_temporary_file),
         cmocka_unit_test(existing_output_survives_a_failed_write),
         cmocka_unit_test(header_only_table_and_bad_table_arguments),
+        cmocka_unit_test(reference_dyno_table_equals_its_knee_curve),
+        cmocka_unit_test(reference_profile_matches_its_formula),
         cmocka_unit_test(numbers_ignore_a_comma_decimal_locale),
     };
     return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
