@@ -4,6 +4,7 @@
  * SPDX-License-Identifier: MIT */
 #include <complex.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -625,6 +626,74 @@ static void estimate_needs_an_input_and_matching_lengths(void **state)
     free(mag);
 }
 
+/* ---- threads: the DoE estimates runs in parallel ------------------------------------------------------ */
+
+typedef struct thread_job {
+    const double *u, *y;
+    size_t n;
+    ds_spectral_method method;
+    double result[64]; /* first 64 magnitudes */
+    int ok;
+} thread_job;
+
+static void *thread_estimate(void *arg)
+{
+    thread_job *job = arg;
+    for (int round = 0; round < 5; round++) { /* allocate and free repeatedly: planner calls overlap */
+        ds_spectral_options opt;
+        ds_spectral_options_default(&opt);
+        opt.method = job->method;
+        opt.nfft = 1024;
+        opt.fmin_hz = 5.0;
+        opt.fmax_hz = 200.0;
+        ds_spectral *sp = ds_spectral_alloc(job->n, &opt, NULL);
+        if (sp == NULL) {
+            return NULL;
+        }
+        size_t nb = ds_spectral_bins(sp);
+        double *mag = malloc(sizeof(double) * nb);
+        job->ok = nb >= 64 && ds_spectral_set_input(sp, job->u, job->n, NULL) == DS_OK &&
+                  ds_spectral_estimate(sp, job->y, job->n, mag, NULL, NULL, nb, NULL) == DS_OK;
+        if (job->ok) {
+            memcpy(job->result, mag, sizeof job->result);
+        }
+        free(mag);
+        ds_spectral_free(sp);
+    }
+    return NULL;
+}
+
+static void workspaces_in_parallel_threads_give_the_serial_result(void **state)
+{
+    (void)state;
+    const size_t n = 20011;
+    double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n);
+    chirp_then_rest(u, n, 15000, 1000.0, 2.0, 250.0);
+    filter2 f = make_filter(2.0 * PI * 41.3 / 1000.0);
+    apply_filter(&f, u, y, n);
+    thread_job serial[2], jobs[8];
+    for (size_t k = 0; k < 2; k++) {
+        serial[k] = (thread_job){u, y, n, k ? DS_SPECTRAL_WELCH : DS_SPECTRAL_SWEEP, {0}, 0};
+        thread_estimate(&serial[k]);
+        assert_true(serial[k].ok);
+    }
+    pthread_t tid[8];
+    for (size_t k = 0; k < 8; k++) {
+        jobs[k] = (thread_job){u, y, n, (k % 2) ? DS_SPECTRAL_WELCH : DS_SPECTRAL_SWEEP, {0}, 0};
+        assert_int_equal(pthread_create(&tid[k], NULL, thread_estimate, &jobs[k]), 0);
+    }
+    for (size_t k = 0; k < 8; k++) {
+        pthread_join(tid[k], NULL);
+        assert_true(jobs[k].ok);
+        for (size_t b = 0; b < 64; b++) {
+            /* same plan kind, same data, same arithmetic: identical to the last bit */
+            ds_check_rel(jobs[k].result[b], serial[k % 2].result[b], 0.0, "thread %zu bin %zu", k, b);
+        }
+    }
+    free(u);
+    free(y);
+}
+
 /* ---- end to end: a simulated linear quarter car ------------------------------------------------------ */
 
 /* The 2-DoF base-excited quarter car in closed form (thesis eqs. 2.2-2.3), solved here by Cramer's rule:
@@ -816,6 +885,7 @@ int main(void)
         cmocka_unit_test(tone_band_rms_from_psd_is_amplitude_over_sqrt2_inside_its_band),
         cmocka_unit_test(alloc_rejects_bad_options_naming_them),
         cmocka_unit_test(estimate_needs_an_input_and_matching_lengths),
+        cmocka_unit_test(workspaces_in_parallel_threads_give_the_serial_result),
     };
     const struct CMUnitTest simulated[] = {
         cmocka_unit_test(sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent),
