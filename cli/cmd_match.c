@@ -16,35 +16,34 @@
 #include "commands.h"
 
 #define TWO_PI 6.283185307179586
-#define VERIFY_STEP 0.05        /* thesis 3.3.1: 0.05 m step */
-#define VERIFY_SWEEP_F0 0.1     /* thesis 2.5.2: 0.1 .. 20 Hz over 200 s */
+#define VERIFY_STEP 0.05    /* thesis 3.3.1: 0.05 m step */
+#define VERIFY_SWEEP_F0 0.1 /* thesis 2.5.2: 0.1 .. 20 Hz over 200 s */
 #define VERIFY_SWEEP_F1 20.0
 #define VERIFY_SWEEP_T 200.0
-#define VERIFY_SWEEP_V 0.1      /* constant road velocity amplitude [m/s]: decaying displacement */
-#define VERIFY_RING_OUT 3.0     /* s recorded after the sweep ends */
+#define VERIFY_SWEEP_V 0.1  /* constant road velocity amplitude [m/s]: decaying displacement */
+#define VERIFY_RING_OUT 3.0 /* s recorded after the sweep ends */
 
 static void usage(FILE *out)
 {
-    fprintf(out,
-            "usage: dampspec match [MODEL] [DAMPER] (--new-ms M | --mass-ratio R) [--method 1dof|2dof]\n"
-            "                      [--verify [INPUT]] [--json]\n\n"
-            "Spring rate and damping that give a car of another sprung mass the reference body response.\n"
-            "  1dof: k' = k r, c' = c r with r = m'/m (thesis eq. 4.1): exact for quarter1.\n"
-            "  2dof: k', c' such that the body pole pair (half cars: bounce) equals the reference's, solved\n"
-            "        by a root finder from the 1dof answer (default). Half cars scale the body inertia with\n"
-            "        the mass (same radius of gyration) and every spring alike.\n"
-            "  A knee or table curve is scaled by the low-speed gain c_LS'/c_LS, every slope alike (eq. 3.9),\n"
-            "  knees kept.\n\n"
-            "  --new-ms M         new sprung mass [kg] (half cars: the body mass m)\n"
-            "  --mass-ratio R     new sprung mass / reference, > 0\n"
-            "  --method 1dof|2dof (default 2dof)\n"
-            "  --verify           simulate both cars on a 0.05 m step (--duration, default 5 s) and on a log\n"
-            "                     sweep 0.1..20 Hz over 200 s at 0.1 m/s road velocity (203 s recorded), at\n"
-            "                     --rate; a --step or --sweep given replaces that case, --profile adds one.\n"
-            "                     Reports RMS and peak of x_new(t) - x_ref(t), absolute [m] and relative to\n"
-            "                     the reference's RMS and peak.\n"
-            "  --json             one JSON object on stdout\n\n"
-            "Exit status: 0 ok, 2 bad input, 3 target unreachable (closest reachable pair in the message).\n\n");
+    fprintf(out, "usage: dampspec match [MODEL] [DAMPER] (--new-ms M | --mass-ratio R) [--method 1dof|2dof]\n"
+                 "                      [--verify [INPUT]] [--json]\n\n"
+                 "Spring rate and damping that give a car of another sprung mass the reference body response.\n"
+                 "  1dof: k' = k r, c' = c r with r = m'/m (thesis eq. 4.1): exact for quarter1.\n"
+                 "  2dof: k', c' such that the body pole pair (half cars: bounce) equals the reference's, solved\n"
+                 "        by a root finder from the 1dof answer (default). Half cars scale the body inertia with\n"
+                 "        the mass (same radius of gyration) and every spring alike.\n"
+                 "  A knee or table curve is scaled by the low-speed gain c_LS'/c_LS, every slope alike (eq. 3.9),\n"
+                 "  knees kept.\n\n"
+                 "  --new-ms M         new sprung mass [kg] (half cars: the body mass m)\n"
+                 "  --mass-ratio R     new sprung mass / reference, > 0\n"
+                 "  --method 1dof|2dof (default 2dof)\n"
+                 "  --verify           simulate both cars on a 0.05 m step (--duration, default 5 s) and on a log\n"
+                 "                     sweep 0.1..20 Hz over 200 s at 0.1 m/s road velocity (203 s recorded), at\n"
+                 "                     --rate; a --step or --sweep given replaces that case, --profile adds one.\n"
+                 "                     Reports RMS and peak of x_new(t) - x_ref(t), absolute [m] and relative to\n"
+                 "                     the reference's RMS and peak.\n"
+                 "  --json             one JSON object on stdout\n\n"
+                 "Exit status: 0 ok, 2 bad input, 3 target unreachable (closest reachable pair in the message).\n\n");
     cli_help_common(out, 1);
 }
 
@@ -339,8 +338,7 @@ static void print_text(const ds_match_result *r, const verify_case cases[], size
     if (r->method == DS_MATCH_2DOF) {
         printf(" after %zu iterations", r->iterations);
     }
-    printf("\n\nmodes:\n  %-24s %14s %10s %14s %10s\n", "mode", "f_n ref [Hz]", "zeta ref", "f_n new [Hz]",
-           "zeta new");
+    printf("\n\nmodes:\n  %-24s %14s %10s %14s %10s\n", "mode", "f_n ref [Hz]", "zeta ref", "f_n new [Hz]", "zeta new");
     for (size_t i = 0; i < r->reference_modes.n; i++) {
         const ds_mode *a = &r->reference_modes.mode[i];
         print_mode_row(a, nth_mode(&r->new_modes, a->label, rank_of(&r->reference_modes, i)), a->label);
@@ -361,8 +359,7 @@ static void print_text(const ds_match_result *r, const verify_case cases[], size
     }
     if (r->wheel_label != NULL) {
         if (isfinite(r->wheel_domega_n)) {
-            printf("  %s shift: %+.6f Hz, zeta %+.6f\n", r->wheel_label, r->wheel_domega_n / TWO_PI,
-                   r->wheel_dzeta);
+            printf("  %s shift: %+.6f Hz, zeta %+.6f\n", r->wheel_label, r->wheel_domega_n / TWO_PI, r->wheel_dzeta);
         } else {
             printf("  %s is over-damped in %s car: no shift to report\n", r->wheel_label,
                    ds_modes_find(&r->new_modes, r->wheel_label) == NULL ? "the new" : "one");
@@ -418,8 +415,10 @@ int cmd_match(int argc, char **argv)
             } else if (strcmp(arg, "--mass-ratio") == 0) {
                 rc = cli_parse_double(arg, next, &ratio);
                 if (rc == 0 && !(ratio > 0.0)) {
-                    fprintf(stderr, "dampspec: error: --mass-ratio = %s: must be a number > 0 "
-                                    "(new sprung mass / reference)\n", next);
+                    fprintf(stderr,
+                            "dampspec: error: --mass-ratio = %s: must be a number > 0 "
+                            "(new sprung mass / reference)\n",
+                            next);
                     rc = 2;
                 }
                 have_ratio = 1;

@@ -51,28 +51,28 @@ DS_API ds_status ds_match_scale_mass(const ds_vehicle *ref, double ratio, ds_veh
 /* Which numbers the match changed and what it achieved. A plain value. */
 typedef struct ds_match_result {
     ds_match_method method;
-    double mass_ratio;            /* r = sprung mass of the new car / the reference's */
-    ds_vehicle reference;         /* the reference car, as given */
-    ds_damper reference_damper;   /* the reference curve (at every mount), as given */
-    ds_vehicle vehicle;           /* the new car: target's masses, springs matched */
-    ds_damper damper;             /* the new curve: reference_damper with every slope times gain */
-    double k_ref, k_new;          /* suspension spring rate before / after [N/m] (quarter: k_s; half-roll: k
-                                     per side; half-pitch: k_1, with k_2 scaled alike) */
-    double c_ref, c_new;          /* linearised damping at v = 0 before / after [N s/m] */
-    double spring_gain;           /* k_new / k_ref, applied to every suspension spring */
-    double gain;                  /* c_new / c_ref (thesis eq. 3.9), applied to every damper slope */
-    ds_modes reference_modes;     /* modes of the reference car */
-    ds_modes new_modes;           /* modes of the new car */
-    const char *body_label;       /* "body" or "bounce": the mode kept */
-    double target_re, target_im;  /* the reference's body pole (im > 0) [rad/s] */
-    double pole_re, pole_im;      /* the new car's body pole [rad/s] */
-    double residual;              /* |p' - p| / |p| */
-    size_t iterations;            /* root-finder iterations (0 for 1dof) */
-    const char *wheel_label;      /* wheel mode whose shift is reported ("wheel_hop", "hop", "front_hop"),
-                                     NULL for quarter1 */
-    double wheel_domega_n;        /* omega_n(new) - omega_n(ref) of that mode [rad/s] (NaN if it is not
-                                     oscillatory in both cars) */
-    double wheel_dzeta;           /* zeta(new) - zeta(ref) of that mode (NaN likewise) */
+    double mass_ratio;           /* r = sprung mass of the new car / the reference's */
+    ds_vehicle reference;        /* the reference car, as given */
+    ds_damper reference_damper;  /* the reference curve (at every mount), as given */
+    ds_vehicle vehicle;          /* the new car: target's masses, springs matched */
+    ds_damper damper;            /* the new curve: reference_damper with every slope times gain */
+    double k_ref, k_new;         /* suspension spring rate before / after [N/m] (quarter: k_s; half-roll: k
+                                    per side; half-pitch: k_1, with k_2 scaled alike) */
+    double c_ref, c_new;         /* linearised damping at v = 0 before / after [N s/m] */
+    double spring_gain;          /* k_new / k_ref, applied to every suspension spring */
+    double gain;                 /* c_new / c_ref (thesis eq. 3.9), applied to every damper slope */
+    ds_modes reference_modes;    /* modes of the reference car */
+    ds_modes new_modes;          /* modes of the new car */
+    const char *body_label;      /* "body" or "bounce": the mode kept */
+    double target_re, target_im; /* the reference's body pole (im > 0) [rad/s] */
+    double pole_re, pole_im;     /* the new car's body pole [rad/s] */
+    double residual;             /* |p' - p| / |p| */
+    size_t iterations;           /* root-finder iterations (0 for 1dof) */
+    const char *wheel_label;     /* wheel mode whose shift is reported ("wheel_hop", "hop", "front_hop"),
+                                    NULL for quarter1 */
+    double wheel_domega_n;       /* omega_n(new) - omega_n(ref) of that mode [rad/s] (NaN if it is not
+                                    oscillatory in both cars) */
+    double wheel_dzeta;          /* zeta(new) - zeta(ref) of that mode (NaN likewise) */
 } ds_match_result;
 
 /* Match target (the new car's parameters: masses, tyre, geometry; its spring rates are replaced) to the
@@ -89,19 +89,19 @@ DS_API ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper
 
 /* Difference of one displacement channel between the new and the reference car over a run. */
 typedef struct ds_match_diff {
-    const char *channel;  /* e.g. "body_displacement", "bounce_displacement", "left_wheel_displacement" */
-    double rms_diff;      /* RMS over every sample of x'(t) - x(t) [m] */
-    double peak_diff;     /* max |x'(t) - x(t)| [m] */
-    double rms_ref;       /* RMS of the reference x(t) [m] */
-    double peak_ref;      /* max |x(t)| of the reference [m] */
-    double rms_rel;       /* rms_diff / rms_ref */
-    double peak_rel;      /* peak_diff / peak_ref */
+    const char *channel; /* e.g. "body_displacement", "bounce_displacement", "left_wheel_displacement" */
+    double rms_diff;     /* RMS over every sample of x'(t) - x(t) [m] */
+    double peak_diff;    /* max |x'(t) - x(t)| [m] */
+    double rms_ref;      /* RMS of the reference x(t) [m] */
+    double peak_ref;     /* max |x(t)| of the reference [m] */
+    double rms_rel;      /* rms_diff / rms_ref */
+    double peak_rel;     /* peak_diff / peak_ref */
 } ds_match_diff;
 
 typedef struct ds_match_verification {
-    ds_match_diff body;   /* body (bounce) displacement */
-    int has_wheel;        /* 0 for quarter1 */
-    ds_match_diff wheel;  /* first wheel's displacement (zeros when has_wheel = 0) */
+    ds_match_diff body;  /* body (bounce) displacement */
+    int has_wheel;       /* 0 for quarter1 */
+    ds_match_diff wheel; /* first wheel's displacement (zeros when has_wheel = 0) */
 } ds_match_verification;
 
 /* Simulate the reference car and the new car of m (both with their curves at every mount) on road with

@@ -26,14 +26,14 @@ typedef enum ds_vary_spacing {
 } ds_vary_spacing;
 
 typedef struct ds_vary_spec {
-    char param[16];          /* "cs" (linear damping at every mount [N s/m]; the curve is replaced by a
-                                straight line) or a ds_vehicle_set name ("ms", "mu", "kt", ...) */
-    double from, to;         /* range, from < to, in the parameter's unit */
-    size_t points;           /* >= 2 */
+    char param[16];  /* "cs" (linear damping at every mount [N s/m]; the curve is replaced by a
+                        straight line) or a ds_vehicle_set name ("ms", "mu", "kt", ...) */
+    double from, to; /* range, from < to, in the parameter's unit */
+    size_t points;   /* >= 2 */
     ds_vary_spacing spacing;
-    int keep_body;           /* 1: at every point re-match spring rate and damping (2dof, match.h) so the
-                                body pole equals the reference car's; not allowed for "cs", "ks", "k",
-                                "k1", "k2" (the matched unknowns) */
+    int keep_body; /* 1: at every point re-match spring rate and damping (2dof, match.h) so the
+                      body pole equals the reference car's; not allowed for "cs", "ks", "k",
+                      "k1", "k2" (the matched unknowns) */
 } ds_vary_spec;
 
 /* Parse "NAME=FROM:TO[:POINTS]" (POINTS default DS_VARY_DEFAULT_POINTS) into spec: param, from, to,
@@ -47,12 +47,12 @@ DS_API double ds_vary_value(const ds_vary_spec *spec, size_t i);
 
 /* One point of the study. */
 typedef struct ds_vary_point {
-    double value;        /* the parameter's value */
-    ds_vehicle vehicle;  /* the car at this point (keep_body: springs re-matched) */
-    double c_s;          /* linear(ised) damping at every mount at this point [N s/m] */
-    ds_modes modes;      /* every mode, sorted by omega_n, labelled by energy (modes.h) */
-    size_t iterations;   /* keep_body: root-finder iterations; else 0 */
-    double residual;     /* keep_body: |p' - p| / |p| of the body pole; else 0 */
+    double value;       /* the parameter's value */
+    ds_vehicle vehicle; /* the car at this point (keep_body: springs re-matched) */
+    double c_s;         /* linear(ised) damping at every mount at this point [N s/m] */
+    ds_modes modes;     /* every mode, sorted by omega_n, labelled by energy (modes.h) */
+    size_t iterations;  /* keep_body: root-finder iterations; else 0 */
+    double residual;    /* keep_body: |p' - p| / |p| of the body pole; else 0 */
 } ds_vary_point;
 
 /* A pole pair turning real between two points, located by bisection. */
@@ -64,9 +64,9 @@ typedef struct ds_vary_crossing {
 } ds_vary_crossing;
 
 typedef struct ds_vary_result {
-    size_t n_crossings;                              /* over-damping transitions found */
+    size_t n_crossings;                               /* over-damping transitions found */
     ds_vary_crossing crossing[DS_VARY_MAX_CROSSINGS]; /* in increasing `at` */
-    int truncated;                                   /* 1 if more than DS_VARY_MAX_CROSSINGS were found */
+    int truncated;                                    /* 1 if more than DS_VARY_MAX_CROSSINGS were found */
 } ds_vary_result;
 
 /* Run the study on vehicle v with `damper` at every mount: points[i] for i < spec->points

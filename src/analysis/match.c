@@ -15,13 +15,13 @@
 #include <gsl/gsl_multiroots.h>
 #include <gsl/gsl_vector.h>
 
-#define DEFAULT_EPSREL 1e-12  /* well inside the 1e-10 the issue asks, above eigen-solver rounding */
-#define DEFAULT_MAX_ITER 100  /* hybrids converges in a handful of steps from the 1dof guess */
-#define MAX_EPSREL 1e-3       /* looser than this is not a match */
+#define DEFAULT_EPSREL 1e-12 /* well inside the 1e-10 the issue asks, above eigen-solver rounding */
+#define DEFAULT_MAX_ITER 100 /* hybrids converges in a handful of steps from the 1dof guess */
+#define MAX_EPSREL 1e-3      /* looser than this is not a match */
 /* Search box of the closest-reachable search: gains within 1e-12..1e12 of the 1dof guess. */
 #define LOG_GAIN_LIMIT 27.631021115928547
-#define SIMPLEX_MAX_ITER 4000 /* Nelder-Mead steps for the closest reachable pole (2 unknowns) */
-#define SIMPLEX_SIZE_TOL 1e-12/* simplex size (in log-gain) at which the closest point is taken as found */
+#define SIMPLEX_MAX_ITER 4000  /* Nelder-Mead steps for the closest reachable pole (2 unknowns) */
+#define SIMPLEX_SIZE_TOL 1e-12 /* simplex size (in log-gain) at which the closest point is taken as found */
 /* A closest point this near the target means hybrids merely started badly: polish it with hybrids. */
 #define POLISH_THRESHOLD 1e-6
 #define TWO_PI 6.283185307179586
@@ -200,13 +200,13 @@ static const ds_mode *reference_body(const ds_modes *modes, const char *label)
 /* The root-finding problem: unknowns x = (ln(spring gain / r), ln(c / (r c_ref))), so both stay positive
  * and the 1dof rule is x = 0; residual f = (p'(x) - p) / |p|, real and imaginary part. */
 typedef struct match_problem {
-    ds_vehicle car;         /* the new car; springs rewritten at each evaluation */
-    const ds_vehicle *ref;  /* reference springs */
-    double ratio;           /* sprung mass ratio r */
-    double c0;              /* 1dof damping r c_ref [N s/m] */
-    const char *label;      /* body label */
-    double tre, tim, tmag;  /* target pole and |p| */
-    ds_status status;       /* failure inside an evaluation */
+    ds_vehicle car;        /* the new car; springs rewritten at each evaluation */
+    const ds_vehicle *ref; /* reference springs */
+    double ratio;          /* sprung mass ratio r */
+    double c0;             /* 1dof damping r c_ref [N s/m] */
+    const char *label;     /* body label */
+    double tre, tim, tmag; /* target pole and |p| */
+    ds_status status;      /* failure inside an evaluation */
     ds_error err;
 } match_problem;
 
@@ -266,8 +266,7 @@ static double objective_fn(const gsl_vector *x, void *params)
 
 /* Hybrids from x; on return x holds the last iterate, *iter the iterations, *res the residual norm.
  * Returns 1 converged, 0 not (stalled, left the box, or out of iterations), -1 out of memory. */
-static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double epsrel, size_t *iter,
-                         double *res)
+static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double epsrel, size_t *iter, double *res)
 {
     gsl_multiroot_function fn = {residual_fn, 2, pb};
     gsl_multiroot_fsolver *s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 2);
@@ -343,9 +342,9 @@ static int closest_reachable(match_problem *pb, double x[2])
 }
 
 /* Fill out for the new car with spring gain sg and damping c_new; modes of both cars from their curves. */
-static ds_status finish(ds_match_result *out, const ds_vehicle *ref, const ds_damper *damper,
-                        const ds_vehicle *target, double ratio, double c_ref, double sg, double c_new,
-                        const ds_modes *ref_modes, const ds_mode *ref_body, ds_error *err)
+static ds_status finish(ds_match_result *out, const ds_vehicle *ref, const ds_damper *damper, const ds_vehicle *target,
+                        double ratio, double c_ref, double sg, double c_new, const ds_modes *ref_modes,
+                        const ds_mode *ref_body, ds_error *err)
 {
     ds_match_result *r = out;
     r->mass_ratio = ratio;
@@ -496,8 +495,7 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
         return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the root finder");
     }
     if (pb.status == DS_ENUMERIC) {
-        return ds_error_set(err, pb.err.code, pb.err.param[0] ? pb.err.param : NULL, pb.err.value, "%s",
-                            pb.err.msg);
+        return ds_error_set(err, pb.err.code, pb.err.param[0] ? pb.err.param : NULL, pb.err.value, "%s", pb.err.msg);
     }
     int unreachable = 0;
     if (!conv) {
@@ -524,8 +522,7 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
     }
 
     ds_match_result r;
-    st = finish(&r, ref, damper, target, ratio, c_ref, ratio * exp(x[0]), pb.c0 * exp(x[1]), &ref_modes, ref_body,
-                err);
+    st = finish(&r, ref, damper, target, ratio, c_ref, ratio * exp(x[0]), pb.c0 * exp(x[1]), &ref_modes, ref_body, err);
     if (st != DS_OK) {
         return st;
     }
@@ -547,9 +544,9 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
         return ds_error_set(err, DS_EUNREACHABLE, ds_match_mass_name(ref->kind), sprung_mass(target),
                             "%s = %g kg: no k > 0, c >= 0 give the %s pole %.4g%+.4gi rad/s (%.4g Hz, zeta %.4g); "
                             "closest %.4g%+.4gi (%.4g Hz, zeta %.4g) at %s",
-                            ds_match_mass_name(ref->kind), sprung_mass(target), r.body_label, r.target_re,
-                            r.target_im, pb.tmag / TWO_PI, -r.target_re / pb.tmag, r.pole_re, r.pole_im,
-                            mag / TWO_PI, -r.pole_re / mag, kc);
+                            ds_match_mass_name(ref->kind), sprung_mass(target), r.body_label, r.target_re, r.target_im,
+                            pb.tmag / TWO_PI, -r.target_re / pb.tmag, r.pole_re, r.pole_im, mag / TWO_PI,
+                            -r.pole_re / mag, kc);
     }
     return DS_OK;
 }
@@ -629,8 +626,7 @@ ds_status ds_match_verify(const ds_match_result *m, const ds_road *road, const d
             xr = coord_channel(ch_ref, coord, &name_ref);
             xn = coord_channel(ch_new, coord, &name_new);
             if (xr == NULL || xn == NULL) {
-                st = ds_error_set(err, DS_ENUMERIC, NULL, NAN, "simulation lacks the %s displacement channel",
-                                  coord);
+                st = ds_error_set(err, DS_ENUMERIC, NULL, NAN, "simulation lacks the %s displacement channel", coord);
             } else {
                 v.has_wheel = 1;
                 diff_channel(xr, xn, ch_ref->n, name_ref, &v.wheel);

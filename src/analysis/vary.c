@@ -12,9 +12,9 @@
 
 #include <dampspec/match.h>
 
-#define MAX_POINTS 1000000u   /* a range of more points is a typo, not a study */
-#define BISECT_RELTOL 1e-13   /* stop bisecting when the bracket is this small relative to |at| */
-#define BISECT_MAX_ITER 200   /* a bracket halves each step: 200 is far beyond double resolution */
+#define MAX_POINTS 1000000u /* a range of more points is a typo, not a study */
+#define BISECT_RELTOL 1e-13 /* stop bisecting when the bracket is this small relative to |at| */
+#define BISECT_MAX_ITER 200 /* a bracket halves each step: 200 is far beyond double resolution */
 /* Neighbours with as many oscillatory pairs but different labels may hide a window where a pair is real
  * (quarter2: the body pair is real for c_s in about 5862..5953 N s/m, between the wheel hop turning real
  * and the masses locking together): such an interval is cut into SUBDIVISIONS parts, up to SUB_DEPTH
@@ -215,8 +215,8 @@ static const char *most_damped(const ds_modes *m)
 /* Every change of the oscillatory count between lo (count n_lo) and hi (count n_hi): bisect to the first
  * change, record it, continue from there. A pair turning real while another turns complex in the same
  * interval leaves the count unchanged and is missed: a finer grid finds it. */
-static ds_status locate(const study *s, const ds_vary_point *p_lo, const ds_vary_point *p_hi,
-                        ds_vary_result *out, ds_error *err)
+static ds_status locate(const study *s, const ds_vary_point *p_lo, const ds_vary_point *p_hi, ds_vary_result *out,
+                        ds_error *err)
 {
     double lo = p_lo->value, hi_end = p_hi->value;
     ds_modes m_lo = p_lo->modes;
@@ -350,12 +350,11 @@ static ds_status unknown_param(const ds_vehicle *v, const char *name, ds_error *
                         ds_model_kind_name(v->kind), list);
 }
 
-ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_vary_spec *spec,
-                      ds_vary_point points[], size_t n_points, ds_vary_result *out, ds_error *err)
+ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_vary_spec *spec, ds_vary_point points[],
+                      size_t n_points, ds_vary_result *out, ds_error *err)
 {
     if (spec->points < 2) {
-        return ds_error_set(err, DS_EINVAL, "points", (double)spec->points, "points = %zu: must be >= 2",
-                            spec->points);
+        return ds_error_set(err, DS_EINVAL, "points", (double)spec->points, "points = %zu: must be >= 2", spec->points);
     }
     if (n_points != spec->points) {
         return ds_error_set(err, DS_EBADLEN, "points", (double)n_points,
@@ -366,8 +365,8 @@ ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_var
                             spec->param, spec->from, spec->to);
     }
     if (spec->spacing == DS_VARY_LOG && !(spec->from > 0.0)) {
-        return ds_error_set(err, DS_EINVAL, spec->param, spec->from,
-                            "%s = %g: log spacing needs FROM > 0", spec->param, spec->from);
+        return ds_error_set(err, DS_EINVAL, spec->param, spec->from, "%s = %g: log spacing needs FROM > 0", spec->param,
+                            spec->from);
     }
     study s;
     s.v = v;
@@ -381,7 +380,8 @@ ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_var
     if (spec->keep_body && (s.is_cs || is_spring(spec->param))) {
         return ds_error_set(err, DS_EINVAL, "keep_body", NAN,
                             "--keep-body re-matches spring and damping, so it cannot vary '%s': vary a mass, "
-                            "the tyre or the geometry", spec->param);
+                            "the tyre or the geometry",
+                            spec->param);
     }
     ds_status st = ds_vehicle_check(v, err);
     if (st != DS_OK) {

@@ -54,8 +54,7 @@ static void quartic(double ms, double mu, double k, double c, double kt, double 
 }
 
 /* The body pole (the slow complex pair, im > 0) of a quarter2 car from its quartic. */
-static void body_pole_quartic(double ms, double mu, double k, double c, double kt, double ct, double *re,
-                              double *im)
+static void body_pole_quartic(double ms, double mu, double k, double c, double kt, double ct, double *re, double *im)
 {
     double a[5], z[8];
     quartic(ms, mu, k, c, kt, ct, a);
@@ -78,13 +77,12 @@ static void body_pole_quartic(double ms, double mu, double k, double c, double k
 /* The pole condition solved for (k, c): with s the target pole, T = m_u s^2 + c_t s + k_t, the quartic
  * vanishes iff P = c s + k = -m_s s^2 T / (m_s s^2 + T); P is linear in (k, c), so
  * c = Im P / Im s, k = Re P - c Re s. An independent closed form the root finder never sees. */
-static void pole_placement(double ms, double mu, double kt, double ct, double sre, double sim, double *k,
-                           double *c)
+static void pole_placement(double ms, double mu, double kt, double ct, double sre, double sim, double *k, double *c)
 {
     double s2r = sre * sre - sim * sim, s2i = 2.0 * sre * sim; /* s^2 */
     double tr = mu * s2r + ct * sre + kt, ti = mu * s2i + ct * sim;
     double nr = -ms * (s2r * tr - s2i * ti), ni = -ms * (s2r * ti + s2i * tr); /* -m_s s^2 T */
-    double dr = ms * s2r + tr, di = ms * s2i + ti;                            /* m_s s^2 + T */
+    double dr = ms * s2r + tr, di = ms * s2i + ti;                             /* m_s s^2 + T */
     double den = dr * dr + di * di;
     double pr = (nr * dr + ni * di) / den, pim = (ni * dr - nr * di) / den;
     *c = pim / sim;

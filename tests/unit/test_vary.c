@@ -430,8 +430,8 @@ static void past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit(voi
         assert_non_null(m);
         assert_null(find_osc(&pts[i].modes, "body"));
         double gap = fabs(m->omega_n / limit - 1.0);
-        printf("    c_s = %.3g N s/m: tyre mode %.10g rad/s, limit %.10g, gap %.3g\n", pts[i].value, m->omega_n,
-               limit, gap);
+        printf("    c_s = %.3g N s/m: tyre mode %.10g rad/s, limit %.10g, gap %.3g\n", pts[i].value, m->omega_n, limit,
+               gap);
         if (i > 0) {
             /* Tenfold c_s: the gap must shrink at least fivefold (it is O(1/c_s)). */
             assert_true(gap < prev_gap / 5.0);
