@@ -24,6 +24,7 @@ extern "C" {
  * names (may be NULL: any non-numeric header) are matched case-insensitively; units (may be NULL, or
  * an entry NULL) are the only units accepted when a unit is written. Every further line is one row of
  * exactly two numbers in C syntax ("-1.25e-3"; no hex, inf or nan), parsed the same under any locale.
+ * A field may be wrapped in one pair of double quotes (spreadsheet exports); quoted commas are not supported.
  * OUT: *col0, *col1 malloc'd arrays of *n >= 1 values each; free both with free(). Untouched on failure.
  * Errors: DS_EIO (cannot open or read; names the file and the reason), DS_EPARSE (bad header or row:
  * "file:line: ..."), DS_ENOMEM, DS_EINVAL (NULL arguments). */

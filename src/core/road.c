@@ -273,6 +273,13 @@ static void profile_eval(const ds_road *r, double t, int left, ds_road_jet *out)
 
 static void road_eval(const ds_road *r, double t, int left, ds_road_jet *out)
 {
+    if (out == NULL) {
+        return;
+    }
+    if (r == NULL) {
+        *out = REST;
+        return;
+    }
     switch (r->kind) {
     case DS_ROAD_STEP:
         step_eval(r, t, left, out);
@@ -322,6 +329,9 @@ static size_t keep_events(const double cand[], size_t m, double t_from, double t
 
 size_t ds_road_events(const ds_road *r, double t_from, double t_to, double events[], size_t cap)
 {
+    if (r == NULL) {
+        return 0;
+    }
     if (events == NULL) {
         cap = 0;
     }

@@ -56,6 +56,19 @@ static char *trim(char *s)
     return s;
 }
 
+/* Trimmed field without one pair of surrounding double quotes (spreadsheets quote text and sometimes
+ * numbers: "velocity","force"). Quotes inside a field are not unescaped: such a field is simply invalid. */
+static char *field_text(char *s)
+{
+    s = trim(s);
+    const size_t len = strlen(s);
+    if (len >= 2 && s[0] == '"' && s[len - 1] == '"') {
+        s[len - 1] = '\0';
+        s = trim(s + 1);
+    }
+    return s;
+}
+
 /* 1 if s is a decimal number in C syntax: [+-] digits [. digits] [(e|E) [+-] digits], at least one
  * mantissa digit. strtod alone would also take hex, inf, nan and a locale's own decimal point. */
 static int is_c_number(const char *s)
@@ -191,7 +204,9 @@ static ds_status check_header(const char *path, size_t lineno, char *f[2], const
         snprintf(expected, sizeof expected, "'%s,%s'", names[0], names[1]);
     }
     double dummy;
-    if (parse_number(trim(f[0]), &dummy) == 0 && parse_number(trim(f[1]), &dummy) == 0) {
+    f[0] = field_text(f[0]);
+    f[1] = field_text(f[1]);
+    if (parse_number(f[0], &dummy) == 0 && parse_number(f[1], &dummy) == 0) {
         return ds_error_set(err, DS_EPARSE, "path", (double)lineno, "%s:%zu: expected a header line%s%s, found numbers",
                             path, lineno, names != NULL ? " " : "", expected);
     }
@@ -279,13 +294,14 @@ static ds_status read_two(const char *path, const char *const names[2], const ch
         double x[2];
         int bad = -1;
         for (int k = 0; k < 2 && bad < 0; k++) {
-            if (parse_number(trim(f[k]), &x[k]) != 0) {
+            f[k] = field_text(f[k]);
+            if (parse_number(f[k], &x[k]) != 0) {
                 bad = k;
             }
         }
         if (bad >= 0) {
             st = ds_error_set(err, DS_EPARSE, "path", (double)lineno, "%s:%zu: field %d '%s' is not a finite number%s",
-                              path, lineno, bad + 1, trim(f[bad]),
+                              path, lineno, bad + 1, f[bad],
                               strchr(f[bad], ';') != NULL ? " (fields are separated by ',')" : "");
             break;
         }

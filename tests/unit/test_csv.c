@@ -167,16 +167,16 @@ static void channels_header_carries_units_and_nan_is_empty(void **state)
     assert_string_equal(err.param, "header");
 }
 
-static void reader_takes_comments_blank_lines_crlf_bom_and_units(void **state)
+static void reader_takes_comments_blank_lines_crlf_bom_quotes_and_units(void **state)
 {
     (void)state;
     char path[128];
     in_dir(path, sizeof path, "dyno.csv");
     write_raw(path, "\xEF\xBB\xBF# dyno run 17, 2026-03-02\r\n"
                     "\r\n"
-                    "Velocity [m/s] , Force (N)\r\n"
+                    "\"Velocity [m/s]\" , \"Force (N)\"\r\n"
                     "-0.52,-1650.3   # compression\r\n"
-                    "0, 0\r\n"
+                    "\"0\", 0\r\n"
                     "\r\n"
                     "  0.052 ,260.1\r\n"
                     "0.164,701.9\r\n"
@@ -449,7 +449,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(numbers_round_trip_bit_for_bit),
         cmocka_unit_test(channels_header_carries_units_and_nan_is_empty),
-        cmocka_unit_test(reader_takes_comments_blank_lines_crlf_bom_and_units),
+        cmocka_unit_test(reader_takes_comments_blank_lines_crlf_bom_quotes_and_units),
         cmocka_unit_test(bad_rows_are_named_by_file_and_line),
         cmocka_unit_test(headers_must_name_the_columns_in_si_units),
         cmocka_unit_test(profile_reads_times_and_names_a_bad_line),
