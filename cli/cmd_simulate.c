@@ -112,26 +112,25 @@ static void print_metrics(const cli_common *c, const ds_step_metrics *m)
     for (size_t i = 0; i < m->n_bodies; i++) {
         printf(" %*s", w, m->body[i].name ? m->body[i].name : "?");
     }
+    /* u is each column's unit: m for translations, rad for the roll or pitch angle. */
+    printf("\n%-32s", "unit u");
+    for (size_t i = 0; i < m->n_bodies; i++) {
+        printf(" %*s", w, (i < c->model.dof && c->model.angular[i]) ? "rad" : "m");
+    }
     printf("\n");
-    /* Each row: label, unit kind (0 displacement, 1 time, 2 percent, 3 acceleration, 4 jerk). */
-    static const struct {
-        const char *label;
-        int unit;
-    } rows[] = {{"final", 0},         {"peak", 0},           {"peak time [s]", 1},
-                {"overshoot [%]", 2}, {"undershoot [%]", 2}, {"rise time 10-90 % [s]", 1},
-                {"settling time 2 % [s]", 1}, {"peak acceleration", 3}, {"peak acceleration time [s]", 1},
-                {"peak jerk", 4},     {"RMS acceleration", 3}};
-    for (size_t r = 0; r < sizeof rows / sizeof rows[0]; r++) {
-        int angular = 0;
-        for (size_t i = 0; i < m->n_bodies && i < c->model.dof; i++) {
-            angular = angular || c->model.angular[i];
-        }
-        char label[64];
-        static const char *const lin[] = {"[m]", "", "", "[m/s^2]", "[m/s^3]"};
-        static const char *const ang[] = {"[m or rad]", "", "", "[m/s^2 or rad/s^2]", "[m/s^3 or rad/s^3]"};
-        snprintf(label, sizeof label, "%s%s%s", rows[r].label, (rows[r].unit == 0 || rows[r].unit >= 3) ? " " : "",
-                 (angular ? ang : lin)[rows[r].unit]);
-        printf("%-32s", label);
+    static const char *const labels[] = {"final [u]",
+                                         "peak [u]",
+                                         "peak time [s]",
+                                         "overshoot [%]",
+                                         "undershoot [%]",
+                                         "rise time 10-90 % [s]",
+                                         "settling time 2 % [s]",
+                                         "peak acceleration [u/s^2]",
+                                         "peak acceleration time [s]",
+                                         "peak jerk [u/s^3]",
+                                         "RMS acceleration [u/s^2]"};
+    for (size_t r = 0; r < sizeof labels / sizeof labels[0]; r++) {
+        printf("%-32s", labels[r]);
         for (size_t i = 0; i < m->n_bodies; i++) {
             const ds_step_body *b = &m->body[i];
             const double x[] = {b->info.final,         b->info.peak,          b->info.peak_time,
