@@ -127,13 +127,7 @@ ds_status ds_stepinfo_compute(const double t[], const double y[], size_t n, doub
 
 static const double *find_channel(const ds_channels *ch, const char *name)
 {
-    /* Lookup by name as ds_channels_get does; kept local so the analysis needs only the channel struct. */
-    for (size_t c = 0; c < ch->n_ch; c++) {
-        if (ch->name[c] != NULL && strcmp(ch->name[c], name) == 0) {
-            return ch->data + c * ch->n;
-        }
-    }
-    return NULL;
+    return ds_channels_get(ch, name);
 }
 
 static ds_status need_channel(const ds_channels *ch, const char *name, const double **out, ds_error *err)
