@@ -115,6 +115,30 @@ static void comparison_is_bit_identical_for_one_and_four_threads(void **state)
     ds_compare_result_free(b);
 }
 
+static void sweep_comparison_with_spectral_rows_is_bit_identical_for_one_and_four_threads(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    /* Spectral rows make every run plan FFTs concurrently (FFTW planning is serialised in spectral.c). */
+    assert_int_equal(ds_road_sweep(&s.road, 0.5, 20.0, 20.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.3, NULL), DS_OK);
+    s.opt.duration = 25.0;
+    s.n_metrics = ds_metrics_all(&s.model, &s.road, s.m, DS_METRICS_MAX);
+    assert_int_equal(s.n_metrics, 6 * 4 * 4); /* 6 channels x 4 keys x 4 bands */
+    ds_compare_result *a = NULL, *b = NULL;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 1, &a, &err), DS_OK);
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 4, &b, &err), DS_OK);
+    assert_memory_equal(a->values, b->values, 3 * s.n_metrics * sizeof(double));
+    assert_memory_equal(a->best, b->best, s.n_metrics * sizeof(size_t));
+    for (size_t i = 0; i < 3 * s.n_metrics; i++) {
+        assert_true(isfinite(a->values[i]));
+    }
+    ds_compare_result_free(a);
+    ds_compare_result_free(b);
+}
+
 static void name_spec_text_splits_at_the_first_equals_sign(void **state)
 {
     (void)state;
@@ -164,6 +188,7 @@ int main(void)
         cmocka_unit_test(values_relative_values_and_best_follow_their_definitions),
         cmocka_unit_test(more_rebound_damping_gives_less_body_overshoot),
         cmocka_unit_test(comparison_is_bit_identical_for_one_and_four_threads),
+        cmocka_unit_test(sweep_comparison_with_spectral_rows_is_bit_identical_for_one_and_four_threads),
         cmocka_unit_test(name_spec_text_splits_at_the_first_equals_sign),
         cmocka_unit_test(bad_comparisons_are_refused_naming_the_problem),
     };
