@@ -1235,6 +1235,10 @@ static ds_status do_sweep(rctx *c)
     json_t *md = json_object();
     json_object_set_new(o, "dampers", md);
     const char *est_ch[2] = {NULL, NULL};
+    size_t est_coord[2] = {0, c->model.has_tyre ? c->model.wheel_dof[0] : 0};
+    char road_name[48];
+    snprintf(road_name, sizeof road_name, "%s%sroad", c->model.wheel[0] != NULL ? c->model.wheel[0] : "",
+             c->model.wheel[0] != NULL && c->model.wheel[0][0] != '\0' ? "_" : "");
     for (size_t i = 0; i < nd && st == DS_OK; i++) {
         char stage[96];
         snprintf(stage, sizeof stage, "sweep: %s", s->dampers[i].name);
@@ -1246,14 +1250,31 @@ static ds_status do_sweep(rctx *c)
         }
         ds_channels *ch = runs[i];
         if (i == 0) {
-            const char *cand[] = {"body_displacement", "bounce_displacement", "body_acceleration",
-                                  "bounce_acceleration", "wheel_displacement", "left_wheel_displacement",
-                                  "front_wheel_displacement", "wheel_acceleration", "left_wheel_acceleration",
-                                  "front_wheel_acceleration"};
-            for (size_t k = 0; k < sizeof cand / sizeof cand[0] && nr < 4; k++) {
+            /* Body and first-wheel displacement and acceleration; for an anti-phase input on a half car the
+             * body is judged by its roll (or pitch) instead of its bounce, which the input leaves at rest. */
+            const char *body_d = "body_displacement", *body_a = "body_acceleration";
+            if (c->model.dof == 4) {
+                int angle = road->anti_phase;
+                body_d = angle ? c->model.coord[1] : "bounce_displacement";
+                body_a = angle ? (c->model.kind == DS_MODEL_HALF_ROLL ? "roll_acceleration" : "pitch_acceleration")
+                               : "bounce_acceleration";
+                est_coord[0] = angle ? 1 : 0;
+            }
+            char wd[48], wa[48];
+            snprintf(wd, sizeof wd, "%s_displacement", c->model.has_tyre ? c->model.coord[c->model.wheel_dof[0]] : "");
+            snprintf(wa, sizeof wa, "%s_acceleration", c->model.has_tyre ? c->model.coord[c->model.wheel_dof[0]] : "");
+            static char wheel_names[2][48];
+            snprintf(wheel_names[0], sizeof wheel_names[0], "%s", wd);
+            snprintf(wheel_names[1], sizeof wheel_names[1], "%s", wa);
+            const char *cand[] = {body_d, body_a, wheel_names[0], wheel_names[1]};
+            for (size_t k = 0; k < 4; k++) {
                 if (ds_channels_get(ch, cand[k]) != NULL) {
                     resp[nr++] = cand[k];
                 }
+            }
+            if (nr == 0) {
+                st = ds_error_set(c->err, DS_EINVAL, "channels", NAN, "no body channel in the run");
+                break;
             }
             est_ch[0] = resp[0];
             est_ch[1] = nr > 2 ? resp[2] : NULL;
@@ -1289,7 +1310,7 @@ static ds_status do_sweep(rctx *c)
         json_t *dj = json_object();
         json_object_set_new(md, s->dampers[i].name, dj);
         json_t *tr = json_object(), *srm = json_object();
-        st = ds_spectral_set_input(sp, ds_channels_get(ch, "road"), ch->n, c->err);
+        st = ds_spectral_set_input(sp, ds_channels_get(ch, road_name), ch->n, c->err);
         for (size_t r = 0; r < nr && st == DS_OK; r++) {
             double *row = rms + ((r * nd + i) * nb) * 2;
             st = ds_bandrms_time(road, ch->rate, ds_channels_get(ch, resp[r]), ch->n, &bands, row, nb, c->err);
@@ -1319,9 +1340,10 @@ static ds_status do_sweep(rctx *c)
             }
             st = ds_frf_compute(&c->model, m, c->model.n_mounts, road->anti_phase, fbin, nbins, pts, NULL, c->err);
             for (size_t k = 0; k < nbins && st == DS_OK; k++) {
-                ana[(0 * nd + i) * nbins + k] = ds_frf_mag(pts[k].q_re[0], pts[k].q_im[0]);
-                size_t wd = c->model.has_tyre ? c->model.wheel_dof[0] : 0;
-                ana[(1 * nd + i) * nbins + k] = ds_frf_mag(pts[k].q_re[wd], pts[k].q_im[wd]);
+                for (size_t e = 0; e < 2; e++) {
+                    size_t q = est_coord[e];
+                    ana[(e * nd + i) * nbins + k] = ds_frf_mag(pts[k].q_re[q], pts[k].q_im[q]);
+                }
             }
             free(pts);
         }
@@ -1436,6 +1458,7 @@ static ds_status do_sweep(rctx *c)
             ds_plot_series se[2][2 * DS_STUDY_MAX_DAMPERS];
             char lab[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX + 24];
             ds_plot_panel q[2];
+            char etitle[2][96], eylab[2][96];
             ds_plot_refline edges[DS_BANDS_MAX + 1];
             size_t ne = 0;
             for (size_t b = 0; b <= nb; b++) {
@@ -1457,9 +1480,12 @@ static ds_status do_sweep(rctx *c)
                                                         DS_PLOT_DASH, (int)i};
                 }
                 ds_plot_panel_init(&q[ne_used]);
-                q[ne_used].title = e == 0 ? "Body: swept-sine estimate vs analytic" : "Wheel: swept-sine estimate vs analytic";
+                snprintf(etitle[e], sizeof etitle[e], "%s: swept-sine estimate vs analytic", est_ch[e]);
+                snprintf(eylab[e], sizeof eylab[e], "|%s / y| [%s/m]", est_ch[e],
+                         c->model.angular[est_coord[e]] ? "rad" : "m");
+                q[ne_used].title = etitle[e];
                 q[ne_used].xlabel = "frequency f [Hz]";
-                q[ne_used].ylabel = e == 0 ? "|x_body / y| [m/m]" : "|x_wheel / y| [m/m]";
+                q[ne_used].ylabel = eylab[e];
                 q[ne_used].logx = 1;
                 q[ne_used].logy = 1;
                 q[ne_used].series = se[e];
@@ -1499,11 +1525,12 @@ static ds_status do_sweep(rctx *c)
             cols[0] = fbin;
             for (size_t e = 0; e < 2; e++) {
                 for (size_t i = 0; i < nd && est_ch[e] != NULL; i++) {
-                    snprintf(text[k], sizeof text[k], "%s %s estimate [m/m]", s->dampers[i].name, est_ch[e]);
+                    snprintf(text[k], sizeof text[k], "%s %s estimate [per m]", s->dampers[i].name, est_ch[e]);
                     header[1 + k] = text[k];
                     cols[1 + k] = est + (e * nd + i) * nbins;
                     k++;
-                    snprintf(text[k], sizeof text[k], "%s %s analytic linearised [m/m]", s->dampers[i].name, est_ch[e]);
+                    snprintf(text[k], sizeof text[k], "%s %s analytic linearised [per m]", s->dampers[i].name,
+                             est_ch[e]);
                     header[1 + k] = text[k];
                     cols[1 + k] = ana + (e * nd + i) * nbins;
                     k++;

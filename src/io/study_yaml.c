@@ -490,6 +490,19 @@ typedef struct side_in {
     const yaml_node_t *node;
 } side_in;
 
+/* The node holding one side's value: the mapping's key value, the list's item, or the scalar itself. */
+static const yaml_node_t *value_node(const pctx *c, const yaml_node_t *n, const char *key, size_t item)
+{
+    if (n->type == YAML_MAPPING_NODE) {
+        const yaml_node_t *v = map_find(c, n, key);
+        return v != NULL ? v : n;
+    }
+    if (n->type == YAML_SEQUENCE_NODE && (size_t)(n->data.sequence.items.top - n->data.sequence.items.start) > item) {
+        return node_at(c, n->data.sequence.items.start[item]);
+    }
+    return n;
+}
+
 /* One side: a number (LS), [LS] or [LS, HS, KNEE], or {ls, hs, knee}. */
 static ds_status parse_side(const pctx *c, const yaml_node_t *n, const char *path, side_in *out)
 {
@@ -541,20 +554,22 @@ static ds_status parse_side(const pctx *c, const yaml_node_t *n, const char *pat
         }
         out->has_knee = g_hs;
     }
-    /* Range checks here, so the message carries the exact path. */
+    /* Range checks here, so the message carries the exact path and points at the value. */
     char full[128];
     join(full, sizeof full, path, "ls");
     if (!(out->s.ls >= 0)) {
-        return fail(c, DS_EINVAL, n, full, out->s.ls, "= %g N s/m: must be >= 0", out->s.ls);
+        return fail(c, DS_EINVAL, value_node(c, n, "ls", 0), full, out->s.ls, "= %g N s/m: must be >= 0", out->s.ls);
     }
     if (out->has_knee) {
         join(full, sizeof full, path, "hs");
         if (!(out->s.hs >= 0)) {
-            return fail(c, DS_EINVAL, n, full, out->s.hs, "= %g N s/m: must be >= 0", out->s.hs);
+            return fail(c, DS_EINVAL, value_node(c, n, "hs", 1), full, out->s.hs, "= %g N s/m: must be >= 0",
+                        out->s.hs);
         }
         join(full, sizeof full, path, "knee");
         if (!(out->s.knee > 0)) {
-            return fail(c, DS_EINVAL, n, full, out->s.knee, "= %g m/s: must be > 0", out->s.knee);
+            return fail(c, DS_EINVAL, value_node(c, n, "knee", 2), full, out->s.knee, "= %g m/s: must be > 0",
+                        out->s.knee);
         }
     }
     return DS_OK;

@@ -1,0 +1,426 @@
+/* test_study.c: the study file reader: the default study holds the thesis numbers, every bad-input rule
+ * of issue 6 (YAML syntax at file:line:column, unknown key with the closest one, missing field, wrong type,
+ * out of range, missing or unparsable table file) names the key's path, and every example study loads.
+ * SPDX-License-Identifier: MIT */
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <dampspec/study.h>
+
+#include "ds_check.h"
+
+/* Values typed into the study text come back as the same doubles: strtod of the same decimal. */
+#define EXACT 0.0
+/* Thesis ratios times c_s computed here in floating point vs the decimals written in the study (each
+ * product is correctly rounded once, the decimal once: a few ulps at most). */
+#define RATIO_TOL (8 * 2.220446049250313e-16)
+
+static const char minimal_head[] = "vehicle:\n  model: quarter2\n";
+
+static ds_study *parse(const char *text, ds_error *err)
+{
+    ds_error_clear(err);
+    return ds_study_parse(text, strlen(text), "t.yaml", ".", err);
+}
+
+/* The study fails with code, param exactly `param`, and msg containing every fragment. */
+static void expect_error(const char *text, ds_status code, const char *param, const char *const fragments[])
+{
+    ds_error err;
+    ds_study *s = parse(text, &err);
+    if (s != NULL) {
+        print_error("study unexpectedly parsed:\n%s\n", text);
+    }
+    assert_null(s);
+    assert_int_equal(err.code, code);
+    assert_string_equal(err.param, param);
+    for (size_t i = 0; fragments[i] != NULL; i++) {
+        if (strstr(err.msg, fragments[i]) == NULL) {
+            print_error("message '%s' lacks '%s'\n", err.msg, fragments[i]);
+        }
+        assert_non_null(strstr(err.msg, fragments[i]));
+    }
+}
+
+static void default_study_holds_the_thesis_reference_car(void **state)
+{
+    (void)state;
+    ds_error err;
+    ds_study *s = ds_study_default(&err);
+    assert_non_null(s);
+    assert_int_equal(s->vehicle.kind, DS_MODEL_QUARTER2);
+    /* Thesis Table 3.2. */
+    ds_check_rel(s->vehicle.m_s, 439.38, EXACT, "m_s");
+    ds_check_rel(s->vehicle.m_u, 42.27, EXACT, "m_u");
+    ds_check_rel(s->vehicle.k_s, 22589.2, EXACT, "k_s");
+    ds_check_rel(s->vehicle.k_t, 200000.0, EXACT, "k_t");
+    ds_check_rel(s->vehicle.c_t, 352.27, EXACT, "c_t");
+    assert_string_equal(s->source, "built-in default study");
+    assert_string_equal(s->output_folder, "dampspec-out");
+    ds_study_free(s);
+}
+
+static void default_dampers_are_the_fig_3_13_ratios_applied_to_c_s(void **state)
+{
+    (void)state;
+    const double c_s = 2113.62, unit = c_s / 0.5; /* one thesis slope unit [N s/m] */
+    ds_error err;
+    ds_study *s = ds_study_default(&err);
+    assert_non_null(s);
+    assert_int_equal(s->n_dampers, 3);
+    const ds_study_damper *lin = ds_study_find_damper(s, "linear");
+    const ds_study_damper *asym = ds_study_find_damper(s, "asymmetric");
+    const ds_study_damper *knee = ds_study_find_damper(s, "asymmetric_knee");
+    assert_non_null(lin);
+    assert_non_null(asym);
+    assert_non_null(knee);
+    assert_int_equal(lin->damper.kind, DS_DAMPER_LINEAR);
+    ds_check_rel(lin->damper.rebound.ls, 0.5 * unit, RATIO_TOL, "linear slope = thesis 0.5");
+    assert_int_equal(asym->damper.kind, DS_DAMPER_ASYMMETRIC);
+    ds_check_rel(asym->damper.rebound.ls, 0.6 * unit, RATIO_TOL, "asymmetric rebound = thesis 0.6");
+    ds_check_rel(asym->damper.compression.ls, 0.4 * unit, RATIO_TOL, "asymmetric compression = thesis 0.4");
+    assert_int_equal(knee->damper.kind, DS_DAMPER_KNEE);
+    ds_check_rel(knee->damper.rebound.ls, 0.6 * unit, RATIO_TOL, "knee rebound LS");
+    ds_check_rel(knee->damper.compression.ls, 0.4 * unit, RATIO_TOL, "knee compression LS");
+    ds_check_rel(knee->damper.rebound.hs, 0.3 * unit, RATIO_TOL, "knee rebound HS = thesis 0.3");
+    ds_check_rel(knee->damper.compression.hs, 0.3 * unit, RATIO_TOL, "knee compression HS = thesis 0.3");
+    ds_check_rel(knee->damper.knee_rebound, 0.1, EXACT, "rebound knee");
+    ds_check_rel(knee->damper.knee_compression, -0.1, EXACT, "compression knee (signed)");
+    /* DoE levels of Table 3.4 in the same unit. */
+    const ds_study_analyses *a = &s->analyses;
+    assert_true(a->modes && a->frf && a->step && a->sweep && a->doe && a->match);
+    ds_check_rel(a->doe_ls[0], 0.3 * unit, RATIO_TOL, "LS low");
+    ds_check_rel(a->doe_ls[1], 0.8 * unit, RATIO_TOL, "LS high");
+    ds_check_rel(a->doe_hs[0], 0.1 * unit, RATIO_TOL, "HS low");
+    ds_check_rel(a->doe_hs[1], 0.5 * unit, RATIO_TOL, "HS high");
+    ds_check_rel(a->doe_knee[0], 0.05, EXACT, "knee low");
+    ds_check_rel(a->doe_knee[1], 0.15, EXACT, "knee high");
+    assert_int_equal(a->n_ratios, 7);
+    ds_check_rel(a->ratios[0], 0.7, EXACT, "first mass ratio");
+    ds_check_rel(a->ratios[6], 1.3, EXACT, "last mass ratio");
+    const ds_study_case *step = ds_study_find_case(s, a->step_case);
+    assert_non_null(step);
+    assert_int_equal(step->road.kind, DS_ROAD_STEP);
+    ds_check_rel(step->road.amplitude, 0.05, EXACT, "thesis step height");
+    const ds_study_case *sweep = ds_study_find_case(s, a->sweep_case);
+    assert_non_null(sweep);
+    ds_check_rel(sweep->road.f0_hz, 0.1, EXACT, "sweep start");
+    ds_check_rel(sweep->road.f1_hz, 20.0, EXACT, "sweep end");
+    ds_check_rel(sweep->road.sweep_time, 200.0, EXACT, "sweep time");
+    ds_study_free(s);
+}
+
+static void default_text_is_what_the_default_study_parses(void **state)
+{
+    (void)state;
+    ds_error err;
+    const char *text = ds_study_default_text();
+    ds_study *a = parse(text, &err), *b = ds_study_default(&err);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_int_equal(a->n_dampers, b->n_dampers);
+    assert_int_equal(a->n_cases, b->n_cases);
+    assert_memory_equal(&a->analyses, &b->analyses, sizeof a->analyses);
+    assert_non_null(strstr(text, "# ")); /* it is commented: init writes it for people */
+    ds_study_free(a);
+    ds_study_free(b);
+}
+
+static void every_form_of_damper_builds_the_right_curve(void **state)
+{
+    (void)state;
+    char text[1024];
+    snprintf(text, sizeof text,
+             "%sdampers:\n"
+             "  a: {cs: 1834.5}\n"
+             "  b: {rebound: 2400.5, compression: 1300.25}\n"
+             "  c: {rebound: [2400.5, 900.5, 0.12], compression: {ls: 1300.25, hs: 700.75, knee: 0.08}}\n"
+             "  d: {rebound: {ls: 2400.5, hs: 900.5, knee: 0.12}}\n"
+             "  e: {spec: 'rebound:3000,1200,0.15/compression:1500,800,0.1'}\n"
+             "analyses: {modes: true}\n",
+             minimal_head);
+    ds_error err;
+    ds_study *s = parse(text, &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    const ds_damper *a = &ds_study_find_damper(s, "a")->damper, *b = &ds_study_find_damper(s, "b")->damper,
+                    *c = &ds_study_find_damper(s, "c")->damper, *d = &ds_study_find_damper(s, "d")->damper,
+                    *e = &ds_study_find_damper(s, "e")->damper;
+    assert_int_equal(a->kind, DS_DAMPER_LINEAR);
+    ds_check_rel(ds_damper_force(a, -0.3), -0.3 * 1834.5, 1e-15, "linear force");
+    assert_int_equal(b->kind, DS_DAMPER_ASYMMETRIC);
+    ds_check_rel(ds_damper_force(b, -0.2), -0.2 * 1300.25, 1e-15, "asymmetric compression force");
+    assert_int_equal(c->kind, DS_DAMPER_KNEE);
+    /* Beyond the knee: ls knee + hs (v - knee), compression mirrored. */
+    ds_check_rel(ds_damper_force(c, 0.3), 2400.5 * 0.12 + 900.5 * 0.18, 1e-14, "knee rebound force");
+    ds_check_rel(ds_damper_force(c, -0.3), -(1300.25 * 0.08 + 700.75 * 0.22), 1e-14, "knee compression force");
+    /* One side alone: the same curve both ways. */
+    ds_check_rel(ds_damper_force(d, -0.3), -ds_damper_force(d, 0.3), 1e-15, "symmetric from one side");
+    ds_check_rel(ds_damper_force(e, 0.25), 3000 * 0.15 + 1200 * 0.1, 1e-14, "SPEC text form");
+    ds_study_free(s);
+}
+
+static void yaml_syntax_error_reports_file_line_and_column(void **state)
+{
+    (void)state;
+    /* The flow list opened on line 3 is never closed: libyaml notices at the start of line 4. */
+    const char *f[] = {"t.yaml:4:1:", "YAML syntax error", NULL};
+    expect_error("vehicle:\n  model: quarter2\n  ms: [1, 2\n", DS_EPARSE, "study", f);
+}
+
+static void unknown_key_names_it_and_the_closest_valid_key(void **state)
+{
+    (void)state;
+    const char *f[] = {"t.yaml:4:5:", "unknown key 'rebond'", "did you mean 'rebound'?", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers:\n  soft:\n    rebond: 2000\nanalyses: {modes: true}\n",
+                 DS_EINVAL, "dampers.soft.rebond", f);
+    const char *g[] = {"unknown key 'anlyses'", "did you mean 'analyses'?", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanlyses: {modes: true}\n", DS_EINVAL, "anlyses",
+                 g);
+    const char *h[] = {"unknown key 'ix'", "accepted here: model, ms, mu, ks, kt, ct", NULL};
+    expect_error("vehicle: {model: quarter2, ix: 3}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n", DS_EINVAL,
+                 "vehicle.ix", h);
+}
+
+static void missing_required_field_is_named_with_its_path(void **state)
+{
+    (void)state;
+    const char *f[] = {"missing required field 'knee'", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers:\n  soft:\n    rebound: {ls: 2000, hs: 100}\n"
+                 "analyses: {modes: true}\n",
+                 DS_EINVAL, "dampers.soft.rebound.knee", f);
+    const char *g[] = {"missing required field 'dampers'", NULL};
+    expect_error("vehicle: {model: quarter2}\nanalyses: {modes: true}\n", DS_EINVAL, "dampers", g);
+    const char *h[] = {"missing required field 'load_case'", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {step: {}}\n", DS_EINVAL,
+                 "analyses.step.load_case", h);
+    const char *k[] = {"needs amplitude [m] or velocity [m/s]", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nload_cases: {s: {sweep: 0.1:20:10}}\n"
+                 "analyses: {modes: true}\n",
+                 DS_EINVAL, "load_cases.s.amplitude", k);
+}
+
+static void wrong_type_is_named_with_its_path(void **state)
+{
+    (void)state;
+    const char *f[] = {"t.yaml:1:32:", "'heavy' is not a number", NULL};
+    expect_error("vehicle: {model: quarter2, ms: heavy}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n",
+                 DS_EINVAL, "vehicle.ms", f);
+    const char *g[] = {"expected a mapping", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: 2000}\nanalyses: {modes: true}\n", DS_EINVAL, "dampers.a",
+                 g);
+    const char *h[] = {"'maybe' is not true/false", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {modes: maybe}\n", DS_EINVAL,
+                 "analyses.modes", h);
+}
+
+static void value_out_of_range_is_named_with_its_path_and_value(void **state)
+{
+    (void)state;
+    const char *f[] = {"t.yaml:4:40:", "= -0.1 m/s: must be > 0", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers:\n  soft:\n    rebound: {ls: 2000, hs: 100, knee: -0.1}\n"
+                 "analyses: {modes: true}\n",
+                 DS_EINVAL, "dampers.soft.rebound.knee", f);
+    ds_error err;
+    assert_null(parse("vehicle: {model: quarter2}\ndampers:\n  soft:\n    rebound: {ls: 2000, hs: 100, knee: -0.1}\n"
+                      "analyses: {modes: true}\n",
+                      &err));
+    assert_true(err.has_value);
+    ds_check_rel(err.value, -0.1, EXACT, "offending value stored");
+    const char *g[] = {"= -22589.2 N/m: must be > 0", NULL};
+    expect_error("vehicle: {model: quarter2, ks: -22589.2}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n",
+                 DS_EINVAL, "vehicle.ks", g);
+    const char *h[] = {"must be above fmin", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {frf: {fmin: 1, fmax: 0.5}}\n",
+                 DS_EINVAL, "analyses.frf.fmax", h);
+    const char *k[] = {"low must be below high", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nload_cases: {s: {step: 0.05}}\n"
+                 "analyses: {doe: {load_case: s, ls: [900, 300], hs: [1, 2], knee: [0.05, 0.15]}}\n",
+                 DS_EINVAL, "analyses.doe.ls", k);
+}
+
+static void references_to_cases_and_dampers_are_checked(void **state)
+{
+    (void)state;
+    const char *f[] = {"no load case 'bmp'; did you mean 'bump'?", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nload_cases: {bump: {step: 0.05}}\n"
+                 "analyses: {step: {load_case: bmp}}\n",
+                 DS_EINVAL, "analyses.step.load_case", f);
+    const char *g[] = {"is not a sweep", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nload_cases: {bump: {step: 0.05}}\n"
+                 "analyses: {sweep: {load_case: bump}}\n",
+                 DS_EINVAL, "analyses.sweep.load_case", g);
+    const char *h[] = {"no damper 'lnear'; did you mean 'linear'?", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {linear: {cs: 1}}\nanalyses: {match: {damper: lnear}}\n",
+                 DS_EINVAL, "analyses.match.damper", h);
+}
+
+static void duplicate_keys_and_unknown_formats_are_refused(void **state)
+{
+    (void)state;
+    const char *f[] = {"key given twice", NULL};
+    expect_error("vehicle: {model: quarter2, ms: 1, ms: 2}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n",
+                 DS_EINVAL, "vehicle.ms", f);
+    const char *g[] = {"'pdf' is not an output format", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n"
+                 "output: {formats: [png, pdf]}\n",
+                 DS_EINVAL, "output.formats[1]", g);
+    const char *h[] = {"unknown model 'quater2'; did you mean 'quarter2'?", NULL};
+    expect_error("vehicle: {model: quater2}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n", DS_EINVAL,
+                 "vehicle.model", h);
+    const char *k[] = {"the study is empty", NULL};
+    expect_error("", DS_EINVAL, "", k);
+}
+
+/* A scratch folder for files next to a study. */
+static void scratch(char dir[64])
+{
+    snprintf(dir, 64, "/tmp/ds_test_study_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static void table_file_that_does_not_exist_is_named(void **state)
+{
+    (void)state;
+    const char *f[] = {"no_such_dyno.csv", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {dyno: {table: no_such_dyno.csv}}\nanalyses: {modes: true}\n",
+                 DS_EIO, "dampers.dyno.table", f);
+}
+
+static void table_file_that_does_not_parse_is_named(void **state)
+{
+    (void)state;
+    char dir[64], csv[128], yaml[128];
+    scratch(dir);
+    snprintf(csv, sizeof csv, "%s/dyno.csv", dir);
+    snprintf(yaml, sizeof yaml, "%s/study.yaml", dir);
+    write_text(csv, "velocity,force\n-0.5,-700\nfast,10\n");
+    write_text(yaml, "vehicle: {model: quarter2}\ndampers: {dyno: {table: dyno.csv}}\nanalyses: {modes: true}\n");
+    ds_error err;
+    ds_study *s = ds_study_load(yaml, &err);
+    assert_null(s);
+    assert_int_equal(err.code, DS_EPARSE);
+    assert_string_equal(err.param, "dampers.dyno.table");
+    assert_non_null(strstr(err.msg, "dyno.csv"));
+    remove(csv);
+    remove(yaml);
+    rmdir(dir);
+}
+
+static void table_and_profile_paths_resolve_next_to_the_study(void **state)
+{
+    (void)state;
+    char dir[64], csv[128], prof[128], yaml[128];
+    scratch(dir);
+    snprintf(csv, sizeof csv, "%s/dyno.csv", dir);
+    snprintf(prof, sizeof prof, "%s/bump.csv", dir);
+    snprintf(yaml, sizeof yaml, "%s/study.yaml", dir);
+    write_text(csv, "velocity [m/s],force [N]\n-0.5,-700\n-0.1,-210\n0,0\n0.1,260\n0.5,820\n");
+    write_text(prof, "time [s],height [m]\n0,0\n0.5,0\n0.6,0.04\n0.7,0\n2,0\n");
+    write_text(yaml, "vehicle: {model: quarter2}\ndampers: {dyno: {table: dyno.csv}}\n"
+                     "load_cases: {bump: {profile: bump.csv}}\nanalyses: {modes: true}\n");
+    ds_error err;
+    ds_study *s = ds_study_load(yaml, &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    const ds_damper *d = &s->dampers[0].damper;
+    assert_int_equal(d->kind, DS_DAMPER_TABLE);
+    /* Linear interpolation between the dyno points (0.1, 260) and (0.5, 820). */
+    ds_check_rel(ds_damper_force(d, 0.3), 260 + (820 - 260) * 0.5, 1e-14, "table force between points");
+    assert_int_equal(s->cases[0].road.kind, DS_ROAD_PROFILE);
+    assert_int_equal(s->cases[0].road.n, 5);
+    ds_check_rel(s->cases[0].sim.duration, 2.0, EXACT, "profile duration defaults to its last time");
+    ds_study_free(s);
+    remove(csv);
+    remove(prof);
+    remove(yaml);
+    rmdir(dir);
+}
+
+static void a_study_file_that_cannot_be_read_is_an_io_error(void **state)
+{
+    (void)state;
+    ds_error err;
+    assert_null(ds_study_load("/nonexistent/dampspec/study.yaml", &err));
+    assert_int_equal(err.code, DS_EIO);
+    assert_non_null(strstr(err.msg, "/nonexistent/dampspec/study.yaml"));
+}
+
+static void every_example_study_loads(void **state)
+{
+    (void)state;
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s/../examples", DS_TEST_DATA_DIR);
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    size_t n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        size_t len = strlen(e->d_name);
+        if (len < 6 || strcmp(e->d_name + len - 5, ".yaml") != 0) {
+            continue;
+        }
+        char path[2048];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        ds_error err;
+        ds_study *s = ds_study_load(path, &err);
+        if (s == NULL) {
+            print_error("%s: %s\n", path, err.msg);
+        }
+        assert_non_null(s);
+        assert_true(s->n_dampers >= 1);
+        ds_study_free(s);
+        n++;
+    }
+    closedir(d);
+    assert_true(n >= 2);
+}
+
+static void free_accepts_null(void **state)
+{
+    (void)state;
+    ds_study_free(NULL);
+    assert_null(ds_study_find_case(NULL, "x"));
+    assert_null(ds_study_find_damper(NULL, "x"));
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(default_study_holds_the_thesis_reference_car),
+        cmocka_unit_test(default_dampers_are_the_fig_3_13_ratios_applied_to_c_s),
+        cmocka_unit_test(default_text_is_what_the_default_study_parses),
+        cmocka_unit_test(every_form_of_damper_builds_the_right_curve),
+        cmocka_unit_test(yaml_syntax_error_reports_file_line_and_column),
+        cmocka_unit_test(unknown_key_names_it_and_the_closest_valid_key),
+        cmocka_unit_test(missing_required_field_is_named_with_its_path),
+        cmocka_unit_test(wrong_type_is_named_with_its_path),
+        cmocka_unit_test(value_out_of_range_is_named_with_its_path_and_value),
+        cmocka_unit_test(references_to_cases_and_dampers_are_checked),
+        cmocka_unit_test(duplicate_keys_and_unknown_formats_are_refused),
+        cmocka_unit_test(table_file_that_does_not_exist_is_named),
+        cmocka_unit_test(table_file_that_does_not_parse_is_named),
+        cmocka_unit_test(table_and_profile_paths_resolve_next_to_the_study),
+        cmocka_unit_test(a_study_file_that_cannot_be_read_is_an_io_error),
+        cmocka_unit_test(every_example_study_loads),
+        cmocka_unit_test(free_accepts_null),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
