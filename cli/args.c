@@ -171,6 +171,7 @@ void cli_help_common(FILE *out, int with_input)
                 "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
                 "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
     }
+    fprintf(out, "Every option also takes the form --name=value.\n");
 }
 
 void cli_common_init(cli_common *c)

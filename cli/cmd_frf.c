@@ -16,7 +16,7 @@
 #include "commands.h"
 
 
-#define MAX_POINTS 1000000 /* a frequency list longer than this is refused (memory) */
+#define MAX_POINTS 100000 /* more frequencies are refused: the JSON tree of 1e5 points is ~150 MB */
 #define MAX_COLS 64        /* columns of the flattened response */
 
 static void usage(FILE *out)

@@ -229,6 +229,12 @@ int cmd_simulate(int argc, char **argv)
                         "with --amplitude A or --velocity V | --profile FILE\n");
         rc = 2;
     }
+    if (rc == 0 && c.road.kind == DS_ROAD_STEP && !(c.sim.duration * c.sim.rate >= 1.0)) {
+        /* Step metrics interpolate between samples: they need the sample at 0 and at least one more. */
+        fprintf(stderr, "dampspec: error: --duration %g s at --rate %g Hz records 1 sample: a step needs "
+                        "duration x rate >= 1 (at least 2 samples)\n", c.sim.duration, c.sim.rate);
+        rc = 2;
+    }
     if (rc != 0) {
         cli_common_free(&c);
         return rc;

@@ -332,6 +332,12 @@ def main():
                            "pole": {"re": -ze * wn, "im": wn * math.sqrt(1 - ze * ze)}}]},
                None, "closed form omega_n = sqrt(k/m), zeta = c/(2 sqrt(k m))")
 
+    # The same car with the flags in another order (--model last) and in --name=value form.
+    write_case("modes_quarter1_flags_any_order", "modes --ks=19350 --cs 1733 --ms=512.7 --model=quarter1 --json",
+               {"model": "quarter1",
+                "modes": [{"label": "body", "omega_n": wn, "f_n": wn / (2 * math.pi), "zeta": ze}]},
+               None, "closed form omega_n = sqrt(k/m), zeta = c/(2 sqrt(k m)); flags parsed in any order")
+
     # modes, half-roll reference (b_1 = b_2, m_1 = m_2, k_R = 0): bounce and roll decouple into two
     # 2-DoF cars, bounce with m_s = m/2, roll with m_s = I_x / (2 b^2) (z = b phi), both with c_t = 0.
     Db, _, _ = quarter2_polys(M_HALF / 2, MU, KS, KT, 0.0, CS)
@@ -439,6 +445,27 @@ def main():
                ["# the road is closed-form: sampled values agree to rounding of sin at phases up to 2 pi 75",
                 "rtol 1e-9"],
                "closed-form log sweep (DESIGN 1) sampled at 1 kHz, zero for t >= T")
+
+    # simulate, half-roll on an anti-phase sweep: the symmetric car (b_1 = b_2, m_1 = m_2) is driven in
+    # pure roll, so bounce stays 0 (a symmetry invariant) and the right road is the left one negated.
+    f0, f1, T, A0, durs = 0.5, 5.0, 10.0, 0.02, 10.0
+    r = f1 / f0
+    left = []
+    for i in range(int(durs * 1000) + 1):
+        ti = i / 1000.0
+        left.append(A0 * math.sin(2 * math.pi * f0 * T * (r ** (ti / T) - 1) / math.log(r)) if ti < T else 0.0)
+    write_case("simulate_half_roll_anti_phase_sweep",
+               "simulate --model half-roll --sweep 0.5:5:10 --amplitude 0.02 --phase anti --duration 10 --json",
+               {"model": "half-roll", "input": {"anti_phase": True},
+                "summary": {"left_road": {"min": min(left), "max": max(left), "rms": rms(left)},
+                            "right_road": {"min": -max(left), "max": -min(left), "rms": rms(left)},
+                            "bounce_displacement": {"min": 0.0, "max": 0.0, "rms": 0.0},
+                            "bounce_acceleration": {"min": 0.0, "max": 0.0, "rms": 0.0}}},
+               ["# bounce is zero by symmetry; rounding in the transition matrices leaves ~1e-17 m against a",
+                "# roll response of ~1e-2 m at the wheels, so 1e-12 (m, m/s^2) is 1e-10 of the signal",
+                "at summary.bounce_displacement atol 1e-12",
+                "at summary.bounce_acceleration atol 1e-10"],
+               "closed-form log sweep on the left wheel, its negative on the right; bounce 0 by symmetry")
 
     # simulate, quarter2 with the asymmetric knee curve: independent RK4 (10 steps per sample) with
     # bisected crossings.
