@@ -26,11 +26,12 @@ static void usage(FILE *out)
             "Every mode (f_n, zeta) at each point of a range of one parameter, and where a mode turns\n"
             "over-damped (its pole pair becomes real), located by bisection between points.\n"
             "  --param NAME=FROM:TO[:POINTS]  NAME: cs (linear damping at every mount, N s/m; the curve is\n"
-            "                     replaced by a line) or any model parameter (ms, mu, ks, kt, ct; m, ix, k,\n"
-            "                     kr, ...), in its unit; FROM < TO; POINTS >= 2 (default %d)\n"
+            "                     replaced by a line), ratio (sprung mass / the given car's; half cars scale\n"
+            "                     the body inertia too) or any model parameter (ms, mu, ks, kt, ct; m, ix,\n"
+            "                     k, kr, ...), in its unit; FROM < TO; POINTS >= 2 (default %d)\n"
             "  --spacing linear|log  point spacing (default linear; log needs FROM > 0)\n"
             "  --keep-body        re-match spring rate and damping at every point so the body pole stays the\n"
-            "                     reference car's (2dof match; thesis Fig. 4.4 with --param ms=...)\n"
+            "                     reference car's (2dof match; thesis Fig. 4.4: --param ratio=0.7:1.3)\n"
             "  --json             one JSON object: points[{value, modes[...]}], overdamped[{mode, at}]\n"
             "  --csv FILE         one row per point, columns <label>_f_n, <label>_omega_n, <label>_zeta\n"
             "                     (empty where a mode is absent)\n\n",
@@ -160,7 +161,12 @@ static int write_csv(const char *path, const ds_vary_spec *spec, const ds_vehicl
                      const columns *cols)
 {
     text t = {NULL, 0, 0, 0};
+    int is_ratio = strcmp(spec->param, "ratio") == 0;
     add(&t, spec->param);
+    if (is_ratio) {
+        add(&t, ",");
+        add(&t, ds_match_mass_name(v->kind));
+    }
     if (spec->keep_body) {
         add(&t, ",");
         add(&t, spring_name(v->kind));
@@ -182,6 +188,9 @@ static int write_csv(const char *path, const ds_vary_spec *spec, const ds_vehicl
         char buf[40];
         number(buf, sizeof buf, pts[p].value);
         add(&t, buf);
+        if (is_ratio) {
+            add_number(&t, get_param(&pts[p].vehicle, ds_match_mass_name(v->kind)));
+        }
         if (spec->keep_body) {
             add_number(&t, get_param(&pts[p].vehicle, spring_name(v->kind)));
             if (v->kind == DS_MODEL_HALF_PITCH) {
@@ -299,11 +308,16 @@ static void print_text(const cli_common *c, const ds_vary_spec *spec, const ds_v
     char spec_text[512];
     ds_damper_spec_format(&c->damper, spec_text, sizeof spec_text);
     const char *unit = param_unit(spec->param);
-    printf("vary %s over %g .. %g %s (%zu points, %s spacing), model %s, damper %s%s\n", spec->param, spec->from,
-           spec->to, unit, spec->points, spec->spacing == DS_VARY_LOG ? "log" : "linear",
+    printf("vary %s over %g .. %g%s%s (%zu points, %s spacing), model %s, damper %s%s\n", spec->param, spec->from,
+           spec->to, unit[0] ? " " : "", unit, spec->points, spec->spacing == DS_VARY_LOG ? "log" : "linear",
            ds_model_kind_name(c->vehicle.kind), strcmp(spec->param, "cs") == 0 ? "linear (varied)" : spec_text,
            spec->keep_body ? ", body pole re-matched at every point" : "");
+    int is_ratio = strcmp(spec->param, "ratio") == 0;
+    const char *mass = ds_match_mass_name(c->vehicle.kind);
     printf("\n%14s", spec->param);
+    if (is_ratio) {
+        printf(" %12s", mass);
+    }
     if (spec->keep_body) {
         printf(" %12s", spring_name(c->vehicle.kind));
     }
@@ -319,6 +333,9 @@ static void print_text(const cli_common *c, const ds_vary_spec *spec, const ds_v
     printf("\n");
     for (size_t p = 0; p < spec->points; p++) {
         printf("%14.6g", pts[p].value);
+        if (is_ratio) {
+            printf(" %12.6g", get_param(&pts[p].vehicle, mass));
+        }
         if (spec->keep_body) {
             printf(" %12.6g", get_param(&pts[p].vehicle, spring_name(c->vehicle.kind)));
         }

@@ -27,7 +27,9 @@ typedef enum ds_vary_spacing {
 
 typedef struct ds_vary_spec {
     char param[16];  /* "cs" (linear damping at every mount [N s/m]; the curve is replaced by a
-                        straight line) or a ds_vehicle_set name ("ms", "mu", "kt", ...) */
+                        straight line), "ratio" (sprung mass / the given car's, applied with
+                        ds_match_scale_mass: half cars scale the body inertia too) or a ds_vehicle_set
+                        name ("ms", "mu", "kt", ...) */
     double from, to; /* range, from < to, in the parameter's unit */
     size_t points;   /* >= 2 */
     ds_vary_spacing spacing;
@@ -70,7 +72,8 @@ typedef struct ds_vary_result {
 } ds_vary_result;
 
 /* Run the study on vehicle v with `damper` at every mount: points[i] for i < spec->points
- * (n_points must equal spec->points, else DS_EBADLEN). Reference of keep_body: v and damper as given.
+ * (n_points must equal spec->points, else DS_EBADLEN). Reference of keep_body: v and damper as given
+ * (so "ratio" with keep_body is thesis Fig. 4.4: the body pole held while the sprung mass scales).
  * DS_EINVAL for an unknown parameter name (the message lists the model's names and "cs"), a bad range,
  * keep_body with a matched unknown, or a parameter value the model rejects (names it and the point);
  * DS_EUNREACHABLE when keep_body cannot match a point (names the value); DS_ENUMERIC from the

@@ -126,7 +126,8 @@ typedef struct study {
     const ds_vehicle *v;
     const ds_damper *damper;
     const ds_vary_spec *spec;
-    int is_cs;
+    int is_cs;    /* the parameter is the linear damping */
+    int is_ratio; /* the parameter is the sprung-mass ratio (ds_match_scale_mass) */
     ds_match_options match;
 } study;
 
@@ -140,6 +141,8 @@ static ds_status eval_point(const study *s, double value, ds_vary_point *pt, ds_
             return ds_error_set(err, DS_EINVAL, "cs", value, "cs = %g N s/m: must be >= 0", value);
         }
         st = ds_damper_linear(&d, value, err);
+    } else if (s->is_ratio) {
+        st = ds_match_scale_mass(s->v, value, &car, err);
     } else {
         st = ds_vehicle_set(&car, s->spec->param, value, err);
         if (st == DS_OK) {
@@ -335,7 +338,7 @@ static ds_status unknown_param(const ds_vehicle *v, const char *name, ds_error *
 {
     const char *names[32];
     size_t n = ds_vehicle_param_names(v->kind, names, sizeof names / sizeof names[0]);
-    char list[160] = "cs";
+    char list[160] = "cs, ratio";
     size_t used = strlen(list);
     for (size_t i = 0; i < n && i < sizeof names / sizeof names[0]; i++) {
         size_t l = strlen(names[i]);
@@ -373,8 +376,9 @@ ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_var
     s.damper = damper;
     s.spec = spec;
     s.is_cs = strcmp(spec->param, "cs") == 0;
+    s.is_ratio = strcmp(spec->param, "ratio") == 0;
     ds_match_options_default(&s.match);
-    if (!s.is_cs && !model_reads(v->kind, spec->param)) {
+    if (!s.is_cs && !s.is_ratio && !model_reads(v->kind, spec->param)) {
         return unknown_param(v, spec->param, err);
     }
     if (spec->keep_body && (s.is_cs || is_spring(spec->param))) {

@@ -139,7 +139,7 @@ static void unknown_parameter_and_bad_combinations_are_refused(void **state)
     ds_error_clear(&err);
     assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
     assert_non_null(strstr(err.msg, "'ix'"));
-    assert_non_null(strstr(err.msg, "cs, ms, mu"));
+    assert_non_null(strstr(err.msg, "cs, ratio, ms, mu"));
     strcpy(s.param, "cs");
     s.keep_body = 1;
     ds_error_clear(&err);
@@ -244,6 +244,37 @@ static void heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping
     printf("    ms %.4g -> %.4g kg: wheel hop %.4g Hz -> %.4g Hz, zeta %.4g -> %.4g\n", s.from, s.to,
            find_osc(&pts[0].modes, "wheel_hop")->f_n, prev_w / (2.0 * 3.141592653589793),
            find_osc(&pts[0].modes, "wheel_hop")->zeta, prev_z);
+}
+
+/* "ratio" is the sprung mass scaled by ds_match_scale_mass: the same cars as "ms" over the same masses. */
+static void mass_ratio_study_equals_the_sprung_mass_study(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_result res;
+    ds_error err;
+    enum { N = 4 };
+    ds_vary_point by_ratio[N], by_mass[N];
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "ratio");
+    s.from = 0.75;
+    s.to = 1.5;
+    s.points = N;
+    s.keep_body = 1;
+    check_ok(ds_vary_run(&v, &d, &s, by_ratio, N, &res, &err), &err);
+    strcpy(s.param, "ms");
+    s.from = 0.75 * M_S;
+    s.to = 1.5 * M_S;
+    check_ok(ds_vary_run(&v, &d, &s, by_mass, N, &res, &err), &err);
+    for (size_t i = 0; i < N; i++) {
+        ds_check_rel(by_ratio[i].vehicle.m_s, by_mass[i].vehicle.m_s, TOL_SPACING, "m_s at point %zu", i);
+        ds_check_rel(by_ratio[i].vehicle.k_s, by_mass[i].vehicle.k_s, TOL_MATCH, "k_s at point %zu", i);
+        ds_check_rel(by_ratio[i].c_s, by_mass[i].c_s, TOL_MATCH, "c_s at point %zu", i);
+    }
 }
 
 /* Coefficients (ascending) of det(M s^2 + C s + K) of the 2-DoF quarter car, by hand, with s = w0 z
@@ -483,6 +514,7 @@ int main(void)
         cmocka_unit_test(linear_and_log_spacing_hit_both_ends),
         cmocka_unit_test(unknown_parameter_and_bad_combinations_are_refused),
         cmocka_unit_test(keep_body_names_the_point_it_cannot_match),
+        cmocka_unit_test(mass_ratio_study_equals_the_sprung_mass_study),
         cmocka_unit_test(heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping),
         cmocka_unit_test(raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign),
         cmocka_unit_test(past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit),
