@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 
+#include <dampspec/damper.h>
 #include <dampspec/export.h>
 #include <dampspec/model.h>
 #include <dampspec/road.h>
@@ -114,6 +115,22 @@ DS_API ds_status ds_spectral_set_jumps(ds_spectral *sp, const double t_jump[], s
 DS_API size_t ds_spectral_run_jumps(const ds_model *model, const ds_road *road, double duration, double t_jump[],
                                     size_t cap);
 
+/* A Dirac impulse weight * delta(t - t0) that a recorded channel carries but its samples cannot hold. */
+typedef struct ds_impulse {
+    double t;      /* t0 [s] */
+    double weight; /* [channel unit * s] */
+} ds_impulse;
+
+/* The impulses in channel `channel` of a ds_simulate run of model with dampers[j] at mount j on road, up to
+ * duration: where the road height under wheel w jumps by dy_w (at ds_spectral_run_jumps instants), the
+ * road-rate terms carry dy delta(t). Then "<coord>_acceleration" carries the coordinate velocity jump
+ * (the dy part of the state-space B1 dy, dampers on the road acting with their outermost slope, as the
+ * simulator applies it), the tyre force of wheel w c_tyre[w] dy_w, the road velocity dy_w, a damper tied
+ * to the road (quarter1) gy dy in its velocity and slope * gy dy in its force. Other channels: none.
+ * Writes at most cap to out (may be NULL when cap is 0); returns how many there are. */
+DS_API size_t ds_spectral_run_impulses(const ds_model *model, const ds_damper dampers[], const ds_road *road,
+                                       double duration, const char *channel, ds_impulse out[], size_t cap);
+
 /* Take u[0..n_record) (the road input, any unit) as the input of the following estimates: transforms it
  * (sweep: one DFT; Welch: every segment, kept) and keeps the spectra, so many outputs can be estimated
  * against one input at the cost of one transform each. u is not kept.
@@ -129,6 +146,15 @@ DS_API ds_status ds_spectral_set_input(ds_spectral *sp, const double u[], size_t
  * not matching the workspace; DS_EINVAL naming "output" if y is not finite. Outputs untouched on failure. */
 DS_API ds_status ds_spectral_estimate(ds_spectral *sp, const double y[], size_t n_record, double mag[],
                                       double phase_deg[], double coherence[], size_t n_bins, ds_error *err);
+
+/* ds_spectral_estimate of a record that also carries the impulses imp[0..n_imp) (ds_spectral_run_impulses):
+ * the sweep estimate adds their exact transform, rate * weight * e^{-i 2 pi f t0} in the DFT's scale, to
+ * the record's spectrum; Welch ignores them (its segment averages are biased by more than they weigh).
+ * imp may be NULL when n_imp is 0. Same contract as ds_spectral_estimate. */
+DS_API ds_status ds_spectral_estimate_impulsive(ds_spectral *sp, const double y[], size_t n_record,
+                                                const ds_impulse imp[], size_t n_imp, double mag[],
+                                                double phase_deg[], double coherence[], size_t n_bins,
+                                                ds_error *err);
 
 /* Same estimate as real and imaginary parts (either may be NULL); same contract. */
 DS_API ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[], size_t n_record, double h_re[],

@@ -8,6 +8,7 @@
 #include <fftw3.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -413,6 +414,96 @@ size_t ds_spectral_run_jumps(const ds_model *model, const ds_road *road, double 
     return count;
 }
 
+/* "<stem>_<what>" or "<what>" when the stem is empty (quarter cars). */
+static void stem_name(char *buf, size_t len, const char *stem, const char *what)
+{
+    snprintf(buf, len, "%s%s%s", stem, stem[0] ? "_" : "", what);
+}
+
+size_t ds_spectral_run_impulses(const ds_model *model, const ds_damper dampers[], const ds_road *road,
+                                double duration, const char *channel, ds_impulse out[], size_t cap)
+{
+    double t_jump[1 + DS_MAX_WHEELS * DS_ROAD_MAX_EVENTS];
+    size_t n_t = ds_spectral_run_jumps(model, road, duration, t_jump, sizeof t_jump / sizeof t_jump[0]);
+    size_t count = 0;
+    char name[96];
+    for (size_t e = 0; e < n_t; e++) {
+        /* Height jump of each wheel's road at this instant (wheel 1 mirrored in anti-phase). */
+        double dy[DS_MAX_WHEELS] = {0.0};
+        int any = 0;
+        for (size_t w = 0; w < model->n_wheels; w++) {
+            double tau = t_jump[e] - model->delay[w];
+            if (tau < 0.0) {
+                continue;
+            }
+            ds_road_jet right, left;
+            ds_road_eval(road, tau, &right);
+            ds_road_eval_left(road, tau, &left);
+            double sign = (w == 1 && road->anti_phase) ? -1.0 : 1.0;
+            dy[w] = sign * (right.y - left.y);
+            any |= dy[w] != 0.0;
+        }
+        if (!any) {
+            continue;
+        }
+        /* Dampers tied to the road see an unbounded velocity during the impulse: outermost slope. */
+        double c[DS_MAX_MOUNTS], dv[DS_MAX_MOUNTS];
+        for (size_t j = 0; j < model->n_mounts; j++) {
+            dv[j] = 0.0;
+            for (size_t w = 0; w < model->n_wheels; w++) {
+                dv[j] += model->gy[j][w] * dy[w];
+            }
+            c[j] = dv[j] > 0.0 ? dampers[j].slope[dampers[j].n_bp] : dampers[j].slope[0];
+        }
+        double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
+        ds_model_state_space(model, c, NULL, A, B0, B1, NULL);
+        double weight = 0.0;
+        int found = 0;
+        for (size_t k = 0; k < model->dof && !found; k++) {
+            stem_name(name, sizeof name, model->coord[k], "acceleration");
+            if (strcmp(channel, name) == 0) {
+                for (size_t w = 0; w < model->n_wheels; w++) {
+                    weight += B1[model->dof + k][w] * dy[w];
+                }
+                found = 1;
+            }
+        }
+        for (size_t w = 0; w < model->n_wheels && !found; w++) {
+            stem_name(name, sizeof name, model->wheel[w], "tyre_force");
+            if (model->has_tyre && strcmp(channel, name) == 0) {
+                weight = model->c_tyre[w] * dy[w];
+                found = 1;
+            }
+            stem_name(name, sizeof name, model->wheel[w], "road_velocity");
+            if (!found && strcmp(channel, name) == 0) {
+                weight = dy[w];
+                found = 1;
+            }
+        }
+        for (size_t j = 0; j < model->n_mounts && !found; j++) {
+            stem_name(name, sizeof name, model->mount[j], "damper_velocity");
+            if (strcmp(channel, name) == 0) {
+                weight = dv[j];
+                found = 1;
+            }
+            stem_name(name, sizeof name, model->mount[j], "damper_force");
+            if (!found && strcmp(channel, name) == 0) {
+                weight = c[j] * dv[j];
+                found = 1;
+            }
+        }
+        if (!found || weight == 0.0) {
+            continue;
+        }
+        if (count < cap) {
+            out[count].t = t_jump[e];
+            out[count].weight = weight;
+        }
+        count++;
+    }
+    return count;
+}
+
 /* Transform segment s of x into sp->spec. Sweep: the whole record, zero-padded. Welch: nfft samples from
  * s * step, detrended, then multiplied by the window. */
 static void transform_segment(ds_spectral *sp, const double x[], size_t s)
@@ -504,8 +595,9 @@ ds_status ds_spectral_set_input(ds_spectral *sp, const double u[], size_t n_reco
 }
 
 /* The estimate into caller arrays, each optional: complex H and (Welch) coherence. */
-static ds_status estimate(ds_spectral *sp, const double y[], size_t n_record, size_t n_bins, double h_re[],
-                          double h_im[], double mag[], double phase_deg[], double coherence[], ds_error *err)
+static ds_status estimate(ds_spectral *sp, const double y[], size_t n_record, const ds_impulse imp[], size_t n_imp,
+                          size_t n_bins, double h_re[], double h_im[], double mag[], double phase_deg[],
+                          double coherence[], ds_error *err)
 {
     if (!sp->has_input) {
         return ds_error_set(err, DS_EINVAL, "input", NAN,
@@ -519,12 +611,25 @@ static ds_status estimate(ds_spectral *sp, const double y[], size_t n_record, si
     if (st != DS_OK) {
         return st;
     }
+    for (size_t j = 0; j < n_imp; j++) {
+        if (!isfinite(imp[j].t) || !isfinite(imp[j].weight)) {
+            return ds_error_set(err, DS_EINVAL, "impulses", imp[j].t, "impulse %zu at t = %g s, weight %g: must be finite",
+                                j, imp[j].t, imp[j].weight);
+        }
+    }
     if (sp->opt.method == DS_SPECTRAL_SWEEP) {
         transform_segment(sp, y, 0);
+        double df = sp->opt.rate / (double)sp->n_dft;
         for (size_t k = 0; k < n_bins; k++) {
             double complex uk = sp->u_spec[k];
             double uu = creal(uk) * creal(uk) + cimag(uk) * cimag(uk);
-            double complex h = uu > 0.0 ? bin_value(sp, k) * conj(uk) / uu : NAN;
+            double complex yk = bin_value(sp, k);
+            /* The DFT sum approximates rate * (Fourier integral); a Dirac w delta(t - t0) adds w e^{-i w t0}. */
+            double f = (double)(sp->k_lo + k) * df;
+            for (size_t j = 0; j < n_imp; j++) {
+                yk += sp->opt.rate * imp[j].weight * cexp(-I * 2.0 * PI * f * imp[j].t);
+            }
+            double complex h = uu > 0.0 ? yk * conj(uk) / uu : NAN;
             if (h_re != NULL) {
                 h_re[k] = creal(h);
             }
@@ -588,13 +693,20 @@ static ds_status estimate(ds_spectral *sp, const double y[], size_t n_record, si
 ds_status ds_spectral_estimate(ds_spectral *sp, const double y[], size_t n_record, double mag[],
                                double phase_deg[], double coherence[], size_t n_bins, ds_error *err)
 {
-    return estimate(sp, y, n_record, n_bins, NULL, NULL, mag, phase_deg, coherence, err);
+    return estimate(sp, y, n_record, NULL, 0, n_bins, NULL, NULL, mag, phase_deg, coherence, err);
+}
+
+ds_status ds_spectral_estimate_impulsive(ds_spectral *sp, const double y[], size_t n_record, const ds_impulse imp[],
+                                         size_t n_imp, double mag[], double phase_deg[], double coherence[],
+                                         size_t n_bins, ds_error *err)
+{
+    return estimate(sp, y, n_record, imp, n_imp, n_bins, NULL, NULL, mag, phase_deg, coherence, err);
 }
 
 ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[], size_t n_record, double h_re[],
                                        double h_im[], size_t n_bins, ds_error *err)
 {
-    return estimate(sp, y, n_record, n_bins, h_re, h_im, NULL, NULL, NULL, err);
+    return estimate(sp, y, n_record, NULL, 0, n_bins, h_re, h_im, NULL, NULL, NULL, err);
 }
 
 ds_status ds_spectral_psd(ds_spectral *sp, const double x[], size_t n_record, double psd[], size_t n_bins,

@@ -51,6 +51,10 @@ static const double TOL_SWEEP_VS_ANALYTIC = 2e-3;
 /* The bar for Welch with 8192-point segments on the 200 s log sweep: the segments (8.2 s) are short next
  * to the time the sweep spends near the body resonance, which smears |H| there by a few per cent. */
 static const double TOL_WELCH_VS_ANALYTIC = 5e-2;
+/* With the jumps declared and the tyre-damping impulse added, what is left in every channel is the
+ * second-order sampling error of the records, ~(w dt)^2 terms weighted by the input's share there:
+ * measured <= 3.6e-5 (wheel acceleration); 1e-4 leaves room for the simulator's own error (its input polynomial). */
+static const double TOL_SWEEP_IMPULSES = 1e-4;
 
 /* A resonant second-order digital filter y = H(z) u, poles at radius 0.99, angle theta. */
 typedef struct filter2 {
@@ -699,8 +703,7 @@ static void workspaces_in_parallel_threads_give_the_serial_result(void **state)
 /* The 2-DoF base-excited quarter car in closed form (thesis eqs. 2.2-2.3), solved here by Cramer's rule:
  * [ms s^2 + cs s + ks, -(cs s + ks); -(cs s + ks), mu s^2 + (cs + ct) s + ks + kt] [Xs; Xu] = [0; (ct s + kt) Y],
  * tyre force variation (kt + ct s)(Y - Xu). */
-static void quarter2_closed_form(const ds_vehicle *v, double c_s, double f_hz, double complex *body,
-                                 double complex *tyre)
+static double complex quarter2_closed_form(const ds_vehicle *v, double c_s, double f_hz, const char *channel)
 {
     double complex s = I * 2.0 * PI * f_hz;
     double complex a11 = v->m_s * s * s + c_s * s + v->k_s, a12 = -(c_s * s + v->k_s);
@@ -708,14 +711,29 @@ static void quarter2_closed_form(const ds_vehicle *v, double c_s, double f_hz, d
     double complex b2 = v->c_t * s + v->k_t;
     double complex det = a11 * a22 - a12 * a12;
     double complex xs = -a12 * b2 / det, xu = a11 * b2 / det;
-    *body = xs;
-    *tyre = b2 * (1.0 - xu);
+    if (strcmp(channel, "body_displacement") == 0) {
+        return xs;
+    }
+    if (strcmp(channel, "body_acceleration") == 0) {
+        return s * s * xs;
+    }
+    if (strcmp(channel, "wheel_displacement") == 0) {
+        return xu;
+    }
+    if (strcmp(channel, "wheel_acceleration") == 0) {
+        return s * s * xu;
+    }
+    if (strcmp(channel, "travel") == 0) {
+        return xs - xu;
+    }
+    return b2 * (1.0 - xu); /* tyre_force */
 }
 
 typedef struct linear_run {
     ds_vehicle vehicle;
     ds_model model;
     ds_road road;
+    ds_damper damper;
     double c_s;
     ds_channels *ch;
 } linear_run;
@@ -728,10 +746,9 @@ static int linear_run_setup(void **state)
     linear_run *r = calloc(1, sizeof *r);
     ds_vehicle_default(&r->vehicle, DS_MODEL_QUARTER2);
     r->c_s = 2113.62;
-    ds_damper d;
     ds_sim_options opt;
     ds_error err;
-    if (ds_model_build(&r->model, &r->vehicle, &err) != DS_OK || ds_damper_linear(&d, r->c_s, &err) != DS_OK ||
+    if (ds_model_build(&r->model, &r->vehicle, &err) != DS_OK || ds_damper_linear(&r->damper, r->c_s, &err) != DS_OK ||
         ds_road_sweep(&r->road, 0.1, 20.0, 200.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.1, &err) != DS_OK) {
         free(r);
         return -1;
@@ -739,7 +756,7 @@ static int linear_run_setup(void **state)
     ds_sim_options_default(&opt);
     opt.duration = 210.0;
     opt.rate = 1000.0;
-    if (ds_simulate(&r->model, &d, 1, &r->road, &opt, &r->ch, &err) != DS_OK) {
+    if (ds_simulate(&r->model, &r->damper, 1, &r->road, &opt, &r->ch, &err) != DS_OK) {
         print_error("simulation failed: %s\n", err.msg);
         free(r);
         return -1;
@@ -756,10 +773,11 @@ static int linear_run_teardown(void **state)
     return 0;
 }
 
-/* Largest relative deviation of the estimate of a channel from the closed form over 0.5-15 Hz:
- * complex (|H - H_ref| / |H_ref|) and of the magnitude alone. */
+/* Largest relative deviation of the estimate of a channel from the closed form over fmin-15 Hz:
+ * complex (|H - H_ref| / |H_ref|) and of the magnitude alone; with_impulses adds the channel's impulses
+ * (ds_spectral_run_impulses) to the sweep estimate. */
 static void compare_with_closed_form(const linear_run *r, ds_spectral_method method, const char *channel,
-                                     double fmin_hz, double *max_complex, double *max_mag)
+                                     double fmin_hz, int with_impulses, double *max_complex, double *max_mag)
 {
     const double *u = ds_channels_get(r->ch, "road"), *y = ds_channels_get(r->ch, channel);
     assert_non_null(u);
@@ -783,13 +801,22 @@ static void compare_with_closed_form(const linear_run *r, ds_spectral_method met
     assert_int_equal(n_jump, 2); /* the sweep's start (rate jump) and end (height jump) */
     assert_int_equal(ds_spectral_set_jumps(sp, t_jump, n_jump, &err), DS_OK);
     assert_int_equal(ds_spectral_set_input(sp, u, n, &err), DS_OK);
-    assert_int_equal(ds_spectral_estimate_complex(sp, y, n, re, im, nb, &err), DS_OK);
+    double *mag = malloc(sizeof(double) * nb), *ph = malloc(sizeof(double) * nb);
+    ds_impulse imp[8];
+    size_t n_imp = with_impulses ? ds_spectral_run_impulses(&r->model, &r->damper, &r->road, 210.0, channel, imp, 8)
+                                 : 0;
+    assert_true(n_imp <= 8);
+    assert_int_equal(ds_spectral_estimate_impulsive(sp, y, n, imp, n_imp, mag, ph, NULL, nb, &err), DS_OK);
+    for (size_t k = 0; k < nb; k++) {
+        re[k] = mag[k] * cos(ph[k] * PI / 180.0);
+        im[k] = mag[k] * sin(ph[k] * PI / 180.0);
+    }
+    free(mag);
+    free(ph);
     *max_complex = 0.0;
     *max_mag = 0.0;
     for (size_t k = 0; k < nb; k++) {
-        double complex body, tyre;
-        quarter2_closed_form(&r->vehicle, r->c_s, f[k], &body, &tyre);
-        double complex ref = strcmp(channel, "tyre_force") == 0 ? tyre : body;
+        double complex ref = quarter2_closed_form(&r->vehicle, r->c_s, f[k], channel);
         double complex h = re[k] + I * im[k];
         *max_complex = fmax(*max_complex, cabs(h - ref) / cabs(ref));
         *max_mag = fmax(*max_mag, fabs(cabs(h) - cabs(ref)) / cabs(ref));
@@ -806,11 +833,32 @@ static void sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent(
     static const char *const channels[] = {"body_displacement", "tyre_force"};
     for (size_t c = 0; c < 2; c++) {
         double ec, em;
-        compare_with_closed_form(r, DS_SPECTRAL_SWEEP, channels[c], 0.5, &ec, &em);
+        compare_with_closed_form(r, DS_SPECTRAL_SWEEP, channels[c], 0.5, 0, &ec, &em);
         print_message("sweep estimate of %s, 0.5-15 Hz: max complex rel. error %.3g, magnitude %.3g\n", channels[c],
                       ec, em);
         ds_check_abs(ec, MOVE(TOL_SWEEP_VS_ANALYTIC), TOL_SWEEP_VS_ANALYTIC, "sweep %s complex error", channels[c]);
     }
+}
+
+static void sweep_estimate_with_run_impulses_matches_closed_form_in_every_channel_to_1e_4(void **state)
+{
+    const linear_run *r = *state;
+    static const char *const channels[] = {"body_displacement",  "body_acceleration", "wheel_displacement",
+                                           "wheel_acceleration", "travel",            "tyre_force"};
+    for (size_t c = 0; c < 6; c++) {
+        double ec, em;
+        compare_with_closed_form(r, DS_SPECTRAL_SWEEP, channels[c], 0.5, 1, &ec, &em);
+        print_message("sweep estimate with impulses of %s, 0.5-15 Hz: max complex rel. error %.3g\n", channels[c],
+                      ec);
+        ds_check_abs(ec, MOVE(TOL_SWEEP_IMPULSES), TOL_SWEEP_IMPULSES, "sweep %s complex error", channels[c]);
+    }
+    ds_impulse imp[4];
+    assert_int_equal(ds_spectral_run_impulses(&r->model, &r->damper, &r->road, 210.0, "body_displacement", imp, 4), 0);
+    assert_int_equal(ds_spectral_run_impulses(&r->model, &r->damper, &r->road, 210.0, "tyre_force", imp, 4), 1);
+    ds_road_jet left;
+    ds_road_eval_left(&r->road, 200.0, &left);
+    ds_check_rel(imp[0].t, 200.0, 0.0, "the impulse sits at the sweep's end");
+    ds_check_rel(imp[0].weight, -r->vehicle.c_t * left.y, 1e-15, "c_t times the height jump");
 }
 
 static void welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body_and_tyre_above_1p3_hz(void **state)
@@ -823,8 +871,8 @@ static void welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body
     static const double fmin[] = {0.5, 1.3};
     for (size_t c = 0; c < 2; c++) {
         double ec, em, em_all, ec_all;
-        compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], fmin[c], &ec, &em);
-        compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], 0.5, &ec_all, &em_all);
+        compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], fmin[c], 0, &ec, &em);
+        compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], 0.5, 0, &ec_all, &em_all);
         print_message("welch estimate (nfft 8192) of %s: max magnitude rel. error %.3g over %g-15 Hz, %.3g over "
                       "0.5-15 Hz (complex %.3g)\n", channels[c], em, fmin[c], em_all, ec_all);
         ds_check_abs(em, MOVE(TOL_WELCH_VS_ANALYTIC), TOL_WELCH_VS_ANALYTIC, "welch %s magnitude error", channels[c]);
@@ -889,6 +937,7 @@ int main(void)
     };
     const struct CMUnitTest simulated[] = {
         cmocka_unit_test(sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent),
+        cmocka_unit_test(sweep_estimate_with_run_impulses_matches_closed_form_in_every_channel_to_1e_4),
         cmocka_unit_test(welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body_and_tyre_above_1p3_hz),
         cmocka_unit_test(welch_estimate_of_simulated_run_equals_naive_implementation),
     };

@@ -31,7 +31,8 @@ def response(f):
     det = a11 * a22 - a12 * a12
     xs, xu = -a12 * b2 / det, a11 * b2 / det
     return {"body_displacement": abs(xs), "body_acceleration": abs(s * s * xs),
-            "wheel_displacement": abs(xu), "travel": abs(xs - xu), "tyre_force": abs(b2 * (1 - xu))}
+            "wheel_displacement": abs(xu), "wheel_acceleration": abs(s * s * xu), "travel": abs(xs - xu),
+            "tyre_force": abs(b2 * (1 - xu))}
 
 n = int(math.floor(duration * rate + 1e-9)) + 1
 N = smooth(n)
@@ -39,7 +40,8 @@ df = rate / N
 k_lo, k_hi = math.ceil(f0 / df - 1e-9), math.floor(f1 / df + 1e-9)
 freqs = [k * df for k in range(k_lo, k_hi + 1)]
 resp = [response(f) for f in freqs]
-channels = ["body_displacement", "body_acceleration", "wheel_displacement", "travel", "tyre_force"]
+channels = ["body_displacement", "body_acceleration", "wheel_displacement", "wheel_acceleration", "travel",
+            "tyre_force"]
 out_bands = []
 spread = {}
 for lo, hi in bands:
@@ -49,7 +51,7 @@ for lo, hi in bands:
         best = max(idx, key=lambda i: resp[i][c])
         peak[c] = {"mag": resp[best][c], "f_hz": freqs[best]}
         # Bins whose |H| is within twice the estimate's tolerance of the maximum could be picked instead.
-        tol = 2 * (2e-3 if c == "tyre_force" else 1e-4)
+        tol = 2 * 1e-4
         near = [freqs[i] for i in idx if resp[i][c] >= resp[best][c] * (1 - 2 * tol)]
         spread[(len(out_bands), c)] = max(abs(f - freqs[best]) for f in near) + 1.01 * df
         srms[c] = math.sqrt(sum(resp[i][c] ** 2 for i in idx) / len(idx))
@@ -70,14 +72,10 @@ with open(os.path.join(here, "sweep_linear_quarter2.expected.json"), "w") as fh:
     json.dump(expected, fh, indent=2)
     fh.write("\n")
 with open(os.path.join(here, "sweep_linear_quarter2.tol"), "w") as fh:
-    fh.write("# The swept-sine estimate of the simulated linear car matches the closed form to ~2e-5 for the\n"
-             "# body (sampling terms of second order, measured in test_spectral): 1e-4 on every |H| value.\n"
+    fh.write("# The swept-sine estimate of the simulated linear car (jumps declared, tyre-damping impulse added)\n"
+             "# matches the closed form to <= 3.6e-5 in every channel (second-order sampling terms, measured in\n"
+             "# test_spectral): 1e-4 on every |H| value.\n"
              "rtol 1e-4\n")
-    for b in range(len(bands)):
-        fh.write("# The tyre force misses the impulse c_t dy delta(t - T) of the sweep's end jump: 1.0e-3 at 15 Hz.\n"
-                 if b == 0 else "")
-        fh.write("at bands[%d].peak.tyre_force.mag rtol 2e-3\n" % b)
-        fh.write("at bands[%d].spectral_rms.tyre_force rtol 2e-3\n" % b)
     fh.write("# A peak's frequency is a bin: on a flat maximum the estimate may pick any bin whose closed-form |H|\n"
              "# lies within twice its tolerance of the maximum; atol = the farthest such bin, plus one bin.\n")
     for b in range(len(bands)):
