@@ -203,6 +203,19 @@ static void table_interpolates_and_extrapolates_linearly(void **state)
     assert_int_equal(ds_damper_region(&d, 0.2), DS_REGION_HS_REBOUND);
     assert_int_equal(ds_damper_region(&d, -0.2), DS_REGION_LS_COMPRESSION);
     ds_check_rel(ds_damper_linearised(&d), 0.5 * (301.7 / 0.071 + 260.1 / 0.052), FORCE_RTOL, "table linearised");
+    /* Sides: slope next to 0, outermost slope, detected knee magnitude. */
+    ds_check_rel(d.rebound.ls, 260.1 / 0.052, FORCE_RTOL, "rebound ls");
+    ds_check_rel(d.rebound.hs, (1811.0 - 1504.2) / (1.93 - 0.87), FORCE_RTOL, "rebound hs");
+    ds_check_rel(d.compression.ls, 301.7 / 0.071, FORCE_RTOL, "compression ls");
+    ds_check_rel(d.compression.hs, (2904.1 - 1650.3) / (1.21 - 0.43), FORCE_RTOL, "compression hs");
+    ds_check_rel(d.compression.knee, 0.43, 0.0, "compression knee magnitude");
+    /* Two points through the origin: one straight line. */
+    const double v2[] = {-0.5, 0.5};
+    const double f2[] = {-1056.81, 1056.81};
+    assert_int_equal(ds_damper_table(&d, v2, f2, 2, NULL), DS_OK);
+    assert_int_equal(d.n_bp, 0);
+    assert_true(ds_damper_is_linear(&d));
+    ds_check_rel(ds_damper_force(&d, 0.2), 0.2 * 2113.62, FORCE_RTOL, "two-point table slope");
 }
 
 static void table_with_rising_slopes_has_no_knee(void **state)
