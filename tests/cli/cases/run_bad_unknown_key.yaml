@@ -1,0 +1,5 @@
+vehicle: {model: quarter2}
+dampers:
+  soft:
+    rebond: 2000
+analyses: {modes: true}
