@@ -605,6 +605,8 @@ typedef struct run_pool {
     pthread_mutex_t lock;
     size_t next;               /* next run to hand out */
     size_t done;
+    int stop;                  /* a run failed: hand out no more (runs go out in index order, so every
+                                  run below the failing one has been handed out and completes) */
     ds_doe_progress_fn progress;
     void *progress_user;
 } run_pool;
@@ -645,13 +647,14 @@ static void *worker(void *arg)
     run_pool *p = arg;
     for (;;) {
         pthread_mutex_lock(&p->lock);
-        size_t slot = p->next < p->total ? p->next++ : p->total;
+        size_t slot = (p->next < p->total && !p->stop) ? p->next++ : p->total;
         pthread_mutex_unlock(&p->lock);
         if (slot >= p->total) {
             break;
         }
         run_slot(p, slot);
         pthread_mutex_lock(&p->lock);
+        p->stop |= p->failed[slot];
         p->done++;
         if (p->progress) {
             p->progress(p->progress_user, p->done, p->total);

@@ -382,7 +382,9 @@ static void progress_reports_every_run_in_order(void **state)
 static int failing_response(void *user, size_t run, const double x[], const double coded[], size_t k, double y[],
                             size_t n_responses, ds_error *err)
 {
-    (void)user;
+    if (user) {
+        (*(size_t *)user)++; /* only used serially */
+    }
     (void)x;
     (void)coded;
     (void)k;
@@ -407,6 +409,11 @@ static void a_failing_run_stops_the_design_and_the_lowest_is_reported(void **sta
     assert_int_equal(ds_doe_run(f, 3, 1, failing_response, NULL, &opt, &r, &err), DS_ENUMERIC);
     assert_null(r);
     assert_string_equal(err.msg, "run 2 blew up");
+    /* Serially, nothing runs after the failure. */
+    size_t calls = 0;
+    opt.threads = 1;
+    assert_int_equal(ds_doe_run(f, 3, 1, failing_response, &calls, &opt, &r, &err), DS_ENUMERIC);
+    assert_int_equal(calls, 3);
 }
 
 /* ---------------------------------------------------------------- factors */
