@@ -21,6 +21,7 @@
 #   <name>.stdout         each non-comment line must occur in stdout (text output).
 #   <name>.exists         each line is a path (with @OUT@) that must exist after the run.
 #   <name>.absent         each line is a path that must NOT exist after the run (no half-written output).
+#   <name>.contains       lines `PATH :: TEXT`: the file at PATH must contain TEXT exactly (CSV headers).
 # Always checked: no NaN or Inf as a word on stdout; on success, empty stderr unless <name>.stderr exists.
 # Expected numbers come from independent computations (closed forms, polynomial roots): the scripts in
 # tests/ref/gen/ write them, with their provenance in a "_provenance" key.

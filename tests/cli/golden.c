@@ -405,6 +405,37 @@ static void check_files(golden *g, const char *suffix, int want)
     free(lines);
 }
 
+/* Lines "PATH :: TEXT": the file at PATH (with @OUT@ etc.) must contain TEXT (e.g. a CSV header). */
+static void check_file_contents(golden *g)
+{
+    char *lines = case_file(g, ".contains");
+    if (lines == NULL) {
+        return;
+    }
+    char *save = NULL;
+    for (char *line = strtok_r(lines, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        if (line[0] == '#' || line[0] == '\0') {
+            continue;
+        }
+        char *sep = strstr(line, " :: ");
+        if (sep == NULL) {
+            fail_msg(g, ".contains: line '%s' is not 'PATH :: TEXT'", line);
+            continue;
+        }
+        *sep = '\0';
+        char *path = substitute(g, line);
+        char *text = slurp(path);
+        if (text == NULL) {
+            fail_msg(g, "%s was not written", path);
+        } else if (strstr(text, sep + 4) == NULL) {
+            fail_msg(g, "%s does not contain \"%s\"; it starts:\n%.500s", path, sep + 4, text);
+        }
+        free(text);
+        free(path);
+    }
+    free(lines);
+}
+
 /* "nan" or "inf" as a word of their own (any case) means a NaN or Inf leaked into the output. */
 static void check_no_nan(golden *g, const char *text)
 {
@@ -503,6 +534,7 @@ int main(int argc, char **argv)
     check_substrings(&g, ".stdout", out, "stdout");
     check_files(&g, ".exists", 1);
     check_files(&g, ".absent", 0);
+    check_file_contents(&g);
     check_no_nan(&g, out);
     for (int i = 1; i < cargc; i++) {
         free(cargv[i]);
