@@ -260,6 +260,53 @@ static void unreachable_target_names_the_closest_pair(void **state)
     assert_true(r.k_new > 0.0 && r.c_new >= 0.0);
 }
 
+/* Where reach ends: the closed-form k'(r) of the pole condition crosses zero at r*; just below, the root
+ * finder must find the (soft-sprung) car, just above it must report DS_EUNREACHABLE. */
+#define REACH_EDGE_MARGIN 1e-5 /* relative step off r*: k' ~ 6 N/m there (measured rel error 4e-8) */
+/* k' near the edge is a small difference of O(k_t) terms: its relative error grows as k_t / k'. */
+#define TOL_K_EDGE 1e-6
+
+static void reach_ends_where_the_closed_form_spring_rate_turns_negative(void **state)
+{
+    (void)state;
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+    quarter(&ref, DS_MODEL_QUARTER2);
+    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    double tre = 0.0, tim = 0.0, k = 0.0, c = 0.0;
+    body_pole_quartic(M_S, M_U, K_S, C_S, K_T, C_T, &tre, &tim);
+    double lo = 1.0, hi = 20.0;
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; it++) {
+        double mid = 0.5 * (lo + hi);
+        pole_placement(M_S * mid, M_U, K_T, C_T, tre, tim, &k, &c);
+        if (k > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    const double r_edge = lo;
+    printf("    reach ends at mass ratio %.10g (m_s = %.6g kg)\n", r_edge, r_edge * M_S);
+
+    const double below = r_edge * (1.0 - REACH_EDGE_MARGIN);
+    check_ok(ds_match_scale_mass(&ref, below, &target, &err), &err);
+    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    pole_placement(M_S * below, M_U, K_T, C_T, tre, tim, &k, &c);
+    assert_true(k > 0.0 && k < 1e-3 * K_S);
+    printf("    just below: k' = %.6g N/m (closed form %.6g, rel diff %.2g), %zu iterations\n", r.k_new, k,
+           fabs(r.k_new / k - 1.0), r.iterations);
+    ds_check_rel(r.k_new, k, TOL_K_EDGE, "soft spring near the edge (k' is a small difference)");
+    ds_check_rel(r.c_new, c, TOL_KC, "c' near the edge");
+
+    const double above = r_edge * (1.0 + REACH_EDGE_MARGIN);
+    check_ok(ds_match_scale_mass(&ref, above, &target, &err), &err);
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&ref, &d, &target, NULL, &r, &err), DS_EUNREACHABLE);
+    assert_non_null(strstr(err.msg, "k -> 0"));
+}
+
 static void mass_ratio_must_be_positive(void **state)
 {
     (void)state;
@@ -508,6 +555,7 @@ int main(void)
         cmocka_unit_test(two_dof_matching_moves_the_wheel_hop_mode),
         cmocka_unit_test(one_dof_rule_on_a_two_dof_car_misses_the_pole),
         cmocka_unit_test(unreachable_target_names_the_closest_pair),
+        cmocka_unit_test(reach_ends_where_the_closed_form_spring_rate_turns_negative),
         cmocka_unit_test(mass_ratio_must_be_positive),
         cmocka_unit_test(bad_options_and_mismatched_cars_are_refused),
         cmocka_unit_test(knee_curve_is_scaled_by_the_low_speed_gain_with_knees_kept),
