@@ -11,6 +11,10 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
+#include <dampspec/damper.h>
+#include <dampspec/model.h>
+#include <dampspec/road.h>
+#include <dampspec/sim.h>
 #include <dampspec/stepinfo.h>
 
 #include "ds_check.h"
@@ -468,6 +472,92 @@ static void half_roll_finals_come_from_the_static_equilibrium(void **state)
     }
 }
 
+/* End to end with the simulator (the channel names are the contract between sim.h and this analysis):
+ * the 1-DoF car on an ideal step has the closed form of (c s + k)/(m s^2 + c s + k) (DESIGN 5, eq. 2.17
+ * with the damper's zero): x = y2(t) + (c/k) y2'(t) with y2 the 2nd-order step above for this car's zeta, wn.
+ * Its peak is where x' = 0: tan(wd t) = -2 zeta sqrt(1 - zeta^2)/(1 - 2 zeta^2). */
+typedef struct {
+    double zeta, wn, wd, ck;
+} car1;
+
+static double car1_x(const car1 *c, double t)
+{
+    const double r = c->zeta / sqrt(1.0 - c->zeta * c->zeta);
+    const double e = exp(-c->zeta * c->wn * t);
+    const double y2 = 1.0 - e * (cos(c->wd * t) + r * sin(c->wd * t));
+    const double y2d = c->wn * c->wn / c->wd * e * sin(c->wd * t);
+    return y2 + c->ck * y2d;
+}
+
+static double car1_bisect(const car1 *c, double a, double b, double level)
+{
+    double ga = car1_x(c, a) - level;
+    while (b - a > BISECT_TOL) {
+        const double m = 0.5 * (a + b);
+        const double gm = car1_x(c, m) - level;
+        if ((gm > 0) == (ga > 0)) {
+            a = m;
+            ga = gm;
+        } else {
+            b = m;
+        }
+    }
+    return 0.5 * (a + b);
+}
+
+/* Sampling at 10 kHz: peak value within |x''| (h/2)^2 / 2 (|x''| < 60 m/s^2 per m here), peak time
+ * within h/2, crossings within ~h^2 |x''|/|x'| (< 1e-6 s); the exact integrator adds ~1e-12. */
+#define E2E_PEAK_ATOL (0.5 * 60.0 * 0.25 * H * H)
+#define E2E_CROSSING_ATOL 1e-6
+
+static void quarter1_step_metrics_match_the_closed_form_end_to_end(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER1);
+    ds_model m;
+    ds_error err;
+    assert_int_equal(ds_model_build(&m, &v, &err), DS_OK);
+    const double c = 2113.62, A = 0.0613;
+    ds_damper d;
+    assert_int_equal(ds_damper_linear(&d, c, &err), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_step(&road, A, 0.0, &err), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    opt.duration = 5.0;
+    opt.rate = RATE;
+    ds_channels *ch = NULL;
+    assert_int_equal(ds_simulate(&m, &d, 1, &road, &opt, &ch, &err), DS_OK);
+    ds_step_metrics sm;
+    assert_int_equal(ds_step_metrics_compute(&m, ch, A, &sm, &err), DS_OK);
+    ds_channels_free(ch);
+
+    car1 cc;
+    cc.wn = sqrt(v.k_s / v.m_s);
+    cc.zeta = c / (2.0 * sqrt(v.k_s * v.m_s));
+    cc.wd = cc.wn * sqrt(1.0 - cc.zeta * cc.zeta);
+    cc.ck = c / v.k_s;
+    const double z = cc.zeta;
+    const double tp = (M_PI - atan2(2.0 * z * sqrt(1.0 - z * z), 1.0 - 2.0 * z * z)) / cc.wd;
+    const double os = 100.0 * (car1_x(&cc, tp) - 1.0);
+    assert_int_equal(sm.n_bodies, 1);
+    ds_check_rel(sm.body[0].info.final, A, 8 * DBL_EPSILON, "final");
+    ds_check_abs(sm.body[0].info.overshoot_pct, os, 100.0 * E2E_PEAK_ATOL, "overshoot of the car with its zero");
+    ds_check_abs(sm.body[0].info.peak_time, tp, 0.5 * H + 1e-9, "peak time");
+    const double t10 = car1_bisect(&cc, 0.0, tp, 0.1), t90 = car1_bisect(&cc, 0.0, tp, 0.9);
+    ds_check_abs(sm.body[0].info.rise_time, t90 - t10, 2 * E2E_CROSSING_ATOL, "rise time");
+    double a = 5.0;
+    while (fabs(car1_x(&cc, a) - 1.0) <= 0.02) {
+        a -= 1e-3;
+    }
+    const double ts = car1_bisect(&cc, a, a + 1e-3, car1_x(&cc, a) > 1.0 ? 1.02 : 0.98);
+    ds_check_abs(sm.body[0].info.settling_time, ts, E2E_CROSSING_ATOL, "settling time");
+    assert_int_equal(sm.n_mounts, 1);
+    /* Travel x - y starts at -A (the road jumps, the body has not moved yet). */
+    ds_check_rel(sm.mount[0].travel_min, -A, 1e-12, "travel min");
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -480,6 +570,7 @@ int main(void)
         cmocka_unit_test(bad_records_are_refused_naming_the_parameter),
         cmocka_unit_test(quarter_car_metrics_use_the_step_height_as_final),
         cmocka_unit_test(half_roll_finals_come_from_the_static_equilibrium),
+        cmocka_unit_test(quarter1_step_metrics_match_the_closed_form_end_to_end),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
