@@ -362,8 +362,13 @@ static void print_text(const cli_common *c, const ds_vary_spec *spec, const ds_v
     const char *body = ds_match_body_label(c->vehicle.kind);
     for (size_t i = 0; i < res->n_crossings; i++) {
         const ds_vary_crossing *x = &res->crossing[i];
-        printf("over-damped: %s turns real %s %s = %.10g %s", x->mode ? x->mode : "?",
-               x->overdamped_above ? "above" : "below", spec->param, x->at, unit);
+        if (x->overdamped_above) {
+            printf("over-damped: %s turns real above %s = %.10g %s", x->mode ? x->mode : "?", spec->param, x->at,
+                   unit);
+        } else {
+            printf("over-damped below: %s is a real pair below %s = %.10g %s and oscillates above it",
+                   x->mode ? x->mode : "?", spec->param, x->at, unit);
+        }
         const ds_mode *b = ds_modes_find(&x->modes, body);
         if (b != NULL && b->oscillatory && x->mode != NULL && strcmp(x->mode, body) != 0) {
             printf(" (there %s f_n %.6f Hz, zeta %.6f)", body, b->f_n, b->zeta);
