@@ -140,18 +140,37 @@ int cli_unknown_flag(const char *cmd, const char *flag)
     return 2;
 }
 
+/* One model's flags with their units and reference values, wrapped at about 100 columns. */
+static void help_model(FILE *out, ds_model_kind kind)
+{
+    ds_vehicle v;
+    ds_vehicle_default(&v, kind);
+    const char *names[32];
+    size_t n = ds_vehicle_param_names(kind, names, 32);
+    int col = fprintf(out, "  %-11s", ds_model_kind_name(kind));
+    for (size_t k = 0; k < n && k < 32; k++) {
+        double x = 0.0;
+        ds_vehicle_get(&v, names[k], &x, NULL);
+        char item[96];
+        snprintf(item, sizeof item, " --%s %g %s", names[k], x, ds_vehicle_param_unit(names[k]));
+        if (col + (int)strlen(item) > 100) {
+            col = fprintf(out, "\n%13s", "");
+        }
+        col += fprintf(out, "%s", item);
+    }
+    fprintf(out, "\n");
+}
+
 void cli_help_common(FILE *out, int with_input)
 {
+    fprintf(out, "MODEL (SI units; shown with the thesis reference values that every parameter left out takes):\n"
+                 "  --model quarter1|quarter2|half-roll|half-pitch      (default quarter2)\n");
+    for (int k = 0; k < (int)DS_MODEL_COUNT; k++) {
+        help_model(out, (ds_model_kind)k);
+    }
     fprintf(out,
-            "MODEL (SI units; every parameter left out takes the thesis reference value):\n"
-            "  --model quarter1|quarter2|half-roll|half-pitch      (default quarter2)\n"
-            "  quarter1:   --ms kg --ks N/m\n"
-            "  quarter2:   --ms kg --mu kg --ks N/m --kt N/m --ct N s/m\n"
-            "              (reference: 439.38 kg, 42.27 kg, 22589.2 N/m, 200000 N/m, 352.27 N s/m)\n"
-            "  half-roll:  --m kg --ix kg m^2 --m1 kg --m2 kg --k N/m (per side) --kt N/m --ct N s/m\n"
-            "              --b1 m --b2 m (CoG to left/right wheel) --kr N m/rad (anti-roll bar)\n"
-            "  half-pitch: --m kg --iy kg m^2 --m1 kg --m2 kg --k1 N/m --k2 N/m --kt N/m --ct N s/m\n"
-            "              --a1 m --a2 m (CoG to front/rear axle) --speed m/s (wheelbase delay)\n"
+            "  (half cars: k is per side, b1/b2 the CoG to the left/right wheel, kr the anti-roll bar,\n"
+            "  a1/a2 the CoG to the front/rear axle, speed sets the rear wheel's delay (a1 + a2)/speed)\n"
             "DAMPER (the same curve at every mount; default linear 2113.62 N s/m):\n"
             "  --cs C                               linear, C in N s/m\n"
             "  --rebound LS[,HS,KNEE] --compression LS[,HS,KNEE]\n"
