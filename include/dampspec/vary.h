@@ -57,7 +57,10 @@ typedef struct ds_vary_point {
     double residual;    /* keep_body: |p' - p| / |p| of the body pole; else 0 */
 } ds_vary_point;
 
-/* A pole pair turning real between two points, located by bisection. */
+/* A pole pair turning real between two points, located by bisection on the number of oscillatory
+ * modes. Where neighbours have as many pairs but different labels, the interval is first cut finer
+ * (8 parts, up to 3 levels) to find a narrow window where a pair is real (quarter2: the body pair for
+ * c_s in about 5862..5953 N s/m). Two transitions that cancel within one finest cell are missed. */
 typedef struct ds_vary_crossing {
     const char *mode;     /* label of the pair on its oscillatory side (the one whose zeta -> 1) */
     double at;            /* parameter value where it turns real, to about 1e-12 relative */
