@@ -8,7 +8,9 @@
 
 #include <dampspec/bandrms.h>
 #include <dampspec/damper.h>
+#include <dampspec/model.h>
 #include <dampspec/road.h>
+#include <dampspec/sim.h>
 
 #include "ds_check.h"
 
@@ -372,6 +374,69 @@ static void knee_crossings_carry_the_sweep_frequency_and_linear_dampers_have_non
     free(v);
 }
 
+static void knee_crossings_of_a_simulated_knee_run_are_on_its_damper_velocity_channel(void **state)
+{
+    (void)state;
+    /* The non-linear car of the benchmark on a shorter sweep: the crossings must be where the recorded
+     * damper_velocity passes the knees, and together with the sign changes of v (the rebound/compression
+     * switch) they account for the breakpoint crossings the simulator located, except pairs that fall
+     * between two samples (a brief excursion past a knee), which a sampled channel cannot show. */
+    ds_vehicle veh;
+    ds_vehicle_default(&veh, DS_MODEL_QUARTER2);
+    ds_model model;
+    ds_damper d;
+    ds_damper_side rebound = {3000.0, 1200.0, 0.1}, compression = {1500.0, 600.0, 0.1};
+    ds_road r = make_sweep(0.5, 15.0, 40.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.3);
+    ds_error err;
+    assert_int_equal(ds_model_build(&model, &veh, &err), DS_OK);
+    assert_int_equal(ds_damper_knee(&d, &rebound, &compression, &err), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    opt.duration = 45.0;
+    ds_sim *sim = ds_sim_alloc(&model, &d, 1, &r, &opt, &err);
+    assert_non_null(sim);
+    ds_channels *ch = NULL;
+    assert_int_equal(ds_sim_run(sim, &ch, &err), DS_OK);
+    ds_sim_stats stats;
+    ds_sim_get_stats(sim, &stats);
+    ds_sim_free(sim);
+    const double *v = ds_channels_get(ch, "damper_velocity");
+    assert_non_null(v);
+    size_t n = ch->n, count = 0;
+    double t_leave;
+    assert_int_equal(ds_bandrms_knee_crossings(&r, ch->rate, v, n, &d, NULL, 0, &count, NULL, &err), DS_OK);
+    ds_knee_crossing *c = malloc(sizeof(ds_knee_crossing) * count);
+    assert_int_equal(ds_bandrms_knee_crossings(&r, ch->rate, v, n, &d, c, count, &count, &t_leave, &err), DS_OK);
+    assert_true(count > 100);
+    size_t sign_changes = 0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        /* the run starts at rest on the v = 0 breakpoint: leaving it is not a crossing */
+        sign_changes += (i > 0 || v[0] != 0.0) && ((v[i] >= 0.0) != (v[i + 1] >= 0.0));
+    }
+    for (size_t k = 0; k < count; k++) {
+        double knee = c[k].side == DS_KNEE_REBOUND ? d.knee_rebound : d.knee_compression;
+        size_t i = (size_t)floor(c[k].t * ch->rate);
+        assert_true(i + 1 < n);
+        assert_true((v[i] - knee) * (v[i + 1] - knee) <= 0.0);
+        ds_check_abs(c[k].t, ((double)i + (knee - v[i]) / (v[i + 1] - v[i])) / ch->rate + MOVE(1e-12), 1e-12,
+                     "crossing %zu on the channel", k);
+        assert_true(k == 0 || c[k].t >= c[k - 1].t);
+        ds_check_rel(c[k].f_hz, ds_road_frequency(&r, c[k].t), 0.0, "crossing %zu frequency", k);
+        /* entering high speed means the next sample lies beyond the knee */
+        int beyond = c[k].side == DS_KNEE_REBOUND ? v[i + 1] >= knee : v[i + 1] < knee;
+        assert_int_equal(c[k].entering, beyond);
+    }
+    ds_check_rel(t_leave, c[0].t, 0.0, "first crossing leaves low speed");
+    /* Margin: the simulator may see excursions within one sample (2 crossings each); 1 % of the total. */
+    double located = (double)stats.crossings, seen = (double)(count + sign_changes);
+    print_message("knee crossings %zu + sign changes %zu = %.0f; simulator located %zu breakpoint crossings\n", count,
+                  sign_changes, seen, stats.crossings);
+    assert_true(seen <= located);
+    ds_check_abs(seen, located + MOVE(0.01 * located), 0.01 * located, "crossings seen vs located");
+    free(c);
+    ds_channels_free(ch);
+}
+
 static void band_functions_reject_bad_runs_naming_the_parameter(void **state)
 {
     (void)state;
@@ -420,6 +485,7 @@ int main(void)
         cmocka_unit_test(region_fractions_add_to_one_and_match_brute_force_counting),
         cmocka_unit_test(knee_crossings_of_a_sine_are_at_the_closed_form_instants),
         cmocka_unit_test(knee_crossings_carry_the_sweep_frequency_and_linear_dampers_have_none),
+        cmocka_unit_test(knee_crossings_of_a_simulated_knee_run_are_on_its_damper_velocity_channel),
         cmocka_unit_test(band_functions_reject_bad_runs_naming_the_parameter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
