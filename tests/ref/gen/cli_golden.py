@@ -467,10 +467,11 @@ def main():
                 "at summary.bounce_acceleration atol 1e-10"],
                "closed-form log sweep on the left wheel, its negative on the right; bounce 0 by symmetry")
 
-    # simulate, quarter2 with the asymmetric knee curve: independent RK4 (10 steps per sample) with
-    # bisected crossings.
+    # simulate, quarter2 with the asymmetric knee curve: independent RK4 (40 steps per sample) with
+    # bisected crossings. Step halving (10 -> 20 steps per sample) changed the metrics by <= 6.2e-11 and
+    # (5 -> 10) by 1.0e-9: fourth order, so at 40 steps the reference is within ~4e-12.
     dmp = Knee((2800.0, 1100.0, 0.12), (1400.0, 650.0, 0.08))
-    run = knee_step_run(dmp, A, 3.0, 1000.0, 10)
+    run = knee_step_run(dmp, A, 3.0, 1000.0, 40)
     tt = run["t"]
     write_case("simulate_quarter2_step_knee",
                "simulate --rebound 2800,1100,0.12 --compression 1400,650,0.08 --step 0.05 --duration 3 --json",
@@ -480,10 +481,11 @@ def main():
                             "travel": {"min": min(run["travel"]), "max": max(run["travel"])},
                             "damper_velocity": {"min": min(run["v"]), "max": max(run["v"])},
                             "damper_force": {"min": min(run["f"]), "max": max(run["f"])}}},
-               ["# reference: RK4 with h = 1e-4 s (error ~ (w h)^4 = 2e-9 relative per unit time at the",
-                "# 11 Hz wheel mode) and crossings bisected to 1e-15 s: the non-linear bar is 1e-6 (DESIGN 6)",
-                "rtol 1e-6"],
-               "RK4, 10 steps per 1 ms sample, knee/zero crossings bisected")
+               ["# reference: RK4 at h = 25 us with crossings bisected to 1e-15 s; step halving shows 4th order",
+                "# and puts its error near 4e-12, so 1e-9 is what the exact integrator must meet (DESIGN 6 asks",
+                "# 1e-6 of non-linear metrics; we hold the exact one to its real accuracy)",
+                "rtol 1e-9"],
+               "RK4, 40 steps per 1 ms sample, knee/zero crossings bisected")
 
 
 if __name__ == "__main__":
