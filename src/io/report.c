@@ -2468,7 +2468,8 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
     if (st != DS_OK) {
         remove_flat(c->dir);
     }
-    progress(c, 1, "done");
+    c->done = c->total; /* finished (or given up): the bar ends full either way */
+    progress(c, 0, "done");
     json_decref(c->root);
     json_decref(c->files);
     free(c->html.s);

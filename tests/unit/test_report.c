@@ -1,0 +1,526 @@
+/* test_report.c: `dampspec run`'s engine (report.h): results.json agrees with the CLI's --json for modes and
+ * a step (one source of truth), its modes agree with the roots of the characteristic polynomial
+ * (independent), the folder is all-or-nothing and never replaces a folder that is not ours, the output
+ * formats are honoured, the page is self-contained, and base64 follows RFC 4648.
+ * SPDX-License-Identifier: MIT */
+#include <dirent.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gsl/gsl_poly.h>
+#include <jansson.h>
+
+#include <dampspec/report.h>
+#include <dampspec/study.h>
+
+#include "ds_check.h"
+
+/* results.json and the CLI call the same library functions on the same doubles (the flags below are
+ * printed with %.17g, which reads back exactly) and print through the same json.h: only a last-digit
+ * difference in printing could remain. */
+#define SAME_PATH_RTOL (4 * DBL_EPSILON)
+/* Eigenvalues of the state matrix vs GSL's companion-matrix roots of the quartic det(M s^2 + C s + K):
+ * both backward stable, condition of well-separated simple roots of a scaled quartic ~1e2-1e3. */
+#define POLY_ROOT_RTOL 1e-9
+
+static const char small_study[] = "title: small\n"
+                                  "vehicle: {model: quarter2}\n"
+                                  "dampers:\n"
+                                  "  lin: {cs: 2113.62}\n"
+                                  "  knee: {rebound: [2536.344, 1268.172, 0.1], compression: [1690.896, 1268.172, 0.1]}\n"
+                                  "load_cases:\n"
+                                  "  bump: {step: 0.04, duration: 1.5, rate: 500}\n"
+                                  "analyses:\n"
+                                  "  modes: true\n"
+                                  "  frf: {fmin: 0.5, fmax: 15, points: 60}\n"
+                                  "  step: {load_case: bump}\n";
+
+static void make_scratch(char dir[64])
+{
+    snprintf(dir, 64, "/tmp/ds_test_report_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+}
+
+/* Remove a scratch tree two levels deep (the scratch folder and the output folders in it). */
+static void remove_tree(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL) {
+        return;
+    }
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) {
+            continue;
+        }
+        char p[1024];
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        struct stat sb;
+        if (stat(p, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+            remove_tree(p);
+        } else {
+            remove(p);
+        }
+    }
+    closedir(d);
+    rmdir(dir);
+}
+
+static ds_study *study_from(const char *text)
+{
+    ds_error err;
+    ds_study *s = ds_study_parse(text, strlen(text), "test.yaml", ".", &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    return s;
+}
+
+static json_t *load_json(const char *path)
+{
+    json_error_t je;
+    json_t *root = json_load_file(path, 0, &je);
+    if (root == NULL) {
+        print_error("%s:%d: %s\n", path, je.line, je.text);
+    }
+    assert_non_null(root);
+    return root;
+}
+
+/* Every key of `want` is in `got` with an equal value (numbers to rtol; null where want is null). */
+static void check_json(const json_t *got, const json_t *want, double rtol, const char *path)
+{
+    if (json_is_number(want)) {
+        if (!json_is_number(got)) {
+            print_error("%s: expected a number\n", path);
+        }
+        assert_true(json_is_number(got));
+        ds_check_rel(json_number_value(got), json_number_value(want), rtol, "%s", path);
+    } else if (json_is_object(want)) {
+        assert_true(json_is_object(got));
+        const char *key;
+        json_t *v;
+        json_object_foreach ((json_t *)want, key, v) {
+            char sub[256];
+            snprintf(sub, sizeof sub, "%s.%s", path, key);
+            json_t *g = json_object_get(got, key);
+            if (g == NULL) {
+                print_error("%s: missing in results.json\n", sub);
+            }
+            assert_non_null(g);
+            check_json(g, v, rtol, sub);
+        }
+    } else if (json_is_array(want)) {
+        assert_true(json_is_array(got));
+        assert_int_equal(json_array_size(got), json_array_size(want));
+        for (size_t i = 0; i < json_array_size(want); i++) {
+            char sub[256];
+            snprintf(sub, sizeof sub, "%s[%zu]", path, i);
+            check_json(json_array_get(got, i), json_array_get(want, i), rtol, sub);
+        }
+    } else if (json_is_string(want)) {
+        assert_true(json_is_string(got));
+        assert_string_equal(json_string_value(got), json_string_value(want));
+    } else {
+        if (!json_equal((json_t *)got, (json_t *)want)) {
+            print_error("%s: values differ\n", path);
+        }
+        assert_true(json_equal((json_t *)got, (json_t *)want));
+    }
+}
+
+/* The dampspec executable sits one folder above the unit tests (build/tests/test_report -> build/dampspec). */
+static void cli_path(char out[1024])
+{
+    char self[1024];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    assert_true(n > 0);
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    assert_non_null(slash);
+    *slash = '\0';
+    snprintf(out, 1024, "%s/../dampspec", self);
+    if (access(out, X_OK) != 0) {
+        print_error("the dampspec executable is not at %s: build the 'dampspec' target first\n", out);
+    }
+    assert_int_equal(access(out, X_OK), 0);
+}
+
+static json_t *run_cli_json(const char *cmd)
+{
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    json_error_t je;
+    json_t *root = json_loadf(p, 0, &je);
+    int rc = pclose(p);
+    if (root == NULL || rc != 0) {
+        print_error("'%s' failed (status %d): %s\n", cmd, rc, je.text);
+    }
+    assert_non_null(root);
+    assert_int_equal(rc, 0);
+    return root;
+}
+
+/* The CLI's DAMPER flags for a results.json damper entry. */
+static void damper_flags(const json_t *d, char *out, size_t cap)
+{
+    const char *kind = json_string_value(json_object_get(d, "kind"));
+    const json_t *rb = json_object_get(json_object_get(d, "curve"), "rebound");
+    const json_t *cp = json_object_get(json_object_get(d, "curve"), "compression");
+    double rls = json_number_value(json_object_get(rb, "ls")), cls = json_number_value(json_object_get(cp, "ls"));
+    if (strcmp(kind, "linear") == 0) {
+        snprintf(out, cap, "--cs %.17g", rls);
+    } else if (strcmp(kind, "asymmetric") == 0) {
+        snprintf(out, cap, "--rebound %.17g --compression %.17g", rls, cls);
+    } else {
+        assert_string_equal(kind, "knee");
+        snprintf(out, cap, "--rebound %.17g,%.17g,%.17g --compression %.17g,%.17g,%.17g", rls,
+                 json_number_value(json_object_get(rb, "hs")), json_number_value(json_object_get(rb, "knee")), cls,
+                 json_number_value(json_object_get(cp, "hs")), -json_number_value(json_object_get(cp, "knee")));
+    }
+}
+
+static void default_study_agrees_with_the_cli_for_modes_and_the_step(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256], exe[1024];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    cli_path(exe);
+    ds_error err;
+    ds_study *s = ds_study_default(&err);
+    assert_non_null(s);
+    ds_report_options opt;
+    ds_report_options_default(&opt);
+    ds_status st = ds_report_run(s, out, &opt, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    const json_t *dampers = json_object_get(res, "dampers");
+    assert_int_equal(json_array_size(dampers), 3);
+    const json_t *step = json_object_get(res, "step");
+    double amplitude = json_number_value(json_object_get(step, "amplitude"));
+    double duration = json_number_value(json_object_get(step, "duration"));
+    double rate = json_number_value(json_object_get(step, "rate"));
+    ds_check_rel(amplitude, 0.05, 0, "the default step is the thesis's 0.05 m");
+    for (size_t i = 0; i < json_array_size(dampers); i++) {
+        const json_t *d = json_array_get(dampers, i);
+        const char *name = json_string_value(json_object_get(d, "name"));
+        char flags[512], cmd[2048];
+        damper_flags(d, flags, sizeof flags);
+        snprintf(cmd, sizeof cmd, "'%s' modes %s --json", exe, flags);
+        json_t *cli = run_cli_json(cmd);
+        /* The CLI echoes its damper's SPEC beside the modes; results.json keeps it under dampers[]. */
+        json_object_del(cli, "damper");
+        assert_non_null(json_object_get(cli, "modes"));
+        check_json(json_object_get(json_object_get(res, "modes"), name), cli, SAME_PATH_RTOL, name);
+        json_decref(cli);
+        snprintf(cmd, sizeof cmd, "'%s' simulate --step %.17g --duration %.17g --rate %.17g %s --json", exe, amplitude,
+                 duration, rate, flags);
+        cli = run_cli_json(cmd);
+        check_json(json_object_get(json_object_get(step, "dampers"), name), json_object_get(cli, "metrics"),
+                   SAME_PATH_RTOL, name);
+        json_decref(cli);
+    }
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+static void modes_are_the_roots_of_the_characteristic_polynomial(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from(small_study);
+    ds_error err;
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    /* det(M s^2 + C s + K) of the 2-DoF car, C with the linear damper c between the masses:
+     * (m_s s^2 + c s + k)(m_u s^2 + (c + c_t) s + k + k_t) - (c s + k)^2, coefficients in ascending order. */
+    const ds_vehicle *v = &s->vehicle;
+    double c = 2113.62;
+    double a[3] = {v->k_s, c, v->m_s}, b[3] = {v->k_s + v->k_t, c + v->c_t, v->m_u}, q[3] = {v->k_s, c, 0};
+    double poly[5] = {0};
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            if (i + j < 5) {
+                poly[i + j] += a[i] * b[j] - q[i] * q[j];
+            }
+        }
+    }
+    double z[8];
+    gsl_poly_complex_workspace *w = gsl_poly_complex_workspace_alloc(5);
+    assert_int_equal(gsl_poly_complex_solve(poly, 5, w, z), 0);
+    gsl_poly_complex_workspace_free(w);
+    const json_t *modes = json_object_get(json_object_get(json_object_get(res, "modes"), "lin"), "modes");
+    assert_int_equal(json_array_size(modes), 2);
+    for (size_t m = 0; m < 2; m++) {
+        const json_t *pole = json_object_get(json_array_get(modes, m), "pole");
+        double re = json_number_value(json_object_get(pole, "re")), im = json_number_value(json_object_get(pole, "im"));
+        /* The root with positive imaginary part closest to this pole. */
+        double best = INFINITY, bre = NAN, bim = NAN;
+        for (int r = 0; r < 4; r++) {
+            double d = hypot(z[2 * r] - re, z[2 * r + 1] - im);
+            if (z[2 * r + 1] > 0 && d < best) {
+                best = d;
+                bre = z[2 * r];
+                bim = z[2 * r + 1];
+            }
+        }
+        double mag = hypot(bre, bim);
+        ds_check_abs(re, bre, POLY_ROOT_RTOL * mag, "Re p of mode %zu", m);
+        ds_check_abs(im, bim, POLY_ROOT_RTOL * mag, "Im p of mode %zu", m);
+        ds_check_rel(json_number_value(json_object_get(json_array_get(modes, m), "zeta")), -bre / mag, POLY_ROOT_RTOL,
+                     "zeta of mode %zu", m);
+    }
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+/* Names in dir that start with prefix. */
+static size_t count_prefixed(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    size_t n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        n += strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+    }
+    closedir(d);
+    return n;
+}
+
+static void a_failed_run_leaves_no_folder_and_no_temporary(void **state)
+{
+    (void)state;
+    char dir[64], out[128];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    /* Modes and the first sweep run succeed and write files; then the sector check fails (15 Hz is past
+     * the 10 Hz Nyquist frequency of a 20 Hz recording). */
+    ds_study *s = study_from("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\n"
+                             "load_cases: {s: {sweep: 0.5:5:10, velocity: 0.1, rate: 20}}\n"
+                             "analyses: {modes: true, sweep: {load_case: s, bands: [0, 1, 3, 8, 15]}}\n");
+    ds_error err;
+    ds_status st = ds_report_run(s, out, NULL, &err);
+    assert_int_equal(st, DS_EINVAL);
+    assert_non_null(strstr(err.msg, "sweep"));
+    struct stat sb;
+    assert_int_not_equal(stat(out, &sb), 0);
+    assert_int_equal(count_prefixed(dir, "out"), 0); /* neither out nor out.tmp-XXXXXX */
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+static void only_an_empty_or_dampspec_folder_is_replaced(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    assert_int_equal(mkdir(out, 0755), 0);
+    snprintf(file, sizeof file, "%s/thesis.tex", out);
+    FILE *f = fopen(file, "w");
+    assert_non_null(f);
+    fputs("precious\n", f);
+    fclose(f);
+    ds_study *s = study_from(small_study);
+    ds_error err;
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "not a dampspec output"));
+    struct stat sb;
+    assert_int_equal(stat(file, &sb), 0); /* untouched */
+    /* A previous output (it has results.json) is replaced whole, with nothing left beside it. */
+    char marker[256];
+    snprintf(marker, sizeof marker, "%s/results.json", out);
+    rename(file, marker);
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    json_t *res = load_json(marker);
+    assert_non_null(json_object_get(res, "modes"));
+    json_decref(res);
+    assert_int_equal(count_prefixed(dir, "out."), 0);
+    assert_int_equal(count_prefixed(dir, "out"), 1);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+/* Whole file into a malloc'd string. */
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    assert_non_null(s);
+    assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
+    s[n] = '\0';
+    fclose(f);
+    return s;
+}
+
+static size_t count_text(const char *hay, const char *needle)
+{
+    size_t n = 0;
+    for (const char *p = strstr(hay, needle); p != NULL; p = strstr(p + 1, needle)) {
+        n++;
+    }
+    return n;
+}
+
+static void every_listed_file_exists_and_the_page_is_self_contained(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from(small_study);
+    ds_error err;
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    const json_t *files = json_object_get(res, "files");
+    size_t png = 0;
+    for (size_t i = 0; i < json_array_size(files); i++) {
+        const char *name = json_string_value(json_array_get(files, i));
+        char p[512];
+        snprintf(p, sizeof p, "%s/%s", out, name);
+        struct stat sb;
+        if (stat(p, &sb) != 0) {
+            print_error("listed file %s is missing\n", p);
+        }
+        assert_int_equal(stat(p, &sb), 0);
+        assert_true(sb.st_size > 0);
+        png += strstr(name, ".png") != NULL;
+    }
+    assert_true(png >= 5); /* F-v, pole map, Bode, step histories, damper velocity */
+    snprintf(file, sizeof file, "%s/report.html", out);
+    char *html = slurp(file);
+    /* One embedded image per plot, and nothing that points outside the page. */
+    assert_int_equal(count_text(html, "<img "), png);
+    assert_int_equal(count_text(html, "src=\"data:image/png;base64,"), png);
+    assert_int_equal(count_text(html, "http://"), 0);
+    assert_int_equal(count_text(html, "https://"), 0);
+    assert_int_equal(count_text(html, "src=\"/"), 0);
+    assert_int_equal(count_text(html, "url("), 0);
+    /* The sections come in the thesis's order. */
+    const char *order[] = {"id=\"vehicle\"", "id=\"dampers\"", "id=\"modes\"", "id=\"frf\"", "id=\"step\""};
+    const char *last = html;
+    for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
+        const char *p = strstr(html, order[i]);
+        assert_non_null(p);
+        assert_true(p > last);
+        last = p;
+    }
+    free(html);
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+static void output_formats_decide_which_files_are_written(void **state)
+{
+    (void)state;
+    char dir[64], out[128], text[2048];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(text, sizeof text, "%soutput: {formats: [svg]}\n", small_study);
+    ds_study *s = study_from(text);
+    ds_error err;
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    assert_int_equal(count_prefixed(out, "fv_curves.svg"), 1);
+    assert_int_equal(count_prefixed(out, "fv_curves.png"), 0); /* drawn for the page, then removed */
+    assert_int_equal(count_prefixed(out, "step_lin.csv"), 0);
+    char file[256];
+    snprintf(file, sizeof file, "%s/report.html", out);
+    char *html = slurp(file);
+    assert_true(count_text(html, "data:image/png;base64,") >= 5); /* the page still has every plot */
+    free(html);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+typedef struct progress_log {
+    size_t calls;
+    double last;
+    int went_back;
+} progress_log;
+
+static void record_progress(void *user, double fraction, const char *stage)
+{
+    progress_log *log = user;
+    if (log->calls > 0 && fraction < log->last) {
+        log->went_back = 1;
+    }
+    assert_non_null(stage);
+    log->last = fraction;
+    log->calls++;
+}
+
+static void progress_reaches_one_and_never_goes_back(void **state)
+{
+    (void)state;
+    char dir[64], out[128];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from(small_study);
+    progress_log log = {0, 0, 0};
+    ds_report_options opt;
+    ds_report_options_default(&opt);
+    opt.progress = record_progress;
+    opt.progress_user = &log;
+    ds_error err;
+    assert_int_equal(ds_report_run(s, out, &opt, &err), DS_OK);
+    assert_true(log.calls >= 4);
+    assert_int_equal(log.went_back, 0);
+    ds_check_rel(log.last, 1.0, 0, "final progress");
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+static void base64_matches_rfc_4648_vectors(void **state)
+{
+    (void)state;
+    static const char *const in[] = {"", "f", "fo", "foo", "foob", "fooba", "foobar"};
+    static const char *const want[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=", "Zm9vYmFy"};
+    for (size_t i = 0; i < 7; i++) {
+        char out[16];
+        size_t n = ds_report_base64((const unsigned char *)in[i], strlen(in[i]), out, sizeof out);
+        assert_int_equal(n, strlen(want[i]));
+        assert_string_equal(out, want[i]);
+    }
+    char small[4];
+    assert_int_equal(ds_report_base64((const unsigned char *)"foo", 3, small, sizeof small), 4);
+    assert_string_equal(small, ""); /* does not fit with its NUL: nothing written */
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(base64_matches_rfc_4648_vectors),
+        cmocka_unit_test(modes_are_the_roots_of_the_characteristic_polynomial),
+        cmocka_unit_test(default_study_agrees_with_the_cli_for_modes_and_the_step),
+        cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
+        cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
+        cmocka_unit_test(every_listed_file_exists_and_the_page_is_self_contained),
+        cmocka_unit_test(output_formats_decide_which_files_are_written),
+        cmocka_unit_test(progress_reaches_one_and_never_goes_back),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
