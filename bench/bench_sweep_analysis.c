@@ -37,8 +37,8 @@ static double median(double v[], size_t n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-static const char *const channels[] = {"body_displacement",  "body_acceleration", "wheel_displacement",
-                                       "wheel_acceleration", "travel",            "tyre_force"};
+static const char *const channels[] = {
+    "body_displacement", "body_acceleration", "wheel_displacement", "wheel_acceleration", "travel", "tyre_force"};
 #define N_CH (sizeof channels / sizeof channels[0])
 
 /* The whole analysis of one run; returns the number of knee crossings (so nothing is optimised away). */

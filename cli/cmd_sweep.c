@@ -22,38 +22,37 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out,
-            "usage: dampspec sweep [MODEL] [DAMPER] --sweep F0:F1:T [--sweep-law log|linear]\n"
-            "                      (--amplitude A | --velocity V) [--phase in|anti] [--rate 1000]\n"
-            "                      [--duration S] [--estimator sweep|welch] [--nfft 8192] [--overlap 0.5]\n"
-            "                      [--window hann|hamming|rect] [--detrend none|mean|linear]\n"
-            "                      [--bands 0:1,1:3,3:8,8:15] [--json | --csv FILE]\n\n"
-            "Drives the car with a sine sweep from rest and judges the response per frequency sector.\n"
-            "The run continues after the sweep until the response has rung out (default duration: T plus\n"
-            "30 time constants of the slowest linearised mode).\n\n"
-            "ESTIMATE (every displacement, acceleration, travel and tyre force channel against the road\n"
-            "height of the first wheel, on the FFT bins inside F0..F1):\n"
-            "  --estimator sweep   (default) H(f) = Y(f)/U(f), the ratio of the whole records' spectra,\n"
-            "                      with the road's jumps weighted by the trapezoidal rule and the tyre-damping\n"
-            "                      impulse of the sweep's end added; on a linear car within 1e-4 of the\n"
-            "                      analytic response over 0.5-15 Hz. No coherence.\n"
-            "  --estimator welch   MATLAB tfestimate-style H1 = Pxy/Pxx by Welch's method, with coherence:\n"
-            "                      --nfft samples per segment (a power of two <= the record), --overlap\n"
-            "                      fraction in [0, 1), --window (symmetric hann by default), --detrend (none\n"
-            "                      by default, as tfestimate). Short segments smear the body resonance of a\n"
-            "                      log sweep by a few per cent; use it for measured or random data.\n\n"
-            "BANDS (--bands LO:HI,... in Hz, half-open [LO, HI), must not overlap, must meet the sweep and\n"
-            "stay below rate/2). Per band:\n"
-            "  time_rms      RMS of the time signal over the samples whose instantaneous sweep frequency\n"
-            "                lies in the band [channel unit];\n"
-            "  spectral_rms  sqrt(mean |H|^2) over the estimate's frequency bins in the band [|H| unit];\n"
-            "  peak          the largest |H| on a bin of the band and its frequency;\n"
-            "  damper_regions  share of the band's samples in ls/hs rebound/compression (sums to 1).\n"
-            "Knee crossings: instants (interpolated between samples) where the damper velocity crosses the\n"
-            "rebound or compression knee, with the sweep frequency there, and the first instant the damper\n"
-            "leaves the low-speed region.\n\n"
-            "OUTPUT: text tables; --json everything; --csv FILE the estimate as columns frequency_hz,\n"
-            "<channel>_mag, <channel>_phase_deg (and <channel>_coherence for welch).\n\n");
+    fprintf(out, "usage: dampspec sweep [MODEL] [DAMPER] --sweep F0:F1:T [--sweep-law log|linear]\n"
+                 "                      (--amplitude A | --velocity V) [--phase in|anti] [--rate 1000]\n"
+                 "                      [--duration S] [--estimator sweep|welch] [--nfft 8192] [--overlap 0.5]\n"
+                 "                      [--window hann|hamming|rect] [--detrend none|mean|linear]\n"
+                 "                      [--bands 0:1,1:3,3:8,8:15] [--json | --csv FILE]\n\n"
+                 "Drives the car with a sine sweep from rest and judges the response per frequency sector.\n"
+                 "The run continues after the sweep until the response has rung out (default duration: T plus\n"
+                 "30 time constants of the slowest linearised mode).\n\n"
+                 "ESTIMATE (every displacement, acceleration, travel and tyre force channel against the road\n"
+                 "height of the first wheel, on the FFT bins inside F0..F1):\n"
+                 "  --estimator sweep   (default) H(f) = Y(f)/U(f), the ratio of the whole records' spectra,\n"
+                 "                      with the road's jumps weighted by the trapezoidal rule and the tyre-damping\n"
+                 "                      impulse of the sweep's end added; on a linear car within 1e-4 of the\n"
+                 "                      analytic response over 0.5-15 Hz. No coherence.\n"
+                 "  --estimator welch   MATLAB tfestimate-style H1 = Pxy/Pxx by Welch's method, with coherence:\n"
+                 "                      --nfft samples per segment (a power of two <= the record), --overlap\n"
+                 "                      fraction in [0, 1), --window (symmetric hann by default), --detrend (none\n"
+                 "                      by default, as tfestimate). Short segments smear the body resonance of a\n"
+                 "                      log sweep by a few per cent; use it for measured or random data.\n\n"
+                 "BANDS (--bands LO:HI,... in Hz, half-open [LO, HI), must not overlap, must meet the sweep and\n"
+                 "stay below rate/2). Per band:\n"
+                 "  time_rms      RMS of the time signal over the samples whose instantaneous sweep frequency\n"
+                 "                lies in the band [channel unit];\n"
+                 "  spectral_rms  sqrt(mean |H|^2) over the estimate's frequency bins in the band [|H| unit];\n"
+                 "  peak          the largest |H| on a bin of the band and its frequency;\n"
+                 "  damper_regions  share of the band's samples in ls/hs rebound/compression (sums to 1).\n"
+                 "Knee crossings: instants (interpolated between samples) where the damper velocity crosses the\n"
+                 "rebound or compression knee, with the sweep frequency there, and the first instant the damper\n"
+                 "leaves the low-speed region.\n\n"
+                 "OUTPUT: text tables; --json everything; --csv FILE the estimate as columns frequency_hz,\n"
+                 "<channel>_mag, <channel>_phase_deg (and <channel>_coherence for welch).\n\n");
     cli_help_common(out, 1);
 }
 
@@ -222,8 +221,8 @@ static int spectral_error(ds_error *err)
 {
     static const struct {
         const char *param, *flag;
-    } map[] = {{"nfft", "--nfft"}, {"overlap", "--overlap"}, {"fmax_hz", "--rate"}, {"rate", "--rate"},
-               {"bins", "--sweep"}, {"window", "--window"}, {"detrend", "--detrend"}};
+    } map[] = {{"nfft", "--nfft"},  {"overlap", "--overlap"}, {"fmax_hz", "--rate"},   {"rate", "--rate"},
+               {"bins", "--sweep"}, {"window", "--window"},   {"detrend", "--detrend"}};
     for (size_t k = 0; k < sizeof map / sizeof map[0]; k++) {
         if (strcmp(err->param, map[k].param) == 0) {
             name_option(err, map[k].param, map[k].flag);
@@ -388,8 +387,7 @@ static void cell(double x, int width)
 }
 
 static void print_text(const cli_common *c, const sweep_args *a, size_t samples, const char *input_name, size_t nb,
-                       const double f[], const estimate est[], size_t n_est, const mount_result mr[],
-                       size_t n_mounts)
+                       const double f[], const estimate est[], size_t n_est, const mount_result mr[], size_t n_mounts)
 {
     const ds_road *r = &c->road;
     char spec[256], band[64];
@@ -407,11 +405,11 @@ static void print_text(const cli_common *c, const sweep_args *a, size_t samples,
     }
     printf("; %.6g s recorded at %.6g Hz (%zu samples)\n", c->sim.duration, c->sim.rate, samples);
     if (a->spec.method == DS_SPECTRAL_WELCH) {
-        printf("estimate: welch H1 = Pxy/Pxx against %s, nfft %zu, overlap %.6g, %zu bins %.6g-%.6g Hz\n\n",
-               input_name, a->spec.nfft, a->spec.overlap, nb, f[0], f[nb - 1]);
+        printf("estimate: welch H1 = Pxy/Pxx against %s, nfft %zu, overlap %.6g, %zu bins %.6g-%.6g Hz\n\n", input_name,
+               a->spec.nfft, a->spec.overlap, nb, f[0], f[nb - 1]);
     } else {
-        printf("estimate: sweep Y(f)/U(f) of the whole records against %s, %zu bins %.6g-%.6g Hz\n\n", input_name,
-               nb, f[0], f[nb - 1]);
+        printf("estimate: sweep Y(f)/U(f) of the whole records against %s, %zu bins %.6g-%.6g Hz\n\n", input_name, nb,
+               f[0], f[nb - 1]);
     }
     printf("%-10s %-28s %10s %14s %14s %14s %10s\n", "band [Hz]", "channel", "unit", "time_rms", "spectral_rms",
            "peak |H|", "at [Hz]");
@@ -582,8 +580,8 @@ static int run(cli_common *c, sweep_args *a)
         }
         /* The tyre damping passes a road-height jump on as an impulse the samples cannot hold. */
         ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
-        size_t n_imp = ds_spectral_run_impulses(&c->model, dampers, road, c->sim.duration, e->name, imp,
-                                                DS_SPECTRAL_MAX_JUMPS);
+        size_t n_imp =
+            ds_spectral_run_impulses(&c->model, dampers, road, c->sim.duration, e->name, imp, DS_SPECTRAL_MAX_JUMPS);
         if (n_imp > DS_SPECTRAL_MAX_JUMPS) {
             n_imp = DS_SPECTRAL_MAX_JUMPS;
         }
@@ -635,8 +633,10 @@ static int run(cli_common *c, sweep_args *a)
             }
         }
         if (last > 1e-4 * peak) {
-            fprintf(stderr, "dampspec: warning: %s has not rung out by the end of the record (last second %.3g of its "
-                            "peak); lengthen --duration\n", est[0].name, last / peak);
+            fprintf(stderr,
+                    "dampspec: warning: %s has not rung out by the end of the record (last second %.3g of its "
+                    "peak); lengthen --duration\n",
+                    est[0].name, last / peak);
         }
     }
     if (c->csv_path != NULL) {

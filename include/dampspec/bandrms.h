@@ -27,7 +27,7 @@ typedef struct ds_band {
 
 /* A list of sectors, a plain value. Bands must not overlap (touching ends is fine); any order. */
 typedef struct ds_bands {
-    size_t n;                   /* 1..DS_BANDS_MAX */
+    size_t n; /* 1..DS_BANDS_MAX */
     ds_band band[DS_BANDS_MAX];
 } ds_bands;
 
@@ -44,8 +44,7 @@ DS_API ds_status ds_bandrms_parse(const char *text, ds_bands *bands, ds_error *e
  * and every band meets the sweep range (lo_hz < f1_hz and hi_hz > f0_hz); pass f0_hz = 0, f1_hz = +inf
  * to skip the sweep test. DS_EINVAL (param "bands", value the offending edge) with a message naming the
  * band and the accepted range. */
-DS_API ds_status ds_bandrms_check(const ds_bands *bands, double nyquist_hz, double f0_hz, double f1_hz,
-                                  ds_error *err);
+DS_API ds_status ds_bandrms_check(const ds_bands *bands, double nyquist_hz, double f0_hz, double f1_hz, ds_error *err);
 
 /* "lo:hi" with the shortest exact numbers, e.g. "0:1", "2.5:8"; returns the length snprintf would. */
 DS_API size_t ds_bandrms_format_band(const ds_band *band, char *buf, size_t len);
@@ -56,15 +55,15 @@ DS_API size_t ds_bandrms_format_band(const ds_band *band, char *buf, size_t len)
  * that holds no sample. The RMS is about zero, not about the band mean (a response from rest).
  * DS_EINVAL naming "road" if road is not a sweep, "rate" if rate <= 0; DS_EBADLEN if n_bands != bands->n.
  * rms untouched on failure. */
-DS_API ds_status ds_bandrms_time(const ds_road *road, double rate, const double x[], size_t n,
-                                 const ds_bands *bands, double rms[], size_t n_bands, ds_error *err);
+DS_API ds_status ds_bandrms_time(const ds_road *road, double rate, const double x[], size_t n, const ds_bands *bands,
+                                 double rms[], size_t n_bands, ds_error *err);
 
 /* spectral_rms: OUT rms[b] = sqrt((1/K) sum_k mag[k]^2) over the K estimate bins k with
  * lo_hz <= f_hz[k] < hi_hz (the RMS of |H| over the band's frequency points, equally weighted, i.e. a
  * linear-frequency average for equally spaced FFT bins). NaN if K = 0, or if any mag in the band is NaN.
  * Units: those of mag. DS_EBADLEN if n_bands != bands->n. */
-DS_API ds_status ds_bandrms_spectral(const double f_hz[], const double mag[], size_t n_bins,
-                                     const ds_bands *bands, double rms[], size_t n_bands, ds_error *err);
+DS_API ds_status ds_bandrms_spectral(const double f_hz[], const double mag[], size_t n_bins, const ds_bands *bands,
+                                     double rms[], size_t n_bands, ds_error *err);
 
 /* The largest mag in a band and where (the bin itself, no interpolation between bins). */
 typedef struct ds_band_peak {

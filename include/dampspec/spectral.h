@@ -38,9 +38,9 @@ typedef enum ds_window_kind {
 } ds_window_kind;
 
 typedef enum ds_detrend_kind {
-    DS_DETREND_NONE,   /* tfestimate's default: segments are used as they are */
-    DS_DETREND_MEAN,   /* subtract each segment's mean */
-    DS_DETREND_LINEAR  /* subtract each segment's least-squares straight line */
+    DS_DETREND_NONE,  /* tfestimate's default: segments are used as they are */
+    DS_DETREND_MEAN,  /* subtract each segment's mean */
+    DS_DETREND_LINEAR /* subtract each segment's least-squares straight line */
 } ds_detrend_kind;
 
 /* Options, a plain value; start from ds_spectral_options_default. */
@@ -51,10 +51,10 @@ typedef struct ds_spectral_options {
     double fmax_hz;            /* highest output frequency [Hz], fmin <= fmax <= rate / 2;
                                   0 means the Nyquist frequency rate / 2 (default 0) */
     /* Welch only (ignored by the sweep estimate): */
-    size_t nfft;               /* segment length, a power of two, 2 <= nfft <= n_record (default 8192) */
-    double overlap;            /* overlap fraction of consecutive segments, 0 <= overlap < 1 (default 0.5) */
-    ds_window_kind window;     /* default DS_WINDOW_HANN */
-    ds_detrend_kind detrend;   /* default DS_DETREND_NONE (as tfestimate) */
+    size_t nfft;             /* segment length, a power of two, 2 <= nfft <= n_record (default 8192) */
+    double overlap;          /* overlap fraction of consecutive segments, 0 <= overlap < 1 (default 0.5) */
+    ds_window_kind window;   /* default DS_WINDOW_HANN */
+    ds_detrend_kind detrend; /* default DS_DETREND_NONE (as tfestimate) */
 } ds_spectral_options;
 
 /* method sweep, rate 1000 Hz, fmin 0, fmax 0 (Nyquist), nfft 8192, overlap 0.5, Hann, no detrend. */
@@ -152,9 +152,8 @@ DS_API ds_status ds_spectral_estimate(ds_spectral *sp, const double y[], size_t 
  * the record's spectrum; Welch ignores them (its segment averages are biased by more than they weigh).
  * imp may be NULL when n_imp is 0. Same contract as ds_spectral_estimate. */
 DS_API ds_status ds_spectral_estimate_impulsive(ds_spectral *sp, const double y[], size_t n_record,
-                                                const ds_impulse imp[], size_t n_imp, double mag[],
-                                                double phase_deg[], double coherence[], size_t n_bins,
-                                                ds_error *err);
+                                                const ds_impulse imp[], size_t n_imp, double mag[], double phase_deg[],
+                                                double coherence[], size_t n_bins, ds_error *err);
 
 /* Same estimate as real and imaginary parts (either may be NULL); same contract. */
 DS_API ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[], size_t n_record, double h_re[],

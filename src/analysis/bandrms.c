@@ -91,8 +91,8 @@ ds_status ds_bandrms_parse(const char *text, ds_bands *bands, ds_error *err)
     const char *p = text;
     for (;;) {
         if (out.n == DS_BANDS_MAX) {
-            return ds_error_set(err, DS_EINVAL, "bands", (double)(out.n + 1),
-                                "bands = '%s': more than %d bands", text, DS_BANDS_MAX);
+            return ds_error_set(err, DS_EINVAL, "bands", (double)(out.n + 1), "bands = '%s': more than %d bands", text,
+                                DS_BANDS_MAX);
         }
         char *end;
         double lo = strtod(p, &end);
@@ -195,8 +195,7 @@ static size_t sweep_samples(const ds_road *road, double rate, size_t n)
     return a;
 }
 
-static void band_range(const ds_road *road, double rate, size_t n_sweep, const ds_band *band, size_t *i0,
-                       size_t *i1)
+static void band_range(const ds_road *road, double rate, size_t n_sweep, const ds_band *band, size_t *i0, size_t *i1)
 {
     *i0 = first_at_or_above(road, rate, 0, n_sweep, band->lo_hz);
     *i1 = first_at_or_above(road, rate, *i0, n_sweep, band->hi_hz);

@@ -27,12 +27,12 @@ struct ds_spectral {
     double *buf;             /* n_dft real samples, the plan's input */
     fftw_complex *spec;      /* n_dft / 2 + 1 bins, the plan's output */
     fftw_plan plan;
-    double *window;          /* Welch window, nfft values (NULL for the sweep estimate) */
-    double wss;              /* sum of window^2 */
-    double complex *u_spec;  /* input spectra on the output bins: n_seg * n_bins */
-    double *pxx;             /* Welch: sum_s |U_s|^2 per output bin */
-    double complex *pxy;     /* Welch scratch: sum_s conj(U_s) Y_s per output bin */
-    double *pyy;             /* Welch scratch: sum_s |Y_s|^2 per output bin */
+    double *window;         /* Welch window, nfft values (NULL for the sweep estimate) */
+    double wss;             /* sum of window^2 */
+    double complex *u_spec; /* input spectra on the output bins: n_seg * n_bins */
+    double *pxx;            /* Welch: sum_s |U_s|^2 per output bin */
+    double complex *pxy;    /* Welch scratch: sum_s conj(U_s) Y_s per output bin */
+    double *pyy;            /* Welch scratch: sum_s |Y_s|^2 per output bin */
     int has_input;
     size_t n_jumps;                           /* sweep: samples given the trapezoidal weight */
     size_t jump_index[DS_SPECTRAL_MAX_JUMPS]; /* first sample at or after each jump */
@@ -117,8 +117,8 @@ void ds_spectral_free(ds_spectral *sp)
 static ds_status check_options(size_t n_record, const ds_spectral_options *opt, ds_error *err)
 {
     if (n_record < 2) {
-        return ds_error_set(err, DS_EINVAL, "n_record", (double)n_record,
-                            "n_record = %zu samples: must be >= 2", n_record);
+        return ds_error_set(err, DS_EINVAL, "n_record", (double)n_record, "n_record = %zu samples: must be >= 2",
+                            n_record);
     }
     if (!(opt->rate > 0.0) || !isfinite(opt->rate)) {
         return ds_error_set(err, DS_EINVAL, "rate", opt->rate, "rate = %g Hz: must be finite and > 0", opt->rate);
@@ -135,13 +135,14 @@ static ds_status check_options(size_t n_record, const ds_spectral_options *opt, 
     }
     if (!(fmax >= opt->fmin_hz) || !(fmax <= nyquist)) {
         return ds_error_set(err, DS_EINVAL, "fmax_hz", opt->fmax_hz,
-                            "fmax_hz = %g Hz: must lie in [fmin_hz, rate/2] = [%g, %g] Hz (0 = rate/2)",
-                            opt->fmax_hz, opt->fmin_hz, nyquist);
+                            "fmax_hz = %g Hz: must lie in [fmin_hz, rate/2] = [%g, %g] Hz (0 = rate/2)", opt->fmax_hz,
+                            opt->fmin_hz, nyquist);
     }
     if (opt->method == DS_SPECTRAL_WELCH) {
         if (!is_power_of_two(opt->nfft) || opt->nfft > n_record) {
             return ds_error_set(err, DS_EINVAL, "nfft", (double)opt->nfft,
-                                "nfft = %zu: must be a power of two in [2, %zu] (the record length in samples)", opt->nfft, n_record);
+                                "nfft = %zu: must be a power of two in [2, %zu] (the record length in samples)",
+                                opt->nfft, n_record);
         }
         if (!(opt->overlap >= 0.0 && opt->overlap < 1.0)) {
             return ds_error_set(err, DS_EINVAL, "overlap", opt->overlap, "overlap = %g: must lie in [0, 1)",
@@ -152,8 +153,7 @@ static ds_status check_options(size_t n_record, const ds_spectral_options *opt, 
                                 "window = %d: must be DS_WINDOW_HANN, DS_WINDOW_HAMMING or DS_WINDOW_RECT",
                                 (int)opt->window);
         }
-        if (opt->detrend != DS_DETREND_NONE && opt->detrend != DS_DETREND_MEAN &&
-            opt->detrend != DS_DETREND_LINEAR) {
+        if (opt->detrend != DS_DETREND_NONE && opt->detrend != DS_DETREND_MEAN && opt->detrend != DS_DETREND_LINEAR) {
             return ds_error_set(err, DS_EINVAL, "detrend", (double)opt->detrend,
                                 "detrend = %d: must be DS_DETREND_NONE, DS_DETREND_MEAN or DS_DETREND_LINEAR",
                                 (int)opt->detrend);
@@ -236,8 +236,8 @@ ds_spectral *ds_spectral_alloc(size_t n_record, const ds_spectral_options *opt, 
         sp->pyy = malloc(sizeof(double) * sp->n_bins);
         sp->window = malloc(sizeof(double) * sp->n_dft);
     }
-    if (sp->u_spec == NULL || (opt->method == DS_SPECTRAL_WELCH && (sp->pxx == NULL || sp->pxy == NULL ||
-                                                                     sp->pyy == NULL || sp->window == NULL))) {
+    if (sp->u_spec == NULL || (opt->method == DS_SPECTRAL_WELCH &&
+                               (sp->pxx == NULL || sp->pxy == NULL || sp->pyy == NULL || sp->window == NULL))) {
         ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for %zu segment spectra of %zu bins", sp->n_seg,
                      sp->n_bins);
         ds_spectral_free(sp);
@@ -310,8 +310,8 @@ static ds_status check_finite(const double x[], size_t n, const char *what, ds_e
 {
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(x[i])) {
-            return ds_error_set(err, DS_EINVAL, what, x[i], "%s sample %zu = %g: every sample must be finite", what,
-                                i, x[i]);
+            return ds_error_set(err, DS_EINVAL, what, x[i], "%s sample %zu = %g: every sample must be finite", what, i,
+                                x[i]);
         }
     }
     return DS_OK;
@@ -345,8 +345,8 @@ ds_status ds_spectral_set_jumps(ds_spectral *sp, const double t_jump[], size_t n
     for (size_t j = 0; j < n; j++) {
         double t = t_jump[j];
         if (!isfinite(t) || t < 0.0 || t > t_last) {
-            return ds_error_set(err, DS_EINVAL, "jumps", t, "jump instant %g s: must lie in the record [0, %g] s",
-                                t, t_last);
+            return ds_error_set(err, DS_EINVAL, "jumps", t, "jump instant %g s: must lie in the record [0, %g] s", t,
+                                t_last);
         }
         /* A jump within 1e-9 samples of a sample sits on it (times like T = 200 s at 1 kHz). */
         double s = t * sp->opt.rate;
@@ -380,8 +380,7 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-size_t ds_spectral_run_jumps(const ds_model *model, const ds_road *road, double duration, double t_jump[],
-                             size_t cap)
+size_t ds_spectral_run_jumps(const ds_model *model, const ds_road *road, double duration, double t_jump[], size_t cap)
 {
     double all[1 + DS_MAX_WHEELS * DS_ROAD_MAX_EVENTS];
     size_t n = 0;
@@ -420,8 +419,8 @@ static void stem_name(char *buf, size_t len, const char *stem, const char *what)
     snprintf(buf, len, "%s%s%s", stem, stem[0] ? "_" : "", what);
 }
 
-size_t ds_spectral_run_impulses(const ds_model *model, const ds_damper dampers[], const ds_road *road,
-                                double duration, const char *channel, ds_impulse out[], size_t cap)
+size_t ds_spectral_run_impulses(const ds_model *model, const ds_damper dampers[], const ds_road *road, double duration,
+                                const char *channel, ds_impulse out[], size_t cap)
 {
     double t_jump[1 + DS_MAX_WHEELS * DS_ROAD_MAX_EVENTS];
     size_t n_t = ds_spectral_run_jumps(model, road, duration, t_jump, sizeof t_jump / sizeof t_jump[0]);
@@ -574,7 +573,8 @@ ds_status ds_spectral_set_input(ds_spectral *sp, const double u[], size_t n_reco
         nonzero = u[i] != 0.0;
     }
     if (!nonzero) {
-        return ds_error_set(err, DS_EINVAL, "input", 0.0, "input record is identically zero: nothing to estimate against");
+        return ds_error_set(err, DS_EINVAL, "input", 0.0,
+                            "input record is identically zero: nothing to estimate against");
     }
     if (sp->pxx != NULL) {
         memset(sp->pxx, 0, sizeof(double) * sp->n_bins);
@@ -613,8 +613,8 @@ static ds_status estimate(ds_spectral *sp, const double y[], size_t n_record, co
     }
     for (size_t j = 0; j < n_imp; j++) {
         if (!isfinite(imp[j].t) || !isfinite(imp[j].weight)) {
-            return ds_error_set(err, DS_EINVAL, "impulses", imp[j].t, "impulse %zu at t = %g s, weight %g: must be finite",
-                                j, imp[j].t, imp[j].weight);
+            return ds_error_set(err, DS_EINVAL, "impulses", imp[j].t,
+                                "impulse %zu at t = %g s, weight %g: must be finite", j, imp[j].t, imp[j].weight);
         }
     }
     if (sp->opt.method == DS_SPECTRAL_SWEEP) {
@@ -690,8 +690,8 @@ static ds_status estimate(ds_spectral *sp, const double y[], size_t n_record, co
     return DS_OK;
 }
 
-ds_status ds_spectral_estimate(ds_spectral *sp, const double y[], size_t n_record, double mag[],
-                               double phase_deg[], double coherence[], size_t n_bins, ds_error *err)
+ds_status ds_spectral_estimate(ds_spectral *sp, const double y[], size_t n_record, double mag[], double phase_deg[],
+                               double coherence[], size_t n_bins, ds_error *err)
 {
     return estimate(sp, y, n_record, NULL, 0, n_bins, NULL, NULL, mag, phase_deg, coherence, err);
 }
@@ -703,8 +703,8 @@ ds_status ds_spectral_estimate_impulsive(ds_spectral *sp, const double y[], size
     return estimate(sp, y, n_record, imp, n_imp, n_bins, NULL, NULL, mag, phase_deg, coherence, err);
 }
 
-ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[], size_t n_record, double h_re[],
-                                       double h_im[], size_t n_bins, ds_error *err)
+ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[], size_t n_record, double h_re[], double h_im[],
+                                       size_t n_bins, ds_error *err)
 {
     return estimate(sp, y, n_record, NULL, 0, n_bins, h_re, h_im, NULL, NULL, NULL, err);
 }

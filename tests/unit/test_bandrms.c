@@ -131,8 +131,8 @@ static void time_rms_of_a_constant_amplitude_sweep_is_amplitude_over_sqrt2(void 
 }
 
 /* Brute force: every sample's own sweep frequency decides its band (no bisection). */
-static void brute_force_rms(const ds_road *r, double rate, const double x[], size_t n, const ds_band *band,
-                            double *rms, size_t *count)
+static void brute_force_rms(const ds_road *r, double rate, const double x[], size_t n, const ds_band *band, double *rms,
+                            size_t *count)
 {
     double ss = 0.0;
     size_t c = 0;

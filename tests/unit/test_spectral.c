@@ -357,7 +357,8 @@ static void check_welch_against_naive(double overlap, ds_window_kind window, ds_
     for (size_t k = 0; k < nb; k++) {
         double e = cabs((re[k] + I * im[k]) - h_n[k]) / cabs(h_n[k]);
         ds_check_abs(e, MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "H1 vs naive at %g Hz", fr[k]);
-        ds_check_rel(mag[k], cabs(h_n[k]) * (1.0 + MOVE(TOL_WELCH_NAIVE)), TOL_WELCH_NAIVE, "|H1| vs naive at %g Hz", fr[k]);
+        ds_check_rel(mag[k], cabs(h_n[k]) * (1.0 + MOVE(TOL_WELCH_NAIVE)), TOL_WELCH_NAIVE, "|H1| vs naive at %g Hz",
+                     fr[k]);
         ds_check_abs(coh[k], coh_n[k] + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "coherence vs naive at %g Hz", fr[k]);
         assert_true(coh[k] >= 0.0 && coh[k] <= 1.0);
     }
@@ -410,7 +411,8 @@ static void welch_coherence_is_one_for_a_pure_gain(void **state)
     assert_int_equal(ds_spectral_estimate(sp, y, n, mag, ph, coh, nb, NULL), DS_OK);
     for (size_t k = 0; k < nb; k++) {
         ds_check_rel(mag[k], 2.47 * (1.0 + MOVE(TOL_WELCH_NAIVE)), TOL_WELCH_NAIVE, "gain at bin %zu", k);
-        ds_check_abs(fabs(ph[k]), 180.0 + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "phase of a negative gain at bin %zu", k);
+        ds_check_abs(fabs(ph[k]), 180.0 + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "phase of a negative gain at bin %zu",
+                     k);
         ds_check_abs(coh[k], 1.0 + MOVE(TOL_WELCH_NAIVE), TOL_WELCH_NAIVE, "coherence at bin %zu", k);
     }
     ds_spectral_free(sp);
@@ -468,7 +470,8 @@ static void welch_psd_integrates_to_the_signal_variance(void **state)
     ds_spectral *sp = ds_spectral_alloc(n, &opt, NULL);
     assert_non_null(sp);
     assert_int_equal(ds_spectral_bins(sp), n / 2 + 1);
-    ds_check_rel(integrate_psd(sp, x, n, rate), var * (1.0 + MOVE(TOL_PARSEVAL)), TOL_PARSEVAL, "integrated PSD vs variance");
+    ds_check_rel(integrate_psd(sp, x, n, rate), var * (1.0 + MOVE(TOL_PARSEVAL)), TOL_PARSEVAL,
+                 "integrated PSD vs variance");
     ds_spectral_free(sp);
     gsl_rng_free(rng);
     free(x);
@@ -507,8 +510,10 @@ static void hann_welch_psd_integrates_to_windowed_power_and_to_a2_over_2_plus_si
     }
     double windowed_power = acc / (wss * (double)nseg);
     double integral = integrate_psd(sp, x, n, rate);
-    ds_check_rel(integral, windowed_power * (1.0 + MOVE(TOL_PARSEVAL)), TOL_PARSEVAL, "integrated PSD vs windowed power");
-    ds_check_rel(integral, (0.5 * a * a + sigma * sigma) * (1.0 + MOVE(TOL_NOISE_VARIANCE)), TOL_NOISE_VARIANCE, "integrated PSD vs A^2/2 + sigma^2");
+    ds_check_rel(integral, windowed_power * (1.0 + MOVE(TOL_PARSEVAL)), TOL_PARSEVAL,
+                 "integrated PSD vs windowed power");
+    ds_check_rel(integral, (0.5 * a * a + sigma * sigma) * (1.0 + MOVE(TOL_NOISE_VARIANCE)), TOL_NOISE_VARIANCE,
+                 "integrated PSD vs A^2/2 + sigma^2");
     ds_spectral_free(sp);
     gsl_rng_free(rng);
     free(x);
@@ -535,8 +540,10 @@ static void tone_band_rms_from_psd_is_amplitude_over_sqrt2_inside_its_band(void 
     ds_spectral *below = ds_spectral_alloc(n, &opt, NULL);
     assert_non_null(in_band);
     assert_non_null(below);
-    ds_check_rel(sqrt(integrate_psd(in_band, x, n, rate)), a / sqrt(2.0) * (1.0 + MOVE(TOL_TONE_RMS)), TOL_TONE_RMS, "tone band RMS");
-    ds_check_abs(sqrt(integrate_psd(below, x, n, rate)), MOVE(TOL_TONE_RMS * a), TOL_TONE_RMS * a, "RMS in a band without the tone");
+    ds_check_rel(sqrt(integrate_psd(in_band, x, n, rate)), a / sqrt(2.0) * (1.0 + MOVE(TOL_TONE_RMS)), TOL_TONE_RMS,
+                 "tone band RMS");
+    ds_check_abs(sqrt(integrate_psd(below, x, n, rate)), MOVE(TOL_TONE_RMS * a), TOL_TONE_RMS * a,
+                 "RMS in a band without the tone");
     ds_spectral_free(in_band);
     ds_spectral_free(below);
     free(x);
@@ -803,8 +810,8 @@ static void compare_with_closed_form(const linear_run *r, ds_spectral_method met
     assert_int_equal(ds_spectral_set_input(sp, u, n, &err), DS_OK);
     double *mag = malloc(sizeof(double) * nb), *ph = malloc(sizeof(double) * nb);
     ds_impulse imp[8];
-    size_t n_imp = with_impulses ? ds_spectral_run_impulses(&r->model, &r->damper, &r->road, 210.0, channel, imp, 8)
-                                 : 0;
+    size_t n_imp =
+        with_impulses ? ds_spectral_run_impulses(&r->model, &r->damper, &r->road, 210.0, channel, imp, 8) : 0;
     assert_true(n_imp <= 8);
     assert_int_equal(ds_spectral_estimate_impulsive(sp, y, n, imp, n_imp, mag, ph, NULL, nb, &err), DS_OK);
     for (size_t k = 0; k < nb; k++) {
@@ -834,8 +841,8 @@ static void sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent(
     for (size_t c = 0; c < 2; c++) {
         double ec, em;
         compare_with_closed_form(r, DS_SPECTRAL_SWEEP, channels[c], 0.5, 0, &ec, &em);
-        print_message("sweep estimate of %s, 0.5-15 Hz: max complex rel. error %.3g, magnitude %.3g\n", channels[c],
-                      ec, em);
+        print_message("sweep estimate of %s, 0.5-15 Hz: max complex rel. error %.3g, magnitude %.3g\n", channels[c], ec,
+                      em);
         ds_check_abs(ec, MOVE(TOL_SWEEP_VS_ANALYTIC), TOL_SWEEP_VS_ANALYTIC, "sweep %s complex error", channels[c]);
     }
 }
@@ -843,13 +850,12 @@ static void sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent(
 static void sweep_estimate_with_run_impulses_matches_closed_form_in_every_channel_to_1e_4(void **state)
 {
     const linear_run *r = *state;
-    static const char *const channels[] = {"body_displacement",  "body_acceleration", "wheel_displacement",
-                                           "wheel_acceleration", "travel",            "tyre_force"};
+    static const char *const channels[] = {
+        "body_displacement", "body_acceleration", "wheel_displacement", "wheel_acceleration", "travel", "tyre_force"};
     for (size_t c = 0; c < 6; c++) {
         double ec, em;
         compare_with_closed_form(r, DS_SPECTRAL_SWEEP, channels[c], 0.5, 1, &ec, &em);
-        print_message("sweep estimate with impulses of %s, 0.5-15 Hz: max complex rel. error %.3g\n", channels[c],
-                      ec);
+        print_message("sweep estimate with impulses of %s, 0.5-15 Hz: max complex rel. error %.3g\n", channels[c], ec);
         ds_check_abs(ec, MOVE(TOL_SWEEP_IMPULSES), TOL_SWEEP_IMPULSES, "sweep %s complex error", channels[c]);
     }
     ds_impulse imp[4];
@@ -874,7 +880,8 @@ static void welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body
         compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], fmin[c], 0, &ec, &em);
         compare_with_closed_form(r, DS_SPECTRAL_WELCH, channels[c], 0.5, 0, &ec_all, &em_all);
         print_message("welch estimate (nfft 8192) of %s: max magnitude rel. error %.3g over %g-15 Hz, %.3g over "
-                      "0.5-15 Hz (complex %.3g)\n", channels[c], em, fmin[c], em_all, ec_all);
+                      "0.5-15 Hz (complex %.3g)\n",
+                      channels[c], em, fmin[c], em_all, ec_all);
         ds_check_abs(em, MOVE(TOL_WELCH_VS_ANALYTIC), TOL_WELCH_VS_ANALYTIC, "welch %s magnitude error", channels[c]);
     }
 }
@@ -942,7 +949,7 @@ int main(void)
         cmocka_unit_test(welch_estimate_of_simulated_run_equals_naive_implementation),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
-    failed += cmocka_run_group_tests_name("simulated_linear_quarter_car", simulated, linear_run_setup,
-                                          linear_run_teardown);
+    failed +=
+        cmocka_run_group_tests_name("simulated_linear_quarter_car", simulated, linear_run_setup, linear_run_teardown);
     return failed;
 }
