@@ -165,8 +165,19 @@ static double sweep_phase(const ds_road *r, double t)
 
 static void sweep_eval(const ds_road *r, double t, ds_road_jet *out)
 {
-    double f, fd, fdd;
-    sweep_frequency(r, t, &f, &fd, &fdd);
+    double f, fd, fdd, phi;
+    if (r->law == DS_SWEEP_LOG) {
+        /* One logarithm and one expm1 give both f = f0 e^(L t) and the phase (the hot path of a run). */
+        const double L = log(r->f1_hz / r->f0_hz) / r->sweep_time;
+        const double em1 = expm1(L * t);
+        f = r->f0_hz + r->f0_hz * em1;
+        fd = L * f;
+        fdd = L * fd;
+        phi = 2.0 * M_PI * r->f0_hz * em1 / L;
+    } else {
+        sweep_frequency(r, t, &f, &fd, &fdd);
+        phi = sweep_phase(r, t);
+    }
     /* Amplitude and its derivatives through f(t). Constant velocity: A = V/(2 pi f), so
      * A' = -V f'/(2 pi f^2) and A'' = V/(2 pi) (2 f'^2/f^3 - f''/f^2). */
     double A, Ad, Add;
@@ -180,7 +191,6 @@ static void sweep_eval(const ds_road *r, double t, ds_road_jet *out)
         Ad = 0.0;
         Add = 0.0;
     }
-    const double phi = sweep_phase(r, t);
     const double w = 2.0 * M_PI * f;   /* phi' */
     const double wd = 2.0 * M_PI * fd; /* phi'' */
     const double s = sin(phi), c = cos(phi);

@@ -338,12 +338,17 @@ static void poly_rates(const ds_sim *s, const ds_road_poly *p, double sigma, dou
     }
 }
 
-/* g(sigma) = side (v_j(sigma) - B) and its derivative, from the exact solution. */
+/* g(sigma) = side (v_j(sigma) - B) and its derivative, from the exact solution. With known != NULL the
+ * state at sigma is already known and is used as x instead of being evaluated again. */
 static void crossing_function(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
-                              const ds_road_poly *p, size_t j, double B, double side, double sigma, double *g,
-                              double *dg, double x[])
+                              const ds_road_poly *p, size_t j, double B, double side, double sigma,
+                              const double known[], double *g, double *dg, double x[])
 {
-    ds_modal_eval(mf, sys, &s->ws, p, sigma, x);
+    if (known != NULL) {
+        memcpy(x, known, s->n * sizeof x[0]);
+    } else {
+        ds_modal_eval(mf, sys, &s->ws, p, sigma, x);
+    }
     double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
     poly_rates(s, p, sigma, y, yd, ydd);
     double v = damper_velocity(s, j, x, yd);
@@ -352,12 +357,12 @@ static void crossing_function(const ds_sim *s, const ds_region_sys *sys, const d
     *dg = side * a * p->length; /* d/dsigma */
 }
 
-/* Earliest sigma in (lo, hi] where g crosses zero, with g(lo) <= 0 < g(hi): safeguarded Newton. */
+/* Earliest sigma in (lo, hi] where g crosses zero, with g(lo) <= 0 < g(hi): safeguarded Newton. The state
+ * at the returned instant (the last one evaluated) goes to x_out. */
 static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
                               const ds_road_poly *p, size_t j, double B, double side, double lo, double hi,
-                              double glo, double ghi)
+                              double glo, double ghi, double x_out[])
 {
-    double x[DS_MAX_STATE];
     /* Secant start inside the bracket. */
     double sig = lo - glo * (hi - lo) / (ghi - glo);
     if (!(sig > lo && sig < hi)) {
@@ -365,7 +370,7 @@ static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const d
     }
     for (int it = 0; it < NEWTON_MAX_ITERATIONS; it++) {
         double g, dg;
-        crossing_function(s, sys, mf, p, j, B, side, sig, &g, &dg, x);
+        crossing_function(s, sys, mf, p, j, B, side, sig, NULL, &g, &dg, x_out);
         if (g > 0.0) {
             hi = sig;
         } else {
@@ -378,11 +383,12 @@ static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const d
         if (!(next > lo && next < hi)) {
             next = 0.5 * (lo + hi);
         }
-        double step = fabs(next - sig);
-        sig = next;
-        if (step <= CROSSING_SIGMA_TOLERANCE || hi - lo <= CROSSING_SIGMA_TOLERANCE) {
+        /* Newton converges quadratically: once the update is this small the evaluated instant is the
+         * crossing to well below the tolerance, and its state is the one to keep. */
+        if (fabs(next - sig) <= CROSSING_SIGMA_TOLERANCE || hi - lo <= CROSSING_SIGMA_TOLERANCE) {
             break;
         }
+        sig = next;
     }
     return sig;
 }
@@ -404,6 +410,7 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
         poly_rates(s, p, 1.0, y, yd, ydd);
 
         double best = INFINITY;
+        double xbest[DS_MAX_STATE] = {0};
         size_t best_j = 0;
         double best_side = 0.0;
         for (size_t j = 0; j < s->model.n_mounts; j++) {
@@ -418,10 +425,10 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
             } else {
                 continue;
             }
-            double xt[DS_MAX_STATE];
+            double xt[DS_MAX_STATE], xc[DS_MAX_STATE];
             double glo, dglo, ghi, dghi;
-            crossing_function(s, sys, &mf, p, j, B, side, sigma0, &glo, &dglo, xt);
-            crossing_function(s, sys, &mf, p, j, B, side, 1.0, &ghi, &dghi, xt);
+            crossing_function(s, sys, &mf, p, j, B, side, sigma0, xa, &glo, &dglo, xt);
+            crossing_function(s, sys, &mf, p, j, B, side, 1.0, xe, &ghi, &dghi, xt);
             double lo = sigma0;
             if (glo >= 0.0) {
                 /* We start on (or, by rounding, just past) this boundary, having just come in through it:
@@ -430,9 +437,8 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
                 for (int k = 1; k <= 50; k++) {
                     double cand = sigma0 + (1.0 - sigma0) * ldexp(1.0, -k);
                     double gc, dgc;
-                    crossing_function(s, sys, &mf, p, j, B, side, cand, &gc, &dgc, xt);
+                    crossing_function(s, sys, &mf, p, j, B, side, cand, NULL, &gc, &dgc, xt);
                     if (gc < 0.0) {
-                        /* The latest inside instant below the first sampled point outside. */
                         lo = cand;
                         glo = gc;
                         found = 1;
@@ -444,12 +450,18 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
                     glo = 0.0;
                 }
             }
-            double sc = glo == 0.0 && lo == sigma0 ? sigma0
-                                                    : locate_crossing(s, sys, &mf, p, j, B, side, lo, 1.0, glo, ghi);
+            double sc;
+            if (glo == 0.0 && lo == sigma0) {
+                sc = sigma0;
+                memcpy(xc, xa, sizeof xc);
+            } else {
+                sc = locate_crossing(s, sys, &mf, p, j, B, side, lo, 1.0, glo, ghi, xc);
+            }
             if (sc < best) {
                 best = sc;
                 best_j = j;
                 best_side = side;
+                memcpy(xbest, xc, sizeof xbest);
             }
         }
         if (best == INFINITY) {
@@ -457,7 +469,7 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
             return DS_OK;
         }
         /* Move to the crossing and switch the damper to its neighbouring piece. */
-        ds_modal_eval(&mf, sys, &s->ws, p, best, xa);
+        memcpy(xa, xbest, sizeof xa);
         size_t piece[DS_MAX_MOUNTS];
         for (size_t j = 0; j < s->model.n_mounts; j++) {
             piece[j] = sys->piece[j];
