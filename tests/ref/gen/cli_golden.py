@@ -467,6 +467,67 @@ def main():
                 "at summary.bounce_acceleration atol 1e-10"],
                "closed-form log sweep on the left wheel, its negative on the right; bounce 0 by symmetry")
 
+    # simulate, half-pitch step: the front wheel meets the step at 0, the rear one tau = (a1 + a2)/speed
+    # later. With a_1 = a_2 = a, m_1 = m_2, k_1 = k_2 the car splits into a bounce car (m_s = m/2, road
+    # (y_f + y_r)/2) and a pitch car (m_s = I_y/(2 a^2), coordinate z = a theta, road (y_r - y_f)/2), both
+    # with c_t = 0; wheels u_f = s - d, u_r = s + d from the cars' wheel coordinates s and d. Each car's
+    # response is its unit step response (residue sum) superposed at 0 and tau (right-hand limit at tau).
+    a_pitch, speed, iy = 0.7, 20.0, 820.0
+    tau = (a_pitch + a_pitch) / speed
+    Dbo, Nbs, Nbu = quarter2_polys(M_HALF / 2, MU, KS, KT, 0.0, CS)
+    Dpi, Nps, Npu = quarter2_polys(iy / (2 * a_pitch ** 2), MU, KS, KT, 0.0, CS)
+    dur_p = 4.0
+    tp_ = [i / 1000.0 for i in range(int(dur_p * 1000) + 1)]
+
+    def delayed(D_, N_, power, sign0, sign1):
+        """A/2 (sign0 S(t) + sign1 S(t - tau)) for the power-th derivative of the unit step response S."""
+        now = residue_series(D_, N_, 1.0, tp_, power)
+        later_t = [t_ - tau for t_ in tp_]
+        later = residue_series(D_, N_, 1.0, [max(x, 0.0) for x in later_t], power)
+        return [0.5 * A * (sign0 * a_ + (sign1 * b_ if lt >= 0 else 0.0)) for a_, b_, lt in zip(now, later, later_t)]
+
+    xb = delayed(Dbo, Nbs, 0, 1, 1)
+    sb = delayed(Dbo, Nbu, 0, 1, 1)
+    zp = delayed(Dpi, Nps, 0, -1, 1)
+    dp = delayed(Dpi, Npu, 0, -1, 1)
+    vb, vsb = delayed(Dbo, Nbs, 1, 1, 1), delayed(Dbo, Nbu, 1, 1, 1)
+    vz, vd = delayed(Dpi, Nps, 1, -1, 1), delayed(Dpi, Npu, 1, -1, 1)
+    ab, asb = delayed(Dbo, Nbs, 2, 1, 1), delayed(Dbo, Nbu, 2, 1, 1)
+    az, ad = delayed(Dpi, Nps, 2, -1, 1), delayed(Dpi, Npu, 2, -1, 1)
+    jb = delayed(Dbo, Nbs, 3, 1, 1)
+    theta = [z / a_pitch for z in zp]
+    uf = [s_ - d_ for s_, d_ in zip(sb, dp)]
+    ur = [s_ + d_ for s_, d_ in zip(sb, dp)]
+    auf = [s_ - d_ for s_, d_ in zip(asb, ad)]
+    aur = [s_ + d_ for s_, d_ in zip(asb, ad)]
+    # Mounts: front point x - a theta = x - z, rear x + z (theta nose down), travel = point - wheel.
+    tr_f = [x - z - u for x, z, u in zip(xb, zp, uf)]
+    tr_r = [x + z - u for x, z, u in zip(xb, zp, ur)]
+    v_f = [x - z - (s_ - d_) for x, z, s_, d_ in zip(vb, vz, vsb, vd)]
+    v_r = [x + z - (s_ + d_) for x, z, s_, d_ in zip(vb, vz, vsb, vd)]
+    pk, pkt = peak_signed(tp_, theta)
+    pa, pat = peak_signed(tp_, [z / a_pitch for z in az])
+
+    def mount(tr, v):
+        return {"min": min(tr), "max": max(tr)}, {"min": min(v), "max": max(v)}, \
+            {"min": CS * min(v), "max": CS * max(v)}
+
+    mf, mr = mount(tr_f, v_f), mount(tr_r, v_r)
+    write_case("simulate_half_pitch_step_delay",
+               "simulate --model half-pitch --step 0.05 --duration 4 --json",
+               {"model": "half-pitch",
+                "metrics": {"bounce": body_metrics(tp_, xb, A, ab, jb),
+                            "pitch": {"final": 0.0, "peak": pk, "peak_time": pkt, "overshoot_pct": None,
+                                      "rise_time": None, "settling_time": None, "peak_acceleration": pa,
+                                      "peak_acceleration_time": pat, "rms_acceleration": rms([z / a_pitch for z in az])},
+                            "front_wheel": body_metrics(tp_, uf, A, auf, None),
+                            "rear_wheel": body_metrics(tp_, ur, A, aur, None),
+                            "travel": {"front": mf[0], "rear": mr[0]},
+                            "damper_velocity": {"front": mf[1], "rear": mr[1]},
+                            "damper_force": {"front": mf[2], "rear": mr[2]}}},
+               ["# rtol 1e-9 (default): exact integrator vs the residue sums of the two decoupled cars"],
+               "half-pitch = bounce car (m/2) + pitch car (I_y/(2 a^2)); rear step delayed by (a1+a2)/speed = 0.07 s")
+
     # simulate, quarter2 with the asymmetric knee curve: independent RK4 (40 steps per sample) with
     # bisected crossings. Step halving (10 -> 20 steps per sample) changed the metrics by <= 6.2e-11 and
     # (5 -> 10) by 1.0e-9: fourth order, so at 40 steps the reference is within ~4e-12.
