@@ -13,6 +13,7 @@
 #include <gsl/gsl_rng.h>
 
 #include <dampspec/damper.h>
+#include <dampspec/freq.h>
 #include <dampspec/model.h>
 #include <dampspec/road.h>
 #include <dampspec/sim.h>
@@ -867,6 +868,110 @@ static void sweep_estimate_with_run_impulses_matches_closed_form_in_every_channe
     ds_check_rel(imp[0].weight, -r->vehicle.c_t * left.y, 1e-15, "c_t times the height jump");
 }
 
+/* Largest complex relative deviation of the sweep estimate (jumps and impulses included) of each named
+ * channel of a run from ds_frf_compute over fmin-fmax; the reference picks coordinate, tyre or travel. */
+typedef enum frf_pick { PICK_Q, PICK_TYRE, PICK_TRAVEL } frf_pick;
+
+static double sweep_vs_frf(const ds_model *model, const ds_damper dampers[], const ds_road *road, double duration,
+                           const ds_channels *ch, const char *input, const char *channel, frf_pick pick,
+                           size_t index, double fmin_hz, double fmax_hz)
+{
+    size_t n = ch->n;
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    opt.rate = ch->rate;
+    opt.fmin_hz = fmin_hz;
+    opt.fmax_hz = fmax_hz;
+    ds_error err;
+    ds_spectral *sp = ds_spectral_alloc(n, &opt, &err);
+    assert_non_null(sp);
+    size_t nb = ds_spectral_bins(sp);
+    double *f = malloc(sizeof(double) * nb), *mag = malloc(sizeof(double) * nb), *ph = malloc(sizeof(double) * nb);
+    ds_frf_point *pts = malloc(sizeof(ds_frf_point) * nb);
+    double t_jump[DS_SPECTRAL_MAX_JUMPS];
+    size_t n_jump = ds_spectral_run_jumps(model, road, duration, t_jump, DS_SPECTRAL_MAX_JUMPS);
+    ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
+    size_t n_imp = ds_spectral_run_impulses(model, dampers, road, duration, channel, imp, DS_SPECTRAL_MAX_JUMPS);
+    assert_int_equal(ds_spectral_frequencies(sp, f, nb, &err), DS_OK);
+    assert_int_equal(ds_spectral_set_jumps(sp, t_jump, n_jump, &err), DS_OK);
+    assert_int_equal(ds_spectral_set_input(sp, ds_channels_get(ch, input), n, &err), DS_OK);
+    const double *y = ds_channels_get(ch, channel);
+    assert_non_null(y);
+    assert_int_equal(ds_spectral_estimate_impulsive(sp, y, n, imp, n_imp, mag, ph, NULL, nb, &err), DS_OK);
+    assert_int_equal(
+        ds_frf_compute(model, dampers, model->n_mounts, road->anti_phase, f, nb, pts, NULL, &err), DS_OK);
+    double worst = 0.0;
+    for (size_t k = 0; k < nb; k++) {
+        const ds_frf_point *p = &pts[k];
+        double complex ref = pick == PICK_Q      ? p->q_re[index] + I * p->q_im[index]
+                             : pick == PICK_TYRE ? p->tyre_re[index] + I * p->tyre_im[index]
+                                                 : p->travel_re[index] + I * p->travel_im[index];
+        double complex h = mag[k] * cexp(I * ph[k] * PI / 180.0);
+        worst = fmax(worst, cabs(h - ref) / cabs(ref));
+    }
+    ds_spectral_free(sp);
+    free(f);
+    free(mag);
+    free(ph);
+    free(pts);
+    return worst;
+}
+
+static void sweep_estimate_of_linear_quarter_car_matches_ds_frf_compute(void **state)
+{
+    const linear_run *r = *state;
+    double body = sweep_vs_frf(&r->model, &r->damper, &r->road, 210.0, r->ch, "road", "body_displacement", PICK_Q, 0,
+                               0.5, 15.0);
+    double tyre =
+        sweep_vs_frf(&r->model, &r->damper, &r->road, 210.0, r->ch, "road", "tyre_force", PICK_TYRE, 0, 0.5, 15.0);
+    double travel =
+        sweep_vs_frf(&r->model, &r->damper, &r->road, 210.0, r->ch, "road", "travel", PICK_TRAVEL, 0, 0.5, 15.0);
+    print_message("sweep vs ds_frf_compute, 0.5-15 Hz: body %.3g, tyre force %.3g, travel %.3g\n", body, tyre,
+                  travel);
+    ds_check_abs(body, MOVE(TOL_SWEEP_IMPULSES), TOL_SWEEP_IMPULSES, "body displacement vs ds_frf_compute");
+    ds_check_abs(tyre, MOVE(TOL_SWEEP_IMPULSES), TOL_SWEEP_IMPULSES, "tyre force vs ds_frf_compute");
+    ds_check_abs(travel, MOVE(TOL_SWEEP_IMPULSES), TOL_SWEEP_IMPULSES, "travel vs ds_frf_compute");
+}
+
+static void sweep_estimate_of_half_roll_anti_phase_matches_ds_frf_compute(void **state)
+{
+    (void)state;
+    /* Thesis section 3.6 load case: wheels in anti-phase excite roll; linear dampers, 60 s log sweep
+     * 0.5-15 Hz at 0.1 m/s, 20 s tail (the roll mode decays by e^-40 or faster over it). */
+    ds_vehicle veh;
+    ds_vehicle_default(&veh, DS_MODEL_HALF_ROLL);
+    ds_model model;
+    ds_damper d[2];
+    ds_road road;
+    ds_error err;
+    assert_int_equal(ds_model_build(&model, &veh, &err), DS_OK);
+    assert_int_equal(ds_damper_linear(&d[0], 2113.62, &err), DS_OK);
+    d[1] = d[0];
+    assert_int_equal(ds_road_sweep(&road, 0.5, 15.0, 60.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.1, &err), DS_OK);
+    road.anti_phase = 1;
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    opt.duration = 80.0;
+    ds_channels *ch = NULL;
+    assert_int_equal(ds_simulate(&model, d, 2, &road, &opt, &ch, &err), DS_OK);
+    static const struct {
+        const char *channel;
+        frf_pick pick;
+        size_t index;
+    } cases[] = {{"roll", PICK_Q, 1},
+                 {"left_wheel_displacement", PICK_Q, 2},
+                 {"right_wheel_displacement", PICK_Q, 3},
+                 {"left_tyre_force", PICK_TYRE, 0},
+                 {"right_travel", PICK_TRAVEL, 1}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        double e = sweep_vs_frf(&model, d, &road, 80.0, ch, "left_road", cases[k].channel, cases[k].pick,
+                                cases[k].index, 1.0, 14.0);
+        print_message("half-roll anti-phase sweep vs ds_frf_compute, 1-14 Hz: %s %.3g\n", cases[k].channel, e);
+        ds_check_abs(e, MOVE(TOL_SWEEP_IMPULSES), TOL_SWEEP_IMPULSES, "%s vs ds_frf_compute", cases[k].channel);
+    }
+    ds_channels_free(ch);
+}
+
 static void welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body_and_tyre_above_1p3_hz(void **state)
 {
     const linear_run *r = *state;
@@ -945,6 +1050,8 @@ int main(void)
     const struct CMUnitTest simulated[] = {
         cmocka_unit_test(sweep_estimate_of_linear_car_matches_closed_form_within_0p2_percent),
         cmocka_unit_test(sweep_estimate_with_run_impulses_matches_closed_form_in_every_channel_to_1e_4),
+        cmocka_unit_test(sweep_estimate_of_linear_quarter_car_matches_ds_frf_compute),
+        cmocka_unit_test(sweep_estimate_of_half_roll_anti_phase_matches_ds_frf_compute),
         cmocka_unit_test(welch_estimate_of_linear_car_is_within_5_percent_of_closed_form_body_and_tyre_above_1p3_hz),
         cmocka_unit_test(welch_estimate_of_simulated_run_equals_naive_implementation),
     };
