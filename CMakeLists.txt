@@ -44,6 +44,9 @@ function(ds_layer name dir)
 endfunction()
 
 ds_layer(dampspec_core src/core)
+# The simulator's hot loops: full optimisation; errno is never read, so libm may skip setting it.
+set_source_files_properties(src/core/sim.c src/core/sim_region.c src/core/road.c src/core/damper.c
+                            TARGET_DIRECTORY dampspec_core PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_link_libraries(dampspec_core PUBLIC PkgConfig::GSL m)
 ds_layer(dampspec_analysis src/analysis)
 target_link_libraries(dampspec_analysis PUBLIC dampspec_core PkgConfig::FFTW Threads::Threads)

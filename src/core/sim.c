@@ -600,15 +600,17 @@ static ds_status internal_step(ds_sim *s, ds_error *err)
         const ds_region_sys *sys = &s->pool[s->region];
         double xe[DS_MAX_STATE];
         size_t n = s->n;
+        size_t nz = n + s->model.n_wheels * s->ws.n_jet;
+        double z[DS_MAX_STATE + DS_MAX_WHEELS * DS_SIM_MAX_JET];
+        memcpy(z, s->x, n * sizeof z[0]);
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            memcpy(z + n + w * s->ws.n_jet, Jseg[w], s->ws.n_jet * sizeof z[0]);
+        }
         for (size_t i = 0; i < n; i++) {
             double v = sys->Gam[i];
-            for (size_t k = 0; k < n; k++) {
-                v += sys->Phi[i][k] * s->x[k];
-            }
-            for (size_t w = 0; w < s->model.n_wheels; w++) {
-                for (size_t m = 0; m < s->ws.n_jet; m++) {
-                    v += sys->G[w][m][i] * Jseg[w][m];
-                }
+            const double *row = sys->T[i];
+            for (size_t k = 0; k < nz; k++) {
+                v += row[k] * z[k];
             }
             xe[i] = v;
         }
@@ -860,12 +862,26 @@ static void record(const ds_sim *s, ds_channels *out, size_t i)
         ydd[w] = s->J[w][2];
     }
     const ds_region_sys *sys = &s->pool[s->region];
+    /* The upper half of xdot is qdot itself (A = [[0, I], [..]]): only the lower rows are computed.
+     * acc = lower rows of A x + B0 y + B1 yd + b; jerk = lower rows of A xdot + B0 yd + B1 ydd. */
     double xd[DS_MAX_STATE], xdd[DS_MAX_STATE];
-    state_derivative(s, sys, s->x, y, yd, xd);
-    /* jerk: d/dt (A x + B0 y + B1 yd + b) = A xd + B0 yd + B1 ydd */
-    for (size_t r = 0; r < s->n; r++) {
+    size_t n = s->n;
+    for (size_t r = 0; r < dof; r++) {
+        xd[r] = s->x[dof + r];
+    }
+    for (size_t r = dof; r < n; r++) {
+        double v = sys->b[r];
+        for (size_t k = 0; k < n; k++) {
+            v += sys->A[r][k] * s->x[k];
+        }
+        for (size_t w = 0; w < m->n_wheels; w++) {
+            v += sys->B0[r][w] * y[w] + sys->B1[r][w] * yd[w];
+        }
+        xd[r] = v;
+    }
+    for (size_t r = dof; r < n; r++) {
         double v = 0.0;
-        for (size_t k = 0; k < s->n; k++) {
+        for (size_t k = 0; k < n; k++) {
             v += sys->A[r][k] * xd[k];
         }
         for (size_t w = 0; w < m->n_wheels; w++) {

@@ -46,6 +46,8 @@ typedef struct ds_region_sys {
     double Phi[DS_MAX_STATE][DS_MAX_STATE];
     double G[DS_MAX_WHEELS][DS_SIM_MAX_JET][DS_MAX_STATE];
     double Gam[DS_MAX_STATE];
+    /* Phi and G side by side, for the hot path: x(h) = Gam + T [x(0); J flattened wheel by wheel]. */
+    double T[DS_MAX_STATE][DS_MAX_STATE + DS_MAX_WHEELS * DS_SIM_MAX_JET];
 } ds_region_sys;
 
 /* Workspace for building regions (GSL objects allocated once per simulation). */

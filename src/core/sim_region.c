@@ -394,6 +394,16 @@ ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *
             }
         }
     }
+    for (size_t r = 0; r < n; r++) {
+        for (size_t col = 0; col < n; col++) {
+            sys->T[r][col] = sys->Phi[r][col];
+        }
+        for (size_t w = 0; w < ws->n_wheels; w++) {
+            for (size_t m = 0; m < nj; m++) {
+                sys->T[r][n + w * nj + m] = sys->G[w][m][r];
+            }
+        }
+    }
     sys->built = 1;
     return DS_OK;
 }
