@@ -248,40 +248,41 @@ ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
 
 /* ---- formatting ---------------------------------------------------------------------------- */
 
-/* Appends to buf like snprintf at offset *used, counting the full length even past len. */
-static void append(char *buf, size_t len, size_t *used, const char *fmt, double a, double b, double c, int n)
+/* Shortest of 15 / 17 significant digits that reads back exactly. */
+static void fmt_num(double x, char out[32])
 {
-    char tmp[160];
-    char num[3][32];
-    const double v[3] = {a, b, c};
-    for (int i = 0; i < n; i++) {
-        /* Shortest of 15 / 17 significant digits that reads back exactly. */
-        snprintf(num[i], sizeof num[i], "%.15g", v[i]);
-        if (strtod(num[i], NULL) != v[i]) {
-            snprintf(num[i], sizeof num[i], "%.17g", v[i]);
-        }
+    snprintf(out, 32, "%.15g", x);
+    if (strtod(out, NULL) != x) {
+        snprintf(out, 32, "%.17g", x);
     }
-    int k;
-    if (n == 0) {
-        k = snprintf(tmp, sizeof tmp, "%s", fmt);
-    } else if (n == 1) {
-        k = snprintf(tmp, sizeof tmp, fmt, num[0]);
-    } else if (n == 2) {
-        k = snprintf(tmp, sizeof tmp, fmt, num[0], num[1]);
-    } else {
-        k = snprintf(tmp, sizeof tmp, fmt, num[0], num[1], num[2]);
-    }
-    if (k < 0) {
-        return;
-    }
-    size_t m = (size_t)k;
+}
+
+/* Append text at *used if it fits in buf (len bytes with the NUL); count its length either way. */
+static void put_text(char *buf, size_t len, size_t *used, const char *text)
+{
+    size_t n = strlen(text);
     if (*used < len) {
         size_t room = len - *used - 1;
-        size_t copy = m < room ? m : room;
-        memcpy(buf + *used, tmp, copy);
+        size_t copy = n < room ? n : room;
+        memcpy(buf + *used, text, copy);
         buf[*used + copy] = '\0';
     }
-    *used += m;
+    *used += n;
+}
+
+/* "name:LS" for a straight side (equal slopes), else "name:LS,HS,KNEE". */
+static void put_side(char *buf, size_t len, size_t *used, const char *name, const ds_damper_side *side)
+{
+    char ls[32], hs[32], knee[32], text[128];
+    fmt_num(side->ls, ls);
+    if (side->hs == side->ls || !isfinite(side->knee)) {
+        snprintf(text, sizeof text, "%s:%s", name, ls);
+    } else {
+        fmt_num(side->hs, hs);
+        fmt_num(side->knee, knee);
+        snprintf(text, sizeof text, "%s:%s,%s,%s", name, ls, hs, knee);
+    }
+    put_text(buf, len, used, text);
 }
 
 size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len)
@@ -295,36 +296,45 @@ size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len)
     if (d == NULL) {
         return 0;
     }
+    char num[32];
     switch (d->kind) {
     case DS_DAMPER_LINEAR:
-        append(buf, len, &used, "%s", d->rebound.ls, 0, 0, 1);
+        fmt_num(d->rebound.ls, num);
+        put_text(buf, len, &used, num);
         break;
     case DS_DAMPER_ASYMMETRIC:
-        append(buf, len, &used, "rebound:%s/", d->rebound.ls, 0, 0, 1);
-        append(buf, len, &used, "compression:%s", d->compression.ls, 0, 0, 1);
-        break;
     case DS_DAMPER_KNEE:
-        /* A side whose two slopes are equal is a straight line: written as LS alone, as it was given. */
-        if (d->rebound.hs == d->rebound.ls) {
-            append(buf, len, &used, "rebound:%s/", d->rebound.ls, 0, 0, 1);
-        } else {
-            append(buf, len, &used, "rebound:%s,%s,%s/", d->rebound.ls, d->rebound.hs, d->rebound.knee, 3);
-        }
-        if (d->compression.hs == d->compression.ls) {
-            append(buf, len, &used, "compression:%s", d->compression.ls, 0, 0, 1);
-        } else {
-            append(buf, len, &used, "compression:%s,%s,%s", d->compression.ls, d->compression.hs,
-                   d->compression.knee, 3);
-        }
+        /* A knee-curve side whose two slopes are equal is a straight line: written as LS alone, as given. */
+        put_side(buf, len, &used, "rebound", &d->rebound);
+        put_text(buf, len, &used, "/");
+        put_side(buf, len, &used, "compression", &d->compression);
         break;
     case DS_DAMPER_TABLE:
-    default:
-        /* The breakpoints with their forces: enough to see the curve, not meant to be read back. */
-        append(buf, len, &used, "table:", 0, 0, 0, 0);
+    default: {
+        /* The breakpoints with their forces: enough to see the curve, not meant to be read back. A buffer
+         * too small for all of them gets whole points only and then ";...", never a number cut short;
+         * the return value is still the full text's length. */
+        put_text(buf, len, &used, "table:");
+        int cut = 0;
         for (size_t i = 0; i < d->n_bp && i < DS_DAMPER_MAX_POINTS; i++) {
-            append(buf, len, &used, i ? ";%s=%s" : "%s=%s", d->bp[i], ds_damper_force(d, d->bp[i]), 0, 2);
+            char v[32], f[32], point[80];
+            fmt_num(d->bp[i], v);
+            fmt_num(ds_damper_force(d, d->bp[i]), f);
+            snprintf(point, sizeof point, "%s%s=%s", i ? ";" : "", v, f);
+            size_t reserve = i + 1 < d->n_bp ? 4 : 0; /* room for ";..." after a point that is not last */
+            if (!cut && used + strlen(point) + reserve + 1 > len) {
+                cut = 1;
+                if (used + 5 <= len) {
+                    size_t keep = used;
+                    put_text(buf, len, &used, ";...");
+                    used = keep;
+                }
+                len = 0; /* write nothing more */
+            }
+            put_text(buf, len, &used, point);
         }
         break;
+    }
     }
     return used;
 }

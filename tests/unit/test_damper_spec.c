@@ -145,6 +145,36 @@ static void format_reports_the_length_it_needs(void **state)
     assert_int_equal(ds_damper_spec_format(&d, NULL, 0), n);
 }
 
+static void a_table_is_written_point_by_point_and_cut_only_between_points(void **state)
+{
+    (void)state;
+    /* A digressive dyno curve, F = 3000 v / (1 + 4 |v|): its slope drops at every point. */
+    double v[41], f[41];
+    for (size_t i = 0; i < 41; i++) {
+        v[i] = -1.0 + 0.05 * (double)i;
+        f[i] = 3000.0 * v[i] / (1.0 + 4.0 * fabs(v[i]));
+    }
+    ds_damper d;
+    assert_int_equal(ds_damper_table(&d, v, f, 41, NULL), DS_OK);
+    char full[8192];
+    size_t n = ds_damper_spec_format(&d, full, sizeof full);
+    assert_int_equal(n, strlen(full));
+    assert_true(strncmp(full, "table:", 6) == 0);
+    size_t points = 1;
+    for (const char *p = full; *p; p++) {
+        points += *p == ';';
+    }
+    assert_int_equal(points, d.n_bp);
+    char small[64];
+    assert_int_equal(ds_damper_spec_format(&d, small, sizeof small), n);
+    size_t k = strlen(small);
+    assert_true(k < sizeof small && k > 10);
+    assert_string_equal(small + k - 4, ";...");
+    /* What was written is a prefix of the full text made of whole "v=F" points. */
+    assert_true(strncmp(small, full, k - 4) == 0);
+    assert_true(full[k - 4] == ';');
+}
+
 static void malformed_text_is_a_parse_error_naming_damper(void **state)
 {
     (void)state;
@@ -212,6 +242,7 @@ int main(void)
         cmocka_unit_test(table_form_reads_the_dyno_file),
         cmocka_unit_test(format_reads_back_to_the_same_curve),
         cmocka_unit_test(format_reports_the_length_it_needs),
+        cmocka_unit_test(a_table_is_written_point_by_point_and_cut_only_between_points),
         cmocka_unit_test(malformed_text_is_a_parse_error_naming_damper),
         cmocka_unit_test(out_of_range_values_are_named_by_the_constructor),
         cmocka_unit_test(a_missing_table_file_is_an_io_error),
