@@ -32,8 +32,9 @@ DS_API ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *
  * read back exactly ("2113.62", "rebound:3000,1200,0.15/compression:1500,800,0.1"; a knee-curve side with
  * equal slopes is written as LS alone), so ds_damper_spec_parse gives back a curve with the same forces.
  * A table is written as "table:" followed by its breakpoints "v=F;v=F;..." [m/s, N], for display: it is
- * not read back (tables come from files). Returns the length the full text needs (like snprintf), so a
- * result >= len means it was truncated. d NULL: returns 0 and writes "". */
+ * not read back (tables come from files); when buf is too small it holds whole points only, then ";...".
+ * Returns the length the full text needs (like snprintf), so a result >= len means it was truncated.
+ * d NULL: returns 0 and writes "". */
 DS_API size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len);
 
 #ifdef __cplusplus
