@@ -367,12 +367,13 @@ static json_t *frf_series(const ds_frf_point pts[], size_t n, frf_get get, size_
     for (size_t i = 0; ok && i < n; i++) {
         double re, im;
         get(&pts[i], index, &re, &im);
-        /* Magnitude and phase in degrees in (-180, 180]. */
-        double phase = atan2(im, re) * (180.0 / PI);
+        /* Magnitude and phase by the analysis layer's definitions, the phase folded into (-180, 180]
+         * (atan2 gives -180 on the negative real axis when the imaginary part is -0). */
+        double phase = ds_frf_phase_deg(re, im);
         if (phase == -180.0) {
             phase = 180.0;
         }
-        ok = json_array_append_new(mag, ds_json_number(hypot(re, im))) == 0 &&
+        ok = json_array_append_new(mag, ds_json_number(ds_frf_mag(re, im))) == 0 &&
              json_array_append_new(ph, ds_json_number(phase)) == 0;
     }
     if (o != NULL) {
