@@ -365,6 +365,20 @@ def main():
                 "wheel_acceleration": mag_phase([x * x * u for x, u in zip(s, Xu)])},
                None, "x_s/y = (c_s s + k_s)(c_t s + k_t)/D(s), x_u/y = (m_s s^2 + c_s s + k_s)(c_t s + k_t)/D(s)")
 
+    # frf on the default log grid form: f_i = fmin (fmax/fmin)^(i/(n-1)), both ends included.
+    grid = [0.1 * (200.0 ** (i / 6.0)) for i in range(7)]
+    grid[-1] = 20.0
+    sg = [2j * math.pi * f for f in grid]
+    write_case("frf_quarter2_log_grid", "frf --fmin 0.1 --fmax 20 --points 7 --json",
+               {"model": "quarter2", "frequency_hz": grid,
+                "transmissibility": mag_phase([peval(Ns, x) / peval(D, x) for x in sg])},
+               ["# the grid may be built by exp/log or pow: a few ulps apart, and |H| follows within a few more",
+                "rtol 1e-13",
+                "# at 0.1 Hz the phase is -0.026 deg: its imaginary part is a small difference in the solve,",
+                "# relative error ~1e-13 there (measured 7.7e-14)",
+                "at transmissibility.phase_deg rtol 1e-11"],
+               "log grid by pow; x_s/y from eq. 3.6's transfer function")
+
     # frf, quarter1: (c s + k)/(m s^2 + c s + k); travel x - y.
     freqs1 = [0.31, 1.0, 1.09, 4.2]
     s1 = [2j * math.pi * f for f in freqs1]
