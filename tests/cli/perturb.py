@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-# perturb.py: shows that the golden CLI cases can fail (STYLE 6: "a new test is seen failing once").
-# For every number of every <case>.expected.json it runs the case once with that number moved by
-# FACTOR times the case's rtol (an expected 0 becomes 1e-6) and reports each perturbation that still
-# passes. A survivor means the value is not really checked, or its per-path tolerance is looser than
-# FACTOR * rtol on purpose (see the case's .tol). Works on a copy of the cases; the tree is not touched.
+# perturb.py: shows that every number of the golden CLI cases is checked (STYLE 6: a new test is seen
+# failing once), by moving each one in turn and reporting the perturbations that still pass.
 # Usage: python3 tests/cli/perturb.py BUILD_DIR [CASE_PREFIX] [FACTOR]   (default factor 50)
 # SPDX-License-Identifier: MIT
+"""For every number of every <case>.expected.json, run the case once with that number moved by FACTOR
+times the case's rtol (an expected 0 becomes 1e-6). A survivor means the value is not really checked,
+or its per-path tolerance in <case>.tol is looser than FACTOR * rtol on purpose. Works on a copy of the
+cases in a temporary folder; the tree is not touched."""
 import glob
 import json
 import os
@@ -41,7 +42,7 @@ def number_paths(obj, path=()):
 
 def main():
     if len(sys.argv) < 2:
-        print(__doc__ or "usage: perturb.py BUILD_DIR [CASE_PREFIX] [FACTOR]")
+        print("usage: perturb.py BUILD_DIR [CASE_PREFIX] [FACTOR]")
         return 2
     build = os.path.abspath(sys.argv[1])
     prefix = sys.argv[2] if len(sys.argv) > 2 else ""

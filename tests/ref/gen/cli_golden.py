@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 # cli_golden.py: writes the expected values of the golden CLI cases for `dampspec modes`, `frf` and
-# `simulate` (tests/cli/cases/*.expected.json), computed independently of libdampspec with plain Python
-# 3 complex arithmetic (no numpy): characteristic polynomials (thesis eq. 3.6 for the 2-DoF car) solved
-# by Durand-Kerner iteration polished by Newton; frequency response from the transfer-function
-# polynomials; linear step responses from the partial-fraction (residue) sum of X(s) = Y(s) N(s)/D(s);
-# the non-linear step by classical RK4 with every damper-curve breakpoint crossing located by bisection.
-# MATLAB stepinfo definitions (DESIGN 4) are applied to the exact samples t_i = i / rate.
+# `simulate` (tests/cli/cases/*.expected.json), computed independently of libdampspec in plain Python.
 # Run: python3 tests/ref/gen/cli_golden.py   (not run by CI; re-run after changing a case)
 # SPDX-License-Identifier: MIT
+"""Methods (no numpy): characteristic polynomials (thesis eq. 3.6 for the 2-DoF car) solved by
+Durand-Kerner iteration polished by Newton; frequency response from the transfer-function polynomials;
+linear step responses from the partial-fraction (residue) sum of X(s) = Y(s) N(s)/D(s); the non-linear
+step by classical RK4 with every damper-curve breakpoint crossing located by bisection; MATLAB stepinfo
+definitions (DESIGN 4) applied to the exact samples t_i = i / rate. Each case's "_provenance" key names
+this script, the Python version and the method."""
 import cmath
 import json
 import math
