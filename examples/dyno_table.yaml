@@ -23,7 +23,7 @@ analyses:
   modes: true
   step: {load_case: step_3cm}
   vary: {param: ms, from: 300, to: 600, points: 13, damper: linear_equivalent}
-  match: {damper: linear_equivalent, mass_ratios: [0.8, 1.0, 1.25]}
+  match: {damper: linear_equivalent, mass-ratio: [0.8, 1.0, 1.25], method: 2dof}
   doe:
     load_case: bump
     ls: [1500, 3500]

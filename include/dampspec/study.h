@@ -24,6 +24,8 @@ extern "C" {
 #define DS_STUDY_MAX_CASES 8    /* most named load cases */
 #define DS_STUDY_MAX_RATIOS 32  /* most mass ratios of a matching analysis */
 #define DS_STUDY_MAX_BANDS 8    /* most frequency sectors */
+#define DS_STUDY_MAX_RESPONSES 32 /* most metric names a comparison lists */
+#define DS_STUDY_METRIC_MAX 96  /* longest metric name (metrics.h grammar), with the NUL */
 
 /* One named damper curve; the same curve sits at every mount of the model. */
 typedef struct ds_study_damper {
@@ -53,12 +55,20 @@ typedef struct ds_study_analyses {
     char sweep_case[DS_STUDY_NAME_MAX]; /* load case name (must be a sweep) */
     size_t n_bands;                     /* sectors: bands[i] .. bands[i+1], default 0, 1, 3, 8, 15 Hz */
     double bands[DS_STUDY_MAX_BANDS + 1];
+    int compare;                        /* chosen dampers side by side on one load case, every metric */
+    char compare_case[DS_STUDY_NAME_MAX];
+    size_t n_compare;                   /* dampers compared (0 = all, in study order; first = baseline) */
+    char compare_dampers[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX];
+    size_t n_responses;                 /* metric names (metrics.h), 0 = the whole catalogue */
+    char responses[DS_STUDY_MAX_RESPONSES][DS_STUDY_METRIC_MAX];
     int doe;                            /* 2^3 full factorial of knee curves: LS slope, HS slope, knee */
     char doe_case[DS_STUDY_NAME_MAX];   /* load case name (a sweep for band responses, or a step) */
     double doe_ls[2], doe_hs[2];        /* low / high levels of the slopes [N s/m] */
     double doe_knee[2];                 /* low / high knee velocity [m/s] */
+    int doe_center;                     /* `center: true`: add the centre run (curvature) */
     int match;                          /* response matching of the reference damper for other masses */
     char match_damper[DS_STUDY_NAME_MAX];/* reference damper name (default: the first damper) */
+    int match_1dof;                     /* `method: 1dof` (default 2dof) */
     size_t n_ratios;                    /* sprung-mass ratios m_s'/m_s */
     double ratios[DS_STUDY_MAX_RATIOS];
     int vary;                           /* modes while one vehicle parameter varies */
@@ -66,6 +76,8 @@ typedef struct ds_study_analyses {
     double vary_from, vary_to;          /* range in the parameter's unit */
     size_t vary_points;                 /* >= 2, default 21 */
     char vary_damper[DS_STUDY_NAME_MAX];/* damper used (default: the first damper) */
+    int vary_log;                       /* `spacing: log` (default linear) */
+    int vary_keep_body;                 /* `keep-body: true`: re-match the body pole at every point */
 } ds_study_analyses;
 
 /* Output formats, a bit set. results.json and report.html are always written. */

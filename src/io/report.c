@@ -18,6 +18,7 @@
 #include <jansson.h>
 
 #include <dampspec/bandrms.h>
+#include <dampspec/compare.h>
 #include <dampspec/csv.h>
 #include <dampspec/damper.h>
 #include <dampspec/damper_spec.h>
@@ -380,7 +381,8 @@ static ds_status do_vehicle(rctx *c)
         ds_vehicle_get(v, names[i], &x, NULL);
         json_object_set_new(o, names[i], ds_json_number(x));
         char t[40];
-        sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td></tr>\n", names[i], cell(x, t),
+        snprintf(t, sizeof t, "%.10g", x); /* an input: shown as given */
+        sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td></tr>\n", names[i], t,
                   ds_vehicle_param_unit(names[i]));
     }
     sb_printf(&c->html, "</table>\n");
@@ -688,7 +690,8 @@ static ds_status do_vary(rctx *c)
     spec.from = a->vary_from;
     spec.to = a->vary_to;
     spec.points = a->vary_points;
-    spec.spacing = DS_VARY_LINEAR;
+    spec.spacing = a->vary_log ? DS_VARY_LOG : DS_VARY_LINEAR;
+    spec.keep_body = a->vary_keep_body;
     ds_vary_point *pts = calloc(spec.points, sizeof *pts);
     if (pts == NULL) {
         return oom(c, "vary");
@@ -1551,6 +1554,139 @@ static ds_status do_sweep(rctx *c)
     return st;
 }
 
+/* ---- damper comparison ------------------------------------------------------------------------------ */
+
+static ds_status do_compare(rctx *c)
+{
+    const ds_study *s = c->s;
+    const ds_study_analyses *a = &s->analyses;
+    const ds_study_case *lc = ds_study_find_case(s, a->compare_case);
+    size_t nd = a->n_compare ? a->n_compare : s->n_dampers;
+    ds_compare_entry *e = calloc(nd, sizeof *e);
+    ds_metric *m = malloc(DS_METRICS_MAX * sizeof *m);
+    if (e == NULL || m == NULL) {
+        free(e);
+        free(m);
+        return oom(c, "compare");
+    }
+    for (size_t i = 0; i < nd; i++) {
+        const ds_study_damper *sd = a->n_compare ? ds_study_find_damper(s, a->compare_dampers[i]) : &s->dampers[i];
+        snprintf(e[i].name, sizeof e[i].name, "%s", sd->name);
+        e[i].damper = sd->damper;
+    }
+    ds_status st = DS_OK;
+    size_t nm = 0;
+    if (a->n_responses > 0) {
+        for (size_t i = 0; i < a->n_responses && st == DS_OK; i++) {
+            st = ds_metric_parse(a->responses[i], &c->model, &lc->road, &m[nm++], c->err);
+        }
+    } else {
+        nm = ds_metrics_all(&c->model, &lc->road, m, DS_METRICS_MAX);
+        if (nm > DS_METRICS_MAX) {
+            nm = DS_METRICS_MAX;
+        }
+    }
+    ds_compare_result *r = NULL;
+    if (st == DS_OK) {
+        st = ds_compare_run(&s->vehicle, e, nd, &lc->road, &lc->sim, m, nm, c->opt ? c->opt->threads : 0, &r, c->err);
+    }
+    free(m);
+    free(e);
+    if (st != DS_OK) {
+        return st;
+    }
+    json_t *o = json_object();
+    json_object_set_new(c->root, "compare", o);
+    json_object_set_new(o, "load_case", json_string(lc->name));
+    json_object_set_new(o, "baseline", json_string(r->dampers[0].name));
+    json_t *jd = json_array();
+    for (size_t i = 0; i < r->n_dampers; i++) {
+        json_array_append_new(jd, json_string(r->dampers[i].name));
+    }
+    json_object_set_new(o, "dampers", jd);
+    json_t *jm = json_array();
+    for (size_t k = 0; k < r->n_metrics; k++) {
+        json_t *x = json_object();
+        json_object_set_new(x, "name", json_string(r->metrics[k].name));
+        json_object_set_new(x, "unit", json_string(r->metrics[k].unit));
+        json_object_set_new(x, "values", ds_json_array(r->values + k * r->n_dampers, r->n_dampers));
+        json_object_set_new(x, "relative_pct", ds_json_array(r->relative_pct + k * r->n_dampers, r->n_dampers));
+        json_object_set_new(x, "best", r->best[k] == DS_COMPARE_NO_BEST ? json_null()
+                                                                        : json_string(r->dampers[r->best[k]].name));
+        json_array_append_new(jm, x);
+    }
+    json_object_set_new(o, "metrics", jm);
+    char read[300];
+    snprintf(read, sizeof read,
+             "Every metric of load case '%s' for each damper, with its change against the baseline '%s' in %%; "
+             "the best value of a row (smallest magnitude, where smaller is better) is in bold.",
+             lc->name, r->dampers[0].name);
+    section(c, "compare", "Damper comparison", read);
+    sb_printf(&c->html, "<table><tr><th>metric</th><th>unit</th>");
+    for (size_t i = 0; i < r->n_dampers; i++) {
+        sb_printf(&c->html, "<th>");
+        sb_html(&c->html, r->dampers[i].name);
+        sb_printf(&c->html, i ? " (%% vs baseline)</th>" : " (baseline)</th>");
+    }
+    sb_printf(&c->html, "</tr>\n");
+    for (size_t k = 0; k < r->n_metrics; k++) {
+        char desc[160];
+        ds_metric_describe(&r->metrics[k], desc, sizeof desc);
+        sb_printf(&c->html, "<tr><td title=\"%s\">", r->metrics[k].name);
+        sb_html(&c->html, desc);
+        sb_printf(&c->html, "</td><td>%s</td>", r->metrics[k].unit);
+        for (size_t i = 0; i < r->n_dampers; i++) {
+            char v[40], pct[40];
+            int best = r->best[k] == i;
+            cell(r->values[k * r->n_dampers + i], v);
+            if (i == 0 || !isfinite(r->relative_pct[k * r->n_dampers + i])) {
+                sb_printf(&c->html, "<td>%s%s%s</td>", best ? "<b>" : "", v, best ? "</b>" : "");
+            } else {
+                snprintf(pct, sizeof pct, "%+.1f %%", r->relative_pct[k * r->n_dampers + i]);
+                sb_printf(&c->html, "<td>%s%s (%s)%s</td>", best ? "<b>" : "", v, pct, best ? "</b>" : "");
+            }
+        }
+        sb_printf(&c->html, "</tr>\n");
+    }
+    sb_printf(&c->html, "</table>\n");
+    /* CSV: one row per metric, values then relative changes. */
+    size_t nr = r->n_metrics, ndm = r->n_dampers;
+    double *cols = malloc((1 + 2 * ndm) * (nr ? nr : 1) * sizeof *cols);
+    const char **header = malloc((1 + 2 * ndm) * sizeof *header);
+    char (*text)[DS_STUDY_NAME_MAX + 24] = malloc(2 * ndm * sizeof *text);
+    const double **cp = malloc((1 + 2 * ndm) * sizeof *cp);
+    if (cols == NULL || header == NULL || text == NULL || cp == NULL) {
+        st = oom(c, "compare");
+    } else {
+        header[0] = "metric index (order of results.json compare.metrics)";
+        for (size_t k = 0; k < nr; k++) {
+            cols[k] = (double)k;
+        }
+        cp[0] = cols;
+        for (size_t i = 0; i < ndm; i++) {
+            snprintf(text[2 * i], sizeof text[0], "%s", r->dampers[i].name);
+            snprintf(text[2 * i + 1], sizeof text[0], "%s relative [%%]", r->dampers[i].name);
+            header[1 + i] = text[2 * i];
+            header[1 + ndm + i] = text[2 * i + 1];
+            for (size_t k = 0; k < nr; k++) {
+                cols[(1 + i) * nr + k] = r->values[k * ndm + i];
+                cols[(1 + ndm + i) * nr + k] = r->relative_pct[k * ndm + i];
+            }
+            cp[1 + i] = cols + (1 + i) * nr;
+            cp[1 + ndm + i] = cols + (1 + ndm + i) * nr;
+        }
+        st = write_csv(c, "compare.csv", header, cp, 1 + 2 * ndm, nr);
+    }
+    free(cols);
+    free(header);
+    free(text);
+    free(cp);
+    section_end(c);
+    ds_compare_result_free(r);
+    progress(c, 1, "compare");
+    return st;
+}
+
 /* ---- DoE -------------------------------------------------------------------------------------------- */
 
 typedef struct doe_relay {
@@ -1601,6 +1737,7 @@ static ds_status do_doe(rctx *c)
     ds_doe_options dopt;
     ds_doe_options_default(&dopt);
     dopt.threads = c->opt ? c->opt->threads : 0;
+    dopt.center = a->doe_center;
     doe_relay relay = {c, c->done};
     dopt.progress = doe_progress;
     dopt.progress_user = &relay;
@@ -1660,6 +1797,13 @@ static ds_status do_doe(rctx *c)
         json_array_append_new(jresp, e);
     }
     json_object_set_new(o, "responses", jresp);
+    if (r->has_center) {
+        json_t *ce = json_object();
+        json_object_set_new(ce, "settings", ds_json_array(r->center_settings, r->k));
+        json_object_set_new(ce, "values", ds_json_array(r->center_values, r->n_responses));
+        json_object_set_new(ce, "curvature", ds_json_array(r->curvature, r->n_responses));
+        json_object_set_new(o, "center", ce);
+    }
 
     section(c, "doe", "Design of experiments (2^3 full factorial)",
             "Which damper parameter moves each response most, per sector: the longest bar is the factor to tune; "
@@ -1780,6 +1924,7 @@ static ds_status do_match(rctx *c)
     }
     ds_match_options mo;
     ds_match_options_default(&mo);
+    mo.method = a->match_1dof ? DS_MATCH_1DOF : DS_MATCH_2DOF;
     const ds_study_case *step = s->analyses.step ? ds_study_find_case(s, s->analyses.step_case) : NULL;
     for (size_t i = 0; i < s->n_cases && step == NULL; i++) {
         if (s->cases[i].road.kind == DS_ROAD_STEP) {
@@ -2240,6 +2385,9 @@ static void page_head(rctx *c)
     if (a->step) {
         sb_printf(&c->html, "<a href=\"#step\">step</a>");
     }
+    if (a->compare) {
+        sb_printf(&c->html, "<a href=\"#compare\">comparison</a>");
+    }
     if (a->sweep) {
         sb_printf(&c->html, "<a href=\"#sectors\">sectors</a>");
     }
@@ -2308,8 +2456,8 @@ static ds_status run_all(rctx *c)
         progress(c, 1, "dampers");
     }
     json_object_set_new(c->root, "load_cases", cases_json(c->s));
-    /* Thesis order: modes (and their parameter study), frequency response, step comparison, sectors,
-     * DoE, matching, requirement chart. */
+    /* Thesis order: modes (and their parameter study), frequency response, step comparison (and the full
+     * metric comparison), sectors, DoE, matching, requirement chart. */
     if (st == DS_OK && a->modes) {
         st = do_modes(c);
         if (st != DS_OK) {
@@ -2332,6 +2480,12 @@ static ds_status run_all(rctx *c)
         st = do_step(c);
         if (st != DS_OK) {
             ds_error_prefix(c->err, "step");
+        }
+    }
+    if (st == DS_OK && a->compare) {
+        st = do_compare(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "compare");
         }
     }
     if (st == DS_OK && a->sweep) {
@@ -2375,6 +2529,7 @@ static double total_units(const ds_study *s)
     t += a->frf ? 1 : 0;
     t += a->step ? (double)s->n_dampers : 0;
     t += a->sweep ? (double)s->n_dampers : 0;
+    t += a->compare ? 1 : 0;
     t += a->doe ? 9 : 0;
     t += a->match ? (double)a->n_ratios : 0;
     return t + 1;

@@ -16,6 +16,8 @@
 
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
+#include <dampspec/metrics.h>
+#include <dampspec/vary.h>
 
 /* ---- the default study -------------------------------------------------------------------------- */
 
@@ -79,6 +81,8 @@ static const char default_text[] =
     "    points: 300\n"
     "  step:                 # every damper on the step, overlaid, with stepinfo metrics\n"
     "    load_case: step_5cm\n"
+    "  compare:              # every metric of the step, damper by damper, best marked\n"
+    "    load_case: step_5cm\n"
     "  sweep:                # every damper on the sweep: band RMS per frequency sector\n"
     "    load_case: sweep\n"
     "    bands: [0, 1, 3, 8, 15]\n"
@@ -89,7 +93,7 @@ static const char default_text[] =
     "    knee: [0.05, 0.15]        # knee velocity [m/s]\n"
     "  match:                # keep the body response for 0.7 to 1.3 x the sprung mass\n"
     "    damper: linear\n"
-    "    mass_ratios: [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]\n"
+    "    mass-ratio: [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]\n"
     "  vary:                 # every mode while the sprung mass varies\n"
     "    param: ms\n"
     "    from: 307.566\n"
@@ -395,6 +399,45 @@ static int parse_bool(const char *s, int *out)
     return 0;
 }
 
+static ds_status get_bool(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int *out)
+{
+    yaml_node_t *n = map_find(c, map, key);
+    if (n == NULL) {
+        return DS_OK;
+    }
+    char full[128];
+    join(full, sizeof full, path, key);
+    if (n->type != YAML_SCALAR_NODE || !parse_bool(scalar(n), out)) {
+        return fail(c, DS_EINVAL, n, full, NAN, "expected true or false, got %s",
+                    n->type == YAML_SCALAR_NODE ? scalar(n) : type_name(n));
+    }
+    return DS_OK;
+}
+
+/* A list of names (each a scalar of at most cap - 1 characters); 1..n_max items. */
+static ds_status get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap,
+                           char *out, size_t *count)
+{
+    if (n->type != YAML_SEQUENCE_NODE) {
+        return fail(c, DS_EINVAL, n, path, NAN, "expected a list like [a, b], got %s", type_name(n));
+    }
+    size_t k = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
+    if (k < 1 || k > n_max) {
+        return fail(c, DS_EINVAL, n, path, (double)k, "list of %zu names: must have 1 to %zu", k, n_max);
+    }
+    for (size_t i = 0; i < k; i++) {
+        yaml_node_t *x = node_at(c, n->data.sequence.items.start[i]);
+        char item[140];
+        snprintf(item, sizeof item, "%s[%zu]", path, i);
+        if (x->type != YAML_SCALAR_NODE || scalar(x)[0] == '\0' || strlen(scalar(x)) >= cap) {
+            return fail(c, DS_EINVAL, x, item, NAN, "expected a name of 1 to %zu characters", cap - 1);
+        }
+        snprintf(out + i * cap, cap, "%s", scalar(x));
+    }
+    *count = k;
+    return DS_OK;
+}
+
 /* A list of numbers; n_min..n_max items. */
 static ds_status get_list(const pctx *c, const yaml_node_t *n, const char *path, size_t n_min, size_t n_max,
                           double out[], size_t *count)
@@ -577,10 +620,10 @@ static ds_status parse_side(const pctx *c, const yaml_node_t *n, const char *pat
 
 static ds_status parse_damper(const pctx *c, const yaml_node_t *n, const char *path, ds_study_damper *out)
 {
-    static const char *const keys[] = {"cs", "rebound", "compression", "table", "spec"};
+    static const char *const keys[] = {"cs", "rebound", "compression", "table", "damper-table", "spec"};
     ds_status st = need_mapping(c, n, path);
     if (st == DS_OK) {
-        st = check_keys(c, n, path, keys, 5);
+        st = check_keys(c, n, path, keys, 6);
     }
     if (st != DS_OK) {
         return st;
@@ -588,13 +631,17 @@ static ds_status parse_damper(const pctx *c, const yaml_node_t *n, const char *p
     yaml_node_t *cs = map_find(c, n, "cs");
     yaml_node_t *rb = map_find(c, n, "rebound");
     yaml_node_t *cp = map_find(c, n, "compression");
-    yaml_node_t *tb = map_find(c, n, "table");
+    yaml_node_t *tb = map_find(c, n, "table"), *tb2 = map_find(c, n, "damper-table");
     yaml_node_t *sp = map_find(c, n, "spec");
-    int forms = (cs != NULL) + (rb != NULL || cp != NULL) + (tb != NULL) + (sp != NULL);
+    int forms = (cs != NULL) + (rb != NULL || cp != NULL) + (tb != NULL) + (tb2 != NULL) + (sp != NULL);
+    const char *table_key = tb != NULL ? "table" : "damper-table";
+    if (tb == NULL) {
+        tb = tb2;
+    }
     if (forms != 1) {
         return fail(c, DS_EINVAL, n, path, NAN,
                     forms == 0 ? "missing required field: give one of cs, rebound/compression, table, spec"
-                               : "give only one of cs, rebound/compression, table, spec");
+                               : "give only one of cs, rebound/compression, table (or damper-table), spec");
     }
     ds_error e;
     ds_error_clear(&e);
@@ -610,7 +657,7 @@ static ds_status parse_damper(const pctx *c, const yaml_node_t *n, const char *p
         }
     } else if (tb != NULL || sp != NULL) {
         char text[DS_STUDY_TEXT_MAX + 8];
-        join(full, sizeof full, path, tb ? "table" : "spec");
+        join(full, sizeof full, path, tb ? table_key : "spec");
         yaml_node_t *v = tb ? tb : sp;
         if (v->type != YAML_SCALAR_NODE || scalar(v)[0] == '\0') {
             return fail(c, DS_EINVAL, v, full, NAN, "expected %s, got %s", tb ? "a CSV file path" : "a damper SPEC",
@@ -1047,9 +1094,67 @@ static const char *param_unit(const char *name)
     return strcmp(name, "cs") == 0 ? "N s/m" : ds_vehicle_param_unit(name);
 }
 
+/* `compare: {load_case: NAME, dampers: [a, b], response: [metric, ...]}`: the metric names are checked
+ * against the model and the load case here (metrics.h), so a bad one is reported with its path. */
+static ds_status parse_compare(const pctx *c, const yaml_node_t *v, ds_study *s)
+{
+    static const char *const ck[] = {"load_case", "dampers", "response"};
+    ds_study_analyses *a = &s->analyses;
+    const yaml_node_t *o = NULL;
+    ds_status st = analysis_switch(c, v, "analyses.compare", &a->compare, &o, 1);
+    if (st == DS_OK) {
+        st = check_keys(c, o, "analyses.compare", ck, 3);
+    }
+    if (st == DS_OK) {
+        st = get_case_ref(c, o, "analyses.compare", s, -1, a->compare_case);
+    }
+    yaml_node_t *d = st == DS_OK ? map_find(c, o, "dampers") : NULL;
+    if (d != NULL) {
+        st = get_names(c, d, "analyses.compare.dampers", DS_STUDY_MAX_DAMPERS, DS_STUDY_NAME_MAX,
+                       &a->compare_dampers[0][0], &a->n_compare);
+        for (size_t i = 0; st == DS_OK && i < a->n_compare; i++) {
+            if (ds_study_find_damper(s, a->compare_dampers[i]) == NULL) {
+                char item[64];
+                snprintf(item, sizeof item, "analyses.compare.dampers[%zu]", i);
+                const char *names[DS_STUDY_MAX_DAMPERS];
+                for (size_t k = 0; k < s->n_dampers; k++) {
+                    names[k] = s->dampers[k].name;
+                }
+                st = fail(c, DS_EINVAL, d, item, NAN, "no damper '%s'; did you mean '%s'?", a->compare_dampers[i],
+                          closest(a->compare_dampers[i], names, s->n_dampers));
+            }
+        }
+    }
+    size_t n_compared = a->n_compare ? a->n_compare : s->n_dampers;
+    if (st == DS_OK && n_compared < 2) {
+        st = fail(c, DS_EINVAL, o, "analyses.compare.dampers", (double)n_compared,
+                  "a comparison needs at least 2 dampers, the study gives %zu", n_compared);
+    }
+    yaml_node_t *r = st == DS_OK ? map_find(c, o, "response") : NULL;
+    if (r != NULL) {
+        st = get_names(c, r, "analyses.compare.response", DS_STUDY_MAX_RESPONSES, DS_STUDY_METRIC_MAX,
+                       &a->responses[0][0], &a->n_responses);
+        ds_model model;
+        ds_error e;
+        if (st == DS_OK && ds_model_build(&model, &s->vehicle, &e) != DS_OK) {
+            st = fail(c, DS_EINVAL, r, "vehicle", NAN, "%s", e.msg);
+        }
+        const ds_study_case *lc = ds_study_find_case(s, a->compare_case);
+        for (size_t i = 0; st == DS_OK && i < a->n_responses; i++) {
+            ds_metric m;
+            if (ds_metric_parse(a->responses[i], &model, &lc->road, &m, &e) != DS_OK) {
+                char item[64];
+                snprintf(item, sizeof item, "analyses.compare.response[%zu]", i);
+                st = fail(c, DS_EINVAL, node_at(c, r->data.sequence.items.start[i]), item, NAN, "%s", e.msg);
+            }
+        }
+    }
+    return st;
+}
+
 static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s)
 {
-    static const char *const keys[] = {"modes", "frf", "step", "sweep", "doe", "match", "vary"};
+    static const char *const keys[] = {"modes", "frf", "step", "sweep", "compare", "doe", "match", "vary"};
     ds_status st = need_mapping(c, n, "analyses");
     if (st == DS_OK) {
         st = check_keys(c, n, "analyses", keys, sizeof keys / sizeof keys[0]);
@@ -1132,11 +1237,20 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             return st;
         }
     }
+    if ((v = map_find(c, n, "compare")) != NULL) {
+        st = parse_compare(c, v, s);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
     if ((v = map_find(c, n, "doe")) != NULL) {
-        static const char *const dk[] = {"load_case", "ls", "hs", "knee"};
+        static const char *const dk[] = {"load_case", "ls", "hs", "knee", "center"};
         st = analysis_switch(c, v, "analyses.doe", &a->doe, &o, 1);
         if (st == DS_OK) {
-            st = check_keys(c, o, "analyses.doe", dk, 4);
+            st = check_keys(c, o, "analyses.doe", dk, 5);
+        }
+        if (st == DS_OK) {
+            st = get_bool(c, o, "analyses.doe", "center", &a->doe_center);
         }
         if (st == DS_OK) {
             st = get_case_ref(c, o, "analyses.doe", s, -1, a->doe_case);
@@ -1155,10 +1269,10 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
         }
     }
     if ((v = map_find(c, n, "match")) != NULL) {
-        static const char *const mk[] = {"damper", "mass_ratios"};
+        static const char *const mk[] = {"damper", "mass-ratio", "method"};
         st = analysis_switch(c, v, "analyses.match", &a->match, &o, 0);
         if (st == DS_OK && o != NULL) {
-            st = check_keys(c, o, "analyses.match", mk, 2);
+            st = check_keys(c, o, "analyses.match", mk, 3);
         }
         if (st == DS_OK && a->match) {
             st = o ? get_damper_ref(c, o, "analyses.match", s, a->match_damper) : DS_OK;
@@ -1166,13 +1280,32 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
                 snprintf(a->match_damper, sizeof a->match_damper, "%s", s->dampers[0].name);
             }
         }
-        yaml_node_t *r = o != NULL ? map_find(c, o, "mass_ratios") : NULL;
+        char method[16] = "2dof";
+        const yaml_node_t *where = NULL;
+        if (st == DS_OK && o != NULL) {
+            st = get_string(c, o, "analyses.match", "method", 0, method, sizeof method, &where);
+        }
+        if (st == DS_OK) {
+            if (strcmp(method, "1dof") == 0 || strcmp(method, "2dof") == 0) {
+                a->match_1dof = strcmp(method, "1dof") == 0;
+            } else {
+                st = fail(c, DS_EINVAL, where, "analyses.match.method", NAN,
+                          "'%s' is not a matching method (accepted: 1dof, 2dof)", method);
+            }
+        }
+        /* `mass-ratio: R` or a list of ratios, as the CLI's --mass-ratio. */
+        yaml_node_t *r = o != NULL ? map_find(c, o, "mass-ratio") : NULL;
         if (st == DS_OK && r != NULL) {
-            st = get_list(c, r, "analyses.match.mass_ratios", 1, DS_STUDY_MAX_RATIOS, a->ratios, &a->n_ratios);
+            if (r->type == YAML_SCALAR_NODE) {
+                a->n_ratios = 1;
+                st = node_number(c, r, "analyses.match.mass-ratio", &a->ratios[0]);
+            } else {
+                st = get_list(c, r, "analyses.match.mass-ratio", 1, DS_STUDY_MAX_RATIOS, a->ratios, &a->n_ratios);
+            }
             for (size_t i = 0; st == DS_OK && i < a->n_ratios; i++) {
                 if (!(a->ratios[i] > 0)) {
                     char item[64];
-                    snprintf(item, sizeof item, "analyses.match.mass_ratios[%zu]", i);
+                    snprintf(item, sizeof item, "analyses.match.mass-ratio[%zu]", i);
                     st = fail(c, DS_EINVAL, r, item, a->ratios[i], "= %g: a mass ratio must be > 0", a->ratios[i]);
                 }
             }
@@ -1182,14 +1315,51 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
         }
     }
     if ((v = map_find(c, n, "vary")) != NULL) {
-        static const char *const vk[] = {"param", "from", "to", "points", "damper"};
+        static const char *const vk[] = {"param", "from", "to", "points", "damper", "spacing", "keep-body"};
         st = analysis_switch(c, v, "analyses.vary", &a->vary, &o, 1);
         if (st == DS_OK) {
-            st = check_keys(c, o, "analyses.vary", vk, 5);
+            st = check_keys(c, o, "analyses.vary", vk, 7);
         }
         const yaml_node_t *where = NULL;
+        char ptext[96] = "";
         if (st == DS_OK) {
-            st = get_string(c, o, "analyses.vary", "param", 1, a->vary_param, sizeof a->vary_param, &where);
+            st = get_string(c, o, "analyses.vary", "param", 1, ptext, sizeof ptext, &where);
+        }
+        /* `param: ms=300:600:13` is the CLI's --param; then from/to/points must not be given too. */
+        int inline_range = strchr(ptext, '=') != NULL;
+        if (st == DS_OK && inline_range) {
+            ds_vary_spec vs;
+            ds_error e;
+            memset(&vs, 0, sizeof vs);
+            if (map_find(c, o, "from") || map_find(c, o, "to") || map_find(c, o, "points")) {
+                st = fail(c, DS_EINVAL, where, "analyses.vary.param", NAN,
+                          "give the range either in param (NAME=FROM:TO[:POINTS]) or as from/to/points, not both");
+            } else if (ds_vary_parse(ptext, &vs, &e) != DS_OK) {
+                st = fail(c, DS_EINVAL, where, "analyses.vary.param", NAN, "%s", e.msg);
+            } else {
+                snprintf(a->vary_param, sizeof a->vary_param, "%s", vs.param);
+                a->vary_from = vs.from;
+                a->vary_to = vs.to;
+                a->vary_points = vs.points;
+            }
+        } else if (st == DS_OK) {
+            snprintf(a->vary_param, sizeof a->vary_param, "%s", ptext);
+        }
+        if (st == DS_OK) {
+            st = get_bool(c, o, "analyses.vary", "keep-body", &a->vary_keep_body);
+        }
+        char spacing[16] = "linear";
+        const yaml_node_t *sw = NULL;
+        if (st == DS_OK) {
+            st = get_string(c, o, "analyses.vary", "spacing", 0, spacing, sizeof spacing, &sw);
+        }
+        if (st == DS_OK) {
+            if (strcmp(spacing, "linear") == 0 || strcmp(spacing, "log") == 0) {
+                a->vary_log = strcmp(spacing, "log") == 0;
+            } else {
+                st = fail(c, DS_EINVAL, sw, "analyses.vary.spacing", NAN,
+                          "'%s' is not a spacing (accepted: linear, log)", spacing);
+            }
         }
         if (st == DS_OK) {
             const char *names[25];
@@ -1207,11 +1377,11 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
                           ds_model_kind_name(s->vehicle.kind), closest(a->vary_param, names, np), accepted);
             }
         }
-        if (st == DS_OK) {
+        if (st == DS_OK && !inline_range) {
             st = get_number(c, o, "analyses.vary", "from", 1, POSITIVE, param_unit(a->vary_param), &a->vary_from,
                             NULL);
         }
-        if (st == DS_OK) {
+        if (st == DS_OK && !inline_range) {
             st = get_number(c, o, "analyses.vary", "to", 1, POSITIVE, param_unit(a->vary_param), &a->vary_to,
                             NULL);
         }
@@ -1219,7 +1389,7 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             st = fail(c, DS_EINVAL, map_find(c, o, "to"), "analyses.vary.to", a->vary_to, "= %g: must be above from = %g",
                       a->vary_to, a->vary_from);
         }
-        if (st == DS_OK) {
+        if (st == DS_OK && !inline_range) {
             st = get_count(c, o, "analyses.vary", "points", 2, 10000, &a->vary_points);
         }
         if (st == DS_OK) {

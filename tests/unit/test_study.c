@@ -278,6 +278,51 @@ static void duplicate_keys_and_unknown_formats_are_refused(void **state)
     expect_error("", DS_EINVAL, "", k);
 }
 
+static void analysis_options_use_the_cli_names(void **state)
+{
+    (void)state;
+    ds_error err;
+    ds_study *s = parse("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {damper-table: no.csv}}\nanalyses: {modes: true}\n", &err);
+    assert_null(s); /* damper-table is the CLI's name for a table file: accepted, and the file is looked for */
+    assert_string_equal(err.param, "dampers.b.damper-table");
+    s = parse("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {cs: 3000}}\n"
+              "load_cases: {s: {step: 0.05}}\n"
+              "analyses:\n"
+              "  compare: {load_case: s, dampers: [b, a], response: [body.overshoot_pct, wheel.settling_time]}\n"
+              "  match: {mass-ratio: 1.2, method: 1dof}\n"
+              "  vary: {param: 'ks=15000:30000:7', spacing: log, keep-body: false}\n",
+              &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    const ds_study_analyses *a = &s->analyses;
+    assert_int_equal(a->n_compare, 2);
+    assert_string_equal(a->compare_dampers[0], "b");
+    assert_int_equal(a->n_responses, 2);
+    assert_string_equal(a->responses[1], "wheel.settling_time");
+    assert_int_equal(a->n_ratios, 1);
+    ds_check_rel(a->ratios[0], 1.2, EXACT, "scalar mass-ratio");
+    assert_true(a->match_1dof);
+    assert_string_equal(a->vary_param, "ks");
+    ds_check_rel(a->vary_from, 15000, EXACT, "vary from");
+    ds_check_rel(a->vary_to, 30000, EXACT, "vary to");
+    assert_int_equal(a->vary_points, 7);
+    assert_true(a->vary_log);
+    ds_study_free(s);
+    const char *f[] = {"unknown coordinate 'bdy'", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {cs: 3000}}\nload_cases: {s: {step: 0.05}}\n"
+                 "analyses: {compare: {load_case: s, response: [body.overshoot_pct, bdy.peak]}}\n",
+                 DS_EINVAL, "analyses.compare.response[1]", f);
+    const char *g[] = {"'3dof' is not a matching method", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\nanalyses: {match: {method: 3dof}}\n",
+                 DS_EINVAL, "analyses.match.method", g);
+    const char *h[] = {"needs at least 2 dampers", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\nload_cases: {s: {step: 0.05}}\n"
+                 "analyses: {compare: {load_case: s}}\n",
+                 DS_EINVAL, "analyses.compare.dampers", h);
+}
+
 /* A scratch folder for files next to a study. */
 static void scratch(char dir[64])
 {
@@ -415,6 +460,7 @@ int main(void)
         cmocka_unit_test(value_out_of_range_is_named_with_its_path_and_value),
         cmocka_unit_test(references_to_cases_and_dampers_are_checked),
         cmocka_unit_test(duplicate_keys_and_unknown_formats_are_refused),
+        cmocka_unit_test(analysis_options_use_the_cli_names),
         cmocka_unit_test(table_file_that_does_not_exist_is_named),
         cmocka_unit_test(table_file_that_does_not_parse_is_named),
         cmocka_unit_test(table_and_profile_paths_resolve_next_to_the_study),
