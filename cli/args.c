@@ -188,6 +188,8 @@ void cli_help_common(FILE *out, int with_input)
                 "  --profile FILE                       CSV time,height (s, m)\n"
                 "SIMULATION AND OUTPUT:\n"
                 "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
+                "  --substeps N (internal steps per sample, default 1: exact for piecewise-linear curves;\n"
+                "  more only refines the road inside a step)  --input-order 1|3|5 (road polynomial, default 5)\n"
                 "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
     }
     fprintf(out, "Every option also takes the form --name=value.\n");
@@ -378,7 +380,7 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     int known = 0;
     static const char *const valued[] = {"model", "cs", "rebound", "compression", "damper-table", "step", "ramp",
                                          "sweep", "sweep-law", "amplitude", "velocity", "phase", "profile",
-                                         "duration", "rate", "csv"};
+                                         "duration", "rate", "csv", "substeps", "input-order"};
     for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
         known = strcmp(name, valued[k]) == 0;
     }
@@ -514,6 +516,21 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         rc = parse_ranged(flag, value, POSITIVE, "s", &c->sim.duration);
     } else if (strcmp(name, "rate") == 0) {
         rc = parse_ranged(flag, value, POSITIVE, "Hz", &c->sim.rate);
+    } else if (strcmp(name, "substeps") == 0 || strcmp(name, "input-order") == 0) {
+        size_t k = 0;
+        int is_order = name[0] == 'i';
+        rc = cli_parse_size(flag, value, &k);
+        if (rc == 0 && is_order && k != 1 && k != 3 && k != 5) {
+            fprintf(stderr, "dampspec: error: --input-order = %s: must be 1, 3 or 5 (road polynomial degree)\n",
+                    value);
+            rc = 2;
+        } else if (rc == 0 && !is_order && (k < 1 || k > 1000000)) {
+            fprintf(stderr, "dampspec: error: --substeps = %s: must be a whole number from 1 to 1000000\n", value);
+            rc = 2;
+        }
+        if (rc == 0) {
+            *(is_order ? &c->sim.input_order : &c->sim.substeps) = (unsigned)k;
+        }
     } else if (strcmp(name, "csv") == 0) {
         if (value[0] == '\0') {
             fprintf(stderr, "dampspec: error: --csv needs a file name\n");
@@ -701,8 +718,8 @@ int cli_write_file(const char *path, const char *text)
     return 0;
 }
 
-const char *const cli_input_flags[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude", "velocity",
-                                       "phase", "profile", "duration", "rate",      NULL};
+const char *const cli_input_flags[] = {"step",     "ramp", "sweep",    "sweep-law",   "amplitude", "velocity", "phase",
+                                       "profile", "duration", "rate", "substeps", "input-order", NULL};
 
 int cli_flag_in(const char *arg, const char *const names[])
 {

@@ -242,8 +242,8 @@ static int write_csv(const char *path, const json_t *root, const column cols[], 
 
 int cmd_frf(int argc, char **argv)
 {
-    static const char *const input_only[] = {"step",      "ramp",     "sweep",   "sweep-law", "amplitude",
-                                             "velocity",  "profile",  "duration", "rate",     NULL};
+    static const char *const input_only[] = {"step",    "ramp",     "sweep", "sweep-law", "amplitude",   "velocity",
+                                             "profile", "duration", "rate",  "substeps",  "input-order", NULL};
     cli_common c;
     cli_common_init(&c);
     int rc = 0;
