@@ -55,6 +55,8 @@ typedef struct ds_study_analyses {
     char sweep_case[DS_STUDY_NAME_MAX]; /* load case name (must be a sweep) */
     size_t n_bands;                     /* sectors: bands[i] .. bands[i+1], default 0, 1, 3, 8, 15 Hz */
     double bands[DS_STUDY_MAX_BANDS + 1];
+    int sweep_welch;                    /* `estimator: welch` (default sweep: whole-record spectra) */
+    size_t sweep_nfft;                  /* `nfft`: Welch segment length (0 = spectral.h default 8192) */
     int compare;                        /* chosen dampers side by side on one load case, every metric */
     char compare_case[DS_STUDY_NAME_MAX];
     size_t n_compare;                   /* dampers compared (0 = all, in study order; first = baseline) */

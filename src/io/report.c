@@ -1222,7 +1222,7 @@ static ds_status do_sweep(rctx *c)
     /* Responses judged per sector: displacement and acceleration of the body and of the first wheel. */
     const char *resp[4];
     size_t nr = 0;
-    double *rms = NULL, *est = NULL, *fbin = NULL, *ana = NULL;
+    double *rms = NULL, *est = NULL, *fbin = NULL, *ana = NULL, *eph = NULL;
     ds_spectral *sp = NULL;
     size_t nbins = 0;
     char vname[64];
@@ -1235,6 +1235,7 @@ static ds_status do_sweep(rctx *c)
         json_array_append_new(jb, ds_json_array(&bands.band[b].lo_hz, 2));
     }
     json_object_set_new(o, "bands_hz", jb);
+    json_object_set_new(o, "estimator", json_string(s->analyses.sweep_welch ? "welch" : "sweep"));
     json_t *md = json_object();
     json_object_set_new(o, "dampers", md);
     const char *est_ch[2] = {NULL, NULL};
@@ -1284,7 +1285,10 @@ static ds_status do_sweep(rctx *c)
             rms = malloc(nr * nd * nb * 2 * sizeof *rms);
             ds_spectral_options so;
             ds_spectral_options_default(&so);
-            so.method = DS_SPECTRAL_SWEEP;
+            so.method = s->analyses.sweep_welch ? DS_SPECTRAL_WELCH : DS_SPECTRAL_SWEEP;
+            if (s->analyses.sweep_nfft > 0) {
+                so.nfft = s->analyses.sweep_nfft;
+            }
             so.rate = ch->rate;
             so.fmin_hz = road->f0_hz;
             so.fmax_hz = road->f1_hz < ch->rate / 2 ? road->f1_hz : ch->rate / 2;
@@ -1301,7 +1305,8 @@ static ds_status do_sweep(rctx *c)
             fbin = malloc(nbins * sizeof *fbin);
             est = malloc(2 * nd * nbins * sizeof *est);
             ana = malloc(2 * nd * nbins * sizeof *ana);
-            if (fbin == NULL || est == NULL || ana == NULL) {
+            eph = malloc(2 * nd * nbins * sizeof *eph); /* body phase: estimate, then analytic */
+            if (fbin == NULL || est == NULL || ana == NULL || eph == NULL) {
                 st = oom(c, "sweep");
                 break;
             }
@@ -1326,7 +1331,8 @@ static ds_status do_sweep(rctx *c)
                 continue;
             }
             double *me = est + (e * nd + i) * nbins;
-            st = ds_spectral_estimate(sp, ds_channels_get(ch, est_ch[e]), ch->n, me, NULL, NULL, nbins, c->err);
+            st = ds_spectral_estimate(sp, ds_channels_get(ch, est_ch[e]), ch->n, me, e == 0 ? eph + i * nbins : NULL,
+                                      NULL, nbins, c->err);
             double *sr = rms + ((e * 2 * nd + i) * nb) * 2 + nb; /* spectral RMS beside the time RMS */
             if (st == DS_OK) {
                 st = ds_bandrms_spectral(fbin, me, nbins, &bands, sr, nb, c->err);
@@ -1347,6 +1353,7 @@ static ds_status do_sweep(rctx *c)
                     size_t q = est_coord[e];
                     ana[(e * nd + i) * nbins + k] = ds_frf_mag(pts[k].q_re[q], pts[k].q_im[q]);
                 }
+                eph[(nd + i) * nbins + k] = ds_frf_phase_deg(pts[k].q_re[est_coord[0]], pts[k].q_im[est_coord[0]]);
             }
             free(pts);
         }
@@ -1458,9 +1465,9 @@ static ds_status do_sweep(rctx *c)
         free(vals);
         /* Estimated vs analytic Bode magnitude. */
         if (st == DS_OK) {
-            ds_plot_series se[2][2 * DS_STUDY_MAX_DAMPERS];
+            ds_plot_series se[3][2 * DS_STUDY_MAX_DAMPERS];
             char lab[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX + 24];
-            ds_plot_panel q[2];
+            ds_plot_panel q[3];
             char etitle[2][96], eylab[2][96];
             ds_plot_refline edges[DS_BANDS_MAX + 1];
             size_t ne = 0;
@@ -1498,11 +1505,44 @@ static ds_status do_sweep(rctx *c)
                 q[ne_used].legend = e == 0 ? DS_LEGEND_BOTTOM_LEFT : DS_LEGEND_NONE;
                 ne_used++;
             }
-            ds_plot_figure fig = {q, ne_used, 1, FIG_W, 420 * (int)ne_used + 40};
-            st = figure(c, "sweep_bode", &fig,
-                        "Bode magnitude estimated from the sweep (solid, ratio of whole-record spectra) against the "
-                        "analytic response of each curve linearised at v = 0 (dashed); dotted lines are the sector "
-                        "edges. Where they part, the curve's non-linearity matters.");
+            /* Phase of the body estimate against the analytic phase, both unwrapped from the first bin. */
+            char ptitle[96];
+            for (size_t i = 0; i < nd; i++) {
+                for (int w = 0; w < 2; w++) {
+                    double *ph = eph + ((size_t)w * nd + i) * nbins;
+                    for (size_t k = 1; k < nbins; k++) {
+                        while (ph[k] - ph[k - 1] > 180) {
+                            ph[k] -= 360;
+                        }
+                        while (ph[k] - ph[k - 1] < -180) {
+                            ph[k] += 360;
+                        }
+                    }
+                }
+                se[2][2 * i] = (ds_plot_series){s->dampers[i].name, fbin, eph + i * nbins, nbins, DS_PLOT_LINE, (int)i};
+                se[2][2 * i + 1] = (ds_plot_series){NULL, fbin, eph + (nd + i) * nbins, nbins, DS_PLOT_DASH, (int)i};
+            }
+            ds_plot_panel_init(&q[ne_used]);
+            snprintf(ptitle, sizeof ptitle, "%s: phase, estimate vs analytic (unwrapped)", est_ch[0]);
+            q[ne_used].title = ptitle;
+            q[ne_used].xlabel = "frequency f [Hz]";
+            q[ne_used].ylabel = "phase [deg]";
+            q[ne_used].logx = 1;
+            q[ne_used].series = se[2];
+            q[ne_used].n_series = 2 * nd;
+            q[ne_used].lines = edges;
+            q[ne_used].n_lines = ne;
+            q[ne_used].legend = DS_LEGEND_NONE;
+            ne_used++;
+            char cap[400];
+            snprintf(cap, sizeof cap,
+                     "Bode magnitude and phase estimated from the sweep (solid; %s) against the analytic response of "
+                     "each curve linearised at v = 0 (dashed); dotted lines are the sector edges. Where they part, "
+                     "the curve's non-linearity matters.",
+                     s->analyses.sweep_welch ? "Welch H1 = Pxy/Pxx, Hann window, 50 % overlap"
+                                             : "ratio of the whole records' spectra");
+            ds_plot_figure fig = {q, ne_used, 1, FIG_W, 380 * (int)ne_used + 40};
+            st = figure(c, "sweep_bode", &fig, cap);
         }
         if (st == DS_OK) {
             ds_plot_refline edges[DS_BANDS_MAX + 1];
@@ -1550,6 +1590,7 @@ static ds_status do_sweep(rctx *c)
     free(rms);
     free(est);
     free(ana);
+    free(eph);
     free(fbin);
     return st;
 }

@@ -1211,10 +1211,30 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
         }
     }
     if ((v = map_find(c, n, "sweep")) != NULL) {
-        static const char *const wk[] = {"load_case", "bands"};
+        static const char *const wk[] = {"load_case", "bands", "estimator", "nfft"};
         st = analysis_switch(c, v, "analyses.sweep", &a->sweep, &o, 1);
         if (st == DS_OK) {
-            st = check_keys(c, o, "analyses.sweep", wk, 2);
+            st = check_keys(c, o, "analyses.sweep", wk, 4);
+        }
+        char est[16] = "sweep";
+        const yaml_node_t *where = NULL;
+        if (st == DS_OK) {
+            st = get_string(c, o, "analyses.sweep", "estimator", 0, est, sizeof est, &where);
+        }
+        if (st == DS_OK) {
+            if (strcmp(est, "sweep") == 0 || strcmp(est, "welch") == 0) {
+                a->sweep_welch = strcmp(est, "welch") == 0;
+            } else {
+                st = fail(c, DS_EINVAL, where, "analyses.sweep.estimator", NAN,
+                          "'%s' is not an estimator (accepted: sweep, welch)", est);
+            }
+        }
+        if (st == DS_OK) {
+            st = get_count(c, o, "analyses.sweep", "nfft", 2, (size_t)1 << 26, &a->sweep_nfft);
+        }
+        if (st == DS_OK && a->sweep_nfft != 0 && (a->sweep_nfft & (a->sweep_nfft - 1)) != 0) {
+            st = fail(c, DS_EINVAL, map_find(c, o, "nfft"), "analyses.sweep.nfft", (double)a->sweep_nfft,
+                      "= %zu: must be a power of two", a->sweep_nfft);
         }
         if (st == DS_OK) {
             st = get_case_ref(c, o, "analyses.sweep", s, DS_ROAD_SWEEP, a->sweep_case);
