@@ -179,6 +179,66 @@ def residue_series(D, N, A, t, power):
     return out
 
 
+# ---- linear quarter car on a sweep: exact modal convolution --------------------------------------
+def gauss_legendre(n):
+    """Nodes and weights on [0, 1] (Newton on the Legendre polynomial P_n)."""
+    nodes, weights = [], []
+    for k in range(1, n + 1):
+        x = math.cos(math.pi * (k - 0.25) / (n + 0.5))
+        for _ in range(100):
+            p0, p1 = 1.0, x
+            for m in range(2, n + 1):
+                p0, p1 = p1, ((2 * m - 1) * x * p1 - (m - 1) * p0) / m
+            dp = n * (x * p1 - p0) / (x * x - 1)
+            dx = p1 / dp
+            x -= dx
+            if abs(dx) < 1e-16:
+                break
+        nodes.append(0.5 * (1 - x))
+        weights.append(1.0 / ((1 - x * x) * dp * dp))
+    return nodes, weights
+
+
+def sweep_height(t, f0, f1, T, law, amplitude=None, velocity=None):
+    """DESIGN 1: y = A(f(t)) sin(phi(t)), phi = 2 pi int_0^t f; zero from T on."""
+    if t < 0 or t >= T:
+        return 0.0
+    if law == "log":
+        r = f1 / f0
+        f = f0 * r ** (t / T)
+        phi = 2 * math.pi * f0 * T * (r ** (t / T) - 1) / math.log(r)
+    else:
+        f = f0 + (f1 - f0) * t / T
+        phi = 2 * math.pi * (f0 * t + 0.5 * (f1 - f0) * t * t / T)
+    a = amplitude if velocity is None else velocity / (2 * math.pi * f)
+    return a * math.sin(phi)
+
+
+def convolve_samples(D, N, y, n, rate, gl=10):
+    """x(t_i) = sum_k r_k int_0^t_i e^{p_k (t_i - tau)} y(tau) dtau on t_i = i / rate, advanced exactly
+    from sample to sample with a gl-point Gauss-Legendre rule inside each interval (deg N < deg D)."""
+    dD = pder(D)
+    ps = roots(D)
+    res = [peval(N, p) / peval(dD, p) for p in ps]
+    h = 1.0 / rate
+    nodes, weights = gauss_legendre(gl)
+    g = [0j] * len(ps)
+    decay = [cmath.exp(p * h) for p in ps]
+    kern = [[cmath.exp(p * h * (1 - u)) * w * h for u, w in zip(nodes, weights)] for p in ps]
+    out = [0.0]
+    for i in range(1, n):
+        t0 = (i - 1) * h
+        yv = [y(t0 + u * h) for u in nodes]
+        for k in range(len(ps)):
+            g[k] = decay[k] * g[k] + sum(c * v for c, v in zip(kern[k], yv))
+        out.append(sum(r * gk for r, gk in zip(res, g)).real)
+    return out
+
+
+def summary(x):
+    return {"min": min(x), "max": max(x), "rms": rms(x)}
+
+
 # ---- non-linear quarter car: RK4 with breakpoint crossings located ----------------------------------
 class Knee:
     """Piecewise-linear per direction: F = ls v up to the knee, continuous, hs beyond (compression mirrored)."""
@@ -481,6 +541,28 @@ def main():
                 "at summary.bounce_displacement atol 1e-12",
                 "at summary.bounce_acceleration atol 1e-10"],
                "closed-form log sweep on the left wheel, its negative on the right; bounce 0 by symmetry")
+
+    # simulate, quarter2 on sweeps: the linear car's exact response by modal convolution, both amplitude
+    # laws and both sweep laws; the sweep ends at T with a jump in height, then the car rings out.
+    for name, args, law, amp, vel in [
+            ("simulate_quarter2_sweep_log_linear_car", "--sweep 0.1:20:20 --amplitude 0.01", "log", 0.01, None),
+            ("simulate_quarter2_sweep_velocity_linear_law", "--sweep 0.5:15:12 --sweep-law linear --velocity 0.05",
+             "linear", None, 0.05)]:
+        f0s, f1s, Ts = [float(x) for x in args.split()[1].split(":")]
+        durs = Ts + 2.0
+        nsamp = int(round(durs * 1000)) + 1
+        yfun = (lambda tt, f0s=f0s, f1s=f1s, Ts=Ts, law=law, amp=amp, vel=vel:
+                sweep_height(tt, f0s, f1s, Ts, law, amp, vel))
+        xs_w = convolve_samples(D, Ns, yfun, nsamp, 1000.0)
+        xu_w = convolve_samples(D, Nu, yfun, nsamp, 1000.0)
+        write_case(name, "simulate %s --duration %g --json" % (args, durs),
+                   {"model": "quarter2",
+                    "summary": {"body_displacement": summary(xs_w), "wheel_displacement": summary(xu_w),
+                                "travel": summary([a - b for a, b in zip(xs_w, xu_w)])}},
+                   ["# rtol 1e-9 (default): exact integrator vs modal convolution (10-point Gauss-Legendre per",
+                    "# 1 ms interval, quadrature error far below rounding); sweep phases reach 2 pi 100 rad, whose",
+                    "# rounding (~1e-13 relative) is the floor of both"],
+                   "modal convolution of the closed-form %s sweep with x/y = N(s)/D(s) (eq. 3.6)" % law)
 
     # simulate, half-pitch step: the front wheel meets the step at 0, the rear one tau = (a1 + a2)/speed
     # later. With a_1 = a_2 = a, m_1 = m_2, k_1 = k_2 the car splits into a bounce car (m_s = m/2, road
