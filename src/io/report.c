@@ -1462,6 +1462,33 @@ static ds_status do_sweep(rctx *c)
             ds_plot_figure fig = {p, nr, 2, FIG_W, 800};
             st = figure(c, "band_rms", &fig, "Band RMS (time RMS) per frequency sector, one bar per damper.");
         }
+        if (st == DS_OK) {
+            /* CSV: one column per damper x response, one row per sector (lo, hi first). */
+            enum { MAXC = 2 + 4 * DS_STUDY_MAX_DAMPERS };
+            const char *header[MAXC];
+            const double *cols[MAXC];
+            char text[MAXC][DS_STUDY_NAME_MAX + 64];
+            double lo[DS_BANDS_MAX], hi[DS_BANDS_MAX];
+            for (size_t b = 0; b < nb; b++) {
+                lo[b] = bands.band[b].lo_hz;
+                hi[b] = bands.band[b].hi_hz;
+            }
+            header[0] = "band low [Hz]";
+            header[1] = "band high [Hz]";
+            cols[0] = lo;
+            cols[1] = hi;
+            size_t k = 2;
+            for (size_t i = 0; i < nd; i++) {
+                for (size_t r = 0; r < nr; r++, k++) {
+                    size_t idx = ds_channels_index(runs[i], resp[r]);
+                    snprintf(text[k], sizeof text[k], "%s %s time RMS [%s]", s->dampers[i].name, resp[r],
+                             runs[i]->unit[idx]);
+                    header[k] = text[k];
+                    cols[k] = vals + (r * nd + i) * nb;
+                }
+            }
+            st = write_csv(c, "band_rms.csv", header, cols, k, nb);
+        }
         free(vals);
         /* Estimated vs analytic Bode magnitude. */
         if (st == DS_OK) {
@@ -1939,6 +1966,38 @@ static ds_status do_doe(rctx *c)
         }
         st = write_csv(c, "doe_effects.csv", header, cp, ncol + 1, nr);
         free(cols);
+    }
+    if (st == DS_OK) {
+        /* The run table: factor settings then every response, one row per run in Yates order. */
+        size_t nc = r->k + r->n_responses, nrun = r->n_runs;
+        double *cols = malloc(nc * nrun * sizeof *cols);
+        const char **header = malloc(nc * sizeof *header);
+        const double **cp = malloc(nc * sizeof *cp);
+        char (*heads)[DS_METRIC_NAME_MAX + 40] = malloc(nc * sizeof *heads);
+        if (cols == NULL || header == NULL || cp == NULL || heads == NULL) {
+            st = oom(c, "doe");
+        }
+        for (size_t j = 0; j < nc && st == DS_OK; j++) {
+            if (j < r->k) {
+                snprintf(heads[j], sizeof heads[j], "%s [%s]", r->factors[j].name, r->factors[j].unit);
+            } else {
+                snprintf(heads[j], sizeof heads[j], "%s [%s]", r->responses[j - r->k].name,
+                         r->responses[j - r->k].unit);
+            }
+            header[j] = heads[j];
+            for (size_t run = 0; run < nrun; run++) {
+                cols[j * nrun + run] = j < r->k ? r->settings[run * r->k + j]
+                                                : r->values[run * r->n_responses + (j - r->k)];
+            }
+            cp[j] = cols + j * nrun;
+        }
+        if (st == DS_OK) {
+            st = write_csv(c, "doe_runs.csv", header, cp, nc, nrun);
+        }
+        free(cols);
+        free(header);
+        free(cp);
+        free(heads);
     }
     section_end(c);
     return st;
