@@ -339,6 +339,77 @@ def knee_step_run(damper, A, duration, rate, sub):
     return out
 
 
+def sweep_jet(t, f0, f1, T, amp, active=None):
+    """Height and rate of the log sweep with constant displacement amplitude (zero from T on). active
+    overrides the t < T test, so a step that ends at T sees the sweep's left-hand limit there."""
+    if active is None:
+        active = 0 <= t < T
+    if not active:
+        return 0.0, 0.0
+    r = f1 / f0
+    f = f0 * r ** (t / T)
+    phi = 2 * math.pi * f0 * T * (r ** (t / T) - 1) / math.log(r)
+    return amp * math.sin(phi), amp * 2 * math.pi * f * math.cos(phi)
+
+
+def knee_sweep_run(damper, f0, f1, T, amp, duration, rate, sub):
+    """Channels of the 2-DoF car with a knee curve on a log sweep, RK4 with `sub` steps per sample and the
+    road evaluated in closed form at every stage; breakpoint crossings bisected to 1e-15 s; the height
+    jump at T (sweep end) gives the wheel the tyre-damping impulse c_t dy / m_u."""
+    def rhs(st, t, piece, active):
+        xs, xu, vs, vu = st
+        y, yd = sweep_jet(t, f0, f1, T, amp, active)
+        f = damper.line(piece, vs - vu)
+        return [vs, vu, -(KS * (xs - xu) + f) / MS, (KS * (xs - xu) + f + CT * (yd - vu) + KT * (y - xu)) / MU]
+
+    def step(st, t, h, piece):
+        def add(a, b, c):
+            return [x + c * z for x, z in zip(a, b)]
+        # Steps never straddle T (a sample instant): one that starts before it sees the sweep throughout.
+        active = t < T - 0.5 * h
+        k1 = rhs(st, t, piece, active)
+        k2 = rhs(add(st, k1, h / 2), t + h / 2, piece, active)
+        k3 = rhs(add(st, k2, h / 2), t + h / 2, piece, active)
+        k4 = rhs(add(st, k3, h), t + h, piece, active)
+        return [x + h / 6 * (a + 2 * b + 2 * c + d) for x, a, b, c, d in zip(st, k1, k2, k3, k4)]
+
+    def vel(st):
+        return st[2] - st[3]
+
+    state = [0.0, 0.0, 0.0, 0.0]
+    h = 1.0 / rate / sub
+    n = int(round(duration * rate)) + 1
+    i_end = int(round(T * rate))
+    xs_out, xu_out, v_out = [0.0], [0.0], [0.0]
+    for i in range(1, n):
+        for j in range(sub):
+            t = (i - 1) / rate + j * h
+            rest = h
+            while rest > 0:
+                piece = damper.piece(vel(state))
+                trial = step(state, t, rest, piece)
+                if damper.piece(vel(trial)) == piece:
+                    state = trial
+                    break
+                lo, hi = 0.0, rest
+                while hi - lo > 1e-15:
+                    mid = 0.5 * (lo + hi)
+                    if damper.piece(vel(step(state, t, mid, piece))) == piece:
+                        lo = mid
+                    else:
+                        hi = mid
+                state = step(state, t, hi, piece)
+                t += hi
+                rest -= hi
+        if i == i_end:
+            y_left = sweep_jet(T, f0, f1, T, amp, True)[0]
+            state[3] += CT * (0.0 - y_left) / MU
+        xs_out.append(state[0])
+        xu_out.append(state[1])
+        v_out.append(vel(state))
+    return xs_out, xu_out, v_out
+
+
 # ---- cases ------------------------------------------------------------------------------------------
 def write_case(name, args, expected, tol_lines=None, note=""):
     expected = dict(expected)
@@ -563,6 +634,22 @@ def main():
                     "# 1 ms interval, quadrature error far below rounding); sweep phases reach 2 pi 100 rad, whose",
                     "# rounding (~1e-13 relative) is the floor of both"],
                    "modal convolution of the closed-form %s sweep with x/y = N(s)/D(s) (eq. 3.6)" % law)
+
+    # simulate, quarter2 with the knee curve on a log sweep: independent RK4 (see knee_sweep_run).
+    dmp_s = Knee((2800.0, 1100.0, 0.12), (1400.0, 650.0, 0.08))
+    xs_k, xu_k, v_k = knee_sweep_run(dmp_s, 0.5, 15.0, 10.0, 0.01, 11.0, 1000.0, 20)
+    write_case("simulate_quarter2_sweep_knee",
+               "simulate --rebound 2800,1100,0.12 --compression 1400,650,0.08 --sweep 0.5:15:10 --amplitude 0.01 "
+               "--duration 11 --json",
+               {"model": "quarter2",
+                "summary": {"body_displacement": summary(xs_k), "wheel_displacement": summary(xu_k),
+                            "damper_velocity": summary(v_k),
+                            "damper_force": {"min": dmp_s.force(min(v_k)), "max": dmp_s.force(max(v_k))}}},
+               ["# reference: RK4 at h = 50 us, road in closed form at every stage, crossings bisected; step",
+                "# halving showed 4th order (5 -> 20 steps per sample: 1.1e-9, 10 -> 20: 6.4e-11), so the",
+                "# reference is within ~5e-12 and 1e-9 is what the exact integrator must meet",
+                "rtol 1e-9"],
+               "RK4, 20 steps per 1 ms sample, knee/zero crossings bisected, sweep-end impulse applied")
 
     # simulate, half-pitch step: the front wheel meets the step at 0, the rear one tau = (a1 + a2)/speed
     # later. With a_1 = a_2 = a, m_1 = m_2, k_1 = k_2 the car splits into a bounce car (m_s = m/2, road
