@@ -556,6 +556,46 @@ def main():
                 "# interpolated crossing by about 1e-9 of a sample: covered by the default"],
                "step response = residues of A N(s)/(s D(s)); stepinfo definitions on t_i = i/1000 s")
 
+    # simulate, quarter2 ramped step y = A t / T_r (t < T_r), then A: x = A/T_r [R(t) - R(t - T_r)] with R the
+    # integral of the unit step response, R(t) = t + sum_i c_i (e^{p_i t} - 1)/p_i, c_i = N(p_i)/(p_i D'(p_i));
+    # derivatives from the residue sums (right-hand limits at the ramp's corner).
+    t_r = 0.1
+    dDq = pder(D)
+    pq = roots(D)
+
+    def ramp_disp(Nq, tt):
+        if tt <= 0:
+            return 0.0
+        v = tt * Nq[-1] / D[-1]
+        for p_ in pq:
+            v += peval(Nq, p_) / (p_ * peval(dDq, p_)) * (cmath.exp(p_ * tt) - 1) / p_
+        return v.real
+
+    def ramp_series(Nq, power):
+        out = []
+        now = residue_series(D, Nq, 1.0, t, power - 1) if power > 0 else None
+        later = residue_series(D, Nq, 1.0, [max(x - t_r, 0.0) for x in t], power - 1) if power > 0 else None
+        for i, tt in enumerate(t):
+            if power == 0:
+                out.append(A / t_r * (ramp_disp(Nq, tt) - ramp_disp(Nq, tt - t_r)))
+            else:
+                out.append(A / t_r * (now[i] - (later[i] if tt >= t_r else 0.0)))
+        return out
+
+    xs_r, xu_r = ramp_series(Ns, 0), ramp_series(Nu, 0)
+    vs_r, vu_r = ramp_series(Ns, 1), ramp_series(Nu, 1)
+    as_r, au_r, js_r = ramp_series(Ns, 2), ramp_series(Nu, 2), ramp_series(Ns, 3)
+    tr_r = [a - b for a, b in zip(xs_r, xu_r)]
+    vl_r = [a - b for a, b in zip(vs_r, vu_r)]
+    write_case("simulate_quarter2_ramped_step", "simulate --step 0.05 --ramp 0.1 --duration 5 --json",
+               {"model": "quarter2", "input": {"kind": "step", "amplitude": A, "ramp": t_r},
+                "metrics": {"body": body_metrics(t, xs_r, A, as_r, js_r), "wheel": body_metrics(t, xu_r, A, au_r, None),
+                            "travel": {"min": min(tr_r), "max": max(tr_r)},
+                            "damper_velocity": {"min": min(vl_r), "max": max(vl_r)},
+                            "damper_force": {"min": CS * min(vl_r), "max": CS * max(vl_r)}}},
+               ["# rtol 1e-9 (default): exact integrator vs the ramp's closed form (integrated residue sums)"],
+               "ramp = (step response integrated)/T_r superposed at 0 and T_r")
+
     # simulate, quarter1 linear step at 100 kHz: the continuous closed form of the true model
     # x(t) = A [1 - e^{-sigma t} (cos w_d t - (sigma / w_d) sin w_d t)] peaks at w_d t_p = pi - atan2(2 sigma w_d,
     # w_d^2 - sigma^2); the sampled peak differs by about (w_n h)^2 / 8 relative.
