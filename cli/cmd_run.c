@@ -126,7 +126,7 @@ int cmd_run(int argc, char **argv)
     if (st != DS_OK) {
         rc = cli_error(&err, st == DS_EINVAL || st == DS_EPARSE ? 2 : 1);
     } else {
-        printf("dampspec: ran %s into %s/ (report.html, results.json)\n", study->source, dir);
+        printf("dampspec: ran %s into %s (report.html, results.json)\n", study->source, dir);
     }
     ds_study_free(study);
     return rc;

@@ -2647,6 +2647,16 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
         return ds_error_set(err, DS_EINVAL, "output", NAN, "output folder name of %zu characters is too long",
                             strlen(dir));
     }
+    /* "out/" names the folder out: without the slash, so the temporary is its sibling, not its child. */
+    char name[3001];
+    snprintf(name, sizeof name, "%s", dir);
+    for (size_t n = strlen(name); n > 1 && name[n - 1] == '/'; n--) {
+        name[n - 1] = '\0';
+    }
+    dir = name;
+    if (strcmp(dir, "/") == 0 || strcmp(dir, ".") == 0 || strcmp(dir, "..") == 0) {
+        return ds_error_set(err, DS_EINVAL, "output", NAN, "output folder '%s': choose a folder of its own", dir);
+    }
     int exists = 0;
     ds_status st = check_target(dir, &exists, err);
     if (st != DS_OK) {
