@@ -758,6 +758,13 @@ def main():
     dmp = Knee((2800.0, 1100.0, 0.12), (1400.0, 650.0, 0.08))
     run = knee_step_run(dmp, A, 3.0, 1000.0, 40)
     tt = run["t"]
+    # The same curve as dyno points (the knees and the origin are points; beyond the ends the table
+    # extrapolates its end slopes, which are the HS slopes): the run must not change.
+    with open(os.path.join(CASES, "data", "knee_dyno.csv"), "w") as f:
+        f.write("# points on rebound 2800,1100,0.12 / compression 1400,650,0.08 (tests/ref/gen/cli_golden.py)\n")
+        f.write("velocity,force\n")
+        for v in [-3.0, -0.08, 0.0, 0.12, 3.0]:
+            f.write("%r,%r\n" % (v, dmp.force(v)))
     write_case("simulate_quarter2_step_knee",
                "simulate --rebound 2800,1100,0.12 --compression 1400,650,0.08 --step 0.05 --duration 3 --json",
                {"model": "quarter2",
@@ -771,6 +778,15 @@ def main():
                 "# 1e-6 of non-linear metrics; we hold the exact one to its real accuracy)",
                 "rtol 1e-9"],
                "RK4, 40 steps per 1 ms sample, knee/zero crossings bisected")
+    knee_expected = json.load(open(os.path.join(CASES, "simulate_quarter2_step_knee.expected.json")))
+    del knee_expected["_provenance"]
+    write_case("simulate_quarter2_step_knee_table",
+               "simulate --damper-table @CASES@/data/knee_dyno.csv --step 0.05 --duration 3 --json",
+               knee_expected,
+               ["# the table's slopes are quotients of its points (a few ulps from 2800, 1100, ...), which moves",
+                "# the metrics by ~1e-15 relative; the reference itself is good to ~4e-12 (see the knee case)",
+                "rtol 1e-9"],
+               "the knee case's RK4 reference; data/knee_dyno.csv holds points on that curve")
 
 
 if __name__ == "__main__":
