@@ -16,7 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 #define DEFAULT_CS 2113.62 /* thesis Table 3.2 damping [N s/m] */
 
 /* Accepted range of a number. */
@@ -131,11 +130,13 @@ int cli_error(const ds_error *err, int exit_status)
 int cli_unknown_flag(const char *cmd, const char *flag)
 {
     if (flag != NULL && flag[0] == '-') {
-        fprintf(stderr, "dampspec: error: unknown option '%s' for 'dampspec %s'; see 'dampspec %s --help'\n", flag,
-                cmd, cmd);
+        fprintf(stderr, "dampspec: error: unknown option '%s' for 'dampspec %s'; see 'dampspec %s --help'\n", flag, cmd,
+                cmd);
     } else {
-        fprintf(stderr, "dampspec: error: unexpected argument '%s' for 'dampspec %s' (options start with --); "
-                        "see 'dampspec %s --help'\n", flag ? flag : "", cmd, cmd);
+        fprintf(stderr,
+                "dampspec: error: unexpected argument '%s' for 'dampspec %s' (options start with --); "
+                "see 'dampspec %s --help'\n",
+                flag ? flag : "", cmd, cmd);
     }
     return 2;
 }
@@ -168,29 +169,27 @@ void cli_help_common(FILE *out, int with_input)
     for (int k = 0; k < (int)DS_MODEL_COUNT; k++) {
         help_model(out, (ds_model_kind)k);
     }
-    fprintf(out,
-            "  (half cars: k is per side, b1/b2 the CoG to the left/right wheel, kr the anti-roll bar,\n"
-            "  a1/a2 the CoG to the front/rear axle, speed sets the rear wheel's delay (a1 + a2)/speed)\n"
-            "DAMPER (the same curve at every mount; default linear 2113.62 N s/m):\n"
-            "  --cs C                               linear, C in N s/m\n"
-            "  --rebound LS[,HS,KNEE] --compression LS[,HS,KNEE]\n"
-            "                                       slopes N s/m, knee m/s; LS alone on both sides is an\n"
-            "                                       asymmetric linear curve; one side alone is symmetric\n"
-            "  --damper-table FILE                  CSV velocity,force (m/s, N), e.g. a dyno export\n");
+    fprintf(out, "  (half cars: k is per side, b1/b2 the CoG to the left/right wheel, kr the anti-roll bar,\n"
+                 "  a1/a2 the CoG to the front/rear axle, speed sets the rear wheel's delay (a1 + a2)/speed)\n"
+                 "DAMPER (the same curve at every mount; default linear 2113.62 N s/m):\n"
+                 "  --cs C                               linear, C in N s/m\n"
+                 "  --rebound LS[,HS,KNEE] --compression LS[,HS,KNEE]\n"
+                 "                                       slopes N s/m, knee m/s; LS alone on both sides is an\n"
+                 "                                       asymmetric linear curve; one side alone is symmetric\n"
+                 "  --damper-table FILE                  CSV velocity,force (m/s, N), e.g. a dyno export\n");
     if (with_input) {
-        fprintf(out,
-                "INPUT (road height at every wheel, m, positive up):\n"
-                "  --step A [--ramp T]                  step of A m (ideal, or ramped over T s)\n"
-                "  --sweep F0:F1:T [--sweep-law log|linear] (--amplitude A | --velocity V) [--phase in|anti]\n"
-                "                                       sine sweep F0 -> F1 Hz over T s (default log), constant\n"
-                "                                       displacement A m or constant velocity V m/s; half cars:\n"
-                "                                       second wheel in phase or anti-phase (roll)\n"
-                "  --profile FILE                       CSV time,height (s, m)\n"
-                "SIMULATION AND OUTPUT:\n"
-                "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
-                "  --substeps N (internal steps per sample, default 1: exact for piecewise-linear curves;\n"
-                "  more only refines the road inside a step)  --input-order 1|3|5 (road polynomial, default 5)\n"
-                "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
+        fprintf(out, "INPUT (road height at every wheel, m, positive up):\n"
+                     "  --step A [--ramp T]                  step of A m (ideal, or ramped over T s)\n"
+                     "  --sweep F0:F1:T [--sweep-law log|linear] (--amplitude A | --velocity V) [--phase in|anti]\n"
+                     "                                       sine sweep F0 -> F1 Hz over T s (default log), constant\n"
+                     "                                       displacement A m or constant velocity V m/s; half cars:\n"
+                     "                                       second wheel in phase or anti-phase (roll)\n"
+                     "  --profile FILE                       CSV time,height (s, m)\n"
+                     "SIMULATION AND OUTPUT:\n"
+                     "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
+                     "  --substeps N (internal steps per sample, default 1: exact for piecewise-linear curves;\n"
+                     "  more only refines the road inside a step)  --input-order 1|3|5 (road polynomial, default 5)\n"
+                     "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
     }
     fprintf(out, "Every option also takes the form --name=value.\n");
 }
@@ -217,7 +216,7 @@ void cli_common_free(cli_common *c)
 }
 
 /* The vehicle parameter flags (all models); which apply is checked in cli_common_finish. */
-static const char *const vehicle_flags[] = {"ms", "mu", "ks", "kt", "ct", "m",  "ix", "iy", "m1", "m2",
+static const char *const vehicle_flags[] = {"ms", "mu", "ks", "kt", "ct", "m",  "ix", "iy", "m1",   "m2",
                                             "k",  "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed"};
 
 /* "LS" or "LS,HS,KNEE" with slopes >= 0 and knee > 0. */
@@ -246,8 +245,8 @@ static int check_side(const char *flag, const char *text)
         }
         rule r = count == 2 ? POSITIVE : NON_NEGATIVE;
         if (!rule_ok(r, x)) {
-            fprintf(stderr, "dampspec: error: %s = %s: %s = %s must be a number %s (%s)\n", flag, text, what[count],
-                    p, rule_text(r), unit[count]);
+            fprintf(stderr, "dampspec: error: %s = %s: %s = %s must be a number %s (%s)\n", flag, text, what[count], p,
+                    rule_text(r), unit[count]);
             return 2;
         }
         count++;
@@ -257,8 +256,9 @@ static int check_side(const char *flag, const char *text)
         p = comma + 1;
     }
     if (count == 2) {
-        fprintf(stderr, "dampspec: error: %s = %s: must be LS or LS,HS,KNEE (2 numbers given; slopes N s/m, knee m/s)\n",
-                flag, text);
+        fprintf(stderr,
+                "dampspec: error: %s = %s: must be LS or LS,HS,KNEE (2 numbers given; slopes N s/m, knee m/s)\n", flag,
+                text);
         return 2;
     }
     return 0;
@@ -292,8 +292,10 @@ static int damper_conflict(const cli_common *c, const char *flag)
         other = "--damper-table";
     }
     if (other != NULL) {
-        fprintf(stderr, "dampspec: error: %s and %s are alternatives: give one damper form "
-                        "(--cs C | --rebound ... --compression ... | --damper-table FILE)\n", other, flag);
+        fprintf(stderr,
+                "dampspec: error: %s and %s are alternatives: give one damper form "
+                "(--cs C | --rebound ... --compression ... | --damper-table FILE)\n",
+                other, flag);
         return 2;
     }
     return 0;
@@ -378,9 +380,9 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
 
     /* Every other common flag takes a value: recognise it first, then demand the value. */
     int known = 0;
-    static const char *const valued[] = {"model", "cs", "rebound", "compression", "damper-table", "step", "ramp",
-                                         "sweep", "sweep-law", "amplitude", "velocity", "phase", "profile",
-                                         "duration", "rate", "csv", "substeps", "input-order"};
+    static const char *const valued[] = {
+        "model",     "cs",       "rebound", "compression", "damper-table", "step", "ramp", "sweep",    "sweep-law",
+        "amplitude", "velocity", "phase",   "profile",     "duration",     "rate", "csv",  "substeps", "input-order"};
     for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
         known = strcmp(name, valued[k]) == 0;
     }
@@ -400,9 +402,10 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     }
     /* The flag text stays valid (it points into argv) for messages made after parsing. */
     const char *flag_stable = NULL;
-    static const char *const stable[] = {"--model", "--cs", "--rebound", "--compression", "--damper-table",
-                                         "--step", "--ramp", "--sweep", "--sweep-law", "--amplitude", "--velocity",
-                                         "--phase", "--profile", "--duration", "--rate", "--csv"};
+    static const char *const stable[] = {"--model",        "--cs",        "--rebound",  "--compression",
+                                         "--damper-table", "--step",      "--ramp",     "--sweep",
+                                         "--sweep-law",    "--amplitude", "--velocity", "--phase",
+                                         "--profile",      "--duration",  "--rate",     "--csv"};
     for (size_t k = 0; k < sizeof stable / sizeof stable[0]; k++) {
         if (strcmp(flag, stable[k]) == 0) {
             flag_stable = stable[k];
@@ -521,8 +524,7 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         int is_order = name[0] == 'i';
         rc = cli_parse_size(flag, value, &k);
         if (rc == 0 && is_order && k != 1 && k != 3 && k != 5) {
-            fprintf(stderr, "dampspec: error: --input-order = %s: must be 1, 3 or 5 (road polynomial degree)\n",
-                    value);
+            fprintf(stderr, "dampspec: error: --input-order = %s: must be 1, 3 or 5 (road polynomial degree)\n", value);
             rc = 2;
         } else if (rc == 0 && !is_order && (k < 1 || k > 1000000)) {
             fprintf(stderr, "dampspec: error: --substeps = %s: must be a whole number from 1 to 1000000\n", value);
@@ -630,7 +632,9 @@ static int finish_road(cli_common *c)
     }
     if (!is_sweep && (p->law_given || p->amplitude_given || p->velocity_given)) {
         fprintf(stderr, "dampspec: error: %s applies to --sweep only\n",
-                p->law_given ? "--sweep-law" : p->amplitude_given ? "--amplitude" : "--velocity");
+                p->law_given         ? "--sweep-law"
+                : p->amplitude_given ? "--amplitude"
+                                     : "--velocity");
         return 2;
     }
     int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH;
@@ -718,8 +722,8 @@ int cli_write_file(const char *path, const char *text)
     return 0;
 }
 
-const char *const cli_input_flags[] = {"step",     "ramp", "sweep",    "sweep-law",   "amplitude", "velocity", "phase",
-                                       "profile", "duration", "rate", "substeps", "input-order", NULL};
+const char *const cli_input_flags[] = {"step",    "ramp",     "sweep", "sweep-law", "amplitude",   "velocity", "phase",
+                                       "profile", "duration", "rate",  "substeps",  "input-order", NULL};
 
 int cli_flag_in(const char *arg, const char *const names[])
 {

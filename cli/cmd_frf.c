@@ -15,9 +15,8 @@
 #include "args.h"
 #include "commands.h"
 
-
 #define MAX_POINTS 100000 /* more frequencies are refused: the JSON tree of 1e5 points is ~150 MB */
-#define MAX_COLS 64        /* columns of the flattened response */
+#define MAX_COLS 64       /* columns of the flattened response */
 
 static void usage(FILE *out)
 {
@@ -66,8 +65,10 @@ static int parse_freq_list(const char *text, double **out, size_t *n)
         char *end = NULL;
         double x = strtod(p, &end);
         if (end == p || *end != '\0' || !isfinite(x) || !(x > 0.0)) {
-            fprintf(stderr, "dampspec: error: --freq = %s: '%s' must be a number > 0 (Hz); "
-                            "accepted: a comma-separated list such as 0.5,1,10\n", text, p);
+            fprintf(stderr,
+                    "dampspec: error: --freq = %s: '%s' must be a number > 0 (Hz); "
+                    "accepted: a comma-separated list such as 0.5,1,10\n",
+                    text, p);
             free(f);
             free(buf);
             return 2;
@@ -107,7 +108,8 @@ static void flatten(const char *prefix, const json_t *obj, column cols[], size_t
     }
     const char *key;
     json_t *item;
-    json_object_foreach ((json_t *)obj, key, item) {
+    json_object_foreach((json_t *)obj, key, item)
+    {
         if (json_is_object(item)) {
             char sub[96];
             snprintf(sub, sizeof sub, "%s%s%s", prefix, prefix[0] ? "_" : "", key);

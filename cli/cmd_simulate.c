@@ -15,7 +15,6 @@
 #include "args.h"
 #include "commands.h"
 
-
 static void usage(FILE *out)
 {
     fprintf(out, "usage: dampspec simulate [MODEL] [DAMPER] INPUT [--duration S] [--rate HZ] [--csv FILE] [--json]\n\n"
@@ -133,7 +132,7 @@ static void print_metrics(const cli_common *c, const ds_step_metrics *m)
         printf("%-32s", labels[r]);
         for (size_t i = 0; i < m->n_bodies; i++) {
             const ds_step_body *b = &m->body[i];
-            const double x[] = {b->info.final,         b->info.peak,          b->info.peak_time,
+            const double x[] = {b->info.final,         b->info.peak,           b->info.peak_time,
                                 b->info.overshoot_pct, b->info.undershoot_pct, b->info.rise_time,
                                 b->info.settling_time, b->peak_acceleration,   b->peak_acceleration_time,
                                 b->peak_jerk,          b->rms_acceleration};
@@ -163,7 +162,8 @@ static void print_summary(const json_t *summary)
     printf("%-30s %10s %14s %14s %14s\n", "channel", "unit", "min", "max", "RMS");
     const char *key;
     json_t *o;
-    json_object_foreach ((json_t *)summary, key, o) {
+    json_object_foreach((json_t *)summary, key, o)
+    {
         const json_t *unit = json_object_get(o, "unit");
         if (unit == NULL) {
             continue;
@@ -176,9 +176,10 @@ static void print_summary(const json_t *summary)
         }
         printf("\n");
     }
-    printf("\n%-30s %14s %14s %14s %14s\n", "share of samples in region", "ls_rebound", "hs_rebound",
-           "ls_compression", "hs_compression");
-    json_object_foreach ((json_t *)summary, key, o) {
+    printf("\n%-30s %14s %14s %14s %14s\n", "share of samples in region", "ls_rebound", "hs_rebound", "ls_compression",
+           "hs_compression");
+    json_object_foreach((json_t *)summary, key, o)
+    {
         if (json_object_get(o, "unit") != NULL) {
             continue;
         }
@@ -231,8 +232,10 @@ int cmd_simulate(int argc, char **argv)
     }
     if (rc == 0 && c.road.kind == DS_ROAD_STEP && !(c.sim.duration * c.sim.rate >= 1.0)) {
         /* Step metrics interpolate between samples: they need the sample at 0 and at least one more. */
-        fprintf(stderr, "dampspec: error: --duration %g s at --rate %g Hz records 1 sample: a step needs "
-                        "duration x rate >= 1 (at least 2 samples)\n", c.sim.duration, c.sim.rate);
+        fprintf(stderr,
+                "dampspec: error: --duration %g s at --rate %g Hz records 1 sample: a step needs "
+                "duration x rate >= 1 (at least 2 samples)\n",
+                c.sim.duration, c.sim.rate);
         rc = 2;
     }
     if (rc != 0) {

@@ -12,7 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 #define SPEC_FORMS "accepted: C | linear:C | rebound:LS[,HS,KNEE]/compression:LS[,HS,KNEE] | table:PATH"
 #define SPEC_MAX 512 /* longest SPEC text handled (a table path included) */
 
@@ -75,8 +74,7 @@ static ds_status bad_spec(ds_error *err, const char *text, const char *why)
 }
 
 /* "LS" or "LS,HS,KNEE" (after the side's "name:"). */
-static ds_status parse_side(const char *whole, const char *name, const char *values, side_text *side,
-                            ds_error *err)
+static ds_status parse_side(const char *whole, const char *name, const char *values, side_text *side, ds_error *err)
 {
     char buf[SPEC_MAX];
     char why[160];

@@ -142,7 +142,8 @@ static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
         int first = 1;
         /* json_object_foreach takes a non-const object but does not modify it. */
         json_t *obj = (json_t *)v;
-        json_object_foreach (obj, key, item) {
+        json_object_foreach(obj, key, item)
+        {
             if (!first) {
                 sb_puts(b, indent ? "," : ", ");
             }

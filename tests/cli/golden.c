@@ -335,7 +335,8 @@ static void compare(golden *g, const char *path, const json_t *exp, const json_t
     if (json_is_object(exp)) {
         const char *key;
         json_t *v;
-        json_object_foreach ((json_t *)exp, key, v) {
+        json_object_foreach((json_t *)exp, key, v)
+        {
             if (key[0] == '_') {
                 continue;
             }

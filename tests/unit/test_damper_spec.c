@@ -178,9 +178,20 @@ static void a_table_is_written_point_by_point_and_cut_only_between_points(void *
 static void malformed_text_is_a_parse_error_naming_damper(void **state)
 {
     (void)state;
-    const char *bad[] = {"",        "   ",           "abc",          "rebound:",         "rebound:1,2",
-                         "rebound:1,2,3,4", "rebound:1/rebound:2", "sideways:3", "nan",    "inf",
-                         "1e999",   "linear:",       "2113.62x",     "rebound:2800/compression:1,2",
+    const char *bad[] = {"",
+                         "   ",
+                         "abc",
+                         "rebound:",
+                         "rebound:1,2",
+                         "rebound:1,2,3,4",
+                         "rebound:1/rebound:2",
+                         "sideways:3",
+                         "nan",
+                         "inf",
+                         "1e999",
+                         "linear:",
+                         "2113.62x",
+                         "rebound:2800/compression:1,2",
                          "rebound:0x10"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         ds_damper d, before;

@@ -30,9 +30,22 @@ static char *dump(const json_t *v, int indent)
 static void numbers_read_back_bit_for_bit(void **state)
 {
     (void)state;
-    const double x[] = {0.1,          1.0 / 3.0,   439.38,      2113.62,  22589.2, PI,       -0.0,
-                        5e-324,       DBL_MIN,     DBL_MAX,     -1e-300,  6.02214076e23,
-                        0.30000000000000004,       123456789012345678.0, 1e21,    2.5e-7};
+    const double x[] = {0.1,
+                        1.0 / 3.0,
+                        439.38,
+                        2113.62,
+                        22589.2,
+                        PI,
+                        -0.0,
+                        5e-324,
+                        DBL_MIN,
+                        DBL_MAX,
+                        -1e-300,
+                        6.02214076e23,
+                        0.30000000000000004,
+                        123456789012345678.0,
+                        1e21,
+                        2.5e-7};
     const size_t n = sizeof x / sizeof x[0];
     json_t *a = ds_json_array(x, n);
     char *text = dump(a, 0);
@@ -55,9 +68,14 @@ static void numbers_use_the_shortest_exact_text(void **state)
     static const struct {
         double x;
         const char *text;
-    } cases[] = {{0.1, "0.1"},       {439.38, "439.38"},   {2113.62, "2113.62"},
-                 {1.0, "1.0"},       {-3.0, "-3.0"},       {1e21, "1e+21"},
-                 {1.0 / 3.0, "0.33333333333333331"},       {0.30000000000000004, "0.30000000000000004"}};
+    } cases[] = {{0.1, "0.1"},
+                 {439.38, "439.38"},
+                 {2113.62, "2113.62"},
+                 {1.0, "1.0"},
+                 {-3.0, "-3.0"},
+                 {1e21, "1e+21"},
+                 {1.0 / 3.0, "0.33333333333333331"},
+                 {0.30000000000000004, "0.30000000000000004"}};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         json_t *v = ds_json_number(cases[i].x);
         char *text = dump(v, 0);
@@ -269,9 +287,9 @@ static void channel_summary_gives_extremes_rms_and_region_shares(void **state)
     (void)state;
     ds_channels ch;
     memset(&ch, 0, sizeof ch);
-    double data[3 * 4] = {0.0, 0.001, 0.002, 0.003,   /* time */
-                          1.0, -2.0, 3.0, 0.5,        /* body_displacement */
-                          0.0, 0.0, 1.0, 3.0};        /* damper_region */
+    double data[3 * 4] = {0.0, 0.001, 0.002, 0.003, /* time */
+                          1.0, -2.0,  3.0,   0.5,   /* body_displacement */
+                          0.0, 0.0,   1.0,   3.0};  /* damper_region */
     ch.n = 4;
     ch.n_ch = 3;
     ch.rate = 1000.0;
