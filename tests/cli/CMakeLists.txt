@@ -25,7 +25,8 @@
 # Always checked: no NaN or Inf as a word on stdout; on success, empty stderr unless <name>.stderr exists.
 # Expected numbers come from independent computations (closed forms, polynomial roots): the scripts in
 # tests/ref/gen/ write them, with their provenance in a "_provenance" key. To see every expected number
-# fail once: python3 tests/cli/perturb.py BUILD_DIR [CASE_PREFIX] (lists perturbations that still pass).
+# fail once: python3 tests/cli/perturb.py BUILD_DIR [CASE_PREFIX] (lists perturbations that still pass);
+# the measured agreement: python3 tests/cli/deviation.py BUILD_DIR [CASE_PREFIX].
 add_executable(dampspec_golden golden.c)
 target_compile_options(dampspec_golden PRIVATE ${DS_WARNINGS})
 target_compile_definitions(dampspec_golden PRIVATE _POSIX_C_SOURCE=200809L)
