@@ -71,7 +71,7 @@ static const char default_text[] =
     "    sweep-law: log\n"
     "    velocity: 0.1       # constant road velocity amplitude [m/s]: decaying displacement\n"
     "    duration: 203       # 3 s to ring out after the sweep\n"
-    "    rate: 200\n"
+    "    rate: 300           # 20 samples per cycle at 15 Hz: estimate within 0.15 % of analytic\n"
     "\n"
     "analyses:\n"
     "  modes: true           # poles, natural frequencies, damping ratios (dampers linearised at v = 0)\n"

@@ -24,6 +24,11 @@
  * printed with %.17g, which reads back exactly) and print through the same json.h: only a last-digit
  * difference in printing could remain. */
 #define SAME_PATH_RTOL (4 * DBL_EPSILON)
+/* DESIGN 6: on a linear car the swept-sine estimate (whole-record spectra, response rung out) matches the
+ * analytic transmissibility within 0.2 % over 0.5-15 Hz. */
+#define SWEEP_ESTIMATE_RTOL 2e-3
+/* Effects recomputed from the run table in results.json: sums of 8 numbers, a few ulps of the largest. */
+#define EFFECT_RTOL 1e-12
 /* Eigenvalues of the state matrix vs GSL's companion-matrix roots of the quartic det(M s^2 + C s + K):
  * both backward stable, condition of well-separated simple roots of a scaled quartic ~1e2-1e3. */
 #define POLY_ROOT_RTOL 1e-9
@@ -290,6 +295,127 @@ static void modes_are_the_roots_of_the_characteristic_polynomial(void **state)
     remove_tree(dir);
 }
 
+
+/* |x_s / y| of the 2-DoF car in closed form: X_s/Y = (c s + k)(c_t s + k_t) / det(M s^2 + C s + K), s = i w. */
+static double closed_form_transmissibility(const ds_vehicle *v, double c, double f_hz)
+{
+    double w = 2 * 3.14159265358979323846 * f_hz;
+    /* Complex arithmetic by hand: (a + ib). */
+    double ar = v->m_s * -w * w + v->k_s, ai = c * w;                           /* m_s s^2 + c s + k */
+    double br = v->m_u * -w * w + v->k_s + v->k_t, bi = (c + v->c_t) * w;       /* m_u s^2 + (c+c_t) s + k + k_t */
+    double qr = v->k_s, qi = c * w;                                             /* c s + k */
+    double dr = ar * br - ai * bi - (qr * qr - qi * qi), di = ar * bi + ai * br - 2 * qr * qi;
+    double nr = qr * v->k_t - qi * v->c_t * w, ni = qr * v->c_t * w + qi * v->k_t; /* (c s + k)(c_t s + k_t) */
+    return hypot(nr, ni) / hypot(dr, di);
+}
+
+static void sweep_estimate_of_a_linear_car_matches_the_closed_form(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from("vehicle: {model: quarter2}\n"
+                             "dampers: {lin: {cs: 2113.62}}\n"
+                             "load_cases: {sw: {sweep: 0.3:18:80, velocity: 0.1, duration: 86, rate: 1000}}\n"
+                             "analyses: {sweep: {load_case: sw}}\n"
+                             "output: {formats: [csv]}\n");
+    ds_error err;
+    ds_status st = ds_report_run(s, out, NULL, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    snprintf(file, sizeof file, "%s/sweep_estimate.csv", out);
+    FILE *f = fopen(file, "r");
+    assert_non_null(f);
+    char line[4096];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "lin body_displacement estimate"));
+    size_t checked = 0;
+    double worst = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        double fr, est;
+        if (sscanf(line, "%lf,%lf", &fr, &est) != 2 || fr < 0.5 || fr > 15) {
+            continue;
+        }
+        double want = closed_form_transmissibility(&s->vehicle, 2113.62, fr);
+        double rel = fabs(est - want) / want;
+        if (rel > worst) {
+            worst = rel;
+        }
+        ds_check_rel(est, want, SWEEP_ESTIMATE_RTOL, "swept-sine |x_s/y| at %.4f Hz", fr);
+        checked++;
+    }
+    fclose(f);
+    assert_true(checked > 1000);
+    print_message("sweep estimate vs closed form over 0.5-15 Hz: %zu bins, worst relative error %.3g\n", checked,
+                  worst);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+static void doe_effects_in_results_json_follow_from_its_run_table(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from("vehicle: {model: quarter2}\n"
+                             "dampers: {lin: {cs: 2113.62}}\n"
+                             "load_cases: {bump: {step: 0.05, duration: 2, rate: 500}}\n"
+                             "analyses: {doe: {load_case: bump, ls: [1268.172, 3381.792], hs: [422.724, 2113.62], "
+                             "knee: [0.05, 0.15]}}\n"
+                             "output: {formats: []}\n");
+    ds_error err;
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    const json_t *doe = json_object_get(res, "doe");
+    const json_t *runs = json_object_get(doe, "runs"), *resp = json_object_get(doe, "responses");
+    const json_t *cols = json_object_get(doe, "columns");
+    assert_int_equal(json_array_size(runs), 8);
+    assert_int_equal(json_array_size(cols), 7);
+    assert_string_equal(json_string_value(json_array_get(cols, 0)), "HS"); /* thesis Fig. 3.10 order */
+    assert_string_equal(json_string_value(json_array_get(cols, 1)), "LS");
+    assert_string_equal(json_string_value(json_array_get(cols, 6)), "HS*LS*KP");
+    for (size_t j = 0; j < json_array_size(resp); j++) {
+        for (size_t col = 0; col < 7; col++) {
+            /* Column col is the product of the factors whose bits are set in col + 1; a factor's sign in a
+             * run is read from its setting (high level = +1), so this uses only the run table. */
+            double plus = 0, minus = 0;
+            for (size_t r = 0; r < 8; r++) {
+                const json_t *set = json_object_get(json_array_get(runs, r), "settings");
+                int sign = 1;
+                for (size_t k = 0; k < 3; k++) {
+                    if ((col + 1) >> k & 1) {
+                        const json_t *fk = json_array_get(json_object_get(doe, "factors"), k);
+                        double mid = 0.5 * (json_number_value(json_object_get(fk, "low")) +
+                                            json_number_value(json_object_get(fk, "high")));
+                        sign *= json_number_value(json_array_get(set, k)) > mid ? 1 : -1;
+                    }
+                }
+                double y = json_number_value(json_array_get(json_object_get(json_array_get(runs, r), "values"), j));
+                if (sign > 0) {
+                    plus += y;
+                } else {
+                    minus += y;
+                }
+            }
+            double want = plus / 4 - minus / 4;
+            const json_t *eff = json_array_get(json_object_get(json_array_get(resp, j), "effects"), col);
+            if (json_is_null(eff)) {
+                continue; /* an undefined response (NaN) has no effect */
+            }
+            ds_check_weighted(json_number_value(eff), want, EFFECT_RTOL, 1e-15 * (fabs(plus) + fabs(minus)),
+                              "effect of column %zu on response %zu", col, j);
+        }
+    }
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
 /* Names in dir that start with prefix. */
 static size_t count_prefixed(const char *dir, const char *prefix)
 {
@@ -516,6 +642,8 @@ int main(void)
         cmocka_unit_test(base64_matches_rfc_4648_vectors),
         cmocka_unit_test(modes_are_the_roots_of_the_characteristic_polynomial),
         cmocka_unit_test(default_study_agrees_with_the_cli_for_modes_and_the_step),
+        cmocka_unit_test(sweep_estimate_of_a_linear_car_matches_the_closed_form),
+        cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
         cmocka_unit_test(every_listed_file_exists_and_the_page_is_self_contained),
