@@ -33,7 +33,7 @@ load_cases:
     duration: 3
 analyses:
   modes: true
-  frf: {fmin: 0.2, fmax: 20, points: 200}
+  frf: {fmin: 0.2, fmax: 20, points: 200, phase: anti}   # roll response per unit anti-phase road height
   step: {load_case: bump}
   sweep: {load_case: roll_sweep, bands: [0, 1, 3, 8, 15]}
 output:

@@ -49,6 +49,7 @@ typedef struct ds_study_analyses {
     int frf;                            /* frequency response of every damper's linearisation */
     double frf_fmin_hz, frf_fmax_hz;    /* [Hz], default 0.1 and 20 */
     size_t frf_points;                  /* log-spaced points, default 300 */
+    int frf_anti;                       /* `phase: anti`: half cars, second wheel driven with -y (roll) */
     int step;                           /* every damper on a step load case, overlaid, with step metrics */
     char step_case[DS_STUDY_NAME_MAX];  /* load case name (must be a step) */
     int sweep;                          /* every damper on a sweep: band RMS per sector, estimated Bode */

@@ -840,13 +840,15 @@ static ds_status do_frf(rctx *c)
     json_t *o = json_object();
     json_object_set_new(c->root, "frf", o);
     int has_tyre = c->model.has_tyre;
+    /* The body coordinate shown: bounce (0), or roll / pitch (1) when a half car is driven in anti-phase. */
+    size_t bc = a->frf_anti && c->model.dof == 4 ? 1 : 0;
     /* Four responses per damper: body transmissibility |x/y|, body acceleration |-w^2 x / y|, tyre force
      * (quarter1: none, so suspension travel instead) and phase of the transmissibility. */
     for (size_t i = 0; i < nd && st == DS_OK; i++) {
         ds_damper m[DS_MAX_MOUNTS];
         fill_mounts(c, &s->dampers[i].damper, m);
         int lin = 0;
-        st = ds_frf_compute(&c->model, m, c->model.n_mounts, 0, f, n, pts, &lin, c->err);
+        st = ds_frf_compute(&c->model, m, c->model.n_mounts, a->frf_anti, f, n, pts, &lin, c->err);
         if (st != DS_OK) {
             break;
         }
@@ -854,14 +856,14 @@ static ds_status do_frf(rctx *c)
         for (size_t k = 0; k < n; k++) {
             double w = 2 * PI * f[k];
             double *row = mag + (i * 4) * n;
-            row[k] = ds_frf_mag(pts[k].q_re[0], pts[k].q_im[0]);
-            row[n + k] = w * w * ds_frf_mag(pts[k].q_re[0], pts[k].q_im[0]);
+            row[k] = ds_frf_mag(pts[k].q_re[bc], pts[k].q_im[bc]);
+            row[n + k] = w * w * ds_frf_mag(pts[k].q_re[bc], pts[k].q_im[bc]);
             row[2 * n + k] = has_tyre ? ds_frf_mag(pts[k].tyre_re[0], pts[k].tyre_im[0])
                                       : ds_frf_mag(pts[k].travel_re[0], pts[k].travel_im[0]);
             row[3 * n + k] = c->model.dof > 1 && has_tyre
                                  ? ds_frf_mag(pts[k].q_re[c->model.wheel_dof[0]], pts[k].q_im[c->model.wheel_dof[0]])
                                  : NAN;
-            ph[i * n + k] = ds_frf_phase_deg(pts[k].q_re[0], pts[k].q_im[0]);
+            ph[i * n + k] = ds_frf_phase_deg(pts[k].q_re[bc], pts[k].q_im[bc]);
         }
         /* Unwrap the phase for the plot and CSV (results.json keeps ds_json_frf's (-180, 180]). */
         for (size_t k = 1; k < n; k++) {
@@ -900,18 +902,22 @@ static ds_status do_frf(rctx *c)
             p[k].n_series = nd;
         }
         char y0[64], y2[64];
-        const char *stem = c->model.coord[0];
-        snprintf(y0, sizeof y0, "|x_%s / y| [%s/m]", stem, c->model.angular[0] ? "rad" : "m");
-        snprintf(y2, sizeof y2, "|xddot_%s / y| [%s/m]", stem, c->model.angular[0] ? "(rad/s^2)" : "(m/s^2)");
-        p[0].title = "Body transmissibility (magnitude)";
+        const char *stem = c->model.coord[bc];
+        snprintf(y0, sizeof y0, "|x_%s / y| [%s/m]", stem, c->model.angular[bc] ? "rad" : "m");
+        snprintf(y2, sizeof y2, "|xddot_%s / y| [%s/m]", stem, c->model.angular[bc] ? "(rad/s^2)" : "(m/s^2)");
+        char t0[96], t1[96], t2[96];
+        snprintf(t0, sizeof t0, "Body transmissibility, %s (magnitude)", stem);
+        snprintf(t1, sizeof t1, "Body transmissibility, %s (phase, unwrapped)", stem);
+        snprintf(t2, sizeof t2, "Body acceleration (%s) per unit road height", stem);
+        p[0].title = t0;
         p[0].ylabel = y0;
         p[0].logy = 1;
         p[0].series = s0;
-        p[1].title = "Body transmissibility (phase, unwrapped)";
+        p[1].title = t1;
         p[1].ylabel = "phase [deg]";
         p[1].series = s1;
         p[1].legend = DS_LEGEND_BOTTOM_LEFT;
-        p[2].title = "Body acceleration per unit road height";
+        p[2].title = t2;
         p[2].ylabel = y2;
         p[2].logy = 1;
         p[2].series = s2;
@@ -926,18 +932,10 @@ static ds_status do_frf(rctx *c)
         p[4].logy = 1;
         p[4].series = s4;
         p[4].legend = DS_LEGEND_BOTTOM_LEFT;
-        ds_plot_figure fig = {p, wheel ? 4 : 4, 2, FIG_W, 900};
-        if (wheel) {
-            /* Magnitude and phase of the body, then acceleration, tyre force and the wheel. */
-            ds_plot_panel q[6] = {p[0], p[1], p[2], p[3], p[4], p[4]};
-            q[5].title = NULL;
-            ds_plot_figure f2 = {q, 5, 2, FIG_W, 1150};
-            st = figure(c, "frf_bode", &f2,
-                        "Bode magnitude and phase (log frequency) of the linearised car, all dampers overlaid.");
-        } else {
-            st = figure(c, "frf_bode", &fig,
-                        "Bode magnitude and phase (log frequency) of the linearised car, all dampers overlaid.");
-        }
+        /* Magnitude and phase of the body, then its acceleration, the tyre force and (2-DoF and up) the wheel. */
+        ds_plot_figure fig = {p, wheel ? 5 : 4, 2, FIG_W, wheel ? 1150 : 900};
+        st = figure(c, "frf_bode", &fig,
+                    "Bode magnitude and phase (log frequency) of the linearised car, all dampers overlaid.");
         for (size_t i = 0; i < nd && st == DS_OK; i++) {
             char name[DS_STUDY_NAME_MAX + 16];
             snprintf(name, sizeof name, "frf_%s.csv", s->dampers[i].name);
@@ -1433,7 +1431,7 @@ static ds_status do_sweep(rctx *c)
         ds_plot_bars bars[4];
         double *vals = malloc(4 * nd * nb * sizeof *vals);
         const char *set_labels[DS_STUDY_MAX_DAMPERS];
-        char titles[4][96];
+        char titles[4][96], yl[4][64];
         if (vals == NULL) {
             st = oom(c, "sweep");
         }
@@ -1451,7 +1449,6 @@ static ds_status do_sweep(rctx *c)
             size_t idx = ds_channels_index(runs[0], resp[r]);
             snprintf(titles[r], sizeof titles[r], "%s", resp[r]);
             p[r].title = titles[r];
-            static char yl[4][64];
             snprintf(yl[r], sizeof yl[r], "band RMS [%s]", runs[0]->unit[idx]);
             p[r].ylabel = yl[r];
             p[r].xlabel = "";
@@ -1897,7 +1894,6 @@ static ds_status do_doe(rctx *c)
     sb_printf(&c->html, "</table>\n");
     /* Pareto charts: one figure per response channel, one panel per band (or per key for steps). */
     size_t j0 = 0;
-    size_t fig_no = 0;
     while (j0 < r->n_responses && st == DS_OK) {
         size_t j1 = j0;
         while (j1 < r->n_responses && strcmp(r->responses[j1].channel, r->responses[j0].channel) == 0 && j1 - j0 < 6) {
@@ -1940,7 +1936,6 @@ static ds_status do_doe(rctx *c)
         ds_plot_figure fig = {p, np, np > 1 ? 2 : 1, FIG_W, 330 * (int)((np + 1) / 2) + 40};
         st = figure(c, name, &fig, cap);
         j0 = j1;
-        fig_no++;
     }
     if (st == DS_OK) {
         /* Effects table as CSV: one row per response, one column per design column. */

@@ -1175,10 +1175,23 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
         }
     }
     if ((v = map_find(c, n, "frf")) != NULL) {
-        static const char *const fk[] = {"fmin", "fmax", "points"};
+        static const char *const fk[] = {"fmin", "fmax", "points", "phase"};
         st = analysis_switch(c, v, "analyses.frf", &a->frf, &o, 0);
         if (st == DS_OK && o != NULL) {
-            st = check_keys(c, o, "analyses.frf", fk, 3);
+            st = check_keys(c, o, "analyses.frf", fk, 4);
+            char phase[16] = "in";
+            const yaml_node_t *where = NULL;
+            if (st == DS_OK) {
+                st = get_string(c, o, "analyses.frf", "phase", 0, phase, sizeof phase, &where);
+            }
+            if (st == DS_OK) {
+                if (strcmp(phase, "in") == 0 || strcmp(phase, "anti") == 0) {
+                    a->frf_anti = strcmp(phase, "anti") == 0;
+                } else {
+                    st = fail(c, DS_EINVAL, where, "analyses.frf.phase", NAN,
+                              "'%s' is not a phase (accepted: in, anti)", phase);
+                }
+            }
             if (st == DS_OK) {
                 st = get_number(c, o, "analyses.frf", "fmin", 0, POSITIVE, "Hz", &a->frf_fmin_hz, NULL);
             }
