@@ -33,8 +33,7 @@ int cmd_init(int argc, char **argv)
         } else if (file == NULL) {
             file = argv[i];
         } else {
-            fprintf(stderr, "dampspec: error: 'dampspec init' takes one file name, got '%s' and '%s'\n", file,
-                    argv[i]);
+            fprintf(stderr, "dampspec: error: 'dampspec init' takes one file name, got '%s' and '%s'\n", file, argv[i]);
             return 2;
         }
     }

@@ -14,8 +14,8 @@
 extern "C" {
 #endif
 
-#define DS_PLOT_PALETTE 8        /* distinct series colours before they repeat */
-#define DS_PLOT_MAX_POINTS 6000  /* longer line series are thinned by min/max per bucket (envelope kept) */
+#define DS_PLOT_PALETTE 8       /* distinct series colours before they repeat */
+#define DS_PLOT_MAX_POINTS 6000 /* longer line series are thinned by min/max per bucket (envelope kept) */
 
 typedef enum ds_plot_format { DS_PLOT_PNG, DS_PLOT_SVG } ds_plot_format;
 
@@ -28,34 +28,34 @@ typedef enum ds_plot_style {
 
 /* One data series; arrays are borrowed for the call. Non-finite points are skipped (a line breaks there). */
 typedef struct ds_plot_series {
-    const char *label;    /* legend text; NULL or "" = no legend entry */
-    const double *x, *y;  /* n points */
+    const char *label;   /* legend text; NULL or "" = no legend entry */
+    const double *x, *y; /* n points */
     size_t n;
     ds_plot_style style;
-    int color;            /* palette index >= 0 (mod DS_PLOT_PALETTE), or -1 = the series' position */
+    int color; /* palette index >= 0 (mod DS_PLOT_PALETTE), or -1 = the series' position */
 } ds_plot_series;
 
 /* A translucent rectangle behind the data, e.g. a damper region or a frequency sector.
  * Use -INFINITY / +INFINITY for "to the edge of the axis". */
 typedef struct ds_plot_shade {
     double x0, x1, y0, y1;
-    int color;            /* palette index */
-    const char *label;    /* legend text or NULL */
+    int color;         /* palette index */
+    const char *label; /* legend text or NULL */
 } ds_plot_shade;
 
 /* A thin dotted reference line across the panel (a knee velocity, a band edge), with an optional label. */
 typedef struct ds_plot_refline {
-    int vertical;         /* 1: x = at; 0: y = at */
+    int vertical; /* 1: x = at; 0: y = at */
     double at;
-    const char *label;    /* written beside the line, or NULL */
-    int color;            /* palette index, or -1 for grey */
+    const char *label; /* written beside the line, or NULL */
+    int color;         /* palette index, or -1 for grey */
 } ds_plot_refline;
 
 /* A short text at a data point (x, y), e.g. "zeta = 0.3" beside a constant-damping ray. */
 typedef struct ds_plot_note {
     double x, y;
     const char *text;
-    double just;          /* 0 = text starts at x, 0.5 centred, 1 ends at x */
+    double just; /* 0 = text starts at x, 0.5 centred, 1 ends at x */
 } ds_plot_note;
 
 /* Grouped bars: for each group g (a category on the x axis) one bar per set s, value[s * n_groups + g]. */
@@ -63,9 +63,9 @@ typedef struct ds_plot_bars {
     size_t n_groups;
     const char *const *group_labels; /* n_groups short labels under the axis */
     size_t n_sets;
-    const char *const *set_labels;   /* legend text per set (NULL allowed) */
-    const double *value;             /* n_sets * n_groups */
-    const int *color;                /* NULL: colour by set; else a palette index per value (same layout) */
+    const char *const *set_labels; /* legend text per set (NULL allowed) */
+    const double *value;           /* n_sets * n_groups */
+    const int *color;              /* NULL: colour by set; else a palette index per value (same layout) */
 } ds_plot_bars;
 
 typedef enum ds_plot_legend {
@@ -79,7 +79,7 @@ typedef enum ds_plot_legend {
 /* One chart. Axis limits NaN = from the data (with a small margin). Log axes need positive data. */
 typedef struct ds_plot_panel {
     const char *title;
-    const char *xlabel;   /* with the unit, e.g. "damper velocity v [m/s]" */
+    const char *xlabel; /* with the unit, e.g. "damper velocity v [m/s]" */
     const char *ylabel;
     int logx, logy;
     double xmin, xmax, ymin, ymax;
@@ -91,7 +91,7 @@ typedef struct ds_plot_panel {
     size_t n_lines;
     const ds_plot_note *notes;
     size_t n_notes;
-    const ds_plot_bars *bars;  /* non-NULL: a bar chart (series still drawn over it) */
+    const ds_plot_bars *bars; /* non-NULL: a bar chart (series still drawn over it) */
     ds_plot_legend legend;
 } ds_plot_panel;
 
@@ -99,8 +99,8 @@ typedef struct ds_plot_panel {
 typedef struct ds_plot_figure {
     const ds_plot_panel *panels;
     size_t n_panels;
-    size_t cols;          /* >= 1 */
-    int width, height;    /* [px], each 200..6000 */
+    size_t cols;       /* >= 1 */
+    int width, height; /* [px], each 200..6000 */
 } ds_plot_figure;
 
 /* A panel with every field empty and the limits NaN: fill what you need. */

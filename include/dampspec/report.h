@@ -22,7 +22,7 @@ typedef void (*ds_report_progress_fn)(void *user, double fraction, const char *s
 typedef struct ds_report_options {
     ds_report_progress_fn progress; /* NULL for none */
     void *progress_user;
-    unsigned threads;               /* DoE worker threads; 0 = every online core */
+    unsigned threads; /* DoE worker threads; 0 = every online core */
 } ds_report_options;
 
 /* No progress, threads 0. */
@@ -37,8 +37,7 @@ DS_API void ds_report_options_default(ds_report_options *opt);
  * Statuses: DS_EINVAL (dir exists and is not a dampspec output folder, or is not a folder), DS_EIO
  * (cannot create / write / rename, path named), DS_ENOMEM, and any status of the analyses (message
  * prefixed with the analysis, e.g. "doe: ..."). */
-DS_API ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_options *opt,
-                               ds_error *err);
+DS_API ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_options *opt, ds_error *err);
 
 /* Standard base64 (RFC 4648, with padding) of n bytes into out (cap bytes incl. the NUL). Returns the
  * length of the encoding (4 ceil(n / 3)); nothing is written past cap, out is NUL-terminated when the

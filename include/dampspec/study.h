@@ -18,29 +18,29 @@
 extern "C" {
 #endif
 
-#define DS_STUDY_NAME_MAX 64    /* longest damper / load-case name, with the NUL */
-#define DS_STUDY_TEXT_MAX 512   /* longest free text (title, description, paths), with the NUL */
-#define DS_STUDY_MAX_DAMPERS 12 /* most named dampers in one study */
-#define DS_STUDY_MAX_CASES 8    /* most named load cases */
-#define DS_STUDY_MAX_RATIOS 32  /* most mass ratios of a matching analysis */
-#define DS_STUDY_MAX_BANDS 8    /* most frequency sectors */
+#define DS_STUDY_NAME_MAX 64      /* longest damper / load-case name, with the NUL */
+#define DS_STUDY_TEXT_MAX 512     /* longest free text (title, description, paths), with the NUL */
+#define DS_STUDY_MAX_DAMPERS 12   /* most named dampers in one study */
+#define DS_STUDY_MAX_CASES 8      /* most named load cases */
+#define DS_STUDY_MAX_RATIOS 32    /* most mass ratios of a matching analysis */
+#define DS_STUDY_MAX_BANDS 8      /* most frequency sectors */
 #define DS_STUDY_MAX_RESPONSES 32 /* most metric names a comparison lists */
-#define DS_STUDY_METRIC_MAX 96  /* longest metric name (metrics.h grammar), with the NUL */
+#define DS_STUDY_METRIC_MAX 96    /* longest metric name (metrics.h grammar), with the NUL */
 
 /* One named damper curve; the same curve sits at every mount of the model. */
 typedef struct ds_study_damper {
     char name[DS_STUDY_NAME_MAX];
-    ds_damper damper;                  /* the curve */
-    char table_path[DS_STUDY_TEXT_MAX];/* resolved CSV path if given as `table:`, else "" */
+    ds_damper damper;                   /* the curve */
+    char table_path[DS_STUDY_TEXT_MAX]; /* resolved CSV path if given as `table:`, else "" */
 } ds_study_damper;
 
 /* One named load case: a road input and how long / how finely to record it. */
 typedef struct ds_study_case {
     char name[DS_STUDY_NAME_MAX];
-    ds_road road;                        /* a profile borrows profile_t / profile_y below */
-    ds_sim_options sim;                  /* duration [s], rate [Hz] (defaults: 5 s; sweeps T + 3 s; 1000 Hz) */
-    double *profile_t, *profile_y;       /* owned by the study for `profile:` cases, else NULL */
-    char profile_path[DS_STUDY_TEXT_MAX];/* resolved CSV path of a profile, else "" */
+    ds_road road;                         /* a profile borrows profile_t / profile_y below */
+    ds_sim_options sim;                   /* duration [s], rate [Hz] (defaults: 5 s; sweeps T + 3 s; 1000 Hz) */
+    double *profile_t, *profile_y;        /* owned by the study for `profile:` cases, else NULL */
+    char profile_path[DS_STUDY_TEXT_MAX]; /* resolved CSV path of a profile, else "" */
 } ds_study_case;
 
 /* The analyses, each off unless the study names it (`modes: true`, `frf: {...}`, ...). */
@@ -56,31 +56,31 @@ typedef struct ds_study_analyses {
     char sweep_case[DS_STUDY_NAME_MAX]; /* load case name (must be a sweep) */
     size_t n_bands;                     /* sectors: bands[i] .. bands[i+1], default 0, 1, 3, 8, 15 Hz */
     double bands[DS_STUDY_MAX_BANDS + 1];
-    int sweep_welch;                    /* `estimator: welch` (default sweep: whole-record spectra) */
-    size_t sweep_nfft;                  /* `nfft`: Welch segment length (0 = spectral.h default 8192) */
-    int compare;                        /* chosen dampers side by side on one load case, every metric */
+    int sweep_welch;   /* `estimator: welch` (default sweep: whole-record spectra) */
+    size_t sweep_nfft; /* `nfft`: Welch segment length (0 = spectral.h default 8192) */
+    int compare;       /* chosen dampers side by side on one load case, every metric */
     char compare_case[DS_STUDY_NAME_MAX];
-    size_t n_compare;                   /* dampers compared (0 = all, in study order; first = baseline) */
+    size_t n_compare; /* dampers compared (0 = all, in study order; first = baseline) */
     char compare_dampers[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX];
-    size_t n_responses;                 /* metric names (metrics.h), 0 = the whole catalogue */
+    size_t n_responses; /* metric names (metrics.h), 0 = the whole catalogue */
     char responses[DS_STUDY_MAX_RESPONSES][DS_STUDY_METRIC_MAX];
-    int doe;                            /* 2^3 full factorial of knee curves: LS slope, HS slope, knee */
-    char doe_case[DS_STUDY_NAME_MAX];   /* load case name (a sweep for band responses, or a step) */
-    double doe_ls[2], doe_hs[2];        /* low / high levels of the slopes [N s/m] */
-    double doe_knee[2];                 /* low / high knee velocity [m/s] */
-    int doe_center;                     /* `center: true`: add the centre run (curvature) */
-    int match;                          /* response matching of the reference damper for other masses */
-    char match_damper[DS_STUDY_NAME_MAX];/* reference damper name (default: the first damper) */
-    int match_1dof;                     /* `method: 1dof` (default 2dof) */
-    size_t n_ratios;                    /* sprung-mass ratios m_s'/m_s */
+    int doe;                              /* 2^3 full factorial of knee curves: LS slope, HS slope, knee */
+    char doe_case[DS_STUDY_NAME_MAX];     /* load case name (a sweep for band responses, or a step) */
+    double doe_ls[2], doe_hs[2];          /* low / high levels of the slopes [N s/m] */
+    double doe_knee[2];                   /* low / high knee velocity [m/s] */
+    int doe_center;                       /* `center: true`: add the centre run (curvature) */
+    int match;                            /* response matching of the reference damper for other masses */
+    char match_damper[DS_STUDY_NAME_MAX]; /* reference damper name (default: the first damper) */
+    int match_1dof;                       /* `method: 1dof` (default 2dof) */
+    size_t n_ratios;                      /* sprung-mass ratios m_s'/m_s */
     double ratios[DS_STUDY_MAX_RATIOS];
-    int vary;                           /* modes while one vehicle parameter varies */
-    char vary_param[16];                /* CLI short name ("ms", "ks", ...) */
-    double vary_from, vary_to;          /* range in the parameter's unit */
-    size_t vary_points;                 /* >= 2, default 21 */
-    char vary_damper[DS_STUDY_NAME_MAX];/* damper used (default: the first damper) */
-    int vary_log;                       /* `spacing: log` (default linear) */
-    int vary_keep_body;                 /* `keep-body: true`: re-match the body pole at every point */
+    int vary;                            /* modes while one vehicle parameter varies */
+    char vary_param[16];                 /* CLI short name ("ms", "ks", ...) */
+    double vary_from, vary_to;           /* range in the parameter's unit */
+    size_t vary_points;                  /* >= 2, default 21 */
+    char vary_damper[DS_STUDY_NAME_MAX]; /* damper used (default: the first damper) */
+    int vary_log;                        /* `spacing: log` (default linear) */
+    int vary_keep_body;                  /* `keep-body: true`: re-match the body pole at every point */
 } ds_study_analyses;
 
 /* Output formats, a bit set. results.json and report.html are always written. */
@@ -111,8 +111,7 @@ typedef struct ds_study {
  *              with "FILE:LINE:COLUMN: <path>";
  *   DS_EIO / DS_EPARSE  a table or profile file that does not exist or does not parse (path named);
  *   DS_ENOMEM. */
-DS_API ds_study *ds_study_parse(const char *text, size_t len, const char *file, const char *base_dir,
-                                ds_error *err);
+DS_API ds_study *ds_study_parse(const char *text, size_t len, const char *file, const char *base_dir, ds_error *err);
 
 /* Read and parse a study file (relative paths inside resolve against the file's folder). DS_EIO when
  * the file cannot be read; then as ds_study_parse. */

@@ -14,13 +14,20 @@
 #include <plplot.h>
 
 /* cmap0 layout: 0 background, 1 ink, 2 grid, 3 reference lines, then the palette solid and translucent. */
-enum { COL_BG = 0, COL_INK = 1, COL_GRID = 2, COL_REF = 3, COL_SOLID = 4, COL_SHADE = COL_SOLID + DS_PLOT_PALETTE,
-       COL_COUNT = COL_SHADE + DS_PLOT_PALETTE };
+enum {
+    COL_BG = 0,
+    COL_INK = 1,
+    COL_GRID = 2,
+    COL_REF = 3,
+    COL_SOLID = 4,
+    COL_SHADE = COL_SOLID + DS_PLOT_PALETTE,
+    COL_COUNT = COL_SHADE + DS_PLOT_PALETTE
+};
 
 /* Okabe & Ito (2008) palette, reordered so the first three read apart in grey too. */
 static const unsigned char palette[DS_PLOT_PALETTE][3] = {
-    {0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167},
-    {230, 159, 0}, {86, 180, 233}, {0, 0, 0},   {120, 120, 120},
+    {0, 114, 178}, {213, 94, 0},   {0, 158, 115}, {204, 121, 167},
+    {230, 159, 0}, {86, 180, 233}, {0, 0, 0},     {120, 120, 120},
 };
 
 #define SHADE_ALPHA 0.16 /* region shading stays behind the data and lets the grid show */
@@ -95,7 +102,8 @@ static void panel_window(const ds_plot_panel *p, double w[4])
         }
     }
     for (size_t i = 0; i < p->n_lines; i++) {
-        range_add(p->lines[i].vertical ? &rx : &ry, axis_value(p->lines[i].at, p->lines[i].vertical ? p->logx : p->logy));
+        range_add(p->lines[i].vertical ? &rx : &ry,
+                  axis_value(p->lines[i].at, p->lines[i].vertical ? p->logx : p->logy));
     }
     if (!(rx.lo <= rx.hi)) {
         rx.lo = 0;
@@ -290,7 +298,7 @@ static void draw_legend(const ds_plot_panel *p)
             continue;
         }
         int c = COL_SOLID + color_of(se->color, s);
-        opt[n] = se->style == DS_PLOT_MARKERS ? PL_LEGEND_SYMBOL
+        opt[n] = se->style == DS_PLOT_MARKERS        ? PL_LEGEND_SYMBOL
                  : se->style == DS_PLOT_LINE_MARKERS ? (PL_LEGEND_LINE | PL_LEGEND_SYMBOL)
                                                      : PL_LEGEND_LINE;
         text[n] = se->label;
@@ -352,12 +360,12 @@ static void draw_legend(const ds_plot_panel *p)
     PLINT pos = PL_POSITION_INSIDE;
     pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_TOP_LEFT) ? PL_POSITION_TOP : PL_POSITION_BOTTOM;
     pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_BOTTOM_RIGHT) ? PL_POSITION_RIGHT
-                                                                                      : PL_POSITION_LEFT;
+                                                                                     : PL_POSITION_LEFT;
     PLFLT lw, lh;
     pllsty(1);
     plwidth(1.0);
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG, COL_GRID, 1, 0,
-             0, n, opt, 0.8, 0.7, 1.8, 0.0, tcol, (const char *const *)text, bcol, bpat, bscale, bwidth, lcol, lsty,
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG, COL_GRID, 1, 0, 0,
+             n, opt, 0.8, 0.7, 1.8, 0.0, tcol, (const char *const *)text, bcol, bpat, bscale, bwidth, lcol, lsty,
              lwidth, scol, sscale, snum, (const char *const *)sym);
 }
 
@@ -462,11 +470,13 @@ static ds_status check_figure(const ds_plot_figure *fig, ds_error *err)
     for (size_t i = 0; i < fig->n_panels; i++) {
         const ds_plot_panel *p = &fig->panels[i];
         if (p->bars != NULL && (p->bars->value == NULL || p->bars->n_groups == 0 || p->bars->n_sets == 0)) {
-            return ds_error_set(err, DS_EINVAL, "bars", (double)i, "plot: panel %zu has a bars block without values", i);
+            return ds_error_set(err, DS_EINVAL, "bars", (double)i, "plot: panel %zu has a bars block without values",
+                                i);
         }
         for (size_t s = 0; s < p->n_series; s++) {
             if (p->series[s].n > 0 && (p->series[s].x == NULL || p->series[s].y == NULL)) {
-                return ds_error_set(err, DS_EINVAL, "series", (double)s, "plot: panel %zu series %zu has no data", i, s);
+                return ds_error_set(err, DS_EINVAL, "series", (double)s, "plot: panel %zu series %zu has no data", i,
+                                    s);
             }
         }
         if (p->logx || p->logy) {

@@ -174,12 +174,12 @@ size_t ds_report_base64(const unsigned char *data, size_t n, char *out, size_t c
 typedef struct rctx {
     const ds_study *s;
     ds_model model;
-    char dir[4096];      /* the temporary output folder */
-    json_t *root;        /* results.json */
-    json_t *files;       /* list of written files */
+    char dir[4096]; /* the temporary output folder */
+    json_t *root;   /* results.json */
+    json_t *files;  /* list of written files */
     sbuf html;
     const ds_report_options *opt;
-    double done, total;  /* progress units */
+    double done, total; /* progress units */
     ds_error *err;
     ds_doe_result *doe;  /* kept for the requirement chart */
     double doe_knee_mid; /* middle knee level of the DoE [m/s] */
@@ -371,8 +371,9 @@ static ds_status do_vehicle(rctx *c)
     json_object_set_new(o, "model", json_string(ds_model_kind_name(v->kind)));
     section(c, "vehicle", "Vehicle",
             "The car every analysis below uses: model and parameters in thesis notation, SI units.");
-    sb_printf(&c->html, "<table><tr><th>parameter</th><th>value</th><th>unit</th></tr>\n"
-                        "<tr><td>model</td><td>%s</td><td></td></tr>\n",
+    sb_printf(&c->html,
+              "<table><tr><th>parameter</th><th>value</th><th>unit</th></tr>\n"
+              "<tr><td>model</td><td>%s</td><td></td></tr>\n",
               ds_model_kind_name(v->kind));
     const char *names[24];
     size_t n = ds_vehicle_param_names(v->kind, names, 24);
@@ -473,8 +474,8 @@ static ds_status do_dampers(rctx *c)
             ky[i][1] = ds_damper_force(d, d->knee_compression);
             series[ns++] = (ds_plot_series){NULL, kx[i], ky[i], 2, DS_PLOT_MARKERS, (int)i};
             snprintf(shade_label[nsh], sizeof shade_label[nsh], "low-speed region of %s", sd->name);
-            shades[nsh] = (ds_plot_shade){d->knee_compression, d->knee_rebound, -INFINITY, INFINITY, (int)i,
-                                          shade_label[nsh]};
+            shades[nsh] =
+                (ds_plot_shade){d->knee_compression, d->knee_rebound, -INFINITY, INFINITY, (int)i, shade_label[nsh]};
             nsh++;
             snprintf(line_label[nl], sizeof line_label[nl], "knee %.3g m/s", d->knee_rebound);
             lines[nl] = (ds_plot_refline){1, d->knee_rebound, line_label[nl], (int)i};
@@ -498,8 +499,8 @@ static ds_status do_dampers(rctx *c)
     p.n_lines = nl;
     p.legend = DS_LEGEND_TOP_LEFT;
     ds_plot_figure fig = {&p, 1, 1, FIG_W, 640};
-    ds_status st = figure(c, "fv_curves", &fig,
-                          "F-v curves of all dampers; dots mark the knees, dotted lines their velocities.");
+    ds_status st =
+        figure(c, "fv_curves", &fig, "F-v curves of all dampers; dots mark the knees, dotted lines their velocities.");
     if (st == DS_OK) {
         const char *header[1 + DS_STUDY_MAX_DAMPERS];
         const double *cols[1 + DS_STUDY_MAX_DAMPERS];
@@ -572,8 +573,8 @@ static ds_status do_modes(rctx *c)
             char a[40], b[40], w[40], re[40], im[40];
             sb_printf(&c->html, "<tr><td>");
             sb_html(&c->html, s->dampers[i].name);
-            sb_printf(&c->html, "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td></tr>\n",
-                      md->label, cell(md->f_n, a), cell(md->zeta, b), cell(md->omega_n, w), cell(md->re, re),
+            sb_printf(&c->html, "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td></tr>\n", md->label,
+                      cell(md->f_n, a), cell(md->zeta, b), cell(md->omega_n, w), cell(md->re, re),
                       md->im < 0 ? "-" : "&plusmn;", cell(fabs(md->im), im));
             if (md->omega_n > rmax) {
                 rmax = md->omega_n;
@@ -661,8 +662,12 @@ static ds_status do_modes(rctx *c)
                 cols[5 * rows + r0] = all[i].mode[k].im;
             }
         }
-        static const char *const header[] = {"damper index (order of results.json dampers)", "f_n [Hz]", "zeta [-]",
-                                             "omega_n [rad/s]", "re [rad/s]", "im [rad/s]"};
+        static const char *const header[] = {"damper index (order of results.json dampers)",
+                                             "f_n [Hz]",
+                                             "zeta [-]",
+                                             "omega_n [rad/s]",
+                                             "re [rad/s]",
+                                             "im [rad/s]"};
         const double *cp[6] = {cols, cols + rows, cols + 2 * rows, cols + 3 * rows, cols + 4 * rows, cols + 5 * rows};
         st = write_csv(c, "modes.csv", header, cp, 6, rows);
         free(cols);
@@ -768,8 +773,8 @@ static ds_status do_vary(rctx *c)
     section(c, "vary", title, read);
     for (size_t i = 0; i < res.n_crossings; i++) {
         char t[200];
-        snprintf(t, sizeof t, "The %s pair turns real (over-damped) at %s = %.6g %s.", res.crossing[i].mode,
-                 spec.param, res.crossing[i].at, param_unit(spec.param));
+        snprintf(t, sizeof t, "The %s pair turns real (over-damped) at %s = %.6g %s.", res.crossing[i].mode, spec.param,
+                 res.crossing[i].at, param_unit(spec.param));
         para(c, t);
     }
     snprintf(xl, sizeof xl, "%s [%s]", spec.param, param_unit(spec.param));
@@ -940,9 +945,12 @@ static ds_status do_frf(rctx *c)
             char name[DS_STUDY_NAME_MAX + 16];
             snprintf(name, sizeof name, "frf_%s.csv", s->dampers[i].name);
             double *row = mag + (i * 4) * n;
-            const char *header[] = {"frequency [Hz]", "body transmissibility [m/m]", "body phase [deg]",
+            const char *header[] = {"frequency [Hz]",
+                                    "body transmissibility [m/m]",
+                                    "body phase [deg]",
                                     "body acceleration [(m/s^2)/m]",
-                                    has_tyre ? "tyre force [N/m]" : "travel [m/m]", "wheel transmissibility [m/m]"};
+                                    has_tyre ? "tyre force [N/m]" : "travel [m/m]",
+                                    "wheel transmissibility [m/m]"};
             const double *cols[] = {f, row, ph + i * n, row + n, row + 2 * n, row + 3 * n};
             st = write_csv(c, name, header, cols, 6, n);
         }
@@ -961,11 +969,25 @@ static ds_status do_frf(rctx *c)
 /* The channels shown in time-history figures, in order, those the model records. */
 static size_t history_channels(const ds_channels *ch, const char *out[], size_t cap)
 {
-    static const char *const want[] = {
-        "body_displacement", "bounce_displacement", "roll", "pitch", "wheel_displacement",
-        "left_wheel_displacement", "front_wheel_displacement", "body_acceleration", "bounce_acceleration",
-        "roll_acceleration", "pitch_acceleration", "wheel_acceleration", "left_wheel_acceleration",
-        "front_wheel_acceleration", "body_jerk", "bounce_jerk", "travel", "left_travel", "front_travel"};
+    static const char *const want[] = {"body_displacement",
+                                       "bounce_displacement",
+                                       "roll",
+                                       "pitch",
+                                       "wheel_displacement",
+                                       "left_wheel_displacement",
+                                       "front_wheel_displacement",
+                                       "body_acceleration",
+                                       "bounce_acceleration",
+                                       "roll_acceleration",
+                                       "pitch_acceleration",
+                                       "wheel_acceleration",
+                                       "left_wheel_acceleration",
+                                       "front_wheel_acceleration",
+                                       "body_jerk",
+                                       "bounce_jerk",
+                                       "travel",
+                                       "left_travel",
+                                       "front_travel"};
     size_t n = 0;
     for (size_t i = 0; i < sizeof want / sizeof want[0] && n < cap; i++) {
         if (ds_channels_get(ch, want[i]) != NULL) {
@@ -982,7 +1004,7 @@ static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const ru
     size_t nc = history_channels(runs[0], chans, 6);
     ds_plot_panel p[8];
     ds_plot_series *series = malloc(nc * nd * sizeof *series + 1);
-    char (*titles)[64] = malloc(nc * sizeof *titles + 1), (*ylab)[80] = malloc(nc * sizeof *ylab + 1);
+    char(*titles)[64] = malloc(nc * sizeof *titles + 1), (*ylab)[80] = malloc(nc * sizeof *ylab + 1);
     if (series == NULL || titles == NULL || ylab == NULL) {
         free(series);
         free(titles);
@@ -996,8 +1018,8 @@ static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const ru
         words(chans[k], titles[k], sizeof titles[k]);
         snprintf(ylab[k], sizeof ylab[k], "%s [%s]", chans[k], runs[0]->unit[idx]);
         for (size_t i = 0; i < nd; i++) {
-            series[k * nd + i] = (ds_plot_series){c->s->dampers[i].name, t, ds_channels_get(runs[i], chans[k]),
-                                                  runs[i]->n, DS_PLOT_LINE, (int)i};
+            series[k * nd + i] = (ds_plot_series){
+                c->s->dampers[i].name, t, ds_channels_get(runs[i], chans[k]), runs[i]->n, DS_PLOT_LINE, (int)i};
         }
         p[k].title = titles[k];
         p[k].xlabel = "time t [s]";
@@ -1029,8 +1051,8 @@ static ds_status velocity_figure(rctx *c, const char *name, ds_channels *const r
     ds_plot_series *series = calloc(nd, sizeof *series);
     ds_plot_shade *shades = calloc(nd * 3, sizeof *shades);
     ds_plot_refline *lines = calloc(nd * (2 + n_extra), sizeof *lines);
-    char (*labels)[3][96] = calloc(nd, sizeof *labels), (*titles)[96] = calloc(nd, sizeof *titles);
-    char (*klab)[2][40] = calloc(nd, sizeof *klab);
+    char(*labels)[3][96] = calloc(nd, sizeof *labels), (*titles)[96] = calloc(nd, sizeof *titles);
+    char(*klab)[2][40] = calloc(nd, sizeof *klab);
     ds_status st = DS_OK;
     if (p == NULL || series == NULL || shades == NULL || lines == NULL || labels == NULL || titles == NULL ||
         klab == NULL) {
@@ -1375,8 +1397,8 @@ static ds_status do_sweep(rctx *c)
         if (st == DS_OK) {
             size_t count = 0;
             double t_leave = NAN;
-            st = ds_bandrms_knee_crossings(road, ch->rate, ds_channels_get(ch, vname), ch->n, &s->dampers[i].damper, NULL,
-                                           0, &count, &t_leave, c->err);
+            st = ds_bandrms_knee_crossings(road, ch->rate, ds_channels_get(ch, vname), ch->n, &s->dampers[i].damper,
+                                           NULL, 0, &count, &t_leave, c->err);
             json_object_set_new(dj, "knee_crossings", json_integer((json_int_t)count));
             json_object_set_new(dj, "t_leave_low_speed", ds_json_number(t_leave));
             json_object_set_new(dj, "f_leave_low_speed_hz", ds_json_number(ds_road_frequency(road, t_leave)));
@@ -1508,10 +1530,10 @@ static ds_status do_sweep(rctx *c)
                 }
                 for (size_t i = 0; i < nd; i++) {
                     snprintf(lab[i], sizeof lab[i], "%s (linearised, analytic)", s->dampers[i].name);
-                    se[e][2 * i] = (ds_plot_series){s->dampers[i].name, fbin, est + (e * nd + i) * nbins, nbins,
-                                                    DS_PLOT_LINE, (int)i};
-                    se[e][2 * i + 1] = (ds_plot_series){e == 0 ? lab[i] : NULL, fbin, ana + (e * nd + i) * nbins, nbins,
-                                                        DS_PLOT_DASH, (int)i};
+                    se[e][2 * i] = (ds_plot_series){s->dampers[i].name, fbin,  est + (e * nd + i) * nbins, nbins,
+                                                    DS_PLOT_LINE,       (int)i};
+                    se[e][2 * i + 1] = (ds_plot_series){
+                        e == 0 ? lab[i] : NULL, fbin, ana + (e * nd + i) * nbins, nbins, DS_PLOT_DASH, (int)i};
                 }
                 ds_plot_panel_init(&q[ne_used]);
                 snprintf(etitle[e], sizeof etitle[e], "%s: swept-sine estimate vs analytic", est_ch[e]);
@@ -1676,8 +1698,8 @@ static ds_status do_compare(rctx *c)
         json_object_set_new(x, "unit", json_string(r->metrics[k].unit));
         json_object_set_new(x, "values", ds_json_array(r->values + k * r->n_dampers, r->n_dampers));
         json_object_set_new(x, "relative_pct", ds_json_array(r->relative_pct + k * r->n_dampers, r->n_dampers));
-        json_object_set_new(x, "best", r->best[k] == DS_COMPARE_NO_BEST ? json_null()
-                                                                        : json_string(r->dampers[r->best[k]].name));
+        json_object_set_new(x, "best",
+                            r->best[k] == DS_COMPARE_NO_BEST ? json_null() : json_string(r->dampers[r->best[k]].name));
         json_array_append_new(jm, x);
     }
     json_object_set_new(o, "metrics", jm);
@@ -1718,7 +1740,7 @@ static ds_status do_compare(rctx *c)
     size_t nr = r->n_metrics, ndm = r->n_dampers;
     double *cols = malloc((1 + 2 * ndm) * (nr ? nr : 1) * sizeof *cols);
     const char **header = malloc((1 + 2 * ndm) * sizeof *header);
-    char (*text)[DS_STUDY_NAME_MAX + 24] = malloc(2 * ndm * sizeof *text);
+    char(*text)[DS_STUDY_NAME_MAX + 24] = malloc(2 * ndm * sizeof *text);
     const double **cp = malloc((1 + 2 * ndm) * sizeof *cp);
     if (cols == NULL || header == NULL || text == NULL || cp == NULL) {
         st = oom(c, "compare");
@@ -1930,7 +1952,8 @@ static ds_status do_doe(rctx *c)
         }
         char name[96], cap[200];
         snprintf(name, sizeof name, "pareto_%s", r->responses[j0].channel);
-        snprintf(cap, sizeof cap, "Pareto charts of %s: normalised |effect| per column; orange bars (+) raise the "
+        snprintf(cap, sizeof cap,
+                 "Pareto charts of %s: normalised |effect| per column; orange bars (+) raise the "
                  "response, blue bars (-) lower it.",
                  r->responses[j0].channel);
         ds_plot_figure fig = {p, np, np > 1 ? 2 : 1, FIG_W, 330 * (int)((np + 1) / 2) + 40};
@@ -1968,7 +1991,7 @@ static ds_status do_doe(rctx *c)
         double *cols = malloc(nc * nrun * sizeof *cols);
         const char **header = malloc(nc * sizeof *header);
         const double **cp = malloc(nc * sizeof *cp);
-        char (*heads)[DS_METRIC_NAME_MAX + 40] = malloc(nc * sizeof *heads);
+        char(*heads)[DS_METRIC_NAME_MAX + 40] = malloc(nc * sizeof *heads);
         if (cols == NULL || header == NULL || cp == NULL || heads == NULL) {
             st = oom(c, "doe");
         }
@@ -1981,8 +2004,8 @@ static ds_status do_doe(rctx *c)
             }
             header[j] = heads[j];
             for (size_t run = 0; run < nrun; run++) {
-                cols[j * nrun + run] = j < r->k ? r->settings[run * r->k + j]
-                                                : r->values[run * r->n_responses + (j - r->k)];
+                cols[j * nrun + run] =
+                    j < r->k ? r->settings[run * r->k + j] : r->values[run * r->n_responses + (j - r->k)];
             }
             cp[j] = cols + j * nrun;
         }
@@ -2008,7 +2031,7 @@ static ds_status do_match(rctx *c)
     size_t n = a->n_ratios;
     ds_match_result *res = calloc(n, sizeof *res);
     int *reached = calloc(n, sizeof *reached);
-    char (*why)[256] = calloc(n, sizeof *why);
+    char(*why)[256] = calloc(n, sizeof *why);
     double *col = calloc(8 * n, sizeof *col);
     if (res == NULL || reached == NULL || why == NULL || col == NULL) {
         free(res);
@@ -2119,8 +2142,9 @@ static ds_status do_match(rctx *c)
                             "<th>wheel RMS diff (step) [-]</th></tr>\n");
         for (size_t i = 0; i < n; i++) {
             char t[8][40];
-            sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td>"
-                                "<td>%s</td><td>%s</td></tr>\n",
+            sb_printf(&c->html,
+                      "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td>"
+                      "<td>%s</td><td>%s</td></tr>\n",
                       cell(col[i], t[0]), cell(col[n + i], t[1]), cell(col[2 * n + i], t[2]), cell(res[i].gain, t[3]),
                       cell(col[3 * n + i], t[4]), cell(col[4 * n + i], t[5]), cell(col[5 * n + i], t[6]),
                       cell(col[6 * n + i], t[7]), cell(col[7 * n + i], t[7]));
@@ -2164,12 +2188,14 @@ static ds_status do_match(rctx *c)
             }
             snprintf(lab[i], sizeof lab[i], "%.3g m_s", a->ratios[i]);
             const char *b = ds_channels_get(runs[i], "body_displacement") ? "body_displacement" : "bounce_displacement";
-            const char *w = ds_channels_get(runs[i], "wheel_displacement") ? "wheel_displacement"
-                                                                           : "left_wheel_displacement";
-            bs[nruns] = (ds_plot_series){lab[i], ds_channels_get(runs[i], "time"), ds_channels_get(runs[i], b),
-                                         runs[i]->n, DS_PLOT_LINE, (int)nruns};
-            ws[nruns] = (ds_plot_series){lab[i], ds_channels_get(runs[i], "time"), ds_channels_get(runs[i], w),
-                                         runs[i]->n, DS_PLOT_LINE, (int)nruns};
+            const char *w =
+                ds_channels_get(runs[i], "wheel_displacement") ? "wheel_displacement" : "left_wheel_displacement";
+            bs[nruns] = (ds_plot_series){
+                lab[i],    ds_channels_get(runs[i], "time"), ds_channels_get(runs[i], b), runs[i]->n, DS_PLOT_LINE,
+                (int)nruns};
+            ws[nruns] = (ds_plot_series){
+                lab[i],    ds_channels_get(runs[i], "time"), ds_channels_get(runs[i], w), runs[i]->n, DS_PLOT_LINE,
+                (int)nruns};
             if (ws[nruns].y == NULL) {
                 ws[nruns].n = 0;
                 ws[nruns].x = ws[nruns].y = bs[nruns].y;
@@ -2200,12 +2226,16 @@ static ds_status do_match(rctx *c)
                     "Matched spring rate and damping against the sprung-mass ratio, the damping ratios they give, and "
                     "the step responses of the matched cars.");
         if (st == DS_OK) {
-            static const char *const header[] = {"mass ratio [-]", "k_new [N/m]", "c_new [N s/m]", "body zeta [-]",
-                                                 "wheel hop zeta reference [-]", "wheel hop zeta matched [-]",
+            static const char *const header[] = {"mass ratio [-]",
+                                                 "k_new [N/m]",
+                                                 "c_new [N s/m]",
+                                                 "body zeta [-]",
+                                                 "wheel hop zeta reference [-]",
+                                                 "wheel hop zeta matched [-]",
                                                  "body displacement RMS diff / RMS (step) [-]",
                                                  "wheel displacement RMS diff / RMS (step) [-]"};
-            const double *cp[8] = {col, col + n, col + 2 * n, col + 3 * n, col + 4 * n, col + 5 * n, col + 6 * n,
-                                   col + 7 * n};
+            const double *cp[8] = {col,         col + n,     col + 2 * n, col + 3 * n,
+                                   col + 4 * n, col + 5 * n, col + 6 * n, col + 7 * n};
             st = write_csv(c, "matching.csv", header, cp, 8, n);
         }
         section_end(c);
@@ -2286,14 +2316,15 @@ static ds_status do_requirement(rctx *c)
         static const char *const who[2] = {"body", "wheel"};
         for (int w = 0; w < 2; w++) {
             json_t *x = json_object();
-            json_object_set_new(x, "response", w == 0 ? json_string(hi[b] <= 3 ? body_d : body_a)
-                                                      : (has_wheel ? json_string(wheel_d) : json_null()));
+            json_object_set_new(x, "response",
+                                w == 0 ? json_string(hi[b] <= 3 ? body_d : body_a)
+                                       : (has_wheel ? json_string(wheel_d) : json_null()));
             json_object_set_new(x, "ls_effect", ds_json_number(eff[b][w][0]));
             json_object_set_new(x, "hs_effect", ds_json_number(eff[b][w][1]));
-            json_object_set_new(x, "ls_wants", isfinite(eff[b][w][0]) ? json_string(eff[b][w][0] < 0 ? "more" : "less")
-                                                                       : json_null());
-            json_object_set_new(x, "hs_wants", isfinite(eff[b][w][1]) ? json_string(eff[b][w][1] < 0 ? "more" : "less")
-                                                                       : json_null());
+            json_object_set_new(x, "ls_wants",
+                                isfinite(eff[b][w][0]) ? json_string(eff[b][w][0] < 0 ? "more" : "less") : json_null());
+            json_object_set_new(x, "hs_wants",
+                                isfinite(eff[b][w][1]) ? json_string(eff[b][w][1] < 0 ? "more" : "less") : json_null());
             json_object_set_new(e, who[w], x);
         }
         json_array_append_new(o, e);
@@ -2312,8 +2343,9 @@ static ds_status do_requirement(rctx *c)
                         "<th>wheel wants (LS / HS)</th></tr>\n");
     for (size_t b = 0; b < nb; b++) {
         char t[4][40];
-        sb_printf(&c->html, "<tr><td>%g-%g Hz</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td><td>%s</td>"
-                            "<td>%s</td><td>%s / %s</td></tr>\n",
+        sb_printf(&c->html,
+                  "<tr><td>%g-%g Hz</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td><td>%s</td>"
+                  "<td>%s</td><td>%s / %s</td></tr>\n",
                   lo[b], hi[b], hi[b] <= 3 ? body_d : body_a, cell(eff[b][0][0], t[0]), cell(eff[b][0][1], t[1]),
                   isfinite(eff[b][0][0]) ? (eff[b][0][0] < 0 ? "more" : "less") : "-",
                   isfinite(eff[b][0][1]) ? (eff[b][0][1] < 0 ? "more" : "less") : "-", cell(eff[b][1][0], t[2]),
@@ -2331,10 +2363,10 @@ static ds_status do_requirement(rctx *c)
         v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
         fref[k] = ds_damper_force(mid, v[k]);
     }
-    double (*freq)[2][NV] = calloc(nb, sizeof *freq);
+    double(*freq)[2][NV] = calloc(nb, sizeof *freq);
     ds_plot_panel *p = calloc(nb, sizeof *p);
-    ds_plot_series (*se)[3] = calloc(nb, sizeof *se);
-    char (*titles)[48] = calloc(nb, sizeof *titles);
+    ds_plot_series(*se)[3] = calloc(nb, sizeof *se);
+    char(*titles)[48] = calloc(nb, sizeof *titles);
     if (freq == NULL || p == NULL || se == NULL || titles == NULL) {
         free(freq);
         free(p);
@@ -2709,7 +2741,8 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
         if (exists) {
             snprintf(old, sizeof old, "%s.old-XXXXXX", dir);
             if (mkdtemp(old) == NULL || rename(dir, old) != 0) {
-                st = ds_error_set(err, DS_EIO, "output", NAN, "cannot move the old '%s' aside: %s", dir, strerror(errno));
+                st = ds_error_set(err, DS_EIO, "output", NAN, "cannot move the old '%s' aside: %s", dir,
+                                  strerror(errno));
                 if (old[0] != '\0') {
                     rmdir(old);
                 }

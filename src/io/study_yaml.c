@@ -328,8 +328,8 @@ static ds_status node_number(const pctx *c, const yaml_node_t *n, const char *pa
 typedef enum bound { ANY, POSITIVE, NONNEG } bound;
 
 /* Number at key of map; *given says whether it was there (required ones fail when absent). */
-static ds_status get_number(const pctx *c, const yaml_node_t *map, const char *path, const char *key,
-                            int required, bound b, const char *unit, double *out, int *given)
+static ds_status get_number(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required,
+                            bound b, const char *unit, double *out, int *given)
 {
     char full[128];
     join(full, sizeof full, path, key);
@@ -355,8 +355,8 @@ static ds_status get_number(const pctx *c, const yaml_node_t *map, const char *p
     return DS_OK;
 }
 
-static ds_status get_string(const pctx *c, const yaml_node_t *map, const char *path, const char *key,
-                            int required, char *out, size_t cap, const yaml_node_t **where)
+static ds_status get_string(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required,
+                            char *out, size_t cap, const yaml_node_t **where)
 {
     char full[128];
     join(full, sizeof full, path, key);
@@ -415,8 +415,8 @@ static ds_status get_bool(const pctx *c, const yaml_node_t *map, const char *pat
 }
 
 /* A list of names (each a scalar of at most cap - 1 characters); 1..n_max items. */
-static ds_status get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap,
-                           char *out, size_t *count)
+static ds_status get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap, char *out,
+                           size_t *count)
 {
     if (n->type != YAML_SEQUENCE_NODE) {
         return fail(c, DS_EINVAL, n, path, NAN, "expected a list like [a, b], got %s", type_name(n));
@@ -527,8 +527,8 @@ static ds_status parse_vehicle(const pctx *c, const yaml_node_t *n, ds_vehicle *
 /* ---- dampers -------------------------------------------------------------------------------------- */
 
 typedef struct side_in {
-    int given;     /* the side key is present */
-    int has_knee;  /* hs and knee given */
+    int given;    /* the side key is present */
+    int has_knee; /* hs and knee given */
     ds_damper_side s;
     const yaml_node_t *node;
 } side_in;
@@ -755,8 +755,8 @@ static ds_status parse_dampers(const pctx *c, const yaml_node_t *n, ds_study *s)
     for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; p++) {
         yaml_node_t *k = node_at(c, p->key);
         if (k->type != YAML_SCALAR_NODE || !good_name(scalar(k))) {
-            return fail(c, DS_EINVAL, k, "dampers", NAN,
-                        "damper names are 1 to %d letters, digits, '_', '-' or '.'", DS_STUDY_NAME_MAX - 1);
+            return fail(c, DS_EINVAL, k, "dampers", NAN, "damper names are 1 to %d letters, digits, '_', '-' or '.'",
+                        DS_STUDY_NAME_MAX - 1);
         }
         for (size_t i = 0; i < s->n_dampers; i++) {
             if (strcmp(s->dampers[i].name, scalar(k)) == 0) {
@@ -824,8 +824,8 @@ static ds_status parse_sweep_spec(const pctx *c, const yaml_node_t *v, const cha
 
 static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, ds_study_case *out)
 {
-    static const char *const keys[] = {"step",     "ramp",  "sweep", "sweep-law", "amplitude", "velocity",
-                                       "phase",    "profile", "duration", "rate"};
+    static const char *const keys[] = {"step",     "ramp",  "sweep",   "sweep-law", "amplitude",
+                                       "velocity", "phase", "profile", "duration",  "rate"};
     ds_status st = need_mapping(c, n, path);
     if (st == DS_OK) {
         st = check_keys(c, n, path, keys, sizeof keys / sizeof keys[0]);
@@ -1062,7 +1062,8 @@ static ds_status get_levels(const pctx *c, const yaml_node_t *m, const char *pat
         if ((b == POSITIVE && !(out[i] > 0)) || (b == NONNEG && !(out[i] >= 0))) {
             char item[140];
             snprintf(item, sizeof item, "%s[%zu]", full, i);
-            return fail(c, DS_EINVAL, v, item, out[i], "= %g %s: must be %s", out[i], unit, b == POSITIVE ? "> 0" : ">= 0");
+            return fail(c, DS_EINVAL, v, item, out[i], "= %g %s: must be %s", out[i], unit,
+                        b == POSITIVE ? "> 0" : ">= 0");
         }
     }
     if (!(out[0] < out[1])) {
@@ -1071,8 +1072,8 @@ static ds_status get_levels(const pctx *c, const yaml_node_t *m, const char *pat
     return DS_OK;
 }
 
-static ds_status get_count(const pctx *c, const yaml_node_t *m, const char *path, const char *key, size_t lo,
-                           size_t hi, size_t *out)
+static ds_status get_count(const pctx *c, const yaml_node_t *m, const char *path, const char *key, size_t lo, size_t hi,
+                           size_t *out)
 {
     double x;
     int given = 0;
@@ -1083,7 +1084,8 @@ static ds_status get_count(const pctx *c, const yaml_node_t *m, const char *path
     if (!(x == floor(x) && x >= (double)lo && x <= (double)hi)) {
         char full[128];
         join(full, sizeof full, path, key);
-        return fail(c, DS_EINVAL, map_find(c, m, key), full, x, "= %g: must be a whole number from %zu to %zu", x, lo, hi);
+        return fail(c, DS_EINVAL, map_find(c, m, key), full, x, "= %g: must be a whole number from %zu to %zu", x, lo,
+                    hi);
     }
     *out = (size_t)x;
     return DS_OK;
@@ -1411,16 +1413,14 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             }
         }
         if (st == DS_OK && !inline_range) {
-            st = get_number(c, o, "analyses.vary", "from", 1, POSITIVE, param_unit(a->vary_param), &a->vary_from,
-                            NULL);
+            st = get_number(c, o, "analyses.vary", "from", 1, POSITIVE, param_unit(a->vary_param), &a->vary_from, NULL);
         }
         if (st == DS_OK && !inline_range) {
-            st = get_number(c, o, "analyses.vary", "to", 1, POSITIVE, param_unit(a->vary_param), &a->vary_to,
-                            NULL);
+            st = get_number(c, o, "analyses.vary", "to", 1, POSITIVE, param_unit(a->vary_param), &a->vary_to, NULL);
         }
         if (st == DS_OK && !(a->vary_from < a->vary_to)) {
-            st = fail(c, DS_EINVAL, map_find(c, o, "to"), "analyses.vary.to", a->vary_to, "= %g: must be above from = %g",
-                      a->vary_to, a->vary_from);
+            st = fail(c, DS_EINVAL, map_find(c, o, "to"), "analyses.vary.to", a->vary_to,
+                      "= %g: must be above from = %g", a->vary_to, a->vary_from);
         }
         if (st == DS_OK && !inline_range) {
             st = get_count(c, o, "analyses.vary", "points", 2, 10000, &a->vary_points);
@@ -1469,7 +1469,8 @@ static ds_status parse_output(const pctx *c, const yaml_node_t *n, ds_study *s)
             i++;
         }
         if (x->type != YAML_SCALAR_NODE || i == 3) {
-            return fail(c, DS_EINVAL, x, item, NAN, "'%s' is not an output format; did you mean '%s'? (accepted: png, "
+            return fail(c, DS_EINVAL, x, item, NAN,
+                        "'%s' is not an output format; did you mean '%s'? (accepted: png, "
                         "svg, csv; results.json and report.html are always written)",
                         x->type == YAML_SCALAR_NODE ? scalar(x) : "?",
                         x->type == YAML_SCALAR_NODE ? closest(scalar(x), formats, 3) : "png");
@@ -1501,8 +1502,8 @@ static void defaults(ds_study *s)
 
 static ds_status parse_root(const pctx *c, const yaml_node_t *root, ds_study *s)
 {
-    static const char *const keys[] = {"title", "description", "vehicle", "dampers", "load_cases", "analyses",
-                                       "output"};
+    static const char *const keys[] = {"title",      "description", "vehicle", "dampers",
+                                       "load_cases", "analyses",    "output"};
     if (root == NULL) {
         return fail(c, DS_EINVAL, NULL, "", NAN, "the study is empty: it needs at least vehicle, dampers, analyses");
     }

@@ -141,8 +141,9 @@ static void svg_has_a_white_background_labels_title_and_legend(void **state)
     assert_non_null(strstr(rect, "fill=\"#FFFFFF\""));
     assert_true(strstr(rect, "fill=\"#FFFFFF\"") < strstr(svg, "<polyline"));
     char *text = svg_text(svg);
-    static const char *const want[] = {"time t [s]", "body displacement [m]", "Body displacement on a step",
-                                       "linear damper", "knee damper", "settling band", "final value"};
+    static const char *const want[] = {"time t [s]",    "body displacement [m]", "Body displacement on a step",
+                                       "linear damper", "knee damper",           "settling band",
+                                       "final value"};
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
         if (strstr(text, want[i]) == NULL) {
             print_error("'%s' not drawn; texts: %s\n", want[i], text);

@@ -33,17 +33,18 @@
  * both backward stable, condition of well-separated simple roots of a scaled quartic ~1e2-1e3. */
 #define POLY_ROOT_RTOL 1e-9
 
-static const char small_study[] = "title: small\n"
-                                  "vehicle: {model: quarter2}\n"
-                                  "dampers:\n"
-                                  "  lin: {cs: 2113.62}\n"
-                                  "  knee: {rebound: [2536.344, 1268.172, 0.1], compression: [1690.896, 1268.172, 0.1]}\n"
-                                  "load_cases:\n"
-                                  "  bump: {step: 0.04, duration: 1.5, rate: 500}\n"
-                                  "analyses:\n"
-                                  "  modes: true\n"
-                                  "  frf: {fmin: 0.5, fmax: 15, points: 60}\n"
-                                  "  step: {load_case: bump}\n";
+static const char small_study[] =
+    "title: small\n"
+    "vehicle: {model: quarter2}\n"
+    "dampers:\n"
+    "  lin: {cs: 2113.62}\n"
+    "  knee: {rebound: [2536.344, 1268.172, 0.1], compression: [1690.896, 1268.172, 0.1]}\n"
+    "load_cases:\n"
+    "  bump: {step: 0.04, duration: 1.5, rate: 500}\n"
+    "analyses:\n"
+    "  modes: true\n"
+    "  frf: {fmin: 0.5, fmax: 15, points: 60}\n"
+    "  step: {load_case: bump}\n";
 
 static void make_scratch(char dir[64])
 {
@@ -111,7 +112,8 @@ static void check_json(const json_t *got, const json_t *want, double rtol, const
         assert_true(json_is_object(got));
         const char *key;
         json_t *v;
-        json_object_foreach ((json_t *)want, key, v) {
+        json_object_foreach((json_t *)want, key, v)
+        {
             char sub[256];
             snprintf(sub, sizeof sub, "%s.%s", path, key);
             json_t *g = json_object_get(got, key);
@@ -295,15 +297,14 @@ static void modes_are_the_roots_of_the_characteristic_polynomial(void **state)
     remove_tree(dir);
 }
 
-
 /* |x_s / y| of the 2-DoF car in closed form: X_s/Y = (c s + k)(c_t s + k_t) / det(M s^2 + C s + K), s = i w. */
 static double closed_form_transmissibility(const ds_vehicle *v, double c, double f_hz)
 {
     double w = 2 * 3.14159265358979323846 * f_hz;
     /* Complex arithmetic by hand: (a + ib). */
-    double ar = v->m_s * -w * w + v->k_s, ai = c * w;                           /* m_s s^2 + c s + k */
-    double br = v->m_u * -w * w + v->k_s + v->k_t, bi = (c + v->c_t) * w;       /* m_u s^2 + (c+c_t) s + k + k_t */
-    double qr = v->k_s, qi = c * w;                                             /* c s + k */
+    double ar = v->m_s * -w * w + v->k_s, ai = c * w;                     /* m_s s^2 + c s + k */
+    double br = v->m_u * -w * w + v->k_s + v->k_t, bi = (c + v->c_t) * w; /* m_u s^2 + (c+c_t) s + k + k_t */
+    double qr = v->k_s, qi = c * w;                                       /* c s + k */
     double dr = ar * br - ai * bi - (qr * qr - qi * qi), di = ar * bi + ai * br - 2 * qr * qi;
     double nr = qr * v->k_t - qi * v->c_t * w, ni = qr * v->c_t * w + qi * v->k_t; /* (c s + k)(c_t s + k_t) */
     return hypot(nr, ni) / hypot(dr, di);

@@ -210,8 +210,8 @@ static void wrong_type_is_named_with_its_path(void **state)
 {
     (void)state;
     const char *f[] = {"t.yaml:1:32:", "'heavy' is not a number", NULL};
-    expect_error("vehicle: {model: quarter2, ms: heavy}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n",
-                 DS_EINVAL, "vehicle.ms", f);
+    expect_error("vehicle: {model: quarter2, ms: heavy}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n", DS_EINVAL,
+                 "vehicle.ms", f);
     const char *g[] = {"expected a mapping", NULL};
     expect_error("vehicle: {model: quarter2}\ndampers: {a: 2000}\nanalyses: {modes: true}\n", DS_EINVAL, "dampers.a",
                  g);
@@ -282,7 +282,9 @@ static void analysis_options_use_the_cli_names(void **state)
 {
     (void)state;
     ds_error err;
-    ds_study *s = parse("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {damper-table: no.csv}}\nanalyses: {modes: true}\n", &err);
+    ds_study *s = parse(
+        "vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {damper-table: no.csv}}\nanalyses: {modes: true}\n",
+        &err);
     assert_null(s); /* damper-table is the CLI's name for a table file: accepted, and the file is looked for */
     assert_string_equal(err.param, "dampers.b.damper-table");
     s = parse("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {cs: 3000}}\n"
@@ -315,8 +317,8 @@ static void analysis_options_use_the_cli_names(void **state)
                  "analyses: {compare: {load_case: s, response: [body.overshoot_pct, bdy.peak]}}\n",
                  DS_EINVAL, "analyses.compare.response[1]", f);
     const char *g[] = {"'3dof' is not a matching method", NULL};
-    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\nanalyses: {match: {method: 3dof}}\n",
-                 DS_EINVAL, "analyses.match.method", g);
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\nanalyses: {match: {method: 3dof}}\n", DS_EINVAL,
+                 "analyses.match.method", g);
     const char *h[] = {"needs at least 2 dampers", NULL};
     expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\nload_cases: {s: {step: 0.05}}\n"
                  "analyses: {compare: {load_case: s}}\n",
