@@ -16,7 +16,7 @@ extern "C" {
 #endif
 
 /* Progress: fraction in [0, 1] of the whole study done, and what runs now ("step: linear").
- * Called from the calling thread only (DoE worker progress is relayed one call at a time). */
+ * Never two calls at once; during a DoE the calls come from its worker threads (doe.h progress). */
 typedef void (*ds_report_progress_fn)(void *user, double fraction, const char *stage);
 
 typedef struct ds_report_options {
