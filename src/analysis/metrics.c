@@ -591,8 +591,9 @@ static const double *get_channel(const ds_channels *ch, const char *name, ds_err
 }
 
 /* The swept-sine estimate of every channel the spectral metrics need, and their band values. */
-static ds_status spectral_metrics(const ds_model *model, const ds_road *road, const ds_channels *ch,
-                                  const ds_metric m[], size_t n, double values[], char *done, ds_error *err)
+static ds_status spectral_metrics(const ds_model *model, const ds_damper dampers[], const ds_road *road,
+                                  const ds_channels *ch, const ds_metric m[], size_t n, double values[], char *done,
+                                  ds_error *err)
 {
     ds_spectral_options so;
     ds_spectral_options_default(&so);
@@ -620,7 +621,18 @@ static ds_status spectral_metrics(const ds_model *model, const ds_road *road, co
         return ds_error_set(err, DS_ENOMEM, "bins", (double)nb, "out of memory for %zu bins", nb);
     }
     double *mag = f_hz + nb;
+    /* The road's jumps (the sweep's end) and the impulses they push through the road-rate terms are
+     * declared, so the whole-record transform stays exact there (see spectral.h). */
+    double duration = (double)(ch->n - 1) / ch->rate;
+    double t_jump[DS_SPECTRAL_MAX_JUMPS];
+    size_t n_jump = ds_spectral_run_jumps(model, road, duration, t_jump, DS_SPECTRAL_MAX_JUMPS);
+    if (n_jump > DS_SPECTRAL_MAX_JUMPS) {
+        n_jump = DS_SPECTRAL_MAX_JUMPS;
+    }
     st = ds_spectral_frequencies(sp, f_hz, nb, err);
+    if (st == DS_OK) {
+        st = ds_spectral_set_jumps(sp, t_jump, n_jump, err);
+    }
     if (st == DS_OK) {
         st = ds_spectral_set_input(sp, u, ch->n, err);
     }
@@ -632,7 +644,13 @@ static ds_status spectral_metrics(const ds_model *model, const ds_road *road, co
         if (y == NULL) {
             break;
         }
-        st = ds_spectral_estimate(sp, y, ch->n, mag, NULL, NULL, nb, err);
+        ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
+        size_t n_imp = ds_spectral_run_impulses(model, dampers, road, duration, m[i].channel, imp,
+                                                DS_SPECTRAL_MAX_JUMPS);
+        if (n_imp > DS_SPECTRAL_MAX_JUMPS) {
+            n_imp = DS_SPECTRAL_MAX_JUMPS;
+        }
+        st = ds_spectral_estimate_impulsive(sp, y, ch->n, imp, n_imp, mag, NULL, NULL, nb, err);
         /* Every metric on this channel shares the estimate. */
         for (size_t j = i; st == DS_OK && j < n; j++) {
             if (done[j] || m[j].source != DS_METRIC_SWEEP || strcmp(m[j].key, "time_rms") == 0 ||
@@ -733,7 +751,7 @@ ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper damper
         }
     }
     if (need_spectral) {
-        st = spectral_metrics(model, road, ch, m, n, tmp, done, err);
+        st = spectral_metrics(model, dampers, road, ch, m, n, tmp, done, err);
         if (st != DS_OK) {
             return st;
         }
