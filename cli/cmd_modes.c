@@ -53,6 +53,14 @@ static void print_table(const cli_common *c, const ds_modes *modes)
         cell(im, sizeof im, "%.6f", m->im);
         printf("%-24s %12s %16s %10s %14s %14s\n", m->label ? m->label : "?", f, w, z, re, im);
     }
+    if (c->model.kind == DS_MODEL_QUARTER1 && modes->n > 0 && modes->mode[0].oscillatory) {
+        ds_second_order so;
+        ds_modes_second_order(modes->mode[0].omega_n, modes->mode[0].zeta, &so);
+        printf("\nzero-free form k/(m s^2 + c s + k) (thesis eqs. 2.17-2.21, eq. 2.19 without omega):\n"
+               "  overshoot %.6g %%, peak time %.6g s, settling estimate 4/(zeta omega_n) %.6g s\n"
+               "  (the base-excited car (c s + k)/(m s^2 + c s + k) overshoots more: see dampspec simulate)\n",
+               so.overshoot_pct, so.peak_time, so.settling_time);
+    }
     printf("\nenergy share per coordinate:\n%-24s", "mode");
     for (size_t k = 0; k < c->model.dof; k++) {
         printf(" %12s", c->model.coord[k]);
@@ -119,6 +127,18 @@ int cmd_modes(int argc, char **argv)
         if (root != NULL && json_object_set_new(root, "damper", json_string(spec)) != 0) {
             json_decref(root);
             root = NULL;
+        }
+        if (root != NULL && c.model.kind == DS_MODEL_QUARTER1 && modes.n > 0 && modes.mode[0].oscillatory) {
+            ds_second_order so;
+            ds_modes_second_order(modes.mode[0].omega_n, modes.mode[0].zeta, &so);
+            json_t *zf = json_object();
+            if (zf == NULL || json_object_set_new(zf, "overshoot_pct", ds_json_number(so.overshoot_pct)) ||
+                json_object_set_new(zf, "peak_time", ds_json_number(so.peak_time)) ||
+                json_object_set_new(zf, "settling_time", ds_json_number(so.settling_time)) ||
+                json_object_set_new(root, "zero_free", zf)) {
+                json_decref(root);
+                root = NULL;
+            }
         }
         char *text = root ? ds_json_dumps(root, 2) : NULL;
         json_decref(root);

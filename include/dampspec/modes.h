@@ -45,6 +45,19 @@ DS_API ds_status ds_modes_compute(const ds_model *model, const ds_damper dampers
 DS_API ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[], ds_modes *out,
                                          ds_error *err);
 
+/* Closed forms of the zero-free second-order step omega_n^2 / (s^2 + 2 zeta omega_n s + omega_n^2), the
+ * form the thesis uses for the 1-DoF car (eqs. 2.17-2.21). Eq. 2.19 is corrected: the overshoot is
+ * 100 exp(-zeta pi / sqrt(1 - zeta^2)) %, with no omega. The true base-excited car
+ * (c s + k)/(m s^2 + c s + k) has the damper's zero and overshoots more: simulate it for that. */
+typedef struct ds_second_order {
+    double overshoot_pct; /* [%], 0 for zeta >= 1 */
+    double peak_time;     /* pi / (omega_n sqrt(1 - zeta^2)) [s], +inf for zeta >= 1 */
+    double settling_time; /* the thesis's estimate 4 / (zeta omega_n) [s] (eq. 2.21) */
+} ds_second_order;
+
+/* Fill out for omega_n [rad/s] > 0 and zeta >= 0 (NaN fields otherwise). */
+DS_API void ds_modes_second_order(double omega_n, double zeta, ds_second_order *out);
+
 /* The mode with a given label, or NULL. */
 DS_API const ds_mode *ds_modes_find(const ds_modes *modes, const char *label);
 

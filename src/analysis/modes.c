@@ -382,3 +382,22 @@ const ds_mode *ds_modes_find(const ds_modes *modes, const char *label)
     }
     return NULL;
 }
+
+void ds_modes_second_order(double omega_n, double zeta, ds_second_order *out)
+{
+    if (!(omega_n > 0.0) || !(zeta >= 0.0) || !isfinite(omega_n) || !isfinite(zeta)) {
+        out->overshoot_pct = NAN;
+        out->peak_time = NAN;
+        out->settling_time = NAN;
+        return;
+    }
+    if (zeta >= 1.0) {
+        out->overshoot_pct = 0.0;
+        out->peak_time = INFINITY;
+    } else {
+        double root = sqrt(1.0 - zeta * zeta);
+        out->overshoot_pct = 100.0 * exp(-zeta * 3.14159265358979323846 / root);
+        out->peak_time = 3.14159265358979323846 / (omega_n * root);
+    }
+    out->settling_time = zeta > 0.0 ? 4.0 / (zeta * omega_n) : INFINITY;
+}
