@@ -135,5 +135,59 @@ int main(int argc, char **argv)
                tols[it], 1e3 * t_gen, t_gen / t_ours, maxdiff / scale);
     }
     ds_channels_free(ch);
+
+    /* Convergence of the road representation inside a step: a 10-20 Hz log sweep of the linear car,
+     * body acceleration against a reference with 64 substeps per 1 ms, at each recording rate and
+     * Hermite order (sampled at the common 250 Hz instants). */
+    ds_damper lin;
+    ds_road fast;
+    if (ds_damper_linear(&lin, 2113.62, &err) ||
+        ds_road_sweep(&fast, 10.0, 20.0, 2.0, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, &err)) {
+        fprintf(stderr, "bench_sim: %s\n", err.msg);
+        return 1;
+    }
+    ds_sim_options ro;
+    ds_sim_options_default(&ro);
+    ro.duration = 2.0;
+    ro.rate = 1000.0;
+    ro.substeps = 64;
+    ds_channels *ref = NULL;
+    if (ds_simulate(&m, &lin, 1, &fast, &ro, &ref, &err) != DS_OK) {
+        fprintf(stderr, "bench_sim: %s\n", err.msg);
+        return 1;
+    }
+    const double *aref = ds_channels_get(ref, "body_acceleration");
+    double scale = 0.0;
+    for (size_t i = 0; i < ref->n; i++) {
+        scale = fmax(scale, fabs(aref[i]));
+    }
+    printf("road representation, 10-20 Hz sweep, max body-acceleration error / peak:\n");
+    printf("  %10s %12s %12s %12s\n", "rate [Hz]", "order 1", "order 3", "order 5");
+    const double rates[] = {250.0, 500.0, 1000.0, 2000.0};
+    const unsigned orders[] = {1, 3, 5};
+    for (size_t ir = 0; ir < 4; ir++) {
+        printf("  %10.0f", rates[ir]);
+        for (size_t io = 0; io < 3; io++) {
+            ds_sim_options o = ro;
+            o.rate = rates[ir];
+            o.substeps = 1;
+            o.input_order = orders[io];
+            ds_channels *c = NULL;
+            if (ds_simulate(&m, &lin, 1, &fast, &o, &c, &err) != DS_OK) {
+                fprintf(stderr, "bench_sim: %s\n", err.msg);
+                return 1;
+            }
+            const double *a = ds_channels_get(c, "body_acceleration");
+            size_t step = (size_t)llround(rates[ir] / 250.0), rstep = (size_t)llround(1000.0 / 250.0);
+            double e = 0.0;
+            for (size_t i = 0; i * step < c->n && i * rstep < ref->n; i++) {
+                e = fmax(e, fabs(a[i * step] - aref[i * rstep]));
+            }
+            printf(" %12.2e", e / scale);
+            ds_channels_free(c);
+        }
+        printf("\n");
+    }
+    ds_channels_free(ref);
     return 0;
 }
