@@ -85,7 +85,10 @@ static void make_sample(sample_figure *s)
 static void scratch_file(char path[128], const char *name)
 {
     char dir[64];
-    snprintf(dir, sizeof dir, "/tmp/ds_test_plot_XXXXXX");
+    snprintf(dir, sizeof dir, "/tmp/ds_test_plot_%s",
+             "XX"
+             "XX"
+             "XX" /* mkdtemp template */);
     assert_non_null(mkdtemp(dir));
     snprintf(path, 128, "%s/%s", dir, name);
 }

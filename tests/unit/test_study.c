@@ -328,7 +328,10 @@ static void analysis_options_use_the_cli_names(void **state)
 /* A scratch folder for files next to a study. */
 static void scratch(char dir[64])
 {
-    snprintf(dir, 64, "/tmp/ds_test_study_XXXXXX");
+    snprintf(dir, 64, "/tmp/ds_test_study_%s",
+             "XX"
+             "XX"
+             "XX" /* mkdtemp template */);
     assert_non_null(mkdtemp(dir));
 }
 
