@@ -38,6 +38,23 @@ typedef enum ch_kind {
     CH_TYRE_FORCE
 } ch_kind;
 
+/* Where each kind of quantity sits in the per-sample value table of record(). */
+enum value_slot {
+    SLOT_TIME = 0,
+    SLOT_ROAD = 1,
+    SLOT_ROAD_RATE = SLOT_ROAD + DS_MAX_WHEELS,
+    SLOT_Q = SLOT_ROAD_RATE + DS_MAX_WHEELS,
+    SLOT_QDOT = SLOT_Q + DS_MAX_DOF,
+    SLOT_QDDOT = SLOT_QDOT + DS_MAX_DOF,
+    SLOT_JERK = SLOT_QDDOT + DS_MAX_DOF,
+    SLOT_TRAVEL = SLOT_JERK + DS_MAX_DOF,
+    SLOT_DAMPER_VELOCITY = SLOT_TRAVEL + DS_MAX_MOUNTS,
+    SLOT_DAMPER_FORCE = SLOT_DAMPER_VELOCITY + DS_MAX_MOUNTS,
+    SLOT_DAMPER_REGION = SLOT_DAMPER_FORCE + DS_MAX_MOUNTS,
+    SLOT_TYRE = SLOT_DAMPER_REGION + DS_MAX_MOUNTS,
+    VALUE_SLOTS = SLOT_TYRE + DS_MAX_WHEELS
+};
+
 typedef struct ch_desc {
     const char *name;
     const char *unit;
@@ -118,6 +135,7 @@ struct ds_sim {
     size_t pool_used, pool_cap;
     const ch_desc *ch;
     size_t n_ch;
+    size_t slot_of_channel[DS_MAX_CHANNELS]; /* value table index of each channel */
     ds_sim_stats stats;
     int started;
 };
@@ -757,6 +775,23 @@ ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_
     s->opt = *opt;
     s->ch = ch;
     s->n_ch = n_ch;
+    for (size_t c = 0; c < n_ch; c++) {
+        static const size_t base[] = {
+            [CH_TIME] = SLOT_TIME,
+            [CH_ROAD] = SLOT_ROAD,
+            [CH_ROAD_RATE] = SLOT_ROAD_RATE,
+            [CH_Q] = SLOT_Q,
+            [CH_QDOT] = SLOT_QDOT,
+            [CH_QDDOT] = SLOT_QDDOT,
+            [CH_JERK] = SLOT_JERK,
+            [CH_TRAVEL] = SLOT_TRAVEL,
+            [CH_DAMPER_VELOCITY] = SLOT_DAMPER_VELOCITY,
+            [CH_DAMPER_FORCE] = SLOT_DAMPER_FORCE,
+            [CH_DAMPER_REGION] = SLOT_DAMPER_REGION,
+            [CH_TYRE_FORCE] = SLOT_TYRE,
+        };
+        s->slot_of_channel[c] = base[ch[c].kind] + ch[c].index;
+    }
     s->n = 2 * model->dof;
     s->steps_per_sample = opt->substeps;
     s->h = 1.0 / (opt->rate * (double)opt->substeps);
@@ -889,11 +924,23 @@ static void record(const ds_sim *s, ds_channels *out, size_t i)
         }
         xdd[r] = v;
     }
-    double vel[DS_MAX_MOUNTS], force[DS_MAX_MOUNTS], region[DS_MAX_MOUNTS], travel[DS_MAX_MOUNTS];
+    /* Every quantity a channel can show, in one table (layout: value_slot), then one gather per channel. */
+    double val[VALUE_SLOTS];
+    val[SLOT_TIME] = ds_sim_time(s);
+    for (size_t w = 0; w < m->n_wheels; w++) {
+        size_t q = m->wheel_dof[w];
+        val[SLOT_ROAD + w] = y[w];
+        val[SLOT_ROAD_RATE + w] = yd[w];
+        val[SLOT_TYRE + w] = m->k_tyre[w] * (y[w] - s->x[q]) + m->c_tyre[w] * (yd[w] - s->x[dof + q]);
+    }
+    for (size_t k = 0; k < dof; k++) {
+        val[SLOT_Q + k] = s->x[k];
+        val[SLOT_QDOT + k] = s->x[dof + k];
+        val[SLOT_QDDOT + k] = xd[dof + k];
+        val[SLOT_JERK + k] = xdd[dof + k];
+    }
     for (size_t j = 0; j < m->n_mounts; j++) {
-        vel[j] = damper_velocity(s, j, s->x, yd);
-        force[j] = ds_damper_force(&s->damper[j], vel[j]);
-        region[j] = (double)ds_damper_region(&s->damper[j], vel[j]);
+        double v = damper_velocity(s, j, s->x, yd);
         double tr = 0.0;
         for (size_t q = 0; q < dof; q++) {
             tr += m->g[j][q] * s->x[q];
@@ -901,53 +948,15 @@ static void record(const ds_sim *s, ds_channels *out, size_t i)
         for (size_t w = 0; w < m->n_wheels; w++) {
             tr += m->gy[j][w] * y[w];
         }
-        travel[j] = tr;
+        val[SLOT_TRAVEL + j] = tr;
+        val[SLOT_DAMPER_VELOCITY + j] = v;
+        val[SLOT_DAMPER_FORCE + j] = ds_damper_force(&s->damper[j], v);
+        val[SLOT_DAMPER_REGION + j] = (double)ds_damper_region(&s->damper[j], v);
     }
     double *col = out->data + i;
     size_t stride = out->n;
     for (size_t c = 0; c < s->n_ch; c++, col += stride) {
-        const ch_desc *d = &s->ch[c];
-        size_t k = d->index;
-        switch (d->kind) {
-        case CH_TIME:
-            *col = ds_sim_time(s);
-            break;
-        case CH_ROAD:
-            *col = y[k];
-            break;
-        case CH_ROAD_RATE:
-            *col = yd[k];
-            break;
-        case CH_Q:
-            *col = s->x[k];
-            break;
-        case CH_QDOT:
-            *col = s->x[dof + k];
-            break;
-        case CH_QDDOT:
-            *col = xd[dof + k];
-            break;
-        case CH_JERK:
-            *col = xdd[dof + k];
-            break;
-        case CH_TRAVEL:
-            *col = travel[k];
-            break;
-        case CH_DAMPER_VELOCITY:
-            *col = vel[k];
-            break;
-        case CH_DAMPER_FORCE:
-            *col = force[k];
-            break;
-        case CH_DAMPER_REGION:
-            *col = region[k];
-            break;
-        case CH_TYRE_FORCE: {
-            size_t q = m->wheel_dof[k];
-            *col = m->k_tyre[k] * (y[k] - s->x[q]) + m->c_tyre[k] * (yd[k] - s->x[dof + q]);
-            break;
-        }
-        }
+        *col = val[s->slot_of_channel[c]];
     }
 }
 
