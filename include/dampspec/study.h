@@ -98,8 +98,9 @@ typedef struct ds_study {
     size_t n_cases;
     ds_study_case cases[DS_STUDY_MAX_CASES];
     ds_study_analyses analyses;
-    char output_folder[DS_STUDY_TEXT_MAX]; /* `output.folder`, default "dampspec-out" */
-    unsigned output_formats;               /* `output.formats`, default PNG | SVG | CSV */
+    char
+        output_folder[DS_STUDY_TEXT_MAX]; /* `output.folder`, default "dampspec-out" (relative to the current folder) */
+    unsigned output_formats;              /* `output.formats`, default PNG | SVG | CSV */
 } ds_study;
 
 /* Parse a study from YAML text of len bytes. file names the text in messages ("study.yaml");
