@@ -308,6 +308,9 @@ ds_status ds_spectral_frequencies(const ds_spectral *sp, double f_hz[], size_t n
 
 static ds_status check_finite(const double x[], size_t n, const char *what, ds_error *err)
 {
+    if (x == NULL) {
+        return ds_error_set(err, DS_EINVAL, what, NAN, "%s: no samples given (NULL; a channel the run lacks?)", what);
+    }
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(x[i])) {
             return ds_error_set(err, DS_EINVAL, what, x[i], "%s sample %zu = %g: every sample must be finite", what, i,

@@ -1334,6 +1334,16 @@ static ds_status do_sweep(rctx *c)
             if (st != DS_OK) {
                 break;
             }
+            /* Declare the road's jumps (the sweep's end) so the whole-record transform stays exact there;
+             * displacement channels carry no impulses (spectral.h). */
+            double t_jump[DS_SPECTRAL_MAX_JUMPS];
+            size_t n_jump = ds_spectral_run_jumps(&c->model, road, (double)(ch->n - 1) / ch->rate, t_jump,
+                                                  DS_SPECTRAL_MAX_JUMPS);
+            st = ds_spectral_set_jumps(sp, t_jump, n_jump < DS_SPECTRAL_MAX_JUMPS ? n_jump : DS_SPECTRAL_MAX_JUMPS,
+                                       c->err);
+            if (st != DS_OK) {
+                break;
+            }
         }
         json_t *dj = json_object();
         json_object_set_new(md, s->dampers[i].name, dj);

@@ -1030,10 +1030,25 @@ static void welch_estimate_of_simulated_run_equals_naive_implementation(void **s
     free(h_n);
 }
 
+/* A missing record (a channel the run does not have) is an error naming it, not a crash. */
+static void missing_input_or_output_is_named(void **state)
+{
+    (void)state;
+    ds_spectral_options opt;
+    ds_spectral_options_default(&opt);
+    ds_error err;
+    ds_spectral *sp = ds_spectral_alloc(1024, &opt, &err);
+    assert_non_null(sp);
+    assert_int_equal(ds_spectral_set_input(sp, NULL, 1024, &err), DS_EINVAL);
+    assert_string_equal(err.param, "input");
+    ds_spectral_free(sp);
+}
+
 int main(void)
 {
     ds_check_setup();
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(missing_input_or_output_is_named),
         cmocka_unit_test(sweep_estimate_of_filter_equals_its_closed_form),
         cmocka_unit_test(sweep_phase_of_a_delay_is_minus_360_f_d_over_rate),
         cmocka_unit_test(declared_jumps_make_the_sweep_estimate_second_order_accurate),
