@@ -11,28 +11,11 @@
 
 #include <dampspec/doe.h>
 
+#include "bench_timer.h"
+
 #include <gsl/gsl_errno.h>
 
 #define REPS 7
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *x, size_t n)
-{
-    qsort(x, n, sizeof *x, cmp);
-    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 int main(void)
 {
@@ -67,17 +50,17 @@ int main(void)
     double values[64];
     for (int r = 0; r < REPS; r++) {
         ds_channels *ch = NULL;
-        double t0 = now_ms();
+        double t0 = (1e3 * bench_now());
         if (ds_simulate(&model, &base, 1, &road, &opt, &ch, &err) != DS_OK) {
             fprintf(stderr, "bench_doe: %s\n", err.msg);
             return 1;
         }
-        double t1 = now_ms();
+        double t1 = (1e3 * bench_now());
         if (ds_metrics_from_channels(&model, &base, 1, &road, ch, m, n_m, values, &err) != DS_OK) {
             fprintf(stderr, "bench_doe: %s\n", err.msg);
             return 1;
         }
-        double t2 = now_ms();
+        double t2 = (1e3 * bench_now());
         t_sim[r] = t1 - t0;
         t_resp[r] = t2 - t1;
         ds_channels_free(ch);
@@ -91,17 +74,17 @@ int main(void)
             ds_doe_options_default(&o);
             o.threads = threads[k];
             ds_doe_result *res = NULL;
-            double t0 = now_ms();
+            double t0 = (1e3 * bench_now());
             if (ds_doe_simulate(f, 3, &v, &base, &road, &opt, m, n_m, &o, &res, &err) != DS_OK) {
                 fprintf(stderr, "bench_doe: %s\n", err.msg);
                 return 1;
             }
-            t_doe[k][r] = now_ms() - t0;
+            t_doe[k][r] = (1e3 * bench_now()) - t0;
             ds_doe_result_free(res);
         }
     }
-    double ms_sim = median(t_sim, REPS), ms_resp = median(t_resp, REPS);
-    double ms1 = median(t_doe[0], REPS), msn = median(t_doe[1], REPS);
+    double ms_sim = bench_median(t_sim, REPS), ms_resp = bench_median(t_resp, REPS);
+    double ms1 = bench_median(t_doe[0], REPS), msn = bench_median(t_doe[1], REPS);
     printf("bench_doe: 2^3 sweep DoE, quarter2, 200 s log sweep 0.1-20 Hz + 10 s, 1 kHz, %zu responses, "
            "median of %d\n",
            n_m, REPS);

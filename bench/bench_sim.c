@@ -13,26 +13,9 @@
 
 #include <dampspec/dampspec.h>
 
+#include "bench_timer.h"
+
 #define REPEATS 15
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double v[], size_t n)
-{
-    qsort(v, n, sizeof v[0], cmp);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 typedef struct generic_sys {
     const ds_vehicle *v;
@@ -82,14 +65,14 @@ int main(int argc, char **argv)
     ds_channels *ch = NULL;
     ds_sim_stats stats = {0};
     for (size_t k = 0; k < REPEATS; k++) {
-        double t0 = now();
+        double t0 = bench_now();
         ds_sim *s = ds_sim_alloc(&m, &d, 1, &r, &opt, &err);
         ds_channels *c = NULL;
         if (s == NULL || ds_sim_run(s, &c, &err) != DS_OK) {
             fprintf(stderr, "bench_sim: %s\n", err.msg);
             return 1;
         }
-        times[k] = now() - t0;
+        times[k] = bench_now() - t0;
         ds_sim_get_stats(s, &stats);
         ds_sim_free(s);
         if (ch) {
@@ -97,7 +80,7 @@ int main(int argc, char **argv)
         }
         ch = c;
     }
-    double t_ours = median(times, REPEATS);
+    double t_ours = bench_median(times, REPEATS);
     printf("sim: 200 s log sweep 0.1-20 Hz, quarter2, asymmetric knee curve, 1 kHz (%zu samples, %zu crossings)\n",
            ch->n, stats.crossings);
     printf("  dampspec exact piecewise-linear: median %.2f ms over %d runs, %.1f ns per recorded sample\n",
@@ -115,7 +98,7 @@ int main(int argc, char **argv)
             double x[4] = {0, 0, 0, 0};
             double t = 0.0;
             const double *xs = ds_channels_get(ch, "body_displacement");
-            double t0 = now();
+            double t0 = bench_now();
             for (size_t i = 1; i < ch->n; i++) {
                 double ti = (double)i / opt.rate;
                 if (gsl_odeiv2_driver_apply(drv, &t, ti, x) != GSL_SUCCESS) {
@@ -127,10 +110,10 @@ int main(int argc, char **argv)
                     scale = fmax(scale, fabs(xs[i]));
                 }
             }
-            gt[k] = now() - t0;
+            gt[k] = bench_now() - t0;
             gsl_odeiv2_driver_free(drv);
         }
-        double t_gen = median(gt, 3);
+        double t_gen = bench_median(gt, 3);
         printf("  GSL rk8pd adaptive, epsabs %.0e: median %.1f ms (%.0fx slower), max body difference %.2e of peak\n",
                tols[it], 1e3 * t_gen, t_gen / t_ours, maxdiff / scale);
     }

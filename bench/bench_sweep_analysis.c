@@ -14,28 +14,11 @@
 
 #include <dampspec/bandrms.h>
 #include <dampspec/dampspec.h>
+
+#include "bench_timer.h"
 #include <dampspec/spectral.h>
 
 #define REPEATS 15
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double v[], size_t n)
-{
-    qsort(v, n, sizeof v[0], cmp);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static const char *const channels[] = {
     "body_displacement", "body_acceleration", "wheel_displacement", "wheel_acceleration", "travel", "tyre_force"};
@@ -125,17 +108,17 @@ int main(void)
     double checksum = 0.0;
     size_t crossings = 0, samples = 0;
     for (size_t r = 0; r < REPEATS; r++) {
-        double t0 = now();
+        double t0 = bench_now();
         ds_channels *ch = NULL;
         if (ds_simulate(&model, &d, 1, &road, &opt, &ch, &err) != DS_OK) {
             fprintf(stderr, "bench: %s\n", err.msg);
             return 1;
         }
-        double t1 = now();
+        double t1 = bench_now();
         crossings = analyse(&model, &road, &d, ch, DS_SPECTRAL_SWEEP, opt.duration, &checksum);
-        double t2 = now();
+        double t2 = bench_now();
         analyse(&model, &road, &d, ch, DS_SPECTRAL_WELCH, opt.duration, &checksum);
-        double t3 = now();
+        double t3 = bench_now();
         samples = ch->n;
         ds_channels_free(ch);
         t_sim[r] = 1e3 * (t1 - t0);
@@ -147,9 +130,9 @@ int main(void)
            "  log sweep 0.1-20 Hz over 200 s at 0.3 m/s, 210 s at 1 kHz (%zu samples), %zu knee crossings,\n"
            "  %zu channels estimated, 4 bands; median of %d runs (checksum %.6g)\n",
            samples, crossings, (size_t)N_CH, REPEATS, checksum);
-    printf("  simulation                               %9.2f ms\n", median(t_sim, REPEATS));
-    printf("  analysis, sweep estimate (default)       %9.2f ms\n", median(t_sweep, REPEATS));
-    printf("  total, simulation + sweep analysis       %9.2f ms\n", median(t_total, REPEATS));
-    printf("  analysis, welch estimate (nfft 8192)     %9.2f ms\n", median(t_welch, REPEATS));
+    printf("  simulation                               %9.2f ms\n", bench_median(t_sim, REPEATS));
+    printf("  analysis, sweep estimate (default)       %9.2f ms\n", bench_median(t_sweep, REPEATS));
+    printf("  total, simulation + sweep analysis       %9.2f ms\n", bench_median(t_total, REPEATS));
+    printf("  analysis, welch estimate (nfft 8192)     %9.2f ms\n", bench_median(t_welch, REPEATS));
     return 0;
 }

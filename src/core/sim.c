@@ -261,18 +261,24 @@ static ds_status region_get(ds_sim *s, const size_t piece[], size_t *pool_index,
     return DS_OK;
 }
 
-/* Damper velocity of mount j for state x and road rates yd. */
-static double damper_velocity(const ds_sim *s, size_t j, const double x[], const double yd[])
+/* g_j . qrate + gy_j . yrate: the damper velocity from coordinate and road rates, or its acceleration
+ * from their derivatives. */
+static double mount_rate(const ds_sim *s, size_t j, const double qrate[], const double yrate[])
 {
-    size_t dof = s->model.dof;
     double v = 0.0;
-    for (size_t i = 0; i < dof; i++) {
-        v += s->model.g[j][i] * x[dof + i];
+    for (size_t i = 0; i < s->model.dof; i++) {
+        v += s->model.g[j][i] * qrate[i];
     }
     for (size_t w = 0; w < s->model.n_wheels; w++) {
-        v += s->model.gy[j][w] * yd[w];
+        v += s->model.gy[j][w] * yrate[w];
     }
     return v;
+}
+
+/* Damper velocity of mount j for state x = [q; qdot] and road rates yd. */
+static double damper_velocity(const ds_sim *s, size_t j, const double x[], const double yd[])
+{
+    return mount_rate(s, j, x + s->model.dof, yd);
 }
 
 /* xdot = A x + B0 y + B1 yd + b for region sys. */
@@ -298,15 +304,7 @@ static double damper_acceleration(const ds_sim *s, const ds_region_sys *sys, siz
 {
     double xd[DS_MAX_STATE];
     state_derivative(s, sys, x, y, yd, xd);
-    size_t dof = s->model.dof;
-    double a = 0.0;
-    for (size_t i = 0; i < dof; i++) {
-        a += s->model.g[j][i] * xd[dof + i];
-    }
-    for (size_t w = 0; w < s->model.n_wheels; w++) {
-        a += s->model.gy[j][w] * ydd[w];
-    }
-    return a;
+    return mount_rate(s, j, xd + s->model.dof, ydd);
 }
 
 /* The piece of each damper for state x: by velocity, ties at a breakpoint broken by the direction of
