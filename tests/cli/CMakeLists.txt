@@ -14,8 +14,10 @@
 #                         element; numbers: |actual - expected| <= rtol |expected| + atol; strings, booleans
 #                         and null exactly).
 #   <name>.tol            tolerances, one per line ('#' comments): `rtol 1e-9` and `atol 0` are the defaults;
-#                         `at PATH rtol R [atol A]` or `at PATH atol A` override them for a JSON path prefix
+#                         `at PATH rtol R [atol A]` or `at PATH atol A [rtol R]` override them for a JSON path prefix
 #                         such as `metrics.body.settling_time` or `modes[1]` (the longest match wins).
+#                         What a rule leaves out is the default above it. Numbers must be >= 0; a line
+#                         outside this grammar fails the case (`dampspec_golden --self-test` checks it).
 #                         Say on each line why the tolerance is what it is.
 #   <name>.stderr         each non-comment line must occur in stderr (and allows stderr output on success).
 #   <name>.stdout         each non-comment line must occur in stdout (text output).
@@ -31,6 +33,9 @@ add_executable(dampspec_golden golden.c)
 target_compile_options(dampspec_golden PRIVATE ${DS_WARNINGS})
 target_compile_definitions(dampspec_golden PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(dampspec_golden PRIVATE PkgConfig::JANSSON m)
+
+add_test(NAME cli_golden_self_test COMMAND dampspec_golden --self-test)
+set_tests_properties(cli_golden_self_test PROPERTIES LABELS cli)
 
 file(GLOB golden_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.args)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/out)

@@ -226,7 +226,55 @@ static int run(const char *prog, char *argv[], const char *out_path, const char 
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/* Tolerances: "rtol X", "atol X", "at PATH rtol X [atol Y]"; '#' comments. */
+/* A tolerance word as a number: the whole word must read as a finite number >= 0, so a keyword in a
+ * number's place ("atol") is an error instead of silently reading as 0. */
+static int tol_number(const char *word, double *out)
+{
+    char *end = NULL;
+    double x = strtod(word, &end);
+    if (end == word || *end != '\0' || !isfinite(x) || x < 0.0) {
+        return 0;
+    }
+    *out = x;
+    return 1;
+}
+
+/* One line of a .tol file (comment already cut): "rtol X", "atol X", or "at PATH" followed by one or
+ * both of "rtol R" and "atol A" in either order; what a rule leaves out is the case's default at the
+ * time of the line. Returns 1 if understood, 0 for a blank line, -1 for a line it cannot read. */
+static int parse_tolerance_line(golden *g, const char *line)
+{
+    char w[7][256];
+    int k = sscanf(line, "%255s %255s %255s %255s %255s %255s %255s", w[0], w[1], w[2], w[3], w[4], w[5], w[6]);
+    if (k <= 0) {
+        return 0;
+    }
+    if (k == 2 && (strcmp(w[0], "rtol") == 0 || strcmp(w[0], "atol") == 0)) {
+        return tol_number(w[1], strcmp(w[0], "rtol") == 0 ? &g->rtol : &g->atol) ? 1 : -1;
+    }
+    if (strcmp(w[0], "at") != 0 || (k != 4 && k != 6) || g->n_rules >= MAX_RULES) {
+        return -1;
+    }
+    rule r;
+    snprintf(r.path, sizeof r.path, "%s", w[1]);
+    r.rtol = g->rtol;
+    r.atol = g->atol;
+    int seen_rtol = 0, seen_atol = 0;
+    for (int j = 2; j + 1 < k; j += 2) {
+        int is_rtol = strcmp(w[j], "rtol") == 0;
+        int is_atol = strcmp(w[j], "atol") == 0;
+        if ((!is_rtol && !is_atol) || (is_rtol && seen_rtol) || (is_atol && seen_atol) ||
+            !tol_number(w[j + 1], is_rtol ? &r.rtol : &r.atol)) {
+            return -1;
+        }
+        seen_rtol |= is_rtol;
+        seen_atol |= is_atol;
+    }
+    g->rules[g->n_rules++] = r;
+    return 1;
+}
+
+/* Tolerances of the case's .tol file; '#' starts a comment. */
 static void read_tolerances(golden *g)
 {
     g->rtol = DEFAULT_RTOL;
@@ -241,30 +289,10 @@ static void read_tolerances(golden *g)
         if (hash) {
             *hash = '\0';
         }
-        char a[256], b[256], c[64], d[64], e[64];
-        int k = sscanf(line, "%255s %255s %63s %63s %63s", a, b, c, d, e);
-        if (k <= 0) {
-            continue;
-        }
-        if (k == 2 && strcmp(a, "rtol") == 0) {
-            g->rtol = strtod(b, NULL);
-        } else if (k == 2 && strcmp(a, "atol") == 0) {
-            g->atol = strtod(b, NULL);
-        } else if (k >= 4 && strcmp(a, "at") == 0 && strcmp(c, "rtol") == 0 && g->n_rules < MAX_RULES) {
-            rule *r = &g->rules[g->n_rules++];
-            snprintf(r->path, sizeof r->path, "%s", b);
-            r->rtol = strtod(d, NULL);
-            r->atol = g->atol;
-            if (k == 5) {
-                r->atol = strtod(e, NULL);
-            }
-        } else if (k >= 4 && strcmp(a, "at") == 0 && strcmp(c, "atol") == 0 && g->n_rules < MAX_RULES) {
-            rule *r = &g->rules[g->n_rules++];
-            snprintf(r->path, sizeof r->path, "%s", b);
-            r->rtol = g->rtol;
-            r->atol = strtod(d, NULL);
-        } else {
-            fail_msg(g, ".tol: cannot read line '%s'", line);
+        if (parse_tolerance_line(g, line) < 0) {
+            fail_msg(g, ".tol: cannot read line '%s' (accepted: rtol X | atol X | at PATH rtol R [atol A] | "
+                        "at PATH atol A [rtol R], numbers >= 0)",
+                     line);
         }
     }
     free(text);
@@ -453,10 +481,92 @@ static void check_no_nan(golden *g, const char *text)
     }
 }
 
+/* golden --self-test: the .tol grammar as documented in tests/cli/CMakeLists.txt, line by line, and a
+ * number that only the atol of an "at PATH rtol R atol A" rule lets pass (an earlier parser read the
+ * word "atol" as the number, so that atol became 0 without a word). Exit 0 when every check holds. */
+static void expect_rule(golden *g, size_t i, const char *path, double rtol, double atol)
+{
+    if (i >= g->n_rules) {
+        fail_msg(g, "rule %zu missing (%zu rules)", i, g->n_rules);
+        return;
+    }
+    const rule *r = &g->rules[i];
+    /* The numbers are parsed from short decimal text: exact equality with the same literal is right. */
+    if (strcmp(r->path, path) != 0 || r->rtol != rtol || r->atol != atol) {
+        fail_msg(g, "rule %zu: at %s rtol %.17g atol %.17g, expected at %s rtol %.17g atol %.17g", i, r->path, r->rtol,
+                 r->atol, path, rtol, atol);
+    }
+}
+
+static int self_test(void)
+{
+    golden g;
+    memset(&g, 0, sizeof g);
+    g.name = "self-test";
+    g.rtol = DEFAULT_RTOL;
+    g.atol = DEFAULT_ATOL;
+    static const char *const good[] = {"rtol 1e-8",
+                                       "at metrics[0].relative_pct rtol 2e-8 atol 1e-7",
+                                       "at metrics[1] atol 3e-7",
+                                       "at runs rtol 4e-6",
+                                       "at effects atol 5e-11 rtol 6e-9",
+                                       "atol 1e-12",
+                                       "at modes[1] rtol 7e-9",
+                                       "   "};
+    for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+        if (parse_tolerance_line(&g, good[i]) < 0) {
+            fail_msg(&g, "'%s' is documented but was refused", good[i]);
+        }
+    }
+    if (g.rtol != 1e-8 || g.atol != 1e-12) {
+        fail_msg(&g, "defaults rtol %.17g atol %.17g, expected 1e-8 and 1e-12", g.rtol, g.atol);
+    }
+    expect_rule(&g, 0, "metrics[0].relative_pct", 2e-8, 1e-7);
+    expect_rule(&g, 1, "metrics[1]", 1e-8, 3e-7);
+    expect_rule(&g, 2, "runs", 4e-6, 0.0);
+    expect_rule(&g, 3, "effects", 6e-9, 5e-11);
+    expect_rule(&g, 4, "modes[1]", 7e-9, 1e-12);
+    if (g.n_rules != 5) {
+        fail_msg(&g, "%zu rules, expected 5", g.n_rules);
+    }
+    static const char *const bad[] = {"at p rtol 1e-8 atol",  "at p rtol atol 1e-7", "at p rtol 1e-8 rtol 1e-7",
+                                      "at p rtol -1",         "at p rtol 1e-8x",     "rtol",
+                                      "atol 1 2",             "at p",                "at p tol 1e-8",
+                                      "at p rtol 1e-8 atol 1e-7 extra"};
+    const size_t n_good = g.n_rules;
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        if (parse_tolerance_line(&g, bad[i]) >= 0) {
+            fail_msg(&g, "'%s' is not in the grammar but was accepted", bad[i]);
+        }
+    }
+    if (g.n_rules != n_good) {
+        fail_msg(&g, "a refused line added a rule");
+    }
+    /* End to end: expected 0, actual 5e-8 passes only through the rule's atol 1e-7. */
+    json_t *exp = json_loads("{\"metrics\": [{\"relative_pct\": {\"a\": 0.0}}]}", 0, NULL);
+    json_t *act = json_loads("{\"metrics\": [{\"relative_pct\": {\"a\": 5e-8}}]}", 0, NULL);
+    const int before = g.failures;
+    compare(&g, "", exp, act);
+    if (g.failures != before) {
+        fprintf(stderr, "self-test: the atol of 'at PATH rtol R atol A' was not applied\n");
+    }
+    json_decref(exp);
+    json_decref(act);
+    if (g.failures > 0) {
+        fprintf(stderr, "self-test: %d check(s) failed\n", g.failures);
+        return 1;
+    }
+    printf("self-test: ok\n");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc == 2 && strcmp(argv[1], "--self-test") == 0) {
+        return self_test();
+    }
     if (argc != 6) {
-        fprintf(stderr, "usage: golden DAMPSPEC CASES_DIR CASE DATA_DIR OUT_DIR\n");
+        fprintf(stderr, "usage: golden DAMPSPEC CASES_DIR CASE DATA_DIR OUT_DIR | golden --self-test\n");
         return 2;
     }
     golden g;
