@@ -26,7 +26,9 @@ typedef struct ds_mode {
     double omega_n;              /* |p| [rad/s] */
     double f_n;                  /* omega_n / (2 pi) [Hz] */
     double zeta;                 /* -re / |p| (1 for a real pole) */
-    double energy[DS_MAX_DOF];   /* share of the mode's energy in each coordinate, sums to 1 */
+    double energy[DS_MAX_DOF];   /* kinetic-energy share of each coordinate, sums to 1:
+                                    Re(conj(qdot_i) (M qdot)_i) / (qdot^H M qdot); for a lightly damped
+                                    mode passing equilibrium this is its share of the whole energy */
 } ds_mode;
 
 typedef struct ds_modes {
