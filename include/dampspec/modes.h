@@ -47,6 +47,20 @@ DS_API ds_status ds_modes_compute(const ds_model *model, const ds_damper dampers
 DS_API ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[], ds_modes *out,
                                          ds_error *err);
 
+/* The linear damping slopes ds_modes_compute and ds_frf_compute use: c_mount[j] =
+ * ds_damper_linearised(&dampers[j]) [N s/m], the slope at v = 0, for each of the model's n_mounts mounts
+ * (OUT c_mount: room for DS_MAX_MOUNTS). OUT *linearised (may be NULL): 1 if any curve is non-linear.
+ * DS_EINVAL for a NULL model, or NULL dampers with n_dampers > 0; DS_EBADLEN if n_dampers !=
+ * model->n_mounts. c_mount and *linearised untouched on failure. */
+DS_API ds_status ds_modes_damper_slopes(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                        double c_mount[], int *linearised, ds_error *err);
+
+/* What ds_modes_compute_linear and ds_frf_compute_linear check first: model is one ds_model_build could
+ * have made (known kind, 1..DS_MAX_DOF coordinates, 1..DS_MAX_WHEELS wheels, at most DS_MAX_MOUNTS
+ * mounts, finite positive masses on M's diagonal) and c_mount[j] is finite and >= 0 for each mount.
+ * DS_EINVAL naming "model" or "c_mount", with the offending value. */
+DS_API ds_status ds_modes_check_linear(const ds_model *model, const double c_mount[], ds_error *err);
+
 /* Closed forms of the zero-free second-order step omega_n^2 / (s^2 + 2 zeta omega_n s + omega_n^2), the
  * form the thesis uses for the 1-DoF car (eqs. 2.17-2.21). Eq. 2.19 is corrected: the overshoot is
  * 100 exp(-zeta pi / sqrt(1 - zeta^2)) %, with no omega. The true base-excited car

@@ -3,6 +3,7 @@
  * wheel inputs Y_w = s_w exp(-i w delay_w); then tyre force variation (eq. 2.16) and suspension travel.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/freq.h>
+#include <dampspec/modes.h>
 
 #include <complex.h>
 #include <float.h>
@@ -65,29 +66,9 @@ static int complex_solve(cplx Z[DS_MAX_DOF][DS_MAX_DOF], cplx r[DS_MAX_DOF], siz
 static ds_status check_common(const ds_model *model, const double c_mount[], const double f_hz[], size_t n,
                               const ds_frf_point out[], ds_error *err)
 {
-    if (model == NULL) {
-        return ds_error_set(err, DS_EINVAL, "model", NAN, "model is NULL");
-    }
-    if (model->dof < 1 || model->dof > DS_MAX_DOF || model->n_wheels < 1 || model->n_wheels > DS_MAX_WHEELS ||
-        model->n_mounts > DS_MAX_MOUNTS) {
-        return ds_error_set(err, DS_EINVAL, "model", (double)model->dof,
-                            "model has dof = %zu, %zu wheels, %zu mounts: build it with ds_model_build", model->dof,
-                            model->n_wheels, model->n_mounts);
-    }
-    for (size_t i = 0; i < model->dof; i++) {
-        if (!(model->M[i][i] > 0.0) || !isfinite(model->M[i][i])) {
-            return ds_error_set(err, DS_EINVAL, "model", model->M[i][i],
-                                "mass matrix entry M[%zu][%zu] = %g: must be finite and > 0 (build the model with "
-                                "ds_model_build)",
-                                i, i, model->M[i][i]);
-        }
-    }
-    for (size_t j = 0; j < model->n_mounts; j++) {
-        if (c_mount == NULL || !(c_mount[j] >= 0.0) || !isfinite(c_mount[j])) {
-            double c = c_mount == NULL ? NAN : c_mount[j];
-            return ds_error_set(err, DS_EINVAL, "c_mount", c,
-                                "damping c_mount[%zu] = %g N s/m: must be finite and >= 0", j, c);
-        }
+    ds_status st = ds_modes_check_linear(model, c_mount, err);
+    if (st != DS_OK) {
+        return st;
     }
     if (n > 0 && (f_hz == NULL || out == NULL)) {
         return ds_error_set(err, DS_EINVAL, f_hz == NULL ? "f_hz" : "out", NAN, "%s is NULL for %zu frequencies",
@@ -196,24 +177,13 @@ ds_status ds_frf_compute_linear(const ds_model *model, const double c_mount[], i
 ds_status ds_frf_compute(const ds_model *model, const ds_damper dampers[], size_t n_dampers, int anti_phase,
                          const double f_hz[], size_t n, ds_frf_point out[], int *linearised, ds_error *err)
 {
-    if (model == NULL) {
-        return ds_error_set(err, DS_EINVAL, "model", NAN, "model is NULL");
-    }
-    if (n_dampers != model->n_mounts) {
-        return ds_error_set(err, DS_EBADLEN, "dampers", (double)n_dampers,
-                            "%zu damper curves given: the %s model has %zu damper mounts", n_dampers,
-                            ds_model_kind_name(model->kind), model->n_mounts);
-    }
-    if (dampers == NULL && n_dampers > 0) {
-        return ds_error_set(err, DS_EINVAL, "dampers", NAN, "dampers is NULL");
-    }
     double c_mount[DS_MAX_MOUNTS] = {0};
     int lin = 0;
-    for (size_t j = 0; j < n_dampers; j++) {
-        c_mount[j] = ds_damper_linearised(&dampers[j]);
-        lin |= !ds_damper_is_linear(&dampers[j]);
+    ds_status st = ds_modes_damper_slopes(model, dampers, n_dampers, c_mount, &lin, err);
+    if (st != DS_OK) {
+        return st;
     }
-    ds_status st = ds_frf_compute_linear(model, c_mount, anti_phase, f_hz, n, out, err);
+    st = ds_frf_compute_linear(model, c_mount, anti_phase, f_hz, n, out, err);
     if (st == DS_OK && linearised != NULL) {
         *linearised = lin;
     }

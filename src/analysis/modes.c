@@ -164,17 +164,16 @@ static int by_pole_omega(const void *a, const void *b)
     return (x->omega_n > y->omega_n) - (x->omega_n < y->omega_n);
 }
 
-static ds_status check_inputs(const ds_model *model, const double c_mount[], ds_modes *out, ds_error *err)
+ds_status ds_modes_check_linear(const ds_model *model, const double c_mount[], ds_error *err)
 {
-    if (model == NULL || out == NULL) {
-        return ds_error_set(err, DS_EINVAL, model == NULL ? "model" : "out", NAN, "%s is NULL",
-                            model == NULL ? "model" : "out");
+    if (model == NULL) {
+        return ds_error_set(err, DS_EINVAL, "model", NAN, "model is NULL");
     }
-    if (model->dof < 1 || model->dof > DS_MAX_DOF || model->n_mounts > DS_MAX_MOUNTS || (int)model->kind < 0 ||
-        model->kind >= DS_MODEL_COUNT) {
+    if (model->dof < 1 || model->dof > DS_MAX_DOF || model->n_wheels < 1 || model->n_wheels > DS_MAX_WHEELS ||
+        model->n_mounts > DS_MAX_MOUNTS || (int)model->kind < 0 || model->kind >= DS_MODEL_COUNT) {
         return ds_error_set(err, DS_EINVAL, "model", (double)model->dof,
-                            "model has dof = %zu and %zu mounts: build it with ds_model_build", model->dof,
-                            model->n_mounts);
+                            "model has kind %d, dof = %zu, %zu wheels, %zu mounts: build it with ds_model_build",
+                            (int)model->kind, model->dof, model->n_wheels, model->n_mounts);
     }
     for (size_t i = 0; i < model->dof; i++) {
         if (!(model->M[i][i] > 0.0) || !isfinite(model->M[i][i])) {
@@ -194,11 +193,46 @@ static ds_status check_inputs(const ds_model *model, const double c_mount[], ds_
     return DS_OK;
 }
 
+ds_status ds_modes_damper_slopes(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                 double c_mount[], int *linearised, ds_error *err)
+{
+    if (model == NULL) {
+        return ds_error_set(err, DS_EINVAL, "model", NAN, "model is NULL");
+    }
+    if (n_dampers != model->n_mounts) {
+        return ds_error_set(err, DS_EBADLEN, "dampers", (double)n_dampers,
+                            "%zu damper curves given: the %s model has %zu damper mounts", n_dampers,
+                            ds_model_kind_name(model->kind), model->n_mounts);
+    }
+    if (dampers == NULL && n_dampers > 0) {
+        return ds_error_set(err, DS_EINVAL, "dampers", NAN, "dampers is NULL");
+    }
+    /* n_dampers == n_mounts <= DS_MAX_MOUNTS is not yet known for a hand-made model: the check of the
+     * model proper comes after, in the _linear function; do not write past c_mount's room. */
+    if (n_dampers > DS_MAX_MOUNTS) {
+        return ds_error_set(err, DS_EINVAL, "model", (double)model->n_mounts,
+                            "model has %zu damper mounts: at most %d (build it with ds_model_build)",
+                            model->n_mounts, DS_MAX_MOUNTS);
+    }
+    int lin = 0;
+    for (size_t j = 0; j < n_dampers; j++) {
+        c_mount[j] = ds_damper_linearised(&dampers[j]);
+        lin |= !ds_damper_is_linear(&dampers[j]);
+    }
+    if (linearised != NULL) {
+        *linearised = lin;
+    }
+    return DS_OK;
+}
+
 ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[], ds_modes *out, ds_error *err)
 {
-    ds_status st = check_inputs(model, c_mount, out, err);
+    ds_status st = ds_modes_check_linear(model, c_mount, err);
     if (st != DS_OK) {
         return st;
+    }
+    if (out == NULL) {
+        return ds_error_set(err, DS_EINVAL, "out", NAN, "out is NULL");
     }
     const size_t dof = model->dof, n = 2 * dof;
     double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
@@ -343,25 +377,14 @@ done:
 ds_status ds_modes_compute(const ds_model *model, const ds_damper dampers[], size_t n_dampers, ds_modes *out,
                            ds_error *err)
 {
-    if (model == NULL) {
-        return ds_error_set(err, DS_EINVAL, "model", NAN, "model is NULL");
-    }
-    if (n_dampers != model->n_mounts) {
-        return ds_error_set(err, DS_EBADLEN, "dampers", (double)n_dampers,
-                            "%zu damper curves given: the %s model has %zu damper mounts", n_dampers,
-                            ds_model_kind_name(model->kind), model->n_mounts);
-    }
-    if (dampers == NULL && n_dampers > 0) {
-        return ds_error_set(err, DS_EINVAL, "dampers", NAN, "dampers is NULL");
-    }
     double c_mount[DS_MAX_MOUNTS] = {0};
     int linearised = 0;
-    for (size_t j = 0; j < n_dampers; j++) {
-        c_mount[j] = ds_damper_linearised(&dampers[j]);
-        linearised |= !ds_damper_is_linear(&dampers[j]);
+    ds_status st = ds_modes_damper_slopes(model, dampers, n_dampers, c_mount, &linearised, err);
+    if (st != DS_OK) {
+        return st;
     }
     ds_modes res;
-    ds_status st = ds_modes_compute_linear(model, c_mount, &res, err);
+    st = ds_modes_compute_linear(model, c_mount, &res, err);
     if (st != DS_OK) {
         return st;
     }

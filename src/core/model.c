@@ -83,6 +83,15 @@ static int kind_valid(ds_model_kind kind)
     return (int)kind >= 0 && kind < DS_MODEL_COUNT;
 }
 
+/* The error for a name find_param() does not know. */
+static ds_status unknown_param(const char *name, ds_error *err)
+{
+    return ds_error_set(err, DS_EINVAL, name, NAN,
+                        "unknown vehicle parameter '%s': expected one of ms mu ks kt ct m ix iy m1 m2 k k1 k2 "
+                        "b1 b2 kr a1 a2 speed",
+                        name != NULL ? name : "(null)");
+}
+
 /* ---- vehicle parameters ---------------------------------------------------------------------- */
 
 /* Every field is filled, whatever the kind, so switching kind later keeps thesis values. An unknown
@@ -129,10 +138,7 @@ ds_status ds_vehicle_set(ds_vehicle *v, const char *name, double value, ds_error
 {
     const param_info *p = find_param(name);
     if (p == NULL) {
-        return ds_error_set(err, DS_EINVAL, name, NAN,
-                            "unknown vehicle parameter '%s': expected one of ms mu ks kt ct m ix iy m1 m2 k k1 k2 "
-                            "b1 b2 kr a1 a2 speed",
-                            name != NULL ? name : "(null)");
+        return unknown_param(name, err);
     }
     *field_of(v, p) = value;
     return DS_OK;
@@ -142,10 +148,7 @@ ds_status ds_vehicle_get(const ds_vehicle *v, const char *name, double *value, d
 {
     const param_info *p = find_param(name);
     if (p == NULL) {
-        return ds_error_set(err, DS_EINVAL, name, NAN,
-                            "unknown vehicle parameter '%s': expected one of ms mu ks kt ct m ix iy m1 m2 k k1 k2 "
-                            "b1 b2 kr a1 a2 speed",
-                            name != NULL ? name : "(null)");
+        return unknown_param(name, err);
     }
     *value = field_value(v, p);
     return DS_OK;
@@ -237,6 +240,45 @@ static void add_tyre(ds_model *md, size_t w, size_t d, double k_t, double c_t)
     md->Ct[d][w] = c_t;
 }
 
+/* Names of a half car's coordinates and of its two sides (mount j stands over wheel j). */
+typedef struct half_names {
+    const char *coord[DS_MAX_DOF];
+    const char *side[DS_MAX_WHEELS];
+} half_names;
+
+static const half_names roll_names = {{"bounce", "roll", "left_wheel", "right_wheel"}, {"left", "right"}};
+static const half_names pitch_names = {{"bounce", "pitch", "front_wheel", "rear_wheel"}, {"front", "rear"}};
+
+/* The 4-DoF half car q = [x, angle, x_1, x_2] shared by roll and pitch: body mass m and inertia, the
+ * wheels m_1, m_2 on their tyres, and suspension j (spring k_j, damper mount j) acting along the
+ * kinematic vector g_j, which carries the geometry (where each suspension point sits on the body). */
+static void build_half(ds_model *md, const ds_vehicle *v, double inertia, const double g_1[DS_MAX_DOF], double k_1,
+                       const double g_2[DS_MAX_DOF], double k_2, const half_names *names)
+{
+    md->dof = 4;
+    md->n_wheels = 2;
+    md->n_mounts = 2;
+    md->has_tyre = 1;
+    md->M[0][0] = v->m;
+    md->M[1][1] = inertia;
+    md->M[2][2] = v->m_1;
+    md->M[3][3] = v->m_2;
+    add_outer(md->K, g_1, k_1, md->dof);
+    add_outer(md->K, g_2, k_2, md->dof);
+    add_tyre(md, 0, 2, v->k_t, v->c_t);
+    add_tyre(md, 1, 3, v->k_t, v->c_t);
+    memcpy(md->g[0], g_1, sizeof md->g[0]);
+    memcpy(md->g[1], g_2, sizeof md->g[1]);
+    for (size_t i = 0; i < md->dof; i++) {
+        md->coord[i] = names->coord[i];
+    }
+    for (size_t w = 0; w < md->n_wheels; w++) {
+        md->mount[w] = names->side[w];
+        md->wheel[w] = names->side[w];
+    }
+    md->angular[1] = 1;
+}
+
 ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
 {
     ds_status s = ds_vehicle_check(v, err);
@@ -296,30 +338,8 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
          * anti-roll bar k_R resists body roll alone (eq. 2.5), as in the thesis. */
         const double gl[DS_MAX_DOF] = {1.0, v->b_1, -1.0, 0.0};
         const double gr[DS_MAX_DOF] = {1.0, -v->b_2, 0.0, -1.0};
-        md.dof = 4;
-        md.n_wheels = 2;
-        md.n_mounts = 2;
-        md.has_tyre = 1;
-        md.M[0][0] = v->m;
-        md.M[1][1] = v->i_x;
-        md.M[2][2] = v->m_1;
-        md.M[3][3] = v->m_2;
-        add_outer(md.K, gl, v->k, md.dof);
-        add_outer(md.K, gr, v->k, md.dof);
+        build_half(&md, v, v->i_x, gl, v->k, gr, v->k, &roll_names);
         md.K[1][1] += v->k_r;
-        add_tyre(&md, 0, 2, v->k_t, v->c_t);
-        add_tyre(&md, 1, 3, v->k_t, v->c_t);
-        memcpy(md.g[0], gl, sizeof gl);
-        memcpy(md.g[1], gr, sizeof gr);
-        md.coord[0] = "bounce";
-        md.coord[1] = "roll";
-        md.coord[2] = "left_wheel";
-        md.coord[3] = "right_wheel";
-        md.mount[0] = "left";
-        md.mount[1] = "right";
-        md.wheel[0] = "left";
-        md.wheel[1] = "right";
-        md.angular[1] = 1;
         break;
     }
 
@@ -329,31 +349,9 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
          * (a_1 + a_2) / speed seconds after the front one. */
         const double gf[DS_MAX_DOF] = {1.0, -v->a_1, -1.0, 0.0};
         const double gb[DS_MAX_DOF] = {1.0, v->a_2, 0.0, -1.0};
-        md.dof = 4;
-        md.n_wheels = 2;
-        md.n_mounts = 2;
-        md.has_tyre = 1;
-        md.M[0][0] = v->m;
-        md.M[1][1] = v->i_y;
-        md.M[2][2] = v->m_1;
-        md.M[3][3] = v->m_2;
-        add_outer(md.K, gf, v->k_1, md.dof);
-        add_outer(md.K, gb, v->k_2, md.dof);
-        add_tyre(&md, 0, 2, v->k_t, v->c_t);
-        add_tyre(&md, 1, 3, v->k_t, v->c_t);
-        memcpy(md.g[0], gf, sizeof gf);
-        memcpy(md.g[1], gb, sizeof gb);
+        build_half(&md, v, v->i_y, gf, v->k_1, gb, v->k_2, &pitch_names);
         md.delay[0] = 0.0;
         md.delay[1] = (v->a_1 + v->a_2) / v->speed;
-        md.coord[0] = "bounce";
-        md.coord[1] = "pitch";
-        md.coord[2] = "front_wheel";
-        md.coord[3] = "rear_wheel";
-        md.mount[0] = "front";
-        md.mount[1] = "rear";
-        md.wheel[0] = "front";
-        md.wheel[1] = "rear";
-        md.angular[1] = 1;
         break;
     }
 
