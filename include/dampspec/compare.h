@@ -1,6 +1,7 @@
-/* compare.h: N named dampers side by side on the same vehicle and load case (thesis section 3.5):
- * every metric of the catalogue (metrics.h) per damper, absolute and relative to the first damper
- * (the baseline), and the best damper of each row where "best" is defined (ds_metric.best).
+/* compare.h: N named dampers side by side on the same vehicle and one or several load cases (thesis
+ * section 3.5): every metric of the catalogue (metrics.h) per load case and damper, absolute and
+ * relative to the first damper (the baseline), and the best damper of each row where "best" is
+ * defined (ds_metric.best).
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_COMPARE_H
 #define DAMPSPEC_COMPARE_H
@@ -21,6 +22,7 @@ extern "C" {
 
 #define DS_COMPARE_MAX_DAMPERS 32
 #define DS_COMPARE_NAME_MAX 48
+#define DS_COMPARE_MAX_CASES 16
 #define DS_COMPARE_NO_BEST ((size_t)-1) /* best[] of a row without a "best" */
 
 /* A named candidate: a plain value. */
@@ -29,7 +31,17 @@ typedef struct ds_compare_entry {
     ds_damper damper;               /* the damper at every mount */
 } ds_compare_entry;
 
-/* Result of a comparison. Allocated by ds_compare_run; free with ds_compare_result_free. */
+/* A named load case: a plain value. The road's profile arrays and metrics[] are borrowed for the call. */
+typedef struct ds_compare_case {
+    char name[DS_COMPARE_NAME_MAX]; /* e.g. "bump"; [A-Za-z0-9_-]+ (no '.': rows read "case.metric") */
+    ds_road road;                   /* the input at every wheel */
+    ds_sim_options sim;             /* duration and rate of this case's runs */
+    const ds_metric *metrics;       /* n_metrics metrics parsed for this road (ds_metric_parse) */
+    size_t n_metrics;               /* 1 to DS_METRICS_MAX */
+} ds_compare_case;
+
+/* Result of a comparison. Allocated by ds_compare_run or ds_compare_run_cases; free with
+ * ds_compare_result_free. Rows are the metrics of every load case, case after case in the order given. */
 typedef struct ds_compare_result {
     size_t n_dampers;
     ds_compare_entry *dampers;  /* n_dampers copies of the inputs, baseline first */
@@ -41,6 +53,10 @@ typedef struct ds_compare_result {
     size_t *best;               /* n_metrics: index of the damper with the smallest |value| for
                                    DS_BEST_LOWER rows (ties: the first), DS_COMPARE_NO_BEST for
                                    DS_BEST_NONE rows or rows where no value is finite */
+    size_t n_cases;             /* 1 for ds_compare_run */
+    ds_compare_case *cases;     /* n_cases copies of the inputs; cases[c].metrics points into metrics[]
+                                   (the case's first row), cases[c].n_metrics is its row count */
+    size_t *row_case;           /* n_metrics: the load case of each row */
 } ds_compare_result;
 
 DS_API void ds_compare_result_free(ds_compare_result *r);
@@ -56,10 +72,25 @@ DS_API ds_status ds_compare_split(const char *text, ds_compare_entry *e, const c
  * execute on threads (0 = every online core) into per-damper slots: the result is bit-identical for
  * any thread count. DS_EINVAL names a duplicate name ("dampers") or a bad count; statuses of
  * ds_model_build and ds_metrics_evaluate (the lowest failing damper is reported, its name prefixed).
- * *out is NULL on failure. */
+ * *out is NULL on failure. The result has one load case, named after the road kind ("step", "sweep",
+ * "profile"). */
 DS_API ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
                                 const ds_road *road, const ds_sim_options *sim, const ds_metric metrics[],
                                 size_t n_metrics, unsigned threads, ds_compare_result **out, ds_error *err);
+
+/* The same over n_cases load cases (1 <= n_cases <= DS_COMPARE_MAX_CASES; names valid and distinct):
+ * each damper runs on each case with that case's road, sim options and metrics. Every value equals the
+ * one ds_compare_run gives for that case alone, bit for bit, for any thread count (the n x n_cases runs
+ * share the threads). Relative values and best are per row, against damper 0. DS_EINVAL names a bad
+ * count ("dampers", "cases", "metrics"), a duplicate or invalid name; a failing run's status is
+ * reported for the first failing case, then damper, prefixed "load case NAME: damper NAME".
+ * *out is NULL on failure. */
+DS_API ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
+                                      const ds_compare_case cases[], size_t n_cases, unsigned threads,
+                                      ds_compare_result **out, ds_error *err);
+
+/* 1 if name is a valid load-case name: 1 to DS_COMPARE_NAME_MAX - 1 characters of [A-Za-z0-9_-]. */
+DS_API int ds_compare_case_name_ok(const char *name);
 
 #ifdef __cplusplus
 }

@@ -1,6 +1,7 @@
-/* compare.c: N named dampers on one vehicle and load case (thesis section 3.5): every metric per damper,
- * relative to the first (the baseline), with the best of each row. The runs execute on pthreads into
- * per-damper slots, so the table is bit-identical for any thread count.
+/* compare.c: N named dampers on one vehicle and one or several load cases (thesis section 3.5): every
+ * metric per case and damper, relative to the first damper (the baseline), with the best of each row.
+ * The (case, damper) runs execute on pthreads into per-run slots, so the table is bit-identical for any
+ * thread count and equal to one case run alone.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/compare.h>
 
@@ -22,6 +23,8 @@ void ds_compare_result_free(ds_compare_result *r)
     free(r->values);
     free(r->relative_pct);
     free(r->best);
+    free(r->cases);
+    free(r->row_case);
     free(r);
 }
 
@@ -59,15 +62,32 @@ ds_status ds_compare_split(const char *text, ds_compare_entry *e, const char **s
     return DS_OK;
 }
 
+int ds_compare_case_name_ok(const char *name)
+{
+    if (name == NULL) {
+        return 0;
+    }
+    size_t len = strnlen(name, DS_COMPARE_NAME_MAX);
+    if (len == 0 || len >= DS_COMPARE_NAME_MAX) {
+        return 0;
+    }
+    for (size_t i = 0; i < len; i++) {
+        if (!isalnum((unsigned char)name[i]) && name[i] != '_' && name[i] != '-') {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* One run is one (load case, damper) pair; job j is case j / n, damper j % n. */
 typedef struct compare_pool {
     const ds_model *model;
     const ds_compare_entry *dampers;
     size_t n;
-    const ds_road *road;
-    const ds_sim_options *sim;
-    const ds_metric *metrics;
-    size_t n_metrics;
-    double *slot_values; /* n * n_metrics, damper-major, one slot per damper */
+    const ds_compare_case *cases;
+    const size_t *row0; /* first row of each case */
+    size_t n_jobs;
+    double *slot_values; /* case c, damper d: n row0[c] + d cases[c].n_metrics, n_metrics values */
     ds_error *errs;
     ds_status *status;
     pthread_mutex_t lock;
@@ -79,18 +99,21 @@ static void *compare_worker(void *arg)
     compare_pool *p = arg;
     for (;;) {
         pthread_mutex_lock(&p->lock);
-        size_t d = p->next < p->n ? p->next++ : p->n;
+        size_t j = p->next < p->n_jobs ? p->next++ : p->n_jobs;
         pthread_mutex_unlock(&p->lock);
-        if (d >= p->n) {
+        if (j >= p->n_jobs) {
             return NULL;
         }
+        const size_t c = j / p->n, d = j % p->n;
+        const ds_compare_case *lc = &p->cases[c];
         ds_damper at[DS_MAX_MOUNTS];
-        for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-            at[j] = p->dampers[d].damper;
+        for (size_t k = 0; k < DS_MAX_MOUNTS; k++) {
+            at[k] = p->dampers[d].damper;
         }
-        ds_error_clear(&p->errs[d]);
-        p->status[d] = ds_metrics_evaluate(p->model, at, p->model->n_mounts, p->road, p->sim, p->metrics,
-                                           p->n_metrics, p->slot_values + d * p->n_metrics, &p->errs[d]);
+        ds_error_clear(&p->errs[j]);
+        p->status[j] = ds_metrics_evaluate(p->model, at, p->model->n_mounts, &lc->road, &lc->sim, lc->metrics,
+                                           lc->n_metrics, p->slot_values + p->n * p->row0[c] + d * lc->n_metrics,
+                                           &p->errs[j]);
     }
 }
 
@@ -105,13 +128,65 @@ ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampe
     if (vehicle == NULL || dampers == NULL || road == NULL || sim == NULL || metrics == NULL) {
         return ds_error_set(err, DS_EINVAL, "compare", NAN, "ds_compare_run: NULL argument");
     }
+    ds_compare_case one;
+    memset(&one, 0, sizeof one);
+    snprintf(one.name, sizeof one.name, "%s",
+             road->kind == DS_ROAD_STEP ? "step" : road->kind == DS_ROAD_SWEEP ? "sweep" : "profile");
+    one.road = *road;
+    one.sim = *sim;
+    one.metrics = metrics;
+    one.n_metrics = n_metrics;
+    return ds_compare_run_cases(vehicle, dampers, n, &one, 1, threads, out, err);
+}
+
+static ds_status check_cases(const ds_compare_case cases[], size_t n_cases, size_t *total, ds_error *err)
+{
+    if (n_cases < 1 || n_cases > DS_COMPARE_MAX_CASES) {
+        return ds_error_set(err, DS_EINVAL, "cases", (double)n_cases, "%zu load cases: a comparison takes 1 to %d",
+                            n_cases, DS_COMPARE_MAX_CASES);
+    }
+    *total = 0;
+    for (size_t c = 0; c < n_cases; c++) {
+        if (!ds_compare_case_name_ok(cases[c].name)) {
+            return ds_error_set(err, DS_EINVAL, "cases", (double)c,
+                                "load case %zu name '%.*s': must have 1 to %d of letters, digits, '_', '-'", c,
+                                DS_COMPARE_NAME_MAX - 1, cases[c].name, DS_COMPARE_NAME_MAX - 1);
+        }
+        for (size_t e = 0; e < c; e++) {
+            if (strcmp(cases[c].name, cases[e].name) == 0) {
+                return ds_error_set(err, DS_EINVAL, "cases", NAN, "load case name '%s' is given twice",
+                                    cases[c].name);
+            }
+        }
+        if (cases[c].metrics == NULL || cases[c].n_metrics == 0 || cases[c].n_metrics > DS_METRICS_MAX) {
+            return ds_error_set(err, DS_EINVAL, "metrics", (double)cases[c].n_metrics,
+                                "load case %s: %zu metrics: accepted 1 to %d", cases[c].name, cases[c].n_metrics,
+                                DS_METRICS_MAX);
+        }
+        *total += cases[c].n_metrics;
+    }
+    return DS_OK;
+}
+
+ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
+                               const ds_compare_case cases[], size_t n_cases, unsigned threads,
+                               ds_compare_result **out, ds_error *err)
+{
+    if (out == NULL) {
+        return ds_error_set(err, DS_EINVAL, "out", NAN, "output pointer must not be NULL");
+    }
+    *out = NULL;
+    if (vehicle == NULL || dampers == NULL || cases == NULL) {
+        return ds_error_set(err, DS_EINVAL, "compare", NAN, "ds_compare_run_cases: NULL argument");
+    }
     if (n < 2 || n > DS_COMPARE_MAX_DAMPERS) {
         return ds_error_set(err, DS_EINVAL, "dampers", (double)n, "%zu dampers: a comparison takes 2 to %d", n,
                             DS_COMPARE_MAX_DAMPERS);
     }
-    if (n_metrics == 0 || n_metrics > DS_METRICS_MAX) {
-        return ds_error_set(err, DS_EINVAL, "metrics", (double)n_metrics, "%zu metrics: accepted 1 to %d",
-                            n_metrics, DS_METRICS_MAX);
+    size_t n_metrics = 0;
+    ds_status st = check_cases(cases, n_cases, &n_metrics, err);
+    if (st != DS_OK) {
+        return st;
     }
     for (size_t i = 0; i < n; i++) {
         for (size_t j = 0; j < i; j++) {
@@ -122,50 +197,67 @@ ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampe
         }
     }
     ds_model model;
-    ds_status st = ds_model_build(&model, vehicle, err);
+    st = ds_model_build(&model, vehicle, err);
     if (st != DS_OK) {
         return st;
     }
+    const size_t n_jobs = n * n_cases;
     ds_compare_result *r = calloc(1, sizeof *r);
     compare_pool p;
     memset(&p, 0, sizeof p);
     if (r) {
         r->n_dampers = n;
         r->n_metrics = n_metrics;
+        r->n_cases = n_cases;
         r->dampers = malloc(n * sizeof *r->dampers);
         r->metrics = malloc(n_metrics * sizeof *r->metrics);
         r->values = malloc(n * n_metrics * sizeof *r->values);
         r->relative_pct = malloc(n * n_metrics * sizeof *r->relative_pct);
         r->best = malloc(n_metrics * sizeof *r->best);
+        r->cases = malloc(n_cases * sizeof *r->cases);
+        r->row_case = malloc(n_metrics * sizeof *r->row_case);
     }
+    size_t row0[DS_COMPARE_MAX_CASES];
     p.slot_values = malloc(n * n_metrics * sizeof *p.slot_values);
-    p.errs = calloc(n, sizeof *p.errs);
-    p.status = calloc(n, sizeof *p.status);
-    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !p.slot_values ||
-        !p.errs || !p.status) {
+    p.errs = calloc(n_jobs, sizeof *p.errs);
+    p.status = calloc(n_jobs, sizeof *p.status);
+    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->cases ||
+        !r->row_case || !p.slot_values || !p.errs || !p.status) {
         ds_compare_result_free(r);
         free(p.slot_values);
         free(p.errs);
         free(p.status);
-        return ds_error_set(err, DS_ENOMEM, "dampers", (double)n, "out of memory comparing %zu dampers", n);
+        return ds_error_set(err, DS_ENOMEM, "dampers", (double)n, "out of memory comparing %zu dampers on %zu cases",
+                            n, n_cases);
     }
     memcpy(r->dampers, dampers, n * sizeof *dampers);
-    memcpy(r->metrics, metrics, n_metrics * sizeof *metrics);
+    for (size_t c = 0, row = 0; c < n_cases; c++) {
+        row0[c] = row;
+        r->cases[c] = cases[c];
+        r->cases[c].metrics = r->metrics + row;
+        memcpy(r->metrics + row, cases[c].metrics, cases[c].n_metrics * sizeof *r->metrics);
+        for (size_t m = 0; m < cases[c].n_metrics; m++) {
+            r->row_case[row + m] = c;
+        }
+        row += cases[c].n_metrics;
+    }
     p.model = &model;
     p.dampers = dampers;
     p.n = n;
-    p.road = road;
-    p.sim = sim;
-    p.metrics = metrics;
-    p.n_metrics = n_metrics;
+    p.cases = cases;
+    p.row0 = row0;
+    p.n_jobs = n_jobs;
     pthread_mutex_init(&p.lock, NULL);
     unsigned nt = threads;
     if (nt == 0) {
         long cores = sysconf(_SC_NPROCESSORS_ONLN);
         nt = cores > 0 ? (unsigned)cores : 1u;
     }
-    if (nt > n) {
-        nt = (unsigned)n;
+    if (nt > n_jobs) {
+        nt = (unsigned)n_jobs;
+    }
+    if (nt > DS_COMPARE_MAX_DAMPERS) {
+        nt = DS_COMPARE_MAX_DAMPERS;
     }
     pthread_t tid[DS_COMPARE_MAX_DAMPERS];
     unsigned started = 0;
@@ -180,13 +272,18 @@ ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampe
         pthread_join(tid[t], NULL);
     }
     pthread_mutex_destroy(&p.lock);
-    for (size_t d = 0; d < n; d++) {
-        if (p.status[d] != DS_OK) {
-            st = p.status[d];
+    for (size_t j = 0; j < n_jobs; j++) {
+        if (p.status[j] != DS_OK) {
+            st = p.status[j];
             if (err) {
-                *err = p.errs[d];
-                char prefix[DS_COMPARE_NAME_MAX + 16];
-                snprintf(prefix, sizeof prefix, "damper %s", dampers[d].name);
+                *err = p.errs[j];
+                char prefix[2 * DS_COMPARE_NAME_MAX + 32];
+                if (n_cases > 1) {
+                    snprintf(prefix, sizeof prefix, "load case %s: damper %s", cases[j / n].name,
+                             dampers[j % n].name);
+                } else {
+                    snprintf(prefix, sizeof prefix, "damper %s", dampers[j % n].name);
+                }
                 ds_error_prefix(err, prefix);
             }
             break;
@@ -194,16 +291,18 @@ ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampe
     }
     if (st == DS_OK) {
         for (size_t m = 0; m < n_metrics; m++) {
-            const double base = p.slot_values[m];
+            const size_t c = r->row_case[m], k = m - row0[c], nm = cases[c].n_metrics;
+            const double *slot = p.slot_values + n * row0[c] + k; /* damper d's value at slot[d nm] */
+            const double base = slot[0];
             size_t best = DS_COMPARE_NO_BEST;
             for (size_t d = 0; d < n; d++) {
-                const double v = p.slot_values[d * n_metrics + m];
+                const double v = slot[d * nm];
                 r->values[m * n + d] = v;
                 r->relative_pct[m * n + d] =
                     (base != 0.0 && isfinite(base) && isfinite(v)) ? 100.0 * (v - base) / fabs(base) : NAN;
                 /* Smallest magnitude wins: calmer body, less travel, lower force; ties go to the first. */
-                if (metrics[m].best == DS_BEST_LOWER && isfinite(v) &&
-                    (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(p.slot_values[best * n_metrics + m]))) {
+                if (r->metrics[m].best == DS_BEST_LOWER && isfinite(v) &&
+                    (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(slot[best * nm]))) {
                     best = d;
                 }
             }

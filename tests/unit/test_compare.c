@@ -1,6 +1,7 @@
 /* test_compare.c: the damper comparison: values equal single runs, relative values and the best of each
  * row equal their definitions recomputed here, thread count does not change a bit, the thesis's
- * section 3.5 trend (more rebound damping, less body overshoot), and bad input named.
+ * section 3.5 trend (more rebound damping, less body overshoot), several load cases equal to each case
+ * run alone, and bad input named.
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdio.h>
@@ -181,6 +182,116 @@ static void bad_comparisons_are_refused_naming_the_problem(void **state)
     assert_null(r);
 }
 
+/* Two load cases of different kinds: a step and a short constant-velocity log sweep. */
+static void make_cases(setup *s, ds_road *sweep, ds_sim_options *sweep_opt, ds_metric sweep_m[], ds_compare_case lc[2])
+{
+    assert_int_equal(ds_road_sweep(sweep, 0.7, 12.0, 8.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.25, NULL), DS_OK);
+    *sweep_opt = s->opt;
+    sweep_opt->duration = 14.5;
+    memset(lc, 0, 2 * sizeof *lc);
+    snprintf(lc[0].name, sizeof lc[0].name, "kerb");
+    lc[0].road = s->road;
+    lc[0].sim = s->opt;
+    lc[0].metrics = s->m;
+    lc[0].n_metrics = s->n_metrics;
+    snprintf(lc[1].name, sizeof lc[1].name, "wash-board");
+    lc[1].road = *sweep;
+    lc[1].sim = *sweep_opt;
+    lc[1].metrics = sweep_m;
+    lc[1].n_metrics = ds_metrics_all(&s->model, sweep, sweep_m, DS_METRICS_MAX);
+    assert_true(lc[1].n_metrics > 20);
+}
+
+static void every_load_case_gives_the_values_of_its_comparison_alone(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    ds_road sweep;
+    ds_sim_options sweep_opt;
+    static ds_metric sweep_m[DS_METRICS_MAX];
+    ds_compare_case lc[2];
+    make_cases(&s, &sweep, &sweep_opt, sweep_m, lc);
+    ds_compare_result *all = NULL, *all3 = NULL, *alone[2] = {NULL, NULL};
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 1, &all, &err), DS_OK);
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 3, &all3, &err), DS_OK);
+    for (size_t c = 0; c < 2; c++) {
+        assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &lc[c].road, &lc[c].sim, lc[c].metrics, lc[c].n_metrics,
+                                        2, &alone[c], &err),
+                         DS_OK);
+    }
+    assert_int_equal(all->n_cases, 2);
+    assert_int_equal(all->n_metrics, lc[0].n_metrics + lc[1].n_metrics);
+    assert_string_equal(all->cases[1].name, "wash-board");
+    assert_string_equal(alone[0]->cases[0].name, "step"); /* the single case is named after its road */
+    size_t row = 0;
+    for (size_t c = 0; c < 2; c++) {
+        const ds_compare_result *a = alone[c];
+        assert_ptr_equal(all->cases[c].metrics, all->metrics + row);
+        assert_int_equal(all->cases[c].n_metrics, a->n_metrics);
+        for (size_t m = 0; m < a->n_metrics; m++, row++) {
+            assert_int_equal(all->row_case[row], c);
+            assert_string_equal(all->metrics[row].name, a->metrics[m].name);
+            /* The same runs with the same arithmetic: bit for bit, relative values and best included. */
+            assert_memory_equal(&all->values[row * 3], &a->values[m * 3], 3 * sizeof(double));
+            assert_memory_equal(&all->relative_pct[row * 3], &a->relative_pct[m * 3], 3 * sizeof(double));
+            assert_int_equal(all->best[row], a->best[m]);
+        }
+    }
+    assert_int_equal(row, all->n_metrics);
+    assert_memory_equal(all->values, all3->values, 3 * all->n_metrics * sizeof(double));
+    /* The cases really differ: the step's body peak is not the sweep's anything. */
+    assert_true(all->metrics[0].source == DS_METRIC_STEP && all->metrics[lc[0].n_metrics].source == DS_METRIC_SWEEP);
+    ds_compare_result_free(all);
+    ds_compare_result_free(all3);
+    ds_compare_result_free(alone[0]);
+    ds_compare_result_free(alone[1]);
+}
+
+static void bad_load_cases_are_refused_naming_the_case(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    ds_road sweep;
+    ds_sim_options sweep_opt;
+    static ds_metric sweep_m[DS_METRICS_MAX];
+    ds_compare_case lc[DS_COMPARE_MAX_CASES + 1];
+    make_cases(&s, &sweep, &sweep_opt, sweep_m, lc);
+    ds_compare_result *r = (ds_compare_result *)&s; /* must be reset to NULL */
+    ds_error err;
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 0, 0, &r, &err), DS_EINVAL);
+    assert_null(r);
+    assert_string_equal(err.param, "cases");
+    for (size_t c = 2; c < DS_COMPARE_MAX_CASES + 1; c++) {
+        lc[c] = lc[0];
+        snprintf(lc[c].name, sizeof lc[c].name, "c%zu", c);
+    }
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, DS_COMPARE_MAX_CASES + 1, 0, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "17 load cases"));
+    snprintf(lc[1].name, sizeof lc[1].name, "kerb");
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "'kerb' is given twice"));
+    snprintf(lc[1].name, sizeof lc[1].name, "wash.board"); /* '.' would make "case.metric" ambiguous */
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "wash.board"));
+    assert_false(ds_compare_case_name_ok(""));
+    assert_true(ds_compare_case_name_ok("wash-board_2"));
+    snprintf(lc[1].name, sizeof lc[1].name, "wash");
+    lc[1].n_metrics = 0;
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_string_equal(err.param, "metrics");
+    assert_non_null(strstr(err.msg, "load case wash"));
+    /* A step metric on the sweep case fails in its run, which names case and damper. */
+    lc[1].metrics = s.m;
+    lc[1].n_metrics = 1;
+    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "load case wash: damper linear"));
+    assert_null(r);
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -191,6 +302,8 @@ int main(void)
         cmocka_unit_test(sweep_comparison_with_spectral_rows_is_bit_identical_for_one_and_four_threads),
         cmocka_unit_test(name_spec_text_splits_at_the_first_equals_sign),
         cmocka_unit_test(bad_comparisons_are_refused_naming_the_problem),
+        cmocka_unit_test(every_load_case_gives_the_values_of_its_comparison_alone),
+        cmocka_unit_test(bad_load_cases_are_refused_naming_the_case),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
