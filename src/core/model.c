@@ -240,6 +240,15 @@ static void add_tyre(ds_model *md, size_t w, size_t d, double k_t, double c_t)
     md->Ct[d][w] = c_t;
 }
 
+/* The model's sizes: coordinates, road inputs, damper mounts, and whether a tyre carries it. */
+static void set_sizes(ds_model *md, size_t dof, size_t n_wheels, size_t n_mounts, int has_tyre)
+{
+    md->dof = dof;
+    md->n_wheels = n_wheels;
+    md->n_mounts = n_mounts;
+    md->has_tyre = has_tyre;
+}
+
 /* Names of a half car's coordinates and of its two sides (mount j stands over wheel j). */
 typedef struct half_names {
     const char *coord[DS_MAX_DOF];
@@ -255,10 +264,7 @@ static const half_names pitch_names = {{"bounce", "pitch", "front_wheel", "rear_
 static void build_half(ds_model *md, const ds_vehicle *v, double inertia, const double g_1[DS_MAX_DOF], double k_1,
                        const double g_2[DS_MAX_DOF], double k_2, const half_names *names)
 {
-    md->dof = 4;
-    md->n_wheels = 2;
-    md->n_mounts = 2;
-    md->has_tyre = 1;
+    set_sizes(md, 4, 2, 2, 1);
     md->M[0][0] = v->m;
     md->M[1][1] = inertia;
     md->M[2][2] = v->m_1;
@@ -301,10 +307,7 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
         /* Eq. 2.1: m xddot + c (xdot - ydot) + k (x - y) = 0. No wheel: spring and damper stand on
          * the road, so the spring feeds the road height in (Kt = k_s) and the damper sees
          * v = xdot - ydot (g = [1], gy = [-1]). The single "wheel" is the road contact point. */
-        md.dof = 1;
-        md.n_wheels = 1;
-        md.n_mounts = 1;
-        md.has_tyre = 0;
+        set_sizes(&md, 1, 1, 1, 0);
         md.M[0][0] = v->m_s;
         md.K[0][0] = v->k_s;
         md.Kt[0][0] = v->k_s;
@@ -317,10 +320,7 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
     case DS_MODEL_QUARTER2: {
         /* Eqs. 2.2-2.3 with tyre damping: q = [x_s, x_u], damper across the two masses. */
         const double g[DS_MAX_DOF] = {1.0, -1.0, 0.0, 0.0};
-        md.dof = 2;
-        md.n_wheels = 1;
-        md.n_mounts = 1;
-        md.has_tyre = 1;
+        set_sizes(&md, 2, 1, 1, 1);
         md.M[0][0] = v->m_s;
         md.M[1][1] = v->m_u;
         add_outer(md.K, g, v->k_s, md.dof);
