@@ -336,6 +336,73 @@ static void energy_balances_on_a_sweep(void **state)
     check_energy(&r, 5.9, 0.0); /* inside the sweep, where the road is smooth */
 }
 
+/* While the road ramps up, ydot = A / ramp is constant, so the road's work over [0, ramp] is Simpson's rule on
+ * F_tyre ydot with the left-hand limits at t = ramp (the sample there already holds ydot = 0): the tyre force
+ * and the tyre damping lose the c_t ydot jump at that instant. */
+static void energy_balances_while_the_road_ramps(void **state)
+{
+    (void)state;
+    ds_model m;
+    quarter2(&m);
+    ds_damper d;
+    knee_curve(&d);
+    ds_road r;
+    ds_error err;
+    double a = 0.05, ramp = 0.02, rate = 100000.0;
+    assert_int_equal(ds_road_step(&r, a, ramp, &err), DS_OK);
+    ds_channels *ch = run(&m, &d, &r, 0.1, rate, 1, 5);
+    size_t n = (size_t)llround(ramp * rate) + 1; /* samples 0..ramp: an even number of intervals */
+    const ds_vehicle *v = &m.vehicle;
+    const double *vu = ds_channels_get(ch, "wheel_velocity");
+    const double *fd = ds_channels_get(ch, "damper_force");
+    const double *vd = ds_channels_get(ch, "damper_velocity");
+    const double *ft = ds_channels_get(ch, "tyre_force");
+    double *p_road = calloc(n, sizeof *p_road), *p_damp = calloc(n, sizeof *p_damp), *p_tyre = calloc(n, sizeof *p_tyre);
+    double yd = a / ramp;
+    for (size_t i = 0; i < n; i++) {
+        double f_tyre = i + 1 < n ? ft[i] : ft[i] + v->c_t * yd; /* left-hand limit at the ramp's end */
+        double rel = vu[i] - yd;
+        p_road[i] = f_tyre * yd;
+        p_damp[i] = fd[i] * vd[i];
+        p_tyre[i] = v->c_t * rel * rel;
+    }
+    double h = 1.0 / rate;
+    double w_road = simpson(p_road, n, h), w_damp = simpson(p_damp, n, h), w_tyre = simpson(p_tyre, n, h);
+    double stored = stored_energy(v, ch, n - 1) - stored_energy(v, ch, 0);
+    assert_true(w_road > 0.0);
+    double turnover = w_road + fabs(w_damp) + w_tyre + fabs(stored);
+    ds_check_abs(stored + w_damp + w_tyre - w_road, 0.0, ENERGY_RTOL * turnover,
+                 "ramp: road work - stored - dissipated (road %g J, damper %g J, tyre %g J, stored %g J)", w_road, w_damp,
+                 w_tyre, stored);
+    free(p_road);
+    free(p_damp);
+    free(p_tyre);
+    ds_channels_free(ch);
+}
+
+/* The non-linear curve on a sweep: one step per sample against eight, the road represented to 6th order in
+ * both, so they agree to the road representation's error plus rounding. */
+static void knee_sweep_converges_with_substeps(void **state)
+{
+    (void)state;
+    ds_model m;
+    quarter2(&m);
+    ds_damper d;
+    knee_curve(&d);
+    ds_road r;
+    ds_error err;
+    assert_int_equal(ds_road_sweep(&r, 0.5, 20.0, 20.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.3, &err), DS_OK);
+    ds_channels *a = run(&m, &d, &r, 20.0, 1000.0, 1, 5);
+    ds_channels *b = run(&m, &d, &r, 20.0, 1000.0, 8, 5);
+    const char *names[] = {"body_displacement", "wheel_displacement", "body_acceleration", "damper_force"};
+    for (size_t c = 0; c < 4; c++) {
+        double e = sweep_error(a, b, names[c]);
+        assert_true(e < SWEEP_ORDER5_RTOL);
+    }
+    ds_channels_free(a);
+    ds_channels_free(b);
+}
+
 static void undamped_car_conserves_energy(void **state)
 {
     (void)state;
@@ -454,6 +521,8 @@ int main(void)
         cmocka_unit_test(sweep_road_representation_converges),
         cmocka_unit_test(energy_balances_on_a_ramped_step),
         cmocka_unit_test(energy_balances_on_a_sweep),
+        cmocka_unit_test(energy_balances_while_the_road_ramps),
+        cmocka_unit_test(knee_sweep_converges_with_substeps),
         cmocka_unit_test(undamped_car_conserves_energy),
         cmocka_unit_test(anti_phase_roll_sweep_leaves_bounce_at_rest),
         cmocka_unit_test(half_pitch_rear_wheel_sees_the_step_after_the_wheelbase_delay),
