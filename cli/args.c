@@ -11,6 +11,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -301,14 +302,12 @@ static int damper_conflict(const cli_common *c, const char *flag)
     return 0;
 }
 
-/* "F0:F1:T" with 0 < F0 < F1 and T > 0. */
-static int parse_sweep(cli_common *c, const char *flag, const char *text)
+/* "F0:F1:T" into v[]: 0, -1 if it is not three numbers, -2 unless 0 < F0 < F1 (Hz) and T > 0 (s). */
+static int sweep_numbers(const char *text, double v[3])
 {
-    double v[3];
     char buf[128];
     if (strlen(text) >= sizeof buf) {
-        fprintf(stderr, "dampspec: error: %s: value too long\n", flag);
-        return 2;
+        return -1;
     }
     strcpy(buf, text);
     char *p = buf;
@@ -319,8 +318,7 @@ static int parse_sweep(cli_common *c, const char *flag, const char *text)
             *colon = '\0';
         }
         if (count >= 3 || !to_double(p, &v[count])) {
-            count = 99;
-            break;
+            return -1;
         }
         count++;
         if (colon == NULL) {
@@ -329,11 +327,22 @@ static int parse_sweep(cli_common *c, const char *flag, const char *text)
         p = colon + 1;
     }
     if (count != 3) {
+        return -1;
+    }
+    return (v[0] > 0.0 && v[1] > v[0] && v[2] > 0.0) ? 0 : -2;
+}
+
+/* "F0:F1:T" with 0 < F0 < F1 and T > 0. */
+static int parse_sweep(cli_common *c, const char *flag, const char *text)
+{
+    double v[3];
+    int k = sweep_numbers(text, v);
+    if (k == -1) {
         fprintf(stderr, "dampspec: error: %s = %s: must be F0:F1:T (start and end frequency Hz, duration s)\n", flag,
                 text);
         return 2;
     }
-    if (!(v[0] > 0.0) || !(v[1] > v[0]) || !(v[2] > 0.0)) {
+    if (k == -2) {
         fprintf(stderr, "dampspec: error: %s = %s: needs 0 < F0 < F1 (Hz) and T > 0 (s)\n", flag, text);
         return 2;
     }
@@ -746,4 +755,187 @@ int cli_not_applicable(const char *cmd, const char *arg)
     fprintf(stderr, "dampspec: error: %.*s does not apply to 'dampspec %s'; see 'dampspec %s --help'\n", (int)n, arg,
             cmd, cmd);
     return 2;
+}
+
+void cli_help_load(FILE *out)
+{
+    fprintf(out,
+            "  --load NAME=SPEC       a named load case (repeat for several; instead of --step/--sweep/--profile):\n"
+            "                         step:A[,ramp=T]  step of A m, ramped over T s\n"
+            "                         sweep:F0:F1:T,amplitude=A|velocity=V[,law=log|linear]\n"
+            "                         profile:FILE     CSV time,height (s, m), FILE without commas\n"
+            "                         each may add ,phase=in|anti (half cars) and ,duration=S (s; default\n"
+            "                         --duration, a sweep T + ring-out); NAME: letters, digits, '_', '-'\n");
+}
+
+void cli_load_free(cli_load *l)
+{
+    if (l == NULL) {
+        return;
+    }
+    free(l->profile_t);
+    free(l->profile_y);
+    l->profile_t = NULL;
+    l->profile_y = NULL;
+}
+
+/* One "--load TEXT: <what>" line; returns 2. */
+static int load_error(const char *text, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static int load_error(const char *text, const char *fmt, ...)
+{
+    char what[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "dampspec: error: --load %s: %s\n", text, what);
+    return 2;
+}
+
+/* A key=value option's number with its range, "ramp = -1: must be a number >= 0 (s)". */
+static int load_number(const char *text, const char *key, const char *value, rule r, const char *unit, double *out)
+{
+    if (!to_double(value, out) || !rule_ok(r, *out)) {
+        return load_error(text, "%s = %s: must be a number %s (%s)", key, value, rule_text(r), unit);
+    }
+    return 0;
+}
+
+int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
+{
+    memset(l, 0, sizeof *l);
+    static const char *const grammar = "expected NAME=step:A[,ramp=T] | NAME=sweep:F0:F1:T,amplitude=A|velocity=V"
+                                       "[,law=log|linear] | NAME=profile:FILE, each [,phase=in|anti][,duration=S]";
+    const char *eq = strchr(text, '=');
+    if (eq == NULL) {
+        return load_error(text, "%s", grammar);
+    }
+    size_t len = (size_t)(eq - text);
+    if (len == 0 || len >= sizeof l->name) {
+        return load_error(text, "the name before '=' must have 1 to %zu characters", sizeof l->name - 1);
+    }
+    memcpy(l->name, text, len);
+    l->name[len] = '\0';
+    if (!ds_compare_case_name_ok(l->name)) {
+        return load_error(text, "the name '%s' may hold letters, digits, '_', '-' only", l->name);
+    }
+    char body[512];
+    if (strlen(eq + 1) >= sizeof body) {
+        return load_error(text, "value too long");
+    }
+    strcpy(body, eq + 1);
+    char *colon = strchr(body, ':');
+    if (colon == NULL) {
+        return load_error(text, "%s", grammar);
+    }
+    *colon = '\0';
+    const char *kind = body;
+    char *main_value = colon + 1;
+    char *opts = strchr(main_value, ',');
+    if (opts != NULL) {
+        *opts++ = '\0';
+    }
+    int is_step = strcmp(kind, "step") == 0, is_sweep = strcmp(kind, "sweep") == 0;
+    int is_profile = strcmp(kind, "profile") == 0;
+    if (!is_step && !is_sweep && !is_profile) {
+        return load_error(text, "kind '%s': must be step, sweep or profile", kind);
+    }
+    double a = 0.0, ramp = 0.0, amplitude = 0.0, velocity = 0.0, sweep[3] = {0.0, 0.0, 0.0};
+    int amplitude_given = 0, velocity_given = 0, phase_given = 0, anti = 0;
+    ds_sweep_law law = DS_SWEEP_LOG;
+    l->sim = c->sim;
+    if (is_step && load_number(text, "A", main_value, NON_ZERO, "m", &a) != 0) {
+        return 2;
+    }
+    if (is_sweep) {
+        int k = sweep_numbers(main_value, sweep);
+        if (k != 0) {
+            return load_error(text, "%s: %s", main_value,
+                              k == -1 ? "must be F0:F1:T (start and end frequency Hz, duration s)"
+                                      : "needs 0 < F0 < F1 (Hz) and T > 0 (s)");
+        }
+    }
+    if (is_profile && main_value[0] == '\0') {
+        return load_error(text, "profile: needs a file name");
+    }
+    /* The options, key=value separated by ','. */
+    for (char *opt = opts; opt != NULL;) {
+        char *next = strchr(opt, ',');
+        if (next != NULL) {
+            *next++ = '\0';
+        }
+        char *v = strchr(opt, '=');
+        if (v == NULL) {
+            return load_error(text, "option '%s': expected KEY=VALUE", opt);
+        }
+        *v++ = '\0';
+        int rc = 0;
+        if (strcmp(opt, "duration") == 0) {
+            rc = load_number(text, "duration", v, POSITIVE, "s", &l->sim.duration);
+            l->duration_given = 1;
+        } else if (is_step && strcmp(opt, "ramp") == 0) {
+            rc = load_number(text, "ramp", v, NON_NEGATIVE, "s", &ramp);
+        } else if (is_sweep && strcmp(opt, "amplitude") == 0) {
+            rc = load_number(text, "amplitude", v, POSITIVE, "m", &amplitude);
+            amplitude_given = 1;
+        } else if (is_sweep && strcmp(opt, "velocity") == 0) {
+            rc = load_number(text, "velocity", v, POSITIVE, "m/s", &velocity);
+            velocity_given = 1;
+        } else if (is_sweep && strcmp(opt, "law") == 0) {
+            if (strcmp(v, "log") != 0 && strcmp(v, "linear") != 0) {
+                return load_error(text, "law = %s: must be log or linear", v);
+            }
+            law = strcmp(v, "log") == 0 ? DS_SWEEP_LOG : DS_SWEEP_LINEAR;
+        } else if (strcmp(opt, "phase") == 0) {
+            if (strcmp(v, "in") != 0 && strcmp(v, "anti") != 0) {
+                return load_error(text, "phase = %s: must be in or anti", v);
+            }
+            anti = strcmp(v, "anti") == 0;
+            phase_given = 1;
+        } else {
+            return load_error(text, "unknown option '%s' for a %s case (accepted: %s)", opt, kind,
+                              is_step    ? "ramp, phase, duration"
+                              : is_sweep ? "amplitude, velocity, law, phase, duration"
+                                         : "phase, duration");
+        }
+        if (rc != 0) {
+            return rc;
+        }
+        opt = next;
+    }
+    int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH;
+    if (phase_given && !half) {
+        return load_error(text, "phase applies to the half cars, not to --model %s",
+                          ds_model_kind_name(c->vehicle.kind));
+    }
+    ds_error err;
+    ds_error_clear(&err);
+    ds_status st = DS_OK;
+    if (is_step) {
+        st = ds_road_step(&l->road, a, ramp, &err);
+    } else if (is_sweep) {
+        if (amplitude_given == velocity_given) {
+            return load_error(text, "a sweep needs exactly one of amplitude=A (m) or velocity=V (m/s)");
+        }
+        st = ds_road_sweep(&l->road, sweep[0], sweep[1], sweep[2], law,
+                           velocity_given ? DS_AMPLITUDE_VELOCITY : DS_AMPLITUDE_DISPLACEMENT,
+                           velocity_given ? velocity : amplitude, &err);
+    } else {
+        size_t n = 0;
+        st = ds_csv_read_profile(main_value, &l->profile_t, &l->profile_y, &n, &err);
+        if (st == DS_OK) {
+            st = ds_road_profile(&l->road, l->profile_t, l->profile_y, n, &err);
+        }
+    }
+    if (st != DS_OK) {
+        char pre[600];
+        snprintf(pre, sizeof pre, "--load %s", text);
+        ds_error_prefix(&err, pre);
+        cli_load_free(l);
+        return cli_error(&err, 2);
+    }
+    /* As --phase: the second wheel of a half car gets -y (roll or pitch excitation). */
+    l->road.anti_phase = anti;
+    return 0;
 }

@@ -61,4 +61,25 @@ extern const char *const cli_input_flags[];
 /* Writes text to path atomically (path.tmp then rename); 0 or exit status 1 with a message. */
 int  cli_write_file(const char *path, const char *text);
 
+/* A named load case given as --load NAME=SPEC (dampspec compare), SPEC one of
+ *   step:A[,ramp=T]                                        step of A m (!= 0), ramp T s >= 0
+ *   sweep:F0:F1:T,amplitude=A|velocity=V[,law=log|linear]
+ *   profile:FILE                                           CSV time,height (FILE without commas)
+ * each followed by [,phase=in|anti] (half cars) and [,duration=S] (s).
+ * NAME: letters, digits, '_', '-' (ds_compare_case_name_ok). The road means exactly what the flags
+ * --step/--ramp, --sweep/--amplitude/--velocity/--sweep-law/--phase, --profile mean. */
+typedef struct cli_load {
+    char name[DS_COMPARE_NAME_MAX];
+    ds_road road;
+    ds_sim_options sim;             /* the command's --rate/--substeps/--input-order/--duration ... */
+    int duration_given;             /* ... with duration=S of this case when given (then 1) */
+    double *profile_t, *profile_y;  /* owned storage for profile: */
+} cli_load;
+/* Parse text (the value of --load) for the finished c (its model and sim options). 0, or 2 after one
+   "dampspec: error: --load TEXT: ..." line. l is zeroed first; free with cli_load_free. */
+int  cli_parse_load(const cli_common *c, const char *text, cli_load *l);
+void cli_load_free(cli_load *l);
+/* The --load grammar for --help. */
+void cli_help_load(FILE *out);
+
 #endif

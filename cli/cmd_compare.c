@@ -1,6 +1,7 @@
-/* cmd_compare.c: `dampspec compare`: N named dampers on the same car and load case (issue 4; thesis
- * section 3.5): every metric side by side, absolute and relative to the first damper (the baseline),
- * with the best of each row marked (smallest magnitude where lower is better; see --help).
+/* cmd_compare.c: `dampspec compare`: N named dampers on the same car and one or several load cases
+ * (issue 4; thesis section 3.5): every metric of every case side by side, absolute and relative to the
+ * first damper (the baseline), with the best of each row marked (smallest magnitude where lower is
+ * better; see --help). Several cases are given as --load NAME=SPEC; their rows read "NAME.metric".
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdio.h>
@@ -19,11 +20,16 @@
 static void usage(FILE *out)
 {
     fprintf(out,
-            "usage: dampspec compare [MODEL] (--step A | --sweep F0:F1:T ...) --damper NAME=SPEC --damper NAME=SPEC ...\n"
+            "usage: dampspec compare [MODEL] (--step A | --sweep F0:F1:T ... | --load NAME=SPEC ...)\n"
+            "                        --damper NAME=SPEC --damper NAME=SPEC ...\n"
             "                        [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
             "Simulates each damper (2 to %d; the first is the baseline) at every mount of the same car on the same\n"
-            "load case and lists every metric side by side: the value, and in brackets the change relative to the\n"
-            "baseline, 100 (value - baseline) / |baseline| %%. '*' marks the best damper of a row.\n\n"
+            "load case(s) and lists every metric side by side: the value, and in brackets the change relative to the\n"
+            "baseline, 100 (value - baseline) / |baseline| %%. '*' marks the best damper of a row.\n"
+            "One load case: the INPUT flags below. Several (1 to %d): --load NAME=SPEC each; every metric is\n"
+            "then given per case, its row named NAME.metric (e.g. kerb.body.overshoot_pct), and a --response\n"
+            "applies to every case it fits (step keys to steps, band keys to sweeps; an error if it fits none).\n"
+            "  e.g. --load kerb=step:0.05 --load washboard=sweep:0.5:15:60,velocity=0.1\n\n"
             "  --damper NAME=SPEC     NAME: letters, digits, '_', '.', '-'. SPEC (N s/m, m/s, compression as\n"
             "                         magnitudes): C | linear:C | rebound:LS[,HS,KNEE]/compression:LS[,HS,KNEE]\n"
             "                         | rebound:... alone (symmetric) | table:PATH (CSV velocity,force), e.g.\n"
@@ -38,10 +44,17 @@ static void usage(FILE *out)
             "  A sweep without --duration records T + %g s so the response rings out.\n"
             "  --threads N            worker threads (0 = every core); results do not depend on it\n"
             "  --csv FILE             one row per metric: metric, unit, each damper's value, each relative %%, best\n"
-            "  --json                 {\"model\", \"input\", \"dampers\": [{\"name\", \"spec\"}], \"metrics\": [{\"name\",\n"
-            "                         \"unit\", \"best_rule\": \"lower\"|\"none\", \"values\": {NAME: v}, \"relative_pct\":\n"
-            "                         {NAME: r}, \"best\": NAME | null}]}\n\n",
-            DS_COMPARE_MAX_DAMPERS, RING_OUT_S);
+            "                         (with --load the metric column reads NAME.metric)\n"
+            "  --json                 {\"model\", \"input\", \"dampers\": [{\"name\", \"spec\"}], \"metrics\": "
+            "[{\"name\",\n"
+            "                         \"unit\", \"best_rule\": \"lower\"|\"none\", \"values\": {NAME: v}, "
+            "\"relative_pct\":\n"
+            "                         {NAME: r}, \"best\": NAME | null}]}; with --load, grouped by load case:\n"
+            "                         {\"model\", \"dampers\", \"load_cases\": [{\"name\", \"input\", \"metrics\": "
+            "[...]}]}\n",
+            DS_COMPARE_MAX_DAMPERS, DS_COMPARE_MAX_CASES, RING_OUT_S);
+    cli_help_load(out);
+    fprintf(out, "\n");
     cli_help_common(out, 1);
 }
 
@@ -57,10 +70,9 @@ static void num(char *buf, size_t len, double x)
     }
 }
 
-static json_t *input_json(const cli_common *c)
+static json_t *input_json(const ds_road *r, const ds_sim_options *sim)
 {
     json_t *o = json_object();
-    const ds_road *r = &c->road;
     if (r->kind == DS_ROAD_STEP) {
         json_object_set_new(o, "kind", json_string("step"));
         json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
@@ -80,26 +92,16 @@ static json_t *input_json(const cli_common *c)
         json_object_set_new(o, "kind", json_string("profile"));
         json_object_set_new(o, "points", json_integer((json_int_t)r->n));
     }
-    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
-    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
+    json_object_set_new(o, "duration", ds_json_number(sim->duration));
+    json_object_set_new(o, "rate", ds_json_number(sim->rate));
     return o;
 }
 
-static json_t *result_json(const cli_common *c, const ds_compare_result *r, char specs[][256])
+/* The rows of one load case [first, first + n). */
+static json_t *rows_json(const ds_compare_result *r, size_t first, size_t n)
 {
-    json_t *root = json_object();
-    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
-    json_object_set_new(root, "input", input_json(c));
-    json_t *dampers = json_array();
-    for (size_t d = 0; d < r->n_dampers; d++) {
-        json_t *o = json_object();
-        json_object_set_new(o, "name", json_string(r->dampers[d].name));
-        json_object_set_new(o, "spec", json_string(specs[d]));
-        json_array_append_new(dampers, o);
-    }
-    json_object_set_new(root, "dampers", dampers);
     json_t *rows = json_array();
-    for (size_t m = 0; m < r->n_metrics; m++) {
+    for (size_t m = first; m < first + n; m++) {
         json_t *o = json_object();
         json_object_set_new(o, "name", json_string(r->metrics[m].name));
         json_object_set_new(o, "unit", json_string(r->metrics[m].unit));
@@ -111,11 +113,44 @@ static json_t *result_json(const cli_common *c, const ds_compare_result *r, char
         }
         json_object_set_new(o, "values", values);
         json_object_set_new(o, "relative_pct", rel);
-        json_object_set_new(o, "best", r->best[m] == DS_COMPARE_NO_BEST ? json_null()
-                                                                       : json_string(r->dampers[r->best[m]].name));
+        json_object_set_new(o, "best",
+                            r->best[m] == DS_COMPARE_NO_BEST ? json_null() : json_string(r->dampers[r->best[m]].name));
         json_array_append_new(rows, o);
     }
-    json_object_set_new(root, "metrics", rows);
+    return rows;
+}
+
+/* Old form (one INPUT): {"model", "input", "dampers", "metrics"}; --load: {"model", "dampers",
+   "load_cases": [{"name", "input", "metrics"}]}. */
+static json_t *result_json(const cli_common *c, const ds_compare_result *r, char specs[][256], int grouped)
+{
+    json_t *root = json_object();
+    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
+    if (!grouped) {
+        json_object_set_new(root, "input", input_json(&r->cases[0].road, &r->cases[0].sim));
+    }
+    json_t *dampers = json_array();
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(r->dampers[d].name));
+        json_object_set_new(o, "spec", json_string(specs[d]));
+        json_array_append_new(dampers, o);
+    }
+    json_object_set_new(root, "dampers", dampers);
+    if (!grouped) {
+        json_object_set_new(root, "metrics", rows_json(r, 0, r->n_metrics));
+        return root;
+    }
+    json_t *cases = json_array();
+    for (size_t k = 0; k < r->n_cases; k++) {
+        const ds_compare_case *lc = &r->cases[k];
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(lc->name));
+        json_object_set_new(o, "input", input_json(&lc->road, &lc->sim));
+        json_object_set_new(o, "metrics", rows_json(r, (size_t)(lc->metrics - r->metrics), lc->n_metrics));
+        json_array_append_new(cases, o);
+    }
+    json_object_set_new(root, "load_cases", cases);
     return root;
 }
 
@@ -142,11 +177,21 @@ static int append(char **s, size_t *len, size_t *cap, const char *text)
     return 0;
 }
 
-static char *result_csv(const ds_compare_result *r)
+/* A row's name: the metric, "CASE.metric" when the cases are named (--load). */
+static void row_label(const ds_compare_result *r, size_t m, int grouped, char *buf, size_t len)
+{
+    if (grouped) {
+        snprintf(buf, len, "%s.%s", r->cases[r->row_case[m]].name, r->metrics[m].name);
+    } else {
+        snprintf(buf, len, "%s", r->metrics[m].name);
+    }
+}
+
+static char *result_csv(const ds_compare_result *r, int grouped)
 {
     size_t cap = 4096, len = 0;
     char *s = malloc(cap);
-    char cell[128];
+    char cell[256], label[DS_COMPARE_NAME_MAX + DS_METRIC_NAME_MAX];
     if (s) {
         s[0] = '\0';
     }
@@ -161,7 +206,8 @@ static char *result_csv(const ds_compare_result *r)
     }
     append(&s, &len, &cap, ",best\n");
     for (size_t m = 0; m < r->n_metrics; m++) {
-        snprintf(cell, sizeof cell, "%s,%s", r->metrics[m].name, r->metrics[m].unit);
+        row_label(r, m, grouped, label, sizeof label);
+        snprintf(cell, sizeof cell, "%s,%s", label, r->metrics[m].unit);
         append(&s, &len, &cap, cell);
         for (size_t k = 0; k < 2 * r->n_dampers; k++) {
             const double x = k < r->n_dampers ? r->values[m * r->n_dampers + k]
@@ -177,20 +223,64 @@ static char *result_csv(const ds_compare_result *r)
     return s;
 }
 
-static void print_text(const cli_common *c, const ds_compare_result *r, char specs[][256])
+/* One line for a load case: "step 0.05 m; 3 s at 100000 Hz". */
+static void print_case(const ds_compare_case *lc)
 {
-    printf("compare: %s, %zu dampers, baseline %s\n", ds_model_kind_name(c->model.kind), r->n_dampers,
+    const ds_road *r = &lc->road;
+    if (r->kind == DS_ROAD_STEP) {
+        printf("step %.6g m", r->amplitude);
+        if (r->ramp > 0.0) {
+            printf(" ramped over %.6g s", r->ramp);
+        }
+    } else if (r->kind == DS_ROAD_SWEEP) {
+        printf("%s sweep %.6g -> %.6g Hz over %.6g s, ", r->law == DS_SWEEP_LOG ? "log" : "linear", r->f0_hz, r->f1_hz,
+               r->sweep_time);
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            printf("constant velocity %.6g m/s", r->velocity);
+        } else {
+            printf("constant amplitude %.6g m", r->amplitude);
+        }
+    } else {
+        printf("profile of %zu points", r->n);
+    }
+    if (r->anti_phase) {
+        printf(", wheels in anti-phase");
+    }
+    printf("; %.6g s at %.6g Hz\n", lc->sim.duration, lc->sim.rate);
+}
+
+static void print_text(const cli_common *c, const ds_compare_result *r, char specs[][256], int grouped)
+{
+    printf("compare: %s, %zu dampers, baseline %s", ds_model_kind_name(c->model.kind), r->n_dampers,
            r->dampers[0].name);
+    if (grouped) {
+        printf(", %zu load case%s", r->n_cases, r->n_cases == 1 ? "" : "s");
+    }
+    printf("\n");
     for (size_t d = 0; d < r->n_dampers; d++) {
         printf("  %-16s %s\n", r->dampers[d].name, specs[d]);
     }
-    printf("\n%-36s %-8s", "metric", "unit");
+    int width = 36; /* the metric column; wider for long "case.metric" labels */
+    char label[DS_COMPARE_NAME_MAX + DS_METRIC_NAME_MAX];
+    if (grouped) {
+        printf("load cases:\n");
+        for (size_t k = 0; k < r->n_cases; k++) {
+            printf("  %-16s ", r->cases[k].name);
+            print_case(&r->cases[k]);
+        }
+        for (size_t m = 0; m < r->n_metrics; m++) {
+            row_label(r, m, grouped, label, sizeof label);
+            width = (int)strlen(label) > width ? (int)strlen(label) : width;
+        }
+    }
+    printf("\n%-*s %-8s", width, "metric", "unit");
     for (size_t d = 0; d < r->n_dampers; d++) {
         printf(" %22.22s", r->dampers[d].name);
     }
     printf("  best\n");
     for (size_t m = 0; m < r->n_metrics; m++) {
-        printf("%-36s %-8s", r->metrics[m].name, r->metrics[m].unit);
+        row_label(r, m, grouped, label, sizeof label);
+        printf("%-*s %-8s", width, label, r->metrics[m].unit);
         for (size_t d = 0; d < r->n_dampers; d++) {
             const double v = r->values[m * r->n_dampers + d];
             const double rel = r->relative_pct[m * r->n_dampers + d];
@@ -208,12 +298,58 @@ static void print_text(const cli_common *c, const ds_compare_result *r, char spe
     }
 }
 
+/* The rows of load case lc: every metric of the catalogue, or each --response that fits its road.
+   With one case (old form) a response that does not fit is an error; with several, one that fits no
+   case is (checked by the caller through *fits). */
+static int case_metrics(const cli_common *c, ds_compare_case *lc, ds_metric *out, const char **response_text,
+                        size_t n_resp, int strict, unsigned char *fits, ds_error *first_err)
+{
+    const size_t cap = n_resp ? n_resp : DS_METRICS_MAX;
+    size_t n = 0;
+    if (n_resp == 0) {
+        n = ds_metrics_all(&c->model, &lc->road, out, cap);
+        n = n > cap ? cap : n;
+    }
+    for (size_t i = 0; i < n_resp; i++) {
+        ds_error err;
+        ds_error_clear(&err);
+        if (ds_metric_parse(response_text[i], &c->model, &lc->road, &out[n], &err) != DS_OK) {
+            if (strict) {
+                return cli_error(&err, 2);
+            }
+            if (!fits[i] && first_err->msg[0] == '\0') {
+                *first_err = err;
+            }
+            continue;
+        }
+        fits[i] = 1;
+        n++;
+    }
+    for (size_t j = 0; j < n; j++) {
+        if (out[j].has_band && out[j].hi_hz > 0.5 * lc->sim.rate) {
+            fprintf(stderr,
+                    "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
+                    "of --rate %g\n",
+                    out[j].name, out[j].hi_hz, 0.5 * lc->sim.rate, lc->sim.rate);
+            return 2;
+        }
+    }
+    if (strict && (n == 0 || n > DS_METRICS_MAX)) {
+        fprintf(stderr, "dampspec: error: %zu metrics: accepted 1 to %d\n", n, DS_METRICS_MAX);
+        return 2;
+    }
+    lc->metrics = out;
+    lc->n_metrics = n;
+    return 0;
+}
+
 int cmd_compare(int argc, char **argv)
 {
     cli_common c;
     cli_common_init(&c);
     const char *damper_text[DS_COMPARE_MAX_DAMPERS + 1];
-    size_t n_dampers = 0;
+    const char *load_text[DS_COMPARE_MAX_CASES + 1];
+    size_t n_dampers = 0, n_loads = 0;
     const char **response_text = calloc((size_t)argc + 1, sizeof *response_text);
     size_t n_resp_text = 0, threads = 0;
     int duration_given = 0;
@@ -226,7 +362,8 @@ int cmd_compare(int argc, char **argv)
             free(response_text);
             return 0;
         }
-        if (strcmp(arg, "--damper") == 0 || strcmp(arg, "--response") == 0 || strcmp(arg, "--threads") == 0) {
+        if (strcmp(arg, "--damper") == 0 || strcmp(arg, "--response") == 0 || strcmp(arg, "--threads") == 0 ||
+            strcmp(arg, "--load") == 0) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "dampspec: error: %s needs a value (see dampspec compare --help)\n", arg);
                 rc = 2;
@@ -241,6 +378,14 @@ int cmd_compare(int argc, char **argv)
                     break;
                 }
                 damper_text[n_dampers++] = value;
+            } else if (strcmp(arg, "--load") == 0) {
+                if (n_loads == DS_COMPARE_MAX_CASES) {
+                    fprintf(stderr, "dampspec: error: --load %s: more than %d load cases\n", value,
+                            DS_COMPARE_MAX_CASES);
+                    rc = 2;
+                    break;
+                }
+                load_text[n_loads++] = value;
             } else if (strcmp(arg, "--response") == 0) {
                 response_text[n_resp_text++] = value;
             } else {
@@ -256,8 +401,9 @@ int cmd_compare(int argc, char **argv)
         static const char *const damper_flags[] = {"cs", "rebound", "compression", "damper-table", NULL};
         if (cli_flag_in(arg, damper_flags)) {
             size_t n = strcspn(arg, "=");
-            fprintf(stderr, "dampspec: error: %.*s does not apply to 'dampspec compare': give each candidate as "
-                            "--damper NAME=SPEC\n",
+            fprintf(stderr,
+                    "dampspec: error: %.*s does not apply to 'dampspec compare': give each candidate as "
+                    "--damper NAME=SPEC\n",
                     (int)n, arg);
             rc = 2;
             break;
@@ -274,14 +420,20 @@ int cmd_compare(int argc, char **argv)
     if (rc == 0) {
         rc = cli_common_finish(&c);
     }
-    if (rc == 0 && !c.road_given) {
+    if (rc == 0 && n_loads > 0 && c.road_given) {
+        fprintf(stderr, "dampspec: error: --load and --step/--sweep/--profile are alternatives: give every load case "
+                        "as --load NAME=SPEC, or one INPUT\n");
+        rc = 2;
+    }
+    if (rc == 0 && !c.road_given && n_loads == 0) {
         fprintf(stderr, "dampspec: error: compare needs a load case: --step A (m) | --sweep F0:F1:T (Hz, Hz, s) "
-                        "with --amplitude A or --velocity V | --profile FILE\n");
+                        "with --amplitude A or --velocity V | --profile FILE | --load NAME=SPEC ...\n");
         rc = 2;
     }
     if (rc == 0 && n_dampers < 2) {
-        fprintf(stderr, "dampspec: error: compare needs at least 2 dampers, got %zu: --damper NAME=SPEC "
-                        "--damper NAME=SPEC ...\n",
+        fprintf(stderr,
+                "dampspec: error: compare needs at least 2 dampers, got %zu: --damper NAME=SPEC "
+                "--damper NAME=SPEC ...\n",
                 n_dampers);
         rc = 2;
     }
@@ -308,52 +460,86 @@ int cmd_compare(int argc, char **argv)
             }
         }
     }
-    if (rc == 0 && c.road.kind == DS_ROAD_SWEEP && !duration_given) {
-        c.sim.duration = c.road.sweep_time + RING_OUT_S;
+    /* The load cases: the one INPUT (named after its kind, printed as before), or each --load. */
+    const int grouped = n_loads > 0;
+    const size_t n_cases = grouped ? n_loads : 1;
+    static cli_load loads[DS_COMPARE_MAX_CASES];
+    ds_compare_case cases[DS_COMPARE_MAX_CASES];
+    memset(cases, 0, sizeof cases);
+    size_t n_parsed = 0;
+    if (rc == 0 && !grouped) {
+        if (c.road.kind == DS_ROAD_SWEEP && !duration_given) {
+            c.sim.duration = c.road.sweep_time + RING_OUT_S;
+        }
+        snprintf(cases[0].name, sizeof cases[0].name, "%s",
+                 c.road.kind == DS_ROAD_STEP    ? "step"
+                 : c.road.kind == DS_ROAD_SWEEP ? "sweep"
+                                                : "profile");
+        cases[0].road = c.road;
+        cases[0].sim = c.sim;
     }
-    ds_metric *metrics = NULL;
-    size_t n_metrics = 0;
-    if (rc == 0) {
-        size_t cap = n_resp_text ? n_resp_text : DS_METRICS_MAX;
-        metrics = malloc(cap * sizeof *metrics);
-        if (metrics == NULL) {
-            fprintf(stderr, "dampspec: error: out of memory\n");
-            rc = 1;
-        } else if (n_resp_text == 0) {
-            n_metrics = ds_metrics_all(&c.model, &c.road, metrics, cap);
-            n_metrics = n_metrics > cap ? cap : n_metrics;
-        } else {
-            for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
-                if (ds_metric_parse(response_text[i], &c.model, &c.road, &metrics[i], &err) != DS_OK) {
-                    rc = cli_error(&err, 2);
-                    break;
-                }
-                n_metrics++;
+    for (size_t k = 0; rc == 0 && grouped && k < n_loads; k++) {
+        rc = cli_parse_load(&c, load_text[k], &loads[k]);
+        if (rc != 0) {
+            break;
+        }
+        n_parsed++;
+        for (size_t e = 0; e < k; e++) {
+            if (strcmp(loads[e].name, loads[k].name) == 0) {
+                fprintf(stderr, "dampspec: error: --load %s: the name '%s' is given twice\n", load_text[k],
+                        loads[k].name);
+                rc = 2;
             }
         }
+        snprintf(cases[k].name, sizeof cases[k].name, "%s", loads[k].name);
+        cases[k].road = loads[k].road;
+        cases[k].sim = loads[k].sim;
+        if (loads[k].road.kind == DS_ROAD_SWEEP && !loads[k].duration_given && !duration_given) {
+            cases[k].sim.duration = loads[k].road.sweep_time + RING_OUT_S;
+        }
     }
-    for (size_t j = 0; rc == 0 && j < n_metrics; j++) {
-        if (metrics[j].has_band && metrics[j].hi_hz > 0.5 * c.sim.rate) {
-            fprintf(stderr, "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
-                            "of --rate %g\n",
-                    metrics[j].name, metrics[j].hi_hz, 0.5 * c.sim.rate, c.sim.rate);
+    const size_t cap = n_resp_text ? n_resp_text : DS_METRICS_MAX;
+    ds_metric *metrics = NULL;
+    unsigned char *fits = NULL;
+    if (rc == 0) {
+        metrics = malloc(n_cases * cap * sizeof *metrics);
+        fits = calloc(n_resp_text + 1, 1);
+        if (metrics == NULL || fits == NULL) {
+            fprintf(stderr, "dampspec: error: out of memory\n");
+            rc = 1;
+        }
+    }
+    ds_error first_err;
+    ds_error_clear(&first_err);
+    for (size_t k = 0; rc == 0 && k < n_cases; k++) {
+        rc = case_metrics(&c, &cases[k], metrics + k * cap, response_text, n_resp_text, !grouped, fits, &first_err);
+    }
+    for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
+        if (!fits[i]) {
+            char pre[400];
+            snprintf(pre, sizeof pre, "--response %s fits none of the load cases; load case %s", response_text[i],
+                     cases[0].name);
+            ds_error_prefix(&first_err, pre);
+            rc = cli_error(&first_err, 2);
+        }
+    }
+    for (size_t k = 0; rc == 0 && k < n_cases; k++) {
+        if (cases[k].n_metrics == 0) {
+            fprintf(stderr, "dampspec: error: --load %s: none of the --response metrics fits this load case\n",
+                    load_text[k]);
             rc = 2;
         }
     }
-    if (rc == 0 && (n_metrics == 0 || n_metrics > DS_METRICS_MAX)) {
-        fprintf(stderr, "dampspec: error: %zu metrics: accepted 1 to %d\n", n_metrics, DS_METRICS_MAX);
-        rc = 2;
-    }
     ds_compare_result *r = NULL;
     if (rc == 0) {
-        ds_status st = ds_compare_run(&c.vehicle, entries, n_dampers, &c.road, &c.sim, metrics, n_metrics,
-                                      (unsigned)threads, &r, &err);
+        ds_status st =
+            ds_compare_run_cases(&c.vehicle, entries, n_dampers, cases, n_cases, (unsigned)threads, &r, &err);
         if (st != DS_OK) {
             rc = cli_error(&err, (st == DS_EINVAL || st == DS_ETOOBIG) ? 2 : 1);
         }
     }
     if (rc == 0 && c.csv_path != NULL) {
-        char *text = result_csv(r);
+        char *text = result_csv(r, grouped);
         if (text == NULL) {
             fprintf(stderr, "dampspec: error: out of memory writing %s\n", c.csv_path);
             rc = 1;
@@ -363,7 +549,7 @@ int cmd_compare(int argc, char **argv)
         }
     }
     if (rc == 0 && c.json) {
-        json_t *root = result_json(&c, r, specs);
+        json_t *root = result_json(&c, r, specs, grouped);
         char *text = root ? ds_json_dumps(root, 2) : NULL;
         if (text == NULL) {
             fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
@@ -374,12 +560,16 @@ int cmd_compare(int argc, char **argv)
         free(text);
         json_decref(root);
     } else if (rc == 0) {
-        print_text(&c, r, specs);
+        print_text(&c, r, specs, grouped);
         if (c.csv_path != NULL) {
             printf("\nwrote %zu metrics x %zu dampers to %s\n", r->n_metrics, r->n_dampers, c.csv_path);
         }
     }
     ds_compare_result_free(r);
+    for (size_t k = 0; k < n_parsed; k++) {
+        cli_load_free(&loads[k]);
+    }
+    free(fits);
     free(metrics);
     free(response_text);
     cli_common_free(&c);

@@ -111,15 +111,15 @@ static void *compare_worker(void *arg)
             at[k] = p->dampers[d].damper;
         }
         ds_error_clear(&p->errs[j]);
-        p->status[j] = ds_metrics_evaluate(p->model, at, p->model->n_mounts, &lc->road, &lc->sim, lc->metrics,
-                                           lc->n_metrics, p->slot_values + p->n * p->row0[c] + d * lc->n_metrics,
-                                           &p->errs[j]);
+        p->status[j] =
+            ds_metrics_evaluate(p->model, at, p->model->n_mounts, &lc->road, &lc->sim, lc->metrics, lc->n_metrics,
+                                p->slot_values + p->n * p->row0[c] + d * lc->n_metrics, &p->errs[j]);
     }
 }
 
-ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
-                         const ds_road *road, const ds_sim_options *sim, const ds_metric metrics[],
-                         size_t n_metrics, unsigned threads, ds_compare_result **out, ds_error *err)
+ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n, const ds_road *road,
+                         const ds_sim_options *sim, const ds_metric metrics[], size_t n_metrics, unsigned threads,
+                         ds_compare_result **out, ds_error *err)
 {
     if (out == NULL) {
         return ds_error_set(err, DS_EINVAL, "out", NAN, "output pointer must not be NULL");
@@ -131,7 +131,9 @@ ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampe
     ds_compare_case one;
     memset(&one, 0, sizeof one);
     snprintf(one.name, sizeof one.name, "%s",
-             road->kind == DS_ROAD_STEP ? "step" : road->kind == DS_ROAD_SWEEP ? "sweep" : "profile");
+             road->kind == DS_ROAD_STEP    ? "step"
+             : road->kind == DS_ROAD_SWEEP ? "sweep"
+                                           : "profile");
     one.road = *road;
     one.sim = *sim;
     one.metrics = metrics;
@@ -154,8 +156,7 @@ static ds_status check_cases(const ds_compare_case cases[], size_t n_cases, size
         }
         for (size_t e = 0; e < c; e++) {
             if (strcmp(cases[c].name, cases[e].name) == 0) {
-                return ds_error_set(err, DS_EINVAL, "cases", NAN, "load case name '%s' is given twice",
-                                    cases[c].name);
+                return ds_error_set(err, DS_EINVAL, "cases", NAN, "load case name '%s' is given twice", cases[c].name);
             }
         }
         if (cases[c].metrics == NULL || cases[c].n_metrics == 0 || cases[c].n_metrics > DS_METRICS_MAX) {
@@ -169,8 +170,8 @@ static ds_status check_cases(const ds_compare_case cases[], size_t n_cases, size
 }
 
 ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
-                               const ds_compare_case cases[], size_t n_cases, unsigned threads,
-                               ds_compare_result **out, ds_error *err)
+                               const ds_compare_case cases[], size_t n_cases, unsigned threads, ds_compare_result **out,
+                               ds_error *err)
 {
     if (out == NULL) {
         return ds_error_set(err, DS_EINVAL, "out", NAN, "output pointer must not be NULL");
@@ -191,8 +192,7 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
     for (size_t i = 0; i < n; i++) {
         for (size_t j = 0; j < i; j++) {
             if (strcmp(dampers[i].name, dampers[j].name) == 0) {
-                return ds_error_set(err, DS_EINVAL, "dampers", NAN, "damper name '%s' is given twice",
-                                    dampers[i].name);
+                return ds_error_set(err, DS_EINVAL, "dampers", NAN, "damper name '%s' is given twice", dampers[i].name);
             }
         }
     }
@@ -221,14 +221,14 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
     p.slot_values = malloc(n * n_metrics * sizeof *p.slot_values);
     p.errs = calloc(n_jobs, sizeof *p.errs);
     p.status = calloc(n_jobs, sizeof *p.status);
-    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->cases ||
-        !r->row_case || !p.slot_values || !p.errs || !p.status) {
+    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->cases || !r->row_case ||
+        !p.slot_values || !p.errs || !p.status) {
         ds_compare_result_free(r);
         free(p.slot_values);
         free(p.errs);
         free(p.status);
-        return ds_error_set(err, DS_ENOMEM, "dampers", (double)n, "out of memory comparing %zu dampers on %zu cases",
-                            n, n_cases);
+        return ds_error_set(err, DS_ENOMEM, "dampers", (double)n, "out of memory comparing %zu dampers on %zu cases", n,
+                            n_cases);
     }
     memcpy(r->dampers, dampers, n * sizeof *dampers);
     for (size_t c = 0, row = 0; c < n_cases; c++) {
@@ -279,8 +279,7 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
                 *err = p.errs[j];
                 char prefix[2 * DS_COMPARE_NAME_MAX + 32];
                 if (n_cases > 1) {
-                    snprintf(prefix, sizeof prefix, "load case %s: damper %s", cases[j / n].name,
-                             dampers[j % n].name);
+                    snprintf(prefix, sizeof prefix, "load case %s: damper %s", cases[j / n].name, dampers[j % n].name);
                 } else {
                     snprintf(prefix, sizeof prefix, "damper %s", dampers[j % n].name);
                 }

@@ -53,9 +53,9 @@ static void values_relative_values_and_best_follow_their_definitions(void **stat
     assert_string_equal(r->dampers[2].name, "asym_knee");
     double single[3][DS_METRICS_MAX];
     for (size_t d = 0; d < 3; d++) {
-        assert_int_equal(ds_metrics_evaluate(&s.model, &s.e[d].damper, 1, &s.road, &s.opt, s.m, s.n_metrics,
-                                             single[d], NULL),
-                         DS_OK);
+        assert_int_equal(
+            ds_metrics_evaluate(&s.model, &s.e[d].damper, 1, &s.road, &s.opt, s.m, s.n_metrics, single[d], NULL),
+            DS_OK);
     }
     size_t marked = 0;
     for (size_t m = 0; m < s.n_metrics; m++) {
@@ -69,7 +69,8 @@ static void values_relative_values_and_best_follow_their_definitions(void **stat
                 ds_check_rel(r->relative_pct[m * 3 + d], 100.0 * (v / base - 1.0) * (base > 0 ? 1.0 : -1.0), 1e-12,
                              "%s %zu", s.m[m].name, d);
             }
-            if (s.m[m].best == DS_BEST_LOWER && isfinite(v) && (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(single[best][m]))) {
+            if (s.m[m].best == DS_BEST_LOWER && isfinite(v) &&
+                (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(single[best][m]))) {
                 best = d;
             }
         }
@@ -218,8 +219,8 @@ static void every_load_case_gives_the_values_of_its_comparison_alone(void **stat
     assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 1, &all, &err), DS_OK);
     assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 3, &all3, &err), DS_OK);
     for (size_t c = 0; c < 2; c++) {
-        assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &lc[c].road, &lc[c].sim, lc[c].metrics, lc[c].n_metrics,
-                                        2, &alone[c], &err),
+        assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &lc[c].road, &lc[c].sim, lc[c].metrics, lc[c].n_metrics, 2,
+                                        &alone[c], &err),
                          DS_OK);
     }
     assert_int_equal(all->n_cases, 2);

@@ -16,11 +16,12 @@ TOOL = "tests/cli/cases/doe_and_compare_gen.py (Python %d.%d, closed-form 1-DoF 
 A = 0.05
 
 
-def peak(m, k, c):
+def peak(m, k, c, a=A):
+    """Peak of the step of height a (any sign: the response is a times the unit step's)."""
     s = c / (2.0 * m)
     wd = math.sqrt(k / m - s * s)
     tp = math.atan2(2.0 * s * wd, s * s - wd * wd) / wd
-    x = A * (1.0 - math.exp(-s * tp) * (math.cos(wd * tp) - (s / wd) * math.sin(wd * tp)))
+    x = a * (1.0 - math.exp(-s * tp) * (math.cos(wd * tp) - (s / wd) * math.sin(wd * tp)))
     return x, tp
 
 
@@ -71,3 +72,20 @@ for key in ("overshoot_pct", "peak"):
     best = min(vals, key=lambda n: abs(vals[n]))
     rows.append({"name": "body." + key, "best_rule": "lower", "values": vals, "relative_pct": rel, "best": best})
 write("compare_quarter1_closed_form", {"model": "quarter1", "metrics": rows})
+
+# Compare over two load cases: "kerb" is the single case above (so its rows equal that run's), "dip" a
+# step of -0.02 m recorded for 2 s; overshoot does not depend on the step height, the peak is -0.02 m
+# times the unit step's (signed), and its change relative to the baseline is over |baseline|.
+cases = []
+for case, a in (("kerb", A), ("dip", -0.02)):
+    crow = []
+    for key in ("overshoot_pct", "peak"):
+        vals = {n: (overshoot(M, K, c) if key == "overshoot_pct" else peak(M, K, c, a)[0]) for n, c in dampers}
+        base = vals["soft"]
+        rel = {n: 100.0 * (v - base) / abs(base) for n, v in vals.items()}
+        best = min(vals, key=lambda n: abs(vals[n]))
+        crow.append({"name": "body." + key, "best_rule": "lower", "values": vals, "relative_pct": rel, "best": best})
+    cases.append({"name": case, "input": {"kind": "step", "amplitude": a, "ramp": 0.0,
+                                          "duration": 3.0 if case == "kerb" else 2.0, "rate": 100000.0},
+                  "metrics": crow})
+write("compare_two_load_cases_closed_form", {"model": "quarter1", "load_cases": cases})
