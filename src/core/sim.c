@@ -8,6 +8,7 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/sim.h>
 
+#include <complex.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -498,9 +499,18 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
         s->stats.crossings++;
         sigma0 = best;
     }
-    return ds_error_set(err, DS_ENUMERIC, NULL, (double)MAX_CROSSINGS_PER_STEP,
-                        "more than %d breakpoint crossings in one step at t = %.9g s", MAX_CROSSINGS_PER_STEP,
-                        (double)s->step_index * s->h);
+    /* Chattering: with a mode far faster than the step (a tiny mass next to a stiff damper piece) the damper
+     * velocity is pinned to a breakpoint and flips across it. Say which mode and how fast. */
+    const ds_region_sys *sys = &s->pool[*ridx];
+    double fastest = 0.0;
+    for (size_t i = 0; i < s->n; i++) {
+        fastest = fmax(fastest, cabs(sys->lam[i]));
+    }
+    return ds_error_set(err, DS_ENUMERIC, NULL, fastest,
+                        "the damper velocity chatters across a breakpoint at t = %.9g s (more than %d crossings in one "
+                        "%.3g s step): the car's fastest mode, |p| = %.3g rad/s, is far faster than the damper curve "
+                        "allows; check the masses and rates (a tiny mass?)",
+                        (double)s->step_index * s->h, MAX_CROSSINGS_PER_STEP, s->h, fastest);
 }
 
 /* Velocity jump from a jump dy of the road heights at one instant: the road-rate terms carry dy delta(t).
