@@ -17,10 +17,15 @@ extern "C" {
 #endif
 
 typedef struct ds_mode {
-    const char *label;           /* static: "body", "wheel_hop" (quarter cars); "bounce", "roll", "pitch",
-                                    "hop", "tramp" (half-roll), "front_hop", "rear_hop" (half-pitch);
-                                    "body_and_wheel_on_tyre" when the wheel mode is over-damped and the
-                                    masses move together; real poles: "<label>_real" */
+    const char *label;           /* static: "body", "wheel_hop" (quarter cars); "bounce", "roll", "hop",
+                                    "tramp" (half-roll); "bounce", "pitch", "front_hop", "rear_hop"
+                                    (half-pitch). Dampers so stiff that the masses move together on
+                                    the tyres (the tyres hold most of the mode's potential energy, the
+                                    body most of its kinetic energy): "body_and_wheel_on_tyre" (quarter2,
+                                    once the wheel-hop pair is over-damped), "bounce_on_tyres" and
+                                    "roll_on_tyres" (half-roll), "bounce_on_tyres" and "pitch_on_tyres"
+                                    (half-pitch); these tend to the rigid car on its tyres as the
+                                    damping grows. Real poles: "<label>_real" of the base label */
     int oscillatory;             /* 1: complex pair (reported once, im > 0); 0: real pole */
     double re, im;               /* pole [rad/s] */
     double omega_n;              /* |p| [rad/s] */

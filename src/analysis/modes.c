@@ -16,27 +16,30 @@
 #include <gsl/gsl_vector.h>
 
 /* Labels per model kind, in the order of the scores computed by mode_scores(). Real poles take the
- * "_real" twin of their best-scoring label. */
+ * "_real" twin of their best-scoring label. A body label has a "locked" twin, which an oscillatory
+ * body mode takes when the dampers are so stiff that the masses move together on the tyres (see
+ * locked_on_tyres()); wheel labels have none (NULL). */
 #define MAX_LABELS DS_MAX_DOF
 
 typedef struct label_set {
     size_t n;
     const char *osc[MAX_LABELS];
     const char *real[MAX_LABELS];
+    const char *locked[MAX_LABELS];
 } label_set;
 
 static const label_set labels_of[DS_MODEL_COUNT] = {
-    [DS_MODEL_QUARTER1] = {1, {"body"}, {"body_real"}},
-    [DS_MODEL_QUARTER2] = {2, {"body", "wheel_hop"}, {"body_real", "wheel_hop_real"}},
+    [DS_MODEL_QUARTER1] = {1, {"body"}, {"body_real"}, {NULL}},
+    [DS_MODEL_QUARTER2] = {2, {"body", "wheel_hop"}, {"body_real", "wheel_hop_real"}, {"body_and_wheel_on_tyre", NULL}},
     [DS_MODEL_HALF_ROLL] = {4,
                             {"bounce", "roll", "hop", "tramp"},
-                            {"bounce_real", "roll_real", "hop_real", "tramp_real"}},
+                            {"bounce_real", "roll_real", "hop_real", "tramp_real"},
+                            {"bounce_on_tyres", "roll_on_tyres", NULL, NULL}},
     [DS_MODEL_HALF_PITCH] = {4,
                              {"bounce", "pitch", "front_hop", "rear_hop"},
-                             {"bounce_real", "pitch_real", "front_hop_real", "rear_hop_real"}},
+                             {"bounce_real", "pitch_real", "front_hop_real", "rear_hop_real"},
+                             {"bounce_on_tyres", "pitch_on_tyres", NULL, NULL}},
 };
-
-static const char *const LOCKED_LABEL = "body_and_wheel_on_tyre";
 
 static const double TWO_PI = 6.283185307179586476925286766559;
 
@@ -121,6 +124,39 @@ static void mode_scores(const ds_model *model, const pole *pl, double score[MAX_
         }
         break;
     }
+}
+
+/* 1 if the pole is a body mode riding on the tyres with the suspension locked. Along the root locus
+ * in the damping the wheel pairs turn real first (c ~ 5e3 N s/m per damper for the thesis's cars),
+ * then the body pairs, and new pairs are born that tend, as c grows, to the rigid car (body and
+ * wheels as one) on its tyres: the dampers lock the suspension. Such a pair is told from the
+ * ordinary body mode by where its potential energy Re(q^H K q) sits: in the tyres,
+ * sum_w k_tyre_w |q_wheel(w)|^2, rather than in the suspension springs (and anti-roll bar), the rest
+ * of K (an ordinary body mode stores only about k_s / k_t ~ 0.1 of it in the tyres); and the body
+ * coordinates still hold most of the kinetic energy (unlike wheel hop, which also loads the tyres). */
+static int locked_on_tyres(const ds_model *model, const pole *pl)
+{
+    if (!model->has_tyre) {
+        return 0;
+    }
+    const size_t dof = model->dof;
+    int is_wheel[DS_MAX_DOF] = {0};
+    double v_tyre = 0.0, v_total = 0.0;
+    for (size_t w = 0; w < model->n_wheels; w++) {
+        const size_t d = model->wheel_dof[w];
+        is_wheel[d] = 1;
+        v_tyre += model->k_tyre[w] * creal(pl->q[d] * conj(pl->q[d]));
+    }
+    for (size_t i = 0; i < dof; i++) {
+        for (size_t j = 0; j < dof; j++) {
+            v_total += model->K[i][j] * creal(conj(pl->q[i]) * pl->q[j]);
+        }
+    }
+    double body_kinetic = 0.0;
+    for (size_t i = 0; i < dof; i++) {
+        body_kinetic += is_wheel[i] ? 0.0 : pl->energy[i];
+    }
+    return v_tyre > v_total - v_tyre && body_kinetic > 0.5;
 }
 
 /* Best injective assignment of labels to the oscillatory poles (at most 4 poles and 4 labels, so
@@ -300,11 +336,10 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
     /* Label: oscillatory poles get distinct labels by the best assignment of scores. */
     const label_set *ls = &labels_of[model->kind];
     double score[DS_MAX_STATE][MAX_LABELS];
-    size_t osc_index[DS_MAX_STATE], n_osc = 0;
+    size_t n_osc = 0;
     for (size_t i = 0; i < np; i++) {
         if (poles[i].oscillatory) {
-            mode_scores(model, &poles[i], score[n_osc]);
-            osc_index[n_osc++] = i;
+            mode_scores(model, &poles[i], score[n_osc++]);
         }
     }
     assert(n_osc <= ls->n);
@@ -330,8 +365,15 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
         md->zeta = pl->oscillatory ? -md->re / pl->omega_n : 1.0;
         memcpy(md->energy, pl->energy, sizeof md->energy);
         if (pl->oscillatory) {
-            assert(osc_index[k_osc] == i);
-            md->label = ls->osc[best[k_osc++]];
+            /* A body mode locked on the tyres takes its label's locked twin. The quarter car is told
+             * so only when its body pair is the one pair left (the wheel-hop pair over-damped), as it
+             * always was; a half car's sides or axles can lock one at a time (one damper much stiffer
+             * than the other: the bounce pair rides on the front tyre while the rear wheel still
+             * hops), so there the energy test alone decides. */
+            const size_t l = best[k_osc++];
+            const int lone_pair_ok = model->kind != DS_MODEL_QUARTER2 || n_osc == 1;
+            const int locked = ls->locked[l] != NULL && lone_pair_ok && locked_on_tyres(model, pl);
+            md->label = locked ? ls->locked[l] : ls->osc[l];
         } else {
             double s[MAX_LABELS];
             mode_scores(model, pl, s);
@@ -342,23 +384,6 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
                 }
             }
             md->label = ls->real[arg];
-        }
-    }
-
-    /* Quarter car with only one pair left. Along the root locus in c_s the wheel-hop pair turns
-     * real first (c_s ~ 5e3 N s/m for Table 3.2), then the body pair, and a new pair is born that
-     * tends to sqrt(k_t / (m_s + m_u)) as c_s grows: the damper locks the two masses, which bounce
-     * together on the tyre. That pair is told from the ordinary body mode by where its potential
-     * energy sits: in the tyre, k_t |x_u|^2, rather than in the suspension spring,
-     * k_s |x_s - x_u|^2 (the body mode stores about k_s / k_t ~ 0.1 as much in the tyre), while
-     * the body still holds most of the kinetic energy (unlike wheel hop). */
-    if (model->kind == DS_MODEL_QUARTER2 && n_osc == 1) {
-        const pole *pl = &poles[osc_index[0]];
-        double complex rel = pl->q[0] - pl->q[1];
-        double v_tyre = model->k_tyre[0] * creal(pl->q[1] * conj(pl->q[1]));
-        double v_susp = model->vehicle.k_s * creal(rel * conj(rel));
-        if (v_tyre > v_susp && pl->energy[0] > 0.5) {
-            res.mode[osc_index[0]].label = LOCKED_LABEL;
         }
     }
 

@@ -34,6 +34,17 @@
  * c_s = 1e6 (it is 1e-3 at 1e5): 2e-5 bounds it without hiding a first-order error (1.5e-4). */
 #define TOL_LOCKED_FIRST_ORDER 2e-5
 
+/* The half cars' locked pairs approach the rigid car on its tyres like 1/c as well; measured omega_n
+ * offsets at c = 1e6 N s/m per damper are 9.0e-5 (bounce) and 1.0e-4 (roll) for
+ * symmetric_roll_model(), so 2e-4 is a bound they must meet (a pole 1 % off is far outside it). */
+#define TOL_HALF_LOCKED_1E6 2e-4
+/* At c = 1e7 N s/m (front; rear 1.3e7) the asymmetric half-pitch car's locked pairs have omega_n within
+ * 6.6e-6 of the rigid car's quartic roots (the O(1/c) offset): 2e-5 bounds it. */
+#define TOL_HALF_LOCKED_1E7 2e-5
+/* Their poles sit 4.2e-4 from the roots: the real part carries the dampers' O(1/c) extra damping,
+ * large next to the tyres' own (Re ~ -0.16 rad/s); 1e-3 bounds it, the other pair is 9 % away. */
+#define TOL_HALF_LOCKED_POLE_1E7 1e-3
+
 typedef struct poly4 {
     double a[5]; /* a[0] + a[1] s + ... + a[4] s^4 */
 } poly4;
@@ -437,6 +448,135 @@ static void very_stiff_damper_locks_body_and_wheel_on_the_tyre(void **state)
     }
 }
 
+/* Count of oscillatory modes. */
+static size_t oscillatory_count(const ds_modes *res)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < res->n; i++) {
+        n += (size_t)res->mode[i].oscillatory;
+    }
+    return n;
+}
+
+/* With the dampers locked (c -> inf) each wheel follows its suspension point, x_1 = x + b phi,
+ * x_2 = x - b phi, and the half-roll car is one rigid body on its tyres:
+ *   T = 1/2 (m + 2 m_1) xdot^2 + 1/2 (I_x + 2 m_1 b^2) phidot^2,
+ *   V = 1/2 k_t (x_1^2 + x_2^2) + 1/2 k_R phi^2 = k_t x^2 + 1/2 (2 k_t b^2 + k_R) phi^2,
+ * and the tyre damping adds 2 c_t s and 2 c_t b^2 s. Each of the two decoupled quadratics
+ * M s^2 + C s + K has |p|^2 = K / M (the product of its roots), whatever C:
+ *   omega_bounce = sqrt(2 k_t / (m + 2 m_1)),  omega_roll = sqrt((2 k_t b^2 + k_R) / (I_x + 2 m_1 b^2)). */
+static void very_stiff_dampers_lock_the_half_roll_car_on_its_tyres(void **state)
+{
+    (void)state;
+    ds_model md = symmetric_roll_model();
+    const ds_vehicle *v = &md.vehicle;
+    const double b = v->b_1, m1 = v->m_1;
+    const double omega_bounce = sqrt(2.0 * v->k_t / (v->m + 2.0 * m1));
+    const double omega_roll = sqrt((2.0 * v->k_t * b * b + v->k_r) / (v->i_x + 2.0 * m1 * b * b));
+    const double c_list[] = {1e5, 1e6, 1e7};
+    double err_b[3], err_r[3];
+    for (size_t k = 0; k < 3; k++) {
+        const double c_mount[2] = {c_list[k], c_list[k]};
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        assert_int_equal(oscillatory_count(&res), 2);
+        const ds_mode *mb = ds_modes_find(&res, "bounce_on_tyres"), *mr = ds_modes_find(&res, "roll_on_tyres");
+        assert_non_null(mb);
+        assert_non_null(mr);
+        assert_null(ds_modes_find(&res, "bounce"));
+        assert_null(ds_modes_find(&res, "roll"));
+        /* The ordinary body and wheel pairs are the real poles now. */
+        assert_non_null(ds_modes_find(&res, "bounce_real"));
+        assert_non_null(ds_modes_find(&res, "hop_real"));
+        err_b[k] = fabs(mb->omega_n - omega_bounce) / omega_bounce;
+        err_r[k] = fabs(mr->omega_n - omega_roll) / omega_roll;
+    }
+    print_message("measured: half-roll locked offsets from the rigid car on its tyres at c = 1e5, 1e6, 1e7: "
+                  "bounce %.2e %.2e %.2e, roll %.2e %.2e %.2e\n",
+                  err_b[0], err_b[1], err_b[2], err_r[0], err_r[1], err_r[2]);
+    ds_check_abs(err_b[1], 0.0, TOL_HALF_LOCKED_1E6, "locked bounce at c = 1e6");
+    ds_check_abs(err_r[1], 0.0, TOL_HALF_LOCKED_1E6, "locked roll at c = 1e6");
+    /* O(1/c) approach: from 1e6 to 1e7 the offset falls by about 10; from 1e5 at least as fast (the
+     * O(1/c^2) term still adds half as much again to the roll offset at 1e5). */
+    assert_true(err_b[1] / err_b[2] > 8.0 && err_b[1] / err_b[2] < 12.5);
+    assert_true(err_r[1] / err_r[2] > 8.0 && err_r[1] / err_r[2] < 12.5);
+    assert_true(err_b[0] / err_b[1] > 8.0 && err_r[0] / err_r[1] > 8.0);
+}
+
+/* An asymmetric half-pitch car locked on its tyres couples bounce and pitch: with x_1 = x - a_1 theta,
+ * x_2 = x + a_2 theta the rigid car has
+ *   M_r = [m + m_1 + m_2, a_2 m_2 - a_1 m_1; ., I_y + m_1 a_1^2 + m_2 a_2^2],
+ *   K_r = k_t [2, a_2 - a_1; ., a_1^2 + a_2^2], C_r = K_r c_t / k_t,
+ * and its poles are the roots of det(M_r s^2 + C_r s + K_r), a quartic. */
+static void very_stiff_dampers_lock_an_asymmetric_half_pitch_car_on_its_tyres(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
+    v.m_1 = 36.2;
+    v.m_2 = 51.7;
+    v.a_1 = 1.17;
+    v.a_2 = 1.43;
+    v.i_y = 1315.0;
+    v.k_2 = 26011.0;
+    v.c_t = 157.3;
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const double Mr[3] = {v.m + v.m_1 + v.m_2, v.a_2 * v.m_2 - v.a_1 * v.m_1,
+                          v.i_y + v.m_1 * v.a_1 * v.a_1 + v.m_2 * v.a_2 * v.a_2};
+    const double Kr[3] = {2.0 * v.k_t, v.k_t * (v.a_2 - v.a_1), v.k_t * (v.a_1 * v.a_1 + v.a_2 * v.a_2)};
+    const double r = v.c_t / v.k_t;
+    poly4 p = quad_product(Kr[0], r * Kr[0], Mr[0], Kr[2], r * Kr[2], Mr[2]);
+    poly4 q = quad_product(Kr[1], r * Kr[1], Mr[1], Kr[1], r * Kr[1], Mr[1]);
+    for (size_t i = 0; i < 5; i++) {
+        p.a[i] -= q.a[i];
+    }
+    double complex roots[4];
+    quartic_roots(&p, roots);
+
+    /* Front and rear dampers unequal, both very stiff: c = 1e6 and 1e7 N s/m at the front. */
+    const double c_front[2] = {1e6, 1e7};
+    const char *names[2] = {"bounce_on_tyres", "pitch_on_tyres"};
+    double err_w[2][2], err_p[2][2];
+    for (size_t k = 0; k < 2; k++) {
+        const double c_mount[2] = {c_front[k], 1.3 * c_front[k]};
+        ds_modes res;
+        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        assert_int_equal(oscillatory_count(&res), 2);
+        assert_null(ds_modes_find(&res, "bounce"));
+        assert_null(ds_modes_find(&res, "pitch"));
+        size_t nearest[2];
+        for (size_t l = 0; l < 2; l++) {
+            const ds_mode *m = ds_modes_find(&res, names[l]);
+            assert_non_null(m);
+            assert_int_equal(m->oscillatory, 1);
+            double complex pole = m->re + I * m->im;
+            nearest[l] = 0;
+            for (size_t j = 1; j < 4; j++) {
+                if (cabs(roots[j] - pole) < cabs(roots[nearest[l]] - pole)) {
+                    nearest[l] = j;
+                }
+            }
+            const double complex root = roots[nearest[l]];
+            err_w[k][l] = fabs(m->omega_n - cabs(root)) / cabs(root);
+            err_p[k][l] = cabs(pole - root) / cabs(root);
+        }
+        /* The two labels name the two distinct pairs of the quartic. */
+        assert_true(nearest[0] != nearest[1]);
+    }
+    for (size_t l = 0; l < 2; l++) {
+        ds_check_abs(err_w[1][l], 0.0, TOL_HALF_LOCKED_1E7, "%s omega_n vs the rigid car's quartic", names[l]);
+        ds_check_abs(err_p[1][l], 0.0, TOL_HALF_LOCKED_POLE_1E7, "%s pole vs the rigid car's quartic", names[l]);
+        /* O(1/c): a decade of c cuts the pole's offset by about 10. */
+        double ratio = err_p[0][l] / err_p[1][l];
+        assert_true(ratio > 8.0 && ratio < 12.5);
+    }
+    double worst = fmax(err_w[1][0], err_w[1][1]), worst_p = fmax(err_p[1][0], err_p[1][1]);
+    print_message("measured: asymmetric half-pitch locked pairs at c = 1e7 vs the rigid car on its tyres: omega_n "
+                  "rel err %.2e, pole rel err %.2e\n",
+                  worst, worst_p);
+}
+
 static void half_cars_name_each_mode_once(void **state)
 {
     (void)state;
@@ -459,6 +599,9 @@ static void half_cars_name_each_mode_once(void **state)
             }
             assert_int_equal(count, 1);
         }
+        /* The thesis's damping is far from locking the suspension. */
+        assert_null(ds_modes_find(&res, "bounce_on_tyres"));
+        assert_null(ds_modes_find(&res, kind == DS_MODEL_HALF_ROLL ? "roll_on_tyres" : "pitch_on_tyres"));
     }
 }
 
@@ -623,6 +766,8 @@ int main(void)
         cmocka_unit_test(energy_shares_sum_to_one_for_every_model),
         cmocka_unit_test(quarter2_reference_car_has_body_and_wheel_hop),
         cmocka_unit_test(very_stiff_damper_locks_body_and_wheel_on_the_tyre),
+        cmocka_unit_test(very_stiff_dampers_lock_the_half_roll_car_on_its_tyres),
+        cmocka_unit_test(very_stiff_dampers_lock_an_asymmetric_half_pitch_car_on_its_tyres),
         cmocka_unit_test(half_cars_name_each_mode_once),
         cmocka_unit_test(half_pitch_wheel_modes_are_named_by_their_axle),
         cmocka_unit_test(symmetric_half_pitch_labels_are_reproducible),
