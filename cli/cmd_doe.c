@@ -20,45 +20,49 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out,
-            "usage: dampspec doe [MODEL] [BASE DAMPER] (--step A | --sweep F0:F1:T ...) --factor NAME=LOW:HIGH ...\n"
-            "                    [--center] [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
-            "Two-level full factorial (2^k runs, 1 <= k <= 10). Runs are in standard (Yates) order: the first\n"
-            "factor alternates fastest; columns are every product of factors in the order of the thesis's\n"
-            "Fig. 3.10 (HS, LS, HS*LS, KP, HS*KP, LS*KP, HS*LS*KP). Effect of a column = mean(response | +1)\n"
-            "- mean(response | -1); Pareto rank by |effect|, normalised by the largest (= 1).\n\n"
-            "factors (levels in physical units):\n"
-            "  ls hs knee             low-speed slope, high-speed slope [N s/m], knee velocity [m/s], both\n"
-            "                         directions; compression = rebound x the base damper's ratio\n"
-            "  ls_rebound ls_compression hs_rebound hs_compression knee_rebound knee_compression\n"
-            "  ratio                  compression / rebound slopes (LS and HS) [-]\n"
-            "  ms mu ks kt ct | m ix m1 m2 k kt ct b1 b2 kr | m iy m1 m2 k1 k2 kt ct a1 a2 speed\n"
-            "                         every parameter of the chosen MODEL (flags of the same name)\n"
-            "  hs or knee need a base damper with a knee (--rebound LS,HS,KNEE) or a knee factor.\n"
-            "  --center               add a centre run (every factor at mid level): curvature = centre\n"
-            "                         response - mean of the factorial runs (0 for a response linear in the\n"
-            "                         factors and their products)\n\n"
-            "responses (default: displacement and acceleration of every coordinate, time_rms in each of the\n"
-            "bands 0:1 1:3 3:8 8:15 Hz the sweep reaches; step: peak, overshoot_pct, settling_time,\n"
-            "peak_acceleration of every coordinate):\n"
-            "  step:  body.KEY wheel.KEY (half cars: bounce roll|pitch left_wheel ...), KEY one of final peak\n"
-            "         peak_time overshoot_pct undershoot_pct rise_time settling_time peak_acceleration\n"
-            "         peak_acceleration_time peak_jerk rms_acceleration; damper.travel_min|travel_max|\n"
-            "         velocity_min|velocity_max|force_min|force_max (half cars: left_damper, ...)\n"
-            "  sweep: CHANNEL.time_rms@LO:HI  RMS of the channel over the samples whose sweep frequency is in\n"
-            "         [LO, HI) Hz;  CHANNEL.spectral_rms@LO:HI  RMS of the swept-sine estimate |H| (whole-record\n"
-            "         spectra, per m of road) over its bins in the band;  CHANNEL.peak@LO:HI, peak_hz@LO:HI\n"
-            "  any:   CHANNEL.rms, CHANNEL.max_abs over the whole record\n"
-            "  CHANNEL: body_displacement body_acceleration wheel_displacement wheel_acceleration travel\n"
-            "  tyre_force damper_force ... (every channel of `dampspec simulate --csv`)\n\n"
-            "  --threads N            worker threads (default 0 = every core); results do not depend on it\n"
-            "  A sweep without --duration records T + %g s so the response rings out.\n"
-            "  --csv FILE             the run table: run, the sign of every column, factor settings, responses\n"
-            "  --json                 {\"factors\", \"columns\", \"runs\": [{\"coded\" (one sign per column),\n"
-            "                         \"values\" (settings), \"responses\"}], \"center\", \"effects\": {\"<response>\":\n"
-            "                         [{\"column\", \"effect\", \"magnitude\", \"normalised\", \"rank\", \"reading\"}]\n"
-            "                         in Pareto order}}\n\n",
-            RING_OUT_S);
+    fprintf(
+        out,
+        "usage: dampspec doe [MODEL] [BASE DAMPER] (--step A | --sweep F0:F1:T ...) --factor NAME=LOW:HIGH ...\n"
+        "                    [--center] [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
+        "Two-level full factorial (2^k runs, 1 <= k <= 10). Runs are in standard (Yates) order: the first\n"
+        "factor alternates fastest; columns are every product of factors in the order of the thesis's\n"
+        "Fig. 3.10 (HS, LS, HS*LS, KP, HS*KP, LS*KP, HS*LS*KP). Effect of a column = mean(response | +1)\n"
+        "- mean(response | -1); Pareto rank by |effect|, normalised by the largest (= 1).\n\n"
+        "factors (levels in physical units):\n"
+        "  ls hs knee             low-speed slope, high-speed slope [N s/m], knee velocity [m/s], both\n"
+        "                         directions; compression = rebound x the base damper's ratio\n"
+        "  ls_rebound ls_compression hs_rebound hs_compression knee_rebound knee_compression\n"
+        "  ratio                  compression / rebound slopes (LS and HS) [-]\n"
+        "  ms mu ks kt ct | m ix m1 m2 k kt ct b1 b2 kr | m iy m1 m2 k1 k2 kt ct a1 a2 speed\n"
+        "                         every parameter of the chosen MODEL (flags of the same name)\n"
+        "  hs or knee need a base damper with a knee (--rebound LS,HS,KNEE) or a knee factor.\n"
+        "  --center               add a centre run (every factor at mid level): curvature = centre\n"
+        "                         response - mean of the factorial runs (0 for a response linear in the\n"
+        "                         factors and their products)\n\n"
+        "responses (default: displacement and acceleration of every coordinate, time_rms in each of the\n"
+        "bands 0:1 1:3 3:8 8:15 Hz the sweep reaches; step: peak, overshoot_pct, settling_time,\n"
+        "peak_acceleration of every coordinate):\n"
+        "  step:  body.KEY wheel.KEY (half cars: bounce roll|pitch left_wheel ...), KEY one of final peak\n"
+        "         peak_time overshoot_pct undershoot_pct rise_time settling_time peak_acceleration\n"
+        "         peak_acceleration_time peak_jerk rms_acceleration; damper.travel_min|travel_max|\n"
+        "         velocity_min|velocity_max|force_min|force_max (half cars: left_damper, ...)\n"
+        "  sweep: CHANNEL.time_rms@LO:HI  RMS of the channel over the samples whose sweep frequency is in\n"
+        "         [LO, HI) Hz;  CHANNEL.spectral_rms@LO:HI  RMS of the swept-sine estimate |H| (whole-record\n"
+        "         spectra, per m of road) over its bins in the band;  CHANNEL.peak@LO:HI, peak_hz@LO:HI\n"
+        "  any:   CHANNEL.rms, CHANNEL.max_abs over the whole record\n"
+        "  CHANNEL: body_displacement body_acceleration wheel_displacement wheel_acceleration travel\n"
+        "  tyre_force damper_force ... (every channel of `dampspec simulate --csv`)\n\n"
+        "  --threads N            worker threads (default 0 = every core); results do not depend on it\n"
+        "  A sweep without --duration records T + %g s so the response rings out.\n"
+        "  --csv FILE             two files: FILE, the run table (run, the sign of every column, factor\n"
+        "                         settings, responses; a centre run last), and FILE_effects.csv (FILE's\n"
+        "                         .csv ending replaced): response, unit, rank, column, effect, magnitude,\n"
+        "                         normalised, reading, one row per response and column in Pareto order\n"
+        "  --json                 {\"factors\", \"columns\", \"runs\": [{\"coded\" (one sign per column),\n"
+        "                         \"values\" (settings), \"responses\"}], \"center\", \"effects\": {\"<response>\":\n"
+        "                         [{\"column\", \"effect\", \"magnitude\", \"normalised\", \"rank\", \"reading\"}]\n"
+        "                         in Pareto order}}\n\n",
+        RING_OUT_S);
     cli_help_common(out, 1);
 }
 
@@ -207,23 +211,23 @@ static char *result_csv(const ds_doe_result *r)
     size_t cap = 4096, len = 0;
     char *s = malloc(cap);
     char col[DS_DOE_MAX_FACTORS * 34], n[40];
-#define PUT(...)                                                                                     \
-    do {                                                                                             \
-        int w_ = snprintf(NULL, 0, __VA_ARGS__);                                                     \
-        if (s && len + (size_t)w_ + 1 > cap) {                                                       \
-            while (len + (size_t)w_ + 1 > cap) {                                                     \
-                cap *= 2;                                                                            \
-            }                                                                                        \
-            char *t_ = realloc(s, cap);                                                              \
-            if (t_ == NULL) {                                                                        \
-                free(s);                                                                             \
-            }                                                                                        \
-            s = t_;                                                                                  \
-        }                                                                                            \
-        if (s) {                                                                                     \
-            snprintf(s + len, cap - len, __VA_ARGS__);                                               \
-            len += (size_t)w_;                                                                       \
-        }                                                                                            \
+#define PUT(...)                                                                                                       \
+    do {                                                                                                               \
+        int w_ = snprintf(NULL, 0, __VA_ARGS__);                                                                       \
+        if (s && len + (size_t)w_ + 1 > cap) {                                                                         \
+            while (len + (size_t)w_ + 1 > cap) {                                                                       \
+                cap *= 2;                                                                                              \
+            }                                                                                                          \
+            char *t_ = realloc(s, cap);                                                                                \
+            if (t_ == NULL) {                                                                                          \
+                free(s);                                                                                               \
+            }                                                                                                          \
+            s = t_;                                                                                                    \
+        }                                                                                                              \
+        if (s) {                                                                                                       \
+            snprintf(s + len, cap - len, __VA_ARGS__);                                                                 \
+            len += (size_t)w_;                                                                                         \
+        }                                                                                                              \
     } while (0)
     PUT("run");
     for (size_t c = 0; c < r->n_columns; c++) {
@@ -262,6 +266,99 @@ static char *result_csv(const ds_doe_result *r)
     }
 #undef PUT
     return s;
+}
+
+/* A CSV field: quoted (with "" for ") when it holds a comma, a quote or a line break. */
+static void csv_field(char *buf, size_t len, const char *text)
+{
+    if (strpbrk(text, ",\"\n\r") == NULL) {
+        snprintf(buf, len, "%s", text);
+        return;
+    }
+    size_t k = 0;
+    if (k + 1 < len) {
+        buf[k++] = '"';
+    }
+    for (const char *p = text; *p && k + 3 < len; p++) {
+        if (*p == '"') {
+            buf[k++] = '"';
+        }
+        buf[k++] = *p;
+    }
+    if (k + 1 < len) {
+        buf[k++] = '"';
+    }
+    buf[k < len ? k : len - 1] = '\0';
+}
+
+/* The effects table as CSV text (malloc'd): every response's columns in Pareto order, the same numbers
+   as the JSON "effects" and the text table. */
+static char *effects_csv(const ds_doe_result *r)
+{
+    size_t cap = 4096, len = 0;
+    char *s = malloc(cap);
+    if (s) {
+        s[0] = '\0';
+    }
+    size_t *order = malloc(r->n_columns * sizeof *order);
+    if (order == NULL) {
+        free(s);
+        return NULL;
+    }
+    char col[DS_DOE_MAX_FACTORS * 34], reading[320], field[700], e1[40], e2[40], e3[40], line[1200];
+    static const char *const header = "response,unit,rank,column,effect,magnitude,normalised,reading\n";
+    size_t need = strlen(header);
+    for (size_t j = 0; s != NULL && j <= r->n_responses; j++) {
+        if (j > 0) {
+            ds_doe_pareto_order(r, j - 1, order, r->n_columns, NULL);
+        }
+        for (size_t p = 0; s != NULL && p < (j == 0 ? 1 : r->n_columns); p++) {
+            if (j == 0) {
+                snprintf(line, sizeof line, "%s", header);
+            } else {
+                const size_t c2 = order[p];
+                const ds_doe_effect *e = &r->effects[(j - 1) * r->n_columns + c2];
+                ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
+                ds_doe_sign_text(r, j - 1, c2, reading, sizeof reading);
+                csv_field(field, sizeof field, reading);
+                num(e1, sizeof e1, e->effect);
+                num(e2, sizeof e2, e->magnitude);
+                num(e3, sizeof e3, e->normalised);
+                snprintf(line, sizeof line, "%s,%s,%zu,%s,%s,%s,%s,%s\n", r->responses[j - 1].name,
+                         r->responses[j - 1].unit, e->rank, col, e1, e2, e3, field);
+            }
+            need = strlen(line);
+            if (len + need + 1 > cap) {
+                while (len + need + 1 > cap) {
+                    cap *= 2;
+                }
+                char *t = realloc(s, cap);
+                if (t == NULL) {
+                    free(s);
+                }
+                s = t;
+            }
+            if (s != NULL) {
+                memcpy(s + len, line, need + 1);
+                len += need;
+            }
+        }
+    }
+    free(order);
+    return s;
+}
+
+/* FILE with its ".csv" ending (if any) replaced by "_effects.csv": runs.csv -> runs_effects.csv. */
+static char *effects_path(const char *csv_path)
+{
+    size_t n = strlen(csv_path);
+    const size_t ext = n >= 4 && strcmp(csv_path + n - 4, ".csv") == 0 ? 4 : 0;
+    char *p = malloc(n - ext + sizeof "_effects.csv");
+    if (p != NULL) {
+        memcpy(p, csv_path, n - ext);
+        strcpy(p + n - ext, "_effects.csv");
+    }
+    return p;
 }
 
 static void print_text(const cli_common *c, const ds_doe_result *r, const char *spec)
@@ -311,8 +408,7 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
         }
         printf("\n");
         if (r->has_center) {
-            printf("  centre: %.6g, curvature (centre - factorial mean): %.6g\n", r->center_values[j],
-                   r->curvature[j]);
+            printf("  centre: %.6g, curvature (centre - factorial mean): %.6g\n", r->center_values[j], r->curvature[j]);
         }
         printf("  rank %-16s %13s %10s\n", "column", "effect", "normalised");
         ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
@@ -360,8 +456,9 @@ int cmd_doe(int argc, char **argv)
             const char *value = argv[i + 1];
             if (strcmp(arg, "--factor") == 0) {
                 if (n_factors == DS_DOE_MAX_FACTORS) {
-                    fprintf(stderr, "dampspec: error: --factor %s: more than %d factors (2^%d runs); accepted 1 to %d\n",
-                            value, DS_DOE_MAX_FACTORS, DS_DOE_MAX_FACTORS + 1, DS_DOE_MAX_FACTORS);
+                    fprintf(stderr,
+                            "dampspec: error: --factor %s: more than %d factors (2^%d runs); accepted 1 to %d\n", value,
+                            DS_DOE_MAX_FACTORS, DS_DOE_MAX_FACTORS + 1, DS_DOE_MAX_FACTORS);
                     rc = 2;
                     break;
                 }
@@ -450,8 +547,9 @@ int cmd_doe(int argc, char **argv)
     }
     for (size_t j = 0; rc == 0 && j < n_responses; j++) {
         if (responses[j].has_band && responses[j].hi_hz > 0.5 * c.sim.rate) {
-            fprintf(stderr, "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
-                            "of --rate %g\n",
+            fprintf(stderr,
+                    "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
+                    "of --rate %g\n",
                     responses[j].name, responses[j].hi_hz, 0.5 * c.sim.rate, c.sim.rate);
             rc = 2;
         }
@@ -482,15 +580,22 @@ int cmd_doe(int argc, char **argv)
     if (rc == 0) {
         char spec[256];
         ds_damper_spec_format(&c.damper, spec, sizeof spec);
+        char *effects_file = NULL;
         if (c.csv_path != NULL) {
-            char *text = result_csv(r);
-            if (text == NULL) {
+            /* Both texts first, so that no file is written when either cannot be made. */
+            char *text = result_csv(r), *effects = effects_csv(r);
+            effects_file = effects_path(c.csv_path);
+            if (text == NULL || effects == NULL || effects_file == NULL) {
                 fprintf(stderr, "dampspec: error: out of memory writing %s\n", c.csv_path);
                 rc = 1;
             } else {
                 rc = cli_write_file(c.csv_path, text);
-                free(text);
+                if (rc == 0) {
+                    rc = cli_write_file(effects_file, effects);
+                }
             }
+            free(text);
+            free(effects);
         }
         if (rc == 0 && c.json) {
             json_t *root = result_json(&c, r, spec);
@@ -508,8 +613,11 @@ int cmd_doe(int argc, char **argv)
             if (c.csv_path != NULL) {
                 printf("\nwrote the run table (%zu runs x %zu responses) to %s\n", r->n_runs + (size_t)r->has_center,
                        r->n_responses, c.csv_path);
+                printf("wrote the effects (%zu responses x %zu columns, Pareto order) to %s\n", r->n_responses,
+                       r->n_columns, effects_file);
             }
         }
+        free(effects_file);
     }
     ds_doe_result_free(r);
     free(responses);
