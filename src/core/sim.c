@@ -374,17 +374,48 @@ static void crossing_function(const ds_sim *s, const ds_region_sys *sys, const d
     *dg = side * a * p->length; /* d/dsigma */
 }
 
+/* Start for the crossing search: the root in (lo, hi) of the cubic Hermite interpolant of g from its
+ * values and slopes at both ends (g(lo) <= 0 < g(hi)); its error is of 4th order in the step, so one or
+ * two exact Newton steps finish the job. Falls back to the secant if the cubic misbehaves. */
+static double hermite_root(double lo, double hi, double glo, double ghi, double dglo, double dghi)
+{
+    double L = hi - lo;
+    double secant = lo - glo * L / (ghi - glo);
+    if (!(secant > lo && secant < hi)) {
+        secant = 0.5 * (lo + hi);
+    }
+    /* p(u) = h00 glo + h10 L dglo + h01 ghi + h11 L dghi, u in [0, 1] */
+    double u = (secant - lo) / L;
+    for (int it = 0; it < 8; it++) {
+        double u2 = u * u, u3 = u2 * u;
+        double pv = (2 * u3 - 3 * u2 + 1) * glo + (u3 - 2 * u2 + u) * L * dglo + (-2 * u3 + 3 * u2) * ghi +
+                    (u3 - u2) * L * dghi;
+        double dp = (6 * u2 - 6 * u) * glo + (3 * u2 - 4 * u + 1) * L * dglo + (-6 * u2 + 6 * u) * ghi +
+                    (3 * u2 - 2 * u) * L * dghi;
+        if (dp == 0.0) {
+            break;
+        }
+        double next = u - pv / dp;
+        if (!(next > 0.0 && next < 1.0)) {
+            return secant;
+        }
+        if (fabs(next - u) < 1e-15) {
+            u = next;
+            break;
+        }
+        u = next;
+    }
+    double sig = lo + u * L;
+    return sig > lo && sig < hi ? sig : secant;
+}
+
 /* Earliest sigma in (lo, hi] where g crosses zero, with g(lo) <= 0 < g(hi): safeguarded Newton. The state
  * at the returned instant (the last one evaluated) goes to x_out. */
 static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
                               const ds_road_poly *p, size_t j, double B, double side, double lo, double hi,
-                              double glo, double ghi, double x_out[])
+                              double glo, double ghi, double dglo, double dghi, double x_out[])
 {
-    /* Secant start inside the bracket. */
-    double sig = lo - glo * (hi - lo) / (ghi - glo);
-    if (!(sig > lo && sig < hi)) {
-        sig = 0.5 * (lo + hi);
-    }
+    double sig = hermite_root(lo, hi, glo, ghi, dglo, dghi);
     for (int it = 0; it < NEWTON_MAX_ITERATIONS; it++) {
         double g, dg;
         crossing_function(s, sys, mf, p, j, B, side, sig, NULL, &g, &dg, x_out);
@@ -411,8 +442,9 @@ static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const d
 }
 
 /* Advance x over one segment of length L = p->length from sigma = 0 to 1 in region *ridx, splitting at
- * every breakpoint crossing. */
-static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], size_t *ridx, ds_error *err)
+ * every breakpoint crossing. x_end (may be NULL) is the end state in the starting region when already known. */
+static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], size_t *ridx, const double x_end[],
+                                 ds_error *err)
 {
     double sigma0 = 0.0;
     double xa[DS_MAX_STATE];
@@ -422,7 +454,11 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
         ds_modal_forcing mf;
         ds_modal_forcing_init(&mf, sys, &s->ws, p, sigma0, xa);
         double xe[DS_MAX_STATE];
-        ds_modal_eval(&mf, sys, &s->ws, p, 1.0, xe);
+        if (pass == 0 && x_end != NULL) {
+            memcpy(xe, x_end, sizeof xe); /* the fast path already has the end state of this region */
+        } else {
+            ds_modal_eval(&mf, sys, &s->ws, p, 1.0, xe);
+        }
         double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
         poly_rates(s, p, 1.0, y, yd, ydd);
 
@@ -458,6 +494,7 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
                     if (gc < 0.0) {
                         lo = cand;
                         glo = gc;
+                        dglo = dgc;
                         found = 1;
                         break;
                     }
@@ -472,7 +509,7 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
                 sc = sigma0;
                 memcpy(xc, xa, sizeof xc);
             } else {
-                sc = locate_crossing(s, sys, &mf, p, j, B, side, lo, 1.0, glo, ghi, xc);
+                sc = locate_crossing(s, sys, &mf, p, j, B, side, lo, 1.0, glo, ghi, dglo, dghi, xc);
             }
             if (sc < best) {
                 best = sc;
@@ -656,7 +693,7 @@ static ds_status internal_step(ds_sim *s, ds_error *err)
         } else {
             ds_road_poly p;
             ds_road_poly_from_jets(&p, &s->ws, Jseg, s->h);
-            st = advance_segment(s, &p, s->x, &s->region, err);
+            st = advance_segment(s, &p, s->x, &s->region, xe, err);
             if (st != DS_OK) {
                 return st;
             }
@@ -682,7 +719,7 @@ static ds_status internal_step(ds_sim *s, ds_error *err)
                 segment_jets(s, ja, jb, Jseg);
                 ds_road_poly p;
                 ds_road_poly_from_jets(&p, &s->ws, Jseg, tn - t);
-                st = advance_segment(s, &p, s->x, &s->region, err);
+                st = advance_segment(s, &p, s->x, &s->region, NULL, err);
                 if (st != DS_OK) {
                     return st;
                 }
