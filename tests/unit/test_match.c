@@ -89,21 +89,70 @@ static void pole_placement(double ms, double mu, double kt, double ct, double sr
     *k = pr - *c * sre;
 }
 
+/* One match as most tests set it up: the reference car of a kind, a damper, the car ratio times as heavy
+ * (ds_match_scale_mass) and the result of matching them. */
+typedef struct match_case {
+    ds_vehicle ref, target;
+    ds_damper d;
+    ds_match_result r;
+    ds_error err;
+} match_case;
+
+/* Options for method (the defaults otherwise). */
+static ds_match_options options_for(ds_match_method method)
+{
+    ds_match_options opt;
+    ds_match_options_default(&opt);
+    opt.method = method;
+    return opt;
+}
+
+/* Match the reference car of kind with damper d (already in mc->d) to the car ratio times as heavy. */
+static void match_damper(match_case *mc, ds_model_kind kind, double ratio, ds_match_method method)
+{
+    quarter(&mc->ref, kind);
+    check_ok(ds_match_scale_mass(&mc->ref, ratio, &mc->target, &mc->err), &mc->err);
+    /* 2dof goes through NULL options (the library's defaults), as most callers ask for it. */
+    const ds_match_options opt = options_for(method);
+    const ds_match_options *o = method == DS_MATCH_2DOF ? NULL : &opt;
+    check_ok(ds_match_compute(&mc->ref, &mc->d, &mc->target, o, &mc->r, &mc->err), &mc->err);
+}
+
+/* The same with the thesis's linear damper C_S. */
+static void match_linear(match_case *mc, ds_model_kind kind, double ratio, ds_match_method method)
+{
+    check_ok(ds_damper_linear(&mc->d, C_S, &mc->err), &mc->err);
+    match_damper(mc, kind, ratio, method);
+}
+
+/* A 0.05 m road step and default simulation options (duration > 0 replaces the default). */
+static void step_case(ds_road *road, ds_sim_options *so, double duration)
+{
+    ds_error err;
+    check_ok(ds_road_step(road, 0.05, 0.0, &err), &err);
+    ds_sim_options_default(so);
+    if (duration > 0.0) {
+        so->duration = duration;
+    }
+}
+
+/* Both cars of a match on a 0.05 m step (duration > 0 replaces the default). */
+static void verify_step(const ds_match_result *r, double duration, ds_match_verification *v)
+{
+    ds_road road;
+    ds_sim_options so;
+    ds_error err;
+    step_case(&road, &so, duration);
+    check_ok(ds_match_verify(r, &road, &so, v, &err), &err);
+}
+
 static void one_dof_rule_reproduces_closed_form_exactly(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_options opt;
-    ds_match_result r;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER1);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    match_case mc;
     const double ratio = 1.3717;
-    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
-    ds_match_options_default(&opt);
-    opt.method = DS_MATCH_1DOF;
-    check_ok(ds_match_compute(&ref, &d, &target, &opt, &r, &err), &err);
+    match_linear(&mc, DS_MODEL_QUARTER1, ratio, DS_MATCH_1DOF);
+    const ds_match_result r = mc.r;
     ds_check_rel(r.vehicle.m_s, M_S * ratio, TOL_CLOSED_FORM, "new m_s");
     ds_check_rel(r.k_new, K_S * ratio, TOL_CLOSED_FORM, "k' = k m'/m");
     ds_check_rel(r.c_new, C_S * ratio, TOL_CLOSED_FORM, "c' = c m'/m (eq. 4.1)");
@@ -121,24 +170,10 @@ static void one_dof_rule_reproduces_closed_form_exactly(void **state)
 static void one_dof_step_response_of_new_car_equals_reference(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_options opt;
-    ds_match_result r;
+    match_case mc;
     ds_match_verification v;
-    ds_road road;
-    ds_sim_options so;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER1);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 0.6183, &target, &err), &err);
-    ds_match_options_default(&opt);
-    opt.method = DS_MATCH_1DOF;
-    check_ok(ds_match_compute(&ref, &d, &target, &opt, &r, &err), &err);
-    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
-    ds_sim_options_default(&so);
-    so.duration = 4.0;
-    check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
+    match_linear(&mc, DS_MODEL_QUARTER1, 0.6183, DS_MATCH_1DOF);
+    verify_step(&mc.r, 4.0, &v);
     assert_int_equal(v.has_wheel, 0);
     printf("    quarter1 ratio 0.6183 step: max |x' - x| = %.3g m (rel %.3g), RMS rel %.3g\n", v.body.peak_diff,
            v.body.peak_rel, v.body.rms_rel);
@@ -150,15 +185,10 @@ static void one_dof_step_response_of_new_car_equals_reference(void **state)
 static void two_dof_body_pole_matches_target_to_1e10(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    match_case mc;
     const double ratio = 1.2;
-    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    match_linear(&mc, DS_MODEL_QUARTER2, ratio, DS_MATCH_2DOF);
+    const ds_match_result r = mc.r;
     assert_int_equal(r.method, DS_MATCH_2DOF);
     assert_string_equal(r.body_label, "body");
 
@@ -190,14 +220,9 @@ static void two_dof_body_pole_matches_target_to_1e10(void **state)
 static void two_dof_matching_moves_the_wheel_hop_mode(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 1.5, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    match_case mc;
+    match_linear(&mc, DS_MODEL_QUARTER2, 1.5, DS_MATCH_2DOF);
+    const ds_match_result r = mc.r;
     assert_string_equal(r.wheel_label, "wheel_hop");
     const ds_mode *w0 = ds_modes_find(&r.reference_modes, "wheel_hop");
     const ds_mode *w1 = ds_modes_find(&r.new_modes, "wheel_hop");
@@ -212,18 +237,10 @@ static void two_dof_matching_moves_the_wheel_hop_mode(void **state)
 static void one_dof_rule_on_a_two_dof_car_misses_the_pole(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_options opt;
-    ds_match_result r1, r2;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
-    ds_match_options_default(&opt);
-    opt.method = DS_MATCH_1DOF;
-    check_ok(ds_match_compute(&ref, &d, &target, &opt, &r1, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r2, &err), &err);
+    match_case m1, m2;
+    match_linear(&m1, DS_MODEL_QUARTER2, 1.2, DS_MATCH_1DOF);
+    match_linear(&m2, DS_MODEL_QUARTER2, 1.2, DS_MATCH_2DOF);
+    const ds_match_result r1 = m1.r, r2 = m2.r;
     printf("    quarter2 ratio 1.2: 1dof residual %.3g, 2dof residual %.3g\n", r1.residual, r2.residual);
     /* The 1dof rule is a close first guess on the 2-DoF car (thesis 4.1.2: dominant poles lie near the
      * 1-DoF poles), not an exact match. */
@@ -370,15 +387,12 @@ static void bad_options_and_mismatched_cars_are_refused(void **state)
 static void knee_curve_is_scaled_by_the_low_speed_gain_with_knees_kept(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
+    match_case mc;
     const ds_damper_side reb = {C_S, 0.37 * C_S, 0.13}, comp = {C_S, 0.41 * C_S, 0.11};
-    check_ok(ds_damper_knee(&d, &reb, &comp, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    check_ok(ds_damper_knee(&mc.d, &reb, &comp, &mc.err), &mc.err);
+    match_damper(&mc, DS_MODEL_QUARTER2, 1.2, DS_MATCH_2DOF);
+    const ds_damper d = mc.d;
+    const ds_match_result r = mc.r;
     /* The low-speed slope plays the linear car's c (thesis 3.3.1): gain = c_LS'/c_LS (eq. 3.9). */
     ds_check_rel(r.gain, r.c_new / C_S, TOL_CLOSED_FORM, "gain = c_LS'/c_LS");
     assert_int_equal(r.damper.n_bp, d.n_bp);
@@ -400,21 +414,12 @@ static void knee_curve_is_scaled_by_the_low_speed_gain_with_knees_kept(void **st
 static void knee_curve_match_keeps_the_body_step_close(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
+    match_case mc;
     ds_match_verification v;
-    ds_road road;
-    ds_sim_options so;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
     const ds_damper_side side = {C_S, 0.35 * C_S, 0.1};
-    check_ok(ds_damper_knee(&d, &side, &side, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
-    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
-    ds_sim_options_default(&so);
-    check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
+    check_ok(ds_damper_knee(&mc.d, &side, &side, &mc.err), &mc.err);
+    match_damper(&mc, DS_MODEL_QUARTER2, 1.2, DS_MATCH_2DOF);
+    verify_step(&mc.r, 0.0, &v);
     printf("    knee curve ratio 1.2 step: body RMS diff %.3g (rel %.3g), peak diff %.3g (rel %.3g); wheel RMS rel "
            "%.3g, peak rel %.3g\n",
            v.body.rms_diff, v.body.rms_rel, v.body.peak_diff, v.body.peak_rel, v.wheel.rms_rel, v.wheel.peak_rel);
@@ -430,25 +435,19 @@ static void knee_curve_match_keeps_the_body_step_close(void **state)
 static void two_dof_match_keeps_the_body_step_and_moves_the_wheel(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
+    match_case mc;
     ds_match_verification v, vs;
-    ds_road road, sweep;
+    ds_road sweep;
     ds_sim_options so;
     ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 1.2, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
-    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
-    ds_sim_options_default(&so);
-    check_ok(ds_match_verify(&r, &road, &so, &v, &err), &err);
+    match_linear(&mc, DS_MODEL_QUARTER2, 1.2, DS_MATCH_2DOF);
+    verify_step(&mc.r, 0.0, &v);
     assert_string_equal(v.body.channel, "body_displacement");
     assert_string_equal(v.wheel.channel, "wheel_displacement");
     check_ok(ds_road_sweep(&sweep, 0.5, 15.0, 30.0, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, &err), &err);
+    ds_sim_options_default(&so);
     so.duration = 32.0;
-    check_ok(ds_match_verify(&r, &sweep, &so, &vs, &err), &err);
+    check_ok(ds_match_verify(&mc.r, &sweep, &so, &vs, &err), &err);
     printf("    quarter2 ratio 1.2 step: body RMS rel %.3g peak rel %.3g; wheel RMS rel %.3g peak rel %.3g\n",
            v.body.rms_rel, v.body.peak_rel, v.wheel.rms_rel, v.wheel.peak_rel);
     printf("    quarter2 ratio 1.2 sweep: body RMS rel %.3g peak rel %.3g; wheel RMS rel %.3g peak rel %.3g\n",
@@ -461,16 +460,13 @@ static void two_dof_match_keeps_the_body_step_and_moves_the_wheel(void **state)
 static void table_curve_is_scaled_point_by_point(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
-    ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
+    match_case mc;
     const double v[] = {-1.3, -0.1, 0.0, 0.13, 1.1};
     const double f[] = {-1812.0, -171.3, 0.0, 301.7, 1433.9};
-    check_ok(ds_damper_table(&d, v, f, 5, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 0.83, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    check_ok(ds_damper_table(&mc.d, v, f, 5, &mc.err), &mc.err);
+    match_damper(&mc, DS_MODEL_QUARTER2, 0.83, DS_MATCH_2DOF);
+    const ds_damper d = mc.d;
+    const ds_match_result r = mc.r;
     ds_check_abs(r.residual, 0.0, TOL_MATCH, "linearised body pole matched");
     ds_check_rel(r.gain, r.c_new / ds_damper_linearised(&d), TOL_CLOSED_FORM, "gain = c'/c at v = 0");
     for (size_t i = 0; i < 5; i++) {
@@ -481,19 +477,14 @@ static void table_curve_is_scaled_point_by_point(void **state)
 static void verification_passes_simulator_errors_through(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
+    match_case mc;
     ds_match_verification v;
     ds_road road;
     ds_sim_options so;
     ds_error err;
-    quarter(&ref, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 1.1, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
-    check_ok(ds_road_step(&road, 0.05, 0.0, &err), &err);
-    ds_sim_options_default(&so);
+    match_linear(&mc, DS_MODEL_QUARTER2, 1.1, DS_MATCH_2DOF);
+    const ds_match_result r = mc.r;
+    step_case(&road, &so, 0.0);
     so.duration = -1.0;
     memset(&v, 0x5a, sizeof v);
     ds_match_verification before = v;
@@ -506,16 +497,12 @@ static void verification_passes_simulator_errors_through(void **state)
 static void half_roll_matches_the_bounce_pole_like_a_quarter_car(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
-    ds_error err;
-    ds_vehicle_default(&ref, DS_MODEL_HALF_ROLL);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
+    match_case mc;
     const double ratio = 1.25;
-    check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
+    match_linear(&mc, DS_MODEL_HALF_ROLL, ratio, DS_MATCH_2DOF);
+    const ds_vehicle ref = mc.ref, target = mc.target;
+    const ds_match_result r = mc.r;
     ds_check_rel(target.i_x, ref.i_x * ratio, TOL_CLOSED_FORM, "inertia scaled with the mass");
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
     assert_string_equal(r.body_label, "bounce");
     ds_check_abs(r.residual, 0.0, TOL_MATCH, "bounce pole matched");
     /* A symmetric half car's bounce is a quarter car of half the body on one side: the closed-form pole
@@ -532,14 +519,10 @@ static void half_roll_matches_the_bounce_pole_like_a_quarter_car(void **state)
 static void half_pitch_matches_its_bounce_pole(void **state)
 {
     (void)state;
-    ds_vehicle ref, target;
-    ds_damper d;
-    ds_match_result r;
-    ds_error err;
-    ds_vehicle_default(&ref, DS_MODEL_HALF_PITCH);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    check_ok(ds_match_scale_mass(&ref, 0.85, &target, &err), &err);
-    check_ok(ds_match_compute(&ref, &d, &target, NULL, &r, &err), &err);
+    match_case mc;
+    match_linear(&mc, DS_MODEL_HALF_PITCH, 0.85, DS_MATCH_2DOF);
+    const ds_vehicle ref = mc.ref;
+    const ds_match_result r = mc.r;
     assert_string_equal(r.body_label, "bounce");
     ds_check_abs(r.residual, 0.0, TOL_MATCH, "bounce pole matched");
     ds_check_rel(r.vehicle.k_2 / r.vehicle.k_1, ref.k_2 / ref.k_1, TOL_CLOSED_FORM, "front/rear split kept");
