@@ -31,8 +31,11 @@ DS_API ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *
 /* The SPEC text of d into buf (len bytes, always NUL-terminated when len > 0), numbers printed so they
  * read back exactly ("2113.62", "rebound:3000,1200,0.15/compression:1500,800,0.1"; a knee-curve side with
  * equal slopes is written as LS alone), so ds_damper_spec_parse gives back a curve with the same forces.
- * A table is written as "table:" followed by its breakpoints "v=F;v=F;..." [m/s, N], for display: it is
- * not read back (tables come from files); when buf is too small it holds whole points only, then ";...".
+ * A table is written for display as its piecewise-linear form, one line, 6 significant digits:
+ * "table (3 pieces): slopes 1500 | 3000 | 1200 N s/m, kinks at 0 | 0.1 m/s (F 0 | 300 N)" (slopes from
+ * the most negative velocity up; kinks are where the slope changes, dyno rows on one line are one piece;
+ * a list longer than 5 keeps its first and last two around "..."). It is not read back (tables come
+ * from files); when buf is too small it holds whole words only, then "...".
  * Returns the length the full text needs (like snprintf), so a result >= len means it was truncated.
  * d NULL: returns 0 and writes "". */
 DS_API size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len);

@@ -283,6 +283,89 @@ static void put_side(char *buf, size_t len, size_t *used, const char *name, cons
     put_text(buf, len, used, text);
 }
 
+/* Display numbers of a table: 6 significant digits (the text is not read back). */
+static void disp_num(double x, char out[32])
+{
+    snprintf(out, 32, "%.6g", x == 0.0 ? 0.0 : x); /* no "-0" */
+}
+
+/* Append the " | "-joined list of n values get(d, i) to out (cap bytes), the middle elided as "..." when
+ * the list is longer than TABLE_LIST_FULL, so the line stays short whatever the table's size. */
+#define TABLE_LIST_FULL 5 /* lists up to this long are written whole; longer ones keep 2 + 2 ends */
+static void put_list(char *out, size_t cap, const ds_damper *d, size_t n, double (*get)(const ds_damper *, size_t))
+{
+    size_t used = strlen(out);
+    for (size_t i = 0; i < n && used < cap; i++) {
+        if (n > TABLE_LIST_FULL && i == 2) {
+            used += (size_t)snprintf(out + used, cap - used, " | ...");
+            i = n - 3; /* the loop goes on with the last two */
+            continue;
+        }
+        char num[32];
+        disp_num(get(d, i), num);
+        used += (size_t)snprintf(out + used, cap - used, "%s%s", i ? " | " : "", num);
+    }
+}
+
+static double table_slope(const ds_damper *d, size_t i)
+{
+    return d->slope[i];
+}
+
+static double table_kink(const ds_damper *d, size_t i)
+{
+    return d->bp[i];
+}
+
+static double table_kink_force(const ds_damper *d, size_t i)
+{
+    return ds_damper_force(d, d->bp[i]);
+}
+
+/* A table as its piecewise-linear form, one line for display, e.g.
+ * "table (3 pieces): slopes 1500 | 3000 | 1200 N s/m, kinks at 0 | 0.1 m/s (F 0 | 300 N)":
+ * the slope of each piece from the most negative velocity up, then the velocities and forces where the
+ * slope changes. Dyno rows on one straight line are one piece (the constructor merges them), so the
+ * text says what the curve does, not how many rows the file had. A buffer too small gets whole words,
+ * then "...". */
+static void format_table(const ds_damper *d, char *buf, size_t len, size_t *used)
+{
+    char text[640];
+    size_t n_bp = d->n_bp < DS_DAMPER_MAX_POINTS ? d->n_bp : DS_DAMPER_MAX_POINTS;
+    size_t pieces = n_bp + 1;
+    snprintf(text, sizeof text, "table (%zu piece%s): slope%s ", pieces, pieces == 1 ? "" : "s",
+             pieces == 1 ? "" : "s");
+    put_list(text, sizeof text, d, pieces, table_slope);
+    size_t k = strlen(text);
+    snprintf(text + k, sizeof text - k, " N s/m");
+    if (n_bp > 0) {
+        k = strlen(text);
+        snprintf(text + k, sizeof text - k, ", kink%s at ", n_bp == 1 ? "" : "s");
+        put_list(text, sizeof text, d, n_bp, table_kink);
+        k = strlen(text);
+        snprintf(text + k, sizeof text - k, " m/s (F ");
+        put_list(text, sizeof text, d, n_bp, table_kink_force);
+        k = strlen(text);
+        snprintf(text + k, sizeof text - k, " N)");
+    }
+    size_t n = strlen(text);
+    if (len > 0 && n + 1 > len) {
+        /* Cut at a space so no number is left half written, and mark the cut with "...": the kept
+         * words, the dots and the NUL fit in len. */
+        size_t keep = len >= 4 ? len - 4 : 0;
+        while (keep > 0 && text[keep] != ' ') {
+            keep--;
+        }
+        if (len >= 4) {
+            memcpy(text + keep, "...", 4);
+            put_text(buf, len, used, text);
+        }
+        *used = n; /* the length the whole text needs */
+        return;
+    }
+    put_text(buf, len, used, text);
+}
+
 size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len)
 {
     size_t used = 0;
@@ -308,31 +391,9 @@ size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len)
         put_side(buf, len, &used, "compression", &d->compression);
         break;
     case DS_DAMPER_TABLE:
-    default: {
-        /* The breakpoints with their forces: enough to see the curve, not meant to be read back. A buffer
-         * too small for all of them gets whole points only and then ";...", never a number cut short;
-         * the return value is still the full text's length. */
-        put_text(buf, len, &used, "table:");
-        int cut = 0;
-        for (size_t i = 0; i < d->n_bp && i < DS_DAMPER_MAX_POINTS; i++) {
-            char v[32], f[32], point[80];
-            fmt_num(d->bp[i], v);
-            fmt_num(ds_damper_force(d, d->bp[i]), f);
-            snprintf(point, sizeof point, "%s%s=%s", i ? ";" : "", v, f);
-            size_t reserve = i + 1 < d->n_bp ? 4 : 0; /* room for ";..." after a point that is not last */
-            if (!cut && used + strlen(point) + reserve + 1 > len) {
-                cut = 1;
-                if (used + 5 <= len) {
-                    size_t keep = used;
-                    put_text(buf, len, &used, ";...");
-                    used = keep;
-                }
-                len = 0; /* write nothing more */
-            }
-            put_text(buf, len, &used, point);
-        }
+    default:
+        format_table(d, buf, len, &used);
         break;
-    }
     }
     return used;
 }

@@ -145,10 +145,32 @@ static void format_reports_the_length_it_needs(void **state)
     assert_int_equal(ds_damper_spec_format(&d, NULL, 0), n);
 }
 
-static void a_table_is_written_point_by_point_and_cut_only_between_points(void **state)
+static void a_table_is_written_as_its_pieces_slopes_and_kinks(void **state)
 {
     (void)state;
-    /* A digressive dyno curve, F = 3000 v / (1 + 4 |v|): its slope drops at every point. */
+    /* The acceptance review's dyno file: 5 rows, of which -1, -0.1 and 0 lie on one line of slope 1500,
+     * so the curve has 3 pieces: 1500 below 0, (300 - 0)/0.1 = 3000 up to 0.1, (1380 - 300)/0.9 = 1200
+     * beyond. The text must not read as the old "table:0=0;0.1=300" (a 2-point line). */
+    const double v[5] = {-1.0, -0.1, 0.0, 0.1, 1.0};
+    const double f[5] = {-1500.0, -150.0, 0.0, 300.0, 1380.0};
+    ds_damper d;
+    assert_int_equal(ds_damper_table(&d, v, f, 5, NULL), DS_OK);
+    char full[256];
+    size_t n = ds_damper_spec_format(&d, full, sizeof full);
+    assert_int_equal(n, strlen(full));
+    assert_string_equal(full, "table (3 pieces): slopes 1500 | 3000 | 1200 N s/m, kinks at 0 | 0.1 m/s (F 0 | 300 N)");
+    /* A straight-line dyno file is one piece with no kinks. */
+    char spec[512];
+    snprintf(spec, sizeof spec, "table:%s/cli/cases/data/linear_dyno.csv", DS_TEST_DATA_DIR);
+    ds_damper lin = parse_ok(spec);
+    ds_damper_spec_format(&lin, full, sizeof full);
+    assert_string_equal(full, "table (1 piece): slope 2113.62 N s/m");
+}
+
+static void a_long_table_keeps_its_ends_and_is_cut_only_between_words(void **state)
+{
+    (void)state;
+    /* A digressive dyno curve, F = 3000 v / (1 + 4 |v|): its slope drops at every point, 39 kinks. */
     double v[41], f[41];
     for (size_t i = 0; i < 41; i++) {
         v[i] = -1.0 + 0.05 * (double)i;
@@ -156,23 +178,27 @@ static void a_table_is_written_point_by_point_and_cut_only_between_points(void *
     }
     ds_damper d;
     assert_int_equal(ds_damper_table(&d, v, f, 41, NULL), DS_OK);
-    char full[8192];
+    assert_int_equal(d.n_bp, 39);
+    char full[256];
     size_t n = ds_damper_spec_format(&d, full, sizeof full);
+    assert_true(n < sizeof full); /* one short line whatever the table's size */
     assert_int_equal(n, strlen(full));
-    assert_true(strncmp(full, "table:", 6) == 0);
-    size_t points = 1;
-    for (const char *p = full; *p; p++) {
-        points += *p == ';';
-    }
-    assert_int_equal(points, d.n_bp);
-    char small[64];
+    /* Outer slopes: (F(-0.95) - F(-1)) / 0.05 = (600 - 593.75) / 0.05 = 125; the kinks start at -0.95 and end at 0.95, where
+     * F = 3000 * 0.95 / 4.8 = 593.75 N. */
+    assert_true(strncmp(full, "table (40 pieces): slopes 125 | ", 32) == 0);
+    assert_non_null(strstr(full, " | ... | "));
+    assert_non_null(strstr(full, "kinks at -0.95 | -0.9 | ... | 0.9 | 0.95 m/s"));
+    assert_non_null(strstr(full, "| 593.75 N)"));
+    char small[40];
+    memset(small, 'x', sizeof small);
     assert_int_equal(ds_damper_spec_format(&d, small, sizeof small), n);
     size_t k = strlen(small);
     assert_true(k < sizeof small && k > 10);
-    assert_string_equal(small + k - 4, ";...");
-    /* What was written is a prefix of the full text made of whole "v=F" points. */
-    assert_true(strncmp(small, full, k - 4) == 0);
-    assert_true(full[k - 4] == ';');
+    assert_string_equal(small + k - 3, "...");
+    /* What was written is a prefix of the full text that ends where a word ends. */
+    assert_true(strncmp(small, full, k - 3) == 0);
+    assert_true(full[k - 3] == ' ');
+    assert_int_equal(ds_damper_spec_format(&d, NULL, 0), n);
 }
 
 static void malformed_text_is_a_parse_error_naming_damper(void **state)
@@ -253,7 +279,8 @@ int main(void)
         cmocka_unit_test(table_form_reads_the_dyno_file),
         cmocka_unit_test(format_reads_back_to_the_same_curve),
         cmocka_unit_test(format_reports_the_length_it_needs),
-        cmocka_unit_test(a_table_is_written_point_by_point_and_cut_only_between_points),
+        cmocka_unit_test(a_table_is_written_as_its_pieces_slopes_and_kinks),
+        cmocka_unit_test(a_long_table_keeps_its_ends_and_is_cut_only_between_words),
         cmocka_unit_test(malformed_text_is_a_parse_error_naming_damper),
         cmocka_unit_test(out_of_range_values_are_named_by_the_constructor),
         cmocka_unit_test(a_missing_table_file_is_an_io_error),
