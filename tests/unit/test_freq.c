@@ -79,6 +79,30 @@ static ds_model build(ds_model_kind kind, ds_vehicle *v_out)
     return md;
 }
 
+/* The response of md at the N_GRID frequencies of grid() (written to f), which must succeed. */
+static void frf_on_grid(const ds_model *md, const double c_mount[], int anti_phase, double f[N_GRID],
+                        ds_frf_point out[N_GRID])
+{
+    grid(f);
+    assert_int_equal(ds_frf_compute_linear(md, c_mount, anti_phase, f, N_GRID, out, NULL), DS_OK);
+}
+
+/* Fill n points with a byte pattern, and a copy, to see an output left untouched. */
+static void poison(ds_frf_point out[], ds_frf_point before[], size_t n)
+{
+    memset(out, 0x2b, n * sizeof out[0]);
+    memcpy(before, out, n * sizeof out[0]);
+}
+
+/* ds_frf_log_grid must refuse the range with DS_EINVAL naming param. */
+static void log_grid_refuses(double fmin_hz, double fmax_hz, size_t n, double f[], const char *param)
+{
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_frf_log_grid(fmin_hz, fmax_hz, n, f, &err), DS_EINVAL);
+    assert_string_equal(err.param, param);
+}
+
 static void quarter2_transmissibility_is_the_polynomial_ratio(void **state)
 {
     (void)state;
@@ -129,9 +153,8 @@ static void quarter1_is_c_s_plus_k_over_m_s2_plus_c_s_plus_k(void **state)
     ds_model md = build(DS_MODEL_QUARTER1, &v);
     const double c = 2113.62;
     double f[N_GRID];
-    grid(f);
     ds_frf_point out[N_GRID];
-    assert_int_equal(ds_frf_compute_linear(&md, &c, 0, f, N_GRID, out, NULL), DS_OK);
+    frf_on_grid(&md, &c, 0, f, out);
     const double num[2] = {v.k_s, c}, den[3] = {v.k_s, c, v.m_s};
     double worst = 0.0;
     for (size_t i = 0; i < N_GRID; i++) {
@@ -154,9 +177,8 @@ static void body_acceleration_balances_the_suspension_force(void **state)
     ds_model md = build(DS_MODEL_QUARTER2, NULL);
     const double cs = 2113.62;
     double f[N_GRID];
-    grid(f);
     ds_frf_point out[N_GRID];
-    assert_int_equal(ds_frf_compute_linear(&md, &cs, 0, f, N_GRID, out, NULL), DS_OK);
+    frf_on_grid(&md, &cs, 0, f, out);
     for (size_t i = 0; i < N_GRID; i++) {
         const double w = 2.0 * PI * f[i];
         cplx accel = -w * w * point_q(&out[i], 0);
@@ -229,10 +251,9 @@ static void symmetric_half_roll_is_two_quarter_cars_or_pure_roll(void **state)
     const double c = 1873.4, b = v.b_1;
     const double c_mount[2] = {c, c};
     double f[N_GRID];
-    grid(f);
     ds_frf_point in[N_GRID], anti[N_GRID];
-    assert_int_equal(ds_frf_compute_linear(&md, c_mount, 0, f, N_GRID, in, NULL), DS_OK);
-    assert_int_equal(ds_frf_compute_linear(&md, c_mount, 1, f, N_GRID, anti, NULL), DS_OK);
+    frf_on_grid(&md, c_mount, 0, f, in);
+    frf_on_grid(&md, c_mount, 1, f, anti);
     const double ms = 0.5 * v.m, mu = v.m_1, ks = v.k, kt = v.k_t, ct = v.c_t;
     const double den[5] = {ks * kt, c * kt + ct * ks, (ms + mu) * ks + ms * kt + c * ct, (ms + mu) * c + ms * ct,
                            ms * mu};
@@ -302,11 +323,10 @@ static void delay_is_a_rear_only_phase_shift(void **state)
     const double tau = md.delay[1];
     const double c_mount[2] = {1911.3, 2389.7};
     double f[N_GRID];
-    grid(f);
     ds_frf_point full[N_GRID], pf[N_GRID], pr[N_GRID];
-    assert_int_equal(ds_frf_compute_linear(&md, c_mount, 0, f, N_GRID, full, NULL), DS_OK);
-    assert_int_equal(ds_frf_compute_linear(&front, c_mount, 0, f, N_GRID, pf, NULL), DS_OK);
-    assert_int_equal(ds_frf_compute_linear(&rear, c_mount, 0, f, N_GRID, pr, NULL), DS_OK);
+    frf_on_grid(&md, c_mount, 0, f, full);
+    frf_on_grid(&front, c_mount, 0, f, pf);
+    frf_on_grid(&rear, c_mount, 0, f, pr);
     for (size_t i = 0; i < N_GRID; i++) {
         const double w = 2.0 * PI * f[i];
         cplx shift = cexp(-I * w * tau);
@@ -372,8 +392,7 @@ static void bad_frequencies_are_rejected_and_out_untouched(void **state)
     for (size_t k = 0; k < 4; k++) {
         const double f[3] = {1.0, bad[k], 2.0};
         ds_frf_point out[3], before[3];
-        memset(out, 0x2b, sizeof out);
-        memcpy(before, out, sizeof out);
+        poison(out, before, 3);
         ds_error err;
         ds_error_clear(&err);
         assert_int_equal(ds_frf_compute_linear(&md, &c, 0, f, 3, out, &err), DS_EINVAL);
@@ -406,8 +425,7 @@ static void undamped_resonance_is_a_numerical_failure(void **state)
     const double c = 0.0;
     const double f[2] = {0.5, sqrt(v.k_s / v.m_s) / (2.0 * PI)};
     ds_frf_point out[2], before[2];
-    memset(out, 0x2b, sizeof out);
-    memcpy(before, out, sizeof out);
+    poison(out, before, 2);
     ds_error err;
     ds_error_clear(&err);
     assert_int_equal(ds_frf_compute_linear(&md, &c, 0, f, 2, out, &err), DS_ENUMERIC);
@@ -451,19 +469,10 @@ static void log_grid_rejects_bad_ranges_naming_them(void **state)
 {
     (void)state;
     double f[4] = {0};
-    ds_error err;
-    ds_error_clear(&err);
-    assert_int_equal(ds_frf_log_grid(0.0, 10.0, 4, f, &err), DS_EINVAL);
-    assert_string_equal(err.param, "fmin_hz");
-    ds_error_clear(&err);
-    assert_int_equal(ds_frf_log_grid(5.0, 5.0, 4, f, &err), DS_EINVAL);
-    assert_string_equal(err.param, "fmax_hz");
-    ds_error_clear(&err);
-    assert_int_equal(ds_frf_log_grid(1.0, INFINITY, 4, f, &err), DS_EINVAL);
-    assert_string_equal(err.param, "fmax_hz");
-    ds_error_clear(&err);
-    assert_int_equal(ds_frf_log_grid(1.0, 10.0, 1, f, &err), DS_EINVAL);
-    assert_string_equal(err.param, "n");
+    log_grid_refuses(0.0, 10.0, 4, f, "fmin_hz");
+    log_grid_refuses(5.0, 5.0, 4, f, "fmax_hz");
+    log_grid_refuses(1.0, INFINITY, 4, f, "fmax_hz");
+    log_grid_refuses(1.0, 10.0, 1, f, "n");
     assert_int_equal(ds_frf_log_grid(1.0, 10.0, 4, NULL, NULL), DS_EINVAL);
     ds_check_rel(f[0], 0.0, 0.0, "untouched");
 }

@@ -32,6 +32,60 @@ static ds_vehicle asymmetric_roll(void)
     return v;
 }
 
+/* The model of v, which must build. */
+static ds_model built(const ds_vehicle *v)
+{
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, v, NULL), DS_OK);
+    return md;
+}
+
+/* The reference vehicle of kind, built. */
+static ds_model built_default(ds_model_kind kind, ds_vehicle *v)
+{
+    ds_vehicle_default(v, kind);
+    return built(v);
+}
+
+/* ds_vehicle_check must refuse v (DS_EINVAL), naming param unless it is NULL; the error is returned
+ * for further checks. */
+static ds_error check_refuses(const ds_vehicle *v, const char *param)
+{
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_vehicle_check(v, &err), DS_EINVAL);
+    if (param != NULL) {
+        assert_string_equal(err.param, param);
+    }
+    return err;
+}
+
+/* The first-order form of ds_model_state_space, every entry preset to SENTINEL so that entries
+ * beyond n can be seen untouched. */
+#define SENTINEL 12345.0
+typedef struct state_form {
+    double A[DS_MAX_STATE][DS_MAX_STATE];
+    double B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
+    double b[DS_MAX_STATE];
+} state_form;
+
+/* with_b = 0 passes b = NULL (no offsets wanted). */
+static void state_form_of(const ds_model *md, const double c_mount[], const double f_mount[], int with_b,
+                          state_form *sf)
+{
+    for (size_t i = 0; i < DS_MAX_STATE; i++) {
+        for (size_t j = 0; j < DS_MAX_STATE; j++) {
+            sf->A[i][j] = SENTINEL;
+        }
+        for (size_t w = 0; w < DS_MAX_WHEELS; w++) {
+            sf->B0[i][w] = SENTINEL;
+            sf->B1[i][w] = SENTINEL;
+        }
+        sf->b[i] = SENTINEL;
+    }
+    ds_model_state_space(md, c_mount, f_mount, sf->A, sf->B0, sf->B1, with_b ? sf->b : NULL);
+}
+
 static void quarter2_default_is_table_3_2(void **state)
 {
     (void)state;
@@ -79,8 +133,7 @@ static void quarter2_matrices_are_eqs_2_2_and_2_3(void **state)
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_QUARTER2);
     v.c_t = 371.9;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built(&v);
     assert_int_equal(md.dof, 2);
     assert_int_equal(md.n_wheels, 1);
     assert_int_equal(md.n_mounts, 1);
@@ -123,8 +176,7 @@ static void quarter1_damper_stands_on_the_road(void **state)
     ds_vehicle_default(&v, DS_MODEL_QUARTER1);
     v.m_s = 417.3;
     v.k_s = 21873.4;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built(&v);
     assert_int_equal(md.dof, 1);
     assert_int_equal(md.has_tyre, 0);
     ds_check_rel(md.M[0][0], v.m_s, 0.0, "m");
@@ -145,8 +197,7 @@ static void half_roll_matrices_are_eqs_2_9_to_2_12(void **state)
 {
     (void)state;
     ds_vehicle v = asymmetric_roll();
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built(&v);
     const double c = 1873.4, k = v.k, b1 = v.b_1, b2 = v.b_2, kt = v.k_t, kR = v.k_r;
     const double M[4][4] = {{v.m, 0, 0, 0}, {0, v.i_x, 0, 0}, {0, 0, v.m_1, 0}, {0, 0, 0, v.m_2}};
     /* Eq. 2.10. */
@@ -193,8 +244,7 @@ static void half_roll_tyre_damping_sits_on_the_wheels(void **state)
     (void)state;
     ds_vehicle v = asymmetric_roll();
     v.c_t = 291.7;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built(&v);
     for (size_t i = 0; i < 4; i++) {
         for (size_t j = 0; j < 4; j++) {
             double expect = (i == j && i >= 2) ? v.c_t : 0.0;
@@ -220,8 +270,7 @@ static void half_pitch_matrices_follow_the_nose_down_convention(void **state)
     v.a_1 = 1.173;
     v.a_2 = 1.427;
     v.speed = 23.7;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built(&v);
     const double a1 = v.a_1, a2 = v.a_2, k1 = v.k_1, k2 = v.k_2, kt = v.k_t;
     /* Front deflection x - a_1 theta - x_1, rear x + a_2 theta - x_2: energy
      * 1/2 k_1 (x - a_1 theta - x_1)^2 + 1/2 k_2 (x + a_2 theta - x_2)^2, Hessian written out. */
@@ -249,20 +298,13 @@ static void state_space_of_quarter2_matches_hand_derivation(void **state)
 {
     (void)state;
     ds_vehicle v;
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built_default(DS_MODEL_QUARTER2, &v);
     const double c = 2113.62, f0 = 37.9;
-    double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
-    double b[DS_MAX_STATE];
     /* Sentinels: rows and columns beyond n = 4 must stay untouched. */
-    for (size_t i = 0; i < DS_MAX_STATE; i++) {
-        for (size_t j = 0; j < DS_MAX_STATE; j++) {
-            A[i][j] = 12345.0;
-        }
-        b[i] = 12345.0;
-    }
-    ds_model_state_space(&md, &c, &f0, A, B0, B1, b);
+    state_form sf;
+    state_form_of(&md, &c, &f0, 1, &sf);
+    const double(*A)[DS_MAX_STATE] = sf.A, (*B0)[DS_MAX_WHEELS] = sf.B0, (*B1)[DS_MAX_WHEELS] = sf.B1;
+    const double *b = sf.b;
     const double ms = v.m_s, mu = v.m_u, ks = v.k_s, kt = v.k_t, ct = v.c_t;
     /* From m_s xs'' = -k_s (xs - xu) - c (xs' - xu') - f0, m_u xu'' = k_s (xs - xu) + c (xs' - xu') + f0
      * - k_t (xu - y) - c_t (xu' - y'). */
@@ -282,21 +324,20 @@ static void state_space_of_quarter2_matches_hand_derivation(void **state)
     ds_check_rel(b[2], -f0 / ms, TOL_STATE, "b body");
     ds_check_rel(b[3], f0 / mu, TOL_STATE, "b wheel");
     ds_check_rel(b[0], 0.0, 0.0, "b position row");
-    ds_check_rel(A[4][0], 12345.0, 0.0, "row beyond n untouched");
-    ds_check_rel(A[0][4], 12345.0, 0.0, "column beyond n untouched");
-    ds_check_rel(b[4], 12345.0, 0.0, "b beyond n untouched");
+    ds_check_rel(A[4][0], SENTINEL, 0.0, "row beyond n untouched");
+    ds_check_rel(A[0][4], SENTINEL, 0.0, "column beyond n untouched");
+    ds_check_rel(b[4], SENTINEL, 0.0, "b beyond n untouched");
 }
 
 static void state_space_of_quarter1_feeds_the_damper_the_road_rate(void **state)
 {
     (void)state;
     ds_vehicle v;
-    ds_vehicle_default(&v, DS_MODEL_QUARTER1);
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built_default(DS_MODEL_QUARTER1, &v);
     const double c = 1537.9;
-    double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
-    ds_model_state_space(&md, &c, NULL, A, B0, B1, NULL);
+    state_form sf;
+    state_form_of(&md, &c, NULL, 0, &sf);
+    const double(*A)[DS_MAX_STATE] = sf.A, (*B0)[DS_MAX_WHEELS] = sf.B0, (*B1)[DS_MAX_WHEELS] = sf.B1;
     ds_check_rel(A[0][1], 1.0, 0.0, "identity");
     ds_check_rel(A[1][0], -v.k_s / v.m_s, TOL_STATE, "-k/m");
     ds_check_rel(A[1][1], -c / v.m_s, TOL_STATE, "-c/m");
@@ -311,13 +352,13 @@ static void state_space_of_half_roll_satisfies_the_equations_of_motion(void **st
     (void)state;
     ds_vehicle v = asymmetric_roll();
     v.c_t = 213.4;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    const ds_model md = built(&v);
     const double c_mount[2] = {1711.2, 2389.5};
     const double f_mount[2] = {-41.3, 77.9};
-    double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
-    double b[DS_MAX_STATE];
-    ds_model_state_space(&md, c_mount, f_mount, A, B0, B1, b);
+    state_form sf;
+    state_form_of(&md, c_mount, f_mount, 1, &sf);
+    const double(*A)[DS_MAX_STATE] = sf.A, (*B0)[DS_MAX_WHEELS] = sf.B0, (*B1)[DS_MAX_WHEELS] = sf.B1;
+    const double *b = sf.b;
     double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
     ds_model_linear_damping(&md, c_mount, C_lin, Ct_lin);
     const double x[8] = {0.0113, -0.0271, 0.0057, -0.0033, 0.137, 0.251, -0.489, 0.612};
@@ -393,9 +434,7 @@ static void check_rejects_each_bad_parameter_naming_it(void **state)
             ds_vehicle v;
             ds_vehicle_default(&v, (ds_model_kind)kind);
             assert_int_equal(ds_vehicle_set(&v, names[i], -5.0, NULL), DS_OK);
-            ds_error err;
-            ds_error_clear(&err);
-            assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
+            const ds_error err = check_refuses(&v, NULL);
             assert_true(err.has_value);
             ds_check_rel(err.value, -5.0, 0.0, "value of %s", names[i]);
             assert_non_null(strstr(err.msg, "-5"));
@@ -421,10 +460,7 @@ static void check_message_reads_like_the_house_example(void **state)
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_QUARTER2);
     v.m_s = -5.0;
-    ds_error err;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
-    assert_string_equal(err.param, "m_s");
+    const ds_error err = check_refuses(&v, "m_s");
     assert_string_equal(err.msg, "m_s = -5 kg: must be > 0");
 }
 
@@ -437,20 +473,13 @@ static void check_accepts_zero_damping_and_bar_but_not_zero_mass(void **state)
     v.k_r = 0.0;
     assert_int_equal(ds_vehicle_check(&v, NULL), DS_OK);
     v.m_1 = 0.0;
-    ds_error err;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
-    assert_string_equal(err.param, "m_1");
+    check_refuses(&v, "m_1");
     v.m_1 = 42.27;
     v.k_r = NAN;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
-    assert_string_equal(err.param, "k_r");
+    check_refuses(&v, "k_r");
     v.k_r = 0.0;
     v.b_2 = INFINITY;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
-    assert_string_equal(err.param, "b_2");
+    check_refuses(&v, "b_2");
 }
 
 static void check_ignores_fields_the_kind_does_not_read(void **state)
@@ -469,10 +498,7 @@ static void check_rejects_an_unknown_kind(void **state)
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_QUARTER2);
     v.kind = DS_MODEL_COUNT;
-    ds_error err;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
-    assert_string_equal(err.param, "kind");
+    check_refuses(&v, "kind");
     assert_int_equal(ds_vehicle_check(NULL, NULL), DS_EINVAL);
 }
 
