@@ -557,6 +557,40 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     return 1;
 }
 
+int cli_take_common_or_fail(cli_common *c, const char *cmd, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i];
+    int took = cli_take_common(c, argc, argv, i);
+    if (took < 0) {
+        return 2;
+    }
+    return took == 0 ? cli_unknown_flag(cmd, arg) : 0;
+}
+
+int cli_parse_threads(const char *text, size_t *out)
+{
+    int rc = cli_parse_size("--threads", text, out);
+    if (rc == 0 && *out > 256) {
+        fprintf(stderr, "dampspec: error: --threads = %zu: accepted 0 (every core) to 256\n", *out);
+        rc = 2;
+    }
+    return rc;
+}
+
+int cli_check_nyquist(const ds_metric m[], size_t n, double rate)
+{
+    for (size_t j = 0; j < n; j++) {
+        if (m[j].has_band && m[j].hi_hz > 0.5 * rate) {
+            fprintf(stderr,
+                    "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
+                    "of --rate %g\n",
+                    m[j].name, m[j].hi_hz, 0.5 * rate, rate);
+            return 2;
+        }
+    }
+    return 0;
+}
+
 /* The list "--ms --mu ..." of the flags a model reads. */
 static void model_flags(ds_model_kind kind, char *out, size_t cap)
 {

@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include <jansson.h>
+
 #include <dampspec/dampspec.h>
 
 typedef struct cli_common {
@@ -81,5 +83,40 @@ int  cli_parse_load(const cli_common *c, const char *text, cli_load *l);
 void cli_load_free(cli_load *l);
 /* The --load grammar for --help. */
 void cli_help_load(FILE *out);
+
+/* Try argv[*i] as a common flag for command cmd: 0 when consumed (*i advanced), else 2 after the message
+   (a bad value, or "unknown option ... for 'dampspec CMD'"). */
+int  cli_take_common_or_fail(cli_common *c, const char *cmd, int argc, char **argv, int *i);
+/* --threads N: 0 (every core) to 256. 0, or 2 after the message. */
+int  cli_parse_threads(const char *text, size_t *out);
+/* Every band metric of m[0..n) must end at or below the Nyquist frequency rate / 2: 0, or 2 after
+   "--response NAME: band edge ... above the Nyquist frequency" for the first that does not. */
+int  cli_check_nyquist(const ds_metric m[], size_t n, double rate);
+
+/* Output shared by the commands (cli/output.c). */
+/* x as the shortest text that reads back exactly (%.15g if it round-trips, else %.17g); non_finite
+   for NaN and Inf ("nan", or "" for an empty CSV cell). */
+void cli_format_number(char *buf, size_t len, double x, const char *non_finite);
+/* The load case as JSON: {"kind", step: "amplitude", "ramp" | sweep: "f0_hz", "f1_hz", "sweep_time",
+   "law", "velocity" or "amplitude" | profile: "points"; "duration", "rate"}. With a model (a recorded
+   run) also "anti_phase" (half cars, before "duration") and "samples" (last); NULL model: neither.
+   New reference, NULL when out of memory. */
+json_t *cli_input_json(const ds_model *model, const ds_road *r, const ds_sim_options *sim, size_t samples);
+/* The load case in words on stdout, no newline: "step 0.05 m ramped over 0.01 s", "log sweep 0.5 -> 15 Hz
+   over 60 s, constant velocity 0.1 m/s", "profile of 812 points". */
+void cli_print_input(const ds_road *r);
+/* "model quarter2, damper linear 2113.62\ninput <cli_print_input>[, wheels in (anti-)phase]; 5 s
+   recorded at 1000 Hz (5001 samples)\n" for c's model, damper, road and sim options. */
+void cli_print_run_header(const cli_common *c, size_t samples);
+/* root as one indented JSON document and a newline on stdout: 0, or 1 after "out of memory writing
+   JSON" (also for a NULL root). root stays the caller's. */
+int  cli_print_json(const json_t *root);
+/* Writes text (malloc'd, taken and freed; NULL means it could not be made: "out of memory writing
+   PATH") to path with cli_write_file. 0 or 1. */
+int  cli_write_text(const char *path, char *text);
+/* The "modes" array of ds_json_modes for model and modes (a new reference), NULL when out of memory. */
+json_t *cli_modes_array(const ds_model *model, const ds_modes *modes);
+/* The same damper at every mount. */
+void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS]);
 
 #endif

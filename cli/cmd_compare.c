@@ -58,45 +58,6 @@ static void usage(FILE *out)
     cli_help_common(out, 1);
 }
 
-static void num(char *buf, size_t len, double x)
-{
-    if (!isfinite(x)) {
-        snprintf(buf, len, "nan");
-        return;
-    }
-    snprintf(buf, len, "%.15g", x);
-    if (strtod(buf, NULL) != x) {
-        snprintf(buf, len, "%.17g", x);
-    }
-}
-
-static json_t *input_json(const ds_road *r, const ds_sim_options *sim)
-{
-    json_t *o = json_object();
-    if (r->kind == DS_ROAD_STEP) {
-        json_object_set_new(o, "kind", json_string("step"));
-        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
-    } else if (r->kind == DS_ROAD_SWEEP) {
-        json_object_set_new(o, "kind", json_string("sweep"));
-        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
-        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
-        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
-        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
-        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
-        } else {
-            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        }
-    } else {
-        json_object_set_new(o, "kind", json_string("profile"));
-        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
-    }
-    json_object_set_new(o, "duration", ds_json_number(sim->duration));
-    json_object_set_new(o, "rate", ds_json_number(sim->rate));
-    return o;
-}
-
 /* The rows of one load case [first, first + n). */
 static json_t *rows_json(const ds_compare_result *r, size_t first, size_t n)
 {
@@ -127,7 +88,7 @@ static json_t *result_json(const cli_common *c, const ds_compare_result *r, char
     json_t *root = json_object();
     json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
     if (!grouped) {
-        json_object_set_new(root, "input", input_json(&r->cases[0].road, &r->cases[0].sim));
+        json_object_set_new(root, "input", cli_input_json(NULL, &r->cases[0].road, &r->cases[0].sim, 0));
     }
     json_t *dampers = json_array();
     for (size_t d = 0; d < r->n_dampers; d++) {
@@ -146,7 +107,7 @@ static json_t *result_json(const cli_common *c, const ds_compare_result *r, char
         const ds_compare_case *lc = &r->cases[k];
         json_t *o = json_object();
         json_object_set_new(o, "name", json_string(lc->name));
-        json_object_set_new(o, "input", input_json(&lc->road, &lc->sim));
+        json_object_set_new(o, "input", cli_input_json(NULL, &lc->road, &lc->sim, 0));
         json_object_set_new(o, "metrics", rows_json(r, (size_t)(lc->metrics - r->metrics), lc->n_metrics));
         json_array_append_new(cases, o);
     }
@@ -213,7 +174,7 @@ static char *result_csv(const ds_compare_result *r, int grouped)
             const double x = k < r->n_dampers ? r->values[m * r->n_dampers + k]
                                               : r->relative_pct[m * r->n_dampers + k - r->n_dampers];
             char n[40];
-            num(n, sizeof n, x);
+            cli_format_number(n, sizeof n, x, "nan");
             snprintf(cell, sizeof cell, ",%s", n);
             append(&s, &len, &cap, cell);
         }
@@ -226,24 +187,8 @@ static char *result_csv(const ds_compare_result *r, int grouped)
 /* One line for a load case: "step 0.05 m; 3 s at 100000 Hz". */
 static void print_case(const ds_compare_case *lc)
 {
-    const ds_road *r = &lc->road;
-    if (r->kind == DS_ROAD_STEP) {
-        printf("step %.6g m", r->amplitude);
-        if (r->ramp > 0.0) {
-            printf(" ramped over %.6g s", r->ramp);
-        }
-    } else if (r->kind == DS_ROAD_SWEEP) {
-        printf("%s sweep %.6g -> %.6g Hz over %.6g s, ", r->law == DS_SWEEP_LOG ? "log" : "linear", r->f0_hz, r->f1_hz,
-               r->sweep_time);
-        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-            printf("constant velocity %.6g m/s", r->velocity);
-        } else {
-            printf("constant amplitude %.6g m", r->amplitude);
-        }
-    } else {
-        printf("profile of %zu points", r->n);
-    }
-    if (r->anti_phase) {
+    cli_print_input(&lc->road);
+    if (lc->road.anti_phase) {
         printf(", wheels in anti-phase");
     }
     printf("; %.6g s at %.6g Hz\n", lc->sim.duration, lc->sim.rate);
@@ -325,14 +270,8 @@ static int case_metrics(const cli_common *c, ds_compare_case *lc, ds_metric *out
         fits[i] = 1;
         n++;
     }
-    for (size_t j = 0; j < n; j++) {
-        if (out[j].has_band && out[j].hi_hz > 0.5 * lc->sim.rate) {
-            fprintf(stderr,
-                    "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
-                    "of --rate %g\n",
-                    out[j].name, out[j].hi_hz, 0.5 * lc->sim.rate, lc->sim.rate);
-            return 2;
-        }
+    if (cli_check_nyquist(out, n, lc->sim.rate) != 0) {
+        return 2;
     }
     if (strict && (n == 0 || n > DS_METRICS_MAX)) {
         fprintf(stderr, "dampspec: error: %zu metrics: accepted 1 to %d\n", n, DS_METRICS_MAX);
@@ -389,11 +328,7 @@ int cmd_compare(int argc, char **argv)
             } else if (strcmp(arg, "--response") == 0) {
                 response_text[n_resp_text++] = value;
             } else {
-                rc = cli_parse_size("--threads", value, &threads);
-                if (rc == 0 && threads > 256) {
-                    fprintf(stderr, "dampspec: error: --threads = %zu: accepted 0 (every core) to 256\n", threads);
-                    rc = 2;
-                }
+                rc = cli_parse_threads(value, &threads);
             }
             i += 2;
             continue;
@@ -410,12 +345,7 @@ int cmd_compare(int argc, char **argv)
         }
         static const char *const duration_flag[] = {"duration", NULL};
         duration_given |= cli_flag_in(arg, duration_flag);
-        int took = cli_take_common(&c, argc, argv, &i);
-        if (took < 0) {
-            rc = 2;
-        } else if (took == 0) {
-            rc = cli_unknown_flag("compare", arg);
-        }
+        rc = cli_take_common_or_fail(&c, "compare", argc, argv, &i);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
@@ -539,25 +469,11 @@ int cmd_compare(int argc, char **argv)
         }
     }
     if (rc == 0 && c.csv_path != NULL) {
-        char *text = result_csv(r, grouped);
-        if (text == NULL) {
-            fprintf(stderr, "dampspec: error: out of memory writing %s\n", c.csv_path);
-            rc = 1;
-        } else {
-            rc = cli_write_file(c.csv_path, text);
-            free(text);
-        }
+        rc = cli_write_text(c.csv_path, result_csv(r, grouped));
     }
     if (rc == 0 && c.json) {
         json_t *root = result_json(&c, r, specs, grouped);
-        char *text = root ? ds_json_dumps(root, 2) : NULL;
-        if (text == NULL) {
-            fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
-            rc = 1;
-        } else {
-            printf("%s\n", text);
-        }
-        free(text);
+        rc = cli_print_json(root);
         json_decref(root);
     } else if (rc == 0) {
         print_text(&c, r, specs, grouped);

@@ -66,19 +66,6 @@ static void usage(FILE *out)
     cli_help_common(out, 1);
 }
 
-/* Shortest text that reads back exactly (15 digits if they round-trip, else 17); "nan" for non-finite. */
-static void num(char *buf, size_t len, double x)
-{
-    if (!isfinite(x)) {
-        snprintf(buf, len, "nan");
-        return;
-    }
-    snprintf(buf, len, "%.15g", x);
-    if (strtod(buf, NULL) != x) {
-        snprintf(buf, len, "%.17g", x);
-    }
-}
-
 static void progress_line(void *user, size_t done, size_t total)
 {
     (void)user;
@@ -89,40 +76,12 @@ static void progress_line(void *user, size_t done, size_t total)
     fflush(stderr);
 }
 
-static json_t *input_json(const cli_common *c)
-{
-    json_t *o = json_object();
-    const ds_road *r = &c->road;
-    if (r->kind == DS_ROAD_STEP) {
-        json_object_set_new(o, "kind", json_string("step"));
-        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
-    } else if (r->kind == DS_ROAD_SWEEP) {
-        json_object_set_new(o, "kind", json_string("sweep"));
-        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
-        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
-        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
-        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
-        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
-        } else {
-            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        }
-    } else {
-        json_object_set_new(o, "kind", json_string("profile"));
-        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
-    }
-    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
-    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
-    return o;
-}
-
 static json_t *result_json(const cli_common *c, const ds_doe_result *r, const char *spec)
 {
     json_t *root = json_object();
     json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
     json_object_set_new(root, "base_damper", json_string(spec));
-    json_object_set_new(root, "input", input_json(c));
+    json_object_set_new(root, "input", cli_input_json(NULL, &c->road, &c->sim, 0));
     json_t *factors = json_array();
     for (size_t i = 0; i < r->k; i++) {
         json_t *f = json_object();
@@ -255,11 +214,11 @@ static char *result_csv(const ds_doe_result *r)
             PUT(",%d", centre ? 0 : ds_doe_sign(run, c));
         }
         for (size_t i = 0; i < r->k; i++) {
-            num(n, sizeof n, centre ? r->center_settings[i] : r->settings[run * r->k + i]);
+            cli_format_number(n, sizeof n, centre ? r->center_settings[i] : r->settings[run * r->k + i], "nan");
             PUT(",%s", n);
         }
         for (size_t j = 0; j < r->n_responses; j++) {
-            num(n, sizeof n, centre ? r->center_values[j] : r->values[run * r->n_responses + j]);
+            cli_format_number(n, sizeof n, centre ? r->center_values[j] : r->values[run * r->n_responses + j], "nan");
             PUT(",%s", n);
         }
         PUT("\n");
@@ -321,9 +280,9 @@ static char *effects_csv(const ds_doe_result *r)
                 ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
                 ds_doe_sign_text(r, j - 1, c2, reading, sizeof reading);
                 csv_field(field, sizeof field, reading);
-                num(e1, sizeof e1, e->effect);
-                num(e2, sizeof e2, e->magnitude);
-                num(e3, sizeof e3, e->normalised);
+                cli_format_number(e1, sizeof e1, e->effect, "nan");
+                cli_format_number(e2, sizeof e2, e->magnitude, "nan");
+                cli_format_number(e3, sizeof e3, e->normalised, "nan");
                 snprintf(line, sizeof line, "%s,%s,%zu,%s,%s,%s,%s,%s\n", r->responses[j - 1].name,
                          r->responses[j - 1].unit, e->rank, col, e1, e2, e3, field);
             }
@@ -466,23 +425,14 @@ int cmd_doe(int argc, char **argv)
             } else if (strcmp(arg, "--response") == 0) {
                 response_text[n_resp_text++] = value;
             } else {
-                rc = cli_parse_size("--threads", value, &threads);
-                if (rc == 0 && threads > 256) {
-                    fprintf(stderr, "dampspec: error: --threads = %zu: accepted 0 (every core) to 256\n", threads);
-                    rc = 2;
-                }
+                rc = cli_parse_threads(value, &threads);
             }
             i += 2;
             continue;
         }
         static const char *const duration_flag[] = {"duration", NULL};
         duration_given |= cli_flag_in(arg, duration_flag);
-        int took = cli_take_common(&c, argc, argv, &i);
-        if (took < 0) {
-            rc = 2;
-        } else if (took == 0) {
-            rc = cli_unknown_flag("doe", arg);
-        }
+        rc = cli_take_common_or_fail(&c, "doe", argc, argv, &i);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
@@ -545,14 +495,8 @@ int cmd_doe(int argc, char **argv)
             }
         }
     }
-    for (size_t j = 0; rc == 0 && j < n_responses; j++) {
-        if (responses[j].has_band && responses[j].hi_hz > 0.5 * c.sim.rate) {
-            fprintf(stderr,
-                    "dampspec: error: --response %s: band edge %g Hz is above the Nyquist frequency %g Hz "
-                    "of --rate %g\n",
-                    responses[j].name, responses[j].hi_hz, 0.5 * c.sim.rate, c.sim.rate);
-            rc = 2;
-        }
+    if (rc == 0) {
+        rc = cli_check_nyquist(responses, n_responses, c.sim.rate);
     }
     if (rc == 0 && n_responses == 0) {
         fprintf(stderr, "dampspec: error: no default response fits this load case; give --response CHANNEL.KEY\n");
@@ -586,27 +530,20 @@ int cmd_doe(int argc, char **argv)
             char *text = result_csv(r), *effects = effects_csv(r);
             effects_file = effects_path(c.csv_path);
             if (text == NULL || effects == NULL || effects_file == NULL) {
-                fprintf(stderr, "dampspec: error: out of memory writing %s\n", c.csv_path);
-                rc = 1;
-            } else {
-                rc = cli_write_file(c.csv_path, text);
-                if (rc == 0) {
-                    rc = cli_write_file(effects_file, effects);
-                }
+                free(text);
+                free(effects);
+                text = effects = NULL;
             }
-            free(text);
-            free(effects);
+            rc = cli_write_text(c.csv_path, text);
+            if (rc == 0) {
+                rc = cli_write_text(effects_file, effects);
+            } else {
+                free(effects);
+            }
         }
         if (rc == 0 && c.json) {
             json_t *root = result_json(&c, r, spec);
-            char *text = root ? ds_json_dumps(root, 2) : NULL;
-            if (text == NULL) {
-                fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
-                rc = 1;
-            } else {
-                printf("%s\n", text);
-            }
-            free(text);
+            rc = cli_print_json(root);
             json_decref(root);
         } else if (rc == 0) {
             print_text(&c, r, spec);

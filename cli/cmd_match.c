@@ -115,21 +115,6 @@ static size_t verify_cases(const cli_common *c, verify_case cases[3])
     return n;
 }
 
-/* The "modes" array of ds_json_modes (a new reference), NULL on ENOMEM. */
-static json_t *modes_array(const ds_model *model, const ds_modes *modes)
-{
-    json_t *obj = ds_json_modes(model, modes);
-    if (obj == NULL) {
-        return NULL;
-    }
-    json_t *arr = json_object_get(obj, "modes");
-    if (arr != NULL) {
-        json_incref(arr);
-    }
-    json_decref(obj);
-    return arr;
-}
-
 static int put(json_t *obj, const char *key, json_t *value)
 {
     return value == NULL || json_object_set_new(obj, key, value) != 0;
@@ -175,7 +160,7 @@ static json_t *car_json(const ds_vehicle *v, const ds_damper *d, const ds_modes 
     }
     bad |= put(o, "cs", ds_json_number(ds_damper_linearised(d)));
     if (!bad) {
-        bad |= put(o, "modes", modes_array(&model, modes));
+        bad |= put(o, "modes", cli_modes_array(&model, modes));
     }
     if (bad) {
         json_decref(o);
@@ -432,12 +417,7 @@ int cmd_match(int argc, char **argv)
         } else if (cli_flag_in(arg, not_here)) {
             rc = cli_not_applicable("match", arg);
         } else {
-            int took = cli_take_common(&c, argc, argv, &i);
-            if (took < 0) {
-                rc = 2;
-            } else if (took == 0) {
-                rc = cli_unknown_flag("match", arg);
-            }
+            rc = cli_take_common_or_fail(&c, "match", argc, argv, &i);
         }
     }
     if (rc == 0 && have_ms == have_ratio) {
@@ -491,15 +471,12 @@ int cmd_match(int argc, char **argv)
 
     if (c.json) {
         json_t *root = result_json(&r, cases, n_cases);
-        char *text = root ? ds_json_dumps(root, 2) : NULL;
+        int rc_json = cli_print_json(root);
         json_decref(root);
-        if (text == NULL) {
-            fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
+        if (rc_json != 0) {
             cli_common_free(&c);
-            return 1;
+            return rc_json;
         }
-        printf("%s\n", text);
-        free(text);
     } else {
         print_text(&r, cases, n_cases);
     }

@@ -35,75 +35,6 @@ static void cell(double x, int width)
     }
 }
 
-/* What the run was, for both outputs. */
-static json_t *input_json(const cli_common *c, size_t samples)
-{
-    json_t *o = json_object();
-    if (o == NULL) {
-        return NULL;
-    }
-    const ds_road *r = &c->road;
-    switch (r->kind) {
-    case DS_ROAD_STEP:
-        json_object_set_new(o, "kind", json_string("step"));
-        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
-        break;
-    case DS_ROAD_SWEEP:
-        json_object_set_new(o, "kind", json_string("sweep"));
-        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
-        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
-        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
-        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
-        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
-        } else {
-            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        }
-        break;
-    case DS_ROAD_PROFILE:
-    default:
-        json_object_set_new(o, "kind", json_string("profile"));
-        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
-        break;
-    }
-    if (c->model.n_wheels > 1) {
-        json_object_set_new(o, "anti_phase", json_boolean(r->anti_phase));
-    }
-    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
-    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
-    json_object_set_new(o, "samples", json_integer((json_int_t)samples));
-    return o;
-}
-
-static void describe(const cli_common *c, size_t samples)
-{
-    char spec[256];
-    ds_damper_spec_format(&c->damper, spec, sizeof spec);
-    printf("model %s, damper %s %s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec);
-    const ds_road *r = &c->road;
-    if (r->kind == DS_ROAD_STEP) {
-        printf("input step %.6g m", r->amplitude);
-        if (r->ramp > 0.0) {
-            printf(" ramped over %.6g s", r->ramp);
-        }
-    } else if (r->kind == DS_ROAD_SWEEP) {
-        printf("input %s sweep %.6g -> %.6g Hz over %.6g s, ", r->law == DS_SWEEP_LOG ? "log" : "linear", r->f0_hz,
-               r->f1_hz, r->sweep_time);
-        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-            printf("constant velocity %.6g m/s", r->velocity);
-        } else {
-            printf("constant amplitude %.6g m", r->amplitude);
-        }
-    } else {
-        printf("input profile of %zu points", r->n);
-    }
-    if (c->model.n_wheels > 1) {
-        printf(r->anti_phase ? ", wheels in anti-phase" : ", wheels in phase");
-    }
-    printf("; %.6g s recorded at %.6g Hz (%zu samples)\n\n", c->sim.duration, c->sim.rate, samples);
-}
-
 static void print_metrics(const cli_common *c, const ds_step_metrics *m)
 {
     const int w = 14;
@@ -215,12 +146,7 @@ int cmd_simulate(int argc, char **argv)
             cli_common_free(&c);
             return 0;
         }
-        int took = cli_take_common(&c, argc, argv, &i);
-        if (took < 0) {
-            rc = 2;
-        } else if (took == 0) {
-            rc = cli_unknown_flag("simulate", arg);
-        }
+        rc = cli_take_common_or_fail(&c, "simulate", argc, argv, &i);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
@@ -244,9 +170,7 @@ int cmd_simulate(int argc, char **argv)
     }
 
     ds_damper dampers[DS_MAX_MOUNTS];
-    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        dampers[j] = c.damper;
-    }
+    cli_fill_dampers(&c.damper, dampers);
     ds_error err;
     ds_error_clear(&err);
     ds_channels *ch = NULL;
@@ -265,7 +189,7 @@ int cmd_simulate(int argc, char **argv)
     ds_damper_spec_format(&c.damper, spec, sizeof spec);
     json_object_set_new(root, "model", json_string(ds_model_kind_name(c.model.kind)));
     json_object_set_new(root, "damper", json_string(spec));
-    json_object_set_new(root, "input", input_json(&c, ch->n));
+    json_object_set_new(root, "input", cli_input_json(&c.model, &c.road, &c.sim, ch->n));
     ds_step_metrics metrics;
     int is_step = c.road.kind == DS_ROAD_STEP;
     if (is_step) {
@@ -283,16 +207,10 @@ int cmd_simulate(int argc, char **argv)
     }
     if (rc == 0) {
         if (c.json) {
-            char *text = ds_json_dumps(root, 2);
-            if (text == NULL) {
-                fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
-                rc = 1;
-            } else {
-                printf("%s\n", text);
-                free(text);
-            }
+            rc = cli_print_json(root);
         } else {
-            describe(&c, ch->n);
+            cli_print_run_header(&c, ch->n);
+            printf("\n");
             if (is_step) {
                 print_metrics(&c, &metrics);
             } else {

@@ -247,29 +247,6 @@ typedef struct mount_result {
     double t_leave;
 } mount_result;
 
-static json_t *input_json(const cli_common *c, size_t samples)
-{
-    const ds_road *r = &c->road;
-    json_t *o = json_object();
-    json_object_set_new(o, "kind", json_string("sweep"));
-    json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
-    json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
-    json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
-    json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
-    if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-        json_object_set_new(o, "velocity", ds_json_number(r->velocity));
-    } else {
-        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-    }
-    if (c->model.n_wheels > 1) {
-        json_object_set_new(o, "anti_phase", json_boolean(r->anti_phase));
-    }
-    json_object_set_new(o, "duration", ds_json_number(c->sim.duration));
-    json_object_set_new(o, "rate", ds_json_number(c->sim.rate));
-    json_object_set_new(o, "samples", json_integer((json_int_t)samples));
-    return o;
-}
-
 static json_t *regions_json(const ds_band_regions *r)
 {
     json_t *o = json_object();
@@ -303,7 +280,7 @@ static json_t *build_json(const cli_common *c, const sweep_args *a, size_t sampl
     ds_damper_spec_format(&c->damper, spec, sizeof spec);
     json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
     json_object_set_new(root, "damper", json_string(spec));
-    json_object_set_new(root, "input", input_json(c, samples));
+    json_object_set_new(root, "input", cli_input_json(&c->model, &c->road, &c->sim, samples));
 
     json_t *tf = json_object();
     json_object_set_new(tf, "estimator", json_string(ds_spectral_method_name(a->spec.method)));
@@ -390,20 +367,8 @@ static void print_text(const cli_common *c, const sweep_args *a, size_t samples,
                        const double f[], const estimate est[], size_t n_est, const mount_result mr[], size_t n_mounts)
 {
     const ds_road *r = &c->road;
-    char spec[256], band[64];
-    ds_damper_spec_format(&c->damper, spec, sizeof spec);
-    printf("model %s, damper %s %s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec);
-    printf("input %s sweep %.6g -> %.6g Hz over %.6g s, ", r->law == DS_SWEEP_LOG ? "log" : "linear", r->f0_hz,
-           r->f1_hz, r->sweep_time);
-    if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-        printf("constant velocity %.6g m/s", r->velocity);
-    } else {
-        printf("constant amplitude %.6g m", r->amplitude);
-    }
-    if (c->model.n_wheels > 1) {
-        printf(r->anti_phase ? ", wheels in anti-phase" : ", wheels in phase");
-    }
-    printf("; %.6g s recorded at %.6g Hz (%zu samples)\n", c->sim.duration, c->sim.rate, samples);
+    char band[64];
+    cli_print_run_header(c, samples);
     if (a->spec.method == DS_SPECTRAL_WELCH) {
         printf("estimate: welch H1 = Pxy/Pxx against %s, nfft %zu, overlap %.6g, %zu bins %.6g-%.6g Hz\n\n", input_name,
                a->spec.nfft, a->spec.overlap, nb, f[0], f[nb - 1]);
@@ -504,9 +469,7 @@ static int run(cli_common *c, sweep_args *a)
         return cli_error(&err, 2);
     }
     ds_damper dampers[DS_MAX_MOUNTS];
-    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        dampers[j] = c->damper;
-    }
+    cli_fill_dampers(&c->damper, dampers);
     if (!a->duration_given) {
         c->sim.duration = road->sweep_time + ring_out_tail(c, dampers);
     }
@@ -645,14 +608,7 @@ static int run(cli_common *c, sweep_args *a)
     if (rc == 0) {
         if (c->json) {
             json_t *root = build_json(c, a, n, input_name, f, nb, est, n_est, mr, c->model.n_mounts);
-            char *text = root != NULL ? ds_json_dumps(root, 2) : NULL;
-            if (text == NULL) {
-                fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
-                rc = 1;
-            } else {
-                printf("%s\n", text);
-                free(text);
-            }
+            rc = cli_print_json(root);
             json_decref(root);
         } else {
             print_text(c, a, n, input_name, nb, f, est, n_est, mr, c->model.n_mounts);
@@ -704,12 +660,7 @@ int cmd_sweep(int argc, char **argv)
         if (took == 1) {
             continue;
         }
-        took = cli_take_common(&c, argc, argv, &i);
-        if (took < 0) {
-            rc = 2;
-        } else if (took == 0) {
-            rc = cli_unknown_flag("sweep", arg);
-        }
+        rc = cli_take_common_or_fail(&c, "sweep", argc, argv, &i);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);

@@ -39,19 +39,6 @@ static void usage(FILE *out)
     cli_help_common(out, 0);
 }
 
-/* The shortest text that reads back exactly: 15 significant digits if they round-trip, else 17. */
-static void number(char *buf, size_t n, double x)
-{
-    if (!isfinite(x)) {
-        buf[0] = '\0';
-        return;
-    }
-    snprintf(buf, n, "%.15g", x);
-    if (strtod(buf, NULL) != x) {
-        snprintf(buf, n, "%.17g", x);
-    }
-}
-
 /* Columns: every label seen, in order of first appearance; a label repeated within one point (two real
  * poles) gets "_2", "_3". */
 typedef struct columns {
@@ -152,7 +139,7 @@ static void add(text *t, const char *piece)
 static void add_number(text *t, double x)
 {
     char buf[40];
-    number(buf, sizeof buf, x);
+    cli_format_number(buf, sizeof buf, x, "");
     add(t, ",");
     add(t, buf);
 }
@@ -186,7 +173,7 @@ static int write_csv(const char *path, const ds_vary_spec *spec, const ds_vehicl
     add(&t, "\n");
     for (size_t p = 0; p < spec->points; p++) {
         char buf[40];
-        number(buf, sizeof buf, pts[p].value);
+        cli_format_number(buf, sizeof buf, pts[p].value, "");
         add(&t, buf);
         if (is_ratio) {
             add_number(&t, get_param(&pts[p].vehicle, ds_match_mass_name(v->kind)));
@@ -220,20 +207,6 @@ static int write_csv(const char *path, const ds_vary_spec *spec, const ds_vehicl
 static int put(json_t *obj, const char *key, json_t *value)
 {
     return value == NULL || json_object_set_new(obj, key, value) != 0;
-}
-
-static json_t *modes_array(const ds_model *model, const ds_modes *modes)
-{
-    json_t *obj = ds_json_modes(model, modes);
-    if (obj == NULL) {
-        return NULL;
-    }
-    json_t *arr = json_object_get(obj, "modes");
-    if (arr != NULL) {
-        json_incref(arr);
-    }
-    json_decref(obj);
-    return arr;
 }
 
 static json_t *result_json(const cli_common *c, const ds_vary_spec *spec, const ds_vary_point pts[],
@@ -274,7 +247,7 @@ static json_t *result_json(const cli_common *c, const ds_vary_spec *spec, const 
             bad |= put(o, "residual", ds_json_number(pts[p].residual));
         }
         bad |= put(o, "cs", ds_json_number(pts[p].c_s));
-        bad |= put(o, "modes", modes_array(&model, &pts[p].modes));
+        bad |= put(o, "modes", cli_modes_array(&model, &pts[p].modes));
         bad |= json_array_append_new(arr, o) != 0;
     }
     bad |= put(root, "points", arr);
@@ -290,7 +263,7 @@ static json_t *result_json(const cli_common *c, const ds_vary_spec *spec, const 
         bad |= put(o, "mode", json_string(x->mode ? x->mode : ""));
         bad |= put(o, "at", ds_json_number(x->at));
         bad |= put(o, "overdamped", json_string(x->overdamped_above ? "above" : "below"));
-        bad |= put(o, "modes", modes_array(&model, &x->modes));
+        bad |= put(o, "modes", cli_modes_array(&model, &x->modes));
         bad |= json_array_append_new(od, o) != 0;
     }
     bad |= put(root, "overdamped", od);
@@ -363,8 +336,7 @@ static void print_text(const cli_common *c, const ds_vary_spec *spec, const ds_v
     for (size_t i = 0; i < res->n_crossings; i++) {
         const ds_vary_crossing *x = &res->crossing[i];
         if (x->overdamped_above) {
-            printf("over-damped: %s turns real above %s = %.10g %s", x->mode ? x->mode : "?", spec->param, x->at,
-                   unit);
+            printf("over-damped: %s turns real above %s = %.10g %s", x->mode ? x->mode : "?", spec->param, x->at, unit);
         } else {
             printf("over-damped below: %s is a real pair below %s = %.10g %s and oscillates above it",
                    x->mode ? x->mode : "?", spec->param, x->at, unit);
@@ -418,12 +390,7 @@ int cmd_vary(int argc, char **argv)
         } else if (cli_flag_in(arg, cli_input_flags)) {
             rc = cli_not_applicable("vary", arg);
         } else {
-            int took = cli_take_common(&c, argc, argv, &i);
-            if (took < 0) {
-                rc = 2;
-            } else if (took == 0) {
-                rc = cli_unknown_flag("vary", arg);
-            }
+            rc = cli_take_common_or_fail(&c, "vary", argc, argv, &i);
         }
     }
     if (rc == 0 && param_text == NULL) {
@@ -470,15 +437,8 @@ int cmd_vary(int argc, char **argv)
         /* message printed */
     } else if (c.json) {
         json_t *root = result_json(&c, &spec, pts, &res);
-        char *out = root ? ds_json_dumps(root, 2) : NULL;
+        rc = cli_print_json(root);
         json_decref(root);
-        if (out == NULL) {
-            fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
-            rc = 1;
-        } else {
-            printf("%s\n", out);
-            free(out);
-        }
     } else {
         print_text(&c, &spec, pts, &res, &cols);
     }

@@ -1,0 +1,144 @@
+/* output.c: what several dampspec subcommands print or write the same way (cli/args.h, "output"):
+ * the load case as JSON and as words, the run's header line, a number that reads back exactly, one
+ * JSON document on stdout and a text file written atomically, each with the same messages everywhere.
+ * SPDX-License-Identifier: MIT */
+#include "args.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <dampspec/damper_spec.h>
+#include <dampspec/json.h>
+
+void cli_format_number(char *buf, size_t len, double x, const char *non_finite)
+{
+    if (!isfinite(x)) {
+        snprintf(buf, len, "%s", non_finite);
+        return;
+    }
+    /* 15 significant digits when they read back as the same double, else 17 (always enough). */
+    snprintf(buf, len, "%.15g", x);
+    if (strtod(buf, NULL) != x) {
+        snprintf(buf, len, "%.17g", x);
+    }
+}
+
+json_t *cli_input_json(const ds_model *model, const ds_road *r, const ds_sim_options *sim, size_t samples)
+{
+    json_t *o = json_object();
+    if (o == NULL) {
+        return NULL;
+    }
+    switch (r->kind) {
+    case DS_ROAD_STEP:
+        json_object_set_new(o, "kind", json_string("step"));
+        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
+        break;
+    case DS_ROAD_SWEEP:
+        json_object_set_new(o, "kind", json_string("sweep"));
+        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
+        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
+        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
+        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
+        } else {
+            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
+        }
+        break;
+    case DS_ROAD_PROFILE:
+    default:
+        json_object_set_new(o, "kind", json_string("profile"));
+        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
+        break;
+    }
+    if (model != NULL && model->n_wheels > 1) {
+        json_object_set_new(o, "anti_phase", json_boolean(r->anti_phase));
+    }
+    json_object_set_new(o, "duration", ds_json_number(sim->duration));
+    json_object_set_new(o, "rate", ds_json_number(sim->rate));
+    if (model != NULL) {
+        json_object_set_new(o, "samples", json_integer((json_int_t)samples));
+    }
+    return o;
+}
+
+void cli_print_input(const ds_road *r)
+{
+    if (r->kind == DS_ROAD_STEP) {
+        printf("step %.6g m", r->amplitude);
+        if (r->ramp > 0.0) {
+            printf(" ramped over %.6g s", r->ramp);
+        }
+    } else if (r->kind == DS_ROAD_SWEEP) {
+        printf("%s sweep %.6g -> %.6g Hz over %.6g s, ", r->law == DS_SWEEP_LOG ? "log" : "linear", r->f0_hz, r->f1_hz,
+               r->sweep_time);
+        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
+            printf("constant velocity %.6g m/s", r->velocity);
+        } else {
+            printf("constant amplitude %.6g m", r->amplitude);
+        }
+    } else {
+        printf("profile of %zu points", r->n);
+    }
+}
+
+void cli_print_run_header(const cli_common *c, size_t samples)
+{
+    char spec[256];
+    ds_damper_spec_format(&c->damper, spec, sizeof spec);
+    printf("model %s, damper %s %s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec);
+    printf("input ");
+    cli_print_input(&c->road);
+    if (c->model.n_wheels > 1) {
+        printf(c->road.anti_phase ? ", wheels in anti-phase" : ", wheels in phase");
+    }
+    printf("; %.6g s recorded at %.6g Hz (%zu samples)\n", c->sim.duration, c->sim.rate, samples);
+}
+
+int cli_print_json(const json_t *root)
+{
+    char *text = root != NULL ? ds_json_dumps(root, 2) : NULL;
+    if (text == NULL) {
+        fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
+        return 1;
+    }
+    printf("%s\n", text);
+    free(text);
+    return 0;
+}
+
+int cli_write_text(const char *path, char *text)
+{
+    if (text == NULL) {
+        fprintf(stderr, "dampspec: error: out of memory writing %s\n", path);
+        return 1;
+    }
+    int rc = cli_write_file(path, text);
+    free(text);
+    return rc;
+}
+
+json_t *cli_modes_array(const ds_model *model, const ds_modes *modes)
+{
+    json_t *obj = ds_json_modes(model, modes);
+    if (obj == NULL) {
+        return NULL;
+    }
+    json_t *arr = json_object_get(obj, "modes");
+    if (arr != NULL) {
+        json_incref(arr);
+    }
+    json_decref(obj);
+    return arr;
+}
+
+void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS])
+{
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        out[j] = *d;
+    }
+}
