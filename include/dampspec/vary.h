@@ -58,9 +58,12 @@ typedef struct ds_vary_point {
 } ds_vary_point;
 
 /* A pole pair turning real between two points, located by bisection on the number of oscillatory
- * modes. Where neighbours have as many pairs but different labels, the interval is first cut finer
- * (8 parts, up to 3 levels) to find a narrow window where a pair is real (quarter2: the body pair for
- * c_s in about 5862..5953 N s/m). Two transitions that cancel within one finest cell are missed. */
+ * modes. The ends of a grid interval may show the same count while a pair turns real and back inside
+ * it, so every interval is first probed at 7 interior points (8 parts), and a part whose ends differ in
+ * count or labels is cut again (up to 3 levels, 1/512 of the grid step) before bisecting: a coarse grid
+ * finds the transitions a fine one does (half-roll cs = 500:20000:8: the bounce pair real in about
+ * 5872..6003 N s/m; quarter2: the body pair for c_s in about 5862..5953 N s/m). Two transitions that
+ * cancel within one finest cell with the same labels at its ends are missed. */
 typedef struct ds_vary_crossing {
     const char *mode;     /* label of the pair on its oscillatory side (the one whose zeta -> 1) */
     double at;            /* parameter value where it turns real, to about 1e-12 relative */

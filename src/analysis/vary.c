@@ -1,6 +1,6 @@
 /* vary.c: parameter studies (thesis Figs. 4.4, 4.5; see include/dampspec/vary.h): modes at every point of
  * a range, optionally with the body pole re-matched (match.h), and the values where a pole pair turns
- * real, located by bisection on the number of oscillatory modes between two neighbouring points.
+ * real: every grid interval is probed inside, then bisected on the number of oscillatory modes.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/vary.h>
 
@@ -15,10 +15,10 @@
 #define MAX_POINTS 1000000u /* a range of more points is a typo, not a study */
 #define BISECT_RELTOL 1e-13 /* stop bisecting when the bracket is this small relative to |at| */
 #define BISECT_MAX_ITER 200 /* a bracket halves each step: 200 is far beyond double resolution */
-/* Neighbours with as many oscillatory pairs but different labels may hide a window where a pair is real
+/* Every grid interval is cut into SUBDIVISIONS parts, and a part whose ends differ (count or labels) again,
+ * up to SUB_DEPTH levels: a window where a pair is real down to about 1/512 of the grid step is found
  * (quarter2: the body pair is real for c_s in about 5862..5953 N s/m, between the wheel hop turning real
- * and the masses locking together): such an interval is cut into SUBDIVISIONS parts, up to SUB_DEPTH
- * times (a window down to 1/512 of the grid step is found). */
+ * and the masses locking together). */
 #define SUBDIVISIONS 8
 #define SUB_DEPTH 3
 
@@ -291,15 +291,20 @@ static int same_oscillatory_labels(const ds_modes *a, const ds_modes *b)
     return 1;
 }
 
-/* Transitions between neighbouring points: bisection where the count changes; a finer look where the
- * count is equal but the oscillatory labels differ. */
+/* Transitions between neighbouring points. The ends of a grid interval do not tell what happens inside:
+ * a pair can turn real and oscillate again, or one pair turn real while another turns complex, and the
+ * ends then show the same count (half-roll, cs = 500:20000:8: the bounce pair is real only for cs in
+ * about 5872..6003 N s/m, inside a 2786 N s/m step). So every grid interval (depth 0) is looked into at
+ * SUBDIVISIONS - 1 interior points; a finer cell is cut again (up to SUB_DEPTH) only where its ends differ
+ * in count or in oscillatory labels; a cell that is not cut and whose ends differ in count is bisected. */
 static ds_status scan(const study *s, const ds_vary_point *p_lo, const ds_vary_point *p_hi, unsigned depth,
                       ds_vary_result *out, ds_error *err)
 {
-    if (count_oscillatory(&p_lo->modes) != count_oscillatory(&p_hi->modes)) {
-        return locate(s, p_lo, p_hi, out, err);
-    }
-    if (depth >= SUB_DEPTH || same_oscillatory_labels(&p_lo->modes, &p_hi->modes)) {
+    int differ = !same_oscillatory_labels(&p_lo->modes, &p_hi->modes);
+    if (depth > 0 && (!differ || depth >= SUB_DEPTH)) {
+        if (count_oscillatory(&p_lo->modes) != count_oscillatory(&p_hi->modes)) {
+            return locate(s, p_lo, p_hi, out, err);
+        }
         return DS_OK;
     }
     ds_vary_point sub[SUBDIVISIONS + 1];

@@ -505,6 +505,54 @@ static void half_roll_tracks_all_four_modes(void **state)
     }
 }
 
+/* A pair can turn real and oscillate again between two grid points whose ends show the same count (the
+ * half-roll bounce pair is real only for cs in about 5872..6003 N s/m): a coarse grid must still find
+ * every transition a fine grid finds, at the same values. */
+static void a_coarse_grid_finds_every_transition_of_a_fine_grid(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_damper d;
+    ds_error err;
+    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
+    check_ok(ds_damper_linear(&d, 1500.0, &err), &err);
+    enum { COARSE = 8, FINE = 400 };
+    static ds_vary_point coarse_pts[COARSE], fine_pts[FINE];
+    ds_vary_result coarse, fine;
+    ds_vary_spec s;
+    memset(&s, 0, sizeof s);
+    strcpy(s.param, "cs");
+    s.from = 500.0;
+    s.to = 20000.0;
+    s.points = FINE;
+    check_ok(ds_vary_run(&v, &d, &s, fine_pts, FINE, &fine, &err), &err);
+    s.points = COARSE;
+    check_ok(ds_vary_run(&v, &d, &s, coarse_pts, COARSE, &coarse, &err), &err);
+    /* hop, tramp, bounce turning real; bounce_on_tyres turning complex; roll; roll_on_tyres. */
+    assert_int_equal(fine.n_crossings, 6);
+    assert_int_equal(coarse.n_crossings, fine.n_crossings);
+    for (size_t i = 0; i < fine.n_crossings; i++) {
+        const ds_vary_crossing *a = &coarse.crossing[i], *b = &fine.crossing[i];
+        printf("    %s %s cs = %.15g (fine grid %.15g)\n", a->mode, a->overdamped_above ? "real above" : "real below",
+               a->at, b->at);
+        assert_string_equal(a->mode, b->mode);
+        assert_int_equal(a->overdamped_above, b->overdamped_above);
+        ds_check_rel(a->at, b->at, TOL_CROSSING, "transition %zu, coarse vs fine grid", i);
+    }
+    /* Independent of the scan: in the middle of the bounce window the bounce pair is real, and just
+     * outside it the count is what it is at both ends of the coarse interval holding it. */
+    ds_model model;
+    check_ok(ds_model_build(&model, &v, &err), &err);
+    ds_modes in, before;
+    const double c_in[DS_MAX_MOUNTS] = {5940.0, 5940.0}, c_before[DS_MAX_MOUNTS] = {5800.0, 5800.0};
+    check_ok(ds_modes_compute_linear(&model, c_in, &in, &err), &err);
+    check_ok(ds_modes_compute_linear(&model, c_before, &before, &err), &err);
+    assert_int_equal(n_oscillatory(&before), 2);
+    assert_int_equal(n_oscillatory(&in), 1);
+    assert_null(find_osc(&in, "bounce"));
+    assert_true(coarse.crossing[2].at > 5800.0 && coarse.crossing[2].at < 5940.0);
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -519,6 +567,7 @@ int main(void)
         cmocka_unit_test(raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign),
         cmocka_unit_test(past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit),
         cmocka_unit_test(half_roll_tracks_all_four_modes),
+        cmocka_unit_test(a_coarse_grid_finds_every_transition_of_a_fine_grid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
