@@ -93,14 +93,55 @@ static double check_modes_are_roots(const ds_modes *ms, const double complex roo
     return worst;
 }
 
+/* The model of v, which must build. */
+static ds_model built(const ds_vehicle *v)
+{
+    ds_model md;
+    assert_int_equal(ds_model_build(&md, v, NULL), DS_OK);
+    return md;
+}
+
 static ds_model quarter2_model(double c_t)
 {
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_QUARTER2);
     v.c_t = c_t;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
-    return md;
+    return built(&v);
+}
+
+/* The modes of md with damping slopes c_mount[] (one per mount), which must be computed. */
+static ds_modes modes_of(const ds_model *md, const double c_mount[])
+{
+    ds_modes res;
+    assert_int_equal(ds_modes_compute_linear(md, c_mount, &res, NULL), DS_OK);
+    return res;
+}
+
+/* Count of oscillatory modes. */
+static size_t oscillatory_count(const ds_modes *res)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < res->n; i++) {
+        n += (size_t)res->mode[i].oscillatory;
+    }
+    return n;
+}
+
+/* Fill res with a byte pattern and copy it to before, to see an output left untouched. */
+static void poison(ds_modes *res, ds_modes *before)
+{
+    memset(res, 0x3c, sizeof *res);
+    *before = *res;
+}
+
+/* ds_modes_compute_linear must fail on md with code; the error is returned for further checks. */
+static ds_error linear_refused(const ds_model *md, const double c_mount[], ds_status code)
+{
+    ds_modes res;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_compute_linear(md, c_mount, &res, &err), code);
+    return err;
 }
 
 static void quarter2_poles_are_roots_of_eq_3_6(void **state)
@@ -120,8 +161,7 @@ static void quarter2_poles_are_roots_of_eq_3_6(void **state)
                 {ks * kt, cs * kt + ct * ks, (ms + mu) * ks + ms * kt + cs * ct, (ms + mu) * cs + ms * ct, ms * mu}};
             double complex roots[4];
             quartic_roots(&p, roots);
-            ds_modes res;
-            assert_int_equal(ds_modes_compute_linear(&md, &cs, &res, NULL), DS_OK);
+            const ds_modes res = modes_of(&md, &cs);
             worst = fmax(worst, check_modes_are_roots(&res, roots, 4, TOL_POLE, "quarter2"));
         }
     }
@@ -135,13 +175,11 @@ static void quarter1_matches_the_closed_form(void **state)
     ds_vehicle_default(&v, DS_MODEL_QUARTER1);
     v.m_s = 437.91;
     v.k_s = 23117.3;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     const double c_list[] = {0.0, 411.7, 2113.62, 5871.3};
     double worst_w = 0.0, worst_z = 0.0;
     for (size_t k = 0; k < 4; k++) {
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, &c_list[k], &res, NULL), DS_OK);
+        const ds_modes res = modes_of(&md, &c_list[k]);
         assert_int_equal(res.n, 1);
         const ds_mode *m = &res.mode[0];
         assert_string_equal(m->label, "body");
@@ -165,11 +203,9 @@ static void quarter1_overdamped_gives_two_real_poles_obeying_vieta(void **state)
     (void)state;
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_QUARTER1);
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     const double c = 3.7 * sqrt(v.k_s * v.m_s); /* zeta = 1.85 */
-    ds_modes res;
-    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, NULL), DS_OK);
+    const ds_modes res = modes_of(&md, &c);
     assert_int_equal(res.n, 2);
     for (size_t i = 0; i < 2; i++) {
         assert_int_equal(res.mode[i].oscillatory, 0);
@@ -195,8 +231,7 @@ static ds_model symmetric_roll_model(void)
     v.c_t = 213.4;
     v.b_1 = v.b_2 = 0.731;
     v.k_r = 5231.7;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     return md;
 }
 
@@ -211,8 +246,7 @@ static void symmetric_half_roll_decouples_into_bounce_and_roll(void **state)
     const ds_vehicle *v = &md.vehicle;
     const double c = 1873.4, b = v->b_1, m1 = v->m_1, k = v->k, kt = v->k_t, ct = v->c_t;
     const double c_mount[2] = {c, c};
-    ds_modes res;
-    assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+    const ds_modes res = modes_of(&md, c_mount);
     assert_int_equal(res.n, 4);
 
     poly4 pb = quad_product(2 * k, 2 * c, v->m, k + kt, c + ct, m1);
@@ -310,13 +344,11 @@ static void asymmetric_half_car_poles_make_the_dynamic_stiffness_singular(void *
         v.k_r = 4411.0;
         v.c_t = 157.3;
         v.i_y = 1237.0;
-        ds_model md;
-        assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+        ds_model md = built(&v);
         const double c_mount[2] = {1733.1, 2519.4};
         double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
         ds_model_linear_damping(&md, c_mount, C_lin, Ct_lin);
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(res.n, 4);
         double worst = 0.0;
         for (size_t m = 0; m < res.n; m++) {
@@ -354,12 +386,10 @@ static void energy_shares_sum_to_one_for_every_model(void **state)
             v.m_1 = 37.3; /* break the front/rear symmetry too */
             v.a_2 = 0.913;
         }
-        ds_model md;
-        assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+        ds_model md = built(&v);
         for (size_t k = 0; k < 5; k++) {
             const double c_mount[2] = {c_list[k], 0.9 * c_list[k]};
-            ds_modes res;
-            assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+            const ds_modes res = modes_of(&md, c_mount);
             size_t n_poles = 0;
             for (size_t i = 0; i < res.n; i++) {
                 double sum = 0.0;
@@ -385,8 +415,7 @@ static void quarter2_reference_car_has_body_and_wheel_hop(void **state)
     (void)state;
     ds_model md = quarter2_model(352.27);
     const double c_s = 2113.62;
-    ds_modes res;
-    assert_int_equal(ds_modes_compute_linear(&md, &c_s, &res, NULL), DS_OK);
+    const ds_modes res = modes_of(&md, &c_s);
     assert_int_equal(res.n, 2);
     assert_string_equal(res.mode[0].label, "body");
     assert_string_equal(res.mode[1].label, "wheel_hop");
@@ -409,13 +438,8 @@ static void very_stiff_damper_locks_body_and_wheel_on_the_tyre(void **state)
     const double c_list[] = {1e5, 1e6, 1e7};
     double rel_err[3], remainder[3];
     for (size_t k = 0; k < 3; k++) {
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, &c_list[k], &res, NULL), DS_OK);
-        size_t n_osc = 0;
-        for (size_t i = 0; i < res.n; i++) {
-            n_osc += (size_t)res.mode[i].oscillatory;
-        }
-        assert_int_equal(n_osc, 1);
+        const ds_modes res = modes_of(&md, &c_list[k]);
+        assert_int_equal(oscillatory_count(&res), 1);
         const ds_mode *m = ds_modes_find(&res, "body_and_wheel_on_tyre");
         assert_non_null(m);
         assert_null(ds_modes_find(&res, "body"));
@@ -448,16 +472,6 @@ static void very_stiff_damper_locks_body_and_wheel_on_the_tyre(void **state)
     }
 }
 
-/* Count of oscillatory modes. */
-static size_t oscillatory_count(const ds_modes *res)
-{
-    size_t n = 0;
-    for (size_t i = 0; i < res->n; i++) {
-        n += (size_t)res->mode[i].oscillatory;
-    }
-    return n;
-}
-
 /* With the dampers locked (c -> inf) each wheel follows its suspension point, x_1 = x + b phi,
  * x_2 = x - b phi, and the half-roll car is one rigid body on its tyres:
  *   T = 1/2 (m + 2 m_1) xdot^2 + 1/2 (I_x + 2 m_1 b^2) phidot^2,
@@ -477,8 +491,7 @@ static void very_stiff_dampers_lock_the_half_roll_car_on_its_tyres(void **state)
     double err_b[3], err_r[3];
     for (size_t k = 0; k < 3; k++) {
         const double c_mount[2] = {c_list[k], c_list[k]};
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(oscillatory_count(&res), 2);
         const ds_mode *mb = ds_modes_find(&res, "bounce_on_tyres"), *mr = ds_modes_find(&res, "roll_on_tyres");
         assert_non_null(mb);
@@ -520,8 +533,7 @@ static void very_stiff_dampers_lock_an_asymmetric_half_pitch_car_on_its_tyres(vo
     v.i_y = 1315.0;
     v.k_2 = 26011.0;
     v.c_t = 157.3;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     const double Mr[3] = {v.m + v.m_1 + v.m_2, v.a_2 * v.m_2 - v.a_1 * v.m_1,
                           v.i_y + v.m_1 * v.a_1 * v.a_1 + v.m_2 * v.a_2 * v.a_2};
     const double Kr[3] = {2.0 * v.k_t, v.k_t * (v.a_2 - v.a_1), v.k_t * (v.a_1 * v.a_1 + v.a_2 * v.a_2)};
@@ -540,8 +552,7 @@ static void very_stiff_dampers_lock_an_asymmetric_half_pitch_car_on_its_tyres(vo
     double err_w[2][2], err_p[2][2];
     for (size_t k = 0; k < 2; k++) {
         const double c_mount[2] = {c_front[k], 1.3 * c_front[k]};
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(oscillatory_count(&res), 2);
         assert_null(ds_modes_find(&res, "bounce"));
         assert_null(ds_modes_find(&res, "pitch"));
@@ -585,11 +596,9 @@ static void half_cars_name_each_mode_once(void **state)
     for (int kind = DS_MODEL_HALF_ROLL; kind <= DS_MODEL_HALF_PITCH; kind++) {
         ds_vehicle v;
         ds_vehicle_default(&v, (ds_model_kind)kind);
-        ds_model md;
-        assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+        ds_model md = built(&v);
         const double c_mount[2] = {2113.62, 2113.62};
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(res.n, 4);
         const char **names = kind == DS_MODEL_HALF_ROLL ? roll : pitch;
         for (size_t l = 0; l < 4; l++) {
@@ -615,11 +624,9 @@ static void half_pitch_wheel_modes_are_named_by_their_axle(void **state)
     v.a_1 = 1.17;
     v.a_2 = 1.43;
     v.i_y = 1315.0;
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     const double c_mount[2] = {1900.0, 2300.0};
-    ds_modes res;
-    assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+    const ds_modes res = modes_of(&md, c_mount);
     const ds_mode *f = ds_modes_find(&res, "front_hop"), *r = ds_modes_find(&res, "rear_hop");
     assert_non_null(f);
     assert_non_null(r);
@@ -636,13 +643,11 @@ static void symmetric_half_pitch_labels_are_reproducible(void **state)
     (void)state;
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     const double c_list[] = {0.0, 300.0, 1000.0, 2113.62, 4000.0};
     for (size_t k = 0; k < 5; k++) {
         const double c_mount[2] = {c_list[k], c_list[k]};
-        ds_modes res;
-        assert_int_equal(ds_modes_compute_linear(&md, c_mount, &res, NULL), DS_OK);
+        const ds_modes res = modes_of(&md, c_mount);
         const ds_mode *f = ds_modes_find(&res, "front_hop"), *r = ds_modes_find(&res, "rear_hop");
         assert_non_null(f);
         assert_non_null(r);
@@ -677,13 +682,11 @@ static void wrong_damper_count_is_a_length_error(void **state)
     (void)state;
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
-    ds_model md;
-    assert_int_equal(ds_model_build(&md, &v, NULL), DS_OK);
+    ds_model md = built(&v);
     ds_damper d;
     assert_int_equal(ds_damper_linear(&d, 2113.62, NULL), DS_OK);
     ds_modes res, before;
-    memset(&res, 0x3c, sizeof res);
-    before = res;
+    poison(&res, &before);
     ds_error err;
     ds_error_clear(&err);
     assert_int_equal(ds_modes_compute(&md, &d, 1, &res, &err), DS_EBADLEN);
@@ -699,8 +702,7 @@ static void negative_or_nan_damping_is_rejected_naming_the_mount(void **state)
     const double bad[] = {-5.0, NAN, INFINITY};
     for (size_t k = 0; k < 3; k++) {
         ds_modes res, before;
-        memset(&res, 0x3c, sizeof res);
-        before = res;
+        poison(&res, &before);
         ds_error err;
         ds_error_clear(&err);
         assert_int_equal(ds_modes_compute_linear(&md, &bad[k], &res, &err), DS_EINVAL);
@@ -720,10 +722,7 @@ static void a_broken_model_is_a_numerical_failure(void **state)
     ds_model md = quarter2_model(352.27);
     md.K[0][0] = NAN; /* a hand-edited model no ds_vehicle_check would have passed */
     const double c = 2113.62;
-    ds_modes res;
-    ds_error err;
-    ds_error_clear(&err);
-    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, &err), DS_ENUMERIC);
+    const ds_error err = linear_refused(&md, &c, DS_ENUMERIC);
     assert_true(strlen(err.msg) > 0);
 }
 
@@ -733,10 +732,7 @@ static void a_model_without_mass_is_rejected_not_asserted(void **state)
     ds_model md = quarter2_model(352.27);
     md.M[1][1] = 0.0;
     const double c = 2113.62;
-    ds_modes res;
-    ds_error err;
-    ds_error_clear(&err);
-    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, &err), DS_EINVAL);
+    const ds_error err = linear_refused(&md, &c, DS_EINVAL);
     assert_string_equal(err.param, "model");
     assert_non_null(strstr(err.msg, "M[1][1] = 0"));
 }
@@ -746,8 +742,7 @@ static void find_returns_null_for_an_unknown_label(void **state)
     (void)state;
     ds_model md = quarter2_model(352.27);
     const double c = 2113.62;
-    ds_modes res;
-    assert_int_equal(ds_modes_compute_linear(&md, &c, &res, NULL), DS_OK);
+    const ds_modes res = modes_of(&md, &c);
     assert_null(ds_modes_find(&res, "pitch"));
     assert_null(ds_modes_find(&res, NULL));
     assert_null(ds_modes_find(NULL, "body"));
