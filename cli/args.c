@@ -798,8 +798,9 @@ void cli_help_load(FILE *out)
             "                         step:A[,ramp=T]  step of A m, ramped over T s\n"
             "                         sweep:F0:F1:T,amplitude=A|velocity=V[,law=log|linear]\n"
             "                         profile:FILE     CSV time,height (s, m), FILE without commas\n"
-            "                         each may add ,phase=in|anti (half cars) and ,duration=S (s; default\n"
-            "                         --duration, a sweep T + ring-out); NAME: letters, digits, '_', '-'\n");
+            "                         each may add ,phase=in|anti (half cars), ,duration=S (s; default\n"
+            "                         --duration, a sweep T + ring-out) and ,rate=HZ (default --rate);\n"
+            "                         NAME: letters, digits, '_', '-'\n");
 }
 
 void cli_load_free(cli_load *l)
@@ -839,8 +840,9 @@ static int load_number(const char *text, const char *key, const char *value, rul
 int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
 {
     memset(l, 0, sizeof *l);
-    static const char *const grammar = "expected NAME=step:A[,ramp=T] | NAME=sweep:F0:F1:T,amplitude=A|velocity=V"
-                                       "[,law=log|linear] | NAME=profile:FILE, each [,phase=in|anti][,duration=S]";
+    static const char *const grammar =
+        "expected NAME=step:A[,ramp=T] | NAME=sweep:F0:F1:T,amplitude=A|velocity=V"
+        "[,law=log|linear] | NAME=profile:FILE, each [,phase=in|anti][,duration=S][,rate=HZ]";
     const char *eq = strchr(text, '=');
     if (eq == NULL) {
         return load_error(text, "%s", grammar);
@@ -908,6 +910,8 @@ int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
         if (strcmp(opt, "duration") == 0) {
             rc = load_number(text, "duration", v, POSITIVE, "s", &l->sim.duration);
             l->duration_given = 1;
+        } else if (strcmp(opt, "rate") == 0) {
+            rc = load_number(text, "rate", v, POSITIVE, "Hz", &l->sim.rate);
         } else if (is_step && strcmp(opt, "ramp") == 0) {
             rc = load_number(text, "ramp", v, NON_NEGATIVE, "s", &ramp);
         } else if (is_sweep && strcmp(opt, "amplitude") == 0) {
@@ -929,9 +933,9 @@ int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
             phase_given = 1;
         } else {
             return load_error(text, "unknown option '%s' for a %s case (accepted: %s)", opt, kind,
-                              is_step    ? "ramp, phase, duration"
-                              : is_sweep ? "amplitude, velocity, law, phase, duration"
-                                         : "phase, duration");
+                              is_step    ? "ramp, phase, duration, rate"
+                              : is_sweep ? "amplitude, velocity, law, phase, duration, rate"
+                                         : "phase, duration, rate");
         }
         if (rc != 0) {
             return rc;

@@ -67,14 +67,15 @@ int  cli_write_file(const char *path, const char *text);
  *   step:A[,ramp=T]                                        step of A m (!= 0), ramp T s >= 0
  *   sweep:F0:F1:T,amplitude=A|velocity=V[,law=log|linear]
  *   profile:FILE                                           CSV time,height (FILE without commas)
- * each followed by [,phase=in|anti] (half cars) and [,duration=S] (s).
+ * each followed by [,phase=in|anti] (half cars), [,duration=S] (s) and [,rate=HZ] (recording rate).
  * NAME: letters, digits, '_', '-' (ds_compare_case_name_ok). The road means exactly what the flags
  * --step/--ramp, --sweep/--amplitude/--velocity/--sweep-law/--phase, --profile mean. */
 typedef struct cli_load {
     char name[DS_COMPARE_NAME_MAX];
     ds_road road;
-    ds_sim_options sim;             /* the command's --rate/--substeps/--input-order/--duration ... */
-    int duration_given;             /* ... with duration=S of this case when given (then 1) */
+    ds_sim_options sim;             /* the command's --rate/--substeps/--input-order/--duration, with
+                                       this case's duration=S and rate=HZ where given */
+    int duration_given;             /* 1 if duration=S was given */
     double *profile_t, *profile_y;  /* owned storage for profile: */
 } cli_load;
 /* Parse text (the value of --load) for the finished c (its model and sim options). 0, or 2 after one

@@ -4,6 +4,8 @@
 # (c s + k)/(m s^2 + c s + k) in closed form, x/A = 1 - exp(-s t) (cos(wd t) - (s/wd) sin(wd t)) with
 # s = c/(2m), wd = sqrt(k/m - s^2), whose first maximum is at wd t_p = atan2(2 s wd, s^2 - wd^2); then
 # the two-level effects mean(+1) - mean(-1) from the corner values (runs in Yates order).
+# For a sweep, the peak of the 1-DoF transmissibility |T(f)| = |(k + i c w)/(k - m w^2 + i c w)| and its
+# frequency, by golden-section search on [0.5, 1.5] Hz.
 # Run: python3 tests/cli/cases/doe_and_compare_gen.py   (not run by CI; re-run after changing a case)
 # SPDX-License-Identifier: MIT
 import json
@@ -89,3 +91,37 @@ for case, a in (("kerb", A), ("dip", -0.02)):
                                           "duration": 3.0 if case == "kerb" else 2.0, "rate": 100000.0},
                   "metrics": crow})
 write("compare_two_load_cases_closed_form", {"model": "quarter1", "load_cases": cases})
+
+
+def transmissibility(m, k, c, f):
+    w = 2.0 * math.pi * f
+    return abs(complex(k, c * w) / complex(k - m * w * w, c * w))
+
+
+def peak_transmissibility(m, k, c, lo=0.5, hi=1.5):
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    a, b = lo, hi
+    for _ in range(200):
+        x1, x2 = b - g * (b - a), a + g * (b - a)
+        if transmissibility(m, k, c, x1) > transmissibility(m, k, c, x2):
+            b = x2
+        else:
+            a = x1
+    f = 0.5 * (a + b)
+    return transmissibility(m, k, c, f), f
+
+
+# A step and a sweep as two load cases: the step's overshoot (closed form above), the sweep's peak
+# |x_s / y| in 0.5-1.5 Hz and its frequency (the analytic transmissibility peak).
+sweep_rows = []
+for key in ("peak", "peak_hz"):
+    vals = {n: peak_transmissibility(M, K, c)[0 if key == "peak" else 1] for n, c in dampers}
+    row = {"name": "body_displacement.%s@0.5:1.5" % key, "best_rule": "lower" if key == "peak" else "none",
+           "values": vals}
+    row["best"] = min(vals, key=lambda n: abs(vals[n])) if key == "peak" else None
+    sweep_rows.append(row)
+kerb = cases[0]["metrics"][0]
+write("compare_load_step_and_sweep_closed_form", {"model": "quarter1", "load_cases": [
+    {"name": "kerb", "input": {"kind": "step", "amplitude": A, "duration": 3.0, "rate": 100000.0}, "metrics": [kerb]},
+    {"name": "washboard", "input": {"kind": "sweep", "f0_hz": 0.3, "f1_hz": 5.0, "sweep_time": 40.0, "law": "log",
+                                    "velocity": 0.1, "duration": 50.0, "rate": 200.0}, "metrics": sweep_rows}]})
