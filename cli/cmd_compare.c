@@ -51,7 +51,8 @@ static void usage(FILE *out)
             "\"relative_pct\":\n"
             "                         {NAME: r}, \"best\": NAME | null}]}; with --load, grouped by load case:\n"
             "                         {\"model\", \"dampers\", \"load_cases\": [{\"name\", \"input\", \"metrics\": "
-            "[...]}]}\n",
+            "[...]}]}\n"
+            "                         (each \"input\" with \"anti_phase\" on the half cars)\n",
             DS_COMPARE_MAX_DAMPERS, DS_COMPARE_MAX_CASES, RING_OUT_S);
     cli_help_load(out);
     fprintf(out, "\n");
@@ -82,7 +83,7 @@ static json_t *rows_json(const ds_compare_result *r, size_t first, size_t n)
 }
 
 /* Old form (one INPUT): {"model", "input", "dampers", "metrics"}; --load: {"model", "dampers",
-   "load_cases": [{"name", "input", "metrics"}]}. */
+   "load_cases": [{"name", "input" (+ "anti_phase" on half cars), "metrics"}]}. */
 static json_t *result_json(const cli_common *c, const ds_compare_result *r, char specs[][256], int grouped)
 {
     json_t *root = json_object();
@@ -107,7 +108,11 @@ static json_t *result_json(const cli_common *c, const ds_compare_result *r, char
         const ds_compare_case *lc = &r->cases[k];
         json_t *o = json_object();
         json_object_set_new(o, "name", json_string(lc->name));
-        json_object_set_new(o, "input", cli_input_json(NULL, &lc->road, &lc->sim, 0));
+        json_t *input = cli_input_json(NULL, &lc->road, &lc->sim, 0);
+        if (input != NULL && c->model.n_wheels > 1) {
+            json_object_set_new(input, "anti_phase", json_boolean(lc->road.anti_phase));
+        }
+        json_object_set_new(o, "input", input);
         json_object_set_new(o, "metrics", rows_json(r, (size_t)(lc->metrics - r->metrics), lc->n_metrics));
         json_array_append_new(cases, o);
     }

@@ -125,3 +125,7 @@ write("compare_load_step_and_sweep_closed_form", {"model": "quarter1", "load_cas
     {"name": "kerb", "input": {"kind": "step", "amplitude": A, "duration": 3.0, "rate": 100000.0}, "metrics": [kerb]},
     {"name": "washboard", "input": {"kind": "sweep", "f0_hz": 0.3, "f1_hz": 5.0, "sweep_time": 40.0, "law": "log",
                                     "velocity": 0.1, "duration": 50.0, "rate": 200.0}, "metrics": sweep_rows}]})
+# The same sweep as the one INPUT of the old form (--sweep ... --velocity ...): the same truth.
+write("compare_sweep_closed_form", {"model": "quarter1", "input": {"kind": "sweep", "f0_hz": 0.3, "f1_hz": 5.0,
+                                    "sweep_time": 40.0, "law": "log", "velocity": 0.1, "duration": 50.0,
+                                    "rate": 200.0}, "metrics": sweep_rows})
