@@ -183,44 +183,50 @@ static void bad_comparisons_are_refused_naming_the_problem(void **state)
     assert_null(r);
 }
 
-/* Two load cases of different kinds: a step and a short constant-velocity log sweep. */
-static void make_cases(setup *s, ds_road *sweep, ds_sim_options *sweep_opt, ds_metric sweep_m[], ds_compare_case lc[2])
+/* Two load cases of different kinds, a step and a short constant-velocity log sweep, in lc[0..2) (the
+ * rest of lc is room for tests that add more). */
+typedef struct two_cases {
+    setup s;
+    ds_metric sweep_m[DS_METRICS_MAX];
+    ds_compare_case lc[DS_COMPARE_MAX_CASES + 1];
+} two_cases;
+
+static void make_cases(two_cases *t)
 {
-    assert_int_equal(ds_road_sweep(sweep, 0.7, 12.0, 8.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.25, NULL), DS_OK);
-    *sweep_opt = s->opt;
-    sweep_opt->duration = 14.5;
-    memset(lc, 0, 2 * sizeof *lc);
+    make_setup(&t->s);
+    ds_road sweep;
+    assert_int_equal(ds_road_sweep(&sweep, 0.7, 12.0, 8.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.25, NULL), DS_OK);
+    ds_compare_case *lc = t->lc;
+    memset(lc, 0, sizeof t->lc);
     snprintf(lc[0].name, sizeof lc[0].name, "kerb");
-    lc[0].road = s->road;
-    lc[0].sim = s->opt;
-    lc[0].metrics = s->m;
-    lc[0].n_metrics = s->n_metrics;
+    lc[0].road = t->s.road;
+    lc[0].sim = t->s.opt;
+    lc[0].metrics = t->s.m;
+    lc[0].n_metrics = t->s.n_metrics;
     snprintf(lc[1].name, sizeof lc[1].name, "wash-board");
-    lc[1].road = *sweep;
-    lc[1].sim = *sweep_opt;
-    lc[1].metrics = sweep_m;
-    lc[1].n_metrics = ds_metrics_all(&s->model, sweep, sweep_m, DS_METRICS_MAX);
+    lc[1].road = sweep;
+    lc[1].sim = t->s.opt;
+    lc[1].sim.duration = 14.5; /* the 8 s sweep and its ring-out */
+    lc[1].metrics = t->sweep_m;
+    lc[1].n_metrics = ds_metrics_all(&t->s.model, &sweep, t->sweep_m, DS_METRICS_MAX);
     assert_true(lc[1].n_metrics > 20);
 }
 
 static void every_load_case_gives_the_values_of_its_comparison_alone(void **state)
 {
     (void)state;
-    setup s;
-    make_setup(&s);
-    ds_road sweep;
-    ds_sim_options sweep_opt;
-    static ds_metric sweep_m[DS_METRICS_MAX];
-    ds_compare_case lc[2];
-    make_cases(&s, &sweep, &sweep_opt, sweep_m, lc);
+    static two_cases t;
+    make_cases(&t);
+    setup *const sp = &t.s;
+    ds_compare_case *const lc = t.lc;
     ds_compare_result *all = NULL, *all3 = NULL, *alone[2] = {NULL, NULL};
     ds_error err;
     ds_error_clear(&err);
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 1, &all, &err), DS_OK);
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 3, &all3, &err), DS_OK);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 2, 1, &all, &err), DS_OK);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 2, 3, &all3, &err), DS_OK);
     for (size_t c = 0; c < 2; c++) {
-        assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &lc[c].road, &lc[c].sim, lc[c].metrics, lc[c].n_metrics, 2,
-                                        &alone[c], &err),
+        assert_int_equal(ds_compare_run(&sp->vehicle, sp->e, 3, &lc[c].road, &lc[c].sim, lc[c].metrics, lc[c].n_metrics,
+                                        2, &alone[c], &err),
                          DS_OK);
     }
     assert_int_equal(all->n_cases, 2);
@@ -254,41 +260,39 @@ static void every_load_case_gives_the_values_of_its_comparison_alone(void **stat
 static void bad_load_cases_are_refused_naming_the_case(void **state)
 {
     (void)state;
-    setup s;
-    make_setup(&s);
-    ds_road sweep;
-    ds_sim_options sweep_opt;
-    static ds_metric sweep_m[DS_METRICS_MAX];
-    ds_compare_case lc[DS_COMPARE_MAX_CASES + 1];
-    make_cases(&s, &sweep, &sweep_opt, sweep_m, lc);
-    ds_compare_result *r = (ds_compare_result *)&s; /* must be reset to NULL */
+    static two_cases t;
+    make_cases(&t);
+    setup *const sp = &t.s;
+    ds_compare_case *const lc = t.lc;
+    ds_compare_result *r = (ds_compare_result *)sp; /* must be reset to NULL */
     ds_error err;
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 0, 0, &r, &err), DS_EINVAL);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 0, 0, &r, &err), DS_EINVAL);
     assert_null(r);
     assert_string_equal(err.param, "cases");
     for (size_t c = 2; c < DS_COMPARE_MAX_CASES + 1; c++) {
         lc[c] = lc[0];
         snprintf(lc[c].name, sizeof lc[c].name, "c%zu", c);
     }
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, DS_COMPARE_MAX_CASES + 1, 0, &r, &err), DS_EINVAL);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, DS_COMPARE_MAX_CASES + 1, 0, &r, &err),
+                     DS_EINVAL);
     assert_non_null(strstr(err.msg, "17 load cases"));
     snprintf(lc[1].name, sizeof lc[1].name, "kerb");
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
     assert_non_null(strstr(err.msg, "'kerb' is given twice"));
     snprintf(lc[1].name, sizeof lc[1].name, "wash.board"); /* '.' would make "case.metric" ambiguous */
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
     assert_non_null(strstr(err.msg, "wash.board"));
     assert_false(ds_compare_case_name_ok(""));
     assert_true(ds_compare_case_name_ok("wash-board_2"));
     snprintf(lc[1].name, sizeof lc[1].name, "wash");
     lc[1].n_metrics = 0;
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
     assert_string_equal(err.param, "metrics");
     assert_non_null(strstr(err.msg, "load case wash"));
     /* A step metric on the sweep case fails in its run, which names case and damper. */
-    lc[1].metrics = s.m;
+    lc[1].metrics = sp->m;
     lc[1].n_metrics = 1;
-    assert_int_equal(ds_compare_run_cases(&s.vehicle, s.e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
+    assert_int_equal(ds_compare_run_cases(&sp->vehicle, sp->e, 3, lc, 2, 0, &r, &err), DS_EINVAL);
     assert_non_null(strstr(err.msg, "load case wash: damper linear"));
     assert_null(r);
 }
