@@ -45,6 +45,42 @@ static const ds_mode *find_osc(const ds_modes *m, const char *label)
     return (x != NULL && x->oscillatory) ? x : NULL;
 }
 
+/* The usual study: the reference car of kind, a linear damper of slope c [N s/m], a spec of param over
+ * from..to in points (linear spacing, no re-match; the caller changes what it needs), and its result. */
+typedef struct study {
+    ds_vehicle v;
+    ds_damper d;
+    ds_vary_spec s;
+    ds_vary_result res;
+    ds_error err;
+} study;
+
+static void study_setup(study *st, ds_model_kind kind, double c, const char *param, double from, double to,
+                        size_t points)
+{
+    ds_vehicle_default(&st->v, kind);
+    check_ok(ds_damper_linear(&st->d, c, &st->err), &st->err);
+    memset(&st->s, 0, sizeof st->s);
+    assert_true(strlen(param) < sizeof st->s.param);
+    strcpy(st->s.param, param);
+    st->s.from = from;
+    st->s.to = to;
+    st->s.points = points;
+}
+
+/* Run the study into pts[n], which must fail with code (the error is left in st->err). */
+static void study_refused(study *st, ds_vary_point pts[], size_t n, ds_status code)
+{
+    ds_error_clear(&st->err);
+    assert_int_equal(ds_vary_run(&st->v, &st->d, &st->s, pts, n, &st->res, &st->err), code);
+}
+
+/* Run the study into pts[n], which must succeed. */
+static void study_run(study *st, ds_vary_point pts[], size_t n)
+{
+    check_ok(ds_vary_run(&st->v, &st->d, &st->s, pts, n, &st->res, &st->err), &st->err);
+}
+
 static void range_text_is_parsed_with_default_points(void **state)
 {
     (void)state;
@@ -123,82 +159,54 @@ static void linear_and_log_spacing_hit_both_ends(void **state)
 static void unknown_parameter_and_bad_combinations_are_refused(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
     ds_vary_point pts[3];
-    ds_vary_result res;
-    ds_error err;
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "ix"); /* a half-car parameter: quarter2 does not read it */
-    s.from = 1.0;
-    s.to = 2.0;
-    s.points = 3;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
-    assert_non_null(strstr(err.msg, "'ix'"));
-    assert_non_null(strstr(err.msg, "cs, ratio, ms, mu"));
-    strcpy(s.param, "cs");
-    s.keep_body = 1;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
-    assert_string_equal(err.param, "keep_body");
-    s.keep_body = 0;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 2, &res, &err), DS_EBADLEN);
-    strcpy(s.param, "mu");
-    s.from = -5.0;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
-    assert_non_null(strstr(err.msg, "-5"));
-    strcpy(s.param, "cs");
-    s.from = -100.0;
-    s.to = 100.0;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
-    assert_string_equal(err.param, "cs");
-    assert_non_null(strstr(err.msg, ">= 0"));
-    s.spacing = DS_VARY_LOG;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 3, &res, &err), DS_EINVAL);
-    assert_non_null(strstr(err.msg, "log spacing"));
-    s.spacing = DS_VARY_LINEAR;
-    s.from = 100.0;
-    s.points = 1;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 1, &res, &err), DS_EINVAL);
-    assert_string_equal(err.param, "points");
+    study st;
+    /* ix: a half-car parameter, which quarter2 does not read. */
+    study_setup(&st, DS_MODEL_QUARTER2, C_S, "ix", 1.0, 2.0, 3);
+    study_refused(&st, pts, 3, DS_EINVAL);
+    assert_non_null(strstr(st.err.msg, "'ix'"));
+    assert_non_null(strstr(st.err.msg, "cs, ratio, ms, mu"));
+    strcpy(st.s.param, "cs");
+    st.s.keep_body = 1;
+    study_refused(&st, pts, 3, DS_EINVAL);
+    assert_string_equal(st.err.param, "keep_body");
+    st.s.keep_body = 0;
+    study_refused(&st, pts, 2, DS_EBADLEN);
+    strcpy(st.s.param, "mu");
+    st.s.from = -5.0;
+    study_refused(&st, pts, 3, DS_EINVAL);
+    assert_non_null(strstr(st.err.msg, "-5"));
+    strcpy(st.s.param, "cs");
+    st.s.from = -100.0;
+    st.s.to = 100.0;
+    study_refused(&st, pts, 3, DS_EINVAL);
+    assert_string_equal(st.err.param, "cs");
+    assert_non_null(strstr(st.err.msg, ">= 0"));
+    st.s.spacing = DS_VARY_LOG;
+    study_refused(&st, pts, 3, DS_EINVAL);
+    assert_non_null(strstr(st.err.msg, "log spacing"));
+    st.s.spacing = DS_VARY_LINEAR;
+    st.s.from = 100.0;
+    st.s.points = 1;
+    study_refused(&st, pts, 1, DS_EINVAL);
+    assert_string_equal(st.err.param, "points");
 }
 
 static void keep_body_names_the_point_it_cannot_match(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
     ds_vary_point pts[4];
-    ds_vary_result res;
-    ds_error err;
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "ms");
-    s.from = 200.0;
-    s.to = 5000.0;
-    s.points = 4;
-    s.keep_body = 1;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 4, &res, &err), DS_EUNREACHABLE);
-    assert_non_null(strstr(err.msg, "ms = 5000 kg"));
+    study st;
+    study_setup(&st, DS_MODEL_QUARTER2, C_S, "ms", 200.0, 5000.0, 4);
+    st.s.keep_body = 1;
+    study_refused(&st, pts, 4, DS_EUNREACHABLE);
+    assert_non_null(strstr(st.err.msg, "ms = 5000 kg"));
     /* Another parameter: the message says which value of it failed. */
-    strcpy(s.param, "kt");
-    s.from = 2000.0;
-    s.to = 200000.0;
-    ds_error_clear(&err);
-    assert_int_equal(ds_vary_run(&v, &d, &s, pts, 4, &res, &err), DS_EUNREACHABLE);
-    assert_non_null(strstr(err.msg, "kt = 2000"));
+    strcpy(st.s.param, "kt");
+    st.s.from = 2000.0;
+    st.s.to = 200000.0;
+    study_refused(&st, pts, 4, DS_EUNREACHABLE);
+    assert_non_null(strstr(st.err.msg, "kt = 2000"));
 }
 
 /* Thesis Fig. 4.4: sprung mass 0.6..2.5 times the reference with the body pole re-matched at every point:
@@ -206,22 +214,12 @@ static void keep_body_names_the_point_it_cannot_match(void **state)
 static void heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
-    ds_vary_result res;
-    ds_error err;
     enum { N = 12 };
     ds_vary_point pts[N];
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "ms");
-    s.from = 0.6 * M_S;
-    s.to = 2.5 * M_S;
-    s.points = N;
-    s.keep_body = 1;
-    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    study st;
+    study_setup(&st, DS_MODEL_QUARTER2, C_S, "ms", 0.6 * M_S, 2.5 * M_S, N);
+    st.s.keep_body = 1;
+    study_run(&st, pts, N);
     const ds_mode *b0 = find_osc(&pts[0].modes, "body");
     assert_non_null(b0);
     double prev_w = 0.0, prev_z = 0.0;
@@ -241,7 +239,7 @@ static void heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping
         prev_w = w->omega_n;
         prev_z = w->zeta;
     }
-    printf("    ms %.4g -> %.4g kg: wheel hop %.4g Hz -> %.4g Hz, zeta %.4g -> %.4g\n", s.from, s.to,
+    printf("    ms %.4g -> %.4g kg: wheel hop %.4g Hz -> %.4g Hz, zeta %.4g -> %.4g\n", st.s.from, st.s.to,
            find_osc(&pts[0].modes, "wheel_hop")->f_n, prev_w / (2.0 * 3.141592653589793),
            find_osc(&pts[0].modes, "wheel_hop")->zeta, prev_z);
 }
@@ -250,26 +248,16 @@ static void heavier_car_with_body_matched_raises_wheel_hop_frequency_and_damping
 static void mass_ratio_study_equals_the_sprung_mass_study(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
-    ds_vary_result res;
-    ds_error err;
     enum { N = 4 };
     ds_vary_point by_ratio[N], by_mass[N];
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "ratio");
-    s.from = 0.75;
-    s.to = 1.5;
-    s.points = N;
-    s.keep_body = 1;
-    check_ok(ds_vary_run(&v, &d, &s, by_ratio, N, &res, &err), &err);
-    strcpy(s.param, "ms");
-    s.from = 0.75 * M_S;
-    s.to = 1.5 * M_S;
-    check_ok(ds_vary_run(&v, &d, &s, by_mass, N, &res, &err), &err);
+    study st;
+    study_setup(&st, DS_MODEL_QUARTER2, C_S, "ratio", 0.75, 1.5, N);
+    st.s.keep_body = 1;
+    study_run(&st, by_ratio, N);
+    strcpy(st.s.param, "ms");
+    st.s.from = 0.75 * M_S;
+    st.s.to = 1.5 * M_S;
+    study_run(&st, by_mass, N);
     for (size_t i = 0; i < N; i++) {
         ds_check_rel(by_ratio[i].vehicle.m_s, by_mass[i].vehicle.m_s, TOL_SPACING, "m_s at point %zu", i);
         ds_check_rel(by_ratio[i].vehicle.k_s, by_mass[i].vehicle.k_s, TOL_MATCH, "k_s at point %zu", i);
@@ -364,45 +352,35 @@ static size_t n_oscillatory(const ds_modes *m)
 static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
-    ds_vary_result res;
-    ds_error err;
     enum { N = 61 };
     ds_vary_point pts[N];
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "cs");
-    s.from = 300.0;
-    s.to = 30000.0;
-    s.points = N;
-    s.spacing = DS_VARY_LOG;
-    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    study st;
+    study_setup(&st, DS_MODEL_QUARTER2, C_S, "cs", 300.0, 30000.0, N);
+    st.s.spacing = DS_VARY_LOG;
+    study_run(&st, pts, N);
 
     /* Independent: the discriminant's sign changes, by a dense scan and Brent. */
     double roots[8];
-    size_t n_roots = discriminant_roots(s.from, s.to, roots, 8);
+    size_t n_roots = discriminant_roots(st.s.from, st.s.to, roots, 8);
     assert_int_equal(n_roots, 3);
-    assert_int_equal(res.n_crossings, n_roots);
+    assert_int_equal(st.res.n_crossings, n_roots);
     static const char *const label[3] = {"wheel_hop", "body", "body_and_wheel_on_tyre"};
     static const int above[3] = {1, 1, 0};
     for (size_t i = 0; i < 3; i++) {
-        const ds_vary_crossing *x = &res.crossing[i];
+        const ds_vary_crossing *x = &st.res.crossing[i];
         printf("    %s turns real %s c_s = %.15g N s/m (discriminant: %.15g, rel diff %.2g)\n", x->mode,
                x->overdamped_above ? "above" : "below", x->at, roots[i], fabs(x->at / roots[i] - 1.0));
         ds_check_rel(x->at, roots[i], TOL_CROSSING, "over-damping point %zu vs discriminant root", i);
         assert_string_equal(x->mode, label[i]);
         assert_int_equal(x->overdamped_above, above[i]);
     }
-    const ds_mode *body = find_osc(&res.crossing[0].modes, "body");
+    const ds_mode *body = find_osc(&st.res.crossing[0].modes, "body");
     assert_non_null(body);
     printf("    body zeta where the wheel hop turns real: %.4f\n", body->zeta);
 
     /* Trends before the first point. */
     double prev_b = 0.0, prev_w = INFINITY, prev_z = 0.0;
-    for (size_t i = 0; i < N && pts[i].value < res.crossing[0].at; i++) {
+    for (size_t i = 0; i < N && pts[i].value < st.res.crossing[0].at; i++) {
         const ds_mode *b = find_osc(&pts[i].modes, "body");
         const ds_mode *w = find_osc(&pts[i].modes, "wheel_hop");
         assert_non_null(b);
@@ -417,15 +395,15 @@ static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(v
     /* Between and past them: which pairs oscillate, at the middle of each window (the grid may have no
      * point inside the narrow all-real window). */
     ds_model model;
-    check_ok(ds_model_build(&model, &v, &err), &err);
-    const double probe[3] = {0.5 * (res.crossing[0].at + res.crossing[1].at),
-                             0.5 * (res.crossing[1].at + res.crossing[2].at), 1.5 * res.crossing[2].at};
+    check_ok(ds_model_build(&model, &st.v, &st.err), &st.err);
+    const double probe[3] = {0.5 * (st.res.crossing[0].at + st.res.crossing[1].at),
+                             0.5 * (st.res.crossing[1].at + st.res.crossing[2].at), 1.5 * st.res.crossing[2].at};
     static const size_t expect_osc[3] = {1, 0, 1};
     static const char *const expect_label[3] = {"body", NULL, "body_and_wheel_on_tyre"};
     for (size_t i = 0; i < 3; i++) {
         ds_modes m;
         const double c_mount[DS_MAX_MOUNTS] = {probe[i], probe[i]};
-        check_ok(ds_modes_compute_linear(&model, c_mount, &m, &err), &err);
+        check_ok(ds_modes_compute_linear(&model, c_mount, &m, &st.err), &st.err);
         assert_int_equal(n_oscillatory(&m), expect_osc[i]);
         if (expect_label[i] != NULL) {
             assert_non_null(find_osc(&m, expect_label[i]));
@@ -438,22 +416,12 @@ static void raising_cs_overdamps_the_wheel_where_the_discriminant_changes_sign(v
 static void past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
-    ds_vary_result res;
-    ds_error err;
     enum { N = 4 };
     ds_vary_point pts[N];
-    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
-    check_ok(ds_damper_linear(&d, C_S, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "cs");
-    s.from = 1e4;
-    s.to = 1e7;
-    s.points = N;
-    s.spacing = DS_VARY_LOG;
-    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    study st;
+    study_setup(&st, DS_MODEL_QUARTER2, C_S, "cs", 1e4, 1e7, N);
+    st.s.spacing = DS_VARY_LOG;
+    study_run(&st, pts, N);
     const double limit = sqrt(K_T / (M_S + M_U));
     double prev_gap = INFINITY;
     for (size_t i = 0; i < N; i++) {
@@ -476,21 +444,11 @@ static void past_over_damping_the_tyre_mode_tends_to_the_combined_mass_limit(voi
 static void half_roll_tracks_all_four_modes(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_vary_spec s;
-    ds_vary_result res;
-    ds_error err;
     enum { N = 5 };
     ds_vary_point pts[N];
-    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
-    check_ok(ds_damper_linear(&d, 1500.0, &err), &err);
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "kr");
-    s.from = 0.0;
-    s.to = 40000.0;
-    s.points = N;
-    check_ok(ds_vary_run(&v, &d, &s, pts, N, &res, &err), &err);
+    study st;
+    study_setup(&st, DS_MODEL_HALF_ROLL, 1500.0, "kr", 0.0, 40000.0, N);
+    study_run(&st, pts, N);
     static const char *const labels[] = {"bounce", "roll", "hop", "tramp"};
     double prev_roll = 0.0, bounce0 = find_osc(&pts[0].modes, "bounce")->omega_n;
     for (size_t i = 0; i < N; i++) {
@@ -511,23 +469,14 @@ static void half_roll_tracks_all_four_modes(void **state)
 static void a_coarse_grid_finds_every_transition_of_a_fine_grid(void **state)
 {
     (void)state;
-    ds_vehicle v;
-    ds_damper d;
-    ds_error err;
-    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
-    check_ok(ds_damper_linear(&d, 1500.0, &err), &err);
     enum { COARSE = 8, FINE = 400 };
     static ds_vary_point coarse_pts[COARSE], fine_pts[FINE];
     ds_vary_result coarse, fine;
-    ds_vary_spec s;
-    memset(&s, 0, sizeof s);
-    strcpy(s.param, "cs");
-    s.from = 500.0;
-    s.to = 20000.0;
-    s.points = FINE;
-    check_ok(ds_vary_run(&v, &d, &s, fine_pts, FINE, &fine, &err), &err);
-    s.points = COARSE;
-    check_ok(ds_vary_run(&v, &d, &s, coarse_pts, COARSE, &coarse, &err), &err);
+    study st;
+    study_setup(&st, DS_MODEL_HALF_ROLL, 1500.0, "cs", 500.0, 20000.0, FINE);
+    check_ok(ds_vary_run(&st.v, &st.d, &st.s, fine_pts, FINE, &fine, &st.err), &st.err);
+    st.s.points = COARSE;
+    check_ok(ds_vary_run(&st.v, &st.d, &st.s, coarse_pts, COARSE, &coarse, &st.err), &st.err);
     /* hop, tramp, bounce turning real; bounce_on_tyres turning complex; roll; roll_on_tyres. */
     assert_int_equal(fine.n_crossings, 6);
     assert_int_equal(coarse.n_crossings, fine.n_crossings);
@@ -542,11 +491,11 @@ static void a_coarse_grid_finds_every_transition_of_a_fine_grid(void **state)
     /* Independent of the scan: in the middle of the bounce window the bounce pair is real, and just
      * outside it the count is what it is at both ends of the coarse interval holding it. */
     ds_model model;
-    check_ok(ds_model_build(&model, &v, &err), &err);
+    check_ok(ds_model_build(&model, &st.v, &st.err), &st.err);
     ds_modes in, before;
     const double c_in[DS_MAX_MOUNTS] = {5940.0, 5940.0}, c_before[DS_MAX_MOUNTS] = {5800.0, 5800.0};
-    check_ok(ds_modes_compute_linear(&model, c_in, &in, &err), &err);
-    check_ok(ds_modes_compute_linear(&model, c_before, &before, &err), &err);
+    check_ok(ds_modes_compute_linear(&model, c_in, &in, &st.err), &st.err);
+    check_ok(ds_modes_compute_linear(&model, c_before, &before, &st.err), &st.err);
     assert_int_equal(n_oscillatory(&before), 2);
     assert_int_equal(n_oscillatory(&in), 1);
     assert_null(find_osc(&in, "bounce"));
