@@ -229,8 +229,8 @@ ds_status ds_modes_check_linear(const ds_model *model, const double c_mount[], d
     return DS_OK;
 }
 
-ds_status ds_modes_damper_slopes(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
-                                 double c_mount[], int *linearised, ds_error *err)
+ds_status ds_modes_damper_slopes(const ds_model *model, const ds_damper dampers[], size_t n_dampers, double c_mount[],
+                                 int *linearised, ds_error *err)
 {
     if (model == NULL) {
         return ds_error_set(err, DS_EINVAL, "model", NAN, "model is NULL");
@@ -247,8 +247,8 @@ ds_status ds_modes_damper_slopes(const ds_model *model, const ds_damper dampers[
      * model proper comes after, in the _linear function; do not write past c_mount's room. */
     if (n_dampers > DS_MAX_MOUNTS) {
         return ds_error_set(err, DS_EINVAL, "model", (double)model->n_mounts,
-                            "model has %zu damper mounts: at most %d (build it with ds_model_build)",
-                            model->n_mounts, DS_MAX_MOUNTS);
+                            "model has %zu damper mounts: at most %d (build it with ds_model_build)", model->n_mounts,
+                            DS_MAX_MOUNTS);
     }
     int lin = 0;
     for (size_t j = 0; j < n_dampers; j++) {
