@@ -716,6 +716,63 @@ static void negative_or_nan_damping_is_rejected_naming_the_mount(void **state)
     assert_int_equal(ds_modes_compute_linear(&md, NULL, NULL, &err), DS_EINVAL);
 }
 
+/* The shared front door of ds_modes_compute and ds_frf_compute: slopes at v = 0 per mount, and every
+ * refusal names its parameter; outputs untouched on failure. */
+static void damper_slopes_and_the_model_check_name_what_is_wrong(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
+    ds_model md = built(&v);
+    ds_damper d[2];
+    assert_int_equal(ds_damper_asymmetric(&d[0], 2871.3, 1433.9, NULL), DS_OK);
+    assert_int_equal(ds_damper_linear(&d[1], 1911.7, NULL), DS_OK);
+    double c[DS_MAX_MOUNTS] = {-7.0, -7.0};
+    int lin = -1;
+    assert_int_equal(ds_modes_damper_slopes(&md, d, 2, c, &lin, NULL), DS_OK);
+    ds_check_rel(c[0], 0.5 * (2871.3 + 1433.9), 4 * DBL_EPSILON, "asymmetric curve: mean slope at v = 0");
+    ds_check_rel(c[1], 1911.7, 0.0, "linear curve: its slope");
+    assert_int_equal(lin, 1);
+    assert_int_equal(ds_modes_damper_slopes(&md, d + 1, 1, c, NULL, NULL), DS_EBADLEN);
+    ds_check_rel(c[1], 1911.7, 0.0, "c_mount untouched on failure");
+
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_damper_slopes(NULL, d, 2, c, &lin, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_damper_slopes(&md, NULL, 2, c, &lin, &err), DS_EINVAL);
+    assert_string_equal(err.param, "dampers");
+    ds_model too_many = md;
+    too_many.n_mounts = DS_MAX_MOUNTS + 1;
+    ds_damper three[DS_MAX_MOUNTS + 1] = {d[0], d[1], d[1]};
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_damper_slopes(&too_many, three, DS_MAX_MOUNTS + 1, c, &lin, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
+    assert_int_equal(lin, 1);
+
+    assert_int_equal(ds_modes_check_linear(&md, c, NULL), DS_OK);
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_check_linear(NULL, c, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
+    ds_model no_wheels = md;
+    no_wheels.n_wheels = 0;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_check_linear(&no_wheels, c, &err), DS_EINVAL);
+    assert_string_equal(err.param, "model");
+    assert_non_null(strstr(err.msg, "0 wheels"));
+    ds_model bad_kind = md;
+    bad_kind.kind = DS_MODEL_COUNT;
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_check_linear(&bad_kind, c, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "kind 4"));
+    const double bad_c[2] = {1911.7, -3.5};
+    ds_error_clear(&err);
+    assert_int_equal(ds_modes_check_linear(&md, bad_c, &err), DS_EINVAL);
+    assert_string_equal(err.param, "c_mount");
+    assert_non_null(strstr(err.msg, "c_mount[1] = -3.5"));
+}
+
 static void a_broken_model_is_a_numerical_failure(void **state)
 {
     (void)state;
@@ -769,6 +826,7 @@ int main(void)
         cmocka_unit_test(dampers_enter_through_their_linearisation),
         cmocka_unit_test(wrong_damper_count_is_a_length_error),
         cmocka_unit_test(negative_or_nan_damping_is_rejected_naming_the_mount),
+        cmocka_unit_test(damper_slopes_and_the_model_check_name_what_is_wrong),
         cmocka_unit_test(a_broken_model_is_a_numerical_failure),
         cmocka_unit_test(a_model_without_mass_is_rejected_not_asserted),
         cmocka_unit_test(find_returns_null_for_an_unknown_label),
