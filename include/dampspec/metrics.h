@@ -89,7 +89,10 @@ DS_API size_t ds_metrics_default_bands(double lo_hz[], double hi_hz[]);
  * sweep: displacement and acceleration of every coordinate (quarter2: body_displacement,
  *        body_acceleration, wheel_displacement, wheel_acceleration; angles use "roll" and
  *        "roll_acceleration"), time_rms in each default band that overlaps the sweep;
- * step:  every coordinate's peak, overshoot_pct, settling_time and peak_acceleration;
+ * step:  every coordinate's peak, overshoot_pct, settling_time and peak_acceleration, except that a
+ *        coordinate the step leaves at 0 at rest (static equilibrium K q = Kt y_end: roll under an
+ *        in-phase step, bounce under an anti-phase one) gets only peak and peak_acceleration, since its
+ *        overshoot and settling time are undefined;
  * profile: rms and max_abs of the same channels.
  * Writes at most cap metrics and returns how many there are in total. */
 DS_API size_t ds_metrics_default(const ds_model *model, const ds_road *road, ds_metric out[], size_t cap);
@@ -99,6 +102,32 @@ DS_API size_t ds_metrics_default(const ds_model *model, const ds_road *road, ds_
  * channels plus travel and tyre force in each default band overlapping the sweep; profile: rms and
  * max_abs of those channels. Writes at most cap, returns the total. */
 DS_API size_t ds_metrics_all(const ds_model *model, const ds_road *road, ds_metric out[], size_t cap);
+
+/* Why metric m can be undefined (NaN) in a run of model on road, in words for a reading, e.g.
+ * "did not settle" (settling_time), "did not rise to 90 % of its final value" (rise_time), "its final
+ * value is 0 for this load case" (overshoot, undershoot, rise or settling of a coordinate the step leaves
+ * at 0). Writes at most len bytes (NUL-terminated when len > 0); returns the length it needs. */
+DS_API size_t ds_metric_undefined_reason(const ds_metric *m, const ds_model *model, const ds_road *road, char *buf,
+                                         size_t len);
+
+/* Ring-out of a sweep run (the rule of `dampspec sweep`): the record lasts the sweep's T plus
+ * DS_METRICS_RING_OUT_TIME_CONSTANTS time constants 1/|Re p| of the slowest decaying mode of model with
+ * dampers linearised as ds_modes_compute does (e^-30 ~ 1e-13 of the response is left), rounded up to
+ * whole seconds and at least DS_METRICS_RING_OUT_MIN_S; DS_METRICS_RING_OUT_FALLBACK_S when no mode decays
+ * or the modes cannot be computed. */
+#define DS_METRICS_RING_OUT_TIME_CONSTANTS 30.0
+#define DS_METRICS_RING_OUT_MIN_S 2.0      /* [s] */
+#define DS_METRICS_RING_OUT_FALLBACK_S 10.0 /* [s] */
+
+/* Record length [s] a sweep run of model with dampers[0..n_dampers) on road needs so its response has
+ * rung out: road->sweep_time + the tail above. NaN for a road that is not a sweep or a NULL argument. */
+DS_API double ds_metrics_sweep_duration(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                        const ds_road *road);
+
+/* ds_sim_options.duration value asking ds_metrics_evaluate (and so ds_doe_simulate and the comparison)
+ * to record each sweep run for ds_metrics_sweep_duration of its own dampers. Only for sweeps: any other
+ * road with duration 0 is refused by the simulator (DS_EINVAL naming "duration"). */
+#define DS_METRICS_DURATION_AUTO 0.0
 
 /* Values of n metrics from a finished run ch of model with dampers[] on road (the run the metrics were
  * parsed for). values[i] is written for every i < n (NaN where the quantity is undefined, e.g. the
@@ -111,7 +140,8 @@ DS_API ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper
                                           size_t n, double values[], ds_error *err);
 
 /* Simulate (ds_simulate, sim.h) and evaluate: the values of n metrics for model with dampers[] on road
- * with options opt. Same contract as ds_metrics_from_channels plus every status of ds_simulate. */
+ * with options opt; a sweep with opt->duration == DS_METRICS_DURATION_AUTO is recorded for
+ * ds_metrics_sweep_duration. Same contract as ds_metrics_from_channels plus every status of ds_simulate. */
 DS_API ds_status ds_metrics_evaluate(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
                                      const ds_road *road, const ds_sim_options *opt, const ds_metric m[],
                                      size_t n, double values[], ds_error *err);

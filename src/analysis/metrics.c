@@ -5,8 +5,13 @@
 #include <dampspec/metrics.h>
 
 #include <dampspec/bandrms.h>
+#include <dampspec/freq.h>
+#include <dampspec/modes.h>
 #include <dampspec/spectral.h>
 #include <dampspec/stepinfo.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
 
 #include <errno.h>
 #include <math.h>
@@ -340,6 +345,172 @@ size_t ds_metrics_default_bands(double lo_hz[], double hi_hz[])
     return 4;
 }
 
+/* ---------------------------------------------------------------- step finals */
+
+/* A coordinate whose final value is at most this fraction of the largest one settles at 0 (the rule of
+ * ds_step_metrics_compute, stepinfo.h): overshoot, rise and settling are undefined for it. */
+#define ZERO_FINAL_RTOL 1e-9
+
+/* The final values of a step's coordinates without running it: the static equilibrium K q = Kt y_end
+ * (at rest the dampers carry no force), y_end = the step height on every wheel, with the second wheel's
+ * sign flipped for an anti-phase step. Writes zero[i] = 1 for a coordinate that settles at 0. Returns
+ * 0, or -1 when K is singular (then nothing is known: every zero[i] = 0). */
+static int step_final_zero(const ds_model *model, const ds_road *road, int zero[])
+{
+    const size_t dof = model->dof;
+    double a[DS_MAX_DOF * DS_MAX_DOF], b[DS_MAX_DOF], q[DS_MAX_DOF];
+    size_t perm_data[DS_MAX_DOF];
+    for (size_t i = 0; i < DS_MAX_DOF; i++) {
+        zero[i] = 0;
+    }
+    if (dof == 0 || dof > DS_MAX_DOF || road->kind != DS_ROAD_STEP) {
+        return -1;
+    }
+    for (size_t i = 0; i < dof; i++) {
+        b[i] = 0.0;
+        for (size_t w = 0; w < model->n_wheels; w++) {
+            double y_end = (road->anti_phase && w == 1) ? -road->amplitude : road->amplitude;
+            b[i] += model->Kt[i][w] * y_end;
+        }
+        for (size_t j = 0; j < dof; j++) {
+            a[i * dof + j] = model->K[i][j];
+        }
+    }
+    gsl_matrix_view A = gsl_matrix_view_array(a, dof, dof);
+    gsl_vector_view B = gsl_vector_view_array(b, dof);
+    gsl_vector_view X = gsl_vector_view_array(q, dof);
+    gsl_permutation p = {dof, perm_data};
+    int signum;
+    if (gsl_linalg_LU_decomp(&A.matrix, &p, &signum) != GSL_SUCCESS) {
+        return -1;
+    }
+    for (size_t i = 0; i < dof; i++) {
+        if (gsl_matrix_get(&A.matrix, i, i) == 0.0) {
+            return -1;
+        }
+    }
+    if (gsl_linalg_LU_solve(&A.matrix, &p, &B.vector, &X.vector) != GSL_SUCCESS) {
+        return -1;
+    }
+    double scale = 0.0;
+    for (size_t i = 0; i < dof; i++) {
+        scale = fmax(scale, fabs(q[i]));
+    }
+    for (size_t i = 0; i < dof; i++) {
+        zero[i] = !(fabs(q[i]) > ZERO_FINAL_RTOL * scale);
+    }
+    return 0;
+}
+
+/* Coordinates the road input does not move at all, by the car's symmetry (roll under an in-phase input
+ * of a symmetric half car, bounce under an anti-phase one): their response to the road is zero at every
+ * frequency, so anything a run measures on them is rounding noise (~1e-16 of the moving ones). Found
+ * from the linear frequency response at three unrelated frequencies with a nominal damping (symmetry
+ * does not depend on it): quiet[i] = 1 where |q_i| <= QUIET_RTOL * the largest |q_j| at all three
+ * (angles per m of road and displacements per m compare through lever arms of order 1 m). */
+#define QUIET_RTOL 1e-9
+#define QUIET_NOMINAL_C 1500.0 /* [N s/m] any positive damping: only which coordinates move matters */
+static void quiet_coordinates(const ds_model *model, const ds_road *road, int quiet[])
+{
+    for (size_t i = 0; i < DS_MAX_DOF; i++) {
+        quiet[i] = 0;
+    }
+    if (model->dof < 2 || model->dof > DS_MAX_DOF) {
+        return;
+    }
+    static const double f_hz[3] = {0.731, 2.93, 9.71};
+    double c_mount[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        c_mount[j] = QUIET_NOMINAL_C;
+    }
+    ds_frf_point pt[3];
+    if (ds_frf_compute_linear(model, c_mount, road->anti_phase, f_hz, 3, pt, NULL) != DS_OK) {
+        return;
+    }
+    double big = 0.0, mag[DS_MAX_DOF] = {0};
+    for (size_t f = 0; f < 3; f++) {
+        for (size_t i = 0; i < model->dof; i++) {
+            double m = ds_frf_mag(pt[f].q_re[i], pt[f].q_im[i]);
+            mag[i] = fmax(mag[i], m);
+            big = fmax(big, m);
+        }
+    }
+    for (size_t i = 0; i < model->dof; i++) {
+        quiet[i] = big > 0.0 && mag[i] <= QUIET_RTOL * big;
+    }
+}
+
+/* Index of coordinate name in model, or -1. */
+static long coord_index(const ds_model *model, const char *name)
+{
+    for (size_t i = 0; i < model->dof; i++) {
+        if (model->coord[i] != NULL && strcmp(model->coord[i], name) == 0) {
+            return (long)i;
+        }
+    }
+    return -1;
+}
+
+/* The step keys measured against the final value: undefined for a coordinate that settles at 0. */
+static int needs_final(const char *key)
+{
+    return strcmp(key, "overshoot_pct") == 0 || strcmp(key, "undershoot_pct") == 0 ||
+           strcmp(key, "rise_time") == 0 || strcmp(key, "settling_time") == 0;
+}
+
+size_t ds_metric_undefined_reason(const ds_metric *m, const ds_model *model, const ds_road *road, char *buf,
+                                  size_t len)
+{
+    if (m == NULL) {
+        return (size_t)snprintf(buf, len, "%s", "");
+    }
+    if (m->source == DS_METRIC_STEP && needs_final(m->key) && model != NULL && road != NULL) {
+        int zero[DS_MAX_DOF];
+        long i = coord_index(model, m->channel);
+        if (i >= 0 && step_final_zero(model, road, zero) == 0 && zero[i]) {
+            return (size_t)snprintf(buf, len, "its final value is 0 for this load case");
+        }
+    }
+    const char *why = "not a finite number";
+    if (strcmp(m->key, "settling_time") == 0) {
+        why = "did not settle";
+    } else if (strcmp(m->key, "rise_time") == 0) {
+        why = "did not rise to 90 % of its final value";
+    } else if (strcmp(m->key, "peak_jerk") == 0) {
+        why = "no jerk channel";
+    } else if (m->source == DS_METRIC_SWEEP) {
+        why = "no samples or bins in the band";
+    }
+    return (size_t)snprintf(buf, len, "%s", why);
+}
+
+/* ---------------------------------------------------------------- sweep duration */
+
+double ds_metrics_sweep_duration(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                 const ds_road *road)
+{
+    if (model == NULL || dampers == NULL || road == NULL || road->kind != DS_ROAD_SWEEP) {
+        return NAN;
+    }
+    /* The slowest decay rate sigma = |Re p| of the linearised car: its free response after the sweep's
+     * end falls as exp(-sigma t), so 30 / sigma seconds take it to e^-30 (1e-13) of where it was. */
+    ds_modes modes;
+    double sigma = INFINITY;
+    if (n_dampers == model->n_mounts && ds_modes_compute(model, dampers, n_dampers, &modes, NULL) == DS_OK) {
+        for (size_t k = 0; k < modes.n; k++) {
+            double s = fabs(modes.mode[k].re);
+            if (s > 0.0 && s < sigma) {
+                sigma = s;
+            }
+        }
+    }
+    double tail = isfinite(sigma) ? ceil(DS_METRICS_RING_OUT_TIME_CONSTANTS / sigma) : DS_METRICS_RING_OUT_FALLBACK_S;
+    if (tail < DS_METRICS_RING_OUT_MIN_S) {
+        tail = DS_METRICS_RING_OUT_MIN_S;
+    }
+    return road->sweep_time + tail;
+}
+
 /* ---------------------------------------------------------------- default and full sets */
 
 typedef struct set_builder {
@@ -361,11 +532,15 @@ static void add_metric(set_builder *b, const char *text)
     }
 }
 
-/* The displacement and acceleration channel of each coordinate. */
-static size_t default_channels(const ds_model *model, char names[][48], size_t cap)
+/* The displacement and acceleration channel of each coordinate (skip[i] = 1: leave coordinate i out;
+ * skip may be NULL). */
+static size_t default_channels(const ds_model *model, const int skip[], char names[][48], size_t cap)
 {
     size_t n = 0;
     for (size_t i = 0; i < model->dof && n + 2 <= cap; i++) {
+        if (skip != NULL && skip[i]) {
+            continue;
+        }
         if (model->angular[i]) {
             snprintf(names[n++], 48, "%s", model->coord[i]);
         } else {
@@ -379,7 +554,7 @@ static size_t default_channels(const ds_model *model, char names[][48], size_t c
 /* Default channels plus every mount's travel and every wheel's tyre force. */
 static size_t all_channels(const ds_model *model, char names[][48], size_t cap)
 {
-    size_t n = default_channels(model, names, cap);
+    size_t n = default_channels(model, NULL, names, cap);
     for (size_t j = 0; j < model->n_mounts && n < cap; j++) {
         const char *p = model->mount[j] ? model->mount[j] : "";
         snprintf(names[n++], 48, "%s%stravel", p, *p ? "_" : "");
@@ -415,16 +590,27 @@ size_t ds_metrics_default(const ds_model *model, const ds_road *road, ds_metric 
         return 0;
     }
     set_builder b = {model, road, out, out ? cap : 0, 0};
+    /* Only what the load case can define: no coordinate the input cannot move (its numbers would be
+     * rounding noise, and a DoE would read their "effects" as physics). */
+    int quiet[DS_MAX_DOF];
+    quiet_coordinates(model, road, quiet);
     char names[2 * DS_MAX_DOF][48];
-    size_t n = default_channels(model, names, 2 * DS_MAX_DOF);
+    size_t n = default_channels(model, quiet, names, 2 * DS_MAX_DOF);
     char text[DS_METRIC_NAME_MAX + 32];
     if (road->kind == DS_ROAD_SWEEP) {
         static const char *const keys[] = {"time_rms"};
         add_band_metrics(&b, names, n, keys, 1);
     } else if (road->kind == DS_ROAD_STEP) {
         static const char *const keys[] = {"peak", "overshoot_pct", "settling_time", "peak_acceleration"};
+        /* A coordinate the load case leaves at 0 at rest (roll under an in-phase step) has no overshoot
+         * or settling time: the set holds only what the load case defines. */
+        int zero[DS_MAX_DOF];
+        step_final_zero(model, road, zero);
         for (size_t i = 0; i < model->dof; i++) {
-            for (size_t k = 0; k < 4; k++) {
+            for (size_t k = 0; k < 4 && !quiet[i]; k++) {
+                if (zero[i] && needs_final(keys[k])) {
+                    continue;
+                }
                 snprintf(text, sizeof text, "%s.%s", model->coord[i], keys[k]);
                 add_metric(&b, text);
             }
@@ -765,6 +951,13 @@ ds_status ds_metrics_evaluate(const ds_model *model, const ds_damper dampers[], 
                               double values[], ds_error *err)
 {
     ds_channels *ch = NULL;
+    ds_sim_options o;
+    if (opt != NULL && road != NULL && road->kind == DS_ROAD_SWEEP && opt->duration == DS_METRICS_DURATION_AUTO) {
+        /* The sweep plus its ring-out, so the whole-record estimate sees the response die away. */
+        o = *opt;
+        o.duration = ds_metrics_sweep_duration(model, dampers, n_dampers, road);
+        opt = &o;
+    }
     ds_status st = ds_simulate(model, dampers, n_dampers, road, opt, &ch, err);
     if (st != DS_OK) {
         return st;

@@ -22,6 +22,9 @@
  * measured 1.7e-7 on the 1-3 Hz body RMS), far inside DESIGN 6's 0.2 %: 1e-5 leaves room for the
  * residue of the 10 s ring-out, and a band RMS or peak inherits the bound of its bins. */
 #define SWEEP_ESTIMATE_RTOL 1e-5
+/* A resonance sampled on bins 1/118 Hz apart, with a half-power width 2 zeta f_n ~ 0.1 Hz: the peak bin
+ * lies within half a bin of the maximum, |H| there short by ~ (0.5 df / (zeta f_n))^2 / 2 ~ 0.3 %. */
+#define PEAK_BIN_RTOL 3e-3
 
 typedef struct run {
     ds_model model;
@@ -239,11 +242,157 @@ static void default_sets_are_the_thesis_responses(void **state)
     run h;
     make_model(&h, DS_MODEL_HALF_ROLL);
     assert_int_equal(ds_road_sweep(&h.road, 0.1, 20.0, 200.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.3, NULL), DS_OK);
-    assert_int_equal(ds_metrics_default(&h.model, &h.road, m, 64), 32);
+    /* An in-phase sweep of the symmetric half car cannot move roll: 3 coordinates x 2 channels x 4 bands. */
+    assert_int_equal(ds_metrics_default(&h.model, &h.road, m, 64), 24);
     assert_string_equal(m[4].name, "bounce_acceleration.time_rms@0:1");
-    assert_string_equal(m[8].name, "roll.time_rms@0:1");
-    assert_string_equal(m[12].name, "roll_acceleration.time_rms@0:1");
-    assert_string_equal(m[16].name, "left_wheel_displacement.time_rms@0:1");
+    assert_string_equal(m[8].name, "left_wheel_displacement.time_rms@0:1");
+    for (size_t i = 0; i < 24; i++) {
+        assert_null(strstr(m[i].name, "roll"));
+    }
+    /* Anti-phase: roll moves, bounce does not. */
+    h.road.anti_phase = 1;
+    assert_int_equal(ds_metrics_default(&h.model, &h.road, m, 64), 24);
+    assert_string_equal(m[0].name, "roll.time_rms@0:1");
+    for (size_t i = 0; i < 24; i++) {
+        assert_null(strstr(m[i].name, "bounce"));
+    }
+}
+
+static int has_metric(const ds_metric m[], size_t n, const char *name)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (strcmp(m[i].name, name) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The default step set holds only what the load case defines. Independent truth, from the car's
+ * statics and symmetry: a step of height A on both wheels of the symmetric half car lifts every
+ * translation by A and leaves roll at 0 without ever moving it (the roll equation decouples); the
+ * anti-phase step (right wheel -A) leaves bounce at 0 and unmoved and rolls the body to 2A/(b1+b2); on
+ * the half-pitch car the rear wheel meets the step later, so pitch moves but ends at 0. */
+static void default_step_sets_hold_only_what_the_load_case_defines(void **state)
+{
+    (void)state;
+    ds_metric m[64];
+    run h;
+    make_model(&h, DS_MODEL_HALF_ROLL);
+    assert_int_equal(ds_road_step(&h.road, 0.05, 0.0, NULL), DS_OK);
+    size_t n = ds_metrics_default(&h.model, &h.road, m, 64);
+    assert_int_equal(n, 3 * 4); /* bounce and both wheels: peak, overshoot, settling, peak acceleration */
+    for (size_t i = 0; i < n; i++) {
+        assert_null(strstr(m[i].name, "roll"));
+    }
+    assert_true(has_metric(m, n, "bounce.settling_time"));
+    h.road.anti_phase = 1;
+    n = ds_metrics_default(&h.model, &h.road, m, 64);
+    assert_int_equal(n, 3 * 4);
+    assert_true(has_metric(m, n, "roll.overshoot_pct"));
+    assert_false(has_metric(m, n, "bounce.peak"));
+    run p;
+    make_model(&p, DS_MODEL_HALF_PITCH);
+    assert_int_equal(ds_road_step(&p.road, 0.05, 0.0, NULL), DS_OK);
+    n = ds_metrics_default(&p.model, &p.road, m, 64);
+    assert_int_equal(n, 3 * 4 + 2);
+    assert_true(has_metric(m, n, "pitch.peak"));
+    assert_true(has_metric(m, n, "pitch.peak_acceleration"));
+    assert_false(has_metric(m, n, "pitch.overshoot_pct"));
+    assert_false(has_metric(m, n, "pitch.settling_time"));
+    /* The readings' reasons: a coordinate left at 0, then by key. */
+    ds_metric x;
+    char why[96];
+    parse_ok(&p, "pitch.settling_time", &x);
+    ds_metric_undefined_reason(&x, &p.model, &p.road, why, sizeof why);
+    assert_string_equal(why, "its final value is 0 for this load case");
+    parse_ok(&p, "bounce.settling_time", &x);
+    ds_metric_undefined_reason(&x, &p.model, &p.road, why, sizeof why);
+    assert_string_equal(why, "did not settle");
+    parse_ok(&p, "front_wheel.rise_time", &x);
+    ds_metric_undefined_reason(&x, &p.model, &p.road, why, sizeof why);
+    assert_string_equal(why, "did not rise to 90 % of its final value");
+}
+
+/* ---------------------------------------------------------------- sweep ring-out */
+
+static void quarter2_response(const ds_vehicle *v, double c, double f, double *body, double *wheel);
+
+/* The 1-DoF car's poles solve m s^2 + c s + k = 0: Re p = -c / (2 m) while under-damped, so the tail is
+ * ceil(30 * 2 m / c) seconds (thesis eq. 2.18's decay rate zeta omega_n). */
+static void sweep_duration_is_the_sweep_plus_30_time_constants_of_the_slowest_mode(void **state)
+{
+    (void)state;
+    run r;
+    make_model(&r, DS_MODEL_QUARTER1);
+    const double T = 37.0;
+    assert_int_equal(ds_road_sweep(&r.road, 0.5, 15.0, T, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, NULL),
+                     DS_OK);
+    const double m_s = r.model.vehicle.m_s;
+    const double cs[3] = {2113.62, 300.0, 47.3};
+    for (size_t i = 0; i < 3; i++) {
+        assert_int_equal(ds_damper_linear(&r.dampers[0], cs[i], NULL), DS_OK);
+        double expect = T + ceil(DS_METRICS_RING_OUT_TIME_CONSTANTS * 2.0 * m_s / cs[i]);
+        ds_check_rel(ds_metrics_sweep_duration(&r.model, r.dampers, 1, &r.road), expect, 0.0,
+                     "sweep duration for c = %g N s/m", cs[i]);
+    }
+    /* A very stiff damper leaves a fast decay: the tail is at least 2 s. */
+    assert_int_equal(ds_damper_linear(&r.dampers[0], 1e6, NULL), DS_OK);
+    double d = ds_metrics_sweep_duration(&r.model, r.dampers, 1, &r.road);
+    assert_true(d >= T + DS_METRICS_RING_OUT_MIN_S);
+    assert_int_equal(ds_road_step(&r.road, 0.05, 0.0, NULL), DS_OK);
+    assert_true(isnan(ds_metrics_sweep_duration(&r.model, r.dampers, 1, &r.road)));
+}
+
+/* The acceptance review's case: a lightly damped car (c = 300 N s/m, body zeta ~ 0.05, decay 0.34/s)
+ * swept 0.5-15 Hz in 30 s. Recorded for T + 10 s the body is still ringing when the record ends: the
+ * estimate leaks (measured 2.6e-4 off the analytic |H| at its peak bin) and its coarse bins (1/40 Hz)
+ * miss the resonance peak by 3 %. Recorded for its own ring-out (duration AUTO, 118 s) the estimate at
+ * its peak bin equals the analytic |H| there, and the finer bins come within PEAK_BIN_RTOL of the
+ * continuous maximum. */
+static void an_auto_length_sweep_rings_out_so_its_peak_is_the_transfer_function(void **state)
+{
+    (void)state;
+    run r;
+    make_model(&r, DS_MODEL_QUARTER2);
+    const double c = 300.0;
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        assert_int_equal(ds_damper_linear(&r.dampers[j], c, NULL), DS_OK);
+    }
+    assert_int_equal(ds_road_sweep(&r.road, 0.5, 15.0, 30.0, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, NULL),
+                     DS_OK);
+    ds_metric m[2];
+    parse_ok(&r, "body_displacement.peak@0.5:3", &m[0]);
+    parse_ok(&r, "body_displacement.peak_hz@0.5:3", &m[1]);
+    double v[2], v_short[2];
+    ds_error err;
+    ds_error_clear(&err);
+    r.opt.duration = DS_METRICS_DURATION_AUTO;
+    ds_status st = ds_metrics_evaluate(&r.model, r.dampers, 1, &r.road, &r.opt, m, 2, v, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    r.opt.duration = 30.0 + 10.0;
+    assert_int_equal(ds_metrics_evaluate(&r.model, r.dampers, 1, &r.road, &r.opt, m, 2, v_short, NULL), DS_OK);
+    double hb, hw, hb_short;
+    quarter2_response(&r.model.vehicle, c, v[1], &hb, &hw);
+    quarter2_response(&r.model.vehicle, c, v_short[1], &hb_short, &hw);
+    printf("    peak |H| %.9g at %.6g Hz (analytic %.9g); T + 10 s: %.9g at %.6g Hz (analytic %.9g)\n", v[0], v[1], hb,
+           v_short[0], v_short[1], hb_short);
+    ds_check_rel(v[0], hb, SWEEP_ESTIMATE_RTOL, "rung-out estimate at its peak bin vs analytic |H|");
+    /* The continuous maximum of the analytic |H| over 0.5-3 Hz, on a 1e-5 Hz grid. */
+    double h_max = 0.0;
+    for (double f = 0.5; f < 3.0; f += 1e-5) {
+        quarter2_response(&r.model.vehicle, c, f, &hb, &hw);
+        h_max = fmax(h_max, hb);
+    }
+    printf("    continuous max |H| %.9g: rung out %.3g short, T + 10 s %.3g short\n", h_max, 1.0 - v[0] / h_max,
+           1.0 - v_short[0] / h_max);
+    ds_check_rel(v[0], h_max, PEAK_BIN_RTOL, "rung-out peak vs the continuous maximum");
+    /* The checks can fail: the truncated record misses both by far more than their tolerances. */
+    assert_true(fabs(v_short[0] / hb_short - 1.0) > 10.0 * SWEEP_ESTIMATE_RTOL);
+    assert_true(fabs(v_short[0] / h_max - 1.0) > 10.0 * PEAK_BIN_RTOL);
 }
 
 /* ---------------------------------------------------------------- values */
@@ -452,6 +601,9 @@ int main(void)
         cmocka_unit_test(names_parse_into_channel_key_band_unit_and_best),
         cmocka_unit_test(bad_names_are_refused_naming_the_text_and_what_is_accepted),
         cmocka_unit_test(default_sets_are_the_thesis_responses),
+        cmocka_unit_test(default_step_sets_hold_only_what_the_load_case_defines),
+        cmocka_unit_test(sweep_duration_is_the_sweep_plus_30_time_constants_of_the_slowest_mode),
+        cmocka_unit_test(an_auto_length_sweep_rings_out_so_its_peak_is_the_transfer_function),
         cmocka_unit_test(step_values_are_the_recorded_extremes_and_step_metrics),
         cmocka_unit_test(time_rms_uses_the_samples_of_the_band_by_the_log_sweep_law),
         cmocka_unit_test(spectral_values_of_a_linear_car_match_the_analytic_response),
