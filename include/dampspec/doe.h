@@ -89,19 +89,37 @@ DS_API int ds_doe_sign(size_t run, size_t column);           /* sign of column i
 /* Name of column c ("HS*KP") from the factors' labels; returns the length it needs (snprintf rule). */
 DS_API size_t ds_doe_column_name(const ds_doe_factor f[], size_t k, size_t column, char *buf, size_t len);
 
+/* Rounding floor of an effect: |effect| <= DS_DOE_ROUNDING_REL * max_r |y_r| of its response is what
+ * summing 2^k values in double precision can produce from responses that do not change at all (runs
+ * equal to 15 digits give effects ~1e-15 of them), not physics; simulated responses are accurate to far
+ * better than 1e-9 relative (DESIGN 6), so a real effect is never this small. */
+#define DS_DOE_ROUNDING_REL 1e-9
+
+/* What an effect is. */
+typedef enum ds_doe_effect_state {
+    DS_DOE_EFFECT_SIGNIFICANT = 0, /* above the rounding floor: its sign and size mean something */
+    DS_DOE_EFFECT_BELOW_ROUNDING,  /* |effect| <= the rounding floor: "no effect (below rounding)";
+                                      normalised 0, ranked after every significant column */
+    DS_DOE_EFFECT_UNDEFINED        /* the response is not finite in some run: effect, magnitude and
+                                      normalised are NaN, rank = column order */
+} ds_doe_effect_state;
+
 /* One column's effect on one response. */
 typedef struct ds_doe_effect {
-    double effect;     /* mean(y | +1) - mean(y | -1), in the response's unit */
+    double effect;     /* mean(y | +1) - mean(y | -1), in the response's unit (NaN when undefined) */
     double magnitude;  /* |effect| */
-    double normalised; /* magnitude / largest magnitude of this response (1 for the largest; all 0 when
-                          every effect is 0) */
-    size_t rank;       /* Pareto rank, 1 = largest magnitude; ties keep column order */
+    double normalised; /* magnitude / largest significant magnitude of this response (1 for the largest;
+                          0 below rounding, so all 0 when no effect is significant; NaN when undefined) */
+    size_t rank;       /* Pareto rank, 1 = largest magnitude; significant columns first, then those below
+                          rounding; ties keep column order */
+    ds_doe_effect_state state;
 } ds_doe_effect;
 
 /* Effects of every column for k factors from n_runs = 2^k responses y[] in run order; writes
  * out[0..n_columns) in column order. DS_EINVAL for k outside 1..DS_DOE_MAX_FACTORS, DS_EBADLEN when
- * n_runs != 2^k or n_columns != 2^k - 1. A non-finite y gives NaN effects and ranks after the finite
- * ones. out untouched on failure. */
+ * n_runs != 2^k or n_columns != 2^k - 1. A non-finite y in any run makes every column
+ * DS_DOE_EFFECT_UNDEFINED; a magnitude at or below DS_DOE_ROUNDING_REL * max |y| is
+ * DS_DOE_EFFECT_BELOW_ROUNDING. out untouched on failure. */
 DS_API ds_status ds_doe_effects(size_t k, const double y[], size_t n_runs, ds_doe_effect out[], size_t n_columns,
                                 ds_error *err);
 
@@ -121,6 +139,17 @@ typedef struct ds_doe_result {
     double center_settings[DS_DOE_MAX_FACTORS]; /* middle levels */
     double *center_values;                  /* n_responses (NULL without centre point) */
     double *curvature;                      /* n_responses: centre minus factorial mean (NULL without) */
+    size_t *undefined_run;                  /* n_responses: first factorial run (0-based) whose value is not
+                                               finite, n_runs when every run defines it */
+    char (*undefined_reason)[64];           /* n_responses: why, e.g. "did not settle" ("" when defined;
+                                               ds_doe_simulate, from ds_metric_undefined_reason) */
+    unsigned threads_used;                  /* worker threads that ran (after the memory budget) */
+    /* ds_doe_simulate only (NULL / 0 for ds_doe_run): */
+    double *durations;                      /* n_runs (+1 centre, last): recorded time of each run [s] */
+    double *ring_out;                       /* n_runs (+1): ds_metrics_sweep_duration of each run [s] (NaN
+                                               when the road is not a sweep); a sweep run whose duration
+                                               is below it has not rung out */
+    double run_bytes;                       /* largest run's recorded channels [bytes] */
 } ds_doe_result;
 
 DS_API void ds_doe_result_free(ds_doe_result *r);
@@ -128,14 +157,20 @@ DS_API void ds_doe_result_free(ds_doe_result *r);
 /* Progress report: done of total runs finished. Called from worker threads, one call at a time. */
 typedef void (*ds_doe_progress_fn)(void *user, size_t done, size_t total);
 
+/* Memory budget of the runs recorded at once (ds_doe_simulate): the simulator's own cap for one run
+ * (400e6 doubles of recorded channels, sim.c), so a DoE never holds more than one maximal run does. */
+#define DS_DOE_MEMORY_BUDGET 3.2e9 /* [bytes] */
+
 typedef struct ds_doe_options {
     int center;                  /* 1: add the centre-point run */
     unsigned threads;            /* worker threads; 0 = every online core; never more than the runs */
     ds_doe_progress_fn progress; /* NULL for none */
     void *progress_user;
+    double memory_budget;        /* ds_doe_simulate: bytes of recorded channels all concurrent runs may
+                                    hold; 0 = DS_DOE_MEMORY_BUDGET. threads are reduced to fit. */
 } ds_doe_options;
 
-/* center 0, threads 0, no progress. */
+/* center 0, threads 0, no progress, memory_budget 0 (DS_DOE_MEMORY_BUDGET). */
 DS_API void ds_doe_options_default(ds_doe_options *opt);
 
 /* Response callback of ds_doe_run: write the n_responses values of the run with physical settings x[k]
@@ -156,17 +191,25 @@ DS_API ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_response
 
 /* The DoE of a vehicle and damper on one load case: each run applies the settings with ds_doe_apply
  * (the damper at every mount), simulates road with sim and evaluates responses (ds_metrics_evaluate).
- * Every run's parameters are validated before any simulation starts (levels low and high of each
- * factor, and the centre). Statuses: those of ds_doe_run, ds_doe_apply and ds_metrics_evaluate. */
+ * A sweep with sim->duration == DS_METRICS_DURATION_AUTO records each run for its own
+ * ds_metrics_sweep_duration (the sweep plus 30 time constants of that run's slowest mode), as
+ * `dampspec sweep` does; r->durations and r->ring_out say what each run recorded and needed.
+ * Before any simulation: every run's parameters are validated (levels low and high of each factor, and
+ * the centre), and each run's recorded channels (samples x channels x 8 bytes) are sized: the thread
+ * count is lowered so threads x the largest run fits opt->memory_budget (r->threads_used), and
+ * DS_ETOOBIG naming "duration" (the run, its duration and size) when one run alone does not fit.
+ * Statuses: those of ds_doe_run, ds_doe_apply and ds_metrics_evaluate, and DS_ETOOBIG. */
 DS_API ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *base_vehicle,
                                  const ds_damper *base_damper, const ds_road *road, const ds_sim_options *sim,
                                  const ds_metric responses[], size_t n_responses, const ds_doe_options *opt,
                                  ds_doe_result **out, ds_error *err);
 
 /* The sign of column c's effect on response j in words, e.g. "raising HS lowers wheel displacement
- * time RMS in 8-15 Hz"; interactions read "the HS*KP interaction raises ...", and a zero (or NaN)
- * effect "HS has no effect on ...". Needs r->responses (else the response is called "response j").
- * Returns the length it needs (snprintf rule). */
+ * time RMS in 8-15 Hz"; interactions read "the HS*KP interaction raises ..."; an effect of exactly 0
+ * "HS has no effect on ...", one below rounding "HS has no effect on ... (below rounding)"; an undefined response
+ * "undefined: body settling time is not defined in run 1 (did not settle)" (runs counted from 1, the
+ * reason from r->undefined_reason when there is one). Needs r->responses (else the response is called
+ * "response j"). Returns the length it needs (snprintf rule). */
 DS_API size_t ds_doe_sign_text(const ds_doe_result *r, size_t response, size_t column, char *buf, size_t len);
 
 /* Column indices of response j in Pareto order (rank 1 first): order[0..n_columns). DS_EBADLEN when

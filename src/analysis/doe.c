@@ -431,24 +431,26 @@ size_t ds_doe_column_name(const ds_doe_factor f[], size_t k, size_t column, char
 }
 
 typedef struct rank_item {
+    int group; /* 0 significant, 1 below rounding, 2 undefined */
     double magnitude;
     size_t column;
 } rank_item;
 
+/* Significant columns by decreasing magnitude, then the ones below rounding and the undefined ones, each
+ * in column order (their magnitudes are noise or NaN: no order among them means anything). */
 static int rank_cmp(const void *a, const void *b)
 {
     const rank_item *x = a, *y = b;
-    int xn = isnan(x->magnitude), yn = isnan(y->magnitude);
-    if (xn != yn) {
-        return xn - yn; /* NaN ranks last */
+    if (x->group != y->group) {
+        return x->group - y->group;
     }
-    if (!xn && x->magnitude != y->magnitude) {
+    if (x->group == 0 && x->magnitude != y->magnitude) {
         return x->magnitude > y->magnitude ? -1 : 1;
     }
     return x->column < y->column ? -1 : (x->column > y->column ? 1 : 0);
 }
 
-/* Pareto ranks, normalised magnitudes for effects already holding effect and magnitude. */
+/* Pareto ranks and normalised magnitudes for effects already holding effect, magnitude and state. */
 static ds_status rank_effects(ds_doe_effect out[], size_t n, ds_error *err)
 {
     rank_item *items = malloc(n * sizeof *items);
@@ -457,9 +459,10 @@ static ds_status rank_effects(ds_doe_effect out[], size_t n, ds_error *err)
     }
     double largest = 0.0;
     for (size_t c = 0; c < n; c++) {
+        items[c].group = out[c].state == DS_DOE_EFFECT_SIGNIFICANT ? 0 : (out[c].state == DS_DOE_EFFECT_BELOW_ROUNDING ? 1 : 2);
         items[c].magnitude = out[c].magnitude;
         items[c].column = c;
-        if (isfinite(out[c].magnitude) && out[c].magnitude > largest) {
+        if (items[c].group == 0 && out[c].magnitude > largest) {
             largest = out[c].magnitude;
         }
     }
@@ -468,7 +471,11 @@ static ds_status rank_effects(ds_doe_effect out[], size_t n, ds_error *err)
         out[items[i].column].rank = i + 1;
     }
     for (size_t c = 0; c < n; c++) {
-        out[c].normalised = largest > 0.0 ? out[c].magnitude / largest : (isnan(out[c].magnitude) ? NAN : 0.0);
+        switch (out[c].state) {
+        case DS_DOE_EFFECT_SIGNIFICANT: out[c].normalised = out[c].magnitude / largest; break;
+        case DS_DOE_EFFECT_BELOW_ROUNDING: out[c].normalised = 0.0; break;
+        case DS_DOE_EFFECT_UNDEFINED: out[c].normalised = NAN; break;
+        }
     }
     free(items);
     return DS_OK;
@@ -513,16 +520,31 @@ ds_status ds_doe_effects(size_t k, const double y[], size_t n_runs, ds_doe_effec
         b = t;
     }
     const double half = (double)(n / 2);
-    ds_doe_effect *tmp = malloc((n - 1) * sizeof *tmp);
+    ds_doe_effect *tmp = calloc(n - 1, sizeof *tmp); /* zeroed padding: results compare bytewise */
     if (tmp == NULL) {
         free(work);
         return ds_error_set(err, DS_ENOMEM, "n_runs", (double)n, "out of memory for %zu runs", n);
     }
+    /* A response not finite in some run has no effects; an effect within the rounding floor of the
+     * response's size is what summing unchanged values leaves, not a physical effect (doe.h). */
+    int defined = 1;
+    double y_max = 0.0;
+    for (size_t r = 0; r < n; r++) {
+        if (!isfinite(y[r])) {
+            defined = 0;
+        } else {
+            y_max = fmax(y_max, fabs(y[r]));
+        }
+    }
+    const double floor_abs = DS_DOE_ROUNDING_REL * y_max;
     for (size_t c = 0; c < n - 1; c++) {
-        tmp[c].effect = a[c + 1] / half;
+        tmp[c].effect = defined ? a[c + 1] / half : NAN;
         tmp[c].magnitude = fabs(tmp[c].effect);
         tmp[c].normalised = 0.0;
         tmp[c].rank = 0;
+        tmp[c].state = !defined                        ? DS_DOE_EFFECT_UNDEFINED
+                       : tmp[c].magnitude <= floor_abs ? DS_DOE_EFFECT_BELOW_ROUNDING
+                                                       : DS_DOE_EFFECT_SIGNIFICANT;
     }
     free(work);
     ds_status st = rank_effects(tmp, n - 1, err);
@@ -546,6 +568,10 @@ void ds_doe_result_free(ds_doe_result *r)
     free(r->effects);
     free(r->center_values);
     free(r->curvature);
+    free(r->undefined_run);
+    free(r->undefined_reason);
+    free(r->durations);
+    free(r->ring_out);
     free(r);
 }
 
@@ -556,6 +582,7 @@ void ds_doe_options_default(ds_doe_options *opt)
         opt->threads = 0;
         opt->progress = NULL;
         opt->progress_user = NULL;
+        opt->memory_budget = 0.0;
     }
 }
 
@@ -574,11 +601,14 @@ static ds_doe_result *result_alloc(const ds_doe_factor f[], size_t k, size_t n_r
     r->settings = malloc(r->n_runs * k * sizeof *r->settings);
     r->values = malloc(r->n_runs * n_responses * sizeof *r->values);
     r->effects = malloc(r->n_columns * n_responses * sizeof *r->effects);
+    r->undefined_run = malloc(n_responses * sizeof *r->undefined_run);
+    r->undefined_reason = calloc(n_responses, sizeof *r->undefined_reason);
     if (center) {
         r->center_values = malloc(n_responses * sizeof *r->center_values);
         r->curvature = malloc(n_responses * sizeof *r->curvature);
     }
-    if (!r->settings || !r->values || !r->effects || (center && (!r->center_values || !r->curvature))) {
+    if (!r->settings || !r->values || !r->effects || !r->undefined_run || !r->undefined_reason ||
+        (center && (!r->center_values || !r->curvature))) {
         ds_doe_result_free(r);
         return NULL;
     }
@@ -735,6 +765,7 @@ ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_d
             started++;
         }
     }
+    r->threads_used = started + 1;
     worker(&p); /* the calling thread works too (and does everything when serial) */
     for (unsigned t = 0; t < started; t++) {
         pthread_join(tid[t], NULL);
@@ -753,9 +784,13 @@ ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_d
     /* Effects of each response, in run order, after every run: independent of scheduling. */
     for (size_t j = 0; st == DS_OK && j < n_responses; j++) {
         double mean = 0.0;
+        r->undefined_run[j] = r->n_runs;
         for (size_t run = 0; run < r->n_runs; run++) {
             ycol[run] = r->values[run * n_responses + j];
             mean += ycol[run];
+            if (!isfinite(ycol[run]) && r->undefined_run[j] == r->n_runs) {
+                r->undefined_run[j] = run;
+            }
         }
         mean /= (double)r->n_runs;
         st = ds_doe_effects(k, ycol, r->n_runs, r->effects + j * r->n_columns, r->n_columns, err);
@@ -786,30 +821,42 @@ typedef struct sim_case {
     const ds_road *road;
     const ds_sim_options *sim;
     const ds_metric *responses;
+    const double *durations; /* per slot (n_runs + centre) */
 } sim_case;
+
+/* The vehicle model and dampers of one run with settings x. */
+static ds_status run_car(const sim_case *c, const double x[], ds_model *model, ds_damper dampers[], ds_error *err)
+{
+    ds_vehicle v;
+    ds_damper d;
+    ds_status st = ds_doe_apply(c->f, c->k, x, c->base_vehicle, c->base_damper, &v, &d, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    st = ds_model_build(model, &v, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        dampers[j] = d;
+    }
+    return DS_OK;
+}
 
 static int simulate_run(void *user, size_t run, const double x[], const double coded[], size_t k, double y[],
                         size_t n_responses, ds_error *err)
 {
-    (void)run;
     (void)coded;
+    (void)k;
     const sim_case *c = user;
-    ds_vehicle v;
-    ds_damper d;
-    ds_status st = ds_doe_apply(c->f, k, x, c->base_vehicle, c->base_damper, &v, &d, err);
-    if (st != DS_OK) {
-        return 1;
-    }
     ds_model model;
-    st = ds_model_build(&model, &v, err);
-    if (st != DS_OK) {
+    ds_damper dampers[DS_MAX_MOUNTS];
+    if (run_car(c, x, &model, dampers, err) != DS_OK) {
         return 1;
     }
-    ds_damper dampers[DS_MAX_MOUNTS];
-    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        dampers[j] = d;
-    }
-    st = ds_metrics_evaluate(&model, dampers, model.n_mounts, c->road, c->sim, c->responses, n_responses, y, err);
+    ds_sim_options o = *c->sim;
+    o.duration = c->durations[run];
+    ds_status st = ds_metrics_evaluate(&model, dampers, model.n_mounts, c->road, &o, c->responses, n_responses, y, err);
     if (st != DS_OK) {
         char prefix[64];
         snprintf(prefix, sizeof prefix, "run %zu", run + 1);
@@ -817,6 +864,38 @@ static int simulate_run(void *user, size_t run, const double x[], const double c
         return 1;
     }
     return 0;
+}
+
+/* Settings of slot `slot` (n_runs: the centre) into x[]. */
+static void slot_settings(const ds_doe_factor f[], size_t k, size_t slot, size_t n_runs, double x[])
+{
+    for (size_t i = 0; i < k; i++) {
+        x[i] = slot < n_runs ? (ds_doe_coded(slot, i) > 0 ? f[i].high : f[i].low) : 0.5 * (f[i].low + f[i].high);
+    }
+}
+
+/* Recorded channels of a run on this model and road: what one tiny run of the base car records (the list
+ * in sim.h), so the count cannot drift from the simulator's. */
+static ds_status channel_count(const sim_case *c, size_t *n_ch, ds_error *err)
+{
+    ds_model model;
+    ds_damper dampers[DS_MAX_MOUNTS];
+    double x[DS_DOE_MAX_FACTORS];
+    slot_settings(c->f, c->k, 0, 1, x);
+    ds_status st = run_car(c, x, &model, dampers, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    ds_sim_options o = *c->sim;
+    o.duration = 1.0 / o.rate; /* two samples */
+    ds_channels *ch = NULL;
+    st = ds_simulate(&model, dampers, model.n_mounts, c->road, &o, &ch, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    *n_ch = ch->n_ch;
+    ds_channels_free(ch);
+    return DS_OK;
 }
 
 ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *base_vehicle,
@@ -839,6 +918,10 @@ ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *b
         return ds_error_set(err, DS_EINVAL, "responses", (double)n_responses, "%zu responses: accepted 1 to %d",
                             n_responses, DS_METRICS_MAX);
     }
+    if (!(sim->rate > 0.0) || !isfinite(sim->rate)) {
+        return ds_error_set(err, DS_EINVAL, "rate", sim->rate, "rate = %g Hz: must be a finite number > 0",
+                            sim->rate);
+    }
     /* Validate every level before anything runs: each factor at low and high with the others at low,
      * and the centre. The quantities are independent, so this covers every corner's ranges. */
     double x[DS_DOE_MAX_FACTORS];
@@ -853,18 +936,106 @@ ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *b
             return st;
         }
     }
-    sim_case c = {f, k, base_vehicle, base_damper, road, sim, responses};
-    ds_doe_result *r = NULL;
-    st = ds_doe_run(f, k, n_responses, simulate_run, &c, opt, &r, err);
+    ds_doe_options o;
+    ds_doe_options_default(&o);
+    if (opt) {
+        o = *opt;
+    }
+    const size_t n_runs = ds_doe_n_runs(k);
+    const size_t n_slots = n_runs + (o.center ? 1u : 0u);
+    double *durations = malloc(2 * n_slots * sizeof *durations);
+    if (durations == NULL) {
+        return ds_error_set(err, DS_ENOMEM, "runs", (double)n_slots, "out of memory for %zu runs", n_slots);
+    }
+    double *ring_out = durations + n_slots;
+    sim_case c = {f, k, base_vehicle, base_damper, road, sim, responses, durations};
+    /* Each run's duration (a sweep: its own ring-out, DS_METRICS_DURATION_AUTO) and the largest run. */
+    const int is_sweep = road->kind == DS_ROAD_SWEEP;
+    const int auto_duration = is_sweep && sim->duration == DS_METRICS_DURATION_AUTO;
+    size_t largest = 0;
+    for (size_t slot = 0; slot < n_slots; slot++) {
+        ring_out[slot] = NAN;
+        durations[slot] = sim->duration;
+        if (is_sweep) {
+            ds_model model;
+            ds_damper dampers[DS_MAX_MOUNTS];
+            slot_settings(f, k, slot, n_runs, x);
+            st = run_car(&c, x, &model, dampers, err);
+            if (st != DS_OK) {
+                free(durations);
+                return st;
+            }
+            ring_out[slot] = ds_metrics_sweep_duration(&model, dampers, model.n_mounts, road);
+            if (auto_duration) {
+                durations[slot] = ring_out[slot];
+            }
+        }
+        if (durations[slot] > durations[largest]) {
+            largest = slot;
+        }
+    }
+    /* Memory: each run in flight holds its recorded channels, samples x channels doubles (the sample
+     * count of sim.c). Fewer threads when they do not all fit the budget; a run that alone does not fit
+     * is refused here, before any work, naming its duration. */
+    size_t n_ch = 0;
+    st = channel_count(&c, &n_ch, err);
     if (st != DS_OK) {
+        free(durations);
+        return st;
+    }
+    const double samples = floor(durations[largest] * sim->rate + 1e-9) + 1.0;
+    const double run_bytes = samples * (double)n_ch * (double)sizeof(double);
+    const double budget = o.memory_budget > 0.0 ? o.memory_budget : DS_DOE_MEMORY_BUDGET;
+    if (!(run_bytes <= budget)) {
+        ds_status code = ds_error_set(
+            err, DS_ETOOBIG, "duration", durations[largest],
+            "run %zu records %g s at %g Hz: %.0f samples of %zu channels = %.3g GB, more than the %.3g GB a DoE may "
+            "hold%s; shorten the sweep, lower the rate or give --duration",
+            largest + 1, durations[largest], sim->rate, samples, n_ch, run_bytes / 1e9, budget / 1e9,
+            auto_duration ? " (the sweep plus 30 time constants of that run's slowest mode)" : "");
+        free(durations);
+        return code;
+    }
+    unsigned threads = o.threads;
+    if (threads == 0) {
+        long cores = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = cores > 0 ? (unsigned)cores : 1u;
+    }
+    const double fit = floor(budget / run_bytes);
+    if ((double)threads > fit) {
+        threads = fit >= 1.0 ? (unsigned)fit : 1u;
+    }
+    o.threads = threads;
+    ds_doe_result *r = NULL;
+    st = ds_doe_run(f, k, n_responses, simulate_run, &c, &o, &r, err);
+    if (st != DS_OK) {
+        free(durations);
         return st;
     }
     r->responses = malloc(n_responses * sizeof *r->responses);
-    if (r->responses == NULL) {
+    r->durations = malloc(n_slots * sizeof *r->durations);
+    r->ring_out = malloc(n_slots * sizeof *r->ring_out);
+    if (r->responses == NULL || r->durations == NULL || r->ring_out == NULL) {
+        free(durations);
         ds_doe_result_free(r);
         return ds_error_set(err, DS_ENOMEM, "responses", (double)n_responses, "out of memory");
     }
     memcpy(r->responses, responses, n_responses * sizeof *responses);
+    memcpy(r->durations, durations, n_slots * sizeof *durations);
+    memcpy(r->ring_out, ring_out, n_slots * sizeof *ring_out);
+    r->run_bytes = run_bytes;
+    free(durations);
+    /* Why a response is undefined, for the readings (the base car decides whether a coordinate settles
+     * at 0: the factors change sizes, not which coordinates a load case moves). */
+    ds_model base;
+    if (ds_model_build(&base, base_vehicle, NULL) == DS_OK) {
+        for (size_t j = 0; j < n_responses; j++) {
+            if (r->undefined_run[j] < r->n_runs) {
+                ds_metric_undefined_reason(&responses[j], &base, road, r->undefined_reason[j],
+                                           sizeof r->undefined_reason[j]);
+            }
+        }
+    }
     *out = r;
     return DS_OK;
 }
@@ -884,11 +1055,22 @@ size_t ds_doe_sign_text(const ds_doe_result *r, size_t response, size_t column, 
     } else {
         snprintf(what, sizeof what, "response %zu", response);
     }
-    double e = r->effects[response * r->n_columns + column].effect;
+    const ds_doe_effect *eff = &r->effects[response * r->n_columns + column];
+    double e = eff->effect;
     size_t mask = column + 1;
     int interaction = (mask & (mask - 1)) != 0;
-    if (!(e != 0.0) || isnan(e)) {
-        return (size_t)snprintf(buf, len, "%s has no effect on %s", col, what);
+    if (eff->state == DS_DOE_EFFECT_UNDEFINED || isnan(e)) {
+        /* NaN stays out of the reading: say where and why the response is missing. */
+        size_t run = r->undefined_run ? r->undefined_run[response] : r->n_runs;
+        const char *why = (r->undefined_reason && r->undefined_reason[response][0]) ? r->undefined_reason[response]
+                                                                                     : "not a finite number";
+        if (run < r->n_runs) {
+            return (size_t)snprintf(buf, len, "undefined: %s is not defined in run %zu (%s)", what, run + 1, why);
+        }
+        return (size_t)snprintf(buf, len, "undefined: %s is not defined in every run", what);
+    }
+    if (eff->state == DS_DOE_EFFECT_BELOW_ROUNDING || !(e != 0.0)) {
+        return (size_t)snprintf(buf, len, "%s has no effect on %s%s", col, what, e != 0.0 ? " (below rounding)" : "");
     }
     const char *verb = e > 0 ? "raises" : "lowers";
     if (interaction) {

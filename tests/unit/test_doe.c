@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include <dampspec/doe.h>
+#include <dampspec/modes.h>
 #include <dampspec/sim.h>
 
 #include "ds_check.h"
@@ -760,6 +761,291 @@ static void simulated_doe_refuses_hs_on_a_base_without_knee_before_running(void 
     assert_string_equal(err.param, "hs");
 }
 
+/* ---------------------------------------------------------------- undefined responses and rounding */
+
+/* Response 0 is finite everywhere; response 1 is NaN in run 2 (index 1), like a settling time that
+ * never came. */
+static int nan_in_run_two(void *user, size_t run, const double x[], const double coded[], size_t k, double y[],
+                          size_t n_responses, ds_error *err)
+{
+    (void)user;
+    (void)x;
+    (void)k;
+    (void)n_responses;
+    (void)err;
+    y[0] = 4.39 + 1.5 * coded[0] - 0.25 * coded[1];
+    y[1] = run == 1 ? NAN : 2.0;
+    return 0;
+}
+
+static void a_response_undefined_in_any_run_has_undefined_effects_and_says_where(void **state)
+{
+    (void)state;
+    const double y[4] = {1.0, NAN, 2.0, 3.0};
+    ds_doe_effect e[3];
+    assert_int_equal(ds_doe_effects(2, y, 4, e, 3, NULL), DS_OK);
+    for (size_t c = 0; c < 3; c++) {
+        assert_int_equal(e[c].state, DS_DOE_EFFECT_UNDEFINED);
+        assert_true(isnan(e[c].effect) && isnan(e[c].normalised));
+        assert_int_equal(e[c].rank, c + 1);
+    }
+    ds_doe_factor f[2] = {make_factor("hs", "HS", 500, 2000), make_factor("knee", "KP", 0.05, 0.15)};
+    ds_doe_result *r = NULL;
+    assert_int_equal(ds_doe_run(f, 2, 2, nan_in_run_two, NULL, NULL, &r, NULL), DS_OK);
+    assert_int_equal(r->undefined_run[0], r->n_runs);
+    assert_int_equal(r->undefined_run[1], 1);
+    /* The defined response keeps its effects: 2 x its coefficients. */
+    ds_check_rel(r->effects[0].effect, 3.0, EXACT_TOL, "HS effect on response 0");
+    assert_int_equal(r->effects[0].state, DS_DOE_EFFECT_SIGNIFICANT);
+    char buf[200];
+    ds_doe_sign_text(r, 1, 0, buf, sizeof buf);
+    assert_string_equal(buf, "undefined: response 1 is not defined in run 2 (not a finite number)");
+    ds_doe_sign_text(r, 0, 0, buf, sizeof buf);
+    assert_string_equal(buf, "raising HS raises response 0");
+    ds_doe_result_free(r);
+}
+
+/* The acceptance review's DoE: with the low-speed slope at 0 the damper is force-free below its 0.1 m/s
+ * knees, so the body keeps swinging at small amplitude (a zero-damping oscillator inside the knees) and
+ * never stays in the 2 % band: run 1 has no settling time, and its effects must say so, not "no effect". */
+static void a_body_that_never_settles_makes_the_settling_time_effect_undefined(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper base;
+    ds_damper_side reb = {3000.0, 1200.0, 0.1}, comp = {1500.0, 600.0, 0.1};
+    assert_int_equal(ds_damper_knee(&base, &reb, &comp, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_step(&road, 0.05, 0.0, NULL), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    ds_metric m[64];
+    size_t n = ds_metrics_default(&model, &road, m, 64);
+    assert_int_equal(n, 8);
+    ds_doe_factor f[1];
+    assert_int_equal(ds_doe_factor_parse("ls=0:1000", DS_MODEL_QUARTER2, &f[0], NULL), DS_OK);
+    ds_doe_result *r = NULL;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_doe_simulate(f, 1, &v, &base, &road, &opt, m, n, NULL, &r, &err), DS_OK);
+    /* Independent of the metrics: run 1's body, simulated directly, is outside the 2 % band at the end. */
+    ds_vehicle v1;
+    ds_damper d1;
+    const double x_low[1] = {0.0};
+    assert_int_equal(ds_doe_apply(f, 1, x_low, &v, &base, &v1, &d1, NULL), DS_OK);
+    ds_damper ds1[DS_MAX_MOUNTS] = {d1};
+    ds_channels *ch = NULL;
+    assert_int_equal(ds_simulate(&model, ds1, 1, &road, &opt, &ch, NULL), DS_OK);
+    const double *xb = ds_channels_get(ch, "body_displacement");
+    double worst = 0.0;
+    for (size_t i = ch->n - 200; i < ch->n; i++) { /* the last 0.2 s */
+        worst = fmax(worst, fabs(xb[i] - 0.05));
+    }
+    printf("    run 1: body still %.3g m from its final value in the last 0.2 s (band %.3g m)\n", worst, 0.02 * 0.05);
+    assert_true(worst > 0.02 * 0.05);
+    ds_channels_free(ch);
+    size_t j = 0;
+    while (j < n && strcmp(m[j].name, "body.settling_time") != 0) {
+        j++;
+    }
+    assert_true(j < n);
+    assert_true(isnan(r->values[0 * n + j]) && isfinite(r->values[1 * n + j]));
+    assert_int_equal(r->undefined_run[j], 0);
+    assert_int_equal(r->effects[j * r->n_columns].state, DS_DOE_EFFECT_UNDEFINED);
+    char buf[200];
+    ds_doe_sign_text(r, j, 0, buf, sizeof buf);
+    assert_string_equal(buf, "undefined: body settling time is not defined in run 1 (did not settle)");
+    /* The wheel, carried by the swinging body, does not settle either; every other response is
+     * defined, and no reading holds a NaN. */
+    for (size_t q = 0; q < n; q++) {
+        ds_doe_sign_text(r, q, 0, buf, sizeof buf);
+        assert_null(strstr(buf, "nan"));
+        if (strstr(m[q].name, "settling_time") == NULL) {
+            assert_int_equal(r->undefined_run[q], r->n_runs);
+            assert_null(strstr(buf, "undefined"));
+        } else {
+            assert_int_equal(r->undefined_run[q], 0);
+        }
+    }
+    ds_doe_result_free(r);
+}
+
+static void effects_within_rounding_are_no_effect_and_never_the_largest(void **state)
+{
+    (void)state;
+    /* Runs equal to the last bit: the KP effect is one ulp of 0.43938 (5.6e-17), far inside the floor. */
+    const double a = 0.43938, a1 = nextafter(0.43938, 1.0);
+    const double flat[4] = {a, a, a1, a1};
+    ds_doe_effect e[3];
+    assert_int_equal(ds_doe_effects(2, flat, 4, e, 3, NULL), DS_OK);
+    assert_true(e[1].effect != 0.0);
+    for (size_t c = 0; c < 3; c++) {
+        assert_int_equal(e[c].state, DS_DOE_EFFECT_BELOW_ROUNDING);
+        ds_check_abs(e[c].normalised, 0.0, 0.0, "normalised %zu", c);
+        assert_int_equal(e[c].rank, c + 1);
+    }
+    /* One real effect (HS: 1e-3) beside rounding noise: it alone is significant and the largest. */
+    const double mixed[4] = {a, a + 1e-3, a1, a1 + 1e-3};
+    assert_int_equal(ds_doe_effects(2, mixed, 4, e, 3, NULL), DS_OK);
+    assert_int_equal(e[0].state, DS_DOE_EFFECT_SIGNIFICANT);
+    ds_check_abs(e[0].normalised, 1.0, 0.0, "HS normalised");
+    assert_int_equal(e[0].rank, 1);
+    for (size_t c = 1; c < 3; c++) {
+        assert_int_equal(e[c].state, DS_DOE_EFFECT_BELOW_ROUNDING);
+        ds_check_abs(e[c].normalised, 0.0, 0.0, "normalised %zu", c);
+        assert_int_equal(e[c].rank, c + 1);
+    }
+    /* The floor is relative, 1e-9 of the largest |y|: an effect 4e-9 of it is physics. */
+    const double small[4] = {1.0, 1.0, 1.0 + 4e-9, 1.0 + 4e-9};
+    assert_int_equal(ds_doe_effects(2, small, 4, e, 3, NULL), DS_OK);
+    assert_int_equal(e[0].state, DS_DOE_EFFECT_BELOW_ROUNDING);
+    assert_int_equal(e[1].state, DS_DOE_EFFECT_SIGNIFICANT);
+    assert_int_equal(e[1].rank, 1);
+}
+
+/* The acceptance review's half-roll DoE: an anti-roll bar acts only on roll, and the symmetric car's
+ * in-phase step does not roll it, so k_R has no effect on anything the load case moves. The default set
+ * holds no roll response (roll is not moved), and every effect is below rounding: none is read as
+ * "raising KR lowers ...". */
+static void an_anti_roll_bar_has_no_effect_on_an_in_phase_step(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper base;
+    assert_int_equal(ds_damper_linear(&base, 2113.62, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_step(&road, 0.05, 0.0, NULL), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    ds_metric m[64];
+    size_t n = ds_metrics_default(&model, &road, m, 64);
+    ds_doe_factor f[1];
+    assert_int_equal(ds_doe_factor_parse("kr=1000:10000", DS_MODEL_HALF_ROLL, &f[0], NULL), DS_OK);
+    ds_doe_result *r = NULL;
+    assert_int_equal(ds_doe_simulate(f, 1, &v, &base, &road, &opt, m, n, NULL, &r, NULL), DS_OK);
+    char buf[200];
+    for (size_t j = 0; j < n; j++) {
+        assert_null(strstr(m[j].name, "roll"));
+        const ds_doe_effect *e = &r->effects[j];
+        assert_int_not_equal(e->state, DS_DOE_EFFECT_SIGNIFICANT);
+        ds_check_abs(e->normalised, 0.0, 0.0, "%s normalised", m[j].name);
+        ds_doe_sign_text(r, j, 0, buf, sizeof buf);
+        assert_non_null(strstr(buf, "KR has no effect on"));
+    }
+    ds_doe_result_free(r);
+}
+
+/* ---------------------------------------------------------------- memory and sweep length */
+
+static ds_status small_step_doe(double budget, unsigned threads, ds_doe_result **r, ds_error *err)
+{
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper base;
+    assert_int_equal(ds_damper_linear(&base, 2113.62, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_step(&road, 0.05, 0.0, NULL), DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    opt.duration = 2.0;
+    ds_metric m[1];
+    assert_int_equal(ds_metric_parse("body.peak", &model, &road, &m[0], NULL), DS_OK);
+    ds_doe_factor f[3];
+    assert_int_equal(ds_doe_factor_parse("ls=1000:3000", DS_MODEL_QUARTER2, &f[0], NULL), DS_OK);
+    assert_int_equal(ds_doe_factor_parse("ms=350:450", DS_MODEL_QUARTER2, &f[1], NULL), DS_OK);
+    assert_int_equal(ds_doe_factor_parse("kt=150000:250000", DS_MODEL_QUARTER2, &f[2], NULL), DS_OK);
+    ds_doe_options o;
+    ds_doe_options_default(&o);
+    o.threads = threads;
+    o.memory_budget = budget;
+    return ds_doe_simulate(f, 3, &v, &base, &road, &opt, m, 1, &o, r, err);
+}
+
+static void threads_are_lowered_so_concurrent_runs_fit_the_memory_budget(void **state)
+{
+    (void)state;
+    /* One run: 2 s at 1 kHz is 2001 samples of the 15 quarter-car channels (sim.h) of 8 bytes. */
+    const double run_bytes = 2001.0 * 15.0 * 8.0;
+    ds_doe_result *serial = NULL, *r = NULL;
+    assert_int_equal(small_step_doe(0.0, 1, &serial, NULL), DS_OK);
+    ds_check_rel(serial->run_bytes, run_bytes, 0.0, "bytes of one run");
+    assert_int_equal(serial->threads_used, 1);
+    /* A budget for 2.5 runs lets 2 of the 4 threads asked for run. */
+    assert_int_equal(small_step_doe(2.5 * run_bytes, 4, &r, NULL), DS_OK);
+    assert_int_equal(r->threads_used, 2);
+    assert_memory_equal(r->values, serial->values, r->n_runs * sizeof(double));
+    ds_doe_result_free(r);
+    /* The default budget (3.2 GB) takes all 4. */
+    assert_int_equal(small_step_doe(0.0, 4, &r, NULL), DS_OK);
+    assert_int_equal(r->threads_used, 4);
+    ds_doe_result_free(r);
+    /* Less than one run: refused before anything runs, naming the duration. */
+    ds_error err;
+    ds_error_clear(&err);
+    r = NULL;
+    assert_int_equal(small_step_doe(0.5 * run_bytes, 4, &r, &err), DS_ETOOBIG);
+    assert_null(r);
+    assert_string_equal(err.param, "duration");
+    assert_non_null(strstr(err.msg, "2001 samples of 15 channels"));
+    ds_doe_result_free(serial);
+}
+
+/* A sweep DoE with the duration left to the library records each run for its own ring-out: the lower
+ * damping rings longer. Truth from the 2-DoF poles (modes.h): T + ceil(30 / min |Re p|). */
+static void each_sweep_run_records_its_own_ring_out(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper base;
+    assert_int_equal(ds_damper_linear(&base, 2113.62, NULL), DS_OK);
+    ds_road road;
+    assert_int_equal(ds_road_sweep(&road, 0.5, 15.0, 20.0, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, NULL),
+                     DS_OK);
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    opt.duration = DS_METRICS_DURATION_AUTO;
+    opt.rate = 200.0;
+    ds_metric m[1];
+    assert_int_equal(ds_metric_parse("body_displacement.peak@0.5:3", &model, &road, &m[0], NULL), DS_OK);
+    ds_doe_factor f[1];
+    assert_int_equal(ds_doe_factor_parse("ls=500:2000", DS_MODEL_QUARTER2, &f[0], NULL), DS_OK);
+    ds_doe_result *r = NULL;
+    ds_error err;
+    ds_error_clear(&err);
+    ds_status st = ds_doe_simulate(f, 1, &v, &base, &road, &opt, m, 1, NULL, &r, &err);
+    if (st != DS_OK) {
+        print_error("doe: %s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    const double c[2] = {500.0, 2000.0};
+    for (size_t run = 0; run < 2; run++) {
+        const double c_mount[DS_MAX_MOUNTS] = {c[run]};
+        ds_modes modes;
+        assert_int_equal(ds_modes_compute_linear(&model, c_mount, &modes, NULL), DS_OK);
+        double sigma = INFINITY;
+        for (size_t q = 0; q < modes.n; q++) {
+            sigma = fmin(sigma, fabs(modes.mode[q].re));
+        }
+        const double expect = 20.0 + ceil(30.0 / sigma);
+        printf("    run %zu (c = %g N s/m): %g s recorded, expected %g\n", run + 1, c[run], r->durations[run], expect);
+        ds_check_rel(r->durations[run], expect, 0.0, "run %zu duration", run + 1);
+        ds_check_rel(r->ring_out[run], expect, 0.0, "run %zu ring-out", run + 1);
+    }
+    assert_true(r->durations[0] > r->durations[1]);
+    ds_doe_result_free(r);
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -786,6 +1072,12 @@ int main(void)
         cmocka_unit_test(simulated_doe_is_bit_identical_for_one_and_four_threads),
         cmocka_unit_test(raising_rebound_damping_lowers_the_body_step_overshoot),
         cmocka_unit_test(simulated_doe_refuses_hs_on_a_base_without_knee_before_running),
+        cmocka_unit_test(a_response_undefined_in_any_run_has_undefined_effects_and_says_where),
+        cmocka_unit_test(a_body_that_never_settles_makes_the_settling_time_effect_undefined),
+        cmocka_unit_test(effects_within_rounding_are_no_effect_and_never_the_largest),
+        cmocka_unit_test(an_anti_roll_bar_has_no_effect_on_an_in_phase_step),
+        cmocka_unit_test(threads_are_lowered_so_concurrent_runs_fit_the_memory_budget),
+        cmocka_unit_test(each_sweep_run_records_its_own_ring_out),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
