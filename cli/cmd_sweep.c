@@ -472,6 +472,14 @@ static int run(cli_common *c, sweep_args *a)
     cli_fill_dampers(&c->damper, dampers);
     if (!a->duration_given) {
         c->sim.duration = road->sweep_time + ring_out_tail(c, dampers);
+    } else if (c->sim.duration < road->sweep_time) {
+        /* A record that stops inside the sweep never saw its upper frequencies: their bins would hold
+           leakage, not a response, and the band numbers there would mean nothing. */
+        fprintf(stderr,
+                "dampspec: error: --duration %g s: must be >= the sweep time T = %g s (the estimate needs the "
+                "whole sweep and its ring-out)\n",
+                c->sim.duration, road->sweep_time);
+        return 2;
     }
     /* The workspace first: a bad --nfft is reported before the run is paid for. */
     size_t n_expected = (size_t)floor(c->sim.duration * c->sim.rate + 1e-9) + 1;
