@@ -180,21 +180,33 @@ static const ds_mode *pick_body(const ds_modes *modes, const char *label, double
 
 /* The reference's body mode: its label, else the slowest oscillatory mode (a heavily damped quarter car
  * whose remaining pair is the two masses moving together). NULL when nothing oscillates. */
+/* The label the body mode takes when the dampers are so stiff that the car moves as one on its tyres. */
+static const char *locked_label(const char *label)
+{
+    if (strcmp(label, "body") == 0) {
+        return "body_and_wheel_on_tyre";
+    }
+    return strcmp(label, "bounce") == 0 ? "bounce_on_tyres" : NULL;
+}
+
+/* The body (bounce) pole pair: by its label, else its locked-on-tyres twin, else the slowest oscillating
+ * mode. */
 static const ds_mode *reference_body(const ds_modes *modes, const char *label)
 {
-    const ds_mode *slowest = NULL;
-    for (size_t i = 0; i < modes->n; i++) {
-        if (!modes->mode[i].oscillatory) {
-            continue;
-        }
-        if (strcmp(modes->mode[i].label, label) == 0) {
-            return &modes->mode[i];
-        }
-        if (slowest == NULL) {
-            slowest = &modes->mode[i];
+    const char *wanted[2] = {label, locked_label(label)};
+    for (size_t k = 0; k < 2 && wanted[k] != NULL; k++) {
+        for (size_t i = 0; i < modes->n; i++) {
+            if (modes->mode[i].oscillatory && strcmp(modes->mode[i].label, wanted[k]) == 0) {
+                return &modes->mode[i];
+            }
         }
     }
-    return slowest;
+    for (size_t i = 0; i < modes->n; i++) {
+        if (modes->mode[i].oscillatory) {
+            return &modes->mode[i];
+        }
+    }
+    return NULL;
 }
 
 /* The root-finding problem: unknowns x = (ln(spring gain / r), ln(c / (r c_ref))), so both stay positive

@@ -528,11 +528,29 @@ static void half_pitch_matches_its_bounce_pole(void **state)
     ds_check_rel(r.vehicle.k_2 / r.vehicle.k_1, ref.k_2 / ref.k_1, TOL_CLOSED_FORM, "front/rear split kept");
 }
 
+/* A stiff half car moves as one on its tyres: its bounce pair is labelled bounce_on_tyres, and matching
+ * must keep that pair, not the slower roll_on_tyres one. */
+static void stiff_half_car_matches_its_bounce_on_tyres(void **state)
+{
+    (void)state;
+    match_case mc;
+    check_ok(ds_damper_linear(&mc.d, 8000.0, &mc.err), &mc.err);
+    match_damper(&mc, DS_MODEL_HALF_ROLL, 1.25, DS_MATCH_1DOF);
+    const ds_mode *bounce = ds_modes_find(&mc.r.reference_modes, "bounce_on_tyres");
+    if (bounce == NULL) {
+        bounce = ds_modes_find(&mc.r.reference_modes, "bounce");
+    }
+    assert_non_null(bounce);
+    ds_check_rel(mc.r.target_re, bounce->re, 1e-15, "target pole is the bounce pair (re)");
+    ds_check_rel(mc.r.target_im, bounce->im, 1e-15, "target pole is the bounce pair (im)");
+}
+
 int main(void)
 {
     ds_check_setup();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(one_dof_rule_reproduces_closed_form_exactly),
+        cmocka_unit_test(stiff_half_car_matches_its_bounce_on_tyres),
         cmocka_unit_test(one_dof_step_response_of_new_car_equals_reference),
         cmocka_unit_test(two_dof_body_pole_matches_target_to_1e10),
         cmocka_unit_test(two_dof_matching_moves_the_wheel_hop_mode),
