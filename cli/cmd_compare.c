@@ -25,7 +25,10 @@ static void usage(FILE *out)
             "                        [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
             "Simulates each damper (2 to %d; the first is the baseline) at every mount of the same car on the same\n"
             "load case(s) and lists every metric side by side: the value, and in brackets the change relative to the\n"
-            "baseline, 100 (value - baseline) / |baseline| %%. '*' marks the best damper of a row.\n"
+            "baseline. Where best is the smallest |value| it is the relative change of the magnitude,\n"
+            "100 (|value| - |baseline|) / |baseline| %% (a peak of -5 against a baseline of 10 is -50 %%); for the\n"
+            "other rows the change of the value, 100 (value - baseline) / |baseline| %%. '*' marks the best damper\n"
+            "of a row, every one of them when several tie, none when all are equal.\n"
             "One load case: the INPUT flags below. Several (1 to %d): --load NAME=SPEC each; every metric is\n"
             "then given per case, its row named NAME.metric (e.g. kerb.body.overshoot_pct), and a --response\n"
             "applies to every case it fits (step keys to steps, band keys to sweeps; an error if it fits none).\n"
@@ -38,7 +41,7 @@ static void usage(FILE *out)
             "                         step: every stepinfo key of every coordinate and the damper extremes;\n"
             "                         sweep: time_rms, spectral_rms, peak, peak_hz of displacement, acceleration,\n"
             "                         travel and tyre force in each default band (0:1 1:3 3:8 8:15 Hz) it reaches\n"
-            "  best: the smallest |value| for RMS, peaks, overshoot, undershoot, settling time, accelerations,\n"
+            "  best: the smallest |value| (equal within 1e-12 of the row's largest is a tie) for RMS, peaks, overshoot, undershoot, settling time, accelerations,\n"
             "        jerk, travel, damper velocity and force (calmer body, better road holding, less travel);\n"
             "        no best for final value, peak time, rise time, peak_hz (positions and trade-offs).\n"
             "  A sweep without --duration records T + %g s so the response rings out.\n"
@@ -67,16 +70,23 @@ static json_t *rows_json(const ds_compare_result *r, size_t first, size_t n)
         json_t *o = json_object();
         json_object_set_new(o, "name", json_string(r->metrics[m].name));
         json_object_set_new(o, "unit", json_string(r->metrics[m].unit));
-        json_object_set_new(o, "best_rule", json_string(r->metrics[m].best == DS_BEST_LOWER ? "lower" : "none"));
-        json_t *values = json_object(), *rel = json_object();
+        const int lower = r->metrics[m].best == DS_BEST_LOWER;
+        json_object_set_new(o, "best_rule", json_string(lower ? "lower" : "none"));
+        json_object_set_new(o, "relative_of", json_string(lower ? "magnitude" : "value"));
+        json_t *values = json_object(), *rel = json_object(), *all = json_array();
         for (size_t d = 0; d < r->n_dampers; d++) {
             json_object_set_new(values, r->dampers[d].name, ds_json_number(r->values[m * r->n_dampers + d]));
             json_object_set_new(rel, r->dampers[d].name, ds_json_number(r->relative_pct[m * r->n_dampers + d]));
+            if (r->is_best[m * r->n_dampers + d]) {
+                json_array_append_new(all, json_string(r->dampers[d].name));
+            }
         }
         json_object_set_new(o, "values", values);
         json_object_set_new(o, "relative_pct", rel);
+        /* "best": the one best damper (null when several tie or none is); "best_all": every tied one. */
         json_object_set_new(o, "best",
                             r->best[m] == DS_COMPARE_NO_BEST ? json_null() : json_string(r->dampers[r->best[m]].name));
+        json_object_set_new(o, "best_all", all);
         json_array_append_new(rows, o);
     }
     return rows;
@@ -153,6 +163,28 @@ static void row_label(const ds_compare_result *r, size_t m, int grouped, char *b
     }
 }
 
+/* Every tied best damper of row m joined by sep ("a,b"); when there is none, none_text, or "all equal"
+   for a smallest-|value| row whose dampers all tie (text only: all_equal_text NULL in CSV). */
+static void best_names(const ds_compare_result *r, size_t m, const char *sep, const char *none_text,
+                       const char *all_equal_text, char *buf, size_t len)
+{
+    size_t used = 0;
+    int all_finite = 1;
+    buf[0] = '\0';
+    for (size_t d = 0; d < r->n_dampers; d++) {
+        all_finite = all_finite && isfinite(r->values[m * r->n_dampers + d]);
+        if (r->is_best[m * r->n_dampers + d] && used < len) {
+            int w = snprintf(buf + used, len - used, "%s%s", used ? sep : "", r->dampers[d].name);
+            used += w > 0 ? (size_t)w : 0;
+        }
+    }
+    if (used == 0) {
+        /* With a rule and every value defined, no best means every damper ties (ds_compare_result). */
+        int all_equal = all_equal_text != NULL && r->metrics[m].best == DS_BEST_LOWER && all_finite;
+        snprintf(buf, len, "%s", all_equal ? all_equal_text : none_text);
+    }
+}
+
 static char *result_csv(const ds_compare_result *r, int grouped)
 {
     size_t cap = 4096, len = 0;
@@ -183,7 +215,9 @@ static char *result_csv(const ds_compare_result *r, int grouped)
             snprintf(cell, sizeof cell, ",%s", n);
             append(&s, &len, &cap, cell);
         }
-        snprintf(cell, sizeof cell, ",%s\n", r->best[m] == DS_COMPARE_NO_BEST ? "" : r->dampers[r->best[m]].name);
+        char names[512];
+        best_names(r, m, ";", "", NULL, names, sizeof names);
+        snprintf(cell, sizeof cell, ",%s\n", names);
         append(&s, &len, &cap, cell);
     }
     return s;
@@ -242,9 +276,11 @@ static void print_text(const cli_common *c, const ds_compare_result *r, char spe
             } else {
                 snprintf(cell, sizeof cell, "%.6g (%+.1f%%)", v, rel);
             }
-            printf(" %21s%c", cell, r->best[m] == d ? '*' : ' ');
+            printf(" %21s%c", cell, r->is_best[m * r->n_dampers + d] ? '*' : ' ');
         }
-        printf("  %s\n", r->best[m] == DS_COMPARE_NO_BEST ? "-" : r->dampers[r->best[m]].name);
+        char names[512];
+        best_names(r, m, ",", "-", "all equal", names, sizeof names);
+        printf("  %s\n", names);
     }
 }
 

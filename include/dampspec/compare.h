@@ -24,6 +24,10 @@ extern "C" {
 #define DS_COMPARE_NAME_MAX 48
 #define DS_COMPARE_MAX_CASES 16
 #define DS_COMPARE_NO_BEST ((size_t)-1) /* best[] of a row without a "best" */
+/* Two magnitudes of a row tie when they differ by at most this fraction of the row's largest |value|:
+ * differences that small are double rounding of the same arithmetic (the simulation itself is accurate
+ * to ~1e-9, DESIGN 6), never a physical difference between dampers. */
+#define DS_COMPARE_TIE_REL 1e-12
 
 /* A named candidate: a plain value. */
 typedef struct ds_compare_entry {
@@ -48,11 +52,17 @@ typedef struct ds_compare_result {
     size_t n_metrics;
     ds_metric *metrics;         /* n_metrics rows */
     double *values;             /* n_metrics * n_dampers, row-major: values[m n_dampers + d] */
-    double *relative_pct;       /* same layout: 100 (value - baseline) / |baseline|; NaN when the
-                                   baseline is 0 or not finite (the baseline's own entry is 0) */
-    size_t *best;               /* n_metrics: index of the damper with the smallest |value| for
-                                   DS_BEST_LOWER rows (ties: the first), DS_COMPARE_NO_BEST for
-                                   DS_BEST_NONE rows or rows where no value is finite */
+    double *relative_pct;       /* same layout. DS_BEST_LOWER rows (the rule is "smallest |value|"): the
+                                   relative change of the magnitude, 100 (|value| - |baseline|) / |baseline|,
+                                   so -50 means half the peak whatever its sign; DS_BEST_NONE rows:
+                                   100 (value - baseline) / |baseline|. NaN when the baseline is 0 or not
+                                   finite or the value is not finite (the baseline's own entry is 0) */
+    size_t *best;               /* n_metrics: for DS_BEST_LOWER rows the index of the one damper with the
+                                   smallest |value|; DS_COMPARE_NO_BEST when several tie for it (see
+                                   is_best), for DS_BEST_NONE rows and for rows where no value is finite */
+    unsigned char *is_best;     /* n_metrics * n_dampers, row-major: 1 for every damper whose finite |value|
+                                   ties the row's smallest (within DS_COMPARE_TIE_REL of the row's largest
+                                   finite |value|); a row where every damper ties (all equal) has none */
     size_t n_cases;             /* 1 for ds_compare_run */
     ds_compare_case *cases;     /* n_cases copies of the inputs; cases[c].metrics points into metrics[]
                                    (the case's first row), cases[c].n_metrics is its row count */

@@ -23,6 +23,7 @@ void ds_compare_result_free(ds_compare_result *r)
     free(r->values);
     free(r->relative_pct);
     free(r->best);
+    free(r->is_best);
     free(r->cases);
     free(r->row_case);
     free(r);
@@ -169,6 +170,59 @@ static ds_status check_cases(const ds_compare_case cases[], size_t n_cases, size
     return DS_OK;
 }
 
+/* Relative values and best of one row v[0..n) (damper 0 the baseline). Where "best" is the smallest
+ * |value| (DS_BEST_LOWER) the relative change is that of the magnitude: a peak jerk of -504 against a
+ * baseline of 1033 is a 51 % smaller jerk (-51 %, not -149 %), and a travel of -0.0554 against -0.0514
+ * grew (+8 %).
+ * Rows without a rule keep the signed change of the value (a final value or a peak time moving). */
+static void fill_row(ds_metric_best rule, const double v[], size_t n, double rel[], unsigned char is_best[],
+                     size_t *best)
+{
+    const double base = v[0];
+    const int magnitude = rule == DS_BEST_LOWER;
+    for (size_t d = 0; d < n; d++) {
+        const int ok = base != 0.0 && isfinite(base) && isfinite(v[d]);
+        const double dv = magnitude ? fabs(v[d]) - fabs(base) : v[d] - base;
+        rel[d] = ok ? 100.0 * dv / fabs(base) : NAN;
+        is_best[d] = 0;
+    }
+    if (isfinite(base)) {
+        rel[0] = 0.0;
+    }
+    *best = DS_COMPARE_NO_BEST;
+    if (!magnitude) {
+        return;
+    }
+    /* Smallest magnitude wins: calmer body, less travel, lower force. Every damper within the tie
+       tolerance of the smallest is marked; when all of them tie, nothing distinguishes them. */
+    double lo = INFINITY, hi = 0.0;
+    size_t finite = 0;
+    for (size_t d = 0; d < n; d++) {
+        if (isfinite(v[d])) {
+            lo = fmin(lo, fabs(v[d]));
+            hi = fmax(hi, fabs(v[d]));
+            finite++;
+        }
+    }
+    if (finite == 0) {
+        return;
+    }
+    const double tie = DS_COMPARE_TIE_REL * hi;
+    size_t n_best = 0, first = DS_COMPARE_NO_BEST;
+    for (size_t d = 0; d < n; d++) {
+        if (isfinite(v[d]) && fabs(v[d]) - lo <= tie) {
+            is_best[d] = 1;
+            n_best++;
+            first = first == DS_COMPARE_NO_BEST ? d : first;
+        }
+    }
+    if (n_best == n) {
+        memset(is_best, 0, n * sizeof *is_best);
+        return;
+    }
+    *best = n_best == 1 ? first : DS_COMPARE_NO_BEST;
+}
+
 ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n,
                                const ds_compare_case cases[], size_t n_cases, unsigned threads, ds_compare_result **out,
                                ds_error *err)
@@ -214,6 +268,7 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
         r->values = malloc(n * n_metrics * sizeof *r->values);
         r->relative_pct = malloc(n * n_metrics * sizeof *r->relative_pct);
         r->best = malloc(n_metrics * sizeof *r->best);
+        r->is_best = calloc(n * n_metrics, sizeof *r->is_best);
         r->cases = malloc(n_cases * sizeof *r->cases);
         r->row_case = malloc(n_metrics * sizeof *r->row_case);
     }
@@ -221,7 +276,7 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
     p.slot_values = malloc(n * n_metrics * sizeof *p.slot_values);
     p.errs = calloc(n_jobs, sizeof *p.errs);
     p.status = calloc(n_jobs, sizeof *p.status);
-    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->cases || !r->row_case ||
+    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->is_best || !r->cases || !r->row_case ||
         !p.slot_values || !p.errs || !p.status) {
         ds_compare_result_free(r);
         free(p.slot_values);
@@ -292,23 +347,11 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
         for (size_t m = 0; m < n_metrics; m++) {
             const size_t c = r->row_case[m], k = m - row0[c], nm = cases[c].n_metrics;
             const double *slot = p.slot_values + n * row0[c] + k; /* damper d's value at slot[d nm] */
-            const double base = slot[0];
-            size_t best = DS_COMPARE_NO_BEST;
             for (size_t d = 0; d < n; d++) {
-                const double v = slot[d * nm];
-                r->values[m * n + d] = v;
-                r->relative_pct[m * n + d] =
-                    (base != 0.0 && isfinite(base) && isfinite(v)) ? 100.0 * (v - base) / fabs(base) : NAN;
-                /* Smallest magnitude wins: calmer body, less travel, lower force; ties go to the first. */
-                if (r->metrics[m].best == DS_BEST_LOWER && isfinite(v) &&
-                    (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(slot[best * nm]))) {
-                    best = d;
-                }
+                r->values[m * n + d] = slot[d * nm];
             }
-            if (isfinite(base)) {
-                r->relative_pct[m * n] = 0.0;
-            }
-            r->best[m] = best;
+            fill_row(r->metrics[m].best, r->values + m * n, n, r->relative_pct + m * n, r->is_best + m * n,
+                     &r->best[m]);
         }
     }
     free(p.slot_values);

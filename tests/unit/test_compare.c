@@ -11,6 +11,8 @@
 
 #include "ds_check.h"
 
+#define REL_PCT_RTOL 1e-12 /* the same quotient in another association order: a few ulps */
+
 typedef struct setup {
     ds_vehicle vehicle;
     ds_model model;
@@ -59,24 +61,37 @@ static void values_relative_values_and_best_follow_their_definitions(void **stat
     }
     size_t marked = 0;
     for (size_t m = 0; m < s.n_metrics; m++) {
-        size_t best = DS_COMPARE_NO_BEST;
+        const int lower = s.m[m].best == DS_BEST_LOWER;
+        double lo = INFINITY;
         for (size_t d = 0; d < 3; d++) {
             const double v = r->values[m * 3 + d];
             /* Same run, same arithmetic: identical. */
             assert_memory_equal(&v, &single[d][m], sizeof v);
             const double base = single[0][m];
             if (isfinite(base) && base != 0.0 && isfinite(v)) {
-                ds_check_rel(r->relative_pct[m * 3 + d], 100.0 * (v / base - 1.0) * (base > 0 ? 1.0 : -1.0), 1e-12,
-                             "%s %zu", s.m[m].name, d);
+                /* Smallest-|value| rows: change of the magnitude; the others: signed change of the value. */
+                const double want = lower ? 100.0 * (fabs(v) / fabs(base) - 1.0) : 100.0 * (v - base) / fabs(base);
+                ds_check_rel(r->relative_pct[m * 3 + d], want, REL_PCT_RTOL, "%s %zu", s.m[m].name, d);
             }
-            if (s.m[m].best == DS_BEST_LOWER && isfinite(v) &&
-                (best == DS_COMPARE_NO_BEST || fabs(v) < fabs(single[best][m]))) {
-                best = d;
-            }
+            lo = isfinite(v) ? fmin(lo, fabs(v)) : lo;
         }
-        assert_int_equal(r->best[m], best);
-        marked += best != DS_COMPARE_NO_BEST;
-        if (s.m[m].best == DS_BEST_NONE) {
+        /* These three dampers differ: a tie is an exact one (the undershoot, 0 for all three). */
+        size_t n_best = 0, first = DS_COMPARE_NO_BEST;
+        for (size_t d = 0; d < 3; d++) {
+            const int is = lower && isfinite(r->values[m * 3 + d]) && fabs(r->values[m * 3 + d]) == lo;
+            n_best += (size_t)is;
+            first = is && first == DS_COMPARE_NO_BEST ? d : first;
+        }
+        if (n_best == 3) {
+            n_best = 0; /* all equal: no best */
+        }
+        for (size_t d = 0; d < 3; d++) {
+            const int is = n_best > 0 && isfinite(r->values[m * 3 + d]) && fabs(r->values[m * 3 + d]) == lo;
+            assert_int_equal(r->is_best[m * 3 + d], is);
+        }
+        assert_int_equal(r->best[m], n_best == 1 ? first : DS_COMPARE_NO_BEST);
+        marked += n_best == 1;
+        if (!lower) {
             assert_int_equal(r->best[m], DS_COMPARE_NO_BEST);
         }
     }
@@ -102,6 +117,69 @@ static void more_rebound_damping_gives_less_body_overshoot(void **state)
     ds_compare_result_free(r);
 }
 
+/* The acceptance review's case: asym = rebound 2536 / compression 1691 N s/m. The knee damper's body
+ * peak jerk is negative and half the linear one's in magnitude; its most negative damper force is much
+ * smaller in magnitude; its most negative travel is larger. "Relative" and "best" follow the magnitude. */
+static void signed_quantities_are_compared_by_their_magnitude(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    assert_int_equal(ds_damper_asymmetric(&s.e[1].damper, 2536.0, 1691.0, NULL), DS_OK);
+    static const char *const names[] = {"body.peak_jerk", "damper.force_min", "damper.travel_min"};
+    ds_metric m[3];
+    for (size_t k = 0; k < 3; k++) {
+        assert_int_equal(ds_metric_parse(names[k], &s.model, &s.road, &m[k], NULL), DS_OK);
+    }
+    ds_compare_result *r = NULL;
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, m, 3, 0, &r, NULL), DS_OK);
+    /* body.peak_jerk: baseline positive, knee negative and smaller in magnitude (1033 vs -504). */
+    assert_true(r->values[0] > 0.0 && r->values[2] < 0.0 && fabs(r->values[2]) < fabs(r->values[0]));
+    assert_true(r->relative_pct[2] < 0.0 && r->relative_pct[2] > -100.0);
+    assert_int_equal(r->best[0], 2);
+    /* damper.force_min: both negative, the knee's magnitude smaller: a fall, not a rise. */
+    assert_true(r->values[3] < 0.0 && r->values[5] < 0.0 && fabs(r->values[5]) < fabs(r->values[3]));
+    assert_true(r->relative_pct[5] < 0.0);
+    /* damper.travel_min: more negative travel is more travel: a rise. */
+    assert_true(r->values[8] < r->values[6] && r->values[6] < 0.0);
+    assert_true(r->relative_pct[8] > 0.0);
+    assert_int_equal(r->best[2], 0);
+    ds_compare_result_free(r);
+}
+
+/* Two dampers with the same curve give bit-identical runs: both are the best of a row, neither alone;
+ * a row where every damper gives the same value has none. */
+static void tied_dampers_are_all_marked_best_and_all_equal_rows_have_none(void **state)
+{
+    (void)state;
+    setup s;
+    make_setup(&s);
+    snprintf(s.e[1].name, sizeof s.e[1].name, "same");
+    s.e[1].damper = s.e[0].damper;
+    snprintf(s.e[2].name, sizeof s.e[2].name, "soft");
+    assert_int_equal(ds_damper_linear(&s.e[2].damper, 1000.0, NULL), DS_OK);
+    ds_metric m[2];
+    assert_int_equal(ds_metric_parse("body.overshoot_pct", &s.model, &s.road, &m[0], NULL), DS_OK);
+    assert_int_equal(ds_metric_parse("body.undershoot_pct", &s.model, &s.road, &m[1], NULL), DS_OK);
+    ds_compare_result *r = NULL;
+    assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, m, 2, 0, &r, NULL), DS_OK);
+    /* Less damping, more overshoot: linear and same tie for best. */
+    assert_true(r->values[2] > r->values[0]);
+    assert_memory_equal(&r->values[0], &r->values[1], sizeof(double));
+    assert_int_equal(r->is_best[0], 1);
+    assert_int_equal(r->is_best[1], 1);
+    assert_int_equal(r->is_best[2], 0);
+    assert_int_equal(r->best[0], DS_COMPARE_NO_BEST);
+    /* Undershoot (below the start, stepinfo.h): the body rises from rest on an upward step and never
+       dips below 0, so every damper's is exactly 0: all equal, no best. */
+    for (size_t d = 0; d < 3; d++) {
+        ds_check_abs(r->values[3 + d], 0.0, 0.0, "undershoot of damper %zu", d);
+        assert_int_equal(r->is_best[3 + d], 0);
+    }
+    assert_int_equal(r->best[1], DS_COMPARE_NO_BEST);
+    ds_compare_result_free(r);
+}
+
 static void comparison_is_bit_identical_for_one_and_four_threads(void **state)
 {
     (void)state;
@@ -113,6 +191,7 @@ static void comparison_is_bit_identical_for_one_and_four_threads(void **state)
     assert_memory_equal(a->values, b->values, 3 * s.n_metrics * sizeof(double));
     assert_memory_equal(a->relative_pct, b->relative_pct, 3 * s.n_metrics * sizeof(double));
     assert_memory_equal(a->best, b->best, s.n_metrics * sizeof(size_t));
+    assert_memory_equal(a->is_best, b->is_best, 3 * s.n_metrics);
     ds_compare_result_free(a);
     ds_compare_result_free(b);
 }
@@ -134,6 +213,7 @@ static void sweep_comparison_with_spectral_rows_is_bit_identical_for_one_and_fou
     assert_int_equal(ds_compare_run(&s.vehicle, s.e, 3, &s.road, &s.opt, s.m, s.n_metrics, 4, &b, &err), DS_OK);
     assert_memory_equal(a->values, b->values, 3 * s.n_metrics * sizeof(double));
     assert_memory_equal(a->best, b->best, s.n_metrics * sizeof(size_t));
+    assert_memory_equal(a->is_best, b->is_best, 3 * s.n_metrics);
     for (size_t i = 0; i < 3 * s.n_metrics; i++) {
         assert_true(isfinite(a->values[i]));
     }
@@ -303,6 +383,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(values_relative_values_and_best_follow_their_definitions),
         cmocka_unit_test(more_rebound_damping_gives_less_body_overshoot),
+        cmocka_unit_test(signed_quantities_are_compared_by_their_magnitude),
+        cmocka_unit_test(tied_dampers_are_all_marked_best_and_all_equal_rows_have_none),
         cmocka_unit_test(comparison_is_bit_identical_for_one_and_four_threads),
         cmocka_unit_test(sweep_comparison_with_spectral_rows_is_bit_identical_for_one_and_four_threads),
         cmocka_unit_test(name_spec_text_splits_at_the_first_equals_sign),

@@ -70,21 +70,23 @@ rows = []
 for key in ("overshoot_pct", "peak"):
     vals = {n: (overshoot(M, K, c) if key == "overshoot_pct" else peak(M, K, c)[0]) for n, c in dampers}
     base = vals["soft"]
-    rel = {n: 100.0 * (v - base) / abs(base) for n, v in vals.items()}
+    rel = {n: 100.0 * (abs(v) - abs(base)) / abs(base) for n, v in vals.items()}  # of the magnitude
     best = min(vals, key=lambda n: abs(vals[n]))
     rows.append({"name": "body." + key, "best_rule": "lower", "values": vals, "relative_pct": rel, "best": best})
 write("compare_quarter1_closed_form", {"model": "quarter1", "metrics": rows})
 
 # Compare over two load cases: "kerb" is the single case above (so its rows equal that run's), "dip" a
 # step of -0.02 m recorded for 2 s; overshoot does not depend on the step height, the peak is -0.02 m
-# times the unit step's (signed), and its change relative to the baseline is over |baseline|.
+# times the unit step's (signed), and its change relative to the baseline is that of its magnitude,
+# 100 (|v| - |baseline|) / |baseline| (a best_rule "lower" row).
 cases = []
 for case, a in (("kerb", A), ("dip", -0.02)):
     crow = []
     for key in ("overshoot_pct", "peak"):
         vals = {n: (overshoot(M, K, c) if key == "overshoot_pct" else peak(M, K, c, a)[0]) for n, c in dampers}
         base = vals["soft"]
-        rel = {n: 100.0 * (v - base) / abs(base) for n, v in vals.items()}
+        # best_rule "lower" (smallest |value|): the relative change is that of the magnitude.
+        rel = {n: 100.0 * (abs(v) - abs(base)) / abs(base) for n, v in vals.items()}
         best = min(vals, key=lambda n: abs(vals[n]))
         crow.append({"name": "body." + key, "best_rule": "lower", "values": vals, "relative_pct": rel, "best": best})
     cases.append({"name": case, "input": {"kind": "step", "amplitude": a, "ramp": 0.0,
