@@ -183,8 +183,8 @@ static void a_long_table_keeps_its_ends_and_is_cut_only_between_words(void **sta
     size_t n = ds_damper_spec_format(&d, full, sizeof full);
     assert_true(n < sizeof full); /* one short line whatever the table's size */
     assert_int_equal(n, strlen(full));
-    /* Outer slopes: (F(-0.95) - F(-1)) / 0.05 = (600 - 593.75) / 0.05 = 125; the kinks start at -0.95 and end at 0.95, where
-     * F = 3000 * 0.95 / 4.8 = 593.75 N. */
+    /* Outer slopes: (F(-0.95) - F(-1)) / 0.05 = (600 - 593.75) / 0.05 = 125; the kinks start at -0.95
+     * and end at 0.95, where F = 3000 * 0.95 / 4.8 = 593.75 N. */
     assert_true(strncmp(full, "table (40 pieces): slopes 125 | ", 32) == 0);
     assert_non_null(strstr(full, " | ... | "));
     assert_non_null(strstr(full, "kinks at -0.95 | -0.9 | ... | 0.9 | 0.95 m/s"));
