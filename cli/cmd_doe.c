@@ -214,11 +214,11 @@ static char *result_csv(const ds_doe_result *r)
             PUT(",%d", centre ? 0 : ds_doe_sign(run, c));
         }
         for (size_t i = 0; i < r->k; i++) {
-            cli_format_number(n, sizeof n, centre ? r->center_settings[i] : r->settings[run * r->k + i], "nan");
+            cli_format_number(n, sizeof n, centre ? r->center_settings[i] : r->settings[run * r->k + i], "");
             PUT(",%s", n);
         }
         for (size_t j = 0; j < r->n_responses; j++) {
-            cli_format_number(n, sizeof n, centre ? r->center_values[j] : r->values[run * r->n_responses + j], "nan");
+            cli_format_number(n, sizeof n, centre ? r->center_values[j] : r->values[run * r->n_responses + j], "");
             PUT(",%s", n);
         }
         PUT("\n");
@@ -280,9 +280,10 @@ static char *effects_csv(const ds_doe_result *r)
                 ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
                 ds_doe_sign_text(r, j - 1, c2, reading, sizeof reading);
                 csv_field(field, sizeof field, reading);
-                cli_format_number(e1, sizeof e1, e->effect, "nan");
-                cli_format_number(e2, sizeof e2, e->magnitude, "nan");
-                cli_format_number(e3, sizeof e3, e->normalised, "nan");
+                /* An undefined response (NaN in a run) leaves its effects' cells empty. */
+                cli_format_number(e1, sizeof e1, e->effect, "");
+                cli_format_number(e2, sizeof e2, e->magnitude, "");
+                cli_format_number(e3, sizeof e3, e->normalised, "");
                 snprintf(line, sizeof line, "%s,%s,%zu,%s,%s,%s,%s,%s\n", r->responses[j - 1].name,
                          r->responses[j - 1].unit, e->rank, col, e1, e2, e3, field);
             }
@@ -318,6 +319,19 @@ static char *effects_path(const char *csv_path)
         strcpy(p + n - ext, "_effects.csv");
     }
     return p;
+}
+
+/* x with printf's %*.*g or %*.*f (conv 'g' or 'f') right-aligned in width, or "-" where it is undefined
+   (NaN: e.g. a settling time in a run that never settles, and every effect computed from it). */
+static void text_number(double x, int width, int precision, char conv)
+{
+    if (!isfinite(x)) {
+        printf(" %*s", width, "-");
+    } else if (conv == 'f') {
+        printf(" %*.*f", width, precision, x);
+    } else {
+        printf(" %*.*g", width, precision, x);
+    }
 }
 
 static void print_text(const cli_common *c, const ds_doe_result *r, const char *spec)
@@ -363,11 +377,15 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
         const ds_metric *m = &r->responses[j];
         printf("\n%s [%s]\n  runs:", m->name, m->unit);
         for (size_t run = 0; run < r->n_runs; run++) {
-            printf(" %.6g", r->values[run * r->n_responses + j]);
+            text_number(r->values[run * r->n_responses + j], 0, 6, 'g');
         }
         printf("\n");
         if (r->has_center) {
-            printf("  centre: %.6g, curvature (centre - factorial mean): %.6g\n", r->center_values[j], r->curvature[j]);
+            printf("  centre:");
+            text_number(r->center_values[j], 0, 6, 'g');
+            printf(", curvature (centre - factorial mean):");
+            text_number(r->curvature[j], 0, 6, 'g');
+            printf("\n");
         }
         printf("  rank %-16s %13s %10s\n", "column", "effect", "normalised");
         ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
@@ -376,7 +394,10 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
             const ds_doe_effect *e = &r->effects[j * r->n_columns + cc];
             ds_doe_column_name(r->factors, r->k, cc, col, sizeof col);
             ds_doe_sign_text(r, j, cc, reading, sizeof reading);
-            printf("  %4zu %-16s %13.6g %10.4f  %s\n", e->rank, col, e->effect, e->normalised, reading);
+            printf("  %4zu %-16s", e->rank, col);
+            text_number(e->effect, 13, 6, 'g');
+            text_number(e->normalised, 10, 4, 'f');
+            printf("  %s\n", reading);
         }
     }
     free(order);
