@@ -117,6 +117,10 @@ int  cli_print_json(const json_t *root);
 int  cli_write_text(const char *path, char *text);
 /* The "modes" array of ds_json_modes for model and modes (a new reference), NULL when out of memory. */
 json_t *cli_modes_array(const ds_model *model, const ds_modes *modes);
+/* text (e.g. a damper SPEC from ds_damper_spec_format, which keeps every digit so it reads back exactly)
+   with each number rewritten to 10 significant digits (%.10g) for a person to read: "2536.3439999999996"
+   becomes "2536.344". Words and separators are kept; JSON and CSV keep the full text. */
+void cli_display_numbers(const char *text, char *out, size_t len);
 /* The same damper at every mount. */
 void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS]);
 

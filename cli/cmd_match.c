@@ -311,9 +311,12 @@ static void print_text(const ds_match_result *r, const verify_case cases[], size
         printf("  %-24s %16.8g %16.8g\n", lab, get_param(&r->reference, names[i]), get_param(&r->vehicle, names[i]));
     }
     printf("  %-24s %16.8g %16.8g\n", "cs at v = 0 [N s/m]", r->c_ref, r->c_new);
-    char spec0[512], spec1[512];
-    ds_damper_spec_format(&r->reference_damper, spec0, sizeof spec0);
-    ds_damper_spec_format(&r->damper, spec1, sizeof spec1);
+    char spec0[512], spec1[512], full[512];
+    /* The full SPEC (in --json) reads back exactly; here 10 digits are plenty to read. */
+    ds_damper_spec_format(&r->reference_damper, full, sizeof full);
+    cli_display_numbers(full, spec0, sizeof spec0);
+    ds_damper_spec_format(&r->damper, full, sizeof full);
+    cli_display_numbers(full, spec1, sizeof spec1);
     printf("  damper (%s): %s -> %s\n  spring gain %.8g, damper gain %.8g (every slope)\n",
            ds_damper_kind_name(r->damper.kind), spec0, spec1, r->spring_gain, r->gain);
     printf("\n%s pole:\n", r->body_label);

@@ -4,6 +4,7 @@
  * SPDX-License-Identifier: MIT */
 #include "args.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -140,5 +141,34 @@ void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS])
 {
     for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
         out[j] = *d;
+    }
+}
+
+void cli_display_numbers(const char *text, char *out, size_t len)
+{
+    if (len == 0) {
+        return;
+    }
+    size_t used = 0;
+    out[0] = '\0';
+    for (const char *p = text; *p != '\0' && used + 1 < len;) {
+        /* A number starts at a digit (or a sign or point before one) that does not continue a word. */
+        const int starts = (isdigit((unsigned char)p[0]) ||
+                            ((p[0] == '-' || p[0] == '+' || p[0] == '.') && isdigit((unsigned char)p[1]))) &&
+                           (p == text || !isalnum((unsigned char)p[-1]));
+        char *end = NULL;
+        double x = starts ? strtod(p, &end) : 0.0;
+        int w;
+        if (starts && end != NULL && end > p) {
+            w = snprintf(out + used, len - used, "%.10g", x);
+            p = end;
+        } else {
+            w = snprintf(out + used, len - used, "%c", *p);
+            p++;
+        }
+        used += w > 0 ? (size_t)w : 0;
+        if (used >= len) {
+            used = len - 1;
+        }
     }
 }
