@@ -45,14 +45,16 @@ static void usage(FILE *out)
                  "stay below rate/2). Per band:\n"
                  "  time_rms      RMS of the time signal over the samples whose instantaneous sweep frequency\n"
                  "                lies in the band [channel unit];\n"
-                 "  spectral_rms  sqrt(mean |H|^2) over the estimate's frequency bins in the band [|H| unit];\n"
+                 "  spectral_rms  sqrt(mean |H|^2) over the estimate's frequency bins in the band [channel unit/m];\n"
                  "  peak          the largest |H| on a bin of the band and its frequency;\n"
                  "  damper_regions  share of the band's samples in ls/hs rebound/compression (sums to 1).\n"
                  "Knee crossings: instants (interpolated between samples) where the damper velocity crosses the\n"
                  "rebound or compression knee, with the sweep frequency there, and the first instant the damper\n"
                  "leaves the low-speed region.\n\n"
-                 "OUTPUT: text tables; --json everything; --csv FILE the estimate as columns frequency_hz,\n"
-                 "<channel>_mag, <channel>_phase_deg (and <channel>_coherence for welch).\n\n");
+                 "OUTPUT: text tables (time_rms in the channel's unit, spectral_rms and peak |H| per metre of\n"
+                 "road height: unit/m); --json everything; --csv FILE the estimate as columns\n"
+                 "\"frequency [Hz]\", \"<channel>_mag [unit/m]\", \"<channel>_phase [deg]\" (and\n"
+                 "\"<channel>_coherence [-]\" for welch).\n\n");
     cli_help_common(out, 1);
 }
 
@@ -234,6 +236,7 @@ static int spectral_error(ds_error *err)
 
 typedef struct estimate {
     const char *name, *unit;
+    char per_m[40]; /* unit of |H|: the channel's per metre of road height, "m/m", "m/s^2/m", "N/m" */
     double *mag, *phase, *coh;
     double time_rms[DS_BANDS_MAX], spectral_rms[DS_BANDS_MAX];
     ds_band_peak peak[DS_BANDS_MAX];
@@ -376,15 +379,18 @@ static void print_text(const cli_common *c, const sweep_args *a, size_t samples,
         printf("estimate: sweep Y(f)/U(f) of the whole records against %s, %zu bins %.6g-%.6g Hz\n\n", input_name, nb,
                f[0], f[nb - 1]);
     }
-    printf("%-10s %-28s %10s %14s %14s %14s %10s\n", "band [Hz]", "channel", "unit", "time_rms", "spectral_rms",
-           "peak |H|", "at [Hz]");
+    /* time_rms is in the channel's unit; spectral_rms and peak |H| are per metre of road height. */
+    printf("%-10s %-28s %14s %-8s %14s %14s %-10s %10s\n", "band [Hz]", "channel", "time_rms", "unit", "spectral_rms",
+           "peak |H|", "unit/m", "at [Hz]");
     for (size_t b = 0; b < a->bands.n; b++) {
         ds_bandrms_format_band(&a->bands.band[b], band, sizeof band);
         for (size_t e = 0; e < n_est; e++) {
-            printf("%-10s %-28s %10s", e == 0 ? band : "", est[e].name, est[e].unit);
+            printf("%-10s %-28s", e == 0 ? band : "", est[e].name);
             cell(est[e].time_rms[b], 14);
+            printf(" %-8s", est[e].unit);
             cell(est[e].spectral_rms[b], 14);
             cell(est[e].peak[b].mag, 14);
+            printf(" %-10s", est[e].per_m);
             cell(est[e].peak[b].f_hz, 10);
             printf("\n");
         }
@@ -428,14 +434,16 @@ static int write_csv(const char *path, const sweep_args *a, const double f[], si
         fprintf(stderr, "dampspec: error: out of memory writing --csv\n");
         return 1;
     }
-    header[0] = "frequency_hz";
+    /* "name [unit]" as in simulate's CSV: |H| per metre of road, phase in degrees, coherence unitless. */
+    header[0] = "frequency [Hz]";
     cols[0] = f;
     for (size_t e = 0; e < n_est; e++) {
-        static const char *const suffix[] = {"mag", "phase_deg", "coherence"};
+        static const char *const suffix[] = {"mag", "phase", "coherence"};
+        const char *unit[] = {est[e].per_m, "deg", "-"};
         const double *data[] = {est[e].mag, est[e].phase, est[e].coh};
         for (size_t k = 0; k < per; k++) {
             size_t col = 1 + per * e + k;
-            snprintf(names + 96 * col, 96, "%s_%s", est[e].name, suffix[k]);
+            snprintf(names + 96 * col, 96, "%s_%s [%s]", est[e].name, suffix[k], unit[k]);
             header[col] = names + 96 * col;
             cols[col] = data[k];
         }
@@ -539,6 +547,8 @@ static int run(cli_common *c, sweep_args *a)
         memset(e, 0, sizeof *e);
         e->name = ch->name[k];
         e->unit = ch->unit[k];
+        /* |H| is the channel's response per metre of road (the input is the road height). */
+        snprintf(e->per_m, sizeof e->per_m, "%s/m", e->unit);
         e->mag = malloc(sizeof(double) * nb);
         e->phase = malloc(sizeof(double) * nb);
         e->coh = malloc(sizeof(double) * nb);
