@@ -395,11 +395,18 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
         known = strcmp(name, valued[k]) == 0;
     }
+    const char *canon = NULL; /* the flag's name in a static table, for the given-twice check */
+    for (size_t k = 0; k < sizeof valued / sizeof valued[0]; k++) {
+        if (strcmp(name, valued[k]) == 0) {
+            canon = valued[k];
+        }
+    }
     size_t vf = SIZE_MAX;
     for (size_t k = 0; k < sizeof vehicle_flags / sizeof vehicle_flags[0]; k++) {
         if (strcmp(name, vehicle_flags[k]) == 0) {
             vf = k;
             known = 1;
+            canon = vehicle_flags[k];
         }
     }
     if (!known) {
@@ -408,6 +415,19 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     if (value == NULL || (!inline_value && strncmp(value, "--", 2) == 0 && !isdigit((unsigned char)value[2]))) {
         fprintf(stderr, "dampspec: error: %s needs a value (see --help)\n", flag);
         return -1;
+    }
+    /* Each option once: "--cs 1000 --cs 2000" would otherwise silently keep one of them. */
+    for (size_t k = 0; k < c->pending.n_seen; k++) {
+        if (c->pending.seen[k].name == canon) {
+            fprintf(stderr, "dampspec: error: --%s given twice (%s, then %s): give each option once\n", canon,
+                    c->pending.seen[k].value, value);
+            return -1;
+        }
+    }
+    if (c->pending.n_seen < sizeof c->pending.seen / sizeof c->pending.seen[0]) {
+        c->pending.seen[c->pending.n_seen].name = canon;
+        c->pending.seen[c->pending.n_seen].value = value;
+        c->pending.n_seen++;
     }
     /* The flag text stays valid (it points into argv) for messages made after parsing. */
     const char *flag_stable = NULL;

@@ -36,6 +36,8 @@ typedef struct cli_common {
         double amplitude, velocity; int amplitude_given, velocity_given;
         int phase_given, anti_phase;
         const char *profile_path;
+        size_t n_seen;                   /* valued flags given so far, to refuse one given twice */
+        struct { const char *name, *value; } seen[48];
     } pending;
 } cli_common;
 

@@ -76,7 +76,10 @@ typedef struct sweep_args {
     ds_spectral_options spec;
     ds_bands bands;
     int duration_given;
+    const char *given[6]; /* the value of each own flag (own_flags order) once given, else NULL */
 } sweep_args;
+
+static const char *const own_flags[] = {"--estimator", "--nfft", "--overlap", "--window", "--detrend", "--bands"};
 
 /* "--name V" or "--name=V": 1 and *value set if argv[*i] is that flag (advancing *i past it), -1 if its
  * value is missing, 0 if it is another flag. */
@@ -104,6 +107,21 @@ static int take_value(int argc, char **argv, int *i, const char *name, const cha
     return 1;
 }
 
+/* take_value for own flag k, refusing it a second time: 1, 0 or -1 as take_value. */
+static int take_once(sweep_args *a, int argc, char **argv, int *i, size_t k, const char **value)
+{
+    int r = take_value(argc, argv, i, own_flags[k], value);
+    if (r == 1) {
+        if (a->given[k] != NULL) {
+            fprintf(stderr, "dampspec: error: %s given twice (%s, then %s): give each option once\n", own_flags[k],
+                    a->given[k], *value);
+            return -1;
+        }
+        a->given[k] = *value;
+    }
+    return r;
+}
+
 /* One of the sweep command's own flags: 1 taken, 0 not one, 2 bad value (message printed). */
 static int take_own(sweep_args *a, int argc, char **argv, int *i)
 {
@@ -111,7 +129,7 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
     int r;
     ds_error err;
     ds_error_clear(&err);
-    if ((r = take_value(argc, argv, i, "--estimator", &v)) != 0) {
+    if ((r = take_once(a, argc, argv, i, 0, &v)) != 0) {
         if (r < 0) {
             return 2;
         }
@@ -121,10 +139,10 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
         }
         return 1;
     }
-    if ((r = take_value(argc, argv, i, "--nfft", &v)) != 0) {
+    if ((r = take_once(a, argc, argv, i, 1, &v)) != 0) {
         return r < 0 ? 2 : (cli_parse_size("--nfft", v, &a->spec.nfft) == 0 ? 1 : 2);
     }
-    if ((r = take_value(argc, argv, i, "--overlap", &v)) != 0) {
+    if ((r = take_once(a, argc, argv, i, 2, &v)) != 0) {
         if (r < 0 || cli_parse_double("--overlap", v, &a->spec.overlap) != 0) {
             return 2;
         }
@@ -134,7 +152,7 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
         }
         return 1;
     }
-    if ((r = take_value(argc, argv, i, "--window", &v)) != 0) {
+    if ((r = take_once(a, argc, argv, i, 3, &v)) != 0) {
         if (r < 0) {
             return 2;
         }
@@ -150,7 +168,7 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
         }
         return 1;
     }
-    if ((r = take_value(argc, argv, i, "--detrend", &v)) != 0) {
+    if ((r = take_once(a, argc, argv, i, 4, &v)) != 0) {
         if (r < 0) {
             return 2;
         }
@@ -166,7 +184,7 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
         }
         return 1;
     }
-    if ((r = take_value(argc, argv, i, "--bands", &v)) != 0) {
+    if ((r = take_once(a, argc, argv, i, 5, &v)) != 0) {
         if (r < 0) {
             return 2;
         }
@@ -655,6 +673,7 @@ int cmd_sweep(int argc, char **argv)
     cli_common c;
     cli_common_init(&c);
     sweep_args a;
+    memset(&a, 0, sizeof a);
     ds_spectral_options_default(&a.spec);
     ds_bandrms_default_bands(&a.bands);
     a.duration_given = 0;
@@ -679,6 +698,17 @@ int cmd_sweep(int argc, char **argv)
             continue;
         }
         rc = cli_take_common_or_fail(&c, "sweep", argc, argv, &i);
+    }
+    /* --nfft, --overlap, --window and --detrend shape Welch's segments; the swept-sine estimate would
+       silently ignore them. */
+    for (size_t k = 1; rc == 0 && k <= 4 && a.spec.method == DS_SPECTRAL_SWEEP; k++) {
+        if (a.given[k] != NULL) {
+            fprintf(stderr,
+                    "dampspec: error: %s %s applies to --estimator welch only: the swept-sine estimate (the default) "
+                    "takes the whole record in one transform, with no segments, window or detrending\n",
+                    own_flags[k], a.given[k]);
+            rc = 2;
+        }
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
