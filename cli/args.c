@@ -16,6 +16,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define DEFAULT_CS 2113.62 /* thesis Table 3.2 damping [N s/m] */
 
@@ -740,6 +742,37 @@ static int finish_road(cli_common *c)
     return 0;
 }
 
+/* An output file must go into an existing folder we may write: a bad path is bad input (exit 2), found
+ * before any run is paid for. Errors while writing into a good folder stay I/O failures (exit 1). */
+static int check_output_path(const char *flag, const char *path)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    if (slash == NULL) {
+        snprintf(dir, sizeof dir, ".");
+    } else if (slash == path) {
+        snprintf(dir, sizeof dir, "/");
+    } else {
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    }
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "dampspec: error: %s %s: the folder '%s' does not exist (accepted: a file in an existing, "
+                        "writable folder)\n", flag, path, dir);
+        return 2;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        fprintf(stderr, "dampspec: error: %s %s: the folder '%s' is not writable (accepted: a file in an existing, "
+                        "writable folder)\n", flag, path, dir);
+        return 2;
+    }
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "dampspec: error: %s %s: is a folder (accepted: a file name)\n", flag, path);
+        return 2;
+    }
+    return 0;
+}
+
 int cli_common_finish(cli_common *c)
 {
     struct cli_pending *p = &c->pending;
@@ -767,6 +800,9 @@ int cli_common_finish(cli_common *c)
     int rc = finish_damper(c);
     if (rc == 0) {
         rc = finish_road(c);
+    }
+    if (rc == 0 && c->csv_path != NULL) {
+        rc = check_output_path("--csv", c->csv_path);
     }
     return rc;
 }
