@@ -123,6 +123,42 @@ static void print_summary(const json_t *summary)
     }
 }
 
+/* Samples per period of the fastest mode below which the recorded peaks and times are sample values,
+ * not the response's: with 10, a peak falling midway between samples is read at cos(pi/10) = 95 % of
+ * itself and its time is off by up to half a sample, 1/20 of the period. */
+#define SAMPLES_PER_PERIOD_MIN 10.0
+
+/* A warning on stderr when --rate is below SAMPLES_PER_PERIOD_MIN x the highest natural frequency of
+   the linearised car (the run is still exact at its samples: only what lies between them is lost). */
+static void warn_coarse_rate(const cli_common *c, const ds_damper dampers[])
+{
+    ds_modes modes;
+    ds_error err;
+    ds_error_clear(&err);
+    if (ds_modes_compute(&c->model, dampers, c->model.n_mounts, &modes, &err) != DS_OK || modes.n == 0) {
+        return;
+    }
+    size_t fast = 0;
+    for (size_t k = 1; k < modes.n; k++) {
+        if (modes.mode[k].f_n > modes.mode[fast].f_n) {
+            fast = k;
+        }
+    }
+    const double f = modes.mode[fast].f_n;
+    if (!(c->sim.rate < SAMPLES_PER_PERIOD_MIN * f)) {
+        return;
+    }
+    char label[64];
+    snprintf(label, sizeof label, "%s", modes.mode[fast].label ? modes.mode[fast].label : "fastest");
+    for (char *p = label; *p; p++) {
+        *p = *p == '_' ? '-' : *p;
+    }
+    fprintf(stderr,
+            "dampspec: warning: --rate %g Hz samples the %.3g Hz %s mode too coarsely; peaks and times are sample "
+            "values (use --rate >= %.3g Hz)\n",
+            c->sim.rate, f, label, ceil(SAMPLES_PER_PERIOD_MIN * f));
+}
+
 static int write_channels(const char *path, const ds_channels *ch)
 {
     ds_error err;
@@ -171,6 +207,7 @@ int cmd_simulate(int argc, char **argv)
 
     ds_damper dampers[DS_MAX_MOUNTS];
     cli_fill_dampers(&c.damper, dampers);
+    warn_coarse_rate(&c, dampers);
     ds_error err;
     ds_error_clear(&err);
     ds_channels *ch = NULL;
