@@ -12,6 +12,7 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
+#include <dampspec/metrics.h>
 #include <dampspec/spectral.h>
 
 #include "args.h"
@@ -213,27 +214,6 @@ static int is_estimate_channel(const char *name)
         }
     }
     return 0;
-}
-
-/* Time constants of the slowest linearised mode the tail should last: 30 gives e^-30 (1e-13). */
-#define TAIL_TIME_CONSTANTS 30.0
-
-static double ring_out_tail(const cli_common *c, const ds_damper dampers[])
-{
-    ds_modes modes;
-    ds_error err;
-    if (ds_modes_compute(&c->model, dampers, c->model.n_mounts, &modes, &err) != DS_OK) {
-        return 10.0;
-    }
-    double sigma = INFINITY;
-    for (size_t k = 0; k < modes.n; k++) {
-        double s = fabs(modes.mode[k].re);
-        if (s > 0.0 && s < sigma) {
-            sigma = s;
-        }
-    }
-    double tail = isfinite(sigma) ? ceil(TAIL_TIME_CONSTANTS / sigma) : 10.0;
-    return tail < 2.0 ? 2.0 : tail;
 }
 
 /* ds_error from the spectral workspace, renamed to the CLI option it came from. */
@@ -497,7 +477,8 @@ static int run(cli_common *c, sweep_args *a)
     ds_damper dampers[DS_MAX_MOUNTS];
     cli_fill_dampers(&c->damper, dampers);
     if (!a->duration_given) {
-        c->sim.duration = road->sweep_time + ring_out_tail(c, dampers);
+        /* T + 30 time constants of the slowest linearised mode (metrics.h): the rule doe and compare use. */
+        c->sim.duration = ds_metrics_sweep_duration(&c->model, dampers, c->model.n_mounts, road);
     } else if (c->sim.duration < road->sweep_time) {
         /* A record that stops inside the sweep never saw its upper frequencies: their bins would hold
            leakage, not a response, and the band numbers there would mean nothing. */
