@@ -17,15 +17,33 @@ extern "C" {
 #endif
 
 typedef struct ds_mode {
-    const char *label;           /* static: "body", "wheel_hop" (quarter cars); "bounce", "roll", "hop",
-                                    "tramp" (half-roll); "bounce", "pitch", "front_hop", "rear_hop"
-                                    (half-pitch). Dampers so stiff that the masses move together on
+    const char *label;           /* static: "body", "wheel_hop" (quarter cars); "bounce", "roll" (half-roll),
+                                    "bounce", "pitch" (half-pitch) for the body modes.
+                                    A half car's wheel modes are named by their shape: with s the share of
+                                    the two wheels' kinetic energy held by one wheel (energy[] below),
+                                      - one wheel dominates, s > 0.8 (the other moves at most half as
+                                        much, mass-weighted): "left_hop" / "right_hop" (half-roll),
+                                        "front_hop" / "rear_hop" (half-pitch);
+                                      - both take part, in phase (phase between the wheels within 45
+                                        degrees of 0): "hop" (half-roll), "hop_in_phase" (half-pitch);
+                                      - both take part, anti-phase (within 45 degrees of 180): "tramp"
+                                        (half-roll), "hop_anti_phase" (half-pitch);
+                                      - both take part but nearer a quarter period apart (heavy, uneven
+                                        damping): named for the wheel with the larger share, as above.
+                                    (The phase is that of conj(x_1) x_2, x_1, x_2 the eigenvector's left
+                                    and right, or front and rear, wheel amplitudes.) A symmetric car's
+                                    wheel modes are always both-wheel ones; as the two wheel frequencies
+                                    are close, a small asymmetry makes them one wheel each (thesis car,
+                                    heavier right wheel: beyond 2 % at 2113.62 N s/m, 0.04 % undamped).
+                                    The two oscillatory wheel modes get distinct names.
+                                    Dampers so stiff that the masses move together on
                                     the tyres (the tyres hold most of the mode's potential energy, the
                                     body most of its kinetic energy): "body_and_wheel_on_tyre" (quarter2,
                                     once the wheel-hop pair is over-damped), "bounce_on_tyres" and
                                     "roll_on_tyres" (half-roll), "bounce_on_tyres" and "pitch_on_tyres"
                                     (half-pitch); these tend to the rigid car on its tyres as the
-                                    damping grows. Real poles: "<label>_real" of the base label */
+                                    damping grows. Real poles: "<label>_real" of the base label (a real
+                                    wheel pole by its own shape: "hop_real", "rear_hop_real", ...) */
     int oscillatory;             /* 1: complex pair (reported once, im > 0); 0: real pole */
     double re, im;               /* pole [rad/s] */
     double omega_n;              /* |p| [rad/s] */

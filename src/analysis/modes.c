@@ -1,7 +1,8 @@
 /* modes.c: poles and modes of the linear(ised) vehicle model. The eigenvalues of the first-order state
  * matrix A (ds_model_state_space) come from GSL's non-symmetric eigen-solver; a complex pair p, p* gives
- * omega_n = |p|, zeta = -Re(p)/|p| (DESIGN 4); each mode is labelled by where its kinetic energy sits,
- * and a body mode locked on the tyres by where its potential energy sits.
+ * omega_n = |p|, zeta = -Re(p)/|p| (DESIGN 4); each mode is labelled by where its kinetic energy sits, a
+ * half car's wheel mode by its shape (one wheel, or both in / anti-phase), and a body mode locked on the
+ * tyres by where its potential energy sits.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/modes.h>
 
@@ -19,7 +20,9 @@
 /* Labels per model kind, in the order of the scores computed by mode_scores(). Real poles take the
  * "_real" twin of their best-scoring label. A body label has a "locked" twin, which an oscillatory
  * body mode takes when the dampers are so stiff that the masses move together on the tyres (see
- * locked_on_tyres()); wheel labels have none (NULL). */
+ * locked_on_tyres()); wheel labels have none (NULL). The half cars' two wheel labels (from index
+ * wheel_slot on) only reserve a place in the assignment: the mode placed there is named by its shape
+ * (wheel_shape_of(), wheel_names below). */
 #define MAX_LABELS DS_MAX_DOF
 
 typedef struct label_set {
@@ -27,26 +30,63 @@ typedef struct label_set {
     const char *osc[MAX_LABELS];
     const char *real[MAX_LABELS];
     const char *locked[MAX_LABELS];
+    size_t wheel_slot; /* first label named by shape; n if none */
 } label_set;
 
 static const label_set labels_of[DS_MODEL_COUNT] = {
-    [DS_MODEL_QUARTER1] = {1, {"body"}, {"body_real"}, {NULL}},
-    [DS_MODEL_QUARTER2] = {2, {"body", "wheel_hop"}, {"body_real", "wheel_hop_real"}, {"body_and_wheel_on_tyre", NULL}},
+    [DS_MODEL_QUARTER1] = {1, {"body"}, {"body_real"}, {NULL}, 1},
+    [DS_MODEL_QUARTER2] = {2,
+                           {"body", "wheel_hop"},
+                           {"body_real", "wheel_hop_real"},
+                           {"body_and_wheel_on_tyre", NULL},
+                           2},
     [DS_MODEL_HALF_ROLL] = {4,
                             {"bounce", "roll", "hop", "tramp"},
                             {"bounce_real", "roll_real", "hop_real", "tramp_real"},
-                            {"bounce_on_tyres", "roll_on_tyres", NULL, NULL}},
+                            {"bounce_on_tyres", "roll_on_tyres", NULL, NULL},
+                            2},
     [DS_MODEL_HALF_PITCH] = {4,
-                             {"bounce", "pitch", "front_hop", "rear_hop"},
-                             {"bounce_real", "pitch_real", "front_hop_real", "rear_hop_real"},
-                             {"bounce_on_tyres", "pitch_on_tyres", NULL, NULL}},
+                             {"bounce", "pitch", "hop_in_phase", "hop_anti_phase"},
+                             {"bounce_real", "pitch_real", "hop_in_phase_real", "hop_anti_phase_real"},
+                             {"bounce_on_tyres", "pitch_on_tyres", NULL, NULL},
+                             2},
 };
 
-static const double TWO_PI = 6.283185307179586476925286766559;
+/* Shapes of a half car's wheel mode (the two wheels are the model's wheel 0 and wheel 1: left and
+ * right, front and rear). */
+typedef enum wheel_shape {
+    SHAPE_IN_PHASE,   /* both wheels take part, moving together */
+    SHAPE_ANTI_PHASE, /* both take part, moving against each other */
+    SHAPE_WHEEL0,     /* wheel 0 holds most of the wheels' energy */
+    SHAPE_WHEEL1,     /* wheel 1 does */
+    SHAPE_COUNT
+} wheel_shape;
 
-/* Relative difference below which two wheels' energy shares count as equal (rounding in
- * near-degenerate eigenvectors is ~1e-11 here; a real asymmetry of 0.1 % is far above it). */
-#define WHEEL_TIE 1e-6
+typedef struct wheel_names {
+    const char *osc[SHAPE_COUNT];
+    const char *real[SHAPE_COUNT];
+} wheel_names;
+
+static const wheel_names wheel_names_of[DS_MODEL_COUNT] = {
+    [DS_MODEL_HALF_ROLL] = {{"hop", "tramp", "left_hop", "right_hop"},
+                            {"hop_real", "tramp_real", "left_hop_real", "right_hop_real"}},
+    [DS_MODEL_HALF_PITCH] = {{"hop_in_phase", "hop_anti_phase", "front_hop", "rear_hop"},
+                             {"hop_in_phase_real", "hop_anti_phase_real", "front_hop_real", "rear_hop_real"}},
+};
+
+/* A wheel mode belongs to one wheel when that wheel holds more than this share of the two wheels'
+ * kinetic energy. An undamped car's two wheel modes are M-orthogonal, so their shares are cos^2 and
+ * sin^2 of one angle: at 0.8 the other wheel moves at most half as much (mass-weighted amplitude
+ * sqrt(0.2 / 0.8)), and the other wheel mode then belongs to the other wheel. */
+#define WHEEL_DOMINANT 0.8
+
+/* Two wheels that both take part are in (anti-)phase when the phase between them is within 45 degrees
+ * of 0 (180): closer to it than to a quarter period. Strong, uneven damping can leave them nearer a
+ * quarter period apart (|cos| < 1/sqrt(2)), neither in nor anti-phase: such a mode is named for the
+ * wheel that holds more of its energy. */
+#define PHASE_CLEAR 0.70710678118654752440
+
+static const double TWO_PI = 6.283185307179586476925286766559;
 
 /* Relative difference of two assignments' score sums treated as a tie. */
 #define ASSIGN_TIE 1e-9
@@ -91,8 +131,10 @@ static int energy_shares(const ds_model *model, pole *pl)
 }
 
 /* Score of each label of the model kind for one pole (how well the label describes it). Half-roll
- * wheels: the wheel energy is split into its in-phase (hop) and anti-phase (tramp) parts by the
- * share of |x_1 + x_2|^2 and |x_1 - x_2|^2 (exact for equal wheel masses). */
+ * wheels: the wheel energy is split into its in-phase and anti-phase parts by the share of
+ * |x_1 + x_2|^2 and |x_1 - x_2|^2 (exact for equal wheel masses); half-pitch wheels score their own
+ * energy. For half cars these scores only decide which poles are the wheel modes (and which body
+ * label the others take): a wheel mode's name comes from its shape (wheel_shape_of). */
 static void mode_scores(const ds_model *model, const pole *pl, double score[MAX_LABELS])
 {
     switch (model->kind) {
@@ -107,18 +149,6 @@ static void mode_scores(const ds_model *model, const pole *pl, double score[MAX_
         score[3] = wheels * (1.0 - in_phase);
         break;
     }
-    case DS_MODEL_HALF_PITCH:
-        for (size_t i = 0; i < model->dof; i++) {
-            score[i] = pl->energy[i];
-        }
-        /* A car with equal axles has wheel modes shared equally by both axles (in-phase and
-         * anti-phase); rounding in the near-degenerate eigenvectors then decides "front" or
-         * "rear" at random. Treat shares within WHEEL_TIE of each other as equal, so the tie
-         * rule of assign() (lower frequency gets front_hop) makes the labels reproducible. */
-        if (fabs(score[2] - score[3]) <= WHEEL_TIE * (score[2] + score[3])) {
-            score[2] = score[3] = 0.5 * (score[2] + score[3]);
-        }
-        break;
     default:
         for (size_t i = 0; i < model->dof; i++) {
             score[i] = pl->energy[i];
@@ -158,6 +188,69 @@ static int locked_on_tyres(const ds_model *model, const pole *pl)
         body_kinetic += is_wheel[i] ? 0.0 : pl->energy[i];
     }
     return v_tyre > v_total - v_tyre && body_kinetic > 0.5;
+}
+
+/* Shape of a half car's wheel mode from its wheel amplitudes x_0, x_1 (eigenvector entries). The
+ * eigenvector carries an arbitrary complex factor, so the phase between the wheels is read from
+ * Re(conj(x_0) x_1), which that factor leaves alone: > 0 when the wheels' real parts have the same
+ * sign once the vector is turned to make x_0 real (in phase), < 0 when they have opposite signs.
+ * OUT *share0: wheel 0's share of the two wheels' kinetic energy; *in_phase: that cosine
+ * Re(conj(x_0) x_1) / (|x_0| |x_1|) in [-1, 1] (0 if a wheel stands still). */
+static wheel_shape wheel_shape_of(const ds_model *model, const pole *pl, double *share0, double *in_phase)
+{
+    const size_t a = model->wheel_dof[0], b = model->wheel_dof[1];
+    const double ea = pl->energy[a], eb = pl->energy[b];
+    const double s0 = (ea + eb) > 0.0 ? ea / (ea + eb) : 0.5;
+    const double mag = cabs(pl->q[a]) * cabs(pl->q[b]);
+    const double cosine = mag > 0.0 ? creal(conj(pl->q[a]) * pl->q[b]) / mag : 0.0;
+    *share0 = s0;
+    *in_phase = cosine;
+    if (s0 > WHEEL_DOMINANT) {
+        return SHAPE_WHEEL0;
+    }
+    if (1.0 - s0 > WHEEL_DOMINANT) {
+        return SHAPE_WHEEL1;
+    }
+    if (fabs(cosine) < PHASE_CLEAR) {
+        return s0 >= 0.5 ? SHAPE_WHEEL0 : SHAPE_WHEEL1;
+    }
+    return cosine > 0.0 ? SHAPE_IN_PHASE : SHAPE_ANTI_PHASE;
+}
+
+/* Shapes of the (at most two) oscillatory wheel modes of a half car, distinct. For an undamped car
+ * they always are (see WHEEL_DOMINANT: one mode on each wheel, or one in and one anti-phase); with
+ * strong, uneven damping the complex modes are no longer orthogonal, and should both get the same
+ * shape, the one with more of it keeps it and the other takes its twin: the less dominant of two
+ * one-wheel modes is named for the other wheel, the less in-phase of two in-phase modes anti-phase
+ * (and the less anti-phase of two anti-phase modes in phase). */
+static void distinct_wheel_shapes(wheel_shape shape[2], const double share0[2], const double in_phase[2])
+{
+    if (shape[0] != shape[1]) {
+        return;
+    }
+    /* keep: index of the mode that keeps the shared shape. */
+    size_t keep;
+    switch (shape[0]) {
+    case SHAPE_WHEEL0:
+        keep = share0[1] > share0[0];
+        break;
+    case SHAPE_WHEEL1:
+        keep = share0[1] < share0[0];
+        break;
+    case SHAPE_IN_PHASE:
+        keep = in_phase[1] > in_phase[0];
+        break;
+    default:
+        keep = in_phase[1] < in_phase[0];
+        break;
+    }
+    static const wheel_shape twin[SHAPE_COUNT] = {
+        [SHAPE_IN_PHASE] = SHAPE_ANTI_PHASE,
+        [SHAPE_ANTI_PHASE] = SHAPE_IN_PHASE,
+        [SHAPE_WHEEL0] = SHAPE_WHEEL1,
+        [SHAPE_WHEEL1] = SHAPE_WHEEL0,
+    };
+    shape[1 - keep] = twin[shape[keep]];
 }
 
 /* Best injective assignment of labels to the oscillatory poles (at most 4 poles and 4 labels, so
@@ -290,6 +383,20 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
         }
     }
     int gs = gsl_eigen_nonsymmv(a, eval, evec, w);
+    if (gs == GSL_EMAXITER) {
+        /* Light wheels on soft tyres with little damping give two nearly equal wheel pairs that the
+         * unbalanced Francis iteration can fail to split (half-pitch, m_1 = m_2 = 11.15 kg, see
+         * test_modes.c). Balancing (a diagonal similarity that evens out row and column norms)
+         * rescues it; the eigenvectors come back for A itself. It is only the fallback, so every
+         * car the plain solver handles keeps its bit-identical poles. */
+        for (size_t i = 0; i < n; i++) {
+            for (size_t j = 0; j < n; j++) {
+                gsl_matrix_set(a, i, j, A[i][j]);
+            }
+        }
+        gsl_eigen_nonsymmv_params(1, w);
+        gs = gsl_eigen_nonsymmv(a, eval, evec, w);
+    }
     if (gs != GSL_SUCCESS) {
         st = ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigen-solver failed on the %zu x %zu state matrix: %s", n, n,
                           gsl_strerror(gs));
@@ -337,9 +444,10 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
     /* Label: oscillatory poles get distinct labels by the best assignment of scores. */
     const label_set *ls = &labels_of[model->kind];
     double score[DS_MAX_STATE][MAX_LABELS];
-    size_t n_osc = 0;
+    size_t n_osc = 0, osc_pole[DS_MAX_STATE];
     for (size_t i = 0; i < np; i++) {
         if (poles[i].oscillatory) {
+            osc_pole[n_osc] = i;
             mode_scores(model, &poles[i], score[n_osc++]);
         }
     }
@@ -353,6 +461,26 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
     res.n = np;
     for (size_t j = 0; j < model->n_mounts; j++) {
         res.c_mount[j] = c_mount[j];
+    }
+    /* Half cars: the oscillatory modes placed on a wheel label are named by their shape. */
+    const wheel_names *wn = &wheel_names_of[model->kind];
+    wheel_shape shape[DS_MAX_STATE] = {SHAPE_IN_PHASE};
+    {
+        size_t on_wheel[2], n_wheel = 0;
+        double share0[2] = {0.5, 0.5}, in_phase[2] = {0.0, 0.0};
+        for (size_t k = 0; k < n_osc; k++) {
+            if (best[k] >= ls->wheel_slot) {
+                assert(n_wheel < 2);
+                shape[k] = wheel_shape_of(model, &poles[osc_pole[k]], &share0[n_wheel], &in_phase[n_wheel]);
+                on_wheel[n_wheel++] = k;
+            }
+        }
+        if (n_wheel == 2) {
+            wheel_shape two[2] = {shape[on_wheel[0]], shape[on_wheel[1]]};
+            distinct_wheel_shapes(two, share0, in_phase);
+            shape[on_wheel[0]] = two[0];
+            shape[on_wheel[1]] = two[1];
+        }
     }
     size_t k_osc = 0;
     for (size_t i = 0; i < np; i++) {
@@ -374,7 +502,11 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
             const size_t l = best[k_osc++];
             const int lone_pair_ok = model->kind != DS_MODEL_QUARTER2 || n_osc == 1;
             const int locked = ls->locked[l] != NULL && lone_pair_ok && locked_on_tyres(model, pl);
-            md->label = locked ? ls->locked[l] : ls->osc[l];
+            if (l >= ls->wheel_slot) {
+                md->label = wn->osc[shape[k_osc - 1]];
+            } else {
+                md->label = locked ? ls->locked[l] : ls->osc[l];
+            }
         } else {
             double s[MAX_LABELS];
             mode_scores(model, pl, s);
@@ -384,7 +516,12 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
                     arg = l;
                 }
             }
-            md->label = ls->real[arg];
+            if (arg >= ls->wheel_slot) {
+                double share0 = 0.5, in_phase = 0.0;
+                md->label = wn->real[wheel_shape_of(model, pl, &share0, &in_phase)];
+            } else {
+                md->label = ls->real[arg];
+            }
         }
     }
 

@@ -1,12 +1,15 @@
 /* test_modes.c: poles of the linear models against independent closed forms: the roots of the
  * thesis's characteristic polynomial (eq. 3.6) by gsl_poly_complex_solve, the 1-DoF formulas, and the
- * bounce/roll decoupling of a symmetric half car; plus labels, energy shares and every error path.
+ * bounce/roll (bounce/pitch) decoupling of a symmetric half car; plus labels (the half cars' wheel modes
+ * by their shape), energy shares and every error path.
  * SPDX-License-Identifier: MIT */
 #include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_poly.h>
 
 #include <dampspec/damper.h>
@@ -44,6 +47,18 @@
 /* Their poles sit 4.2e-4 from the roots: the real part carries the dampers' O(1/c) extra damping,
  * large next to the tyres' own (Re ~ -0.16 rad/s); 1e-3 bounds it, the other pair is 9 % away. */
 #define TOL_HALF_LOCKED_POLE_1E7 1e-3
+
+/* A symmetric car's two wheels hold equal energy in every mode; the eigenvector of a near-degenerate
+ * wheel pair is accurate to ~1e-11 relative here, so 1e-9 is the bar (a 0.1 % asymmetry is far above). */
+#define TOL_EQUAL_SHARES 1e-9
+/* Uncoupled wheel on its spring and tyre, sqrt((k + k_t) / m_wheel): the body and the damping move a
+ * wheel mode's frequency by a few per cent for these cars; 10 % brackets it, another wheel's (the
+ * masses differ by >= 20 %) is outside. */
+#define TOL_WHEEL_ALONE 0.1
+/* The model's threshold for a one-wheel mode (modes.h): more than this share of the wheels' energy. */
+#define WHEEL_DOMINANT 0.8
+/* modes.h: wheels that both take part are in (anti-)phase within 45 degrees, |cos| >= 1/sqrt(2). */
+#define PHASE_CLEAR 0.70710678118654752440
 
 typedef struct poly4 {
     double a[5]; /* a[0] + a[1] s + ... + a[4] s^4 */
@@ -592,7 +607,7 @@ static void half_cars_name_each_mode_once(void **state)
 {
     (void)state;
     const char *roll[] = {"bounce", "roll", "hop", "tramp"};
-    const char *pitch[] = {"bounce", "pitch", "front_hop", "rear_hop"};
+    const char *pitch[] = {"bounce", "pitch", "hop_in_phase", "hop_anti_phase"};
     for (int kind = DS_MODEL_HALF_ROLL; kind <= DS_MODEL_HALF_PITCH; kind++) {
         ds_vehicle v;
         ds_vehicle_default(&v, (ds_model_kind)kind);
@@ -638,22 +653,326 @@ static void half_pitch_wheel_modes_are_named_by_their_axle(void **state)
     ds_check_rel(r->omega_n, sqrt((v.k_2 + v.k_t) / v.m_2), 0.1, "rear hop near its wheel-on-springs value");
 }
 
-static void symmetric_half_pitch_labels_are_reproducible(void **state)
+/* Wheel 0's (left, front) share of the two wheels' kinetic energy in mode m. */
+static double wheel0_share(const ds_mode *m)
+{
+    return m->energy[2] / (m->energy[2] + m->energy[3]);
+}
+
+/* Relative distance of pole p from the nearest root of poly. */
+static double root_distance(const poly4 *poly, double complex p)
+{
+    double complex roots[4];
+    quartic_roots(poly, roots);
+    double d = INFINITY;
+    for (size_t r = 0; r < 4; r++) {
+        d = fmin(d, cabs(roots[r] - p) / cabs(roots[r]));
+    }
+    return d;
+}
+
+/* The two decoupled quartics of a symmetric half car (b_1 = b_2 = b or a_1 = a_2 = b, equal wheels,
+ * springs and dampers c): in-phase wheels x_1 = x_2 go with the bounce x, anti-phase x_1 = -x_2 with the
+ * rotation (inertia I, anti-roll bar k_R, none for pitch), as in
+ * symmetric_half_roll_decouples_into_bounce_and_roll. */
+static void symmetric_quartics(const ds_vehicle *v, double c, poly4 *in_phase, poly4 *anti_phase)
+{
+    const int roll = v->kind == DS_MODEL_HALF_ROLL;
+    const double b = roll ? v->b_1 : v->a_1, inertia = roll ? v->i_x : v->i_y, k_r = roll ? v->k_r : 0.0;
+    const double k = roll ? v->k : v->k_1;
+    *in_phase = quad_product(2 * k, 2 * c, v->m, k + v->k_t, c + v->c_t, v->m_1);
+    *anti_phase = quad_product(2 * k * b * b + k_r, 2 * c * b * b, inertia, k + v->k_t, c + v->c_t, v->m_1);
+    const double sq[3] = {k * k, 2 * c * k, c * c};
+    for (size_t i = 0; i < 3; i++) {
+        in_phase->a[i] -= 2.0 * sq[i];
+        anti_phase->a[i] -= 2.0 * b * b * sq[i];
+    }
+}
+
+/* The thesis's symmetric cars: both wheels share every wheel mode equally, so the wheel modes are named
+ * by their phase: "hop"/"tramp" (half-roll), "hop_in_phase"/"hop_anti_phase" (half-pitch), never by one
+ * wheel. Independently of the labelling, the in-phase one must be a root of the bounce quartic and hold
+ * no rotation energy, the anti-phase one a root of the roll/pitch quartic with no bounce energy. The
+ * stiffest damping turns the wheel pairs real: their "_real" twins obey the same split. */
+static void symmetric_half_cars_name_their_wheel_modes_by_phase(void **state)
+{
+    (void)state;
+    const double c_list[] = {0.0, 300.0, 1000.0, 2113.62, 4000.0, 1e5};
+    for (int kind = DS_MODEL_HALF_ROLL; kind <= DS_MODEL_HALF_PITCH; kind++) {
+        const int roll = kind == DS_MODEL_HALF_ROLL;
+        const char *in_name[2] = {roll ? "hop" : "hop_in_phase", roll ? "hop_real" : "hop_in_phase_real"};
+        const char *anti_name[2] = {roll ? "tramp" : "hop_anti_phase",
+                                    roll ? "tramp_real" : "hop_anti_phase_real"};
+        const char *one_wheel[2] = {roll ? "left_hop" : "front_hop", roll ? "right_hop" : "rear_hop"};
+        ds_vehicle v;
+        ds_vehicle_default(&v, (ds_model_kind)kind);
+        ds_model md = built(&v);
+        double worst = 0.0;
+        for (size_t k = 0; k < sizeof c_list / sizeof c_list[0]; k++) {
+            const double c_mount[2] = {c_list[k], c_list[k]};
+            const ds_modes res = modes_of(&md, c_mount);
+            const int real = c_list[k] > 1e4; /* the wheel pairs are over-damped there */
+            const ds_mode *in = ds_modes_find(&res, in_name[real]), *anti = ds_modes_find(&res, anti_name[real]);
+            assert_non_null(in);
+            assert_non_null(anti);
+            assert_int_equal(in->oscillatory, !real);
+            assert_int_equal(anti->oscillatory, !real);
+            for (size_t w = 0; w < 2; w++) {
+                assert_null(ds_modes_find(&res, one_wheel[w]));
+            }
+            poly4 p_in, p_anti;
+            symmetric_quartics(&v, c_list[k], &p_in, &p_anti);
+            double d_in = root_distance(&p_in, in->re + I * in->im);
+            double d_anti = root_distance(&p_anti, anti->re + I * anti->im);
+            ds_check_abs(d_in, 0.0, TOL_POLE, "%s c=%g: %s is a root of the bounce quartic", ds_model_kind_name(md.kind),
+                         c_list[k], in->label);
+            ds_check_abs(d_anti, 0.0, TOL_POLE, "%s c=%g: %s is a root of the rotation quartic",
+                         ds_model_kind_name(md.kind), c_list[k], anti->label);
+            worst = fmax(worst, fmax(d_in, d_anti));
+            ds_check_abs(in->energy[1], 0.0, TOL_DECOUPLED, "%s moves the wheels in phase: no rotation", in->label);
+            ds_check_abs(anti->energy[0], 0.0, TOL_DECOUPLED, "%s moves them in anti-phase: no bounce", anti->label);
+            ds_check_rel(in->energy[2], in->energy[3], TOL_EQUAL_SHARES, "%s: wheels share equally", in->label);
+            ds_check_rel(anti->energy[2], anti->energy[3], TOL_EQUAL_SHARES, "%s: wheels share equally",
+                         anti->label);
+            if (c_list[k] == 2113.62) {
+                print_message("measured: %s thesis car: %s shares %.4f/%.4f, %s %.4f/%.4f (wheel 0 / wheel 1)\n",
+                              ds_model_kind_name(md.kind), in->label, in->energy[2], in->energy[3], anti->label,
+                              anti->energy[2], anti->energy[3]);
+            }
+        }
+        print_message("measured: %s symmetric wheel poles vs their decoupled quartic: rel err at most %.2e\n",
+                      ds_model_kind_name(md.kind), worst);
+    }
+}
+
+/* The acceptance review's car (half-roll, b_1 = 0.5, b_2 = 0.9 m, k_R = 20000 N m/rad, m_1 = 30,
+ * m_2 = 50 kg): each wheel mode sits on one wheel (share > 0.8), so they are "left_hop" and
+ * "right_hop", not "hop" and "tramp"; each is near its wheel alone on spring and tyre, the light left
+ * wheel faster. */
+static void asymmetric_half_roll_wheel_modes_are_named_by_their_wheel(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_HALF_ROLL);
+    v.b_1 = 0.5;
+    v.b_2 = 0.9;
+    v.k_r = 20000.0;
+    v.m_1 = 30.0;
+    v.m_2 = 50.0;
+    ds_model md = built(&v);
+    const double c_mount[2] = {2113.62, 2113.62};
+    const ds_modes res = modes_of(&md, c_mount);
+    const ds_mode *l = ds_modes_find(&res, "left_hop"), *r = ds_modes_find(&res, "right_hop");
+    assert_non_null(l);
+    assert_non_null(r);
+    assert_null(ds_modes_find(&res, "hop"));
+    assert_null(ds_modes_find(&res, "tramp"));
+    assert_true(wheel0_share(l) > WHEEL_DOMINANT);
+    assert_true(1.0 - wheel0_share(r) > WHEEL_DOMINANT);
+    print_message("measured: review half-roll car: left_hop %.4f of the wheels' energy on the left wheel, right_hop "
+                  "%.4f on the right\n",
+                  wheel0_share(l), 1.0 - wheel0_share(r));
+    assert_true(l->f_n > r->f_n);
+    ds_check_rel(l->omega_n, sqrt((v.k + v.k_t) / v.m_1), TOL_WHEEL_ALONE, "left hop near its wheel alone");
+    ds_check_rel(r->omega_n, sqrt((v.k + v.k_t) / v.m_2), TOL_WHEEL_ALONE, "right hop near its wheel alone");
+}
+
+/* Determinant of the 3 x 3 minor of Z without row r and column c. */
+static double complex minor3(double complex Z[DS_MAX_DOF][DS_MAX_DOF], size_t r, size_t c)
+{
+    double complex m[3][3];
+    for (size_t i = 0, mi = 0; i < 4; i++) {
+        if (i == r) {
+            continue;
+        }
+        for (size_t j = 0, mj = 0; j < 4; j++) {
+            if (j != c) {
+                m[mi][mj++] = Z[i][j];
+            }
+        }
+        mi++;
+    }
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
+/* Cosine of the phase between the two wheels in mode m, without the eigen-solver: the mode shape is
+ * the null vector of the dynamic stiffness Z(p) = M p^2 + C p + K, which for a rank-3 Z is any
+ * non-zero row of cofactors (Z adj(Z) = det(Z) I = 0); the row with the largest one is taken. */
+static double wheel_phase_cosine(const ds_model *md, const double c_mount[], const ds_mode *m)
+{
+    double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
+    ds_model_linear_damping(md, c_mount, C_lin, Ct_lin);
+    const double complex p = m->re + I * m->im;
+    double complex Z[DS_MAX_DOF][DS_MAX_DOF];
+    for (size_t i = 0; i < 4; i++) {
+        for (size_t j = 0; j < 4; j++) {
+            Z[i][j] = md->M[i][j] * p * p + C_lin[i][j] * p + md->K[i][j];
+        }
+    }
+    double complex q[4] = {0};
+    double best = -1.0;
+    for (size_t r = 0; r < 4; r++) {
+        double complex row[4];
+        double norm = 0.0;
+        for (size_t j = 0; j < 4; j++) {
+            row[j] = ((r + j) % 2 ? -1.0 : 1.0) * minor3(Z, r, j);
+            norm += creal(row[j] * conj(row[j]));
+        }
+        if (norm > best) {
+            best = norm;
+            memcpy(q, row, sizeof q);
+        }
+    }
+    const size_t a = md->wheel_dof[0], b = md->wheel_dof[1];
+    return creal(conj(q[a]) * q[b]) / (cabs(q[a]) * cabs(q[b]));
+}
+
+/* From the symmetric car to one with a heavy right (rear) wheel, the wheel modes go from both wheels in
+ * and anti-phase to one wheel each: at every step the labels follow the eigenvectors' energy, the rule
+ * of modes.h, and name the two wheel modes distinctly; the symmetric end is shared, the heavy end is
+ * not. The phase is found without the eigen-solver (wheel_phase_cosine). Undamped (c = 0, no tyre
+ * damping) the modes are real vectors, the wheels exactly in or anti-phase, and the 0.8 threshold alone
+ * decides; damped, two wheels a quarter period apart take the name of the one that moves more. */
+static void wheel_labels_follow_the_wheels_energy_as_the_car_grows_asymmetric(void **state)
+{
+    (void)state;
+    /* Undamped, the thesis's damping, and heavier damping, under which wheel modes of both wheels can
+     * have them a quarter period apart (42 such modes on this walk). */
+    const double c_list[3] = {0.0, 2113.62, 4000.0};
+    /* Undamped, the wheel modes split off one wheel each within 0.1 % of mass asymmetry: a finer walk. */
+    const double rel_step[3] = {2.5e-5, 2.5e-3, 2.5e-3};
+    for (int kind = DS_MODEL_HALF_ROLL; kind <= DS_MODEL_HALF_PITCH; kind++) {
+        const int roll = kind == DS_MODEL_HALF_ROLL;
+        const char *shared[2] = {roll ? "hop" : "hop_in_phase", roll ? "tramp" : "hop_anti_phase"};
+        const char *own[2] = {roll ? "left_hop" : "front_hop", roll ? "right_hop" : "rear_hop"};
+        for (size_t k = 0; k < 3; k++) {
+            ds_vehicle v;
+            ds_vehicle_default(&v, (ds_model_kind)kind);
+            const double m_sym = v.m_1;
+            size_t n_shared = 0, n_own = 0, n_quadrature = 0;
+            double last_shared_m2 = NAN;
+            for (size_t step = 0; step <= 80; step++) {
+                v.m_2 = m_sym * (1.0 + rel_step[k] * (double)step);
+                ds_model md = built(&v);
+                const double c_mount[2] = {c_list[k], c_list[k]};
+                const ds_modes res = modes_of(&md, c_mount);
+                const ds_mode *wheel[2];
+                size_t n_wheel = 0;
+                for (size_t i = 0; i < res.n; i++) {
+                    const char *lb = res.mode[i].label;
+                    if (strcmp(lb, shared[0]) == 0 || strcmp(lb, shared[1]) == 0 || strcmp(lb, own[0]) == 0 ||
+                        strcmp(lb, own[1]) == 0) {
+                        assert_true(n_wheel < 2);
+                        wheel[n_wheel++] = &res.mode[i];
+                    }
+                }
+                assert_int_equal(n_wheel, 2);
+                assert_string_not_equal(wheel[0]->label, wheel[1]->label);
+                for (size_t w = 0; w < 2; w++) {
+                    const double s0 = wheel0_share(wheel[w]);
+                    const char *lb = wheel[w]->label;
+                    if (s0 > WHEEL_DOMINANT) {
+                        assert_string_equal(lb, own[0]);
+                    } else if (1.0 - s0 > WHEEL_DOMINANT) {
+                        assert_string_equal(lb, own[1]);
+                    } else {
+                        /* Both take part: the phase from the null vector of M p^2 + C p + K decides. */
+                        const double cosine = wheel_phase_cosine(&md, c_mount, wheel[w]);
+                        if (cosine >= PHASE_CLEAR) {
+                            assert_string_equal(lb, shared[0]);
+                        } else if (cosine <= -PHASE_CLEAR) {
+                            assert_string_equal(lb, shared[1]);
+                        } else {
+                            assert_string_equal(lb, own[s0 >= 0.5 ? 0 : 1]);
+                            n_quadrature++;
+                        }
+                        if (c_list[k] == 0.0) {
+                            /* Undamped: real mode shapes, exactly in or anti-phase. */
+                            ds_check_abs(fabs(cosine), 1.0, TOL_POLE, "undamped %s: wheels in or anti-phase", lb);
+                        }
+                    }
+                }
+                if (strcmp(wheel[0]->label, shared[0]) == 0 || strcmp(wheel[0]->label, shared[1]) == 0) {
+                    n_shared++;
+                    last_shared_m2 = v.m_2;
+                } else {
+                    n_own++;
+                }
+            }
+            print_message("measured: %s, c = %g, m_1 = %.2f kg: wheel modes shared by both wheels up to m_2 = "
+                          "%.4f kg, one wheel each beyond (%zu and %zu of 81 steps; %zu modes of both wheels a "
+                          "quarter period apart)\n",
+                          ds_model_kind_name((ds_model_kind)kind), c_list[k], m_sym, last_shared_m2, n_shared, n_own,
+                          n_quadrature);
+            assert_true(n_shared > 0);
+            assert_true(n_own > 0);
+            if (c_list[k] == 4000.0) {
+                assert_true(n_quadrature > 0);
+            }
+        }
+    }
+}
+
+/* A car on which GSL's unbalanced Francis iteration stalls (light equal wheels, little and unequal
+ * damping: two wheel pairs 0.2 % apart): the modes come from the balanced fallback, and each pole must
+ * still make the dynamic stiffness singular (and 1 % off it must not). */
+static void an_eigen_solver_stall_is_rescued_by_balancing(void **state)
 {
     (void)state;
     ds_vehicle v;
     ds_vehicle_default(&v, DS_MODEL_HALF_PITCH);
+    v.m_1 = v.m_2 = 11.154620322005181;
+    v.a_1 = 0.82275637445168404;
+    v.a_2 = 1.6753583654180906;
+    v.k_2 = 23516.996793664995;
     ds_model md = built(&v);
-    const double c_list[] = {0.0, 300.0, 1000.0, 2113.62, 4000.0};
-    for (size_t k = 0; k < 5; k++) {
-        const double c_mount[2] = {c_list[k], c_list[k]};
-        const ds_modes res = modes_of(&md, c_mount);
-        const ds_mode *f = ds_modes_find(&res, "front_hop"), *r = ds_modes_find(&res, "rear_hop");
-        assert_non_null(f);
-        assert_non_null(r);
-        /* Equal axles: the tie goes to frequency order. */
-        assert_true(f->omega_n < r->omega_n);
+    const double c_mount[2] = {174.68387583384239, 266.3692783109048};
+
+    /* The stall itself, so that this test keeps exercising the fallback (GSL 2.x, no balancing). */
+    double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
+    ds_model_state_space(&md, c_mount, NULL, A, B0, B1, NULL);
+    gsl_matrix *a = gsl_matrix_alloc(8, 8);
+    gsl_vector_complex *eval = gsl_vector_complex_alloc(8);
+    gsl_matrix_complex *evec = gsl_matrix_complex_alloc(8, 8);
+    gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc(8);
+    for (size_t i = 0; i < 8; i++) {
+        for (size_t j = 0; j < 8; j++) {
+            gsl_matrix_set(a, i, j, A[i][j]);
+        }
     }
+    const int plain = gsl_eigen_nonsymmv(a, eval, evec, w);
+    gsl_eigen_nonsymmv_free(w);
+    gsl_matrix_complex_free(evec);
+    gsl_vector_complex_free(eval);
+    gsl_matrix_free(a);
+    assert_int_equal(plain, GSL_EMAXITER);
+
+    const ds_modes res = modes_of(&md, c_mount);
+    assert_int_equal(res.n, 4);
+    double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
+    ds_model_linear_damping(&md, c_mount, C_lin, Ct_lin);
+    double worst = 0.0;
+    for (size_t m = 0; m < res.n; m++) {
+        for (int off = 0; off < 2; off++) {
+            double complex p = (res.mode[m].re + I * res.mode[m].im) * (off ? 1.01 : 1.0);
+            double complex Z[DS_MAX_DOF][DS_MAX_DOF];
+            for (size_t i = 0; i < 4; i++) {
+                for (size_t j = 0; j < 4; j++) {
+                    Z[i][j] = md.M[i][j] * p * p + C_lin[i][j] * p + md.K[i][j];
+                }
+            }
+            double r = relative_last_pivot(Z, 4);
+            if (off) {
+                assert_true(r > 1e-4);
+            } else {
+                ds_check_abs(r, 0.0, TOL_SINGULAR, "balanced fallback: %s pole makes M p^2 + C p + K singular",
+                             res.mode[m].label);
+                worst = fmax(worst, r);
+            }
+        }
+    }
+    print_message("measured: stalled car solved with balancing: smallest pivot at most %.2e of its size\n", worst);
 }
 
 static void dampers_enter_through_their_linearisation(void **state)
@@ -822,7 +1141,10 @@ int main(void)
         cmocka_unit_test(very_stiff_dampers_lock_an_asymmetric_half_pitch_car_on_its_tyres),
         cmocka_unit_test(half_cars_name_each_mode_once),
         cmocka_unit_test(half_pitch_wheel_modes_are_named_by_their_axle),
-        cmocka_unit_test(symmetric_half_pitch_labels_are_reproducible),
+        cmocka_unit_test(symmetric_half_cars_name_their_wheel_modes_by_phase),
+        cmocka_unit_test(asymmetric_half_roll_wheel_modes_are_named_by_their_wheel),
+        cmocka_unit_test(wheel_labels_follow_the_wheels_energy_as_the_car_grows_asymmetric),
+        cmocka_unit_test(an_eigen_solver_stall_is_rescued_by_balancing),
         cmocka_unit_test(dampers_enter_through_their_linearisation),
         cmocka_unit_test(wrong_damper_count_is_a_length_error),
         cmocka_unit_test(negative_or_nan_damping_is_rejected_naming_the_mount),
