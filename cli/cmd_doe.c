@@ -60,8 +60,11 @@ static void usage(FILE *out)
         "                         normalised, reading, one row per response and column in Pareto order\n"
         "  --json                 {\"factors\", \"columns\", \"runs\": [{\"coded\" (one sign per column),\n"
         "                         \"values\" (settings), \"responses\"}], \"center\", \"effects\": {\"<response>\":\n"
-        "                         [{\"column\", \"effect\", \"magnitude\", \"normalised\", \"rank\", \"reading\"}]\n"
-        "                         in Pareto order}}\n\n",
+        "                         [{\"column\", \"effect\", \"magnitude\", \"normalised\", \"rank\", \"state\":\n"
+        "                         \"significant\"|\"below_rounding\"|\"undefined\", \"reading\"}] in Pareto order},\n"
+        "                         \"undefined\": {\"<response>\": {\"run\", \"reason\"}}}\n"
+        "  A response undefined in some run (e.g. a settling time that never comes) has undefined effects:\n"
+        "  '-' in the text, empty CSV cells, null in JSON; the reading names the run and the reason.\n\n",
         RING_OUT_S);
     cli_help_common(out, 1);
 }
@@ -74,6 +77,20 @@ static void progress_line(void *user, size_t done, size_t total)
         fprintf(stderr, "\r%40s\r", "");
     }
     fflush(stderr);
+}
+
+/* "significant", "below_rounding" or "undefined" (doe.h ds_doe_effect_state). */
+static const char *effect_state_name(ds_doe_effect_state st)
+{
+    switch (st) {
+    case DS_DOE_EFFECT_BELOW_ROUNDING:
+        return "below_rounding";
+    case DS_DOE_EFFECT_UNDEFINED:
+        return "undefined";
+    case DS_DOE_EFFECT_SIGNIFICANT:
+    default:
+        return "significant";
+    }
 }
 
 static json_t *result_json(const cli_common *c, const ds_doe_result *r, const char *spec)
@@ -154,6 +171,7 @@ static json_t *result_json(const cli_common *c, const ds_doe_result *r, const ch
             json_object_set_new(o, "magnitude", ds_json_number(e->magnitude));
             json_object_set_new(o, "normalised", ds_json_number(e->normalised));
             json_object_set_new(o, "rank", json_integer((json_int_t)e->rank));
+            json_object_set_new(o, "state", json_string(effect_state_name(e->state)));
             json_object_set_new(o, "reading", json_string(reading));
             json_array_append_new(list, o);
         }
@@ -161,6 +179,17 @@ static json_t *result_json(const cli_common *c, const ds_doe_result *r, const ch
     }
     free(order);
     json_object_set_new(root, "effects", effects);
+    /* Responses some run leaves undefined: the first such run (from 1) and why. */
+    json_t *undefined = json_object();
+    for (size_t j = 0; r->undefined_run != NULL && j < r->n_responses; j++) {
+        if (r->undefined_run[j] < r->n_runs) {
+            json_t *o = json_object();
+            json_object_set_new(o, "run", json_integer((json_int_t)r->undefined_run[j] + 1));
+            json_object_set_new(o, "reason", json_string(r->undefined_reason ? r->undefined_reason[j] : ""));
+            json_object_set_new(undefined, r->responses[j].name, o);
+        }
+    }
+    json_object_set_new(root, "undefined", undefined);
     return root;
 }
 
