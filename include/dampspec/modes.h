@@ -100,6 +100,12 @@ DS_API void ds_modes_second_order(double omega_n, double zeta, ds_second_order *
 /* The mode with a given label, or NULL. */
 DS_API const ds_mode *ds_modes_find(const ds_modes *modes, const char *label);
 
+/* 1 if label is one a wheel mode takes (see ds_mode.label): "wheel_hop", "hop", "tramp", "left_hop",
+ * "right_hop", "front_hop", "rear_hop", "hop_in_phase", "hop_anti_phase" or the "_real" twin of one;
+ * 0 for body labels, NULL and anything else. For callers that want "the wheel modes" of a half car
+ * whatever their shape (the names change with the car's symmetry). */
+DS_API int ds_modes_is_wheel_label(const char *label);
+
 #ifdef __cplusplus
 }
 #endif

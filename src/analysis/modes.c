@@ -569,6 +569,28 @@ const ds_mode *ds_modes_find(const ds_modes *modes, const char *label)
     return NULL;
 }
 
+int ds_modes_is_wheel_label(const char *label)
+{
+    if (label == NULL) {
+        return 0;
+    }
+    /* The quarter car's wheel label and its real twin, then the half cars' wheel names by shape. */
+    const label_set *q2 = &labels_of[DS_MODEL_QUARTER2];
+    if (strcmp(label, q2->osc[1]) == 0 || strcmp(label, q2->real[1]) == 0) {
+        return 1;
+    }
+    for (int kind = 0; kind < DS_MODEL_COUNT; kind++) {
+        const wheel_names *wn = &wheel_names_of[kind];
+        for (size_t sh = 0; sh < SHAPE_COUNT; sh++) {
+            if ((wn->osc[sh] != NULL && strcmp(label, wn->osc[sh]) == 0) ||
+                (wn->real[sh] != NULL && strcmp(label, wn->real[sh]) == 0)) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
 void ds_modes_second_order(double omega_n, double zeta, ds_second_order *out)
 {
     if (!(omega_n > 0.0) || !(zeta >= 0.0) || !isfinite(omega_n) || !isfinite(zeta)) {

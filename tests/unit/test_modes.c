@@ -6,6 +6,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <gsl/gsl_eigen.h>
@@ -975,6 +976,66 @@ static void an_eigen_solver_stall_is_rescued_by_balancing(void **state)
     print_message("measured: stalled car solved with balancing: smallest pivot at most %.2e of its size\n", worst);
 }
 
+/* ds_modes_is_wheel_label knows every wheel name and no body name; and on the cars themselves, an
+ * oscillatory mode it calls a wheel mode holds most of its kinetic energy in the wheels, any other
+ * mode most in the body. */
+static void wheel_labels_are_told_from_body_labels(void **state)
+{
+    (void)state;
+    static const char *const wheel[] = {"wheel_hop", "hop", "tramp", "left_hop", "right_hop", "front_hop", "rear_hop",
+                                        "hop_in_phase", "hop_anti_phase"};
+    static const char *const body[] = {"body", "bounce", "roll", "pitch", "body_and_wheel_on_tyre",
+                                       "bounce_on_tyres", "roll_on_tyres", "pitch_on_tyres"};
+    char twin[64];
+    for (size_t i = 0; i < sizeof wheel / sizeof wheel[0]; i++) {
+        assert_int_equal(ds_modes_is_wheel_label(wheel[i]), 1);
+        snprintf(twin, sizeof twin, "%s_real", wheel[i]);
+        assert_int_equal(ds_modes_is_wheel_label(twin), 1);
+    }
+    for (size_t i = 0; i < sizeof body / sizeof body[0]; i++) {
+        assert_int_equal(ds_modes_is_wheel_label(body[i]), 0);
+        snprintf(twin, sizeof twin, "%s_real", body[i]);
+        assert_int_equal(ds_modes_is_wheel_label(twin), 0);
+    }
+    assert_int_equal(ds_modes_is_wheel_label(NULL), 0);
+    assert_int_equal(ds_modes_is_wheel_label(""), 0);
+    assert_int_equal(ds_modes_is_wheel_label("hop_"), 0);
+    assert_int_equal(ds_modes_is_wheel_label("Hop"), 0);
+
+    const double c_list[] = {0.0, 2113.62, 4000.0, 1e5};
+    size_t n_checked = 0;
+    for (int kind = DS_MODEL_QUARTER2; kind < DS_MODEL_COUNT; kind++) {
+        for (int asym = 0; asym < 2; asym++) {
+            ds_vehicle v;
+            ds_vehicle_default(&v, (ds_model_kind)kind);
+            if (asym && kind != DS_MODEL_QUARTER2) {
+                v.m_2 = 50.0;
+                v.b_2 = 0.9;
+                v.a_2 = 1.3;
+            }
+            ds_model md = built(&v);
+            for (size_t k = 0; k < sizeof c_list / sizeof c_list[0]; k++) {
+                const double c_mount[2] = {c_list[k], 1.2 * c_list[k]};
+                const ds_modes res = modes_of(&md, c_mount);
+                for (size_t i = 0; i < res.n; i++) {
+                    const ds_mode *m = &res.mode[i];
+                    if (!m->oscillatory) {
+                        continue;
+                    }
+                    double e_wheels = 0.0;
+                    for (size_t w = 0; w < md.n_wheels; w++) {
+                        e_wheels += m->energy[md.wheel_dof[w]];
+                    }
+                    assert_int_equal(ds_modes_is_wheel_label(m->label), e_wheels > 0.5);
+                    n_checked++;
+                }
+            }
+        }
+    }
+    print_message("measured: %zu oscillatory modes: wheel label exactly when the wheels hold > 1/2 of the energy\n",
+                  n_checked);
+}
+
 static void dampers_enter_through_their_linearisation(void **state)
 {
     (void)state;
@@ -1145,6 +1206,7 @@ int main(void)
         cmocka_unit_test(asymmetric_half_roll_wheel_modes_are_named_by_their_wheel),
         cmocka_unit_test(wheel_labels_follow_the_wheels_energy_as_the_car_grows_asymmetric),
         cmocka_unit_test(an_eigen_solver_stall_is_rescued_by_balancing),
+        cmocka_unit_test(wheel_labels_are_told_from_body_labels),
         cmocka_unit_test(dampers_enter_through_their_linearisation),
         cmocka_unit_test(wrong_damper_count_is_a_length_error),
         cmocka_unit_test(negative_or_nan_damping_is_rejected_naming_the_mount),
