@@ -398,7 +398,19 @@ static ds_status finish(ds_match_result *out, const ds_vehicle *ref, const ds_da
     r->pole_im = nb != NULL ? nb->im : NAN;
     r->residual = hypot(r->pole_re - r->target_re, r->pole_im - r->target_im) / hypot(r->target_re, r->target_im);
 
+    /* The wheel mode whose shift is reported: quarter2 has one; a half car's wheel modes are named by
+     * their shape (hop, tramp, left_hop, hop_in_phase, ...), so take the slowest oscillating one of the
+     * reference car and follow that name into the new car. */
     r->wheel_label = wheel_label(ref->kind);
+    if (ref->kind == DS_MODEL_HALF_ROLL || ref->kind == DS_MODEL_HALF_PITCH) {
+        for (size_t i = 0; i < ref_modes->n; i++) {
+            const ds_mode *md = &ref_modes->mode[i];
+            if (md->oscillatory && ds_modes_is_wheel_label(md->label)) {
+                r->wheel_label = md->label;
+                break;
+            }
+        }
+    }
     r->wheel_domega_n = NAN;
     r->wheel_dzeta = NAN;
     if (r->wheel_label != NULL) {

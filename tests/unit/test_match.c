@@ -545,12 +545,31 @@ static void stiff_half_car_matches_its_bounce_on_tyres(void **state)
     ds_check_rel(mc.r.target_im, bounce->im, 1e-15, "target pole is the bounce pair (im)");
 }
 
+/* Half cars name their wheel modes by shape (hop_in_phase on the symmetric half-pitch car): the reported
+ * wheel shift follows the reference's slowest wheel mode into the new car. */
+static void half_car_wheel_shift_follows_its_wheel_mode(void **state)
+{
+    (void)state;
+    match_case mc;
+    check_ok(ds_damper_linear(&mc.d, C_S, &mc.err), &mc.err);
+    match_damper(&mc, DS_MODEL_HALF_PITCH, 1.25, DS_MATCH_2DOF);
+    assert_non_null(mc.r.wheel_label);
+    assert_true(ds_modes_is_wheel_label(mc.r.wheel_label));
+    const ds_mode *w0 = ds_modes_find(&mc.r.reference_modes, mc.r.wheel_label);
+    const ds_mode *w1 = ds_modes_find(&mc.r.new_modes, mc.r.wheel_label);
+    assert_non_null(w0);
+    assert_non_null(w1);
+    ds_check_rel(mc.r.wheel_domega_n, w1->omega_n - w0->omega_n, 1e-15, "wheel shift of %s", mc.r.wheel_label);
+    assert_true(isfinite(mc.r.wheel_dzeta));
+}
+
 int main(void)
 {
     ds_check_setup();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(one_dof_rule_reproduces_closed_form_exactly),
         cmocka_unit_test(stiff_half_car_matches_its_bounce_on_tyres),
+        cmocka_unit_test(half_car_wheel_shift_follows_its_wheel_mode),
         cmocka_unit_test(one_dof_step_response_of_new_car_equals_reference),
         cmocka_unit_test(two_dof_body_pole_matches_target_to_1e10),
         cmocka_unit_test(two_dof_matching_moves_the_wheel_hop_mode),
