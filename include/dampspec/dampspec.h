@@ -1,4 +1,7 @@
 /* dampspec.h: the whole public API of libdampspec (core, analysis, io).
+ * Before the first call, a program calls gsl_set_error_handler_off() once (as the dampspec command and the
+ * tests do): the library checks every GSL status and returns its own, but GSL's default handler would
+ * abort the process first. The library does not change that global setting itself.
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_DAMPSPEC_H
 #define DAMPSPEC_DAMPSPEC_H
