@@ -1033,3 +1033,40 @@ int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
     l->road.anti_phase = anti;
     return 0;
 }
+
+/* The value of argv[i] when it is flag ("--name V" or "--name=V"), else NULL. */
+static const char *flag_value(int argc, char **argv, int i, const char *flag)
+{
+    size_t n = strlen(flag);
+    if (strncmp(argv[i], flag, n) != 0) {
+        return NULL;
+    }
+    if (argv[i][n] == '=') {
+        return argv[i] + n + 1;
+    }
+    if (argv[i][n] == '\0') {
+        return i + 1 < argc ? argv[i + 1] : "";
+    }
+    return NULL;
+}
+
+int cli_refuse_repeats(int argc, char **argv, const char *const once[])
+{
+    for (size_t k = 0; once[k] != NULL; k++) {
+        const char *first = NULL;
+        for (int i = 1; i < argc; i++) {
+            const char *v = flag_value(argc, argv, i, once[k]);
+            if (v == NULL) {
+                continue;
+            }
+            if (first != NULL) {
+                fprintf(stderr, "dampspec: error: %s given twice (%s, then %s): give each option once\n", once[k],
+                        first, v);
+                return 2;
+            }
+            first = v;
+            i += argv[i][strlen(once[k])] == '\0'; /* skip the value */
+        }
+    }
+    return 0;
+}

@@ -96,6 +96,10 @@ int  cli_parse_threads(const char *text, size_t *out);
    "--response NAME: band edge ... above the Nyquist frequency" for the first that does not. */
 int  cli_check_nyquist(const ds_metric m[], size_t n, double rate);
 
+/* A command's own single-valued flags (NULL-terminated "--name" list): 0, or 2 after "--name given
+   twice (A, then B): give each option once" for the first given twice ("--name V" or "--name=V"). */
+int  cli_refuse_repeats(int argc, char **argv, const char *const once[]);
+
 /* Output shared by the commands (cli/output.c). */
 /* x as the shortest text that reads back exactly (%.15g if it round-trips, else %.17g); non_finite
    for NaN and Inf ("nan", or "" for an empty CSV cell). */

@@ -334,6 +334,11 @@ int cmd_compare(int argc, char **argv)
     size_t n_resp_text = 0, threads = 0;
     int duration_given = 0;
     int rc = response_text ? 0 : 1;
+    /* Each of these once: a second value would otherwise silently replace the first. */
+    static const char *const once[] = {"--threads", NULL};
+    if (rc == 0) {
+        rc = cli_refuse_repeats(argc, argv, once);
+    }
     for (int i = 1; i < argc && rc == 0;) {
         const char *arg = argv[i];
         if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {

@@ -254,6 +254,11 @@ int cmd_frf(int argc, char **argv)
     double fmin = 0.1, fmax = 20.0;
     size_t points = 400;
     int grid_given = 0, anti_phase = 0, phase_given = 0;
+    /* Each of these once: a second value would otherwise silently replace the first. */
+    static const char *const once[] = {"--fmin", "--fmax", "--points", "--phase", NULL};
+    if (rc == 0) {
+        rc = cli_refuse_repeats(argc, argv, once);
+    }
     for (int i = 1; i < argc && rc == 0;) {
         const char *arg = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;

@@ -378,6 +378,11 @@ int cmd_match(int argc, char **argv)
     ds_match_options_default(&opt);
     ds_error err;
     ds_error_clear(&err);
+    /* Each of these once: a second value would otherwise silently replace the first. */
+    static const char *const once[] = {"--new-ms", "--mass-ratio", "--method", NULL};
+    if (rc == 0) {
+        rc = cli_refuse_repeats(argc, argv, once);
+    }
     for (int i = 1; i < argc && rc == 0;) {
         const char *arg = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;

@@ -363,6 +363,11 @@ int cmd_vary(int argc, char **argv)
     ds_error err;
     ds_error_clear(&err);
     int rc = 0;
+    /* Each of these once: a second value would otherwise silently replace the first. */
+    static const char *const once[] = {"--param", "--spacing", NULL};
+    if (rc == 0) {
+        rc = cli_refuse_repeats(argc, argv, once);
+    }
     for (int i = 1; i < argc && rc == 0;) {
         const char *arg = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;
