@@ -757,13 +757,17 @@ static int check_output_path(const char *flag, const char *path)
     }
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "dampspec: error: %s %s: the folder '%s' does not exist (accepted: a file in an existing, "
-                        "writable folder)\n", flag, path, dir);
+        fprintf(stderr,
+                "dampspec: error: %s %s: the folder '%s' does not exist (accepted: a file in an existing, "
+                "writable folder)\n",
+                flag, path, dir);
         return 2;
     }
     if (access(dir, W_OK | X_OK) != 0) {
-        fprintf(stderr, "dampspec: error: %s %s: the folder '%s' is not writable (accepted: a file in an existing, "
-                        "writable folder)\n", flag, path, dir);
+        fprintf(stderr,
+                "dampspec: error: %s %s: the folder '%s' is not writable (accepted: a file in an existing, "
+                "writable folder)\n",
+                flag, path, dir);
         return 2;
     }
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {

@@ -276,8 +276,8 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
     p.slot_values = malloc(n * n_metrics * sizeof *p.slot_values);
     p.errs = calloc(n_jobs, sizeof *p.errs);
     p.status = calloc(n_jobs, sizeof *p.status);
-    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->is_best || !r->cases || !r->row_case ||
-        !p.slot_values || !p.errs || !p.status) {
+    if (!r || !r->dampers || !r->metrics || !r->values || !r->relative_pct || !r->best || !r->is_best || !r->cases ||
+        !r->row_case || !p.slot_values || !p.errs || !p.status) {
         ds_compare_result_free(r);
         free(p.slot_values);
         free(p.errs);
