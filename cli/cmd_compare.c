@@ -15,7 +15,6 @@
 #include "args.h"
 #include "commands.h"
 
-#define RING_OUT_S 10.0 /* default record after a sweep ends, so the response rings out */
 
 static void usage(FILE *out)
 {
@@ -46,7 +45,8 @@ static void usage(FILE *out)
         "        peaks, overshoot, undershoot, settling time, accelerations,\n"
         "        jerk, travel, damper velocity and force (calmer body, better road holding, less travel);\n"
         "        no best for final value, peak time, rise time, peak_hz (positions and trade-offs).\n"
-        "  A sweep without --duration records T + %g s so the response rings out.\n"
+        "  A sweep without --duration records T + 30 time constants of the slowest mode (the longest over\n"
+        "  the dampers) so the response rings out.\n"
         "  --threads N            worker threads (0 = every core); results do not depend on it\n"
         "  --csv FILE             one row per metric: metric, unit, each damper's value, each relative %%, best\n"
         "                         (tied best dampers joined by ';'; with --load the metric column reads\n"
@@ -61,7 +61,7 @@ static void usage(FILE *out)
         "                         {\"model\", \"dampers\", \"load_cases\": [{\"name\", \"input\", \"metrics\": "
         "[...]}]}\n"
         "                         (each \"input\" with \"anti_phase\" on the half cars)\n",
-        DS_COMPARE_MAX_DAMPERS, DS_COMPARE_MAX_CASES, RING_OUT_S);
+        DS_COMPARE_MAX_DAMPERS, DS_COMPARE_MAX_CASES);
     cli_help_load(out);
     fprintf(out, "\n");
     cli_help_common(out, 1);
@@ -328,6 +328,24 @@ static int case_metrics(const cli_common *c, ds_compare_case *lc, ds_metric *out
     return 0;
 }
 
+/* Record length of a sweep case given without a duration: the library's ring-out rule
+ * (ds_metrics_sweep_duration: T + 30 time constants of the slowest mode), the longest over the dampers, so
+ * every damper is judged on the same record. */
+static double sweep_case_duration(const ds_model *model, const ds_compare_entry entries[], size_t n_dampers,
+                                  const ds_road *road)
+{
+    double longest = 0.0;
+    for (size_t d = 0; d < n_dampers; d++) {
+        ds_damper at_mounts[DS_MAX_MOUNTS];
+        for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+            at_mounts[j] = entries[d].damper;
+        }
+        double t = ds_metrics_sweep_duration(model, at_mounts, model->n_mounts, road);
+        longest = t > longest ? t : longest;
+    }
+    return longest;
+}
+
 int cmd_compare(int argc, char **argv)
 {
     cli_common c;
@@ -450,7 +468,7 @@ int cmd_compare(int argc, char **argv)
     size_t n_parsed = 0;
     if (rc == 0 && !grouped) {
         if (c.road.kind == DS_ROAD_SWEEP && !duration_given) {
-            c.sim.duration = c.road.sweep_time + RING_OUT_S;
+            c.sim.duration = sweep_case_duration(&c.model, entries, n_dampers, &c.road);
         }
         snprintf(cases[0].name, sizeof cases[0].name, "%s",
                  c.road.kind == DS_ROAD_STEP    ? "step"
@@ -476,7 +494,7 @@ int cmd_compare(int argc, char **argv)
         cases[k].road = loads[k].road;
         cases[k].sim = loads[k].sim;
         if (loads[k].road.kind == DS_ROAD_SWEEP && !loads[k].duration_given && !duration_given) {
-            cases[k].sim.duration = loads[k].road.sweep_time + RING_OUT_S;
+            cases[k].sim.duration = sweep_case_duration(&c.model, entries, n_dampers, &loads[k].road);
         }
     }
     const size_t cap = n_resp_text ? n_resp_text : DS_METRICS_MAX;

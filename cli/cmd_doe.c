@@ -16,7 +16,6 @@
 #include "args.h"
 #include "commands.h"
 
-#define RING_OUT_S 10.0 /* default record after a sweep ends: the body mode rings out (e^-x of ~30) */
 
 static void usage(FILE *out)
 {
@@ -53,7 +52,8 @@ static void usage(FILE *out)
         "  CHANNEL: body_displacement body_acceleration wheel_displacement wheel_acceleration travel\n"
         "  tyre_force damper_force ... (every channel of `dampspec simulate --csv`)\n\n"
         "  --threads N            worker threads (default 0 = every core); results do not depend on it\n"
-        "  A sweep without --duration records T + %g s so the response rings out.\n"
+        "  A sweep without --duration records, in each run, T + 30 time constants of that run's slowest mode\n"
+        "  so the response rings out.\n"
         "  --csv FILE             two files: FILE, the run table (run, the sign of every column, factor\n"
         "                         settings, responses; a centre run last), and FILE_effects.csv (FILE's\n"
         "                         .csv ending replaced): response, unit, rank, column, effect, magnitude,\n"
@@ -64,8 +64,7 @@ static void usage(FILE *out)
         "                         \"significant\"|\"below_rounding\"|\"undefined\", \"reading\"}] in Pareto order},\n"
         "                         \"undefined\": {\"<response>\": {\"run\", \"reason\"}}}\n"
         "  A response undefined in some run (e.g. a settling time that never comes) has undefined effects:\n"
-        "  '-' in the text, empty CSV cells, null in JSON; the reading names the run and the reason.\n\n",
-        RING_OUT_S);
+        "  '-' in the text, empty CSV cells, null in JSON; the reading names the run and the reason.\n\n");
     cli_help_common(out, 1);
 }
 
@@ -517,7 +516,7 @@ int cmd_doe(int argc, char **argv)
         rc = cli_error(&err, 2);
     }
     if (rc == 0 && c.road.kind == DS_ROAD_SWEEP && !duration_given) {
-        c.sim.duration = c.road.sweep_time + RING_OUT_S;
+        c.sim.duration = DS_METRICS_DURATION_AUTO; /* each run: T + 30 time constants of its slowest mode */
     }
     ds_metric *responses = NULL;
     size_t n_responses = 0;

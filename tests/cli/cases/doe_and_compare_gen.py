@@ -123,11 +123,14 @@ for key in ("peak", "peak_hz"):
     row["best"] = min(vals, key=lambda n: abs(vals[n])) if key == "peak" else None
     sweep_rows.append(row)
 kerb = cases[0]["metrics"][0]
+# A sweep given without a duration records T + ceil(30 / sigma) s, sigma = c / (2 m) the decay rate of the
+# most lightly damped candidate (the 1-DoF pole), so every damper's response rings out.
+SWEEP_DURATION = 40.0 + math.ceil(30.0 / min(c / (2.0 * M) for n, c in dampers))
 write("compare_load_step_and_sweep_closed_form", {"model": "quarter1", "load_cases": [
     {"name": "kerb", "input": {"kind": "step", "amplitude": A, "duration": 3.0, "rate": 100000.0}, "metrics": [kerb]},
     {"name": "washboard", "input": {"kind": "sweep", "f0_hz": 0.3, "f1_hz": 5.0, "sweep_time": 40.0, "law": "log",
-                                    "velocity": 0.1, "duration": 50.0, "rate": 200.0}, "metrics": sweep_rows}]})
+                                    "velocity": 0.1, "duration": SWEEP_DURATION, "rate": 200.0}, "metrics": sweep_rows}]})
 # The same sweep as the one INPUT of the old form (--sweep ... --velocity ...): the same truth.
 write("compare_sweep_closed_form", {"model": "quarter1", "input": {"kind": "sweep", "f0_hz": 0.3, "f1_hz": 5.0,
-                                    "sweep_time": 40.0, "law": "log", "velocity": 0.1, "duration": 50.0,
+                                    "sweep_time": 40.0, "law": "log", "velocity": 0.1, "duration": SWEEP_DURATION,
                                     "rate": 200.0}, "metrics": sweep_rows})
