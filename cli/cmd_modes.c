@@ -18,7 +18,9 @@ static void usage(FILE *out)
     fprintf(out, "usage: dampspec modes [MODEL] [DAMPER] [--json]\n\n"
                  "Poles p of the linear(ised) car: omega_n = |p| (rad/s), f_n = omega_n / 2 pi (Hz),\n"
                  "zeta = -Re(p)/|p|, each mode labelled by where its energy sits (body, wheel_hop; half\n"
-                 "cars bounce, roll or pitch, hop, tramp). Non-linear curves are linearised at v = 0.\n\n");
+                 "cars bounce, roll or pitch; wheel modes hop/tramp (roll) or hop_in_phase/hop_anti_phase (pitch) when both\n"
+                 "wheels take part, left_hop/right_hop or front_hop/rear_hop when one dominates; *_on_tyres when\n"
+                 "stiff dampers lock the car on its tyres). Non-linear curves are linearised at v = 0.\n\n");
     cli_help_common(out, 0);
     fprintf(out, "OUTPUT:\n  --json   one JSON object on stdout (keys model, linearised, damping, modes[])\n");
 }

@@ -1710,13 +1710,21 @@ static ds_status do_compare(rctx *c)
         json_object_set_new(x, "relative_pct", ds_json_array(r->relative_pct + k * r->n_dampers, r->n_dampers));
         json_object_set_new(x, "best",
                             r->best[k] == DS_COMPARE_NO_BEST ? json_null() : json_string(r->dampers[r->best[k]].name));
+        json_t *all = json_array();
+        for (size_t i = 0; i < r->n_dampers; i++) {
+            if (r->is_best[k * r->n_dampers + i]) {
+                json_array_append_new(all, json_string(r->dampers[i].name));
+            }
+        }
+        json_object_set_new(x, "best_all", all);
         json_array_append_new(jm, x);
     }
     json_object_set_new(o, "metrics", jm);
     char read[300];
     snprintf(read, sizeof read,
              "Every metric of load case '%s' for each damper, with its change against the baseline '%s' in %%; "
-             "the best value of a row (smallest magnitude, where smaller is better) is in bold.",
+             "the best value of a row (smallest magnitude, where smaller is better; every tied one) is in bold; "
+             "the %% is the change of the magnitude there.",
              lc->name, r->dampers[0].name);
     section(c, "compare", "Damper comparison", read);
     sb_printf(&c->html, "<table><tr><th>metric</th><th>unit</th>");
@@ -1734,7 +1742,7 @@ static ds_status do_compare(rctx *c)
         sb_printf(&c->html, "</td><td>%s</td>", r->metrics[k].unit);
         for (size_t i = 0; i < r->n_dampers; i++) {
             char v[40], pct[40];
-            int best = r->best[k] == i;
+            int best = r->is_best[k * r->n_dampers + i]; /* every damper tied for best is bold */
             cell(r->values[k * r->n_dampers + i], v);
             if (i == 0 || !isfinite(r->relative_pct[k * r->n_dampers + i])) {
                 sb_printf(&c->html, "<td>%s%s%s</td>", best ? "<b>" : "", v, best ? "</b>" : "");
