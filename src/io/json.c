@@ -13,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "strbuf_impl.h"
+
 #define PI 3.14159265358979323846
 
 json_t *ds_json_number(double x)
@@ -40,46 +42,11 @@ json_t *ds_json_array(const double x[], size_t n)
 
 /* ---- serialiser ---------------------------------------------------------------------------- */
 
-/* A growable text buffer; ok drops to 0 on the first failed allocation and stays there. */
-typedef struct sbuf {
-    char *s;
-    size_t len, cap;
-    int ok;
-} sbuf;
-
-static void sb_put(sbuf *b, const char *text, size_t n)
+static void sb_indent(ds_strbuf *b, int indent, int depth)
 {
-    if (!b->ok) {
-        return;
-    }
-    if (b->len + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 256;
-        while (b->len + n + 1 > cap) {
-            cap *= 2;
-        }
-        char *s = realloc(b->s, cap);
-        if (s == NULL) {
-            b->ok = 0;
-            return;
-        }
-        b->s = s;
-        b->cap = cap;
-    }
-    memcpy(b->s + b->len, text, n);
-    b->len += n;
-    b->s[b->len] = '\0';
-}
-
-static void sb_puts(sbuf *b, const char *text)
-{
-    sb_put(b, text, strlen(text));
-}
-
-static void sb_indent(sbuf *b, int indent, int depth)
-{
-    sb_put(b, "\n", 1);
+    ds_strbuf_put(b, "\n", 1);
     for (int i = 0; i < indent * depth; i++) {
-        sb_put(b, " ", 1);
+        ds_strbuf_put(b, " ", 1);
     }
 }
 
@@ -111,32 +78,32 @@ static int is_scalar(const json_t *v)
     return !json_is_object(v) && !json_is_array(v);
 }
 
-static void dump_value(sbuf *b, const json_t *v, int indent, int depth);
+static void dump_value(ds_strbuf *b, const json_t *v, int indent, int depth);
 
-static void dump_string(sbuf *b, const char *s)
+static void dump_string(ds_strbuf *b, const char *s)
 {
     /* jansson does the escaping (UTF-8 validation, control characters). */
     json_t *str = json_string(s);
     char *text = str ? json_dumps(str, JSON_ENCODE_ANY) : NULL;
     if (text == NULL) {
-        b->ok = 0;
+        b->failed = 1;
     } else {
-        sb_puts(b, text);
+        ds_strbuf_puts(b, text);
     }
     free(text);
     json_decref(str);
 }
 
-static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
+static void dump_value(ds_strbuf *b, const json_t *v, int indent, int depth)
 {
     char num[48];
     switch (json_typeof(v)) {
     case JSON_OBJECT: {
         if (json_object_size(v) == 0) {
-            sb_puts(b, "{}");
+            ds_strbuf_puts(b, "{}");
             break;
         }
-        sb_puts(b, "{");
+        ds_strbuf_puts(b, "{");
         const char *key;
         json_t *item;
         int first = 1;
@@ -145,26 +112,26 @@ static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
         json_object_foreach(obj, key, item)
         {
             if (!first) {
-                sb_puts(b, indent ? "," : ", ");
+                ds_strbuf_puts(b, indent ? "," : ", ");
             }
             first = 0;
             if (indent) {
                 sb_indent(b, indent, depth + 1);
             }
             dump_string(b, key);
-            sb_puts(b, ": ");
+            ds_strbuf_puts(b, ": ");
             dump_value(b, item, indent, depth + 1);
         }
         if (indent) {
             sb_indent(b, indent, depth);
         }
-        sb_puts(b, "}");
+        ds_strbuf_puts(b, "}");
         break;
     }
     case JSON_ARRAY: {
         size_t n = json_array_size(v);
         if (n == 0) {
-            sb_puts(b, "[]");
+            ds_strbuf_puts(b, "[]");
             break;
         }
         /* Arrays of scalars (number lists) stay on one line even when pretty-printing. */
@@ -172,10 +139,10 @@ static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
         for (size_t i = 0; i < n; i++) {
             flat = flat && is_scalar(json_array_get(v, i));
         }
-        sb_puts(b, "[");
+        ds_strbuf_puts(b, "[");
         for (size_t i = 0; i < n; i++) {
             if (i > 0) {
-                sb_puts(b, (indent && !flat) ? "," : ", ");
+                ds_strbuf_puts(b, (indent && !flat) ? "," : ", ");
             }
             if (indent && !flat) {
                 sb_indent(b, indent, depth + 1);
@@ -185,7 +152,7 @@ static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
         if (indent && !flat) {
             sb_indent(b, indent, depth);
         }
-        sb_puts(b, "]");
+        ds_strbuf_puts(b, "]");
         break;
     }
     case JSON_STRING:
@@ -193,34 +160,34 @@ static void dump_value(sbuf *b, const json_t *v, int indent, int depth)
         break;
     case JSON_INTEGER:
         snprintf(num, sizeof num, "%" JSON_INTEGER_FORMAT, json_integer_value(v));
-        sb_puts(b, num);
+        ds_strbuf_puts(b, num);
         break;
     case JSON_REAL: {
         double x = json_real_value(v);
         if (!isfinite(x)) {
-            sb_puts(b, "null");
+            ds_strbuf_puts(b, "null");
         } else {
             format_real(x, num);
-            sb_puts(b, num);
+            ds_strbuf_puts(b, num);
         }
         break;
     }
     case JSON_TRUE:
-        sb_puts(b, "true");
+        ds_strbuf_puts(b, "true");
         break;
     case JSON_FALSE:
-        sb_puts(b, "false");
+        ds_strbuf_puts(b, "false");
         break;
     case JSON_NULL:
     default:
-        sb_puts(b, "null");
+        ds_strbuf_puts(b, "null");
         break;
     }
 }
 
 char *ds_json_dumps(const json_t *root, int indent)
 {
-    sbuf b = {NULL, 0, 0, 1};
+    ds_strbuf b = {NULL, 0, 0, 0};
     if (root == NULL) {
         return NULL;
     }
@@ -228,7 +195,7 @@ char *ds_json_dumps(const json_t *root, int indent)
         indent = 0;
     }
     dump_value(&b, root, indent, 0);
-    if (!b.ok) {
+    if (b.failed) {
         free(b.s);
         return NULL;
     }

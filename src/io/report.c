@@ -35,95 +35,36 @@
 #include <dampspec/stepinfo.h>
 #include <dampspec/vary.h>
 
+#include "strbuf_impl.h"
+
 #define PI 3.14159265358979323846
 #define FIG_W 1200 /* default figure size [px]: readable at 100 % zoom in the report's 1240 px column */
 #define FIG_H 760
 
-/* ---- small growable string ---------------------------------------------------------------------- */
-
-typedef struct sbuf {
-    char *s;
-    size_t len, cap;
-    int failed;
-} sbuf;
-
-static void sb_put(sbuf *b, const char *text, size_t n)
-{
-    if (b->failed) {
-        return;
-    }
-    if (b->len + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap < b->len + n + 1) {
-            cap *= 2;
-        }
-        char *s = realloc(b->s, cap);
-        if (s == NULL) {
-            b->failed = 1;
-            return;
-        }
-        b->s = s;
-        b->cap = cap;
-    }
-    memcpy(b->s + b->len, text, n);
-    b->len += n;
-    b->s[b->len] = '\0';
-}
-
-static void sb_printf(sbuf *b, const char *fmt, ...)
-#ifdef __GNUC__
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
-
-static void sb_printf(sbuf *b, const char *fmt, ...)
-{
-    char small[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(small, sizeof small, fmt, ap);
-    va_end(ap);
-    if (n < 0) {
-        return;
-    }
-    if ((size_t)n < sizeof small) {
-        sb_put(b, small, (size_t)n);
-        return;
-    }
-    char *big = malloc((size_t)n + 1);
-    if (big == NULL) {
-        b->failed = 1;
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(big, (size_t)n + 1, fmt, ap);
-    va_end(ap);
-    sb_put(b, big, (size_t)n);
-    free(big);
-}
+/* ---- HTML text ---------------------------------------------------------------------------------- */
 
 /* Text into HTML: the five characters that matter escaped. */
-static void sb_html(sbuf *b, const char *text)
+static void sb_html(ds_strbuf *b, const char *text)
 {
     for (const char *p = text ? text : ""; *p; p++) {
         switch (*p) {
         case '<':
-            sb_put(b, "&lt;", 4);
+            ds_strbuf_put(b, "&lt;", 4);
             break;
         case '>':
-            sb_put(b, "&gt;", 4);
+            ds_strbuf_put(b, "&gt;", 4);
             break;
         case '&':
-            sb_put(b, "&amp;", 5);
+            ds_strbuf_put(b, "&amp;", 5);
             break;
         case '"':
-            sb_put(b, "&quot;", 6);
+            ds_strbuf_put(b, "&quot;", 6);
             break;
         case '\'':
-            sb_put(b, "&#39;", 5);
+            ds_strbuf_put(b, "&#39;", 5);
             break;
         default:
-            sb_put(b, p, 1);
+            ds_strbuf_put(b, p, 1);
         }
     }
 }
@@ -177,7 +118,7 @@ typedef struct rctx {
     char dir[4096]; /* the temporary output folder */
     json_t *root;   /* results.json */
     json_t *files;  /* list of written files */
-    sbuf html;
+    ds_strbuf html;
     const ds_report_options *opt;
     double done, total; /* progress units */
     ds_error *err;
@@ -296,13 +237,13 @@ static ds_status embed_png(rctx *c, const char *path, const char *alt, const cha
     }
     ds_report_base64(data, got, b64, need + 1);
     free(data);
-    sb_printf(&c->html, "<figure><img alt=\"");
+    ds_strbuf_printf(&c->html, "<figure><img alt=\"");
     sb_html(&c->html, alt);
-    sb_printf(&c->html, "\" src=\"data:image/png;base64,");
-    sb_put(&c->html, b64, need);
-    sb_printf(&c->html, "\"><figcaption>");
+    ds_strbuf_printf(&c->html, "\" src=\"data:image/png;base64,");
+    ds_strbuf_put(&c->html, b64, need);
+    ds_strbuf_printf(&c->html, "\"><figcaption>");
     sb_html(&c->html, caption);
-    sb_printf(&c->html, "</figcaption></figure>\n");
+    ds_strbuf_printf(&c->html, "</figcaption></figure>\n");
     free(b64);
     return c->html.failed ? oom(c, "report") : DS_OK;
 }
@@ -343,23 +284,23 @@ static ds_status figure(rctx *c, const char *name, const ds_plot_figure *fig, co
 
 static void section(rctx *c, const char *id, const char *title, const char *read)
 {
-    sb_printf(&c->html, "<section id=\"%s\"><h2>", id);
+    ds_strbuf_printf(&c->html, "<section id=\"%s\"><h2>", id);
     sb_html(&c->html, title);
-    sb_printf(&c->html, "</h2>\n<p class=\"read\">");
+    ds_strbuf_printf(&c->html, "</h2>\n<p class=\"read\">");
     sb_html(&c->html, read);
-    sb_printf(&c->html, "</p>\n");
+    ds_strbuf_printf(&c->html, "</p>\n");
 }
 
 static void section_end(rctx *c)
 {
-    sb_printf(&c->html, "</section>\n");
+    ds_strbuf_printf(&c->html, "</section>\n");
 }
 
 static void para(rctx *c, const char *text)
 {
-    sb_printf(&c->html, "<p>");
+    ds_strbuf_printf(&c->html, "<p>");
     sb_html(&c->html, text);
-    sb_printf(&c->html, "</p>\n");
+    ds_strbuf_printf(&c->html, "</p>\n");
 }
 
 /* ---- vehicle and dampers ------------------------------------------------------------------------- */
@@ -371,7 +312,7 @@ static ds_status do_vehicle(rctx *c)
     json_object_set_new(o, "model", json_string(ds_model_kind_name(v->kind)));
     section(c, "vehicle", "Vehicle",
             "The car every analysis below uses: model and parameters in thesis notation, SI units.");
-    sb_printf(&c->html,
+    ds_strbuf_printf(&c->html,
               "<table><tr><th>parameter</th><th>value</th><th>unit</th></tr>\n"
               "<tr><td>model</td><td>%s</td><td></td></tr>\n",
               ds_model_kind_name(v->kind));
@@ -383,10 +324,10 @@ static ds_status do_vehicle(rctx *c)
         json_object_set_new(o, names[i], ds_json_number(x));
         char t[40];
         snprintf(t, sizeof t, "%.10g", x); /* an input: shown as given */
-        sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td></tr>\n", names[i], t,
+        ds_strbuf_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s</td></tr>\n", names[i], t,
                   ds_vehicle_param_unit(names[i]));
     }
-    sb_printf(&c->html, "</table>\n");
+    ds_strbuf_printf(&c->html, "</table>\n");
     section_end(c);
     json_object_set_new(c->root, "vehicle", o);
     return DS_OK;
@@ -400,7 +341,7 @@ static ds_status do_dampers(rctx *c)
     section(c, "dampers", "Dampers",
             "The candidate F-v curves: read the slopes in each region and where the knees sit; the shaded band "
             "is the low-speed region of each knee curve.");
-    sb_printf(&c->html, "<table><tr><th>damper</th><th>kind</th><th>SPEC (N s/m, m/s)</th>"
+    ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>kind</th><th>SPEC (N s/m, m/s)</th>"
                         "<th>linearised at v = 0 [N s/m]</th><th>knees [m/s]</th></tr>\n");
     double vmax = 0.5;
     for (size_t i = 0; i < s->n_dampers; i++) {
@@ -458,11 +399,11 @@ static ds_status do_dampers(rctx *c)
         }
         json_array_append_new(arr, o);
         char t1[40], t2[40], t3[40];
-        sb_printf(&c->html, "<tr><td>");
+        ds_strbuf_printf(&c->html, "<tr><td>");
         sb_html(&c->html, sd->name);
-        sb_printf(&c->html, "</td><td>%s</td><td><code>", ds_damper_kind_name(d->kind));
+        ds_strbuf_printf(&c->html, "</td><td>%s</td><td><code>", ds_damper_kind_name(d->kind));
         sb_html(&c->html, spec);
-        sb_printf(&c->html, "</code></td><td>%s</td><td>%s / %s</td></tr>\n", cell(ds_damper_linearised(d), t1),
+        ds_strbuf_printf(&c->html, "</code></td><td>%s</td><td>%s / %s</td></tr>\n", cell(ds_damper_linearised(d), t1),
                   cell(d->knee_rebound, t2), cell(d->knee_compression, t3));
         series[ns++] = (ds_plot_series){sd->name, v, f + i * NV, NV, DS_PLOT_LINE, (int)i};
         int has_knees = isfinite(d->knee_rebound) && isfinite(d->knee_compression) && d->kind != DS_DAMPER_LINEAR &&
@@ -485,7 +426,7 @@ static ds_status do_dampers(rctx *c)
             nl++;
         }
     }
-    sb_printf(&c->html, "</table>\n");
+    ds_strbuf_printf(&c->html, "</table>\n");
     ds_plot_panel p;
     ds_plot_panel_init(&p);
     p.title = "Damper force-velocity curves (rebound v > 0, force positive in rebound)";
@@ -552,7 +493,7 @@ static ds_status do_modes(rctx *c)
             "Natural frequency and damping ratio of each mode with each damper linearised at v = 0: the body "
             "mode near 1 Hz sets ride, the wheel-hop mode near 10 Hz sets road holding; zeta near 0.3 is "
             "well damped, below 0.2 the mode rings.");
-    sb_printf(&c->html, "<table><tr><th>damper</th><th>mode</th><th>f_n [Hz]</th><th>zeta [-]</th>"
+    ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>mode</th><th>f_n [Hz]</th><th>zeta [-]</th>"
                         "<th>omega_n [rad/s]</th><th>pole [rad/s]</th></tr>\n");
     ds_modes *all = malloc(s->n_dampers * sizeof *all);
     if (all == NULL) {
@@ -571,9 +512,9 @@ static ds_status do_modes(rctx *c)
         for (size_t k = 0; k < all[i].n; k++) {
             const ds_mode *md = &all[i].mode[k];
             char a[40], b[40], w[40], re[40], im[40];
-            sb_printf(&c->html, "<tr><td>");
+            ds_strbuf_printf(&c->html, "<tr><td>");
             sb_html(&c->html, s->dampers[i].name);
-            sb_printf(&c->html, "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td></tr>\n", md->label,
+            ds_strbuf_printf(&c->html, "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td></tr>\n", md->label,
                       cell(md->f_n, a), cell(md->zeta, b), cell(md->omega_n, w), cell(md->re, re),
                       md->im < 0 ? "-" : "&plusmn;", cell(fabs(md->im), im));
             if (md->omega_n > rmax) {
@@ -581,7 +522,7 @@ static ds_status do_modes(rctx *c)
             }
         }
     }
-    sb_printf(&c->html, "</table>\n");
+    ds_strbuf_printf(&c->html, "</table>\n");
     if (st != DS_OK) {
         free(all);
         return st;
@@ -1174,30 +1115,30 @@ static ds_status do_step(rctx *c)
                  "rows show how quickly the tyre regains steady contact.",
                  lc->road.amplitude, lc->name);
         section(c, "step", "Step comparison", read);
-        sb_printf(&c->html, "<table><tr><th>damper</th>");
+        ds_strbuf_printf(&c->html, "<table><tr><th>damper</th>");
         const ds_step_metrics *m0 = &met[0];
         for (size_t b = 0; b < m0->n_bodies; b++) {
-            sb_printf(&c->html, "<th>%s overshoot [%%]</th><th>%s settling 2 %% [s]</th><th>%s peak acc.</th>",
+            ds_strbuf_printf(&c->html, "<th>%s overshoot [%%]</th><th>%s settling 2 %% [s]</th><th>%s peak acc.</th>",
                       m0->body[b].name, m0->body[b].name, m0->body[b].name);
         }
-        sb_printf(&c->html, "<th>body peak jerk [m/s^3]</th><th>travel min / max [m]</th>"
+        ds_strbuf_printf(&c->html, "<th>body peak jerk [m/s^3]</th><th>travel min / max [m]</th>"
                             "<th>damper v min / max [m/s]</th></tr>\n");
         for (size_t i = 0; i < nd; i++) {
             char t1[40], t2[40], t3[40];
-            sb_printf(&c->html, "<tr><td>");
+            ds_strbuf_printf(&c->html, "<tr><td>");
             sb_html(&c->html, s->dampers[i].name);
-            sb_printf(&c->html, "</td>");
+            ds_strbuf_printf(&c->html, "</td>");
             for (size_t b = 0; b < met[i].n_bodies; b++) {
-                sb_printf(&c->html, "<td>%s</td><td>%s</td><td>%s</td>", cell(met[i].body[b].info.overshoot_pct, t1),
+                ds_strbuf_printf(&c->html, "<td>%s</td><td>%s</td><td>%s</td>", cell(met[i].body[b].info.overshoot_pct, t1),
                           cell(met[i].body[b].info.settling_time, t2), cell(met[i].body[b].peak_acceleration, t3));
             }
             char t4[40], t5[40], t6[40], t7[40];
-            sb_printf(&c->html, "<td>%s</td><td>%s / %s</td><td>%s / %s</td></tr>\n",
+            ds_strbuf_printf(&c->html, "<td>%s</td><td>%s / %s</td><td>%s / %s</td></tr>\n",
                       cell(met[i].body[0].peak_jerk, t1), cell(met[i].mount[0].travel_min, t4),
                       cell(met[i].mount[0].travel_max, t5), cell(met[i].mount[0].velocity_min, t6),
                       cell(met[i].mount[0].velocity_max, t7));
         }
-        sb_printf(&c->html, "</table>\n");
+        ds_strbuf_printf(&c->html, "</table>\n");
         st = overlay_figure(c, "step_time_histories", runs, nd,
                             "Time histories on the step, all dampers overlaid: displacements, accelerations, jerk "
                             "and suspension travel.",
@@ -1435,29 +1376,29 @@ static ds_status do_sweep(rctx *c)
                  lc->sim.rate);
         para(c, t);
         /* Table: rows damper x response, columns bands (time RMS). */
-        sb_printf(&c->html, "<table><tr><th>damper</th><th>response (time RMS)</th>");
+        ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>response (time RMS)</th>");
         const char *glabels[DS_BANDS_MAX];
         char gtext[DS_BANDS_MAX][32];
         for (size_t b = 0; b < nb; b++) {
             snprintf(gtext[b], sizeof gtext[b], "%g-%g Hz", bands.band[b].lo_hz, bands.band[b].hi_hz);
             glabels[b] = gtext[b];
-            sb_printf(&c->html, "<th>%s</th>", gtext[b]);
+            ds_strbuf_printf(&c->html, "<th>%s</th>", gtext[b]);
         }
-        sb_printf(&c->html, "</tr>\n");
+        ds_strbuf_printf(&c->html, "</tr>\n");
         for (size_t i = 0; i < nd; i++) {
             for (size_t r = 0; r < nr; r++) {
-                sb_printf(&c->html, "<tr><td>");
+                ds_strbuf_printf(&c->html, "<tr><td>");
                 sb_html(&c->html, s->dampers[i].name);
                 size_t idx = ds_channels_index(runs[i], resp[r]);
-                sb_printf(&c->html, "</td><td>%s [%s]</td>", resp[r], runs[i]->unit[idx]);
+                ds_strbuf_printf(&c->html, "</td><td>%s [%s]</td>", resp[r], runs[i]->unit[idx]);
                 for (size_t b = 0; b < nb; b++) {
                     char x[40];
-                    sb_printf(&c->html, "<td>%s</td>", cell(rms[((r * nd + i) * nb) * 2 + b], x));
+                    ds_strbuf_printf(&c->html, "<td>%s</td>", cell(rms[((r * nd + i) * nb) * 2 + b], x));
                 }
-                sb_printf(&c->html, "</tr>\n");
+                ds_strbuf_printf(&c->html, "</tr>\n");
             }
         }
-        sb_printf(&c->html, "</table>\n");
+        ds_strbuf_printf(&c->html, "</table>\n");
         /* Band RMS bars: one panel per response, sectors on the x axis, one bar per damper. */
         ds_plot_panel p[4];
         ds_plot_bars bars[4];
@@ -1727,33 +1668,33 @@ static ds_status do_compare(rctx *c)
              "the %% is the change of the magnitude there.",
              lc->name, r->dampers[0].name);
     section(c, "compare", "Damper comparison", read);
-    sb_printf(&c->html, "<table><tr><th>metric</th><th>unit</th>");
+    ds_strbuf_printf(&c->html, "<table><tr><th>metric</th><th>unit</th>");
     for (size_t i = 0; i < r->n_dampers; i++) {
-        sb_printf(&c->html, "<th>");
+        ds_strbuf_printf(&c->html, "<th>");
         sb_html(&c->html, r->dampers[i].name);
-        sb_printf(&c->html, i ? " (%% vs baseline)</th>" : " (baseline)</th>");
+        ds_strbuf_printf(&c->html, i ? " (%% vs baseline)</th>" : " (baseline)</th>");
     }
-    sb_printf(&c->html, "</tr>\n");
+    ds_strbuf_printf(&c->html, "</tr>\n");
     for (size_t k = 0; k < r->n_metrics; k++) {
         char desc[160];
         ds_metric_describe(&r->metrics[k], desc, sizeof desc);
-        sb_printf(&c->html, "<tr><td title=\"%s\">", r->metrics[k].name);
+        ds_strbuf_printf(&c->html, "<tr><td title=\"%s\">", r->metrics[k].name);
         sb_html(&c->html, desc);
-        sb_printf(&c->html, "</td><td>%s</td>", r->metrics[k].unit);
+        ds_strbuf_printf(&c->html, "</td><td>%s</td>", r->metrics[k].unit);
         for (size_t i = 0; i < r->n_dampers; i++) {
             char v[40], pct[40];
             int best = r->is_best[k * r->n_dampers + i]; /* every damper tied for best is bold */
             cell(r->values[k * r->n_dampers + i], v);
             if (i == 0 || !isfinite(r->relative_pct[k * r->n_dampers + i])) {
-                sb_printf(&c->html, "<td>%s%s%s</td>", best ? "<b>" : "", v, best ? "</b>" : "");
+                ds_strbuf_printf(&c->html, "<td>%s%s%s</td>", best ? "<b>" : "", v, best ? "</b>" : "");
             } else {
                 snprintf(pct, sizeof pct, "%+.1f %%", r->relative_pct[k * r->n_dampers + i]);
-                sb_printf(&c->html, "<td>%s%s (%s)%s</td>", best ? "<b>" : "", v, pct, best ? "</b>" : "");
+                ds_strbuf_printf(&c->html, "<td>%s%s (%s)%s</td>", best ? "<b>" : "", v, pct, best ? "</b>" : "");
             }
         }
-        sb_printf(&c->html, "</tr>\n");
+        ds_strbuf_printf(&c->html, "</tr>\n");
     }
-    sb_printf(&c->html, "</table>\n");
+    ds_strbuf_printf(&c->html, "</table>\n");
     /* CSV: one row per metric, values then relative changes. */
     size_t nr = r->n_metrics, ndm = r->n_dampers;
     double *cols = malloc((1 + 2 * ndm) * (nr ? nr : 1) * sizeof *cols);
@@ -1920,18 +1861,18 @@ static ds_status do_doe(rctx *c)
              "by the largest of that response, in Pareto order.",
              a->doe_hs[0], a->doe_hs[1], a->doe_ls[0], a->doe_ls[1], a->doe_knee[0], a->doe_knee[1], lc->name);
     para(c, t);
-    sb_printf(&c->html, "<table><tr><th>response</th><th>unit</th><th>largest effect</th><th>in words</th></tr>\n");
+    ds_strbuf_printf(&c->html, "<table><tr><th>response</th><th>unit</th><th>largest effect</th><th>in words</th></tr>\n");
     for (size_t j = 0; j < r->n_responses; j++) {
         size_t order[DS_DOE_MAX_FACTORS * 8];
         ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
         char words_buf[256], x[40];
         ds_doe_sign_text(r, j, order[0], words_buf, sizeof words_buf);
-        sb_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s = %s</td><td>", r->responses[j].name,
+        ds_strbuf_printf(&c->html, "<tr><td>%s</td><td>%s</td><td>%s = %s</td><td>", r->responses[j].name,
                   r->responses[j].unit, colname[order[0]], cell(r->effects[j * r->n_columns + order[0]].effect, x));
         sb_html(&c->html, words_buf);
-        sb_printf(&c->html, "</td></tr>\n");
+        ds_strbuf_printf(&c->html, "</td></tr>\n");
     }
-    sb_printf(&c->html, "</table>\n");
+    ds_strbuf_printf(&c->html, "</table>\n");
     /* Pareto charts: one figure per response channel, one panel per band (or per key for steps). */
     size_t j0 = 0;
     while (j0 < r->n_responses && st == DS_OK) {
@@ -2155,12 +2096,12 @@ static ds_status do_match(rctx *c)
                  "should coincide; what is left over shows in the wheel-hop damping.",
                  sd->name, ds_match_method_name(mo.method));
         section(c, "match", "Response matching", read);
-        sb_printf(&c->html, "<table><tr><th>m_s' / m_s</th><th>k' [N/m]</th><th>c' [N s/m]</th><th>gain [-]</th>"
+        ds_strbuf_printf(&c->html, "<table><tr><th>m_s' / m_s</th><th>k' [N/m]</th><th>c' [N s/m]</th><th>gain [-]</th>"
                             "<th>body zeta</th><th>wheel-hop zeta ref / new</th><th>body RMS diff (step) [-]</th>"
                             "<th>wheel RMS diff (step) [-]</th></tr>\n");
         for (size_t i = 0; i < n; i++) {
             char t[8][40];
-            sb_printf(&c->html,
+            ds_strbuf_printf(&c->html,
                       "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td>"
                       "<td>%s</td><td>%s</td></tr>\n",
                       cell(col[i], t[0]), cell(col[n + i], t[1]), cell(col[2 * n + i], t[2]), cell(res[i].gain, t[3]),
@@ -2170,7 +2111,7 @@ static ds_status do_match(rctx *c)
                 para(c, why[i]);
             }
         }
-        sb_printf(&c->html, "</table>\n");
+        ds_strbuf_printf(&c->html, "</table>\n");
         ds_plot_series s1 = {"k' (matched)", col, col + n, n, DS_PLOT_LINE_MARKERS, 0};
         ds_plot_series s2 = {"c' (matched)", col, col + 2 * n, n, DS_PLOT_LINE_MARKERS, 1};
         ds_plot_series s3[3] = {{"body (kept)", col, col + 3 * n, n, DS_PLOT_LINE_MARKERS, 0},
@@ -2356,12 +2297,12 @@ static ds_status do_requirement(rctx *c)
             "its displacement RMS; in each sector the DoE effect of the LS slope sets the low-speed part (|v| below "
             "the centre knee) and the effect of the HS slope the high-speed part; a negative effect means more "
             "damping helps. The 30 % change of slope is schematic: only above/below carries meaning.");
-    sb_printf(&c->html, "<table><tr><th>sector</th><th>body response</th><th>body LS effect</th><th>body HS effect</th>"
+    ds_strbuf_printf(&c->html, "<table><tr><th>sector</th><th>body response</th><th>body LS effect</th><th>body HS effect</th>"
                         "<th>body wants (LS / HS)</th><th>wheel LS effect</th><th>wheel HS effect</th>"
                         "<th>wheel wants (LS / HS)</th></tr>\n");
     for (size_t b = 0; b < nb; b++) {
         char t[4][40];
-        sb_printf(&c->html,
+        ds_strbuf_printf(&c->html,
                   "<tr><td>%g-%g Hz</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td><td>%s</td>"
                   "<td>%s</td><td>%s / %s</td></tr>\n",
                   lo[b], hi[b], hi[b] <= 3 ? body_d : body_a, cell(eff[b][0][0], t[0]), cell(eff[b][0][1], t[1]),
@@ -2370,7 +2311,7 @@ static ds_status do_requirement(rctx *c)
                   cell(eff[b][1][1], t[3]), isfinite(eff[b][1][0]) ? (eff[b][1][0] < 0 ? "more" : "less") : "-",
                   isfinite(eff[b][1][1]) ? (eff[b][1][1] < 0 ? "more" : "less") : "-");
     }
-    sb_printf(&c->html, "</table>\n");
+    ds_strbuf_printf(&c->html, "</table>\n");
     /* One F-v panel per sector: the centre curve and each mass's preferred curve, whose low-speed slope is
      * the centre's times 1.3 (more) or 0.7 (less) and whose high-speed slope likewise, continuous at the knee. */
     enum { NV = 241 };
@@ -2505,47 +2446,47 @@ static const char css[] =
 static void page_head(rctx *c)
 {
     const ds_study *s = c->s;
-    sb_printf(&c->html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+    ds_strbuf_printf(&c->html, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>");
     sb_html(&c->html, s->title);
-    sb_printf(&c->html, "</title><style>%s</style></head><body>\n<h1>", css);
+    ds_strbuf_printf(&c->html, "</title><style>%s</style></head><body>\n<h1>", css);
     sb_html(&c->html, s->title);
-    sb_printf(&c->html, "</h1>\n<p class=\"meta\">dampspec report of ");
+    ds_strbuf_printf(&c->html, "</h1>\n<p class=\"meta\">dampspec report of ");
     sb_html(&c->html, s->source);
-    sb_printf(&c->html, ". Every number here is also in results.json; SI units throughout.</p>\n");
+    ds_strbuf_printf(&c->html, ". Every number here is also in results.json; SI units throughout.</p>\n");
     if (s->description[0] != '\0') {
         para(c, s->description);
     }
     const ds_study_analyses *a = &s->analyses;
-    sb_printf(&c->html, "<nav><a href=\"#vehicle\">vehicle</a><a href=\"#dampers\">dampers</a>");
+    ds_strbuf_printf(&c->html, "<nav><a href=\"#vehicle\">vehicle</a><a href=\"#dampers\">dampers</a>");
     if (a->modes) {
-        sb_printf(&c->html, "<a href=\"#modes\">modes</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#modes\">modes</a>");
     }
     if (a->vary) {
-        sb_printf(&c->html, "<a href=\"#vary\">parameter study</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#vary\">parameter study</a>");
     }
     if (a->frf) {
-        sb_printf(&c->html, "<a href=\"#frf\">frequency response</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#frf\">frequency response</a>");
     }
     if (a->step) {
-        sb_printf(&c->html, "<a href=\"#step\">step</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#step\">step</a>");
     }
     if (a->compare) {
-        sb_printf(&c->html, "<a href=\"#compare\">comparison</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#compare\">comparison</a>");
     }
     if (a->sweep) {
-        sb_printf(&c->html, "<a href=\"#sectors\">sectors</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#sectors\">sectors</a>");
     }
     if (a->doe) {
-        sb_printf(&c->html, "<a href=\"#doe\">DoE</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#doe\">DoE</a>");
     }
     if (a->match) {
-        sb_printf(&c->html, "<a href=\"#match\">matching</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#match\">matching</a>");
     }
     if (a->doe) {
-        sb_printf(&c->html, "<a href=\"#requirement\">requirement</a>");
+        ds_strbuf_printf(&c->html, "<a href=\"#requirement\">requirement</a>");
     }
-    sb_printf(&c->html, "</nav>\n");
+    ds_strbuf_printf(&c->html, "</nav>\n");
 }
 
 static json_t *cases_json(const ds_study *s)
@@ -2657,7 +2598,7 @@ static ds_status run_all(rctx *c)
             ds_error_prefix(c->err, "requirement");
         }
     }
-    sb_printf(&c->html, "<footer class=\"meta\"><p>Files in this folder: results.json (every number), CSV tables "
+    ds_strbuf_printf(&c->html, "<footer class=\"meta\"><p>Files in this folder: results.json (every number), CSV tables "
                         "and time series, PNG/SVG plots. Made by dampspec.</p></footer>\n</body></html>\n");
     if (st == DS_OK && c->html.failed) {
         st = oom(c, "report");
