@@ -2100,13 +2100,13 @@ static ds_status do_match(rctx *c)
                             "<th>body zeta</th><th>wheel-hop zeta ref / new</th><th>body RMS diff (step) [-]</th>"
                             "<th>wheel RMS diff (step) [-]</th></tr>\n");
         for (size_t i = 0; i < n; i++) {
-            char t[8][40];
+            char t[9][40]; /* one buffer per cell: a shared one would print its last value twice */
             ds_strbuf_printf(&c->html,
                       "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s / %s</td>"
                       "<td>%s</td><td>%s</td></tr>\n",
                       cell(col[i], t[0]), cell(col[n + i], t[1]), cell(col[2 * n + i], t[2]), cell(res[i].gain, t[3]),
                       cell(col[3 * n + i], t[4]), cell(col[4 * n + i], t[5]), cell(col[5 * n + i], t[6]),
-                      cell(col[6 * n + i], t[7]), cell(col[7 * n + i], t[7]));
+                      cell(col[6 * n + i], t[7]), cell(col[7 * n + i], t[8]));
             if (!reached[i]) {
                 para(c, why[i]);
             }
