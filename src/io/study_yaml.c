@@ -183,25 +183,34 @@ static const char *scalar(const yaml_node_t *n)
     return (const char *)n->data.scalar.value;
 }
 
-/* Edit distance (insert, delete, substitute) for "did you mean" hints; names are short. */
+/* Edit distance (insert, delete, substitute, swap of two neighbours) for "did you mean" hints; names
+ * are short. */
 static size_t edit_distance(const char *a, const char *b)
 {
     size_t la = strlen(a), lb = strlen(b);
     if (la > 63 || lb > 63) {
         return la > lb ? la : lb;
     }
-    size_t prev[64], cur[64];
+    size_t pp[64], prev[64], cur[64];
     for (size_t j = 0; j <= lb; j++) {
         prev[j] = j;
+        pp[j] = j;
     }
     for (size_t i = 1; i <= la; i++) {
         cur[0] = i;
         for (size_t j = 1; j <= lb; j++) {
-            size_t sub = prev[j - 1] + (tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]));
+            int ca = tolower((unsigned char)a[i - 1]), cb = tolower((unsigned char)b[j - 1]);
+            size_t sub = prev[j - 1] + (ca != cb);
             size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
             size_t best = sub < del ? sub : del;
-            cur[j] = best < ins ? best : ins;
+            best = best < ins ? best : ins;
+            if (i > 1 && j > 1 && ca == tolower((unsigned char)b[j - 2]) && tolower((unsigned char)a[i - 2]) == cb &&
+                pp[j - 2] + 1 < best) {
+                best = pp[j - 2] + 1;
+            }
+            cur[j] = best;
         }
+        memcpy(pp, prev, (lb + 1) * sizeof prev[0]);
         memcpy(prev, cur, (lb + 1) * sizeof prev[0]);
     }
     return prev[lb];
@@ -221,6 +230,21 @@ static const char *closest(const char *word, const char *const options[], size_t
     return best;
 }
 
+/* The closest option only when it is a plausible typo of word: at most a third of the word's letters
+ * edited (at least 1 edit allowed, at most 3), and not the whole word; else NULL, so that `response`
+ * suggests nothing instead of 'knee'. */
+static const char *suggest(const char *word, const char *const options[], size_t n)
+{
+    const char *best = closest(word, options, n);
+    if (best == NULL) {
+        return NULL;
+    }
+    size_t len = strlen(word), d = edit_distance(word, best);
+    size_t limit = len / 3;
+    limit = limit < 1 ? 1 : limit > 3 ? 3 : limit;
+    return d <= limit && d < len ? best : NULL;
+}
+
 static void list_options(char *out, size_t cap, const char *const options[], size_t n)
 {
     size_t used = 0;
@@ -231,6 +255,22 @@ static void list_options(char *out, size_t cap, const char *const options[], siz
             break;
         }
         used += (size_t)w;
+    }
+}
+
+/* The tail of an "unknown name" message: "; did you mean 'X'? (LABEL: a, b, c)" when one option is a
+ * plausible typo of word (suggest), else " (LABEL: a, b, c)" without a guess. */
+static void hint(char *out, size_t cap, const char *word, const char *const options[], size_t n, const char *label)
+{
+    char accepted[400];
+    list_options(accepted, sizeof accepted, options, n);
+    const char *s = suggest(word, options, n);
+    if (n == 0) {
+        snprintf(out, cap, " (%s: none)", label);
+    } else if (s != NULL) {
+        snprintf(out, cap, "; did you mean '%s'? (%s: %s)", s, label, accepted);
+    } else {
+        snprintf(out, cap, " (%s: %s)", label, accepted);
     }
 }
 
@@ -279,10 +319,9 @@ static ds_status check_keys(const pctx *c, const yaml_node_t *map, const char *p
         char full[128];
         join(full, sizeof full, path, scalar(k));
         if (!known) {
-            char accepted[400];
-            list_options(accepted, sizeof accepted, allowed, n);
-            return fail(c, DS_EINVAL, k, full, NAN, "unknown key '%s'; did you mean '%s'? (accepted here: %s)",
-                        scalar(k), closest(scalar(k), allowed, n), accepted);
+            char tail[440];
+            hint(tail, sizeof tail, scalar(k), allowed, n, "accepted here");
+            return fail(c, DS_EINVAL, k, full, NAN, "unknown key '%s'%s", scalar(k), tail);
         }
         for (yaml_node_pair_t *q = map->data.mapping.pairs.start; q < p; q++) {
             yaml_node_t *kq = node_at(c, q->key);
@@ -491,9 +530,9 @@ static ds_status parse_vehicle(const pctx *c, const yaml_node_t *n, ds_vehicle *
     ds_error tmp;
     if (ds_model_kind_parse(model, &kind, &tmp) != DS_OK) {
         static const char *const kinds[] = {"quarter1", "quarter2", "half-roll", "half-pitch"};
-        return fail(c, DS_EINVAL, where, "vehicle.model", NAN,
-                    "unknown model '%s'; did you mean '%s'? (accepted: quarter1, quarter2, half-roll, half-pitch)",
-                    model, closest(model, kinds, 4));
+        char tail[200];
+        hint(tail, sizeof tail, model, kinds, 4, "accepted");
+        return fail(c, DS_EINVAL, where, "vehicle.model", NAN, "unknown model '%s'%s", model, tail);
     }
     ds_vehicle_default(v, kind);
     const char *names[24];
@@ -1015,8 +1054,9 @@ static ds_status get_case_ref(const pctx *c, const yaml_node_t *m, const char *p
         if (s->n_cases == 0) {
             return fail(c, DS_EINVAL, where, full, NAN, "no load case '%s': the study has no load_cases", out);
         }
-        return fail(c, DS_EINVAL, where, full, NAN, "no load case '%s'; did you mean '%s'?", out,
-                    closest(out, names, s->n_cases));
+        char tail[440];
+        hint(tail, sizeof tail, out, names, s->n_cases, "load cases here");
+        return fail(c, DS_EINVAL, where, full, NAN, "no load case '%s'%s", out, tail);
     }
     if (kind >= 0 && (int)lc->road.kind != kind) {
         return fail(c, DS_EINVAL, where, full, NAN, "load case '%s' is not a %s", out,
@@ -1038,8 +1078,9 @@ static ds_status get_damper_ref(const pctx *c, const yaml_node_t *m, const char 
         }
         char full[128];
         join(full, sizeof full, path, "damper");
-        return fail(c, DS_EINVAL, where, full, NAN, "no damper '%s'; did you mean '%s'?", out,
-                    closest(out, names, s->n_dampers));
+        char tail[440];
+        hint(tail, sizeof tail, out, names, s->n_dampers, "dampers here");
+        return fail(c, DS_EINVAL, where, full, NAN, "no damper '%s'%s", out, tail);
     }
     return st;
 }
@@ -1122,8 +1163,9 @@ static ds_status parse_compare(const pctx *c, const yaml_node_t *v, ds_study *s)
                 for (size_t k = 0; k < s->n_dampers; k++) {
                     names[k] = s->dampers[k].name;
                 }
-                st = fail(c, DS_EINVAL, d, item, NAN, "no damper '%s'; did you mean '%s'?", a->compare_dampers[i],
-                          closest(a->compare_dampers[i], names, s->n_dampers));
+                char tail[440];
+                hint(tail, sizeof tail, a->compare_dampers[i], names, s->n_dampers, "dampers here");
+                st = fail(c, DS_EINVAL, d, item, NAN, "no damper '%s'%s", a->compare_dampers[i], tail);
             }
         }
     }
@@ -1405,11 +1447,10 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
                 known |= strcmp(names[i], a->vary_param) == 0;
             }
             if (!known) {
-                char accepted[200];
-                list_options(accepted, sizeof accepted, names, np);
-                st = fail(c, DS_EINVAL, where, "analyses.vary.param", NAN,
-                          "'%s' is not a parameter of %s; did you mean '%s'? (accepted: %s)", a->vary_param,
-                          ds_model_kind_name(s->vehicle.kind), closest(a->vary_param, names, np), accepted);
+                char tail[440];
+                hint(tail, sizeof tail, a->vary_param, names, np, "accepted");
+                st = fail(c, DS_EINVAL, where, "analyses.vary.param", NAN, "'%s' is not a parameter of %s%s",
+                          a->vary_param, ds_model_kind_name(s->vehicle.kind), tail);
             }
         }
         if (st == DS_OK && !inline_range) {
@@ -1469,11 +1510,12 @@ static ds_status parse_output(const pctx *c, const yaml_node_t *n, ds_study *s)
             i++;
         }
         if (x->type != YAML_SCALAR_NODE || i == 3) {
+            const char *word = x->type == YAML_SCALAR_NODE ? scalar(x) : "?";
+            char tail[200];
+            hint(tail, sizeof tail, word, formats, 3, "accepted");
             return fail(c, DS_EINVAL, x, item, NAN,
-                        "'%s' is not an output format; did you mean '%s'? (accepted: png, "
-                        "svg, csv; results.json and report.html are always written)",
-                        x->type == YAML_SCALAR_NODE ? scalar(x) : "?",
-                        x->type == YAML_SCALAR_NODE ? closest(scalar(x), formats, 3) : "png");
+                        "'%s' is not an output format%s; results.json and report.html are always written", word,
+                        tail);
         }
         s->output_formats |= 1u << i;
     }

@@ -46,6 +46,22 @@ static void expect_error(const char *text, ds_status code, const char *param, co
     }
 }
 
+/* As expect_error, and msg contains none of absent[]. */
+static void expect_error_without(const char *text, ds_status code, const char *param, const char *const fragments[],
+                                 const char *const absent[])
+{
+    expect_error(text, code, param, fragments);
+    ds_error err;
+    ds_study *s = parse(text, &err);
+    assert_null(s);
+    for (size_t i = 0; absent[i] != NULL; i++) {
+        if (strstr(err.msg, absent[i]) != NULL) {
+            print_error("message '%s' should not contain '%s'\n", err.msg, absent[i]);
+        }
+        assert_null(strstr(err.msg, absent[i]));
+    }
+}
+
 static void default_study_holds_the_thesis_reference_car(void **state)
 {
     (void)state;
@@ -186,6 +202,39 @@ static void unknown_key_names_it_and_the_closest_valid_key(void **state)
     const char *h[] = {"unknown key 'ix'", "accepted here: model, ms, mu, ks, kt, ct", NULL};
     expect_error("vehicle: {model: quarter2, ix: 3}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n", DS_EINVAL,
                  "vehicle.ix", h);
+}
+
+/* Review of issue 6: `response` was met with "did you mean 'knee'", `window` with 'bands'. A guess is
+ * made only when at most a third of the word (1 to 3 edits) differs; otherwise the accepted names are
+ * listed without one. */
+static void unknown_name_far_from_every_valid_one_lists_them_without_a_guess(void **state)
+{
+    (void)state;
+    static const char *const no_guess[] = {"did you mean", NULL};
+    const char *f[] = {"unknown key 'mass'", "(accepted here: model, ms, mu, ks, kt, ct)", NULL};
+    expect_error_without("vehicle: {model: quarter2, mass: 400}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n",
+                         DS_EINVAL, "vehicle.mass", f, no_guess);
+    const char *g[] = {"unknown key 'stiffness'", "accepted here: cs, rebound, compression, table", NULL};
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {stiffness: 1}}\nanalyses: {modes: true}\n",
+                         DS_EINVAL, "dampers.a.stiffness", g, no_guess);
+    const char *h[] = {"unknown key 'report'", "accepted here: modes, frf, step", NULL};
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {report: true}\n", DS_EINVAL,
+                         "analyses.report", h, no_guess);
+    const char *k[] = {"unknown model 'truck'", "(accepted: quarter1, quarter2, half-roll, half-pitch)", NULL};
+    expect_error_without("vehicle: {model: truck}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n", DS_EINVAL,
+                         "vehicle.model", k, no_guess);
+    const char *m[] = {"no damper 'stiff'", "(dampers here: linear, asym)", NULL};
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {linear: {cs: 1}, asym: {rebound: 2, compression: 1}}\n"
+                         "analyses: {match: {damper: stiff}}\n",
+                         DS_EINVAL, "analyses.match.damper", m, no_guess);
+    const char *n[] = {"'mu2' is not a parameter of quarter2; did you mean 'mu'?", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\n"
+                 "analyses: {vary: {param: mu2, from: 1, to: 2}}\n",
+                 DS_EINVAL, "analyses.vary.param", n);
+    /* A swap of two neighbours is one edit: "fmni" is still a typo of fmin. */
+    const char *q[] = {"unknown key 'fmni'; did you mean 'fmin'?", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {frf: {fmni: 1}}\n", DS_EINVAL,
+                 "analyses.frf.fmni", q);
 }
 
 static void missing_required_field_is_named_with_its_path(void **state)
@@ -460,6 +509,7 @@ int main(void)
         cmocka_unit_test(every_form_of_damper_builds_the_right_curve),
         cmocka_unit_test(yaml_syntax_error_reports_file_line_and_column),
         cmocka_unit_test(unknown_key_names_it_and_the_closest_valid_key),
+        cmocka_unit_test(unknown_name_far_from_every_valid_one_lists_them_without_a_guess),
         cmocka_unit_test(missing_required_field_is_named_with_its_path),
         cmocka_unit_test(wrong_type_is_named_with_its_path),
         cmocka_unit_test(value_out_of_range_is_named_with_its_path_and_value),
