@@ -1166,6 +1166,35 @@ static void study_bands(const ds_study_analyses *a, ds_bands *b)
     }
 }
 
+/* Mean and mean-removed RMS of x over the samples of each band (those whose instantaneous sweep frequency
+ * lies in [lo, hi), as ds_bandrms_time selects them). An asymmetric damper jacks the car: the band's
+ * time RMS about zero then mostly measures that static offset, not the vibration, so the report shows the
+ * two apart (rms^2 = mean^2 + vibration^2). NaN for a band without samples. */
+static void band_mean_vibration(const ds_road *road, double rate, const double x[], size_t n, const ds_bands *bands,
+                                double mean[], double vib[])
+{
+    for (size_t b = 0; b < bands->n; b++) {
+        double lo = bands->band[b].lo_hz, hi = bands->band[b].hi_hz, sum = 0.0;
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++) {
+            double f = ds_road_frequency(road, (double)i / rate);
+            if (f >= lo && f < hi) {
+                sum += x[i];
+                k++;
+            }
+        }
+        double m = k > 0 ? sum / (double)k : NAN, ss = 0.0;
+        for (size_t i = 0; i < n && k > 0; i++) {
+            double f = ds_road_frequency(road, (double)i / rate);
+            if (f >= lo && f < hi) {
+                ss += (x[i] - m) * (x[i] - m);
+            }
+        }
+        mean[b] = m;
+        vib[b] = k > 0 ? sqrt(ss / (double)k) : NAN;
+    }
+}
+
 static ds_status do_sweep(rctx *c)
 {
     const ds_study *s = c->s;
@@ -1184,6 +1213,7 @@ static ds_status do_sweep(rctx *c)
     const char *resp[4];
     size_t nr = 0;
     double *rms = NULL, *est = NULL, *fbin = NULL, *ana = NULL, *eph = NULL;
+    double *bmean = NULL, *bvib = NULL; /* band mean offset and mean-removed RMS, [(r * nd + i) * nb + b] */
     ds_spectral *sp = NULL;
     size_t nbins = 0;
     char vname[64];
@@ -1244,6 +1274,8 @@ static ds_status do_sweep(rctx *c)
             est_ch[0] = resp[0];
             est_ch[1] = nr > 2 ? resp[2] : NULL;
             rms = malloc(nr * nd * nb * 2 * sizeof *rms);
+            bmean = malloc(nr * nd * nb * sizeof *bmean);
+            bvib = malloc(nr * nd * nb * sizeof *bvib);
             ds_spectral_options so;
             ds_spectral_options_default(&so);
             so.method = s->analyses.sweep_welch ? DS_SPECTRAL_WELCH : DS_SPECTRAL_SWEEP;
@@ -1254,7 +1286,7 @@ static ds_status do_sweep(rctx *c)
             so.fmin_hz = road->f0_hz;
             so.fmax_hz = road->f1_hz < ch->rate / 2 ? road->f1_hz : ch->rate / 2;
             sp = rms != NULL ? ds_spectral_alloc(ch->n, &so, c->err) : NULL;
-            if (rms == NULL) {
+            if (rms == NULL || bmean == NULL || bvib == NULL) {
                 st = oom(c, "sweep");
                 break;
             }
@@ -1288,12 +1320,16 @@ static ds_status do_sweep(rctx *c)
         }
         json_t *dj = json_object();
         json_object_set_new(md, s->dampers[i].name, dj);
-        json_t *tr = json_object(), *srm = json_object();
+        json_t *tr = json_object(), *srm = json_object(), *jmean = json_object(), *jvib = json_object();
         st = ds_spectral_set_input(sp, ds_channels_get(ch, road_name), ch->n, c->err);
         for (size_t r = 0; r < nr && st == DS_OK; r++) {
             double *row = rms + ((r * nd + i) * nb) * 2;
-            st = ds_bandrms_time(road, ch->rate, ds_channels_get(ch, resp[r]), ch->n, &bands, row, nb, c->err);
+            const double *x = ds_channels_get(ch, resp[r]);
+            st = ds_bandrms_time(road, ch->rate, x, ch->n, &bands, row, nb, c->err);
             json_object_set_new(tr, resp[r], ds_json_array(row, nb));
+            band_mean_vibration(road, ch->rate, x, ch->n, &bands, bmean + (r * nd + i) * nb, bvib + (r * nd + i) * nb);
+            json_object_set_new(jmean, resp[r], ds_json_array(bmean + (r * nd + i) * nb, nb));
+            json_object_set_new(jvib, resp[r], ds_json_array(bvib + (r * nd + i) * nb, nb));
         }
         /* Swept-sine estimate (whole-record spectra) of body and wheel displacement against the road,
          * with the analytic response of the linearised curve on the same bins. */
@@ -1329,6 +1365,8 @@ static ds_status do_sweep(rctx *c)
             free(pts);
         }
         json_object_set_new(dj, "time_rms", tr);
+        json_object_set_new(dj, "band_mean", jmean);         /* the band's mean offset (jacking) */
+        json_object_set_new(dj, "mean_removed_rms", jvib);   /* the vibration about that mean */
         json_object_set_new(dj, "spectral_rms", srm);
         if (st == DS_OK) {
             ds_band_regions reg[DS_BANDS_MAX];
@@ -1364,19 +1402,23 @@ static ds_status do_sweep(rctx *c)
     }
     if (st == DS_OK) {
         section(c, "sectors", "Frequency sectors (sine sweep)",
-                "Band RMS of each response per frequency sector of the sweep: compare the bars within a sector; "
-                "a damper that lowers the body bars below 3 Hz controls the body, one that lowers the wheel bars "
-                "at 8-15 Hz holds the road; the estimated Bode should sit on the analytic one for linear curves.");
-        char t[300];
+                "Per frequency sector of the sweep: the vibration (mean-removed RMS) of each response and, apart, "
+                "its band mean offset (an asymmetric damper jacks the car down or up; that static shift is not "
+                "vibration). Compare the vibration bars within a sector: a damper that lowers the body bars below "
+                "3 Hz controls the body, one that lowers the wheel bars at 8-15 Hz holds the road; the estimated "
+                "Bode should sit on the analytic one for linear curves.");
+        char t[700];
         snprintf(t, sizeof t,
-                 "Load case '%s': %s sweep %.3g to %.3g Hz over %.4g s, recorded at %.4g Hz. Time RMS: RMS of the "
-                 "signal over the part of the sweep whose instantaneous frequency lies in the sector. Spectral "
-                 "RMS: RMS of the swept-sine estimate |H(f)| over the sector's bins.",
+                 "Load case '%s': %s sweep %.3g to %.3g Hz over %.4g s, recorded at %.4g Hz. Time RMS: RMS about "
+                 "zero of the signal over the part of the sweep whose instantaneous frequency lies in the sector; it "
+                 "splits into the band mean offset (the mean over those samples) and the vibration (RMS about that "
+                 "mean): time RMS^2 = mean^2 + vibration^2. Spectral RMS: RMS of the swept-sine estimate |H(f)| over "
+                 "the sector's bins.",
                  lc->name, road->law == DS_SWEEP_LOG ? "log" : "linear", road->f0_hz, road->f1_hz, road->sweep_time,
                  lc->sim.rate);
         para(c, t);
-        /* Table: rows damper x response, columns bands (time RMS). */
-        ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>response (time RMS)</th>");
+        /* Table: rows damper x response x quantity (vibration, mean offset, time RMS), columns bands. */
+        ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>response</th><th>quantity</th>");
         const char *glabels[DS_BANDS_MAX];
         char gtext[DS_BANDS_MAX][32];
         for (size_t b = 0; b < nb; b++) {
@@ -1387,15 +1429,22 @@ static ds_status do_sweep(rctx *c)
         ds_strbuf_printf(&c->html, "</tr>\n");
         for (size_t i = 0; i < nd; i++) {
             for (size_t r = 0; r < nr; r++) {
-                ds_strbuf_printf(&c->html, "<tr><td>");
-                sb_html(&c->html, s->dampers[i].name);
+                static const char *const qname[3] = {"vibration (mean-removed RMS)", "band mean offset",
+                                                     "time RMS (about zero)"};
+                const double *qval[3] = {bvib + (r * nd + i) * nb, bmean + (r * nd + i) * nb,
+                                         rms + ((r * nd + i) * nb) * 2};
                 size_t idx = ds_channels_index(runs[i], resp[r]);
-                ds_strbuf_printf(&c->html, "</td><td>%s [%s]</td>", resp[r], runs[i]->unit[idx]);
-                for (size_t b = 0; b < nb; b++) {
-                    char x[40];
-                    ds_strbuf_printf(&c->html, "<td>%s</td>", cell(rms[((r * nd + i) * nb) * 2 + b], x));
+                for (int q = 0; q < 3; q++) {
+                    ds_strbuf_printf(&c->html, "<tr><td>");
+                    sb_html(&c->html, s->dampers[i].name);
+                    ds_strbuf_printf(&c->html, "</td><td>%s [%s]</td><td>%s</td>", resp[r], runs[i]->unit[idx],
+                                     qname[q]);
+                    for (size_t b = 0; b < nb; b++) {
+                        char x[40];
+                        ds_strbuf_printf(&c->html, "<td>%s</td>", cell(qval[q][b], x));
+                    }
+                    ds_strbuf_printf(&c->html, "</tr>\n");
                 }
-                ds_strbuf_printf(&c->html, "</tr>\n");
             }
         }
         ds_strbuf_printf(&c->html, "</table>\n");
@@ -1414,7 +1463,7 @@ static ds_status do_sweep(rctx *c)
         for (size_t r = 0; r < nr && st == DS_OK; r++) {
             for (size_t i = 0; i < nd; i++) {
                 for (size_t b = 0; b < nb; b++) {
-                    vals[(r * nd + i) * nb + b] = rms[((r * nd + i) * nb) * 2 + b];
+                    vals[(r * nd + i) * nb + b] = bvib[(r * nd + i) * nb + b];
                 }
             }
             bars[r] = (ds_plot_bars){nb, glabels, nd, set_labels, vals + r * nd * nb, NULL};
@@ -1422,7 +1471,7 @@ static ds_status do_sweep(rctx *c)
             size_t idx = ds_channels_index(runs[0], resp[r]);
             snprintf(titles[r], sizeof titles[r], "%s", resp[r]);
             p[r].title = titles[r];
-            snprintf(yl[r], sizeof yl[r], "band RMS [%s]", runs[0]->unit[idx]);
+            snprintf(yl[r], sizeof yl[r], "vibration RMS [%s]", runs[0]->unit[idx]);
             p[r].ylabel = yl[r];
             p[r].xlabel = "";
             p[r].bars = &bars[r];
@@ -1430,11 +1479,29 @@ static ds_status do_sweep(rctx *c)
         }
         if (st == DS_OK) {
             ds_plot_figure fig = {p, nr, 2, FIG_W, 800};
-            st = figure(c, "band_rms", &fig, "Band RMS (time RMS) per frequency sector, one bar per damper.");
+            st = figure(c, "band_rms", &fig,
+                        "Vibration per frequency sector (mean-removed RMS of the samples in the sector), one bar "
+                        "per damper.");
+        }
+        if (st == DS_OK) {
+            /* The band mean offsets on their own chart: the same panels, the mean instead of the vibration. */
+            char mt[4][96], myl[4][64];
+            for (size_t r = 0; r < nr; r++) {
+                bars[r].value = bmean + r * nd * nb;
+                size_t idx = ds_channels_index(runs[0], resp[r]);
+                snprintf(mt[r], sizeof mt[r], "%s: band mean offset", resp[r]);
+                snprintf(myl[r], sizeof myl[r], "band mean [%s]", runs[0]->unit[idx]);
+                p[r].title = mt[r];
+                p[r].ylabel = myl[r];
+            }
+            ds_plot_figure fig = {p, nr, 2, FIG_W, 800};
+            st = figure(c, "band_mean", &fig,
+                        "Band mean offset per frequency sector (the mean of the samples in the sector), one bar "
+                        "per damper: non-zero where a damper's asymmetry jacks the car.");
         }
         if (st == DS_OK) {
             /* CSV: one column per damper x response, one row per sector (lo, hi first). */
-            enum { MAXC = 2 + 4 * DS_STUDY_MAX_DAMPERS };
+            enum { MAXC = 2 + 3 * 4 * DS_STUDY_MAX_DAMPERS };
             const char *header[MAXC];
             const double *cols[MAXC];
             char text[MAXC][DS_STUDY_NAME_MAX + 64];
@@ -1454,7 +1521,17 @@ static ds_status do_sweep(rctx *c)
                     snprintf(text[k], sizeof text[k], "%s %s time RMS [%s]", s->dampers[i].name, resp[r],
                              runs[i]->unit[idx]);
                     header[k] = text[k];
-                    cols[k] = vals + (r * nd + i) * nb;
+                    cols[k] = rms + ((r * nd + i) * nb) * 2;
+                    k++;
+                    snprintf(text[k], sizeof text[k], "%s %s mean-removed RMS [%s]", s->dampers[i].name, resp[r],
+                             runs[i]->unit[idx]);
+                    header[k] = text[k];
+                    cols[k] = bvib + (r * nd + i) * nb;
+                    k++;
+                    snprintf(text[k], sizeof text[k], "%s %s band mean [%s]", s->dampers[i].name, resp[r],
+                             runs[i]->unit[idx]);
+                    header[k] = text[k];
+                    cols[k] = bmean + (r * nd + i) * nb;
                 }
             }
             st = write_csv(c, "band_rms.csv", header, cols, k, nb);
@@ -1585,6 +1662,8 @@ static ds_status do_sweep(rctx *c)
     }
     ds_spectral_free(sp);
     free(rms);
+    free(bmean);
+    free(bvib);
     free(est);
     free(ana);
     free(eph);

@@ -32,6 +32,12 @@
 /* Eigenvalues of the state matrix vs GSL's companion-matrix roots of the quartic det(M s^2 + C s + K):
  * both backward stable, condition of well-separated simple roots of a scaled quartic ~1e2-1e3. */
 #define POLY_ROOT_RTOL 1e-9
+/* time RMS^2 = mean^2 + vibration^2 over the same samples: two summation orders of a few thousand doubles
+ * (measured 3e-15; a band-edge sample selected differently would show as ~1e-4). */
+#define BAND_SPLIT_RTOL 1e-12
+/* A linear car has no jacking: its band mean displacement is a residue of the sweep's start transient,
+ * well below a tenth of the vibration in every sector above 1 Hz. */
+#define LINEAR_MEAN_FRACTION 0.1
 
 static const char small_study[] =
     "title: small\n"
@@ -359,6 +365,82 @@ static void sweep_estimate_of_a_linear_car_matches_the_closed_form(void **state)
     remove_tree(dir);
 }
 
+/* The sectors' band mean and mean-removed RMS recompose the library's time RMS, a linear damper shows no
+ * mean offset, and the stiffer-in-rebound damper pulls the body down (jacking) in the wheel-hop sector. */
+static void band_mean_and_vibration_recompose_the_time_rms_and_show_the_jacking(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from("vehicle: {model: quarter2}\n"
+                             "dampers: {lin: {cs: 2113.62}, asym: {rebound: 2536.344, compression: 1690.896}}\n"
+                             "load_cases: {sw: {sweep: 0.5:15:30, velocity: 0.1, duration: 32, rate: 400}}\n"
+                             "analyses: {sweep: {load_case: sw, bands: [1, 3, 8, 15]}}\n"
+                             "output: {formats: [csv]}\n");
+    ds_error err;
+    ds_status st = ds_report_run(s, out, NULL, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *root = load_json(file);
+    json_t *dampers = json_object_get(json_object_get(root, "sweep"), "dampers");
+    const char *names[2] = {"lin", "asym"};
+    double worst = 0;
+    for (int d = 0; d < 2; d++) {
+        json_t *dj = json_object_get(dampers, names[d]);
+        json_t *tr = json_object_get(dj, "time_rms"), *bm = json_object_get(dj, "band_mean"),
+               *vib = json_object_get(dj, "mean_removed_rms");
+        assert_non_null(bm);
+        assert_non_null(vib);
+        const char *key;
+        json_t *v;
+        json_object_foreach(tr, key, v)
+        {
+            for (size_t b = 0; b < json_array_size(v); b++) {
+                double rms = json_number_value(json_array_get(v, b));
+                double m = json_number_value(json_array_get(json_object_get(bm, key), b));
+                double a = json_number_value(json_array_get(json_object_get(vib, key), b));
+                double back = sqrt(m * m + a * a);
+                if (fabs(back - rms) / rms > worst) {
+                    worst = fabs(back - rms) / rms;
+                }
+                ds_check_rel(back, rms, BAND_SPLIT_RTOL, "%s %s band %zu: sqrt(mean^2 + vibration^2)", names[d],
+                             key, b);
+                if (d == 0 && strstr(key, "displacement") != NULL) {
+                    assert_true(fabs(m) < LINEAR_MEAN_FRACTION * a);
+                }
+            }
+        }
+    }
+    /* Rebound stronger than compression: the damper resists extension more, the body settles lower. */
+    double m_asym = json_number_value(
+        json_array_get(json_object_get(json_object_get(json_object_get(dampers, "asym"), "band_mean"),
+                                       "body_displacement"),
+                       2));
+    double a_asym = json_number_value(
+        json_array_get(json_object_get(json_object_get(json_object_get(dampers, "asym"), "mean_removed_rms"),
+                                       "body_displacement"),
+                       2));
+    print_message("8-15 Hz asym body: mean %.4g m, vibration %.4g m; worst recomposition error %.3g\n", m_asym,
+                  a_asym, worst);
+    assert_true(m_asym < 0);
+    assert_true(fabs(m_asym) > a_asym);
+    json_decref(root);
+    snprintf(file, sizeof file, "%s/band_rms.csv", out);
+    FILE *f = fopen(file, "r");
+    assert_non_null(f);
+    char line[4096];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "asym body_displacement band mean [m]"));
+    assert_non_null(strstr(line, "asym body_displacement mean-removed RMS [m]"));
+    fclose(f);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
 static void doe_effects_in_results_json_follow_from_its_run_table(void **state)
 {
     (void)state;
@@ -647,6 +729,7 @@ int main(void)
         cmocka_unit_test(modes_are_the_roots_of_the_characteristic_polynomial),
         cmocka_unit_test(default_study_agrees_with_the_cli_for_modes_and_the_step),
         cmocka_unit_test(sweep_estimate_of_a_linear_car_matches_the_closed_form),
+        cmocka_unit_test(band_mean_and_vibration_recompose_the_time_rms_and_show_the_jacking),
         cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
