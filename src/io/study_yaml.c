@@ -1014,11 +1014,34 @@ static ds_status parse_cases(const pctx *c, const yaml_node_t *n, ds_study *s)
 
 /* ---- analyses ------------------------------------------------------------------------------------- */
 
-/* `key: true|false` or `key: {options}`; *on set; *opts the mapping or NULL. */
-static ds_status analysis_switch(const pctx *c, const yaml_node_t *n, const char *path, int *on,
-                                 const yaml_node_t **opts, int mapping_required)
+/* An empty value: `step:` with nothing after it, `~` or `null` (YAML's null, unquoted). */
+static int is_null(const yaml_node_t *n)
 {
+    if (n->type != YAML_SCALAR_NODE || n->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
+        return 0;
+    }
+    const char *v = scalar(n);
+    return v[0] == '\0' || strcmp(v, "~") == 0 || strcmp(v, "null") == 0 || strcmp(v, "Null") == 0 ||
+           strcmp(v, "NULL") == 0;
+}
+
+/* `key: true|false` or `key: {options}`; *on set; *opts the mapping or NULL. required names the field an
+ * analysis cannot run without (NULL: true/false is enough); an empty value then reports that field as
+ * missing, with an example, rather than a type mismatch. */
+static ds_status analysis_switch(const pctx *c, const yaml_node_t *n, const char *path, int *on,
+                                 const yaml_node_t **opts, const char *required, const char *example)
+{
+    int mapping_required = required != NULL;
     *opts = NULL;
+    if (mapping_required && is_null(n)) {
+        char full[128];
+        join(full, sizeof full, path, required);
+        return fail(c, DS_EINVAL, n, full, NAN, "missing required field '%s' (the value is empty), e.g. %s", required,
+                    example);
+    }
+    if (!mapping_required && is_null(n)) {
+        return fail(c, DS_EINVAL, n, path, NAN, "the value is empty: give true, false or a mapping of options");
+    }
     if (n->type == YAML_SCALAR_NODE && !mapping_required) {
         if (!parse_bool(scalar(n), on)) {
             return fail(c, DS_EINVAL, n, path, NAN, "'%s' is not true/false nor a mapping of options", scalar(n));
@@ -1144,7 +1167,8 @@ static ds_status parse_compare(const pctx *c, const yaml_node_t *v, ds_study *s)
     static const char *const ck[] = {"load_case", "dampers", "response"};
     ds_study_analyses *a = &s->analyses;
     const yaml_node_t *o = NULL;
-    ds_status st = analysis_switch(c, v, "analyses.compare", &a->compare, &o, 1);
+    ds_status st = analysis_switch(c, v, "analyses.compare", &a->compare, &o, "load_case",
+                                   "`compare: {load_case: NAME}`");
     if (st == DS_OK) {
         st = check_keys(c, o, "analyses.compare", ck, 3);
     }
@@ -1210,7 +1234,7 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     const yaml_node_t *o = NULL;
     yaml_node_t *v;
     if ((v = map_find(c, n, "modes")) != NULL) {
-        st = analysis_switch(c, v, "analyses.modes", &a->modes, &o, 0);
+        st = analysis_switch(c, v, "analyses.modes", &a->modes, &o, NULL, NULL);
         if (st == DS_OK && o != NULL) {
             st = check_keys(c, o, "analyses.modes", keys, 0);
         }
@@ -1220,7 +1244,7 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "frf")) != NULL) {
         static const char *const fk[] = {"fmin", "fmax", "points", "phase"};
-        st = analysis_switch(c, v, "analyses.frf", &a->frf, &o, 0);
+        st = analysis_switch(c, v, "analyses.frf", &a->frf, &o, NULL, NULL);
         if (st == DS_OK && o != NULL) {
             st = check_keys(c, o, "analyses.frf", fk, 4);
             char phase[16] = "in";
@@ -1256,7 +1280,8 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "step")) != NULL) {
         static const char *const sk[] = {"load_case"};
-        st = analysis_switch(c, v, "analyses.step", &a->step, &o, 1);
+        st = analysis_switch(c, v, "analyses.step", &a->step, &o, "load_case",
+                             "`step: {load_case: NAME}` naming a step load case");
         if (st == DS_OK) {
             st = check_keys(c, o, "analyses.step", sk, 1);
         }
@@ -1269,7 +1294,8 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "sweep")) != NULL) {
         static const char *const wk[] = {"load_case", "bands", "estimator", "nfft"};
-        st = analysis_switch(c, v, "analyses.sweep", &a->sweep, &o, 1);
+        st = analysis_switch(c, v, "analyses.sweep", &a->sweep, &o, "load_case",
+                             "`sweep: {load_case: NAME}` naming a sweep load case");
         if (st == DS_OK) {
             st = check_keys(c, o, "analyses.sweep", wk, 4);
         }
@@ -1322,7 +1348,8 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "doe")) != NULL) {
         static const char *const dk[] = {"load_case", "ls", "hs", "knee", "center"};
-        st = analysis_switch(c, v, "analyses.doe", &a->doe, &o, 1);
+        st = analysis_switch(c, v, "analyses.doe", &a->doe, &o, "load_case",
+                             "`doe: {load_case: NAME, ls: [LO, HI], hs: [LO, HI], knee: [LO, HI]}`");
         if (st == DS_OK) {
             st = check_keys(c, o, "analyses.doe", dk, 5);
         }
@@ -1347,7 +1374,7 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "match")) != NULL) {
         static const char *const mk[] = {"damper", "mass-ratio", "method"};
-        st = analysis_switch(c, v, "analyses.match", &a->match, &o, 0);
+        st = analysis_switch(c, v, "analyses.match", &a->match, &o, NULL, NULL);
         if (st == DS_OK && o != NULL) {
             st = check_keys(c, o, "analyses.match", mk, 3);
         }
@@ -1393,7 +1420,8 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "vary")) != NULL) {
         static const char *const vk[] = {"param", "from", "to", "points", "damper", "spacing", "keep-body"};
-        st = analysis_switch(c, v, "analyses.vary", &a->vary, &o, 1);
+        st = analysis_switch(c, v, "analyses.vary", &a->vary, &o, "param",
+                             "`vary: {param: ms, from: 300, to: 600}`");
         if (st == DS_OK) {
             st = check_keys(c, o, "analyses.vary", vk, 7);
         }

@@ -255,6 +255,33 @@ static void missing_required_field_is_named_with_its_path(void **state)
                  DS_EINVAL, "load_cases.s.amplitude", k);
 }
 
+/* Review of issue 6: `analyses.step:` with nothing after it said "expected a mapping ..., got a scalar";
+ * the real problem is the missing load_case, so that is what is named (path and field). */
+static void empty_analysis_value_names_its_missing_required_field(void **state)
+{
+    (void)state;
+    static const char *const no_type[] = {"got a scalar", NULL};
+    const char *f[] = {"t.yaml:4:8:", "missing required field 'load_case' (the value is empty)", "step: {load_case: NAME}",
+                       NULL};
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses:\n  step:\n", DS_EINVAL,
+                         "analyses.step.load_case", f, no_type);
+    const char *g[] = {"missing required field 'load_case'", NULL};
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {sweep: ~}\n", DS_EINVAL,
+                         "analyses.sweep.load_case", g, no_type);
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}, b: {cs: 2}}\nanalyses: {compare: null}\n",
+                         DS_EINVAL, "analyses.compare.load_case", g, no_type);
+    const char *h[] = {"missing required field 'param'", NULL};
+    expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses:\n  vary:\n", DS_EINVAL,
+                         "analyses.vary.param", h, no_type);
+    /* A quoted empty text is a value of the wrong type, not a missing one. */
+    const char *k[] = {"expected a mapping of options", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {step: ''}\n", DS_EINVAL,
+                 "analyses.step", k);
+    const char *m[] = {"the value is empty: give true, false or a mapping", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses:\n  modes:\n", DS_EINVAL,
+                 "analyses.modes", m);
+}
+
 static void wrong_type_is_named_with_its_path(void **state)
 {
     (void)state;
@@ -511,6 +538,7 @@ int main(void)
         cmocka_unit_test(unknown_key_names_it_and_the_closest_valid_key),
         cmocka_unit_test(unknown_name_far_from_every_valid_one_lists_them_without_a_guess),
         cmocka_unit_test(missing_required_field_is_named_with_its_path),
+        cmocka_unit_test(empty_analysis_value_names_its_missing_required_field),
         cmocka_unit_test(wrong_type_is_named_with_its_path),
         cmocka_unit_test(value_out_of_range_is_named_with_its_path_and_value),
         cmocka_unit_test(references_to_cases_and_dampers_are_checked),
