@@ -907,6 +907,55 @@ static ds_status do_frf(rctx *c)
 
 /* ---- time histories shared by the step and sweep sections ------------------------------------------ */
 
+/* Below this fraction of the largest channel of the same kind the values are the integrator's round-off,
+ * not a response: an in-phase step on a symmetric half car leaves roll at 1e-15 rad (exactly zero by
+ * construction), which a chart would otherwise autoscale into a curve. */
+#define ROUND_OFF_FRACTION 1e-12
+
+/* The kind of a unit with rotation read as translation ("rad/s^2" -> "m/s^2"), so a roll channel is judged
+ * against the body's bounce of the same derivative order. */
+static void unit_kind(const char *unit, char out[24])
+{
+    if (strncmp(unit, "rad", 3) == 0) {
+        snprintf(out, 24, "m%s", unit + 3);
+    } else {
+        snprintf(out, 24, "%s", unit);
+    }
+}
+
+/* 1 when channel name of run ch is round-off zero: its max |value| is at most ROUND_OFF_FRACTION of the
+ * largest |value| among the run's channels of the same unit kind (or the channel is all zeros). */
+static int round_off_zero(const ds_channels *ch, const char *name)
+{
+    size_t idx = ds_channels_index(ch, name);
+    if (idx == (size_t)-1 || ch->unit[idx] == NULL || ch->unit[idx][0] == '\0') {
+        return 0;
+    }
+    char kind[24], other[24];
+    unit_kind(ch->unit[idx], kind);
+    double own = 0.0, scale = 0.0;
+    for (size_t c = 0; c < ch->n_ch; c++) {
+        unit_kind(ch->unit[c] != NULL ? ch->unit[c] : "", other);
+        if (strcmp(other, kind) != 0 || strcmp(ch->name[c], "time") == 0) {
+            continue;
+        }
+        const double *x = ch->data + c * ch->n;
+        double mx = 0.0;
+        for (size_t i = 0; i < ch->n; i++) {
+            if (fabs(x[i]) > mx) {
+                mx = fabs(x[i]);
+            }
+        }
+        if (c == idx) {
+            own = mx;
+        }
+        if (mx > scale) {
+            scale = mx;
+        }
+    }
+    return own == 0.0 || own <= ROUND_OFF_FRACTION * scale;
+}
+
 /* The channels shown in time-history figures, in order, those the model records. */
 static size_t history_channels(const ds_channels *ch, const char *out[], size_t cap)
 {
@@ -953,14 +1002,34 @@ static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const ru
         return oom(c, name);
     }
     const double *t = ds_channels_get(runs[0], "time");
+    double *zeros = calloc(runs[0]->n + 1, sizeof *zeros); /* drawn for a round-off-zero channel */
+    if (zeros == NULL) {
+        free(series);
+        free(titles);
+        free(ylab);
+        return oom(c, name);
+    }
     for (size_t k = 0; k < nc; k++) {
         ds_plot_panel_init(&p[k]);
         size_t idx = ds_channels_index(runs[0], chans[k]);
         words(chans[k], titles[k], sizeof titles[k]);
         snprintf(ylab[k], sizeof ylab[k], "%s [%s]", chans[k], runs[0]->unit[idx]);
+        int all_zero = 1;
         for (size_t i = 0; i < nd; i++) {
-            series[k * nd + i] = (ds_plot_series){
-                c->s->dampers[i].name, t, ds_channels_get(runs[i], chans[k]), runs[i]->n, DS_PLOT_LINE, (int)i};
+            int z = round_off_zero(runs[i], chans[k]) && runs[i]->n <= runs[0]->n;
+            all_zero = all_zero && z;
+            series[k * nd + i] = (ds_plot_series){c->s->dampers[i].name,
+                                                  ds_channels_get(runs[i], "time"),
+                                                  z ? zeros : ds_channels_get(runs[i], chans[k]),
+                                                  runs[i]->n,
+                                                  DS_PLOT_LINE,
+                                                  (int)i};
+        }
+        if (all_zero) {
+            size_t len = strlen(titles[k]);
+            snprintf(titles[k] + len, sizeof titles[k] - len, " (zero: not excited)");
+            p[k].ymin = -1;
+            p[k].ymax = 1;
         }
         p[k].title = titles[k];
         p[k].xlabel = "time t [s]";
@@ -972,6 +1041,8 @@ static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const ru
     }
     ds_plot_figure fig = {p, nc, 2, FIG_W, 330 * (int)((nc + 1) / 2) + 40};
     ds_status st = figure(c, name, &fig, caption);
+    (void)t;
+    free(zeros);
     free(series);
     free(titles);
     free(ylab);
@@ -1117,20 +1188,37 @@ static ds_status do_step(rctx *c)
         section(c, "step", "Step comparison", read);
         ds_strbuf_printf(&c->html, "<table><tr><th>damper</th>");
         const ds_step_metrics *m0 = &met[0];
-        for (size_t b = 0; b < m0->n_bodies; b++) {
-            ds_strbuf_printf(&c->html, "<th>%s overshoot [%%]</th><th>%s settling 2 %% [s]</th><th>%s peak acc.</th>",
-                      m0->body[b].name, m0->body[b].name, m0->body[b].name);
+        /* Per body coordinate its displacement and acceleration channels ("roll", "roll_acceleration";
+         * "body_displacement", "body_acceleration"), to print a round-off-zero response as 0. */
+        char dch[DS_MAX_DOF][48], ach[DS_MAX_DOF][48];
+        for (size_t b = 0; b < m0->n_bodies && b < DS_MAX_DOF; b++) {
+            snprintf(dch[b], sizeof dch[b], "%s", m0->body[b].name);
+            if (ds_channels_get(runs[0], dch[b]) == NULL) {
+                snprintf(dch[b], sizeof dch[b], "%s_displacement", m0->body[b].name);
+            }
+            snprintf(ach[b], sizeof ach[b], "%s_acceleration", m0->body[b].name);
+            size_t ai = ds_channels_index(runs[0], ach[b]);
+            const char *aunit = ai != (size_t)-1 ? runs[0]->unit[ai] : "m/s^2";
+            ds_strbuf_printf(&c->html,
+                             "<th>%s overshoot [%%]</th><th>%s settling 2 %% [s]</th><th>%s peak acc. [%s]</th>",
+                             m0->body[b].name, m0->body[b].name, m0->body[b].name, aunit);
         }
-        ds_strbuf_printf(&c->html, "<th>body peak jerk [m/s^3]</th><th>travel min / max [m]</th>"
-                            "<th>damper v min / max [m/s]</th></tr>\n");
+        ds_strbuf_printf(&c->html, "<th>%s peak jerk [m/s^3]</th><th>travel min / max [m]</th>"
+                                   "<th>damper v min / max [m/s]</th></tr>\n",
+                         m0->body[0].name);
         for (size_t i = 0; i < nd; i++) {
             char t1[40], t2[40], t3[40];
             ds_strbuf_printf(&c->html, "<tr><td>");
             sb_html(&c->html, s->dampers[i].name);
             ds_strbuf_printf(&c->html, "</td>");
-            for (size_t b = 0; b < met[i].n_bodies; b++) {
-                ds_strbuf_printf(&c->html, "<td>%s</td><td>%s</td><td>%s</td>", cell(met[i].body[b].info.overshoot_pct, t1),
-                          cell(met[i].body[b].info.settling_time, t2), cell(met[i].body[b].peak_acceleration, t3));
+            for (size_t b = 0; b < met[i].n_bodies && b < DS_MAX_DOF; b++) {
+                /* A coordinate the load case leaves at rest (round-off only): "-" for its step shape, 0 for
+                 * its peak acceleration, instead of printing 1e-14 noise as a response. */
+                int dz = round_off_zero(runs[i], dch[b]), az = round_off_zero(runs[i], ach[b]);
+                ds_strbuf_printf(&c->html, "<td>%s</td><td>%s</td><td>%s</td>",
+                                 dz ? "-" : cell(met[i].body[b].info.overshoot_pct, t1),
+                                 dz ? "-" : cell(met[i].body[b].info.settling_time, t2),
+                                 az ? "0" : cell(met[i].body[b].peak_acceleration, t3));
             }
             char t4[40], t5[40], t6[40], t7[40];
             ds_strbuf_printf(&c->html, "<td>%s</td><td>%s / %s</td><td>%s / %s</td></tr>\n",

@@ -38,6 +38,9 @@
 /* A linear car has no jacking: its band mean displacement is a residue of the sweep's start transient,
  * well below a tenth of the vibration in every sector above 1 Hz. */
 #define LINEAR_MEAN_FRACTION 0.1
+/* The report's round-off threshold (report.c ROUND_OFF_FRACTION): roll of a symmetric half car on an
+ * in-phase step is exactly zero by construction, the integrator leaves ~1e-15 of the bounce. */
+#define ROUND_OFF_FRACTION 1e-12
 
 static const char small_study[] =
     "title: small\n"
@@ -441,6 +444,95 @@ static void band_mean_and_vibration_recompose_the_time_rms_and_show_the_jacking(
     remove_tree(dir);
 }
 
+static const char half_roll_step[] = "vehicle: {model: half-roll, m: 878.76, ix: 820, m1: 42.27, m2: 42.27, k: 22589.2,"
+                                     " kt: 200000, b1: 0.7, b2: 0.7, kr: 0}\n"
+                                     "dampers: {lin: {cs: 2113.62}}\n"
+                                     "load_cases: {bump: {step: 0.03, duration: 2, rate: 500}}\n"
+                                     "analyses: {step: {load_case: bump}}\n"
+                                     "output: {formats: [csv]}\n";
+
+/* The cells of the HTML table row that starts with <tr><td>NAME</td> after marker, NUL-separated into
+ * cells[] (the damper name first). Returns the number of cells. */
+static size_t table_row(const char *html, const char *marker, const char *name, char cells[][64], size_t cap)
+{
+    const char *from = strstr(html, marker);
+    assert_non_null(from);
+    char head[128];
+    snprintf(head, sizeof head, "<tr><td>%s</td>", name);
+    const char *row = strstr(from, head);
+    assert_non_null(row);
+    const char *end = strstr(row, "</tr>");
+    assert_non_null(end);
+    size_t n = 0;
+    for (const char *q = strstr(row, "<td>"); q != NULL && q < end && n < cap; q = strstr(q + 4, "<td>")) {
+        const char *e = strstr(q, "</td>");
+        size_t len = (size_t)(e - (q + 4));
+        if (len > 63) {
+            len = 63;
+        }
+        memcpy(cells[n], q + 4, len);
+        cells[n][len] = '\0';
+        n++;
+    }
+    return n;
+}
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = malloc((size_t)len + 1);
+    assert_non_null(text);
+    assert_int_equal(fread(text, 1, (size_t)len, f), (size_t)len);
+    text[len] = '\0';
+    fclose(f);
+    return text;
+}
+
+/* An in-phase step on a symmetric half car leaves the roll at rest: results.json keeps the integrator's
+ * raw 1e-15, the step table prints the roll's peak acceleration as 0 and its step shape as "-", while the
+ * bounce's real numbers stay; the headers carry units (rad/s^2 for the roll). */
+static void round_off_roll_of_an_in_phase_step_prints_as_zero(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from(half_roll_step);
+    ds_error err;
+    ds_status st = ds_report_run(s, out, NULL, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *root = load_json(file);
+    json_t *lin = json_object_get(json_object_get(json_object_get(root, "step"), "dampers"), "lin");
+    double roll_acc = json_number_value(json_object_get(json_object_get(lin, "roll"), "peak_acceleration"));
+    double bounce_acc = json_number_value(json_object_get(json_object_get(lin, "bounce"), "peak_acceleration"));
+    print_message("roll peak acc %.3g rad/s^2 vs bounce %.5g m/s^2\n", roll_acc, bounce_acc);
+    assert_true(fabs(roll_acc) < ROUND_OFF_FRACTION * fabs(bounce_acc));
+    snprintf(file, sizeof file, "%s/report.html", out);
+    char *html = read_text(file);
+    assert_non_null(strstr(html, "<th>roll peak acc. [rad/s^2]</th>"));
+    assert_non_null(strstr(html, "<th>bounce peak acc. [m/s^2]</th>"));
+    char cells[24][64];
+    size_t n = table_row(html, "id=\"step\"", "lin", cells, 24);
+    assert_true(n >= 7);
+    /* cells: damper, bounce overshoot, settling, peak acc., roll overshoot, settling, peak acc. */
+    assert_string_equal(cells[4], "-");
+    assert_string_equal(cells[5], "-");
+    assert_string_equal(cells[6], "0");
+    ds_check_rel(strtod(cells[3], NULL), bounce_acc, 1e-4, "bounce peak acc. cell (5 significant digits)");
+    free(html);
+    json_decref(root);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
 static void doe_effects_in_results_json_follow_from_its_run_table(void **state)
 {
     (void)state;
@@ -730,6 +822,7 @@ int main(void)
         cmocka_unit_test(default_study_agrees_with_the_cli_for_modes_and_the_step),
         cmocka_unit_test(sweep_estimate_of_a_linear_car_matches_the_closed_form),
         cmocka_unit_test(band_mean_and_vibration_recompose_the_time_rms_and_show_the_jacking),
+        cmocka_unit_test(round_off_roll_of_an_in_phase_step_prints_as_zero),
         cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
