@@ -585,16 +585,49 @@ static const yaml_node_t *value_node(const pctx *c, const yaml_node_t *n, const 
     return n;
 }
 
-/* One side: a number (LS), [LS] or [LS, HS, KNEE], or {ls, hs, knee}. */
+/* The CLI's text form of a side, "LS" or "LS,HS,KNEE" (as --rebound 3000,1200,0.1): 1 or 3 numbers. */
+static size_t side_text(const char *text, double v[3])
+{
+    char buf[128];
+    if (strlen(text) >= sizeof buf) {
+        return 0;
+    }
+    snprintf(buf, sizeof buf, "%s", text);
+    size_t k = 0;
+    for (char *p = buf;; k++) {
+        char *comma = strchr(p, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (k >= 3 || !parse_double_text(p, &v[k])) {
+            return 0;
+        }
+        if (comma == NULL) {
+            return k + 1 == 2 ? 0 : k + 1;
+        }
+        p = comma + 1;
+    }
+}
+
+/* One side: a number (LS), the CLI text "LS,HS,KNEE", [LS] or [LS, HS, KNEE], or {ls, hs, knee}. */
 static ds_status parse_side(const pctx *c, const yaml_node_t *n, const char *path, side_in *out)
 {
     out->given = 1;
     out->node = n;
     out->has_knee = 0;
     if (n->type == YAML_SCALAR_NODE) {
-        ds_status st = node_number(c, n, path, &out->s.ls);
-        if (st != DS_OK) {
-            return st;
+        double v[3];
+        size_t k = side_text(scalar(n), v);
+        if (k == 0) {
+            return fail(c, DS_EINVAL, n, path, NAN,
+                        "'%s' is not LS or LS,HS,KNEE (slopes N s/m, knee m/s; or [LS, HS, KNEE] or {ls:, hs:, knee:})",
+                        scalar(n));
+        }
+        out->s.ls = v[0];
+        if (k == 3) {
+            out->s.hs = v[1];
+            out->s.knee = v[2];
+            out->has_knee = 1;
         }
     } else if (n->type == YAML_SEQUENCE_NODE) {
         double v[3];

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <dampspec/damper_spec.h>
 #include <dampspec/study.h>
 
 #include "ds_check.h"
@@ -180,6 +181,52 @@ static void every_form_of_damper_builds_the_right_curve(void **state)
     ds_check_rel(ds_damper_force(d, -0.3), -ds_damper_force(d, 0.3), 1e-15, "symmetric from one side");
     ds_check_rel(ds_damper_force(e, 0.25), 3000 * 0.15 + 1200 * 0.1, 1e-14, "SPEC text form");
     ds_study_free(s);
+}
+
+/* Review of issue 6: `rebound: "3000,1200,0.1"` (the CLI's --rebound text) was refused. It must build
+ * the very curve that the CLI's SPEC parser builds from the same text (the second method), force for
+ * force, and the knee closed form. */
+static void a_damper_side_in_the_cli_text_form_is_the_cli_curve(void **state)
+{
+    (void)state;
+    ds_error err;
+    ds_study *s = parse("vehicle: {model: quarter2}\n"
+                        "dampers:\n"
+                        "  quoted: {rebound: '3000,1200,0.1', compression: \"1500,800,0.05\"}\n"
+                        "  plain:\n"
+                        "    rebound: 3000,1200,0.1\n"
+                        "    compression: 1500,800,0.05\n"
+                        "  ls_only: {rebound: '2500'}\n"
+                        "  cs: {cs: 2113.62}\n"
+                        "analyses: {modes: true}\n",
+                        &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    ds_damper cli;
+    assert_int_equal(ds_damper_spec_parse("rebound:3000,1200,0.1/compression:1500,800,0.05", &cli, &err), DS_OK);
+    const ds_damper *q = &ds_study_find_damper(s, "quoted")->damper, *p = &ds_study_find_damper(s, "plain")->damper;
+    assert_int_equal(q->kind, DS_DAMPER_KNEE);
+    assert_int_equal(p->kind, DS_DAMPER_KNEE);
+    static const double v[] = {-0.5, -0.05, -0.01, 0, 0.03, 0.1, 0.4};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        ds_check_rel(ds_damper_force(q, v[i]), ds_damper_force(&cli, v[i]), EXACT, "quoted vs CLI at v = %g", v[i]);
+        ds_check_rel(ds_damper_force(p, v[i]), ds_damper_force(&cli, v[i]), EXACT, "plain vs CLI at v = %g", v[i]);
+    }
+    /* Beyond the knee: LS knee + HS (v - knee); the slopes are exact decimals, a few ulps of rounding. */
+    ds_check_rel(ds_damper_force(q, 0.4), 3000 * 0.1 + 1200 * 0.3, 1e-14, "rebound beyond the knee");
+    ds_check_rel(ds_damper_force(q, -0.5), -(1500 * 0.05 + 800 * 0.45), 1e-14, "compression beyond the knee");
+    const ds_damper *l = &ds_study_find_damper(s, "ls_only")->damper;
+    ds_check_rel(ds_damper_force(l, -0.2), -0.2 * 2500, 1e-15, "LS text alone: linear both ways");
+    ds_check_rel(ds_damper_force(&ds_study_find_damper(s, "cs")->damper, 0.2), 0.2 * 2113.62, 1e-15, "cs as before");
+    ds_study_free(s);
+    const char *f[] = {"'3000,1200' is not LS or LS,HS,KNEE", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {rebound: '3000,1200'}}\nanalyses: {modes: true}\n",
+                 DS_EINVAL, "dampers.a.rebound", f);
+    const char *g[] = {"= -0.1 m/s: must be > 0", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {rebound: '3000,1200,-0.1'}}\nanalyses: {modes: true}\n",
+                 DS_EINVAL, "dampers.a.rebound.knee", g);
 }
 
 static void yaml_syntax_error_reports_file_line_and_column(void **state)
@@ -534,6 +581,7 @@ int main(void)
         cmocka_unit_test(default_dampers_are_the_fig_3_13_ratios_applied_to_c_s),
         cmocka_unit_test(default_text_is_what_the_default_study_parses),
         cmocka_unit_test(every_form_of_damper_builds_the_right_curve),
+        cmocka_unit_test(a_damper_side_in_the_cli_text_form_is_the_cli_curve),
         cmocka_unit_test(yaml_syntax_error_reports_file_line_and_column),
         cmocka_unit_test(unknown_key_names_it_and_the_closest_valid_key),
         cmocka_unit_test(unknown_name_far_from_every_valid_one_lists_them_without_a_guess),
