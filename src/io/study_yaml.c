@@ -59,7 +59,8 @@ static const char default_text[] =
     "\n"
     "# Named load cases: `step: A` [m] (+ `ramp: T` [s]); `sweep: F0:F1:T` [Hz:Hz:s] with\n"
     "# `sweep-law: log|linear` and `amplitude: A` [m] or `velocity: V` [m/s] (A = V / (2 pi f));\n"
-    "# `profile: FILE.csv` (time,height). `duration` [s] and `rate` [Hz] set the recording;\n"
+    "# `profile: FILE.csv` (time,height). `duration` [s] and `rate` [Hz] set the recording,\n"
+    "# `substeps` and `input-order` (1|3|5) the road inside a step, as the CLI's flags;\n"
     "# `phase: anti` drives the second wheel of a half car with -y.\n"
     "load_cases:\n"
     "  step_5cm:\n"
@@ -301,6 +302,28 @@ static yaml_node_t *map_find(const pctx *c, const yaml_node_t *map, const char *
     return NULL;
 }
 
+/* CLI options the study model cannot carry yet (study.h has no field for them): their key gets a
+ * "use the command line" message instead of a guess. Returns the flag and sets *cmd, or NULL. */
+static const char *not_yet(const char *path, const char *key, const char **cmd)
+{
+    static const struct {
+        const char *path, *key, *cmd;
+    } table[] = {
+        {"analyses.frf", "freq", "frf"},          {"analyses.sweep", "overlap", "sweep"},
+        {"analyses.sweep", "window", "sweep"},    {"analyses.sweep", "detrend", "sweep"},
+        {"analyses.doe", "factor", "doe"},        {"analyses.doe", "response", "doe"},
+        {"analyses.compare", "load", "compare"},  {"analyses.match", "new-ms", "match"},
+        {"analyses.match", "verify", "match"},
+    };
+    for (size_t i = 0; path != NULL && i < sizeof table / sizeof table[0]; i++) {
+        if (strcmp(path, table[i].path) == 0 && strcmp(key, table[i].key) == 0) {
+            *cmd = table[i].cmd;
+            return table[i].key;
+        }
+    }
+    return NULL;
+}
+
 /* Every key of map must be a scalar from allowed[], given once; else name it and the closest valid key. */
 static ds_status check_keys(const pctx *c, const yaml_node_t *map, const char *path, const char *const allowed[],
                             size_t n)
@@ -319,6 +342,12 @@ static ds_status check_keys(const pctx *c, const yaml_node_t *map, const char *p
         char full[128];
         join(full, sizeof full, path, scalar(k));
         if (!known) {
+            const char *cmd = NULL, *flag = not_yet(path, scalar(k), &cmd);
+            if (flag != NULL) {
+                return fail(c, DS_EINVAL, k, full, NAN,
+                            "'%s' is not yet supported in study files; use the command line: dampspec %s --%s",
+                            scalar(k), cmd, flag);
+            }
             char tail[440];
             hint(tail, sizeof tail, scalar(k), allowed, n, "accepted here");
             return fail(c, DS_EINVAL, k, full, NAN, "unknown key '%s'%s", scalar(k), tail);
@@ -849,6 +878,9 @@ static ds_status parse_dampers(const pctx *c, const yaml_node_t *n, ds_study *s)
     return DS_OK;
 }
 
+static ds_status get_count(const pctx *c, const yaml_node_t *m, const char *path, const char *key, size_t lo, size_t hi,
+                           size_t *out);
+
 /* ---- load cases ----------------------------------------------------------------------------------- */
 
 /* A profile CSV (csv.h: header time,height in s and m), borrowed by the case's road. */
@@ -896,8 +928,8 @@ static ds_status parse_sweep_spec(const pctx *c, const yaml_node_t *v, const cha
 
 static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, ds_study_case *out)
 {
-    static const char *const keys[] = {"step",     "ramp",  "sweep",   "sweep-law", "amplitude",
-                                       "velocity", "phase", "profile", "duration",  "rate"};
+    static const char *const keys[] = {"step",    "ramp",     "sweep", "sweep-law", "amplitude",   "velocity",
+                                       "phase",   "profile",  "duration", "rate",   "substeps", "input-order"};
     ds_status st = need_mapping(c, n, path);
     if (st == DS_OK) {
         st = check_keys(c, n, path, keys, sizeof keys / sizeof keys[0]);
@@ -1008,6 +1040,22 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
     if (st == DS_OK) {
         st = get_number(c, n, path, "rate", 0, POSITIVE, "Hz", &out->sim.rate, NULL);
     }
+    /* The CLI's --substeps N (1 to 1e6) and --input-order 1|3|5 (sim.h), same ranges as there. */
+    size_t k = out->sim.substeps;
+    if (st == DS_OK) {
+        st = get_count(c, n, path, "substeps", 1, 1000000, &k);
+        out->sim.substeps = (unsigned)k;
+    }
+    k = out->sim.input_order;
+    if (st == DS_OK) {
+        st = get_count(c, n, path, "input-order", 1, 5, &k);
+    }
+    if (st == DS_OK && k != 1 && k != 3 && k != 5) {
+        join(full, sizeof full, path, "input-order");
+        st = fail(c, DS_EINVAL, map_find(c, n, "input-order"), full, (double)k,
+                  "= %zu: must be 1, 3 or 5 (road polynomial degree inside a step)", k);
+    }
+    out->sim.input_order = (unsigned)k;
     return st;
 }
 
@@ -1500,9 +1548,10 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             }
         }
         if (st == DS_OK) {
-            const char *names[25];
+            const char *names[26];
             size_t np = ds_vehicle_param_names(s->vehicle.kind, names, 24);
-            names[np++] = "cs"; /* the linear damping at every mount (vary.h) */
+            names[np++] = "cs";    /* the linear damping at every mount (vary.h) */
+            names[np++] = "ratio"; /* sprung mass / the study car's, as the CLI's --param ratio=... */
             int known = 0;
             for (size_t i = 0; i < np; i++) {
                 known |= strcmp(names[i], a->vary_param) == 0;

@@ -448,6 +448,92 @@ static void analysis_options_use_the_cli_names(void **state)
                  DS_EINVAL, "analyses.compare.dampers", h);
 }
 
+/* Study/CLI parity (issue 6): every simulate flag of a load case has its key, with the CLI's name and
+ * the CLI's ranges; left out, a case records what the CLI would (ds_sim_options_default). */
+static void load_cases_take_every_input_flag_of_the_cli(void **state)
+{
+    (void)state;
+    ds_error err;
+    ds_study *s = parse("vehicle: {model: half-roll}\ndampers: {a: {cs: 2000}}\n"
+                        "load_cases:\n"
+                        "  kerb: {step: 0.04, ramp: 0.02, duration: 3, rate: 2000, substeps: 4, input-order: 3}\n"
+                        "  wash: {sweep: 0.5:15:60, sweep-law: linear, velocity: 0.1, phase: anti, input-order: 1}\n"
+                        "  plain: {sweep: [1, 10, 20], amplitude: 0.01}\n"
+                        "analyses: {modes: true}\n",
+                        &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    ds_sim_options cli;
+    ds_sim_options_default(&cli);
+    const ds_study_case *k = ds_study_find_case(s, "kerb"), *w = ds_study_find_case(s, "wash"),
+                        *p = ds_study_find_case(s, "plain");
+    assert_int_equal(k->road.kind, DS_ROAD_STEP);
+    ds_check_rel(k->sim.duration, 3, EXACT, "duration");
+    ds_check_rel(k->sim.rate, 2000, EXACT, "rate");
+    assert_int_equal(k->sim.substeps, 4);
+    assert_int_equal(k->sim.input_order, 3);
+    assert_int_equal(w->road.kind, DS_ROAD_SWEEP);
+    assert_int_equal(w->road.law, DS_SWEEP_LINEAR);
+    assert_true(w->road.anti_phase);
+    assert_int_equal(w->sim.input_order, 1);
+    assert_int_equal(w->sim.substeps, cli.substeps);
+    assert_int_equal(p->sim.substeps, cli.substeps);
+    assert_int_equal(p->sim.input_order, cli.input_order);
+    ds_check_rel(p->sim.rate, cli.rate, EXACT, "default rate is the CLI's");
+    ds_study_free(s);
+    const char *f[] = {"= 2: must be 1, 3 or 5", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nload_cases: {s: {step: 0.05, input-order: 2}}\n"
+                 "analyses: {modes: true}\n",
+                 DS_EINVAL, "load_cases.s.input-order", f);
+    const char *g[] = {"= 0: must be a whole number from 1 to 1000000", NULL};
+    expect_error("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nload_cases: {s: {step: 0.05, substeps: 0}}\n"
+                 "analyses: {modes: true}\n",
+                 DS_EINVAL, "load_cases.s.substeps", g);
+    /* vary's `ratio` (sprung mass / the car's, vary.h) is a study parameter as it is a CLI one. */
+    s = parse("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\n"
+              "analyses: {vary: {param: 'ratio=0.7:1.3:7', keep-body: true}}\n",
+              &err);
+    assert_non_null(s);
+    assert_string_equal(s->analyses.vary_param, "ratio");
+    ds_check_rel(s->analyses.vary_to, 1.3, EXACT, "ratio range");
+    ds_study_free(s);
+}
+
+/* CLI options the study model has no field for yet are named as such, with the command line to use,
+ * and never met with a guess at some other key. */
+static void cli_options_without_a_study_field_point_to_the_command_line(void **state)
+{
+    (void)state;
+    static const char *const no_guess[] = {"did you mean", NULL};
+    static const struct {
+        const char *analysis, *body, *cmd;
+    } cases[] = {
+        {"frf", "{freq: [1, 2]}", "dampspec frf --freq"},
+        {"sweep", "{load_case: w, overlap: 0.5}", "dampspec sweep --overlap"},
+        {"sweep", "{load_case: w, window: hann}", "dampspec sweep --window"},
+        {"sweep", "{load_case: w, detrend: mean}", "dampspec sweep --detrend"},
+        {"doe", "{load_case: w, factor: 'ls=1:2'}", "dampspec doe --factor"},
+        {"doe", "{load_case: w, response: [body.rms]}", "dampspec doe --response"},
+        {"compare", "{load_case: w, load: [k]}", "dampspec compare --load"},
+        {"match", "{new-ms: 500}", "dampspec match --new-ms"},
+        {"match", "{verify: true}", "dampspec match --verify"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[512], path[64], key[96];
+        snprintf(text, sizeof text,
+                 "vehicle: {model: quarter2}\ndampers: {a: {cs: 1}, b: {cs: 2}}\n"
+                 "load_cases: {w: {sweep: 0.5:15:60, velocity: 0.1}}\nanalyses: {%s: %s}\n",
+                 cases[i].analysis, cases[i].body);
+        const char *flag = strstr(cases[i].cmd, "--") + 2;
+        snprintf(key, sizeof key, "'%s' is not yet supported in study files", flag);
+        snprintf(path, sizeof path, "analyses.%s.%s", cases[i].analysis, flag);
+        const char *f[] = {key, cases[i].cmd, NULL};
+        expect_error_without(text, DS_EINVAL, path, f, no_guess);
+    }
+}
+
 /* A scratch folder for files next to a study. */
 static void scratch(char dir[64])
 {
@@ -592,6 +678,8 @@ int main(void)
         cmocka_unit_test(references_to_cases_and_dampers_are_checked),
         cmocka_unit_test(duplicate_keys_and_unknown_formats_are_refused),
         cmocka_unit_test(analysis_options_use_the_cli_names),
+        cmocka_unit_test(load_cases_take_every_input_flag_of_the_cli),
+        cmocka_unit_test(cli_options_without_a_study_field_point_to_the_command_line),
         cmocka_unit_test(table_file_that_does_not_exist_is_named),
         cmocka_unit_test(table_file_that_does_not_parse_is_named),
         cmocka_unit_test(table_and_profile_paths_resolve_next_to_the_study),
