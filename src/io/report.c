@@ -125,6 +125,8 @@ typedef struct rctx {
     ds_doe_result *doe;  /* kept for the requirement chart */
     double doe_knee_mid; /* middle knee level of the DoE [m/s] */
     ds_damper doe_mid;   /* the DoE's centre curve */
+    double v_lo, v_hi;   /* extreme damper velocities the step and sweep runs reached [m/s] (0 before) */
+    size_t fv_at;        /* offset in html where the F-v figure goes once those are known */
 } rctx;
 
 static void progress(rctx *c, double units, const char *stage)
@@ -167,6 +169,38 @@ static void mount_channel(const ds_model *m, size_t j, const char *stem, char *o
     } else {
         snprintf(out, cap, "%s", stem);
     }
+}
+
+/* Widen c's damper velocity range by every mount's damper velocity in run ch (for the F-v chart). */
+static void note_velocities(rctx *c, const ds_channels *ch)
+{
+    for (size_t j = 0; j < c->model.n_mounts; j++) {
+        char name[64];
+        mount_channel(&c->model, j, "damper_velocity", name, sizeof name);
+        const double *v = ds_channels_get(ch, name);
+        for (size_t i = 0; v != NULL && i < ch->n; i++) {
+            if (v[i] < c->v_lo) {
+                c->v_lo = v[i];
+            }
+            if (v[i] > c->v_hi) {
+                c->v_hi = v[i];
+            }
+        }
+    }
+}
+
+/* The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k that is >= x > 0: an axis limit a reader can
+ * take in, at most 1.25 x x. */
+static double nice_ceil(double x)
+{
+    static const double steps[] = {1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10};
+    double e = pow(10.0, floor(log10(x)));
+    for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++) {
+        if (steps[i] * e >= x * (1 - 1e-12)) {
+            return steps[i] * e;
+        }
+    }
+    return 10 * e;
 }
 
 /* "body_displacement" -> "body displacement". */
@@ -333,6 +367,8 @@ static ds_status do_vehicle(rctx *c)
     return DS_OK;
 }
 
+/* The dampers' table and results.json entries; the F-v chart follows in fv_figure once the runs have
+ * shown which damper velocities the load cases reach. */
 static ds_status do_dampers(rctx *c)
 {
     const ds_study *s = c->s;
@@ -342,39 +378,10 @@ static ds_status do_dampers(rctx *c)
             "The candidate F-v curves: read the slopes in each region and where the knees sit; the shaded band "
             "is the low-speed region of each knee curve.");
     ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>kind</th><th>SPEC (N s/m, m/s)</th>"
-                        "<th>linearised at v = 0 [N s/m]</th><th>knees [m/s]</th></tr>\n");
-    double vmax = 0.5;
-    for (size_t i = 0; i < s->n_dampers; i++) {
-        const ds_damper *d = &s->dampers[i].damper;
-        if (isfinite(d->knee_rebound) && 1.6 * d->knee_rebound > vmax) {
-            vmax = 1.6 * d->knee_rebound;
-        }
-        if (isfinite(d->knee_compression) && -1.6 * d->knee_compression > vmax) {
-            vmax = -1.6 * d->knee_compression;
-        }
-    }
-    enum { NV = 801 };
-    double *v = malloc(NV * sizeof *v), *f = malloc(NV * s->n_dampers * sizeof *f);
-    if (v == NULL || f == NULL) {
-        free(v);
-        free(f);
-        return oom(c, "dampers");
-    }
-    ds_plot_series series[DS_STUDY_MAX_DAMPERS * 2];
-    ds_plot_shade shades[DS_STUDY_MAX_DAMPERS];
-    ds_plot_refline lines[DS_STUDY_MAX_DAMPERS * 2];
-    double kx[DS_STUDY_MAX_DAMPERS][2], ky[DS_STUDY_MAX_DAMPERS][2];
-    char shade_label[DS_STUDY_MAX_DAMPERS][96], line_label[DS_STUDY_MAX_DAMPERS * 2][48];
-    size_t ns = 0, nsh = 0, nl = 0;
-    for (size_t k = 0; k < NV; k++) {
-        v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
-    }
+                               "<th>linearised at v = 0 [N s/m]</th><th>knees [m/s]</th></tr>\n");
     for (size_t i = 0; i < s->n_dampers; i++) {
         const ds_study_damper *sd = &s->dampers[i];
         const ds_damper *d = &sd->damper;
-        for (size_t k = 0; k < NV; k++) {
-            f[i * NV + k] = ds_damper_force(d, v[k]);
-        }
         char spec[512];
         ds_damper_spec_format(d, spec, sizeof spec);
         json_t *o = json_object();
@@ -404,15 +411,101 @@ static ds_status do_dampers(rctx *c)
         ds_strbuf_printf(&c->html, "</td><td>%s</td><td><code>", ds_damper_kind_name(d->kind));
         sb_html(&c->html, spec);
         ds_strbuf_printf(&c->html, "</code></td><td>%s</td><td>%s / %s</td></tr>\n", cell(ds_damper_linearised(d), t1),
-                  cell(d->knee_rebound, t2), cell(d->knee_compression, t3));
-        series[ns++] = (ds_plot_series){sd->name, v, f + i * NV, NV, DS_PLOT_LINE, (int)i};
+                         cell(d->knee_rebound, t2), cell(d->knee_compression, t3));
+    }
+    ds_strbuf_printf(&c->html, "</table>\n");
+    c->fv_at = c->html.len;
+    section_end(c);
+    return DS_OK;
+}
+
+/* The F-v chart and fv_curves.csv, drawn after the runs and spliced into the Dampers section at fv_at.
+ * Velocity range: symmetric, covering every table breakpoint, 1.6 x every knee and the extreme damper
+ * velocities of the step and sweep runs, rounded up to a nice number (0.5 m/s at least). */
+static ds_status fv_figure(rctx *c)
+{
+    const ds_study *s = c->s;
+    double vmax = 0.5;
+    for (size_t i = 0; i < s->n_dampers; i++) {
+        const ds_damper *d = &s->dampers[i].damper;
+        if (isfinite(d->knee_rebound) && 1.6 * d->knee_rebound > vmax) {
+            vmax = 1.6 * d->knee_rebound;
+        }
+        if (isfinite(d->knee_compression) && -1.6 * d->knee_compression > vmax) {
+            vmax = -1.6 * d->knee_compression;
+        }
+        for (size_t k = 0; k < d->n_bp; k++) {
+            if (isfinite(d->bp[k]) && fabs(d->bp[k]) > vmax) {
+                vmax = fabs(d->bp[k]);
+            }
+        }
+        /* A dyno table's outermost rows are no kinks (the curve runs on straight beyond them), so they are
+         * not in bp: read the measured velocities back from the file the study loaded. */
+        if (s->dampers[i].table_path[0] != '\0') {
+            static const char *const names[2] = {"velocity", "force"};
+            double *tv = NULL, *tf = NULL;
+            size_t n = 0;
+            ds_error ignored;
+            if (ds_csv_read_columns(s->dampers[i].table_path, names, NULL, &tv, &tf, &n, &ignored) == DS_OK) {
+                for (size_t k = 0; k < n; k++) {
+                    if (fabs(tv[k]) > vmax) {
+                        vmax = fabs(tv[k]);
+                    }
+                }
+                free(tv);
+                free(tf);
+            }
+        }
+    }
+    if (-c->v_lo > vmax) {
+        vmax = -c->v_lo;
+    }
+    if (c->v_hi > vmax) {
+        vmax = c->v_hi;
+    }
+    vmax = nice_ceil(vmax);
+    enum { NV = 801 };
+    double *v = malloc(NV * sizeof *v), *f = malloc(NV * s->n_dampers * sizeof *f);
+    double *fp = malloc(NV * s->n_dampers * sizeof *fp); /* plotted force: N or kN */
+    if (v == NULL || f == NULL || fp == NULL) {
+        free(v);
+        free(f);
+        free(fp);
+        return oom(c, "dampers");
+    }
+    ds_plot_series series[DS_STUDY_MAX_DAMPERS * 2];
+    ds_plot_shade shades[DS_STUDY_MAX_DAMPERS];
+    ds_plot_refline lines[DS_STUDY_MAX_DAMPERS * 2];
+    double kx[DS_STUDY_MAX_DAMPERS][2], ky[DS_STUDY_MAX_DAMPERS][2];
+    char shade_label[DS_STUDY_MAX_DAMPERS][96], line_label[DS_STUDY_MAX_DAMPERS * 2][48];
+    size_t ns = 0, nsh = 0, nl = 0;
+    for (size_t k = 0; k < NV; k++) {
+        v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
+    }
+    double fmax = 0;
+    for (size_t i = 0; i < s->n_dampers; i++) {
+        for (size_t k = 0; k < NV; k++) {
+            f[i * NV + k] = ds_damper_force(&s->dampers[i].damper, v[k]);
+            if (fabs(f[i * NV + k]) > fmax) {
+                fmax = fabs(f[i * NV + k]);
+            }
+        }
+    }
+    double fscale = fmax > 2000 ? 1e-3 : 1; /* kN beyond ~2 kN: fewer digits on the axis */
+    for (size_t k = 0; k < NV * s->n_dampers; k++) {
+        fp[k] = f[k] * fscale;
+    }
+    for (size_t i = 0; i < s->n_dampers; i++) {
+        const ds_study_damper *sd = &s->dampers[i];
+        const ds_damper *d = &sd->damper;
+        series[ns++] = (ds_plot_series){sd->name, v, fp + i * NV, NV, DS_PLOT_LINE, (int)i};
         int has_knees = isfinite(d->knee_rebound) && isfinite(d->knee_compression) && d->kind != DS_DAMPER_LINEAR &&
                         d->kind != DS_DAMPER_ASYMMETRIC;
         if (has_knees) {
             kx[i][0] = d->knee_rebound;
             kx[i][1] = d->knee_compression;
-            ky[i][0] = ds_damper_force(d, d->knee_rebound);
-            ky[i][1] = ds_damper_force(d, d->knee_compression);
+            ky[i][0] = ds_damper_force(d, d->knee_rebound) * fscale;
+            ky[i][1] = ds_damper_force(d, d->knee_compression) * fscale;
             series[ns++] = (ds_plot_series){NULL, kx[i], ky[i], 2, DS_PLOT_MARKERS, (int)i};
             snprintf(shade_label[nsh], sizeof shade_label[nsh], "low-speed region of %s", sd->name);
             shades[nsh] =
@@ -426,12 +519,13 @@ static ds_status do_dampers(rctx *c)
             nl++;
         }
     }
-    ds_strbuf_printf(&c->html, "</table>\n");
     ds_plot_panel p;
     ds_plot_panel_init(&p);
     p.title = "Damper force-velocity curves (rebound v > 0, force positive in rebound)";
     p.xlabel = "damper velocity v = xdot_s - xdot_u [m/s]";
-    p.ylabel = "damper force F [N]";
+    p.ylabel = fscale < 1 ? "damper force F [kN]" : "damper force F [N]";
+    p.xmin = -vmax;
+    p.xmax = vmax;
     p.series = series;
     p.n_series = ns;
     p.shades = shades;
@@ -440,8 +534,29 @@ static ds_status do_dampers(rctx *c)
     p.n_lines = nl;
     p.legend = DS_LEGEND_TOP_LEFT;
     ds_plot_figure fig = {&p, 1, 1, FIG_W, 640};
-    ds_status st =
-        figure(c, "fv_curves", &fig, "F-v curves of all dampers; dots mark the knees, dotted lines their velocities.");
+    /* Draw into a buffer of its own, then splice it into the page where the Dampers section left room. */
+    ds_strbuf page = c->html;
+    memset(&c->html, 0, sizeof c->html);
+    char cap[300];
+    snprintf(cap, sizeof cap,
+             "F-v curves of all dampers over +-%g m/s (covering the dyno tables' points, the knees and the damper "
+             "velocities the step and sweep runs reach: %.3g to %.3g m/s); dots mark the knees, dotted lines "
+             "their velocities.",
+             vmax, c->v_lo, c->v_hi);
+    ds_status st = figure(c, "fv_curves", &fig, cap);
+    ds_strbuf fig_html = c->html;
+    c->html = page;
+    if (st == DS_OK && !fig_html.failed && fig_html.len > 0) {
+        ds_strbuf joined = {0};
+        ds_strbuf_put(&joined, c->html.s, c->fv_at);
+        ds_strbuf_put(&joined, fig_html.s, fig_html.len);
+        ds_strbuf_put(&joined, c->html.s + c->fv_at, c->html.len - c->fv_at);
+        free(c->html.s);
+        c->html = joined;
+    } else if (st == DS_OK) {
+        st = oom(c, "report");
+    }
+    free(fig_html.s);
     if (st == DS_OK) {
         const char *header[1 + DS_STUDY_MAX_DAMPERS];
         const double *cols[1 + DS_STUDY_MAX_DAMPERS];
@@ -457,7 +572,7 @@ static ds_status do_dampers(rctx *c)
     }
     free(v);
     free(f);
-    section_end(c);
+    free(fp);
     return st;
 }
 
@@ -1168,6 +1283,7 @@ static ds_status do_step(rctx *c)
         fill_mounts(c, &s->dampers[i].damper, m);
         st = ds_simulate(&c->model, m, c->model.n_mounts, &lc->road, &lc->sim, &runs[i], c->err);
         if (st == DS_OK) {
+            note_velocities(c, runs[i]);
             st = ds_step_metrics_compute(&c->model, runs[i], lc->road.amplitude, &met[i], c->err);
         }
         if (st == DS_OK) {
@@ -1332,6 +1448,7 @@ static ds_status do_sweep(rctx *c)
             break;
         }
         ds_channels *ch = runs[i];
+        note_velocities(c, ch);
         if (i == 0) {
             /* Body and first-wheel displacement and acceleration; for an anti-phase input on a half car the
              * body is judged by its roll (or pitch) instead of its bounce, which the input leaves at rest. */
@@ -2764,6 +2881,9 @@ static ds_status run_all(rctx *c)
         if (st != DS_OK) {
             ds_error_prefix(c->err, "requirement");
         }
+    }
+    if (st == DS_OK) {
+        st = fv_figure(c);
     }
     ds_strbuf_printf(&c->html, "<footer class=\"meta\"><p>Files in this folder: results.json (every number), CSV tables "
                         "and time series, PNG/SVG plots. Made by dampspec.</p></footer>\n</body></html>\n");

@@ -41,6 +41,8 @@
 /* The report's round-off threshold (report.c ROUND_OFF_FRACTION): roll of a symmetric half car on an
  * in-phase step is exactly zero by construction, the integrator leaves ~1e-15 of the bounce. */
 #define ROUND_OFF_FRACTION 1e-12
+/* Nice axis limits 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k: the widest gap between neighbours is 1.25. */
+#define NICE_LIMIT_MAX_RATIO (1.25 + 1e-9)
 
 static const char small_study[] =
     "title: small\n"
@@ -533,6 +535,89 @@ static void round_off_roll_of_an_in_phase_step_prints_as_zero(void **state)
     remove_tree(dir);
 }
 
+/* The F-v chart covers the damper velocities the step reaches (results.json's damper_velocity min/max)
+ * and every point of a dyno-table curve beyond them, on a nice round limit at most 1.25 x what it must
+ * cover. */
+static void fv_range_covers_the_step_velocities_and_the_table_breakpoints(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    /* A table curve with breakpoints out to +-3 m/s, beyond what a 4 cm step reaches (~1.9 m/s). */
+    char table[128], text[1024];
+    snprintf(table, sizeof table, "%s/dyno.csv", dir);
+    FILE *tf = fopen(table, "w");
+    assert_non_null(tf);
+    fputs("velocity,force\n-3,-4000\n-0.1,-200\n0,0\n0.1,300\n3,6000\n", tf);
+    fclose(tf);
+    snprintf(text, sizeof text,
+             "vehicle: {model: quarter2}\n"
+             "dampers:\n"
+             "  lin: {cs: 2113.62}\n"
+             "  dyno: {table: %s}\n"
+             "load_cases: {bump: {step: 0.04, duration: 1.5, rate: 500}}\n"
+             "analyses: {step: {load_case: bump}}\n"
+             "output: {formats: [csv]}\n",
+             table);
+    ds_study *s = study_from(text);
+    ds_error err;
+    ds_status st = ds_report_run(s, out, NULL, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *root = load_json(file);
+    double need = 0;
+    const char *key;
+    json_t *d;
+    json_object_foreach(json_object_get(json_object_get(root, "step"), "dampers"), key, d)
+    {
+        json_t *dv = json_object_get(d, "damper_velocity");
+        need = fmax(need, fmax(-json_number_value(json_object_get(dv, "min")),
+                               json_number_value(json_object_get(dv, "max"))));
+    }
+    size_t i;
+    json_t *o;
+    json_array_foreach(json_object_get(root, "dampers"), i, o)
+    {
+        size_t k;
+        json_t *bp;
+        json_array_foreach(json_object_get(o, "breakpoints"), k, bp)
+        {
+            need = fmax(need, fabs(json_number_value(bp)));
+        }
+    }
+    need = fmax(need, 3.0); /* the table's outermost rows (no kinks, so not among the breakpoints) */
+    json_decref(root);
+    snprintf(file, sizeof file, "%s/fv_curves.csv", out);
+    FILE *f = fopen(file, "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    double vmin = INFINITY, vmax = -INFINITY, v;
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (sscanf(line, "%lf", &v) == 1) {
+            vmin = fmin(vmin, v);
+            vmax = fmax(vmax, v);
+        }
+    }
+    fclose(f);
+    print_message("F-v range +-%g m/s for a need of %.4g m/s\n", vmax, need);
+    assert_true(vmax >= need && -vmin >= need);
+    assert_true(vmax <= NICE_LIMIT_MAX_RATIO * need);
+    double mant = vmax / pow(10, floor(log10(vmax)));
+    static const double nice[] = {1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8};
+    int is_nice = 0;
+    for (size_t k = 0; k < sizeof nice / sizeof nice[0]; k++) {
+        is_nice = is_nice || fabs(mant - nice[k]) < 1e-9;
+    }
+    assert_true(is_nice);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
 static void doe_effects_in_results_json_follow_from_its_run_table(void **state)
 {
     (void)state;
@@ -823,6 +908,7 @@ int main(void)
         cmocka_unit_test(sweep_estimate_of_a_linear_car_matches_the_closed_form),
         cmocka_unit_test(band_mean_and_vibration_recompose_the_time_rms_and_show_the_jacking),
         cmocka_unit_test(round_off_roll_of_an_in_phase_step_prints_as_zero),
+        cmocka_unit_test(fv_range_covers_the_step_velocities_and_the_table_breakpoints),
         cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
