@@ -2,9 +2,11 @@
  * into an output folder with results.json, report.html, CSV and plots; a progress bar on stderr when it
  * is a terminal and the run takes longer than a second (--quiet turns it off).
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -66,6 +68,45 @@ static void on_progress(void *user, double fraction, const char *stage)
     fflush(stderr);
 }
 
+/* An output folder that cannot be made (missing parent, read-only or virtual file system such as /proc)
+ * is bad input, exit 2, found before any analysis runs: a probe folder is made where the report's
+ * temporary "<dir>.tmp-XXXXXX" will go, and removed at once. 0 when it can be made. */
+static int check_output_creatable(const char *dir)
+{
+    char name[4096];
+    if (strlen(dir) + 12 >= sizeof name) {
+        return 0; /* too long: ds_report_run names the problem */
+    }
+    snprintf(name, sizeof name, "%s", dir);
+    for (size_t n = strlen(name); n > 1 && name[n - 1] == '/'; n--) {
+        name[n - 1] = '\0';
+    }
+    char probe[4200];
+    snprintf(probe, sizeof probe, "%s.tmp-XXXXXX", name);
+    if (mkdtemp(probe) != NULL) {
+        rmdir(probe);
+        return 0;
+    }
+    int e = errno;
+    char parent[4096];
+    snprintf(parent, sizeof parent, "%s", name);
+    char *slash = strrchr(parent, '/');
+    if (slash == NULL) {
+        snprintf(parent, sizeof parent, ".");
+    } else if (slash == parent) {
+        parent[1] = '\0';
+    } else {
+        *slash = '\0';
+    }
+    struct stat sb;
+    const char *why = stat(parent, &sb) != 0          ? "its parent folder does not exist"
+                      : !S_ISDIR(sb.st_mode)          ? "its parent is not a folder"
+                                                      : "nothing can be created in its parent folder";
+    fprintf(stderr, "dampspec: error: output folder '%s' cannot be created: %s ('%s': %s); choose another with -o\n",
+            name, why, parent, strerror(e));
+    return 2;
+}
+
 int cmd_run(int argc, char **argv)
 {
     const char *file = NULL, *out = NULL;
@@ -118,6 +159,11 @@ int cmd_run(int argc, char **argv)
         opt.progress_user = &b;
     }
     const char *dir = out != NULL ? out : study->output_folder;
+    int bad_dir = check_output_creatable(dir);
+    if (bad_dir != 0) {
+        ds_study_free(study);
+        return bad_dir;
+    }
     ds_status st = ds_report_run(study, dir, &opt, &err);
     if (b.shown) {
         fprintf(stderr, "\n");
