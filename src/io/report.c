@@ -17,6 +17,7 @@
 
 #include <jansson.h>
 
+#include <dampspec/atomic_file.h>
 #include <dampspec/bandrms.h>
 #include <dampspec/compare.h>
 #include <dampspec/csv.h>
@@ -226,6 +227,85 @@ static ds_status write_csv(rctx *c, const char *name, const char *const header[]
     char path[4200];
     path_of(c, name, path, sizeof path);
     ds_status st = ds_csv_write_table(path, header, n_cols, cols, n_rows, c->err);
+    if (st == DS_OK) {
+        note_file(c, name);
+    }
+    return st;
+}
+
+/* A CSV field: quoted (quotes doubled) when it holds a comma, a quote or a line break. */
+static void csv_text(FILE *f, const char *text)
+{
+    if (strpbrk(text, ",\"\r\n") == NULL) {
+        fputs(text, f);
+        return;
+    }
+    fputc('"', f);
+    for (const char *p = text; *p != '\0'; p++) {
+        if (*p == '"') {
+            fputc('"', f);
+        }
+        fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+/* A CSV number as csv.h writes them: the shortest of %.15g / %.17g that reads back to the same double,
+ * NaN as an empty field, +-Inf as "inf" / "-inf". */
+static void csv_number(FILE *f, double x)
+{
+    if (isnan(x)) {
+        return;
+    }
+    if (isinf(x)) {
+        fputs(x > 0 ? "inf" : "-inf", f);
+        return;
+    }
+    char t[40];
+    snprintf(t, sizeof t, "%.15g", x);
+    if (strtod(t, NULL) != x) {
+        snprintf(t, sizeof t, "%.17g", x);
+    }
+    fputs(t, f);
+}
+
+/* A table whose rows are named: n_lab text columns first (labels[row * n_lab + j]), then the numeric
+ * columns as write_csv, so each CSV reads on its own (metric names, not indices into results.json). */
+static ds_status write_labelled_csv(rctx *c, const char *name, size_t n_lab, const char *const lab_header[],
+                                    const char *const labels[], const char *const header[],
+                                    const double *const cols[], size_t n_cols, size_t n_rows)
+{
+    if (!(c->s->output_formats & DS_STUDY_OUT_CSV)) {
+        return DS_OK;
+    }
+    char path[4200];
+    path_of(c, name, path, sizeof path);
+    ds_atomic_file af;
+    ds_status st = ds_atomic_open(path, &af, c->err);
+    if (st != DS_OK) {
+        return st;
+    }
+    for (size_t j = 0; j < n_lab + n_cols; j++) {
+        if (j > 0) {
+            fputc(',', af.fp);
+        }
+        csv_text(af.fp, j < n_lab ? lab_header[j] : header[j - n_lab]);
+    }
+    fputc('\n', af.fp);
+    for (size_t r = 0; r < n_rows; r++) {
+        for (size_t j = 0; j < n_lab + n_cols; j++) {
+            if (j > 0) {
+                fputc(',', af.fp);
+            }
+            if (j < n_lab) {
+                csv_text(af.fp, labels[r * n_lab + j] != NULL ? labels[r * n_lab + j] : "");
+            } else {
+                csv_number(af.fp, cols[j - n_lab][r]);
+            }
+        }
+        fputc('\n', af.fp);
+    }
+    st = ds_atomic_commit(&af, c->err);
     if (st == DS_OK) {
         note_file(c, name);
     }
@@ -703,13 +783,18 @@ static ds_status do_modes(rctx *c)
             rows += all[i].n;
         }
         double *cols = malloc(6 * (rows ? rows : 1) * sizeof *cols);
-        if (cols == NULL) {
+        const char **labels = malloc(2 * (rows ? rows : 1) * sizeof *labels);
+        if (cols == NULL || labels == NULL) {
+            free(cols);
+            free(labels);
             free(all);
             return oom(c, "modes");
         }
         size_t r0 = 0;
         for (size_t i = 0; i < s->n_dampers; i++) {
             for (size_t k = 0; k < all[i].n; k++, r0++) {
+                labels[2 * r0] = s->dampers[i].name;
+                labels[2 * r0 + 1] = all[i].mode[k].label;
                 cols[0 * rows + r0] = (double)i;
                 cols[1 * rows + r0] = all[i].mode[k].f_n;
                 cols[2 * rows + r0] = all[i].mode[k].zeta;
@@ -718,15 +803,12 @@ static ds_status do_modes(rctx *c)
                 cols[5 * rows + r0] = all[i].mode[k].im;
             }
         }
-        static const char *const header[] = {"damper index (order of results.json dampers)",
-                                             "f_n [Hz]",
-                                             "zeta [-]",
-                                             "omega_n [rad/s]",
-                                             "re [rad/s]",
-                                             "im [rad/s]"};
-        const double *cp[6] = {cols, cols + rows, cols + 2 * rows, cols + 3 * rows, cols + 4 * rows, cols + 5 * rows};
-        st = write_csv(c, "modes.csv", header, cp, 6, rows);
+        static const char *const lab_header[] = {"damper", "mode"};
+        static const char *const header[] = {"f_n [Hz]", "zeta [-]", "omega_n [rad/s]", "re [rad/s]", "im [rad/s]"};
+        const double *cp[5] = {cols + rows, cols + 2 * rows, cols + 3 * rows, cols + 4 * rows, cols + 5 * rows};
+        st = write_labelled_csv(c, "modes.csv", 2, lab_header, labels, header, cp, 5, rows);
         free(cols);
+        free(labels);
     }
     free(all);
     section_end(c);
@@ -1988,7 +2070,7 @@ static ds_status do_compare(rctx *c)
     if (cols == NULL || header == NULL || text == NULL || cp == NULL) {
         st = oom(c, "compare");
     } else {
-        header[0] = "metric index (order of results.json compare.metrics)";
+        header[0] = NULL; /* the metric name column comes first, as text */
         for (size_t k = 0; k < nr; k++) {
             cols[k] = (double)k;
         }
@@ -2005,7 +2087,18 @@ static ds_status do_compare(rctx *c)
             cp[1 + i] = cols + (1 + i) * nr;
             cp[1 + ndm + i] = cols + (1 + ndm + i) * nr;
         }
-        st = write_csv(c, "compare.csv", header, cp, 1 + 2 * ndm, nr);
+        const char **labels = malloc(2 * (nr ? nr : 1) * sizeof *labels);
+        if (labels == NULL) {
+            st = oom(c, "compare");
+        } else {
+            for (size_t k = 0; k < nr; k++) {
+                labels[2 * k] = r->metrics[k].name;
+                labels[2 * k + 1] = r->metrics[k].unit;
+            }
+            static const char *const lab_header[] = {"metric", "unit"};
+            st = write_labelled_csv(c, "compare.csv", 2, lab_header, labels, header + 1, cp + 1, 2 * ndm, nr);
+            free(labels);
+        }
     }
     free(cols);
     free(header);
@@ -2212,8 +2305,15 @@ static ds_status do_doe(rctx *c)
         }
         const char *header[DS_DOE_MAX_FACTORS * 8 + 1];
         const double *cp[DS_DOE_MAX_FACTORS * 8 + 1];
-        header[0] = "response index (order of results.json doe.responses)";
+        header[0] = NULL; /* the response name column comes first, as text */
+        const char **labels = malloc(2 * (nr ? nr : 1) * sizeof *labels);
+        if (labels == NULL) {
+            free(cols);
+            return oom(c, "doe");
+        }
         for (size_t j = 0; j < nr; j++) {
+            labels[2 * j] = r->responses != NULL ? r->responses[j].name : "";
+            labels[2 * j + 1] = r->responses != NULL ? r->responses[j].unit : "";
             cols[j] = (double)j;
             for (size_t col = 0; col < ncol; col++) {
                 cols[(col + 1) * nr + j] = r->effects[j * ncol + col].effect;
@@ -2225,7 +2325,9 @@ static ds_status do_doe(rctx *c)
                 header[col] = colname[col - 1];
             }
         }
-        st = write_csv(c, "doe_effects.csv", header, cp, ncol + 1, nr);
+        static const char *const lab_header[] = {"response", "unit (of the response and its effects)"};
+        st = write_labelled_csv(c, "doe_effects.csv", 2, lab_header, labels, header + 1, cp + 1, ncol, nr);
+        free(labels);
         free(cols);
     }
     if (st == DS_OK) {

@@ -618,6 +618,126 @@ static void fv_range_covers_the_step_velocities_and_the_table_breakpoints(void *
     remove_tree(dir);
 }
 
+/* Split a CSV line (no quoted fields) into at most cap fields, in place. */
+static size_t csv_fields(char *line, char *field[], size_t cap)
+{
+    size_t n = 0;
+    line[strcspn(line, "\r\n")] = '\0';
+    for (char *p = line; n < cap;) {
+        field[n++] = p;
+        char *comma = strchr(p, ',');
+        if (comma == NULL) {
+            break;
+        }
+        *comma = '\0';
+        p = comma + 1;
+    }
+    return n;
+}
+
+/* CSV numbers read back the double results.json printed (both shortest round-trip forms). */
+#define CSV_JSON_RTOL 0
+
+/* compare.csv, modes.csv and doe_effects.csv name their rows (metric and unit; damper and mode label;
+ * response and unit), and every named row holds results.json's numbers for that name. */
+static void table_csvs_name_their_rows_as_results_json_does(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256], line[8192];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_error err;
+    ds_study *s = ds_study_default(&err);
+    assert_non_null(s);
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    char *f[64];
+    size_t checked = 0;
+
+    snprintf(file, sizeof file, "%s/compare.csv", out);
+    FILE *fp = fopen(file, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_int_equal(strncmp(line, "metric,unit,linear,", 19), 0);
+    json_t *metrics = json_object_get(json_object_get(res, "compare"), "metrics");
+    for (size_t k = 0; fgets(line, sizeof line, fp) != NULL; k++) {
+        size_t n = csv_fields(line, f, 64);
+        json_t *m = json_array_get(metrics, k);
+        assert_non_null(m);
+        assert_string_equal(f[0], json_string_value(json_object_get(m, "name")));
+        assert_string_equal(f[1], json_string_value(json_object_get(m, "unit")));
+        json_t *vals = json_object_get(m, "values");
+        assert_int_equal(n, 2 + 2 * json_array_size(vals));
+        for (size_t i = 0; i < json_array_size(vals); i++) {
+            json_t *v = json_array_get(vals, i);
+            if (json_is_number(v)) {
+                ds_check_rel(strtod(f[2 + i], NULL), json_number_value(v), CSV_JSON_RTOL, "compare %s", f[0]);
+                checked++;
+            } else {
+                assert_string_equal(f[2 + i], "");
+            }
+        }
+    }
+    fclose(fp);
+
+    snprintf(file, sizeof file, "%s/modes.csv", out);
+    fp = fopen(file, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_int_equal(strncmp(line, "damper,mode,f_n [Hz]", 20), 0);
+    size_t rows = 0;
+    while (fgets(line, sizeof line, fp) != NULL) {
+        csv_fields(line, f, 64);
+        json_t *modes = json_object_get(json_object_get(json_object_get(res, "modes"), f[0]), "modes");
+        assert_non_null(modes);
+        size_t i;
+        json_t *m, *found = NULL;
+        json_array_foreach(modes, i, m)
+        {
+            if (strcmp(json_string_value(json_object_get(m, "label")), f[1]) == 0) {
+                found = m;
+            }
+        }
+        assert_non_null(found);
+        ds_check_rel(strtod(f[2], NULL), json_number_value(json_object_get(found, "f_n")), CSV_JSON_RTOL, "%s %s f_n",
+                     f[0], f[1]);
+        ds_check_rel(strtod(f[3], NULL), json_number_value(json_object_get(found, "zeta")), CSV_JSON_RTOL,
+                     "%s %s zeta", f[0], f[1]);
+        rows++;
+        checked += 2;
+    }
+    fclose(fp);
+    assert_int_equal(rows, 6);
+
+    snprintf(file, sizeof file, "%s/doe_effects.csv", out);
+    fp = fopen(file, "r");
+    assert_non_null(fp);
+    assert_non_null(fgets(line, sizeof line, fp));
+    assert_int_equal(strncmp(line, "response,unit", 13), 0);
+    json_t *responses = json_object_get(json_object_get(res, "doe"), "responses");
+    for (size_t k = 0; fgets(line, sizeof line, fp) != NULL; k++) {
+        size_t n = csv_fields(line, f, 64);
+        json_t *r = json_array_get(responses, k);
+        assert_non_null(r);
+        assert_string_equal(f[0], json_string_value(json_object_get(r, "name")));
+        assert_string_equal(f[1], json_string_value(json_object_get(r, "unit")));
+        json_t *eff = json_object_get(r, "effects");
+        assert_int_equal(n, 2 + json_array_size(eff));
+        for (size_t i = 0; i < json_array_size(eff); i++) {
+            json_t *e = json_array_get(eff, i);
+            double want = json_is_object(e) ? json_number_value(json_object_get(e, "effect")) : json_number_value(e);
+            ds_check_rel(strtod(f[2 + i], NULL), want, CSV_JSON_RTOL, "effect of column %zu on %s", i, f[0]);
+            checked++;
+        }
+    }
+    fclose(fp);
+    print_message("%zu CSV numbers equal to results.json's\n", checked);
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
 static void doe_effects_in_results_json_follow_from_its_run_table(void **state)
 {
     (void)state;
@@ -909,6 +1029,7 @@ int main(void)
         cmocka_unit_test(band_mean_and_vibration_recompose_the_time_rms_and_show_the_jacking),
         cmocka_unit_test(round_off_roll_of_an_in_phase_step_prints_as_zero),
         cmocka_unit_test(fv_range_covers_the_step_velocities_and_the_table_breakpoints),
+        cmocka_unit_test(table_csvs_name_their_rows_as_results_json_does),
         cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
