@@ -1,8 +1,13 @@
 /* cmd_run.c: `dampspec run [STUDY.yaml] [-o DIR]`: run a study file (no file: the built-in thesis study)
  * into an output folder with results.json, report.html, CSV and plots; a progress bar on stderr when it
- * is a terminal and the run takes longer than a second (--quiet turns it off).
+ * is a terminal and the run takes longer than a second (--quiet turns it off). Ctrl-C / SIGTERM remove the
+ * unfinished temporary folder and exit 130 / 143.
  * SPDX-License-Identifier: MIT */
+#include <dirent.h>
 #include <errno.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,7 +34,8 @@ static void usage(FILE *out)
                  "  -o, --output DIR  output folder\n"
                  "  --quiet           no progress bar\n"
                  "  --threads N       DoE worker threads (default: every core)\n"
-                 "exit status: 0 ok, 1 run failed, 2 bad study file or arguments\n");
+                 "Interrupted (Ctrl-C, SIGTERM), it removes its temporary folder and exits 130 / 143.\n"
+                 "exit status: 0 ok, 1 run failed, 2 bad study file or arguments, 130/143 interrupted\n");
 }
 
 typedef struct bar {
@@ -107,6 +113,189 @@ static int check_output_creatable(const char *dir)
     return 2;
 }
 
+/* ---- interruption -----------------------------------------------------------------------------------
+ * ds_report_run writes "<dir>.tmp-XXXXXX" (and, when replacing an old output, briefly "<dir>.old-XXXXXX")
+ * beside dir, and report.h neither tells the caller that path nor lets it stop a run. So SIGINT and
+ * SIGTERM are blocked in every thread (the DoE workers inherit the mask) and one watcher thread takes
+ * them with sigwait: it runs in ordinary thread context, not in a signal handler, so it may read folders.
+ * It removes the temporary folders that were not there before the run (a snapshot of the siblings'
+ * names tells them from another run's), puts a moved-aside old output back if dir is gone, and exits
+ * 128 + signal. */
+
+/* Set by the watcher before it deletes anything: the run's own errors after that (a file vanished under
+ * it) are the interruption's doing, so the main thread then waits for the watcher's exit instead. */
+static atomic_int interrupted;
+
+typedef struct watch {
+    sigset_t set;
+    char parent[4096]; /* folder holding dir */
+    char base[1024];   /* dir's last component */
+    char full[4096];   /* dir without trailing slashes */
+    char *known;       /* names of "<base>.tmp-" / ".old-" siblings before the run, each followed by '\n' */
+    size_t known_len;
+    int newline; /* a progress bar may be on the line: start the message on a new one */
+} watch;
+
+/* "<base>.tmp-XXXXXX" or "<base>.old-XXXXXX": 1 tmp, 2 old, else 0. */
+static int our_sibling(const watch *w, const char *name)
+{
+    size_t lb = strlen(w->base);
+    if (strncmp(name, w->base, lb) != 0 || strlen(name) != lb + 11) {
+        return 0;
+    }
+    return strncmp(name + lb, ".tmp-", 5) == 0 ? 1 : strncmp(name + lb, ".old-", 5) == 0 ? 2 : 0;
+}
+
+static int was_known(const watch *w, const char *name)
+{
+    size_t n = strlen(name);
+    for (const char *p = w->known; p != NULL && p < w->known + w->known_len;) {
+        const char *nl = memchr(p, '\n', (size_t)(w->known + w->known_len - p));
+        size_t len = nl ? (size_t)(nl - p) : (size_t)(w->known + w->known_len - p);
+        if (len == n && memcmp(p, name, n) == 0) {
+            return 1;
+        }
+        p += len + 1;
+    }
+    return 0;
+}
+
+static void snapshot(watch *w)
+{
+    DIR *d = opendir(w->parent);
+    struct dirent *e;
+    while (d != NULL && (e = readdir(d)) != NULL) {
+        if (our_sibling(w, e->d_name)) {
+            size_t n = strlen(e->d_name);
+            char *k = realloc(w->known, w->known_len + n + 1);
+            if (k == NULL) {
+                break;
+            }
+            w->known = k;
+            memcpy(w->known + w->known_len, e->d_name, n);
+            w->known[w->known_len + n] = '\n';
+            w->known_len += n + 1;
+        }
+    }
+    if (d != NULL) {
+        closedir(d);
+    }
+}
+
+/* The report's folders are flat (files only). Files the run is still creating may appear between the
+ * listing and rmdir: list again, a bounded number of times. 1 when the folder is gone. */
+static int remove_folder(const char *path)
+{
+    for (int attempt = 0; attempt < 200; attempt++) {
+        DIR *d = opendir(path);
+        if (d == NULL) {
+            return errno == ENOENT;
+        }
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+                char f[8192];
+                snprintf(f, sizeof f, "%s/%s", path, e->d_name);
+                unlink(f);
+            }
+        }
+        closedir(d);
+        if (rmdir(path) == 0 || errno == ENOENT) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void *watcher(void *arg)
+{
+    watch *w = arg;
+    int sig = 0;
+    if (sigwait(&w->set, &sig) != 0) {
+        return NULL;
+    }
+    atomic_store(&interrupted, 1);
+    size_t removed = 0, left = 0;
+    char first[8192] = "";
+    DIR *d = opendir(w->parent);
+    struct dirent *e;
+    while (d != NULL && (e = readdir(d)) != NULL) {
+        int kind = our_sibling(w, e->d_name);
+        if (kind == 0 || was_known(w, e->d_name)) {
+            continue;
+        }
+        char p[8192];
+        if (strcmp(w->parent, ".") == 0) {
+            snprintf(p, sizeof p, "%s", e->d_name);
+        } else {
+            snprintf(p, sizeof p, "%s/%s", w->parent, e->d_name);
+        }
+        struct stat sb;
+        if (kind == 2 && stat(w->full, &sb) != 0 && rename(p, w->full) == 0) {
+            continue; /* the old output had been moved aside for the swap: it is back under its name */
+        }
+        if (remove_folder(p)) {
+            removed++;
+            if (first[0] == '\0') {
+                snprintf(first, sizeof first, "%s", p);
+            }
+        } else {
+            left++;
+        }
+    }
+    if (d != NULL) {
+        closedir(d);
+    }
+    const char *name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+    if (left > 0) {
+        fprintf(stderr, "%sdampspec: interrupted (%s): could not remove %zu temporary folder(s) beside '%s'\n",
+                w->newline ? "\n" : "", name, left, w->full);
+    } else if (removed > 0) {
+        fprintf(stderr, "%sdampspec: interrupted (%s): removed the unfinished output '%s'\n", w->newline ? "\n" : "",
+                name, first);
+    } else {
+        fprintf(stderr, "%sdampspec: interrupted (%s)\n", w->newline ? "\n" : "", name);
+    }
+    fflush(stderr);
+    _exit(128 + sig);
+}
+
+/* Blocks SIGINT / SIGTERM and starts the watcher for dir. On failure the signals keep their default
+ * action (a leftover temporary folder is then possible, as before). */
+static void watch_start(watch *w, const char *dir, int newline)
+{
+    memset(w, 0, sizeof *w);
+    w->newline = newline;
+    snprintf(w->full, sizeof w->full, "%s", dir);
+    for (size_t n = strlen(w->full); n > 1 && w->full[n - 1] == '/'; n--) {
+        w->full[n - 1] = '\0';
+    }
+    const char *slash = strrchr(w->full, '/');
+    if (slash == NULL) {
+        snprintf(w->parent, sizeof w->parent, ".");
+        snprintf(w->base, sizeof w->base, "%s", w->full);
+    } else {
+        snprintf(w->parent, sizeof w->parent, "%.*s", slash == w->full ? 1 : (int)(slash - w->full), w->full);
+        snprintf(w->base, sizeof w->base, "%s", slash + 1);
+    }
+    snapshot(w);
+    sigemptyset(&w->set);
+    sigaddset(&w->set, SIGINT);
+    sigaddset(&w->set, SIGTERM);
+    if (pthread_sigmask(SIG_BLOCK, &w->set, NULL) != 0) {
+        return;
+    }
+    pthread_t t;
+    pthread_attr_t attr;
+    int ok = pthread_attr_init(&attr) == 0;
+    ok = ok && pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED) == 0;
+    ok = ok && pthread_create(&t, &attr, watcher, w) == 0;
+    pthread_attr_destroy(&attr);
+    if (!ok) {
+        pthread_sigmask(SIG_UNBLOCK, &w->set, NULL);
+    }
+}
+
 int cmd_run(int argc, char **argv)
 {
     const char *file = NULL, *out = NULL;
@@ -164,7 +353,12 @@ int cmd_run(int argc, char **argv)
         ds_study_free(study);
         return bad_dir;
     }
+    static watch w; /* lives until the process exits: the watcher may still read it */
+    watch_start(&w, dir, opt.progress != NULL);
     ds_status st = ds_report_run(study, dir, &opt, &err);
+    while (atomic_load(&interrupted)) {
+        pause(); /* the watcher is cleaning up and ends the process */
+    }
     if (b.shown) {
         fprintf(stderr, "\n");
     }
