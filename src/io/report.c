@@ -900,14 +900,40 @@ static ds_status do_vary(rctx *c)
         json_array_append_new(cr, e);
     }
     json_object_set_new(o, "overdamped_at", cr);
+    json_object_set_new(o, "keep_body", json_boolean(spec.keep_body));
+    json_object_set_new(o, "spacing", json_string(spec.spacing == DS_VARY_LOG ? "log" : "linear"));
+    if (spec.keep_body) {
+        double *cs = malloc(spec.points * sizeof *cs);
+        for (size_t i = 0; cs != NULL && i < spec.points; i++) {
+            cs[i] = pts[i].c_s;
+        }
+        if (cs != NULL) {
+            json_object_set_new(o, "c_s", ds_json_array(cs, spec.points)); /* the re-matched damping */
+        }
+        free(cs);
+    }
     json_object_set_new(c->root, "vary", o);
 
-    char title[160], read[320], xl[64];
+    char title[160], read[480], xl[64];
     snprintf(title, sizeof title, "Modes against %s", spec.param);
-    snprintf(read, sizeof read,
-             "How each mode's frequency and damping ratio move as %s goes from %g to %g %s with damper %s: "
-             "a falling zeta means the same damper controls that mode less.",
-             spec.param, spec.from, spec.to, param_unit(spec.param), sd->name);
+    if (spec.keep_body) {
+        /* keep-body: spring rate and damping are re-matched at every point so the body pole stays the
+         * reference car's; the body curves are flat by construction and the wheel curves show what that
+         * re-matched spring and damper do to the wheel modes. */
+        snprintf(read, sizeof read,
+                 "How each mode's frequency and damping ratio move as %s goes from %g to %g %s (%s spacing), "
+                 "starting from damper %s, with spring rate and damping re-matched at every point to keep the "
+                 "body mode's pole: the body curves stay flat by construction, and a falling wheel zeta means the "
+                 "re-matched damper controls the wheel less.",
+                 spec.param, spec.from, spec.to, param_unit(spec.param),
+                 spec.spacing == DS_VARY_LOG ? "log" : "linear", sd->name);
+    } else {
+        snprintf(read, sizeof read,
+                 "How each mode's frequency and damping ratio move as %s goes from %g to %g %s (%s spacing) with "
+                 "damper %s unchanged: a falling zeta means the same damper controls that mode less.",
+                 spec.param, spec.from, spec.to, param_unit(spec.param),
+                 spec.spacing == DS_VARY_LOG ? "log" : "linear", sd->name);
+    }
     section(c, "vary", title, read);
     for (size_t i = 0; i < res.n_crossings; i++) {
         char t[200];
@@ -952,6 +978,34 @@ static ds_status do_vary(rctx *c)
             cols[2 + 2 * j] = zt + j * spec.points;
         }
         st = write_csv(c, "modes_vary.csv", header, cols, 1 + 2 * nl, spec.points);
+        /* The same table on the page (modes_vary.csv), one row per point. */
+        ds_strbuf_printf(&c->html, "<table><tr><th>");
+        sb_html(&c->html, xl);
+        ds_strbuf_printf(&c->html, "</th>");
+        if (spec.keep_body) {
+            ds_strbuf_printf(&c->html, "<th>re-matched c_s [N s/m]</th>");
+        }
+        for (size_t j = 0; j < nl; j++) {
+            ds_strbuf_printf(&c->html, "<th>");
+            sb_html(&c->html, text[2 * j]);
+            ds_strbuf_printf(&c->html, "</th><th>");
+            sb_html(&c->html, text[2 * j + 1]);
+            ds_strbuf_printf(&c->html, "</th>");
+        }
+        ds_strbuf_printf(&c->html, "</tr>\n");
+        for (size_t i = 0; i < spec.points; i++) {
+            char t1[40], t2[40];
+            ds_strbuf_printf(&c->html, "<tr><td>%s</td>", cell(x[i], t1));
+            if (spec.keep_body) {
+                ds_strbuf_printf(&c->html, "<td>%s</td>", cell(pts[i].c_s, t1));
+            }
+            for (size_t j = 0; j < nl; j++) {
+                ds_strbuf_printf(&c->html, "<td>%s</td><td>%s</td>", cell(fn[j * spec.points + i], t1),
+                                 cell(zt[j * spec.points + i], t2));
+            }
+            ds_strbuf_printf(&c->html, "</tr>\n");
+        }
+        ds_strbuf_printf(&c->html, "</table>\n");
     }
     section_end(c);
     free(x);
@@ -1735,6 +1789,32 @@ static ds_status do_sweep(rctx *c)
             }
         }
         ds_strbuf_printf(&c->html, "</table>\n");
+        /* Spectral RMS table: the RMS of the swept-sine estimate |H| over each sector's bins. */
+        para(c, "Spectral RMS per sector: RMS of the swept-sine estimate |H(f)| over the sector's frequency bins, "
+                "per metre of road.");
+        ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>response (spectral RMS)</th>");
+        for (size_t b = 0; b < nb; b++) {
+            ds_strbuf_printf(&c->html, "<th>%s</th>", gtext[b]);
+        }
+        ds_strbuf_printf(&c->html, "</tr>\n");
+        for (size_t i = 0; i < nd; i++) {
+            for (size_t e = 0; e < 2; e++) {
+                if (est_ch[e] == NULL) {
+                    continue;
+                }
+                ds_strbuf_printf(&c->html, "<tr><td>");
+                sb_html(&c->html, s->dampers[i].name);
+                ds_strbuf_printf(&c->html, "</td><td>|%s / y| [%s/m]</td>", est_ch[e],
+                                 c->model.angular[est_coord[e]] ? "rad" : "m");
+                const double *sr = rms + ((e * 2 * nd + i) * nb) * 2 + nb;
+                for (size_t b = 0; b < nb; b++) {
+                    char x[40];
+                    ds_strbuf_printf(&c->html, "<td>%s</td>", cell(sr[b], x));
+                }
+                ds_strbuf_printf(&c->html, "</tr>\n");
+            }
+        }
+        ds_strbuf_printf(&c->html, "</table>\n");
         /* Band RMS bars: one panel per response, sectors on the x axis, one bar per damper. */
         ds_plot_panel p[4];
         ds_plot_bars bars[4];
@@ -2327,6 +2407,23 @@ static ds_status do_doe(rctx *c)
         }
         static const char *const lab_header[] = {"response", "unit (of the response and its effects)"};
         st = write_labelled_csv(c, "doe_effects.csv", 2, lab_header, labels, header + 1, cp + 1, ncol, nr);
+        /* The full effects table on the page too (doe_effects.csv): every column's effect per response. */
+        para(c, "Every effect (doe_effects.csv): mean(response | +1) - mean(response | -1) per design column, in "
+                "the response's unit.");
+        ds_strbuf_printf(&c->html, "<table><tr><th>response</th><th>unit</th>");
+        for (size_t col = 0; col < ncol; col++) {
+            ds_strbuf_printf(&c->html, "<th>%s</th>", colname[col]);
+        }
+        ds_strbuf_printf(&c->html, "</tr>\n");
+        for (size_t j = 0; j < nr; j++) {
+            ds_strbuf_printf(&c->html, "<tr><td>%s</td><td>%s</td>", labels[2 * j], labels[2 * j + 1]);
+            for (size_t col = 0; col < ncol; col++) {
+                char x[40];
+                ds_strbuf_printf(&c->html, "<td>%s</td>", cell(cols[(col + 1) * nr + j], x));
+            }
+            ds_strbuf_printf(&c->html, "</tr>\n");
+        }
+        ds_strbuf_printf(&c->html, "</table>\n");
         free(labels);
         free(cols);
     }
@@ -2356,6 +2453,26 @@ static ds_status do_doe(rctx *c)
         }
         if (st == DS_OK) {
             st = write_csv(c, "doe_runs.csv", header, cp, nc, nrun);
+        }
+        if (st == DS_OK) {
+            /* The run table on the page (doe_runs.csv), transposed to fit: one column per run. */
+            para(c, "Run table (doe_runs.csv): the factor settings and every response of each run, in Yates order.");
+            ds_strbuf_printf(&c->html, "<table><tr><th>factor / response</th>");
+            for (size_t run = 0; run < nrun; run++) {
+                ds_strbuf_printf(&c->html, "<th>run %zu</th>", run + 1);
+            }
+            ds_strbuf_printf(&c->html, "</tr>\n");
+            for (size_t j = 0; j < nc; j++) {
+                ds_strbuf_printf(&c->html, "<tr><td>");
+                sb_html(&c->html, heads[j]);
+                ds_strbuf_printf(&c->html, "</td>");
+                for (size_t run = 0; run < nrun; run++) {
+                    char x[40];
+                    ds_strbuf_printf(&c->html, "<td>%s</td>", cell(cols[j * nrun + run], x));
+                }
+                ds_strbuf_printf(&c->html, "</tr>\n");
+            }
+            ds_strbuf_printf(&c->html, "</table>\n");
         }
         free(cols);
         free(header);
