@@ -3,10 +3,16 @@
  * out of range, missing or unparsable table file) names the key's path, and every example study loads.
  * SPDX-License-Identifier: MIT */
 #include <dirent.h>
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <dampspec/damper_spec.h>
@@ -651,6 +657,97 @@ static void every_example_study_loads(void **state)
     assert_true(n >= 2);
 }
 
+/* Files in the first "out.tmp-XXXXXX" folder of dir (-1: there is none). */
+static int files_in_temporary(const char *dir)
+{
+    DIR *d = opendir(dir);
+    int files = -1;
+    struct dirent *e;
+    while (d != NULL && files < 0 && (e = readdir(d)) != NULL) {
+        if (strncmp(e->d_name, "out.tmp-", 8) == 0) {
+            char p[512];
+            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+            DIR *t = opendir(p);
+            files = 0;
+            struct dirent *f;
+            while (t != NULL && (f = readdir(t)) != NULL) {
+                files += f->d_name[0] != '.';
+            }
+            if (t != NULL) {
+                closedir(t);
+            }
+        }
+    }
+    if (d != NULL) {
+        closedir(d);
+    }
+    return files;
+}
+
+/* Review of issue 6: an interrupted `dampspec run` left OUT.tmp-XXXXXX behind. The study's run command
+ * (the dampspec binary built beside this test) is stopped with SIGTERM once its temporary folder holds
+ * a file; it must exit 143 and leave neither the temporary folder nor OUT. No clock: the run's sweep
+ * takes far longer than reaching its first file, and the test waits on the folder, not on time. */
+static void an_interrupted_run_removes_its_temporary_folder(void **state)
+{
+    (void)state;
+    char self[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        skip();
+    }
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    *slash = '\0'; /* BUILD/tests */
+    slash = strrchr(self, '/');
+    if (slash == NULL) {
+        skip();
+    }
+    *slash = '\0';
+    char exe[PATH_MAX + 16];
+    snprintf(exe, sizeof exe, "%s/dampspec", self);
+    if (access(exe, X_OK) != 0) {
+        skip(); /* not the build layout this test knows: BUILD/dampspec beside BUILD/tests/ */
+    }
+    char dir[64], study[128], out[128];
+    scratch(dir);
+    snprintf(study, sizeof study, "%s/slow.yaml", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    write_text(study, "vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}, b: {cs: 3000}}\n"
+                      "load_cases: {w: {sweep: 0.1:20:1000, velocity: 0.1, rate: 1000}}\n"
+                      "analyses: {modes: true, sweep: {load_case: w}}\noutput: {formats: [csv]}\n");
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        freopen("/dev/null", "w", stdout);
+        freopen("/dev/null", "w", stderr);
+        execl(exe, "dampspec", "run", study, "-o", out, "--quiet", (char *)NULL);
+        _exit(127);
+    }
+    int status = 0, exited = 0;
+    while (files_in_temporary(dir) < 1) {
+        if (waitpid(pid, &status, WNOHANG) == pid) {
+            exited = 1;
+            break;
+        }
+        struct timespec nap = {0, 2000000}; /* poll every 2 ms */
+        nanosleep(&nap, NULL);
+    }
+    if (exited) {
+        print_error("the run ended (status %d) before it wrote its first file\n", status);
+    }
+    assert_false(exited);
+    assert_int_equal(kill(pid, SIGTERM), 0);
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 128 + SIGTERM);
+    assert_int_equal(files_in_temporary(dir), -1);
+    struct stat sb;
+    assert_int_not_equal(stat(out, &sb), 0);
+    unlink(study);
+    rmdir(dir);
+}
+
 static void free_accepts_null(void **state)
 {
     (void)state;
@@ -685,6 +782,7 @@ int main(void)
         cmocka_unit_test(table_and_profile_paths_resolve_next_to_the_study),
         cmocka_unit_test(a_study_file_that_cannot_be_read_is_an_io_error),
         cmocka_unit_test(every_example_study_loads),
+        cmocka_unit_test(an_interrupted_run_removes_its_temporary_folder),
         cmocka_unit_test(free_accepts_null),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
