@@ -38,7 +38,8 @@ typedef struct ds_study_damper {
 typedef struct ds_study_case {
     char name[DS_STUDY_NAME_MAX];
     ds_road road;                         /* a profile borrows profile_t / profile_y below */
-    ds_sim_options sim;                   /* duration [s], rate [Hz] (defaults: 5 s; sweeps T + 3 s; 1000 Hz) */
+    ds_sim_options sim;                   /* duration [s], rate [Hz] (defaults: 5 s; sweeps T + 3 s; 1000 Hz),
+                                             substeps, input-order (the CLI's defaults, sim.h) */
     double *profile_t, *profile_y;        /* owned by the study for `profile:` cases, else NULL */
     char profile_path[DS_STUDY_TEXT_MAX]; /* resolved CSV path of a profile, else "" */
 } ds_study_case;
@@ -107,7 +108,10 @@ typedef struct ds_study {
  * base_dir (may be NULL = ".") resolves relative table and profile paths.
  * Returns a new study (free with ds_study_free) or NULL with err filled:
  *   DS_EPARSE  YAML syntax error: msg "FILE:LINE:COLUMN: <libyaml's problem>";
- *   DS_EINVAL  unknown key (msg names it and the closest valid key), missing required field, wrong type,
+ *   DS_EINVAL  unknown key (msg names it and the accepted keys, with "did you mean" only for a plausible
+ *              typo: at most a third of the word, 1 to 3 edits; a CLI option the study cannot carry yet
+ *              says "not yet supported in study files; use the command line: dampspec CMD --FLAG"),
+ *              missing required field (also an analysis given with an empty value), wrong type,
  *              value out of range; param is the key's path ("dampers.soft.rebound.knee") and msg starts
  *              with "FILE:LINE:COLUMN: <path>";
  *   DS_EIO / DS_EPARSE  a table or profile file that does not exist or does not parse (path named);
