@@ -43,6 +43,10 @@
 #define ROUND_OFF_FRACTION 1e-12
 /* Nice axis limits 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k: the widest gap between neighbours is 1.25. */
 #define NICE_LIMIT_MAX_RATIO (1.25 + 1e-9)
+/* CSV numbers read back the double results.json printed (both shortest round-trip forms). */
+#define CSV_JSON_RTOL 0
+/* HTML table cells print 5 significant digits (%.5g): half a unit in the 5th digit, <= 5e-5 relative. */
+#define CELL_RTOL 5.0001e-5
 
 static const char small_study[] =
     "title: small\n"
@@ -635,8 +639,6 @@ static size_t csv_fields(char *line, char *field[], size_t cap)
     return n;
 }
 
-/* CSV numbers read back the double results.json printed (both shortest round-trip forms). */
-#define CSV_JSON_RTOL 0
 
 /* compare.csv, modes.csv and doe_effects.csv name their rows (metric and unit; damper and mode label;
  * response and unit), and every named row holds results.json's numbers for that name. */
@@ -733,6 +735,190 @@ static void table_csvs_name_their_rows_as_results_json_does(void **state)
     }
     fclose(fp);
     print_message("%zu CSV numbers equal to results.json's\n", checked);
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+enum { MAX_ROWS = 64, MAX_CELLS = 24 };
+typedef char table_cells[MAX_ROWS][MAX_CELLS][64];
+
+/* The data rows (<tr> with <td> cells) of the first table after marker: cells[row][col]. Returns the
+ * number of rows; ncols[row] their cell counts. */
+static size_t table_rows(const char *html, const char *marker, table_cells cells, size_t ncols[MAX_ROWS])
+{
+    const char *from = strstr(html, marker);
+    assert_non_null(from);
+    const char *tab = strstr(from, "<table>");
+    assert_non_null(tab);
+    const char *end = strstr(tab, "</table>");
+    size_t n = 0;
+    for (const char *row = strstr(tab, "<tr><td>"); row != NULL && row < end && n < MAX_ROWS;
+         row = strstr(row + 1, "<tr><td>")) {
+        const char *rend = strstr(row, "</tr>");
+        size_t k = 0;
+        for (const char *q = strstr(row, "<td>"); q != NULL && q < rend && k < MAX_CELLS; q = strstr(q + 4, "<td>")) {
+            const char *e = strstr(q, "</td>");
+            size_t len = (size_t)(e - (q + 4));
+            len = len > 63 ? 63 : len;
+            memcpy(cells[n][k], q + 4, len);
+            cells[n][k][len] = '\0';
+            k++;
+        }
+        ncols[n++] = k;
+    }
+    return n;
+}
+
+static double jnum(const json_t *o, const char *key)
+{
+    const json_t *v = json_object_get(o, key);
+    if (!json_is_number(v)) {
+        print_error("results.json: '%s' is not a number\n", key);
+    }
+    assert_true(json_is_number(v));
+    return json_number_value(v);
+}
+
+/* The page's matching and modes tables print, cell by cell, the numbers results.json holds for the same
+ * row (to the cells' 5 significant digits), so a table that shows another column's or row's value (the
+ * shared-buffer bug of 35ede91) cannot pass. */
+static void html_matching_and_modes_tables_show_results_json_numbers(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_error err;
+    ds_study *s = ds_study_default(&err);
+    assert_non_null(s);
+    assert_int_equal(ds_report_run(s, out, NULL, &err), DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    snprintf(file, sizeof file, "%s/report.html", out);
+    char *html = read_text(file);
+    static table_cells cells;
+    size_t ncols[MAX_ROWS], checked = 0;
+
+    /* Matching: m_s'/m_s, k', c', gain, body zeta, wheel-hop zeta ref / new, body and wheel RMS diff. */
+    json_t *points = json_object_get(json_object_get(res, "match"), "points");
+    const json_t *ref_modes = json_object_get(json_object_get(json_object_get(res, "modes"), "linear"), "modes");
+    double ref_wheel_zeta = NAN;
+    for (size_t k = 0; k < json_array_size(ref_modes); k++) {
+        const json_t *m = json_array_get(ref_modes, k);
+        if (strcmp(json_string_value(json_object_get(m, "label")), "wheel_hop") == 0) {
+            ref_wheel_zeta = jnum(m, "zeta");
+        }
+    }
+    size_t n = table_rows(html, "<section id=\"match\"", cells, ncols);
+    assert_int_equal(n, json_array_size(points));
+    for (size_t r = 0; r < n; r++) {
+        const json_t *pt = json_array_get(points, r);
+        const json_t *ver = json_object_get(pt, "verification");
+        assert_int_equal(ncols[r], 8);
+        double want[8] = {jnum(pt, "mass_ratio"), jnum(pt, "k_new"),     jnum(pt, "c_new"),
+                          jnum(pt, "gain"),       jnum(pt, "body_zeta"), ref_wheel_zeta + jnum(pt, "wheel_dzeta"),
+                          jnum(ver, "body_rms_rel"), jnum(ver, "wheel_rms_rel")};
+        for (size_t k = 0; k < 8; k++) {
+            const char *txt = cells[r][k];
+            if (k == 5) { /* "ref / new" */
+                ds_check_rel(strtod(txt, NULL), ref_wheel_zeta, CELL_RTOL, "matching row %zu wheel zeta ref", r);
+                txt = strstr(txt, " / ");
+                assert_non_null(txt);
+                txt += 3;
+            }
+            double got = strtod(txt, NULL);
+            if (want[k] == 0) {
+                assert_true(got == 0);
+            } else {
+                ds_check_rel(got, want[k], CELL_RTOL, "matching row %zu column %zu", r, k);
+            }
+            checked++;
+        }
+    }
+
+    /* Modes: damper, mode, f_n, zeta, omega_n, pole "re &plusmn; imi". */
+    n = table_rows(html, "<section id=\"modes\"", cells, ncols);
+    size_t rows = 0;
+    for (size_t r = 0; r < n; r++) {
+        const json_t *modes = json_object_get(json_object_get(json_object_get(res, "modes"), cells[r][0]), "modes");
+        assert_non_null(modes);
+        const json_t *m = NULL;
+        for (size_t k = 0; k < json_array_size(modes); k++) {
+            if (strcmp(json_string_value(json_object_get(json_array_get(modes, k), "label")), cells[r][1]) == 0) {
+                m = json_array_get(modes, k);
+            }
+        }
+        assert_non_null(m);
+        ds_check_rel(strtod(cells[r][2], NULL), jnum(m, "f_n"), CELL_RTOL, "%s %s f_n", cells[r][0], cells[r][1]);
+        ds_check_rel(strtod(cells[r][3], NULL), jnum(m, "zeta"), CELL_RTOL, "%s %s zeta", cells[r][0], cells[r][1]);
+        ds_check_rel(strtod(cells[r][4], NULL), jnum(m, "omega_n"), CELL_RTOL, "%s %s omega_n", cells[r][0],
+                     cells[r][1]);
+        const json_t *pole = json_object_get(m, "pole");
+        ds_check_rel(strtod(cells[r][5], NULL), jnum(pole, "re"), CELL_RTOL, "%s %s Re p", cells[r][0], cells[r][1]);
+        const char *im = strstr(cells[r][5], "&plusmn; ");
+        assert_non_null(im);
+        ds_check_rel(strtod(im + 9, NULL), fabs(jnum(pole, "im")), CELL_RTOL, "%s %s Im p", cells[r][0],
+                     cells[r][1]);
+        checked += 5;
+        rows++;
+    }
+    assert_int_equal(rows, 6);
+    print_message("%zu HTML cells equal to results.json to 5 significant digits\n", checked);
+    free(html);
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
+/* keep-body: results.json's vary records keep_body and spacing, and the reading says the damping is
+ * re-matched (not "the same damper controls that mode less"); the page's table is modes_vary's. */
+static void keep_body_parameter_study_says_so_and_records_it(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from("vehicle: {model: quarter2}\n"
+                             "dampers: {lin: {cs: 2113.62}}\n"
+                             "analyses: {vary: {param: ms, from: 300, to: 600, points: 5, damper: lin,"
+                             " spacing: log, keep-body: true}}\n"
+                             "output: {formats: [csv]}\n");
+    ds_error err;
+    ds_status st = ds_report_run(s, out, NULL, &err);
+    if (st != DS_OK) {
+        print_error("%s\n", err.msg);
+    }
+    assert_int_equal(st, DS_OK);
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    json_t *vary = json_object_get(res, "vary");
+    assert_true(json_is_true(json_object_get(vary, "keep_body")));
+    assert_string_equal(json_string_value(json_object_get(vary, "spacing")), "log");
+    snprintf(file, sizeof file, "%s/report.html", out);
+    char *html = read_text(file);
+    const char *sec = strstr(html, "<section id=\"vary\"");
+    assert_non_null(sec);
+    const char *sec_end = strstr(sec, "</section>");
+    const char *re = strstr(sec, "re-matched at every point");
+    assert_true(re != NULL && re < sec_end);
+    const char *old = strstr(sec, "the same damper controls that mode less");
+    assert_true(old == NULL || old > sec_end);
+    static table_cells cells;
+    size_t ncols[MAX_ROWS];
+    size_t n = table_rows(html, "<section id=\"vary\"", cells, ncols);
+    assert_int_equal(n, 5);
+    json_t *vals = json_object_get(vary, "values"), *cs = json_object_get(vary, "c_s");
+    json_t *body_zeta = json_object_get(json_object_get(json_object_get(vary, "modes"), "body"), "zeta");
+    for (size_t r = 0; r < n; r++) {
+        ds_check_rel(strtod(cells[r][0], NULL), json_number_value(json_array_get(vals, r)), CELL_RTOL, "ms row %zu",
+                     r);
+        ds_check_rel(strtod(cells[r][1], NULL), json_number_value(json_array_get(cs, r)), CELL_RTOL, "c_s row %zu",
+                     r);
+        ds_check_rel(strtod(cells[r][3], NULL), json_number_value(json_array_get(body_zeta, r)), CELL_RTOL,
+                     "body zeta row %zu", r);
+    }
+    free(html);
     json_decref(res);
     ds_study_free(s);
     remove_tree(dir);
@@ -1030,6 +1216,8 @@ int main(void)
         cmocka_unit_test(round_off_roll_of_an_in_phase_step_prints_as_zero),
         cmocka_unit_test(fv_range_covers_the_step_velocities_and_the_table_breakpoints),
         cmocka_unit_test(table_csvs_name_their_rows_as_results_json_does),
+        cmocka_unit_test(html_matching_and_modes_tables_show_results_json_numbers),
+        cmocka_unit_test(keep_body_parameter_study_says_so_and_records_it),
         cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
