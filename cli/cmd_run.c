@@ -105,9 +105,9 @@ static int check_output_creatable(const char *dir)
         *slash = '\0';
     }
     struct stat sb;
-    const char *why = stat(parent, &sb) != 0          ? "its parent folder does not exist"
-                      : !S_ISDIR(sb.st_mode)          ? "its parent is not a folder"
-                                                      : "nothing can be created in its parent folder";
+    const char *why = stat(parent, &sb) != 0 ? "its parent folder does not exist"
+                      : !S_ISDIR(sb.st_mode) ? "its parent is not a folder"
+                                             : "nothing can be created in its parent folder";
     fprintf(stderr, "dampspec: error: output folder '%s' cannot be created: %s ('%s': %s); choose another with -o\n",
             name, why, parent, strerror(e));
     return 2;

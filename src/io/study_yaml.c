@@ -309,10 +309,10 @@ static const char *not_yet(const char *path, const char *key, const char **cmd)
     static const struct {
         const char *path, *key, *cmd;
     } table[] = {
-        {"analyses.frf", "freq", "frf"},          {"analyses.sweep", "overlap", "sweep"},
-        {"analyses.sweep", "window", "sweep"},    {"analyses.sweep", "detrend", "sweep"},
-        {"analyses.doe", "factor", "doe"},        {"analyses.doe", "response", "doe"},
-        {"analyses.compare", "load", "compare"},  {"analyses.match", "new-ms", "match"},
+        {"analyses.frf", "freq", "frf"},         {"analyses.sweep", "overlap", "sweep"},
+        {"analyses.sweep", "window", "sweep"},   {"analyses.sweep", "detrend", "sweep"},
+        {"analyses.doe", "factor", "doe"},       {"analyses.doe", "response", "doe"},
+        {"analyses.compare", "load", "compare"}, {"analyses.match", "new-ms", "match"},
         {"analyses.match", "verify", "match"},
     };
     for (size_t i = 0; path != NULL && i < sizeof table / sizeof table[0]; i++) {
@@ -928,8 +928,8 @@ static ds_status parse_sweep_spec(const pctx *c, const yaml_node_t *v, const cha
 
 static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, ds_study_case *out)
 {
-    static const char *const keys[] = {"step",    "ramp",     "sweep", "sweep-law", "amplitude",   "velocity",
-                                       "phase",   "profile",  "duration", "rate",   "substeps", "input-order"};
+    static const char *const keys[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude", "velocity",
+                                       "phase", "profile", "duration", "rate",      "substeps",  "input-order"};
     ds_status st = need_mapping(c, n, path);
     if (st == DS_OK) {
         st = check_keys(c, n, path, keys, sizeof keys / sizeof keys[0]);
@@ -1248,8 +1248,8 @@ static ds_status parse_compare(const pctx *c, const yaml_node_t *v, ds_study *s)
     static const char *const ck[] = {"load_case", "dampers", "response"};
     ds_study_analyses *a = &s->analyses;
     const yaml_node_t *o = NULL;
-    ds_status st = analysis_switch(c, v, "analyses.compare", &a->compare, &o, "load_case",
-                                   "`compare: {load_case: NAME}`");
+    ds_status st =
+        analysis_switch(c, v, "analyses.compare", &a->compare, &o, "load_case", "`compare: {load_case: NAME}`");
     if (st == DS_OK) {
         st = check_keys(c, o, "analyses.compare", ck, 3);
     }
@@ -1501,8 +1501,7 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
     }
     if ((v = map_find(c, n, "vary")) != NULL) {
         static const char *const vk[] = {"param", "from", "to", "points", "damper", "spacing", "keep-body"};
-        st = analysis_switch(c, v, "analyses.vary", &a->vary, &o, "param",
-                             "`vary: {param: ms, from: 300, to: 600}`");
+        st = analysis_switch(c, v, "analyses.vary", &a->vary, &o, "param", "`vary: {param: ms, from: 300, to: 600}`");
         if (st == DS_OK) {
             st = check_keys(c, o, "analyses.vary", vk, 7);
         }
@@ -1624,8 +1623,7 @@ static ds_status parse_output(const pctx *c, const yaml_node_t *n, ds_study *s)
             char tail[200];
             hint(tail, sizeof tail, word, formats, 3, "accepted");
             return fail(c, DS_EINVAL, x, item, NAN,
-                        "'%s' is not an output format%s; results.json and report.html are always written", word,
-                        tail);
+                        "'%s' is not an output format%s; results.json and report.html are always written", word, tail);
         }
         s->output_formats |= 1u << i;
     }

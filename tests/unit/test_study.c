@@ -314,8 +314,8 @@ static void empty_analysis_value_names_its_missing_required_field(void **state)
 {
     (void)state;
     static const char *const no_type[] = {"got a scalar", NULL};
-    const char *f[] = {"t.yaml:4:8:", "missing required field 'load_case' (the value is empty)", "step: {load_case: NAME}",
-                       NULL};
+    const char *f[] = {"t.yaml:4:8:", "missing required field 'load_case' (the value is empty)",
+                       "step: {load_case: NAME}", NULL};
     expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses:\n  step:\n", DS_EINVAL,
                          "analyses.step.load_case", f, no_type);
     const char *g[] = {"missing required field 'load_case'", NULL};
