@@ -73,7 +73,10 @@ typedef enum ds_plot_legend {
     DS_LEGEND_TOP_LEFT,
     DS_LEGEND_BOTTOM_RIGHT,
     DS_LEGEND_BOTTOM_LEFT,
-    DS_LEGEND_NONE
+    DS_LEGEND_NONE,
+    DS_LEGEND_AUTO /* inside, where its box covers the fewest drawn points (lines sampled along their
+                      length, bars, reference-line labels): a corner (ties: top right, top left, bottom
+                      right, bottom left) or, if all four cover more, the middle of a side */
 } ds_plot_legend;
 
 /* One chart. Axis limits NaN = from the data (with a small margin). Log axes need positive data. */

@@ -217,8 +217,43 @@ static void draw_shades(const ds_plot_panel *p, const double w[4])
     }
 }
 
+static size_t fig_cols = 1, fig_rows = 1; /* the figure being drawn (PLplot is single-threaded anyway) */
+
+/* The current viewport's size [mm] (0 if unknown) and the default character height [mm]. */
+static void viewport_mm(double *vp_w, double *vp_h, double *def_mm)
+{
+    PLFLT def, ht, sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1;
+    plgchr(&def, &ht);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    *vp_w = (vx1 - vx0) * (sx1 - sx0) * (double)fig_cols;
+    *vp_h = (vy1 - vy0) * (sy1 - sy0) * (double)fig_rows;
+    *def_mm = def;
+}
+
+/* 1 when another labelled horizontal reference line lies just above line i (within two label heights):
+ * line i then writes its label below itself, so close knees (+-0.1 m/s on a +-2 m/s axis) stay legible. */
+static int label_below(const ds_plot_panel *p, size_t i, double gap)
+{
+    const ds_plot_refline *r = &p->lines[i];
+    for (size_t k = 0; k < p->n_lines; k++) {
+        const ds_plot_refline *q = &p->lines[k];
+        if (k == i || q->vertical || q->label == NULL || q->label[0] == '\0') {
+            continue;
+        }
+        double a = axis_value(r->at, p->logy), b = axis_value(q->at, p->logy);
+        if (b > a && b - a < gap) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static void draw_reflines(const ds_plot_panel *p, const double w[4])
 {
+    double vp_w, vp_h, def_mm;
+    viewport_mm(&vp_w, &vp_h, &def_mm);
+    double label_h = vp_h > 0 ? 0.6 * def_mm / vp_h * (w[3] - w[2]) : 0.03 * (w[3] - w[2]); /* world units */
     for (size_t i = 0; i < p->n_lines; i++) {
         const ds_plot_refline *r = &p->lines[i];
         double at = axis_value(r->at, r->vertical ? p->logx : p->logy);
@@ -244,6 +279,8 @@ static void draw_reflines(const ds_plot_panel *p, const double w[4])
             plschr(0, 0.6);
             if (r->vertical) {
                 plptex(at, w[2] + 0.97 * (w[3] - w[2]), 0, 1, 1.05, r->label); /* along the line, at the top */
+            } else if (label_below(p, i, 2.5 * label_h + 0.012 * (w[3] - w[2]))) {
+                plptex(w[0] + 0.01 * (w[1] - w[0]), at - 0.012 * (w[3] - w[2]) - label_h, 1, 0, 0, r->label);
             } else {
                 plptex(w[0] + 0.01 * (w[1] - w[0]), at + 0.012 * (w[3] - w[2]), 1, 0, 0, r->label);
             }
@@ -279,6 +316,165 @@ static void draw_bars(const ds_plot_bars *b, const double w[4])
                b->group_labels != NULL && b->group_labels[g] != NULL ? b->group_labels[g] : "");
     }
     plschr(0, 0.8);
+}
+
+/* Occupancy grid of the viewport (normalized 0..1 both ways) for DS_LEGEND_AUTO: how many drawn samples
+ * fall in each cell. Lines are sampled every half cell along their length so a straight line between two
+ * far points still counts where it runs. */
+enum { OCC_N = 100 };
+typedef struct occupancy {
+    unsigned cell[OCC_N][OCC_N];
+} occupancy;
+
+static void occ_add(occupancy *o, double u, double v)
+{
+    if (u >= 0 && u < 1 && v >= 0 && v < 1) {
+        o->cell[(int)(u * OCC_N)][(int)(v * OCC_N)]++;
+    }
+}
+
+static void occ_segment(occupancy *o, double u0, double v0, double u1, double v1)
+{
+    double len = hypot(u1 - u0, v1 - v0);
+    int steps = (int)ceil(len * 2 * OCC_N);
+    if (steps > 4 * OCC_N) {
+        steps = 4 * OCC_N;
+    }
+    for (int k = 0; k <= steps; k++) {
+        double t = steps > 0 ? (double)k / steps : 0;
+        occ_add(o, u0 + t * (u1 - u0), v0 + t * (v1 - v0));
+    }
+}
+
+/* Fill o with what draw_panel draws in window w (world coordinates -> viewport fractions). */
+static ds_status occupancy_fill(const ds_plot_panel *p, const double w[4], double char_u, double char_v,
+                                occupancy *o)
+{
+    memset(o, 0, sizeof *o);
+    double sx = 1 / (w[1] - w[0]), sy = 1 / (w[3] - w[2]);
+    for (size_t s = 0; s < p->n_series; s++) {
+        double *x = NULL, *y = NULL;
+        size_t n = 0;
+        if (series_points(&p->series[s], p->logx, p->logy, &x, &y, &n) != DS_OK) {
+            return DS_ENOMEM;
+        }
+        for (size_t i = 0; i < n; i++) {
+            if (!isfinite(x[i]) || !isfinite(y[i])) {
+                continue;
+            }
+            double u = (x[i] - w[0]) * sx, v = (y[i] - w[2]) * sy;
+            if (p->series[s].style != DS_PLOT_MARKERS && i + 1 < n && isfinite(x[i + 1]) && isfinite(y[i + 1])) {
+                occ_segment(o, u, v, (x[i + 1] - w[0]) * sx, (y[i + 1] - w[2]) * sy);
+            } else {
+                occ_add(o, u, v);
+            }
+        }
+        free(x);
+        free(y);
+    }
+    if (p->bars != NULL) {
+        const ds_plot_bars *b = p->bars;
+        double bar = 0.8 / (double)b->n_sets;
+        for (size_t s = 0; s < b->n_sets; s++) {
+            for (size_t g = 0; g < b->n_groups; g++) {
+                double val = b->value[s * b->n_groups + g];
+                if (!isfinite(val)) {
+                    continue;
+                }
+                double x0 = (double)g - 0.4 + (double)s * bar, x1 = x0 + bar * 0.92;
+                double base = w[2] > 0 ? w[2] : 0;
+                double v0 = (fmin(base, val) - w[2]) * sy, v1 = (fmax(base, val) - w[2]) * sy;
+                for (double u = (x0 - w[0]) * sx; u < (x1 - w[0]) * sx; u += 0.5 / OCC_N) {
+                    occ_segment(o, u, v0, u, v1);
+                }
+            }
+        }
+    }
+    /* Reference-line labels: vertical ones run down from the top beside the line, horizontal ones sit at
+     * the left just above the line. */
+    for (size_t i = 0; i < p->n_lines; i++) {
+        const ds_plot_refline *r = &p->lines[i];
+        double at = axis_value(r->at, r->vertical ? p->logx : p->logy);
+        if (r->label == NULL || r->label[0] == '\0' || !isfinite(at)) {
+            continue;
+        }
+        double len = (double)strlen(r->label);
+        if (r->vertical) {
+            double u = (at - w[0]) * sx;
+            for (double du = -1.5 * char_u; du <= 0.5 * char_u; du += 0.5 / OCC_N) {
+                occ_segment(o, u + du, 0.97, u + du, 0.97 - len * char_v * 0.8);
+            }
+        } else {
+            double v = (at - w[2]) * sy;
+            for (double dv = 0; dv <= char_v; dv += 0.5 / OCC_N) {
+                occ_segment(o, 0.01, v + dv, 0.01 + len * char_u * 0.8, v + dv);
+            }
+        }
+    }
+    return DS_OK;
+}
+
+/* Samples of o inside the box [u0, u1] x [v0, v1]. */
+static unsigned long occ_count(const occupancy *o, double u0, double u1, double v0, double v1)
+{
+    unsigned long n = 0;
+    for (int i = (int)fmax(0, floor(u0 * OCC_N)); i < OCC_N && i < (int)ceil(u1 * OCC_N); i++) {
+        for (int j = (int)fmax(0, floor(v0 * OCC_N)); j < OCC_N && j < (int)ceil(v1 * OCC_N); j++) {
+            n += o->cell[i][j];
+        }
+    }
+    return n;
+}
+
+/* DS_LEGEND_AUTO: the corner whose (estimated) legend box covers the fewest drawn samples. The box size
+ * follows pllegend's layout below: n rows of 1.8 text heights, a 0.07 symbol column, the longest text. */
+static PLINT legend_place(const ds_plot_panel *p, PLINT n, const char *const text[])
+{
+    PLFLT def, ht_mm;
+    plgchr(&def, &ht_mm);
+    double vp_w, vp_h, def_mm;
+    viewport_mm(&vp_w, &vp_h, &def_mm);
+    if (!(vp_w > 0) || !(vp_h > 0)) {
+        return PL_POSITION_TOP | PL_POSITION_RIGHT;
+    }
+    double ch = 0.7 * ht_mm; /* text_scale 0.7 of the current height */
+    double char_u = 0.62 * ch / vp_w, char_v = ch / vp_h;
+    size_t longest = 0;
+    for (PLINT i = 0; i < n; i++) {
+        size_t len = strlen(text[i]);
+        longest = len > longest ? len : longest;
+    }
+    /* LEGEND_FUDGE: the drawn boxes measure 1.2-1.45 x this estimate (cairo's glyphs are wider than 0.62
+     * of their height, and the box pads its rows): err on the large side. */
+    const double LEGEND_FUDGE = 1.45;
+    double bw = LEGEND_FUDGE * (0.07 + (0.8 + (double)longest) * char_u + 0.02);
+    double bh = LEGEND_FUDGE * ((double)n * 1.8 + 0.6) * char_v;
+    double w[4];
+    panel_window(p, w);
+    occupancy *o = malloc(sizeof *o);
+    if (o == NULL || occupancy_fill(p, w, 0.62 * 0.6 * def_mm / vp_w, 0.6 * def_mm / vp_h, o) != DS_OK) {
+        free(o);
+        return PL_POSITION_TOP | PL_POSITION_RIGHT;
+    }
+    /* The four corners first (ties keep the earlier), then the middles of the four sides. */
+    static const PLINT place[8] = {
+        PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
+        PL_POSITION_BOTTOM | PL_POSITION_RIGHT, PL_POSITION_BOTTOM | PL_POSITION_LEFT,
+        PL_POSITION_RIGHT, PL_POSITION_LEFT, PL_POSITION_TOP, PL_POSITION_BOTTOM};
+    PLINT best = place[0];
+    unsigned long best_n = (unsigned long)-1;
+    for (int k = 0; k < 8; k++) {
+        PLINT q = place[k];
+        double u0 = (q & PL_POSITION_RIGHT) ? 1 - 0.015 - bw : (q & PL_POSITION_LEFT) ? 0.015 : 0.5 - bw / 2;
+        double v0 = (q & PL_POSITION_TOP) ? 1 - 0.02 - bh : (q & PL_POSITION_BOTTOM) ? 0.02 : 0.5 - bh / 2;
+        unsigned long cnt = occ_count(o, u0, u0 + bw, v0, v0 + bh);
+        if (cnt < best_n) {
+            best_n = cnt;
+            best = q;
+        }
+    }
+    free(o);
+    return best;
 }
 
 static void draw_legend(const ds_plot_panel *p)
@@ -358,9 +554,14 @@ static void draw_legend(const ds_plot_panel *p)
         return;
     }
     PLINT pos = PL_POSITION_INSIDE;
-    pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_TOP_LEFT) ? PL_POSITION_TOP : PL_POSITION_BOTTOM;
-    pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_BOTTOM_RIGHT) ? PL_POSITION_RIGHT
-                                                                                     : PL_POSITION_LEFT;
+    if (p->legend == DS_LEGEND_AUTO) {
+        pos |= legend_place(p, n, text);
+    } else {
+        pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_TOP_LEFT) ? PL_POSITION_TOP
+                                                                                     : PL_POSITION_BOTTOM;
+        pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_BOTTOM_RIGHT) ? PL_POSITION_RIGHT
+                                                                                         : PL_POSITION_LEFT;
+    }
     PLFLT lw, lh;
     pllsty(1);
     plwidth(1.0);
@@ -533,6 +734,8 @@ ds_status ds_plot_write(const ds_plot_figure *fig, const char *path, ds_plot_for
         plscol0a(COL_SHADE + i, palette[i][0], palette[i][1], palette[i][2], SHADE_ALPHA);
     }
     size_t rows = (fig->n_panels + fig->cols - 1) / fig->cols;
+    fig_cols = fig->cols;
+    fig_rows = rows;
     plssub((PLINT)fig->cols, (PLINT)rows);
     plinit();
     plfontld(1);

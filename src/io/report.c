@@ -612,7 +612,7 @@ static ds_status fv_figure(rctx *c)
     p.n_shades = nsh;
     p.lines = lines;
     p.n_lines = nl;
-    p.legend = DS_LEGEND_TOP_LEFT;
+    p.legend = DS_LEGEND_AUTO; /* the corner the curves and knee labels leave free */
     ds_plot_figure fig = {&p, 1, 1, FIG_W, 640};
     /* Draw into a buffer of its own, then splice it into the page where the Dampers section left room. */
     ds_strbuf page = c->html;
@@ -961,6 +961,8 @@ static ds_status do_vary(rctx *c)
     p[1].ylabel = "zeta [-]";
     p[1].series = sz;
     p[1].n_series = nl;
+    p[0].legend = DS_LEGEND_AUTO;
+    p[1].legend = DS_LEGEND_AUTO;
     ds_plot_figure fig = {p, 2, 2, FIG_W, 520};
     st = figure(c, "modes_vary", &fig, "Every mode's f_n and zeta over the parameter range.");
     if (st == DS_OK) {
@@ -1288,7 +1290,7 @@ static ds_status overlay_figure(rctx *c, const char *name, ds_channels *const ru
         p[k].series = series + k * nd;
         p[k].n_series = nd;
         p[k].xmax = t_max;
-        p[k].legend = k == 0 ? DS_LEGEND_BOTTOM_RIGHT : DS_LEGEND_NONE;
+        p[k].legend = k == 0 ? DS_LEGEND_AUTO : DS_LEGEND_NONE;
     }
     ds_plot_figure fig = {p, nc, 2, FIG_W, 330 * (int)((nc + 1) / 2) + 40};
     ds_status st = figure(c, name, &fig, caption);
@@ -1371,7 +1373,7 @@ static ds_status velocity_figure(rctx *c, const char *name, ds_channels *const r
         p[i].lines = lines + i * (2 + n_extra);
         p[i].n_lines = nl;
         p[i].xmax = t_max;
-        p[i].legend = DS_LEGEND_BOTTOM_RIGHT;
+        p[i].legend = DS_LEGEND_AUTO;
     }
     if (st == DS_OK) {
         ds_plot_figure fig = {p, nd, 1, FIG_W, 300 * (int)nd + 40};
@@ -1842,7 +1844,7 @@ static ds_status do_sweep(rctx *c)
             p[r].ylabel = yl[r];
             p[r].xlabel = "";
             p[r].bars = &bars[r];
-            p[r].legend = r == 0 ? DS_LEGEND_TOP_RIGHT : DS_LEGEND_NONE;
+            p[r].legend = r == 0 ? DS_LEGEND_AUTO : DS_LEGEND_NONE;
         }
         if (st == DS_OK) {
             ds_plot_figure fig = {p, nr, 2, FIG_W, 800};

@@ -14,6 +14,8 @@
 #include "ds_check.h"
 
 #define N_LONG 200000 /* a 200 s record at 1 kHz, as the thesis's sweep */
+/* Two drawings of the same layout put a legend text at the same SVG position: printing rounds to 1e-6 px. */
+#define SAME_POSITION_PX 0.5
 
 static char *slurp(const char *path, size_t *len)
 {
@@ -273,6 +275,78 @@ static void grouped_bars_draw_every_group_label(void **state)
     remove_with_folder(path);
 }
 
+/* Where the SVG writes text: the translation (tx, ty) of the first <text> whose characters spell label
+ * (PLplot writes "&#xHH;" per character). */
+static void svg_text_position(const char *svg, const char *label, double *tx, double *ty)
+{
+    char enc[256] = "";
+    for (const char *c = label; *c != '\0'; c++) {
+        char one[8];
+        snprintf(one, sizeof one, "&#x%02x;", (unsigned char)*c);
+        strcat(enc, one);
+    }
+    const char *hit = strstr(svg, enc);
+    assert_non_null(hit);
+    const char *m = NULL;
+    for (const char *q = strstr(svg, "transform=\"matrix("); q != NULL && q < hit;
+         q = strstr(q + 1, "transform=\"matrix(")) {
+        m = q;
+    }
+    assert_non_null(m);
+    double a, b, c2, d;
+    assert_int_equal(sscanf(m, "transform=\"matrix(%lf %lf %lf %lf %lf %lf", &a, &b, &c2, &d, tx, ty), 6);
+}
+
+/* Legend text position of a two-line panel drawn with legend `where`: a full-width line at one height
+ * and a short one at the other, so exactly one corner is free. */
+static void legend_probe(int full_at_top, ds_plot_legend where, double *tx, double *ty)
+{
+    double x[50], y_full[50], xs[50], y_short[50];
+    for (int i = 0; i < 50; i++) {
+        x[i] = i / 49.0;
+        y_full[i] = full_at_top ? 1.0 : 0.0;
+        xs[i] = (full_at_top ? 0.0 : 0.7) + 0.3 * i / 49.0; /* top case: bottom left; else top right */
+        y_short[i] = full_at_top ? 0.0 : 1.0;
+    }
+    ds_plot_series se[2] = {{"legend-probe", x, y_full, 50, DS_PLOT_LINE, 0},
+                            {"other", xs, y_short, 50, DS_PLOT_LINE, 1}};
+    ds_plot_panel p;
+    ds_plot_panel_init(&p);
+    p.title = "probe";
+    p.series = se;
+    p.n_series = 2;
+    p.legend = where;
+    ds_plot_figure fig = {&p, 1, 1, 800, 500};
+    char path[128];
+    scratch_file(path, "legend.svg");
+    ds_error err;
+    assert_int_equal(ds_plot_write(&fig, path, DS_PLOT_SVG, &err), DS_OK);
+    char *svg = slurp(path, NULL);
+    svg_text_position(svg, "legend-probe", tx, ty);
+    free(svg);
+    remove_with_folder(path);
+}
+
+/* DS_LEGEND_AUTO takes the one free corner: bottom right when a line runs along the top and another
+ * fills the bottom left; top left when a line runs along the bottom and another fills the top right. */
+static void auto_legend_takes_the_corner_the_data_leave_free(void **state)
+{
+    (void)state;
+    double ax, ay, bx, by, tx, ty;
+    legend_probe(1, DS_LEGEND_AUTO, &ax, &ay);
+    legend_probe(1, DS_LEGEND_BOTTOM_RIGHT, &bx, &by);
+    legend_probe(1, DS_LEGEND_TOP_RIGHT, &tx, &ty);
+    print_message("top line: auto (%.1f, %.1f), bottom right (%.1f, %.1f), top right (%.1f, %.1f)\n", ax, ay, bx,
+                  by, tx, ty);
+    ds_check_abs(ax, bx, SAME_POSITION_PX, "auto legend x = bottom right's");
+    ds_check_abs(ay, by, SAME_POSITION_PX, "auto legend y = bottom right's");
+    assert_true(fabs(by - ty) > 100); /* the two corners are apart: the test can tell them */
+    legend_probe(0, DS_LEGEND_AUTO, &ax, &ay);
+    legend_probe(0, DS_LEGEND_TOP_LEFT, &bx, &by);
+    ds_check_abs(ax, bx, SAME_POSITION_PX, "auto legend x = top left's");
+    ds_check_abs(ay, by, SAME_POSITION_PX, "auto legend y = top left's");
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -283,6 +357,7 @@ int main(void)
         cmocka_unit_test(an_unwritable_path_is_an_io_error_and_leaves_nothing),
         cmocka_unit_test(bad_figures_are_refused_naming_the_field),
         cmocka_unit_test(grouped_bars_draw_every_group_label),
+        cmocka_unit_test(auto_legend_takes_the_corner_the_data_leave_free),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
