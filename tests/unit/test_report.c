@@ -1,7 +1,8 @@
 /* test_report.c: `dampspec run`'s engine (report.h): results.json agrees with the CLI's --json for modes and
  * a step (one source of truth), its modes agree with the roots of the characteristic polynomial
- * (independent), the folder is all-or-nothing and never replaces a folder that is not ours, the output
- * formats are honoured, the page is self-contained, and base64 follows RFC 4648.
+ * (independent), the page's tables and the CSVs hold results.json's numbers, band mean + vibration recompose
+ * the time RMS, round-off is printed as zero, the F-v range covers what the runs reach, the folder is
+ * all-or-nothing, the output formats are honoured, the page is self-contained, base64 follows RFC 4648.
  * SPDX-License-Identifier: MIT */
 #include <dirent.h>
 #include <float.h>
@@ -562,7 +563,7 @@ static void fv_range_covers_the_step_velocities_and_the_table_breakpoints(void *
              "  dyno: {table: %s}\n"
              "load_cases: {bump: {step: 0.04, duration: 1.5, rate: 500}}\n"
              "analyses: {step: {load_case: bump}}\n"
-             "output: {formats: [csv]}\n",
+             "output: {formats: [csv, svg]}\n",
              table);
     ds_study *s = study_from(text);
     ds_error err;
@@ -618,6 +619,11 @@ static void fv_range_covers_the_step_velocities_and_the_table_breakpoints(void *
         is_nice = is_nice || fabs(mant - nice[k]) < 1e-9;
     }
     assert_true(is_nice);
+    /* Forces up to 6 kN: the force axis is labelled in kN (PLplot's SVG writes "&#xHH;" per character). */
+    snprintf(file, sizeof file, "%s/fv_curves.svg", out);
+    char *svg = read_text(file);
+    assert_non_null(strstr(svg, "&#x5b;&#x6b;&#x4e;&#x5d;")); /* "[kN]" */
+    free(svg);
     ds_study_free(s);
     remove_tree(dir);
 }
