@@ -657,7 +657,7 @@ static void every_example_study_loads(void **state)
     assert_true(n >= 2);
 }
 
-/* Files in the first "out.tmp-XXXXXX" folder of dir (-1: there is none). */
+/* Files in the first "out.tmp-<random>" folder of dir (-1: there is none). */
 static int files_in_temporary(const char *dir)
 {
     DIR *d = opendir(dir);
@@ -684,7 +684,7 @@ static int files_in_temporary(const char *dir)
     return files;
 }
 
-/* Review of issue 6: an interrupted `dampspec run` left OUT.tmp-XXXXXX behind. The study's run command
+/* Review of issue 6: an interrupted `dampspec run` left OUT.tmp-<random> behind. The study's run command
  * (the dampspec binary built beside this test) is stopped with SIGTERM once its temporary folder holds
  * a file; it must exit 143 and leave neither the temporary folder nor OUT. No clock: the run's sweep
  * takes far longer than reaching its first file, and the test waits on the folder, not on time. */
