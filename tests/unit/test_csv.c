@@ -26,7 +26,7 @@ static char dir[64];
 static int setup_dir(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/ds_test_csv_" "XXX" "XXX");
+    snprintf(dir, sizeof dir, "/tmp/ds_test_csv_" "XX" "XX" "XX");
     return mkdtemp(dir) == NULL ? -1 : 0;
 }
 

@@ -318,7 +318,7 @@ static void channel_summary_gives_extremes_rms_and_region_shares(void **state)
 static void dump_file_writes_all_or_nothing(void **state)
 {
     (void)state;
-    char dir[] = "/tmp/ds_test_json_" "XXX" "XXX"; /* mkdtemp template */
+    char dir[] = "/tmp/ds_test_json_" "XX" "XX" "XX"; /* mkdtemp template */
     assert_non_null(mkdtemp(dir));
     char path[128], tmp[140];
     snprintf(path, sizeof path, "%s/out.json", dir);
