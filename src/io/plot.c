@@ -477,85 +477,85 @@ static PLINT legend_place(const ds_plot_panel *p, PLINT n, const char *const tex
     return best;
 }
 
+/* The per-entry arrays pllegend takes, filled one entry at a time. */
+enum { LEGEND_MAX_ENTRIES = 40 };
+typedef struct legend_table {
+    PLINT n;
+    PLINT opt[LEGEND_MAX_ENTRIES], tcol[LEGEND_MAX_ENTRIES], bcol[LEGEND_MAX_ENTRIES], bpat[LEGEND_MAX_ENTRIES],
+        lcol[LEGEND_MAX_ENTRIES], lsty[LEGEND_MAX_ENTRIES], scol[LEGEND_MAX_ENTRIES], snum[LEGEND_MAX_ENTRIES];
+    PLFLT bscale[LEGEND_MAX_ENTRIES], bwidth[LEGEND_MAX_ENTRIES], lwidth[LEGEND_MAX_ENTRIES],
+        sscale[LEGEND_MAX_ENTRIES];
+    const char *text[LEGEND_MAX_ENTRIES], *sym[LEGEND_MAX_ENTRIES];
+} legend_table;
+
+/* Append a colour-box entry (a shade or a bar set); returns its index, or -1 when the table is full.
+ * Line and symbol entries start from it and override what differs. */
+static int legend_add_box(legend_table *t, const char *label, PLINT box_color)
+{
+    if (t->n >= LEGEND_MAX_ENTRIES) {
+        return -1;
+    }
+    PLINT n = t->n++;
+    t->opt[n] = PL_LEGEND_COLOR_BOX;
+    t->text[n] = label;
+    t->tcol[n] = COL_INK;
+    t->bcol[n] = box_color;
+    t->lcol[n] = t->scol[n] = COL_INK;
+    t->lsty[n] = 1;
+    t->lwidth[n] = 1;
+    t->sym[n] = "";
+    t->sscale[n] = 1;
+    t->snum[n] = 0;
+    t->bpat[n] = 0;
+    t->bscale[n] = 0.8;
+    t->bwidth[n] = 1;
+    return n;
+}
+
 static void draw_legend(const ds_plot_panel *p)
 {
     if (p->legend == DS_LEGEND_NONE) {
         return;
     }
-    enum { MAX_ENTRIES = 40 };
-    PLINT opt[MAX_ENTRIES], tcol[MAX_ENTRIES], bcol[MAX_ENTRIES], bpat[MAX_ENTRIES], lcol[MAX_ENTRIES],
-        lsty[MAX_ENTRIES], scol[MAX_ENTRIES], snum[MAX_ENTRIES];
-    PLFLT bscale[MAX_ENTRIES], bwidth[MAX_ENTRIES], lwidth[MAX_ENTRIES], sscale[MAX_ENTRIES];
-    const char *text[MAX_ENTRIES], *sym[MAX_ENTRIES];
-    PLINT n = 0;
-    for (size_t s = 0; s < p->n_series && n < MAX_ENTRIES; s++) {
+    legend_table t;
+    t.n = 0;
+    for (size_t s = 0; s < p->n_series; s++) {
         const ds_plot_series *se = &p->series[s];
         if (se->label == NULL || se->label[0] == '\0') {
             continue;
         }
         int c = COL_SOLID + color_of(se->color, s);
-        opt[n] = se->style == DS_PLOT_MARKERS        ? PL_LEGEND_SYMBOL
-                 : se->style == DS_PLOT_LINE_MARKERS ? (PL_LEGEND_LINE | PL_LEGEND_SYMBOL)
-                                                     : PL_LEGEND_LINE;
-        text[n] = se->label;
-        tcol[n] = COL_INK;
-        lcol[n] = scol[n] = bcol[n] = c;
-        lsty[n] = se->style == DS_PLOT_DASH ? 2 : 1;
-        lwidth[n] = 1.6;
-        sym[n] = "#(850)";
-        sscale[n] = 0.9;
-        snum[n] = 1;
-        bpat[n] = 0;
-        bscale[n] = 0.8;
-        bwidth[n] = 1;
-        n++;
-    }
-    for (size_t i = 0; i < p->n_shades && n < MAX_ENTRIES; i++) {
-        if (p->shades[i].label == NULL || p->shades[i].label[0] == '\0') {
-            continue;
+        int k = legend_add_box(&t, se->label, c);
+        if (k < 0) {
+            break;
         }
-        opt[n] = PL_LEGEND_COLOR_BOX;
-        text[n] = p->shades[i].label;
-        tcol[n] = COL_INK;
-        bcol[n] = COL_SHADE + color_of(p->shades[i].color, i);
-        lcol[n] = scol[n] = COL_INK;
-        lsty[n] = 1;
-        lwidth[n] = 1;
-        sym[n] = "";
-        sscale[n] = 1;
-        snum[n] = 0;
-        bpat[n] = 0;
-        bscale[n] = 0.8;
-        bwidth[n] = 1;
-        n++;
+        t.opt[k] = se->style == DS_PLOT_MARKERS        ? PL_LEGEND_SYMBOL
+                   : se->style == DS_PLOT_LINE_MARKERS ? (PL_LEGEND_LINE | PL_LEGEND_SYMBOL)
+                                                       : PL_LEGEND_LINE;
+        t.lcol[k] = t.scol[k] = c;
+        t.lsty[k] = se->style == DS_PLOT_DASH ? 2 : 1;
+        t.lwidth[k] = 1.6;
+        t.sym[k] = "#(850)";
+        t.sscale[k] = 0.9;
+        t.snum[k] = 1;
     }
-    if (p->bars != NULL) {
-        for (size_t s = 0; s < p->bars->n_sets && n < MAX_ENTRIES; s++) {
-            if (p->bars->set_labels == NULL || p->bars->set_labels[s] == NULL) {
-                continue;
-            }
-            opt[n] = PL_LEGEND_COLOR_BOX;
-            text[n] = p->bars->set_labels[s];
-            tcol[n] = COL_INK;
-            bcol[n] = COL_SOLID + color_of(-1, s);
-            lcol[n] = scol[n] = COL_INK;
-            lsty[n] = 1;
-            lwidth[n] = 1;
-            sym[n] = "";
-            sscale[n] = 1;
-            snum[n] = 0;
-            bpat[n] = 0;
-            bscale[n] = 0.8;
-            bwidth[n] = 1;
-            n++;
+    for (size_t i = 0; i < p->n_shades; i++) {
+        if (p->shades[i].label != NULL && p->shades[i].label[0] != '\0') {
+            legend_add_box(&t, p->shades[i].label, COL_SHADE + color_of(p->shades[i].color, i));
         }
     }
+    for (size_t s = 0; p->bars != NULL && s < p->bars->n_sets; s++) {
+        if (p->bars->set_labels != NULL && p->bars->set_labels[s] != NULL) {
+            legend_add_box(&t, p->bars->set_labels[s], COL_SOLID + color_of(-1, s));
+        }
+    }
+    PLINT n = t.n;
     if (n == 0) {
         return;
     }
     PLINT pos = PL_POSITION_INSIDE;
     if (p->legend == DS_LEGEND_AUTO) {
-        pos |= legend_place(p, n, text);
+        pos |= legend_place(p, n, t.text);
     } else {
         pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_TOP_LEFT) ? PL_POSITION_TOP
                                                                                      : PL_POSITION_BOTTOM;
@@ -566,8 +566,8 @@ static void draw_legend(const ds_plot_panel *p)
     pllsty(1);
     plwidth(1.0);
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG, COL_GRID, 1, 0, 0,
-             n, opt, 0.8, 0.7, 1.8, 0.0, tcol, (const char *const *)text, bcol, bpat, bscale, bwidth, lcol, lsty,
-             lwidth, scol, sscale, snum, (const char *const *)sym);
+             n, t.opt, 0.8, 0.7, 1.8, 0.0, t.tcol, (const char *const *)t.text, t.bcol, t.bpat, t.bscale, t.bwidth,
+             t.lcol, t.lsty, t.lwidth, t.scol, t.sscale, t.snum, (const char *const *)t.sym);
 }
 
 static ds_status draw_panel(const ds_plot_panel *p)
