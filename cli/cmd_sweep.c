@@ -517,11 +517,6 @@ static int run(cli_common *c, sweep_args *a)
     char input_name[64];
     snprintf(input_name, sizeof input_name, "%s%sroad", c->model.wheel[0], c->model.wheel[0][0] ? "_" : "");
     const double *u = ds_channels_get(ch, input_name);
-    double t_jump[DS_SPECTRAL_MAX_JUMPS];
-    size_t n_jump = ds_spectral_run_jumps(&c->model, road, c->sim.duration, t_jump, DS_SPECTRAL_MAX_JUMPS);
-    if (n_jump > DS_SPECTRAL_MAX_JUMPS) {
-        n_jump = DS_SPECTRAL_MAX_JUMPS;
-    }
     double *f = malloc(sizeof(double) * nb);
     estimate est[MAX_EST];
     size_t n_est = 0;
@@ -533,8 +528,7 @@ static int run(cli_common *c, sweep_args *a)
         goto done;
     }
     if (ds_spectral_frequencies(sp, f, nb, &err) != DS_OK ||
-        (a->spec.method == DS_SPECTRAL_SWEEP && ds_spectral_set_jumps(sp, t_jump, n_jump, &err) != DS_OK) ||
-        ds_spectral_set_input(sp, u, n, &err) != DS_OK) {
+        ds_spectral_set_run_input(sp, &c->model, road, ch, input_name, &err) != DS_OK) {
         rc = cli_error(&err, 1);
         goto done;
     }
@@ -558,14 +552,9 @@ static int run(cli_common *c, sweep_args *a)
             rc = 1;
             goto done;
         }
-        /* The tyre damping passes a road-height jump on as an impulse the samples cannot hold. */
-        ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
-        size_t n_imp =
-            ds_spectral_run_impulses(&c->model, dampers, road, c->sim.duration, e->name, imp, DS_SPECTRAL_MAX_JUMPS);
-        if (n_imp > DS_SPECTRAL_MAX_JUMPS) {
-            n_imp = DS_SPECTRAL_MAX_JUMPS;
-        }
-        if (ds_spectral_estimate_impulsive(sp, y, n, imp, n_imp, e->mag, e->phase, e->coh, nb, &err) != DS_OK ||
+        /* With the impulses the run carries (a road-height jump through the tyre damping). */
+        if (ds_spectral_estimate_run(sp, &c->model, dampers, road, ch, e->name, e->mag, e->phase, e->coh, nb, &err) !=
+                DS_OK ||
             ds_bandrms_time(road, ch->rate, y, n, &a->bands, e->time_rms, a->bands.n, &err) != DS_OK ||
             ds_bandrms_spectral(f, e->mag, nb, &a->bands, e->spectral_rms, a->bands.n, &err) != DS_OK ||
             ds_bandrms_peaks(f, e->mag, nb, &a->bands, e->peak, a->bands.n, &err) != DS_OK) {

@@ -12,6 +12,7 @@
 #include <dampspec/export.h>
 #include <dampspec/model.h>
 #include <dampspec/road.h>
+#include <dampspec/sim.h>
 #include <dampspec/status.h>
 
 #ifdef __cplusplus
@@ -154,6 +155,19 @@ DS_API ds_status ds_spectral_estimate(ds_spectral *sp, const double y[], size_t 
 DS_API ds_status ds_spectral_estimate_impulsive(ds_spectral *sp, const double y[], size_t n_record,
                                                 const ds_impulse imp[], size_t n_imp, double mag[], double phase_deg[],
                                                 double coherence[], size_t n_bins, ds_error *err);
+
+/* The estimate of a simulated run in one place, so no caller forgets the corrections above.
+ * ds_spectral_set_run_input: declare the run's road jumps (ds_spectral_run_jumps over the record
+ * (ch->n - 1) / ch->rate long; Welch ignores them) and take channel `input` of ch as the input.
+ * ds_spectral_estimate_run: estimate channel `channel` of ch with the impulses the run carries in it
+ * (ds_spectral_run_impulses). DS_EINVAL naming "input" / "output" for a channel the run lacks; otherwise the
+ * contracts of ds_spectral_set_jumps, ds_spectral_set_input and ds_spectral_estimate_impulsive. */
+DS_API ds_status ds_spectral_set_run_input(ds_spectral *sp, const ds_model *model, const ds_road *road,
+                                           const ds_channels *ch, const char *input, ds_error *err);
+DS_API ds_status ds_spectral_estimate_run(ds_spectral *sp, const ds_model *model, const ds_damper dampers[],
+                                          const ds_road *road, const ds_channels *ch, const char *channel,
+                                          double mag[], double phase_deg[], double coherence[], size_t n_bins,
+                                          ds_error *err);
 
 /* Same estimate as real and imaginary parts (either may be NULL); same contract. */
 DS_API ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[], size_t n_record, double h_re[],

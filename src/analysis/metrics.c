@@ -807,20 +807,9 @@ static ds_status spectral_metrics(const ds_model *model, const ds_damper dampers
         return ds_error_set(err, DS_ENOMEM, "bins", (double)nb, "out of memory for %zu bins", nb);
     }
     double *mag = f_hz + nb;
-    /* The road's jumps (the sweep's end) and the impulses they push through the road-rate terms are
-     * declared, so the whole-record transform stays exact there (see spectral.h). */
-    double duration = (double)(ch->n - 1) / ch->rate;
-    double t_jump[DS_SPECTRAL_MAX_JUMPS];
-    size_t n_jump = ds_spectral_run_jumps(model, road, duration, t_jump, DS_SPECTRAL_MAX_JUMPS);
-    if (n_jump > DS_SPECTRAL_MAX_JUMPS) {
-        n_jump = DS_SPECTRAL_MAX_JUMPS;
-    }
     st = ds_spectral_frequencies(sp, f_hz, nb, err);
     if (st == DS_OK) {
-        st = ds_spectral_set_jumps(sp, t_jump, n_jump, err);
-    }
-    if (st == DS_OK) {
-        st = ds_spectral_set_input(sp, u, ch->n, err);
+        st = ds_spectral_set_run_input(sp, model, road, ch, road_name, err); /* jumps declared */
     }
     for (size_t i = 0; st == DS_OK && i < n; i++) {
         if (done[i] || m[i].source != DS_METRIC_SWEEP || strcmp(m[i].key, "time_rms") == 0) {
@@ -830,13 +819,7 @@ static ds_status spectral_metrics(const ds_model *model, const ds_damper dampers
         if (y == NULL) {
             break;
         }
-        ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
-        size_t n_imp = ds_spectral_run_impulses(model, dampers, road, duration, m[i].channel, imp,
-                                                DS_SPECTRAL_MAX_JUMPS);
-        if (n_imp > DS_SPECTRAL_MAX_JUMPS) {
-            n_imp = DS_SPECTRAL_MAX_JUMPS;
-        }
-        st = ds_spectral_estimate_impulsive(sp, y, ch->n, imp, n_imp, mag, NULL, NULL, nb, err);
+        st = ds_spectral_estimate_run(sp, model, dampers, road, ch, m[i].channel, mag, NULL, NULL, nb, err);
         /* Every metric on this channel shares the estimate. */
         for (size_t j = i; st == DS_OK && j < n; j++) {
             if (done[j] || m[j].source != DS_METRIC_SWEEP || strcmp(m[j].key, "time_rms") == 0 ||

@@ -744,3 +744,33 @@ ds_status ds_spectral_psd(ds_spectral *sp, const double x[], size_t n_record, do
     }
     return DS_OK;
 }
+
+ds_status ds_spectral_set_run_input(ds_spectral *sp, const ds_model *model, const ds_road *road,
+                                    const ds_channels *ch, const char *input, ds_error *err)
+{
+    const double *u = ds_channels_get(ch, input);
+    if (u == NULL) {
+        return ds_error_set(err, DS_EINVAL, "input", NAN, "input: the run has no channel '%s'", input);
+    }
+    double t_jump[DS_SPECTRAL_MAX_JUMPS];
+    double duration = (double)(ch->n - 1) / ch->rate;
+    size_t n_jump = ds_spectral_run_jumps(model, road, duration, t_jump, DS_SPECTRAL_MAX_JUMPS);
+    ds_status st = ds_spectral_set_jumps(sp, t_jump, n_jump < DS_SPECTRAL_MAX_JUMPS ? n_jump : DS_SPECTRAL_MAX_JUMPS,
+                                         err);
+    return st != DS_OK ? st : ds_spectral_set_input(sp, u, ch->n, err);
+}
+
+ds_status ds_spectral_estimate_run(ds_spectral *sp, const ds_model *model, const ds_damper dampers[],
+                                   const ds_road *road, const ds_channels *ch, const char *channel, double mag[],
+                                   double phase_deg[], double coherence[], size_t n_bins, ds_error *err)
+{
+    const double *y = ds_channels_get(ch, channel);
+    if (y == NULL) {
+        return ds_error_set(err, DS_EINVAL, "output", NAN, "output: the run has no channel '%s'", channel);
+    }
+    ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
+    double duration = (double)(ch->n - 1) / ch->rate;
+    size_t n_imp = ds_spectral_run_impulses(model, dampers, road, duration, channel, imp, DS_SPECTRAL_MAX_JUMPS);
+    return ds_spectral_estimate_impulsive(sp, y, ch->n, imp, n_imp < DS_SPECTRAL_MAX_JUMPS ? n_imp : DS_SPECTRAL_MAX_JUMPS,
+                                          mag, phase_deg, coherence, n_bins, err);
+}

@@ -1650,21 +1650,11 @@ static ds_status do_sweep(rctx *c)
             if (st != DS_OK) {
                 break;
             }
-            /* Declare the road's jumps (the sweep's end) so the whole-record transform stays exact there;
-             * displacement channels carry no impulses (spectral.h). */
-            double t_jump[DS_SPECTRAL_MAX_JUMPS];
-            size_t n_jump = ds_spectral_run_jumps(&c->model, road, (double)(ch->n - 1) / ch->rate, t_jump,
-                                                  DS_SPECTRAL_MAX_JUMPS);
-            st = ds_spectral_set_jumps(sp, t_jump, n_jump < DS_SPECTRAL_MAX_JUMPS ? n_jump : DS_SPECTRAL_MAX_JUMPS,
-                                       c->err);
-            if (st != DS_OK) {
-                break;
-            }
         }
         json_t *dj = json_object();
         json_object_set_new(md, s->dampers[i].name, dj);
         json_t *tr = json_object(), *srm = json_object(), *jmean = json_object(), *jvib = json_object();
-        st = ds_spectral_set_input(sp, ds_channels_get(ch, road_name), ch->n, c->err);
+        st = ds_spectral_set_run_input(sp, &c->model, road, ch, road_name, c->err); /* road jumps declared */
         for (size_t r = 0; r < nr && st == DS_OK; r++) {
             double *row = rms + ((r * nd + i) * nb) * 2;
             const double *x = ds_channels_get(ch, resp[r]);
@@ -1681,8 +1671,8 @@ static ds_status do_sweep(rctx *c)
                 continue;
             }
             double *me = est + (e * nd + i) * nbins;
-            st = ds_spectral_estimate(sp, ds_channels_get(ch, est_ch[e]), ch->n, me, e == 0 ? eph + i * nbins : NULL,
-                                      NULL, nbins, c->err);
+            st = ds_spectral_estimate_run(sp, &c->model, m, road, ch, est_ch[e], me, e == 0 ? eph + i * nbins : NULL,
+                                          NULL, nbins, c->err);
             double *sr = rms + ((e * 2 * nd + i) * nb) * 2 + nb; /* spectral RMS beside the time RMS */
             if (st == DS_OK) {
                 st = ds_bandrms_spectral(fbin, me, nbins, &bands, sr, nb, c->err);

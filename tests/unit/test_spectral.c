@@ -1044,11 +1044,62 @@ static void missing_input_or_output_is_named(void **state)
     ds_spectral_free(sp);
 }
 
+/* The run-level calls equal the corrections wired by hand (jumps on the input, impulses on the output),
+ * bit for bit, and name a channel the run lacks. */
+static void run_level_estimate_equals_the_hand_wired_corrections(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model m;
+    ds_error err;
+    assert_int_equal(ds_model_build(&m, &v, &err), DS_OK);
+    ds_damper d;
+    assert_int_equal(ds_damper_linear(&d, 2113.62, &err), DS_OK);
+    ds_road r;
+    assert_int_equal(ds_road_sweep(&r, 0.5, 10.0, 20.0, DS_SWEEP_LOG, DS_AMPLITUDE_DISPLACEMENT, 0.01, &err), DS_OK);
+    ds_sim_options o;
+    ds_sim_options_default(&o);
+    o.duration = 30.0;
+    o.rate = 200.0;
+    ds_channels *ch = NULL;
+    assert_int_equal(ds_simulate(&m, &d, 1, &r, &o, &ch, &err), DS_OK);
+    ds_spectral_options so;
+    ds_spectral_options_default(&so);
+    so.rate = o.rate;
+    ds_spectral *a = ds_spectral_alloc(ch->n, &so, &err), *b = ds_spectral_alloc(ch->n, &so, &err);
+    assert_non_null(a);
+    assert_non_null(b);
+    size_t nb = ds_spectral_bins(a);
+    double *ha = malloc(2 * nb * sizeof *ha), *hb = ha + nb;
+    double t_jump[DS_SPECTRAL_MAX_JUMPS];
+    size_t n_jump = ds_spectral_run_jumps(&m, &r, o.duration, t_jump, DS_SPECTRAL_MAX_JUMPS);
+    ds_impulse imp[DS_SPECTRAL_MAX_JUMPS];
+    size_t n_imp = ds_spectral_run_impulses(&m, &d, &r, o.duration, "tyre_force", imp, DS_SPECTRAL_MAX_JUMPS);
+    assert_true(n_imp > 0); /* the sweep's end jump goes through the tyre damping */
+    assert_int_equal(ds_spectral_set_jumps(a, t_jump, n_jump, &err), DS_OK);
+    assert_int_equal(ds_spectral_set_input(a, ds_channels_get(ch, "road"), ch->n, &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate_impulsive(a, ds_channels_get(ch, "tyre_force"), ch->n, imp, n_imp, ha, NULL,
+                                                    NULL, nb, &err),
+                     DS_OK);
+    assert_int_equal(ds_spectral_set_run_input(b, &m, &r, ch, "road", &err), DS_OK);
+    assert_int_equal(ds_spectral_estimate_run(b, &m, &d, &r, ch, "tyre_force", hb, NULL, NULL, nb, &err), DS_OK);
+    assert_memory_equal(ha, hb, nb * sizeof *ha);
+    assert_int_equal(ds_spectral_estimate_run(b, &m, &d, &r, ch, "no_such_channel", hb, NULL, NULL, nb, &err),
+                     DS_EINVAL);
+    assert_string_equal(err.param, "output");
+    free(ha);
+    ds_spectral_free(a);
+    ds_spectral_free(b);
+    ds_channels_free(ch);
+}
+
 int main(void)
 {
     ds_check_setup();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(missing_input_or_output_is_named),
+        cmocka_unit_test(run_level_estimate_equals_the_hand_wired_corrections),
         cmocka_unit_test(sweep_estimate_of_filter_equals_its_closed_form),
         cmocka_unit_test(sweep_phase_of_a_delay_is_minus_360_f_d_over_rate),
         cmocka_unit_test(declared_jumps_make_the_sweep_estimate_second_order_accurate),
