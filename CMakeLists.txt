@@ -1,5 +1,5 @@
 # dampspec: objective numbers for damper specifications (quarter and half car models).
-# Layers (data flows one way): core <- analysis <- io <- cli. See ../shared/DESIGN.md.
+# Layers (data flows one way): core <- analysis <- io <- cli (docs/README.md).
 cmake_minimum_required(VERSION 3.20)
 project(dampspec VERSION 0.1.0 LANGUAGES C)
 

@@ -29,3 +29,11 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()
+
+# The documentation needs nothing outside the repository: every relative link resolves inside it.
+find_program(DS_PYTHON3 NAMES python3)
+if(DS_PYTHON3)
+  add_test(NAME docs_links COMMAND ${DS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs_links_self_test COMMAND ${DS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py --self-test)
+  set_tests_properties(docs_links docs_links_self_test PROPERTIES LABELS docs)
+endif()
