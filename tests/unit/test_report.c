@@ -39,7 +39,7 @@
 /* A linear car has no jacking: its band mean displacement is a residue of the sweep's start transient,
  * well below a tenth of the vibration in every sector above 1 Hz. */
 #define LINEAR_MEAN_FRACTION 0.1
-/* The report's round-off threshold (report.c ROUND_OFF_FRACTION): roll of a symmetric half car on an
+/* The report's round-off threshold (report_figures.c ROUND_OFF_FRACTION): roll of a symmetric half car on an
  * in-phase step is exactly zero by construction, the integrator leaves ~1e-15 of the bounce. */
 #define ROUND_OFF_FRACTION 1e-12
 /* Nice axis limits 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k: the widest gap between neighbours is 1.25. */
