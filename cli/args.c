@@ -777,6 +777,44 @@ static int check_output_path(const char *flag, const char *path)
     return 0;
 }
 
+/* Warnings held until the command has finished: a command that then refuses its input (exit 2)
+ * prints only its one error line; any other outcome prints them (cli_flush_warnings). */
+static ds_warnings pending_warnings;
+
+void cli_flush_warnings(int exit_status)
+{
+    if (exit_status != 2) {
+        for (size_t k = 0; k < pending_warnings.n; k++) {
+            fprintf(stderr, "dampspec: warning: %s\n", pending_warnings.w[k].msg);
+        }
+    }
+    pending_warnings.n = 0;
+}
+
+/* Valid but implausible input (a unit slip, most often) is said on stderr; the run goes on. */
+static int warn_implausible(const cli_common *c)
+{
+    ds_damper dampers[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < c->model.n_mounts; j++) {
+        dampers[j] = c->damper;
+    }
+    ds_warnings w;
+    ds_error err;
+    ds_error_clear(&err);
+    const ds_status st = ds_plausibility_check(&c->model, dampers, c->model.n_mounts, c->road_given ? &c->road : NULL,
+                                               &w, &err);
+    if (st == DS_ENOMEM) {
+        return cli_error(&err, 1);
+    }
+    if (st != DS_OK) {
+        return 0; /* the modes cannot be computed: the command's own analysis reports why */
+    }
+    for (size_t k = 0; k < w.n && pending_warnings.n < DS_WARNINGS_MAX; k++) {
+        pending_warnings.w[pending_warnings.n++] = w.w[k];
+    }
+    return 0;
+}
+
 int cli_common_finish(cli_common *c)
 {
     struct cli_pending *p = &c->pending;
@@ -807,6 +845,9 @@ int cli_common_finish(cli_common *c)
     }
     if (rc == 0 && c->csv_path != NULL) {
         rc = check_output_path("--csv", c->csv_path);
+    }
+    if (rc == 0) {
+        rc = warn_implausible(c);
     }
     return rc;
 }

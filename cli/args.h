@@ -49,6 +49,9 @@ void cli_common_init(cli_common *c);
 int  cli_take_common(cli_common *c, int argc, char **argv, int *i);
 /* After all flags: validate, build c->model. Returns 0 or an exit status (2 bad input). */
 int  cli_common_finish(cli_common *c);
+/* Print the plausibility warnings cli_common_finish found ("dampspec: warning: ..." on stderr) unless
+   the command ended with exit status 2 (bad input: its one error line stands alone); then forget them. */
+void cli_flush_warnings(int exit_status);
 void cli_common_free(cli_common *c);
 int  cli_parse_double(const char *flag, const char *text, double *out);   /* 0 ok, else prints, returns 2 */
 int  cli_parse_size(const char *flag, const char *text, size_t *out);

@@ -6,6 +6,7 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "args.h"
 #include "commands.h"
 
 typedef struct command {
@@ -85,7 +86,9 @@ int main(int argc, char **argv)
     } else {
         const command *cmd = find(name);
         if (cmd != NULL) {
-            return cmd->run(argc - 1, argv + 1);
+            const int rc = cmd->run(argc - 1, argv + 1);
+            cli_flush_warnings(rc);
+            return rc;
         }
     }
     fprintf(stderr, "dampspec: error: unknown command '%s'; accepted:", name);

@@ -21,6 +21,7 @@
 #include <dampspec/compare.h>
 #include <dampspec/match.h>
 #include <dampspec/vary.h>
+#include <dampspec/plausibility.h>
 #include <dampspec/csv.h>
 #include <dampspec/json.h>
 #include <dampspec/atomic_file.h>
