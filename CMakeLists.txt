@@ -65,6 +65,9 @@ add_executable(dampspec ${cli_srcs})
 target_compile_options(dampspec PRIVATE ${DS_WARNINGS})
 target_compile_definitions(dampspec PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(dampspec PRIVATE dampspec_io)
+# The second front end, `dampspec serve` (serve/CMakeLists.txt), linked into the same binary.
+add_subdirectory(serve)
+target_link_libraries(dampspec PRIVATE dampspec_serve)
 
 install(TARGETS dampspec dampspec_shared)
 install(DIRECTORY include/dampspec DESTINATION include)

@@ -11,6 +11,7 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
+#include <dampspec/json_doc.h>
 
 #include "args.h"
 #include "commands.h"
@@ -377,17 +378,13 @@ int cmd_frf(int argc, char **argv)
     }
     json_t *root = NULL;
     if (rc == 0) {
-        root = ds_json_frf(&c.model, pts, n_freq, linearised);
+        root = ds_json_frf_doc(&c.model, &c.damper, pts, n_freq, linearised, anti_phase);
         if (root == NULL) {
             fprintf(stderr, "dampspec: error: out of memory building the response\n");
             rc = 1;
         }
     }
     if (rc == 0) {
-        char spec[256];
-        ds_damper_spec_format(&c.damper, spec, sizeof spec);
-        json_object_set_new(root, "damper", json_string(spec));
-        json_object_set_new(root, "anti_phase", json_boolean(anti_phase));
         column cols[MAX_COLS];
         size_t ncols = 0;
         flatten("", root, cols, &ncols);

@@ -9,6 +9,7 @@
 
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
+#include <dampspec/json_doc.h>
 
 #include "args.h"
 #include "commands.h"
@@ -123,25 +124,7 @@ int cmd_modes(int argc, char **argv)
         return cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
     }
     if (c.json) {
-        json_t *root = ds_json_modes(&c.model, &modes);
-        char spec[256];
-        ds_damper_spec_format(&c.damper, spec, sizeof spec);
-        if (root != NULL && json_object_set_new(root, "damper", json_string(spec)) != 0) {
-            json_decref(root);
-            root = NULL;
-        }
-        if (root != NULL && c.model.kind == DS_MODEL_QUARTER1 && modes.n > 0 && modes.mode[0].oscillatory) {
-            ds_second_order so;
-            ds_modes_second_order(modes.mode[0].omega_n, modes.mode[0].zeta, &so);
-            json_t *zf = json_object();
-            if (zf == NULL || json_object_set_new(zf, "overshoot_pct", ds_json_number(so.overshoot_pct)) ||
-                json_object_set_new(zf, "peak_time", ds_json_number(so.peak_time)) ||
-                json_object_set_new(zf, "settling_time", ds_json_number(so.settling_time)) ||
-                json_object_set_new(root, "zero_free", zf)) {
-                json_decref(root);
-                root = NULL;
-            }
-        }
+        json_t *root = ds_json_modes_doc(&c.model, &c.damper, &modes);
         char *text = root ? ds_json_dumps(root, 2) : NULL;
         json_decref(root);
         if (text == NULL) {

@@ -11,6 +11,7 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
+#include <dampspec/json_doc.h>
 
 #include "args.h"
 #include "commands.h"
@@ -221,22 +222,16 @@ int cmd_simulate(int argc, char **argv)
         return cli_error(&err, (err.code == DS_EINVAL || err.code == DS_ETOOBIG) ? 2 : 1);
     }
 
-    json_t *root = json_object();
-    char spec[256];
-    ds_damper_spec_format(&c.damper, spec, sizeof spec);
-    json_object_set_new(root, "model", json_string(ds_model_kind_name(c.model.kind)));
-    json_object_set_new(root, "damper", json_string(spec));
-    json_object_set_new(root, "input", cli_input_json(&c.model, &c.road, &c.sim, ch->n));
     ds_step_metrics metrics;
     int is_step = c.road.kind == DS_ROAD_STEP;
-    if (is_step) {
-        if (ds_step_metrics_compute(&c.model, ch, c.road.amplitude, &metrics, &err) != DS_OK) {
-            rc = cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
-        } else {
-            json_object_set_new(root, "metrics", ds_json_step_metrics(&metrics));
-        }
-    } else {
-        json_object_set_new(root, "summary", ds_json_channel_summary(ch));
+    if (is_step && ds_step_metrics_compute(&c.model, ch, c.road.amplitude, &metrics, &err) != DS_OK) {
+        rc = cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
+    }
+    json_t *root = rc == 0 ? ds_json_simulate_doc(&c.model, &c.damper, &c.road, &c.sim, ch, is_step ? &metrics : NULL)
+                           : NULL;
+    if (rc == 0 && root == NULL) {
+        fprintf(stderr, "dampspec: error: out of memory building the response\n");
+        rc = 1;
     }
     /* The CSV first: if it cannot be written, nothing is printed as if the run had succeeded. */
     if (rc == 0 && c.csv_path != NULL) {

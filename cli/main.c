@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "serve.h"
 
 typedef struct command {
     const char *name;
@@ -26,6 +27,7 @@ static const command commands[] = {
     {"vary", cmd_vary, "track every mode while one parameter varies"},
     {"run", cmd_run, "run a study file (no file: the built-in thesis study) into a report"},
     {"init", cmd_init, "write a commented example study file"},
+    {"serve", serve_command, "the interactive tool: a local web page and JSON API (dampspec serve --help)"},
 };
 
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

@@ -12,6 +12,7 @@
 
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
+#include <dampspec/json_doc.h>
 
 void cli_format_number(char *buf, size_t len, double x, const char *non_finite)
 {
@@ -28,43 +29,7 @@ void cli_format_number(char *buf, size_t len, double x, const char *non_finite)
 
 json_t *cli_input_json(const ds_model *model, const ds_road *r, const ds_sim_options *sim, size_t samples)
 {
-    json_t *o = json_object();
-    if (o == NULL) {
-        return NULL;
-    }
-    switch (r->kind) {
-    case DS_ROAD_STEP:
-        json_object_set_new(o, "kind", json_string("step"));
-        json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        json_object_set_new(o, "ramp", ds_json_number(r->ramp));
-        break;
-    case DS_ROAD_SWEEP:
-        json_object_set_new(o, "kind", json_string("sweep"));
-        json_object_set_new(o, "f0_hz", ds_json_number(r->f0_hz));
-        json_object_set_new(o, "f1_hz", ds_json_number(r->f1_hz));
-        json_object_set_new(o, "sweep_time", ds_json_number(r->sweep_time));
-        json_object_set_new(o, "law", json_string(r->law == DS_SWEEP_LOG ? "log" : "linear"));
-        if (r->amplitude_law == DS_AMPLITUDE_VELOCITY) {
-            json_object_set_new(o, "velocity", ds_json_number(r->velocity));
-        } else {
-            json_object_set_new(o, "amplitude", ds_json_number(r->amplitude));
-        }
-        break;
-    case DS_ROAD_PROFILE:
-    default:
-        json_object_set_new(o, "kind", json_string("profile"));
-        json_object_set_new(o, "points", json_integer((json_int_t)r->n));
-        break;
-    }
-    if (model != NULL && model->n_wheels > 1) {
-        json_object_set_new(o, "anti_phase", json_boolean(r->anti_phase));
-    }
-    json_object_set_new(o, "duration", ds_json_number(sim->duration));
-    json_object_set_new(o, "rate", ds_json_number(sim->rate));
-    if (model != NULL) {
-        json_object_set_new(o, "samples", json_integer((json_int_t)samples));
-    }
-    return o;
+    return ds_json_input(model, r, sim, samples);
 }
 
 void cli_print_input(const ds_road *r)

@@ -37,3 +37,8 @@ if(DS_PYTHON3)
   add_test(NAME docs_links_self_test COMMAND ${DS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py --self-test)
   set_tests_properties(docs_links docs_links_self_test PROPERTIES LABELS docs)
 endif()
+
+# dampspec serve: the API against the CLI, and the page in a real browser.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/serve/CMakeLists.txt)
+  add_subdirectory(serve)
+endif()
