@@ -14,6 +14,7 @@
 #include <dampspec/json.h>
 #include <dampspec/metrics.h>
 #include <dampspec/spectral.h>
+#include <dampspec/sweep.h>
 
 #include "args.h"
 #include "commands.h"
@@ -198,24 +199,6 @@ static int take_own(sweep_args *a, int argc, char **argv, int *i)
     return 0;
 }
 
-/* The output channels worth an estimate: coordinates, accelerations, travel, tyre force (not the road,
- * velocities, jerk, damper channels or regions). */
-static int is_estimate_channel(const char *name)
-{
-    static const char *const ends[] = {"_displacement", "_acceleration", "travel", "tyre_force"};
-    if (strcmp(name, "roll") == 0 || strcmp(name, "pitch") == 0) {
-        return 1;
-    }
-    size_t n = strlen(name);
-    for (size_t k = 0; k < sizeof ends / sizeof ends[0]; k++) {
-        size_t m = strlen(ends[k]);
-        if (n >= m && strcmp(name + n - m, ends[k]) == 0) {
-            return 1;
-        }
-    }
-    return 0;
-}
-
 /* ds_error from the spectral workspace, renamed to the CLI option it came from. */
 static int spectral_error(ds_error *err)
 {
@@ -232,127 +215,10 @@ static int spectral_error(ds_error *err)
     return cli_error(err, err->code == DS_EINVAL || err->code == DS_EBADLEN ? 2 : 1);
 }
 
-typedef struct estimate {
-    const char *name, *unit;
-    char per_m[40]; /* unit of |H|: the channel's per metre of road height, "m/m", "m/s^2/m", "N/m" */
-    double *mag, *phase, *coh;
-    double time_rms[DS_BANDS_MAX], spectral_rms[DS_BANDS_MAX];
-    ds_band_peak peak[DS_BANDS_MAX];
-} estimate;
-
-typedef struct mount_result {
-    const char *name; /* "" for quarter cars */
-    ds_band_regions regions[DS_BANDS_MAX];
-    ds_knee_crossing *crossings;
-    size_t n_crossings, n_listed;
-    double t_leave;
-} mount_result;
-
-static json_t *regions_json(const ds_band_regions *r)
+/* The unit of |H|: the channel's per metre of road height ("m/m", "m/s^2/m", "N/m"). */
+static void per_m(const ds_sweep_channel *e, char out[40])
 {
-    json_t *o = json_object();
-    for (size_t q = 0; q < DS_REGION_COUNT; q++) {
-        json_object_set_new(o, ds_region_name((ds_region)q), ds_json_number(r->fraction[q]));
-    }
-    return o;
-}
-
-static json_t *crossing_json(const ds_knee_crossing *x, const char *mount)
-{
-    json_t *o = json_object();
-    if (mount[0] != '\0') {
-        json_object_set_new(o, "mount", json_string(mount));
-    }
-    json_object_set_new(o, "t", ds_json_number(x->t));
-    json_object_set_new(o, "f_hz", ds_json_number(x->f_hz));
-    json_object_set_new(o, "direction", json_string(ds_knee_side_name(x->side)));
-    json_object_set_new(o, "into", json_string(x->entering ? "high_speed" : "low_speed"));
-    return o;
-}
-
-static json_t *build_json(const cli_common *c, const sweep_args *a, size_t samples, const char *input_name,
-                          const double f[], size_t nb, const estimate est[], size_t n_est, const mount_result mr[],
-                          size_t n_mounts)
-{
-    int half = n_mounts > 1 || mr[0].name[0] != '\0';
-    int welch = a->spec.method == DS_SPECTRAL_WELCH;
-    json_t *root = json_object();
-    char spec[256];
-    ds_damper_spec_format(&c->damper, spec, sizeof spec);
-    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
-    json_object_set_new(root, "damper", json_string(spec));
-    json_object_set_new(root, "input", cli_input_json(&c->model, &c->road, &c->sim, samples));
-
-    json_t *tf = json_object();
-    json_object_set_new(tf, "estimator", json_string(ds_spectral_method_name(a->spec.method)));
-    json_object_set_new(tf, "input", json_string(input_name));
-    if (welch) {
-        json_object_set_new(tf, "nfft", json_integer((json_int_t)a->spec.nfft));
-        json_object_set_new(tf, "overlap", ds_json_number(a->spec.overlap));
-    }
-    json_object_set_new(tf, "frequency_hz", ds_json_array(f, nb));
-    for (size_t e = 0; e < n_est; e++) {
-        json_t *o = json_object();
-        json_object_set_new(o, "mag", ds_json_array(est[e].mag, nb));
-        json_object_set_new(o, "phase_deg", ds_json_array(est[e].phase, nb));
-        if (welch) {
-            json_object_set_new(o, "coherence", ds_json_array(est[e].coh, nb));
-        }
-        json_object_set_new(tf, est[e].name, o);
-    }
-    json_object_set_new(root, "tfestimate", tf);
-
-    json_t *bands = json_array();
-    for (size_t b = 0; b < a->bands.n; b++) {
-        json_t *o = json_object();
-        json_object_set_new(o, "lo_hz", ds_json_number(a->bands.band[b].lo_hz));
-        json_object_set_new(o, "hi_hz", ds_json_number(a->bands.band[b].hi_hz));
-        json_t *tr = json_object(), *sr = json_object(), *pk = json_object();
-        for (size_t e = 0; e < n_est; e++) {
-            json_object_set_new(tr, est[e].name, ds_json_number(est[e].time_rms[b]));
-            json_object_set_new(sr, est[e].name, ds_json_number(est[e].spectral_rms[b]));
-            json_t *p = json_object();
-            json_object_set_new(p, "mag", ds_json_number(est[e].peak[b].mag));
-            json_object_set_new(p, "f_hz", ds_json_number(est[e].peak[b].f_hz));
-            json_object_set_new(pk, est[e].name, p);
-        }
-        json_object_set_new(o, "time_rms", tr);
-        json_object_set_new(o, "spectral_rms", sr);
-        json_object_set_new(o, "peak", pk);
-        json_object_set_new(o, "samples", json_integer((json_int_t)mr[0].regions[b].samples));
-        if (half) {
-            json_t *dr = json_object();
-            for (size_t m = 0; m < n_mounts; m++) {
-                json_object_set_new(dr, mr[m].name, regions_json(&mr[m].regions[b]));
-            }
-            json_object_set_new(o, "damper_regions", dr);
-        } else {
-            json_object_set_new(o, "damper_regions", regions_json(&mr[0].regions[b]));
-        }
-        json_array_append_new(bands, o);
-    }
-    json_object_set_new(root, "bands", bands);
-
-    json_t *kc = json_array();
-    json_t *leave = json_object();
-    for (size_t m = 0; m < n_mounts; m++) {
-        for (size_t k = 0; k < mr[m].n_listed; k++) {
-            json_array_append_new(kc, crossing_json(&mr[m].crossings[k], mr[m].name));
-        }
-        json_t *l = json_object();
-        json_object_set_new(l, "t", ds_json_number(mr[m].t_leave));
-        json_object_set_new(l, "f_hz", ds_json_number(ds_road_frequency(&c->road, mr[m].t_leave)));
-        json_object_set_new(l, "crossings", json_integer((json_int_t)mr[m].n_crossings));
-        if (half) {
-            json_object_set_new(leave, mr[m].name, l);
-        } else {
-            json_decref(leave);
-            leave = l;
-        }
-    }
-    json_object_set_new(root, "knee_crossings", kc);
-    json_object_set_new(root, "leaves_low_speed", leave);
-    return root;
+    snprintf(out, 40, "%s/m", e->unit);
 }
 
 static void cell(double x, int width)
@@ -364,64 +230,67 @@ static void cell(double x, int width)
     }
 }
 
-static void print_text(const cli_common *c, const sweep_args *a, size_t samples, const char *input_name, size_t nb,
-                       const double f[], const estimate est[], size_t n_est, const mount_result mr[], size_t n_mounts)
+static void print_text(const cli_common *c, size_t samples, const ds_sweep_result *r)
 {
-    const ds_road *r = &c->road;
-    char band[64];
+    const ds_spectral_options *so = &r->spectral;
+    const double *f = r->f_hz;
+    size_t nb = r->n_bins;
+    char band[64], unit_m[40];
     cli_print_run_header(c, samples);
-    if (a->spec.method == DS_SPECTRAL_WELCH) {
-        printf("estimate: welch H1 = Pxy/Pxx against %s, nfft %zu, overlap %.6g, %zu bins %.6g-%.6g Hz\n\n", input_name,
-               a->spec.nfft, a->spec.overlap, nb, f[0], f[nb - 1]);
+    if (so->method == DS_SPECTRAL_WELCH) {
+        printf("estimate: welch H1 = Pxy/Pxx against %s, nfft %zu, overlap %.6g, %zu bins %.6g-%.6g Hz\n\n", r->input,
+               so->nfft, so->overlap, nb, f[0], f[nb - 1]);
     } else {
-        printf("estimate: sweep Y(f)/U(f) of the whole records against %s, %zu bins %.6g-%.6g Hz\n\n", input_name, nb,
+        printf("estimate: sweep Y(f)/U(f) of the whole records against %s, %zu bins %.6g-%.6g Hz\n\n", r->input, nb,
                f[0], f[nb - 1]);
     }
     /* time_rms is in the channel's unit; spectral_rms and peak |H| are per metre of road height. */
     printf("%-10s %-28s %14s %-8s %14s %14s %-10s %10s\n", "band [Hz]", "channel", "time_rms", "unit", "spectral_rms",
            "peak |H|", "unit/m", "at [Hz]");
-    for (size_t b = 0; b < a->bands.n; b++) {
-        ds_bandrms_format_band(&a->bands.band[b], band, sizeof band);
-        for (size_t e = 0; e < n_est; e++) {
-            printf("%-10s %-28s", e == 0 ? band : "", est[e].name);
-            cell(est[e].time_rms[b], 14);
-            printf(" %-8s", est[e].unit);
-            cell(est[e].spectral_rms[b], 14);
-            cell(est[e].peak[b].mag, 14);
-            printf(" %-10s", est[e].per_m);
-            cell(est[e].peak[b].f_hz, 10);
+    for (size_t b = 0; b < r->bands.n; b++) {
+        ds_bandrms_format_band(&r->bands.band[b], band, sizeof band);
+        for (size_t e = 0; e < r->n_est; e++) {
+            const ds_sweep_channel *est = &r->est[e];
+            printf("%-10s %-28s", e == 0 ? band : "", est->name);
+            cell(est->time_rms[b], 14);
+            printf(" %-8s", est->unit);
+            cell(est->spectral_rms[b], 14);
+            cell(est->peak[b].mag, 14);
+            per_m(est, unit_m);
+            printf(" %-10s", unit_m);
+            cell(est->peak[b].f_hz, 10);
             printf("\n");
         }
     }
     printf("\n%-10s %-8s %14s %14s %14s %14s\n", "band [Hz]", "mount", "ls_rebound", "hs_rebound", "ls_compression",
            "hs_compression");
-    for (size_t b = 0; b < a->bands.n; b++) {
-        ds_bandrms_format_band(&a->bands.band[b], band, sizeof band);
-        for (size_t m = 0; m < n_mounts; m++) {
-            printf("%-10s %-8s", m == 0 ? band : "", mr[m].name[0] ? mr[m].name : "damper");
+    for (size_t b = 0; b < r->bands.n; b++) {
+        ds_bandrms_format_band(&r->bands.band[b], band, sizeof band);
+        for (size_t m = 0; m < r->n_mounts; m++) {
+            const ds_sweep_mount *mr = &r->mount[m];
+            printf("%-10s %-8s", m == 0 ? band : "", mr->name[0] ? mr->name : "damper");
             for (size_t q = 0; q < DS_REGION_COUNT; q++) {
-                cell(mr[m].regions[b].fraction[q], 14);
+                cell(mr->regions[b].fraction[q], 14);
             }
             printf("\n");
         }
     }
     printf("\n");
-    for (size_t m = 0; m < n_mounts; m++) {
-        printf("%s: %zu knee crossings", mr[m].name[0] ? mr[m].name : "damper", mr[m].n_crossings);
-        if (isnan(mr[m].t_leave)) {
+    for (size_t m = 0; m < r->n_mounts; m++) {
+        const ds_sweep_mount *mr = &r->mount[m];
+        printf("%s: %zu knee crossings", mr->name[0] ? mr->name : "damper", mr->n_crossings);
+        if (isnan(mr->t_leave)) {
             printf("; stays in the low-speed region\n");
         } else {
-            printf("; leaves the low-speed region at t = %.6g s (sweep at %.6g Hz)\n", mr[m].t_leave,
-                   ds_road_frequency(r, mr[m].t_leave));
+            printf("; leaves the low-speed region at t = %.6g s (sweep at %.6g Hz)\n", mr->t_leave, mr->f_leave_hz);
         }
     }
 }
 
-static int write_csv(const char *path, const sweep_args *a, const double f[], size_t nb, const estimate est[],
-                     size_t n_est)
+static int write_csv(const char *path, const ds_sweep_result *r)
 {
-    int welch = a->spec.method == DS_SPECTRAL_WELCH;
-    size_t per = welch ? 3 : 2, ncols = 1 + per * n_est;
+    int welch = r->spectral.method == DS_SPECTRAL_WELCH;
+    size_t per = welch ? 3 : 2, ncols = 1 + per * r->n_est;
     const char **header = malloc(sizeof(char *) * ncols);
     const double **cols = malloc(sizeof(double *) * ncols);
     char *names = malloc(96 * ncols);
@@ -434,14 +303,17 @@ static int write_csv(const char *path, const sweep_args *a, const double f[], si
     }
     /* "name [unit]" as in simulate's CSV: |H| per metre of road, phase in degrees, coherence unitless. */
     header[0] = "frequency [Hz]";
-    cols[0] = f;
-    for (size_t e = 0; e < n_est; e++) {
+    cols[0] = r->f_hz;
+    for (size_t e = 0; e < r->n_est; e++) {
         static const char *const suffix[] = {"mag", "phase", "coherence"};
-        const char *unit[] = {est[e].per_m, "deg", "-"};
-        const double *data[] = {est[e].mag, est[e].phase, est[e].coh};
+        const ds_sweep_channel *est = &r->est[e];
+        char unit_m[40];
+        per_m(est, unit_m);
+        const char *unit[] = {unit_m, "deg", "-"};
+        const double *data[] = {est->mag, est->phase_deg, est->coherence};
         for (size_t k = 0; k < per; k++) {
             size_t col = 1 + per * e + k;
-            snprintf(names + 96 * col, 96, "%s_%s [%s]", est[e].name, suffix[k], unit[k]);
+            snprintf(names + 96 * col, 96, "%s_%s [%s]", est->name, suffix[k], unit[k]);
             header[col] = names + 96 * col;
             cols[col] = data[k];
         }
@@ -449,7 +321,7 @@ static int write_csv(const char *path, const sweep_args *a, const double f[], si
     ds_error err;
     ds_error_clear(&err);
     int rc = 0;
-    if (ds_csv_write_table(path, header, ncols, cols, nb, &err) != DS_OK) {
+    if (ds_csv_write_table(path, header, ncols, cols, r->n_bins, &err) != DS_OK) {
         ds_error_prefix(&err, "--csv");
         rc = cli_error(&err, 1);
     }
@@ -457,6 +329,19 @@ static int write_csv(const char *path, const sweep_args *a, const double f[], si
     free(cols);
     free(names);
     return rc;
+}
+
+/* The spectral options' parameters, as ds_spectral_alloc names them in an error. */
+static int is_spectral_param(const char *param)
+{
+    static const char *const names[] = {"nfft",    "overlap",  "fmax_hz",   "fmin_hz", "bins",    "window",
+                                        "detrend", "n_record", "estimator", "method",  "options", "n_dft"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        if (strcmp(param, names[k]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
 }
 
 static int run(cli_common *c, sweep_args *a)
@@ -488,153 +373,50 @@ static int run(cli_common *c, sweep_args *a)
                 c->sim.duration, road->sweep_time);
         return 2;
     }
-    /* The workspace first: a bad --nfft is reported before the run is paid for. */
-    size_t n_expected = (size_t)floor(c->sim.duration * c->sim.rate + 1e-9) + 1;
-    a->spec.rate = c->sim.rate;
-    a->spec.fmin_hz = road->f0_hz;
-    a->spec.fmax_hz = road->f1_hz;
-    ds_spectral *sp = ds_spectral_alloc(n_expected, &a->spec, &err);
-    if (sp == NULL) {
-        return spectral_error(&err);
-    }
-    ds_channels *ch = NULL;
-    if (ds_simulate(&c->model, dampers, c->model.n_mounts, road, &c->sim, &ch, &err) != DS_OK) {
-        ds_spectral_free(sp);
+    /* One analysis call (sweep.h): the spectral options are checked before the run is paid for. */
+    ds_sweep_options so;
+    ds_sweep_options_default(&so);
+    so.spectral = a->spec;
+    so.bands = a->bands;
+    so.max_crossings = MAX_CROSSINGS;
+    ds_sweep_result *r = NULL;
+    if (ds_sweep_run(&c->model, dampers, c->model.n_mounts, road, &c->sim, &so, &r, &err) != DS_OK) {
+        if (is_spectral_param(err.param) || (strcmp(err.param, "rate") == 0 && err.code != DS_ETOOBIG)) {
+            return spectral_error(&err);
+        }
         return cli_error(&err, (err.code == DS_EINVAL || err.code == DS_ETOOBIG) ? 2 : 1);
     }
     int rc = 0;
-    if (ch->n != n_expected) {
-        ds_spectral_free(sp);
-        sp = ds_spectral_alloc(ch->n, &a->spec, &err);
-        if (sp == NULL) {
-            ds_channels_free(ch);
-            return spectral_error(&err);
-        }
-    }
-    size_t n = ch->n, nb = ds_spectral_bins(sp);
-
-    /* Input: the road height under the first wheel. */
-    char input_name[64];
-    snprintf(input_name, sizeof input_name, "%s%sroad", c->model.wheel[0], c->model.wheel[0][0] ? "_" : "");
-    const double *u = ds_channels_get(ch, input_name);
-    double *f = malloc(sizeof(double) * nb);
-    estimate est[MAX_EST];
-    size_t n_est = 0;
-    mount_result mr[DS_MAX_MOUNTS];
-    memset(mr, 0, sizeof mr);
-    if (u == NULL || f == NULL) {
-        fprintf(stderr, "dampspec: error: %s\n", u == NULL ? "the run has no road channel" : "out of memory");
-        rc = 1;
-        goto done;
-    }
-    if (ds_spectral_frequencies(sp, f, nb, &err) != DS_OK ||
-        ds_spectral_set_run_input(sp, &c->model, road, ch, input_name, &err) != DS_OK) {
-        rc = cli_error(&err, 1);
-        goto done;
-    }
-    for (size_t k = 0; k < ch->n_ch && n_est < MAX_EST; k++) {
-        if (!is_estimate_channel(ch->name[k])) {
-            continue;
-        }
-        estimate *e = &est[n_est];
-        memset(e, 0, sizeof *e);
-        e->name = ch->name[k];
-        e->unit = ch->unit[k];
-        /* |H| is the channel's response per metre of road (the input is the road height). */
-        snprintf(e->per_m, sizeof e->per_m, "%s/m", e->unit);
-        e->mag = malloc(sizeof(double) * nb);
-        e->phase = malloc(sizeof(double) * nb);
-        e->coh = malloc(sizeof(double) * nb);
-        n_est++;
-        const double *y = ch->data + k * n;
-        if (e->mag == NULL || e->phase == NULL || e->coh == NULL) {
-            fprintf(stderr, "dampspec: error: out of memory for the estimate of %s\n", e->name);
-            rc = 1;
-            goto done;
-        }
-        /* With the impulses the run carries (a road-height jump through the tyre damping). */
-        if (ds_spectral_estimate_run(sp, &c->model, dampers, road, ch, e->name, e->mag, e->phase, e->coh, nb, &err) !=
-                DS_OK ||
-            ds_bandrms_time(road, ch->rate, y, n, &a->bands, e->time_rms, a->bands.n, &err) != DS_OK ||
-            ds_bandrms_spectral(f, e->mag, nb, &a->bands, e->spectral_rms, a->bands.n, &err) != DS_OK ||
-            ds_bandrms_peaks(f, e->mag, nb, &a->bands, e->peak, a->bands.n, &err) != DS_OK) {
-            rc = cli_error(&err, 1);
-            goto done;
-        }
-    }
-    for (size_t m = 0; m < c->model.n_mounts; m++) {
-        char vname[64];
-        const char *mount = c->model.mount[m];
-        snprintf(vname, sizeof vname, "%s%sdamper_velocity", mount, mount[0] ? "_" : "");
-        const double *v = ds_channels_get(ch, vname);
-        mr[m].name = mount;
-        if (v == NULL) {
-            fprintf(stderr, "dampspec: error: the run has no channel %s\n", vname);
-            rc = 1;
-            goto done;
-        }
-        if (ds_bandrms_regions(road, ch->rate, v, n, &dampers[m], &a->bands, mr[m].regions, a->bands.n, &err) !=
-                DS_OK ||
-            ds_bandrms_knee_crossings(road, ch->rate, v, n, &dampers[m], NULL, 0, &mr[m].n_crossings, NULL, &err) !=
-                DS_OK) {
-            rc = cli_error(&err, 1);
-            goto done;
-        }
-        mr[m].n_listed = mr[m].n_crossings < MAX_CROSSINGS ? mr[m].n_crossings : MAX_CROSSINGS;
-        mr[m].crossings = malloc(sizeof(ds_knee_crossing) * (mr[m].n_listed + 1));
-        if (mr[m].crossings == NULL ||
-            ds_bandrms_knee_crossings(road, ch->rate, v, n, &dampers[m], mr[m].crossings, mr[m].n_listed,
-                                      &mr[m].n_crossings, &mr[m].t_leave, &err) != DS_OK) {
-            fprintf(stderr, "dampspec: error: out of memory for the knee crossings\n");
-            rc = 1;
-            goto done;
-        }
-    }
-    if (a->spec.method == DS_SPECTRAL_SWEEP) {
+    if (r->spectral.method == DS_SPECTRAL_SWEEP && r->ringout_ratio > 1e-4) {
         /* The swept-sine estimate assumes the response has rung out: say so if the body has not. */
-        const double *x = ch->data + ds_channels_index(ch, est[0].name) * n;
-        double peak = 0.0, last = 0.0;
-        size_t tail = (size_t)ch->rate;
-        for (size_t i = 0; i < n; i++) {
-            peak = fmax(peak, fabs(x[i]));
-            if (i + tail >= n) {
-                last = fmax(last, fabs(x[i]));
-            }
-        }
-        if (last > 1e-4 * peak) {
-            fprintf(stderr,
-                    "dampspec: warning: %s has not rung out by the end of the record (last second %.3g of its "
-                    "peak); lengthen --duration\n",
-                    est[0].name, last / peak);
-        }
+        fprintf(stderr,
+                "dampspec: warning: %s has not rung out by the end of the record (last second %.3g of its "
+                "peak); lengthen --duration\n",
+                r->est[0].name, r->ringout_ratio);
     }
     if (c->csv_path != NULL) {
-        rc = write_csv(c->csv_path, a, f, nb, est, n_est);
+        rc = write_csv(c->csv_path, r);
     }
     if (rc == 0) {
         if (c->json) {
-            json_t *root = build_json(c, a, n, input_name, f, nb, est, n_est, mr, c->model.n_mounts);
-            rc = cli_print_json(root);
+            json_t *input = cli_input_json(&c->model, &c->road, &c->sim, r->run->n);
+            json_t *root = ds_json_sweep(&c->model, &c->damper, input, r);
+            if (root == NULL) {
+                fprintf(stderr, "dampspec: error: out of memory building the JSON output\n");
+                rc = 1;
+            } else {
+                rc = cli_print_json(root);
+            }
             json_decref(root);
         } else {
-            print_text(c, a, n, input_name, nb, f, est, n_est, mr, c->model.n_mounts);
+            print_text(c, r->run->n, r);
             if (c->csv_path != NULL) {
-                printf("\nwrote the estimate (%zu frequencies x %zu channels) to %s\n", nb, n_est, c->csv_path);
+                printf("\nwrote the estimate (%zu frequencies x %zu channels) to %s\n", r->n_bins, r->n_est,
+                       c->csv_path);
             }
         }
     }
-done:
-    for (size_t e = 0; e < n_est; e++) {
-        free(est[e].mag);
-        free(est[e].phase);
-        free(est[e].coh);
-    }
-    for (size_t m = 0; m < DS_MAX_MOUNTS; m++) {
-        free(mr[m].crossings);
-    }
-    free(f);
-    ds_spectral_free(sp);
-    ds_channels_free(ch);
+    ds_sweep_result_free(r);
     return rc;
 }
 

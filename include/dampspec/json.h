@@ -17,6 +17,7 @@
 #include <dampspec/sim.h>
 #include <dampspec/status.h>
 #include <dampspec/stepinfo.h>
+#include <dampspec/sweep.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -65,6 +66,17 @@ DS_API json_t *ds_json_step_metrics(const ds_step_metrics *m);
  * in channel order, plus for each region channel {"<name>": {"ls_rebound": share, ...}} (fraction of
  * samples in each region). Used for sweep and profile runs. New reference. */
 DS_API json_t *ds_json_channel_summary(const ds_channels *ch);
+
+/* The sweep analysis (sweep.h) as `dampspec sweep --json` prints it:
+ * {"model", "damper": SPEC text of damper, "input": input (a new reference, stolen; may be NULL only on
+ *  ENOMEM), "tfestimate": {"estimator", "input": channel, ["nfft", "overlap" for welch], "frequency_hz",
+ *  "<channel>": {"mag" [unit/m], "phase_deg", ["coherence"]}...},
+ *  "bands": [{"lo_hz", "hi_hz", "time_rms": {"<channel>": x}, "spectral_rms": {...}, "peak": {"<channel>":
+ *  {"mag", "f_hz"}}, "samples", "damper_regions": {"ls_rebound": share, ...} (half cars: keyed by mount)}],
+ *  "knee_crossings": [{["mount"], "t", "f_hz", "direction", "into"}],
+ *  "leaves_low_speed": {"t", "f_hz", "crossings"} (half cars: keyed by mount)}.
+ * New reference; NULL on ENOMEM (never a tree with keys missing) or a NULL argument. */
+DS_API json_t *ds_json_sweep(const ds_model *model, const ds_damper *damper, json_t *input, const ds_sweep_result *r);
 
 #ifdef __cplusplus
 }

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "json_impl.h"
 #include "strbuf_impl.h"
 
 #define PI 3.14159265358979323846
@@ -229,15 +230,35 @@ ds_status ds_json_dump_file(const char *path, const json_t *root, ds_error *err)
 
 /* ---- domain objects ------------------------------------------------------------------------ */
 
-/* Set key to a new value; on allocation failure mark *ok = 0 (the tree is then discarded). */
-static void put(json_t *obj, const char *key, json_t *value, int *ok)
+json_t *ds_jput(json_t *obj, const char *key, json_t *value, int *ok)
 {
-    if (value == NULL || json_object_set_new(obj, key, value) != 0) {
+    if (obj == NULL || value == NULL) {
+        json_decref(value);
         *ok = 0;
+        return NULL;
     }
+    if (json_object_set_new(obj, key, value) != 0) { /* jansson released value */
+        *ok = 0;
+        return NULL;
+    }
+    return value;
 }
 
-static json_t *finish(json_t *root, int ok)
+json_t *ds_jappend(json_t *arr, json_t *value, int *ok)
+{
+    if (arr == NULL || value == NULL) {
+        json_decref(value);
+        *ok = 0;
+        return NULL;
+    }
+    if (json_array_append_new(arr, value) != 0) {
+        *ok = 0;
+        return NULL;
+    }
+    return value;
+}
+
+json_t *ds_jfinish(json_t *root, int ok)
 {
     if (!ok) {
         json_decref(root);
@@ -259,41 +280,37 @@ json_t *ds_json_modes(const ds_model *model, const ds_modes *modes)
     size_t dof = model ? model->dof : DS_MAX_DOF;
     size_t n_mounts = model ? model->n_mounts : DS_MAX_MOUNTS;
     if (model != NULL) {
-        put(root, "model", json_string(ds_model_kind_name(model->kind)), &ok);
+        ds_jput(root, "model", json_string(ds_model_kind_name(model->kind)), &ok);
     }
-    put(root, "linearised", json_boolean(modes->linearised), &ok);
-    put(root, "damping", ds_json_array(modes->c_mount, n_mounts), &ok);
-    json_t *list = json_array();
-    put(root, "modes", list, &ok);
+    ds_jput(root, "linearised", json_boolean(modes->linearised), &ok);
+    ds_jput(root, "damping", ds_json_array(modes->c_mount, n_mounts), &ok);
+    json_t *list = ds_jput(root, "modes", json_array(), &ok);
     for (size_t i = 0; ok && i < modes->n; i++) {
         const ds_mode *m = &modes->mode[i];
-        json_t *o = json_object();
-        if (o == NULL || json_array_append_new(list, o) != 0) {
-            ok = 0;
+        json_t *o = ds_jappend(list, json_object(), &ok);
+        if (o == NULL) {
             break;
         }
-        put(o, "label", json_string(m->label ? m->label : ""), &ok);
-        put(o, "omega_n", ds_json_number(m->omega_n), &ok);
-        put(o, "f_n", ds_json_number(m->f_n), &ok);
-        put(o, "zeta", ds_json_number(m->zeta), &ok);
-        put(o, "oscillatory", json_boolean(m->oscillatory), &ok);
-        json_t *pole = json_object();
-        put(o, "pole", pole, &ok);
+        ds_jput(o, "label", json_string(m->label ? m->label : ""), &ok);
+        ds_jput(o, "omega_n", ds_json_number(m->omega_n), &ok);
+        ds_jput(o, "f_n", ds_json_number(m->f_n), &ok);
+        ds_jput(o, "zeta", ds_json_number(m->zeta), &ok);
+        ds_jput(o, "oscillatory", json_boolean(m->oscillatory), &ok);
+        json_t *pole = ds_jput(o, "pole", json_object(), &ok);
         if (pole != NULL) {
-            put(pole, "re", ds_json_number(m->re), &ok);
-            put(pole, "im", ds_json_number(m->im), &ok);
+            ds_jput(pole, "re", ds_json_number(m->re), &ok);
+            ds_jput(pole, "im", ds_json_number(m->im), &ok);
         }
         if (model != NULL) {
-            json_t *e = json_object();
-            put(o, "energy", e, &ok);
+            json_t *e = ds_jput(o, "energy", json_object(), &ok);
             for (size_t k = 0; e != NULL && k < dof; k++) {
-                put(e, model->coord[k] ? model->coord[k] : "?", ds_json_number(m->energy[k]), &ok);
+                ds_jput(e, model->coord[k] ? model->coord[k] : "?", ds_json_number(m->energy[k]), &ok);
             }
         } else {
-            put(o, "energy", ds_json_array(m->energy, dof), &ok);
+            ds_jput(o, "energy", ds_json_array(m->energy, dof), &ok);
         }
     }
-    return finish(root, ok);
+    return ds_jfinish(root, ok);
 }
 
 /* Reads one complex quantity (coordinate, acceleration, tyre force, travel) of a point, so that one
@@ -345,13 +362,13 @@ static json_t *frf_series(const ds_frf_point pts[], size_t n, frf_get get, size_
              json_array_append_new(ph, ds_json_number(phase)) == 0;
     }
     if (o != NULL) {
-        put(o, "mag", mag, &ok);
-        put(o, "phase_deg", ph, &ok);
+        ds_jput(o, "mag", mag, &ok);
+        ds_jput(o, "phase_deg", ph, &ok);
     } else {
         json_decref(mag);
         json_decref(ph);
     }
-    return finish(o, ok);
+    return ds_jfinish(o, ok);
 }
 
 json_t *ds_json_frf(const ds_model *model, const ds_frf_point pts[], size_t n, int linearised)
@@ -364,44 +381,41 @@ json_t *ds_json_frf(const ds_model *model, const ds_frf_point pts[], size_t n, i
     if (root == NULL) {
         return NULL;
     }
-    put(root, "model", json_string(ds_model_kind_name(model->kind)), &ok);
-    put(root, "linearised", json_boolean(linearised), &ok);
-    json_t *f = json_array();
-    put(root, "frequency_hz", f, &ok);
+    ds_jput(root, "model", json_string(ds_model_kind_name(model->kind)), &ok);
+    ds_jput(root, "linearised", json_boolean(linearised), &ok);
+    json_t *f = ds_jput(root, "frequency_hz", json_array(), &ok);
     for (size_t i = 0; ok && i < n; i++) {
         ok = json_array_append_new(f, ds_json_number(pts[i].f_hz)) == 0;
     }
-    put(root, "transmissibility", frf_series(pts, n, get_q, 0), &ok);
-    put(root, "body_acceleration", frf_series(pts, n, get_acc, 0), &ok);
+    ds_jput(root, "transmissibility", frf_series(pts, n, get_q, 0), &ok);
+    ds_jput(root, "body_acceleration", frf_series(pts, n, get_acc, 0), &ok);
     int half = model->n_mounts > 1 || model->n_wheels > 1;
     if (model->has_tyre) {
         if (!half) {
-            put(root, "tyre_force", frf_series(pts, n, get_tyre, 0), &ok);
+            ds_jput(root, "tyre_force", frf_series(pts, n, get_tyre, 0), &ok);
         } else {
-            json_t *t = json_object();
-            put(root, "tyre_force", t, &ok);
+            json_t *t = ds_jput(root, "tyre_force", json_object(), &ok);
             for (size_t w = 0; t != NULL && w < model->n_wheels; w++) {
-                put(t, model->wheel[w], frf_series(pts, n, get_tyre, w), &ok);
+                ds_jput(t, model->wheel[w], frf_series(pts, n, get_tyre, w), &ok);
             }
         }
     }
     if (!half) {
-        put(root, "travel", frf_series(pts, n, get_travel, 0), &ok);
+        ds_jput(root, "travel", frf_series(pts, n, get_travel, 0), &ok);
     } else {
-        json_t *t = json_object();
-        put(root, "travel", t, &ok);
+        json_t *t = ds_jput(root, "travel", json_object(), &ok);
         for (size_t j = 0; t != NULL && j < model->n_mounts; j++) {
-            put(t, model->mount[j], frf_series(pts, n, get_travel, j), &ok);
+            ds_jput(t, model->mount[j], frf_series(pts, n, get_travel, j), &ok);
         }
     }
     /* Every other coordinate by its channel stem, with its acceleration. */
     for (size_t k = 1; ok && k < model->dof; k++) {
         char key[96];
-        put(root, model->coord[k], frf_series(pts, n, get_q, k), &ok);
+        ds_jput(root, model->coord[k], frf_series(pts, n, get_q, k), &ok);
         snprintf(key, sizeof key, "%s_acceleration", model->coord[k]);
-        put(root, key, frf_series(pts, n, get_acc, k), &ok);
+        ds_jput(root, key, frf_series(pts, n, get_acc, k), &ok);
     }
-    return finish(root, ok);
+    return ds_jfinish(root, ok);
 }
 
 static json_t *min_max(double lo, double hi)
@@ -409,10 +423,10 @@ static json_t *min_max(double lo, double hi)
     json_t *o = json_object();
     int ok = o != NULL;
     if (o != NULL) {
-        put(o, "min", ds_json_number(lo), &ok);
-        put(o, "max", ds_json_number(hi), &ok);
+        ds_jput(o, "min", ds_json_number(lo), &ok);
+        ds_jput(o, "max", ds_json_number(hi), &ok);
     }
-    return finish(o, ok);
+    return ds_jfinish(o, ok);
 }
 
 json_t *ds_json_step_metrics(const ds_step_metrics *m)
@@ -427,44 +441,42 @@ json_t *ds_json_step_metrics(const ds_step_metrics *m)
     }
     for (size_t i = 0; i < m->n_bodies && i < DS_MAX_DOF; i++) {
         const ds_step_body *b = &m->body[i];
-        json_t *o = json_object();
-        put(root, b->name ? b->name : "?", o, &ok);
+        json_t *o = ds_jput(root, b->name ? b->name : "?", json_object(), &ok);
         if (o == NULL) {
             break;
         }
-        put(o, "final", ds_json_number(b->info.final), &ok);
-        put(o, "peak", ds_json_number(b->info.peak), &ok);
-        put(o, "peak_time", ds_json_number(b->info.peak_time), &ok);
-        put(o, "overshoot_pct", ds_json_number(b->info.overshoot_pct), &ok);
-        put(o, "undershoot_pct", ds_json_number(b->info.undershoot_pct), &ok);
-        put(o, "rise_time", ds_json_number(b->info.rise_time), &ok);
-        put(o, "settling_time", ds_json_number(b->info.settling_time), &ok);
-        put(o, "settled", json_boolean(b->info.settled), &ok);
-        put(o, "peak_acceleration", ds_json_number(b->peak_acceleration), &ok);
-        put(o, "peak_acceleration_time", ds_json_number(b->peak_acceleration_time), &ok);
-        put(o, "peak_jerk", ds_json_number(b->peak_jerk), &ok);
-        put(o, "rms_acceleration", ds_json_number(b->rms_acceleration), &ok);
+        ds_jput(o, "final", ds_json_number(b->info.final), &ok);
+        ds_jput(o, "peak", ds_json_number(b->info.peak), &ok);
+        ds_jput(o, "peak_time", ds_json_number(b->info.peak_time), &ok);
+        ds_jput(o, "overshoot_pct", ds_json_number(b->info.overshoot_pct), &ok);
+        ds_jput(o, "undershoot_pct", ds_json_number(b->info.undershoot_pct), &ok);
+        ds_jput(o, "rise_time", ds_json_number(b->info.rise_time), &ok);
+        ds_jput(o, "settling_time", ds_json_number(b->info.settling_time), &ok);
+        ds_jput(o, "settled", json_boolean(b->info.settled), &ok);
+        ds_jput(o, "peak_acceleration", ds_json_number(b->peak_acceleration), &ok);
+        ds_jput(o, "peak_acceleration_time", ds_json_number(b->peak_acceleration_time), &ok);
+        ds_jput(o, "peak_jerk", ds_json_number(b->peak_jerk), &ok);
+        ds_jput(o, "rms_acceleration", ds_json_number(b->rms_acceleration), &ok);
     }
     size_t nm = m->n_mounts < DS_MAX_MOUNTS ? m->n_mounts : DS_MAX_MOUNTS;
     if (nm == 1 && (m->mount[0].name == NULL || m->mount[0].name[0] == '\0')) {
         const ds_step_mount *d = &m->mount[0];
-        put(root, "travel", min_max(d->travel_min, d->travel_max), &ok);
-        put(root, "damper_velocity", min_max(d->velocity_min, d->velocity_max), &ok);
-        put(root, "damper_force", min_max(d->force_min, d->force_max), &ok);
+        ds_jput(root, "travel", min_max(d->travel_min, d->travel_max), &ok);
+        ds_jput(root, "damper_velocity", min_max(d->velocity_min, d->velocity_max), &ok);
+        ds_jput(root, "damper_force", min_max(d->force_min, d->force_max), &ok);
     } else {
-        json_t *tr = json_object(), *ve = json_object(), *fo = json_object();
-        put(root, "travel", tr, &ok);
-        put(root, "damper_velocity", ve, &ok);
-        put(root, "damper_force", fo, &ok);
+        json_t *tr = ds_jput(root, "travel", json_object(), &ok);
+        json_t *ve = ds_jput(root, "damper_velocity", json_object(), &ok);
+        json_t *fo = ds_jput(root, "damper_force", json_object(), &ok);
         for (size_t j = 0; ok && j < nm; j++) {
             const ds_step_mount *d = &m->mount[j];
             const char *name = d->name ? d->name : "?";
-            put(tr, name, min_max(d->travel_min, d->travel_max), &ok);
-            put(ve, name, min_max(d->velocity_min, d->velocity_max), &ok);
-            put(fo, name, min_max(d->force_min, d->force_max), &ok);
+            ds_jput(tr, name, min_max(d->travel_min, d->travel_max), &ok);
+            ds_jput(ve, name, min_max(d->velocity_min, d->velocity_max), &ok);
+            ds_jput(fo, name, min_max(d->force_min, d->force_max), &ok);
         }
     }
-    return finish(root, ok);
+    return ds_jfinish(root, ok);
 }
 
 static int is_region_channel(const char *name)
@@ -491,8 +503,7 @@ json_t *ds_json_channel_summary(const ds_channels *ch)
         if (name == NULL || strcmp(name, "time") == 0) {
             continue;
         }
-        json_t *o = json_object();
-        put(root, name, o, &ok);
+        json_t *o = ds_jput(root, name, json_object(), &ok);
         if (o == NULL) {
             break;
         }
@@ -507,7 +518,7 @@ json_t *ds_json_channel_summary(const ds_channels *ch)
             }
             for (size_t r = 0; r < DS_REGION_COUNT; r++) {
                 double share = ch->n ? (double)count[r] / (double)ch->n : NAN;
-                put(o, ds_region_name((ds_region)r), ds_json_number(share), &ok);
+                ds_jput(o, ds_region_name((ds_region)r), ds_json_number(share), &ok);
             }
             continue;
         }
@@ -518,10 +529,10 @@ json_t *ds_json_channel_summary(const ds_channels *ch)
             ss += x[i] * x[i];
         }
         double rms = ch->n ? sqrt(ss / (double)ch->n) : NAN;
-        put(o, "unit", json_string(ch->unit[c] ? ch->unit[c] : ""), &ok);
-        put(o, "min", ds_json_number(ch->n ? lo : NAN), &ok);
-        put(o, "max", ds_json_number(ch->n ? hi : NAN), &ok);
-        put(o, "rms", ds_json_number(rms), &ok);
+        ds_jput(o, "unit", json_string(ch->unit[c] ? ch->unit[c] : ""), &ok);
+        ds_jput(o, "min", ds_json_number(ch->n ? lo : NAN), &ok);
+        ds_jput(o, "max", ds_json_number(ch->n ? hi : NAN), &ok);
+        ds_jput(o, "rms", ds_json_number(rms), &ok);
     }
-    return finish(root, ok);
+    return ds_jfinish(root, ok);
 }

@@ -37,6 +37,7 @@
 #include <dampspec/stepinfo.h>
 #include <dampspec/vary.h>
 
+#include "json_impl.h"
 #include "strbuf_impl.h"
 
 #define PI 3.14159265358979323846
