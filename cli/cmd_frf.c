@@ -2,6 +2,8 @@
  * (issue 2): transmissibility |x_s/y|, body acceleration, tyre-force variation, suspension travel and
  * every other coordinate, magnitude and phase, over a frequency list or a log grid.
  * The table and the CSV are both derived from the one JSON tree (ds_json_frf), so they cannot disagree.
+ * --quasi-linear (issue 15) replaces each damper by its harmonic equivalent at the damper velocity
+ * amplitude the car itself produces under a sweep's road law, solved per frequency (ds_frf_quasilinear).
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdio.h>
@@ -10,6 +12,7 @@
 
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
+#include <dampspec/equiv.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
 
@@ -22,7 +25,8 @@
 static void usage(FILE *out)
 {
     fprintf(out, "usage: dampspec frf [MODEL] [DAMPER] (--freq F1,F2,... | --fmin HZ --fmax HZ --points N)\n"
-                 "                    [--phase in|anti] [--json | --csv FILE]\n\n"
+                 "                    [--phase in|anti] [--quasi-linear (--amplitude A | --velocity V)]\n"
+                 "                    [--json | --csv FILE]\n\n"
                  "Steady-state response per unit road height (DESIGN 4): transmissibility x_s/y (m/m), body\n"
                  "acceleration (m/s^2 per m), tyre force variation (N/m), suspension travel (m/m) and every\n"
                  "other coordinate, magnitude and phase (deg). Non-linear curves are linearised at v = 0.\n\n"
@@ -30,7 +34,14 @@ static void usage(FILE *out)
                  "  --freq LIST      comma-separated frequencies, e.g. 0.5,1,10\n"
                  "  --fmin HZ --fmax HZ --points N\n"
                  "                   N log-spaced frequencies from fmin to fmax (default 0.1, 20, 400)\n"
-                 "  --phase in|anti  half cars: second wheel in phase (default) or anti-phase (roll)\n\n");
+                 "  --phase in|anti  half cars: second wheel in phase (default) or anti-phase (roll)\n\n"
+                 "QUASI-LINEAR (non-linear curves at the amplitude the road drives them to):\n"
+                 "  --quasi-linear   at each frequency the road is a sine of height A (--amplitude A, m) or\n"
+                 "                   V / (2 pi f) (--velocity V, m/s: constant velocity), as a sweep load case\n"
+                 "                   defines it; each damper is replaced by its harmonic equivalent c_eq(Vd) at\n"
+                 "                   the damper velocity amplitude Vd the car then produces, solved per frequency.\n"
+                 "                   The response is still per unit road height; the output adds Vd (m/s) and\n"
+                 "                   c_eq (N s/m) per frequency (JSON damper_velocity_amplitude, c_eq)\n\n");
     cli_help_common(out, 0);
     fprintf(out, "OUTPUT:\n  --json       one JSON object on stdout\n"
                  "  --csv FILE   one row per frequency: frequency_hz, <quantity>_mag, <quantity>_phase_deg\n");
@@ -144,15 +155,30 @@ static const char *mag_unit(const ds_model *model, const char *name)
     return angle ? "rad/m" : "m/m";
 }
 
+/* The quasi-linear extras: per frequency and mount, the damper velocity amplitude and c_eq. */
+typedef struct ql_extra {
+    int on;
+    ds_road_law law;
+    const double *v_amp; /* n * n_mounts */
+    const double *c_eq;  /* n * n_mounts */
+} ql_extra;
+
 static void print_table(const cli_common *c, const json_t *root, const column cols[], size_t ncols, int linearised,
-                        int anti_phase)
+                        int anti_phase, const ql_extra *ql)
 {
+    const size_t nm = c->model.n_mounts;
     char spec[256];
     ds_damper_spec_format(&c->damper, spec, sizeof spec);
     printf("model %s, damper %s %s%s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec,
            anti_phase ? ", wheels in anti-phase" : "");
     if (linearised) {
         printf("damper curve linearised at v = 0: c = %.6g N s/m\n", ds_damper_linearised(&c->damper));
+    }
+    if (ql->on) {
+        printf("quasi-linear: each damper replaced by its harmonic equivalent at the damper velocity amplitude the car\n"
+               "produces under a road of %s %g %s at each frequency\n",
+               ql->law.law == DS_AMPLITUDE_VELOCITY ? "constant velocity" : "constant amplitude", ql->law.amplitude,
+               ql->law.law == DS_AMPLITUDE_VELOCITY ? "m/s" : "m");
     }
     printf("response per unit road height; magnitudes, and the transmissibility phase\n\n");
     const json_t *f = json_object_get(root, "frequency_hz");
@@ -170,6 +196,12 @@ static void print_table(const cli_common *c, const json_t *root, const column co
         }
         printf(" %*s", (int)(strlen(head) > 13 ? strlen(head) : 13), head);
     }
+    for (size_t j = 0; ql->on && j < nm; j++) {
+        char h1[64], h2[64];
+        snprintf(h1, sizeof h1, "%s%sdamper_v_amp", c->model.mount[j], c->model.mount[j][0] ? "_" : "");
+        snprintf(h2, sizeof h2, "%s%sc_eq", c->model.mount[j], c->model.mount[j][0] ? "_" : "");
+        printf(" %13s %13s", h1, h2);
+    }
     printf("\n%10s", "[Hz]");
     for (size_t k = 0; k < ncols; k++) {
         size_t len = strlen(cols[k].name);
@@ -186,6 +218,9 @@ static void print_table(const cli_common *c, const json_t *root, const column co
         char u[32];
         snprintf(u, sizeof u, "[%s]", unit);
         printf(" %*s", (int)width, u);
+    }
+    for (size_t j = 0; ql->on && j < nm; j++) {
+        printf(" %13s %13s", "[m/s]", "[N s/m]");
     }
     printf("\n");
     size_t n = json_array_size(f);
@@ -206,21 +241,27 @@ static void print_table(const cli_common *c, const json_t *root, const column co
                 printf(" %*s", (int)width, "-");
             }
         }
+        for (size_t j = 0; ql->on && j < nm; j++) {
+            printf(" %13.6g %13.6g", ql->v_amp[i * nm + j], ql->c_eq[i * nm + j]);
+        }
         printf("\n");
     }
 }
 
-static int write_csv(const char *path, const json_t *root, const column cols[], size_t ncols)
+static int write_csv(const char *path, const ds_model *model, const json_t *root, const column cols[], size_t ncols,
+                     const ql_extra *ql)
 {
     const json_t *f = json_object_get(root, "frequency_hz");
     size_t n = json_array_size(f);
-    double *data = malloc((ncols + 1) * (n ? n : 1) * sizeof *data);
+    const size_t nm = model->n_mounts, n_extra = ql->on ? 2 * nm : 0;
+    double *data = malloc((ncols + 1 + n_extra) * (n ? n : 1) * sizeof *data);
     if (data == NULL) {
         fprintf(stderr, "dampspec: error: --csv %s: out of memory\n", path);
         return 1;
     }
-    const char *header[MAX_COLS + 1];
-    const double *colp[MAX_COLS + 1];
+    const char *header[MAX_COLS + 1 + 2 * DS_MAX_MOUNTS];
+    const double *colp[MAX_COLS + 1 + 2 * DS_MAX_MOUNTS];
+    char names[2 * DS_MAX_MOUNTS][64];
     header[0] = "frequency_hz";
     for (size_t k = 0; k <= ncols; k++) {
         const json_t *arr = k == 0 ? f : cols[k - 1].values;
@@ -232,9 +273,22 @@ static int write_csv(const char *path, const json_t *root, const column cols[], 
             header[k] = cols[k - 1].name;
         }
     }
+    for (size_t j = 0; j < n_extra / 2; j++) {
+        const char *mount = model->mount[j], *sep = mount[0] ? "_" : "";
+        for (size_t q = 0; q < 2; q++) {
+            const size_t k = ncols + 1 + 2 * j + q;
+            snprintf(names[2 * j + q], sizeof names[0], "%s%s%s", mount, sep,
+                     q == 0 ? "damper_velocity_amplitude" : "c_eq");
+            header[k] = names[2 * j + q];
+            for (size_t i = 0; i < n; i++) {
+                data[k * n + i] = (q == 0 ? ql->v_amp : ql->c_eq)[i * nm + j];
+            }
+            colp[k] = data + k * n;
+        }
+    }
     ds_error err;
     ds_error_clear(&err);
-    ds_status st = ds_csv_write_table(path, header, ncols + 1, colp, n, &err);
+    ds_status st = ds_csv_write_table(path, header, ncols + 1 + n_extra, colp, n, &err);
     free(data);
     if (st != DS_OK) {
         ds_error_prefix(&err, "--csv");
@@ -255,8 +309,10 @@ int cmd_frf(int argc, char **argv)
     double fmin = 0.1, fmax = 20.0;
     size_t points = 400;
     int grid_given = 0, anti_phase = 0, phase_given = 0;
+    int quasi = 0, amp_given = 0, vel_given = 0;
+    double road_amp = NAN;
     /* Each of these once: a second value would otherwise silently replace the first. */
-    static const char *const once[] = {"--fmin", "--fmax", "--points", "--phase", NULL};
+    static const char *const once[] = {"--fmin", "--fmax", "--points", "--phase", "--amplitude", "--velocity", NULL};
     if (rc == 0) {
         rc = cli_refuse_repeats(argc, argv, once);
     }
@@ -268,6 +324,30 @@ int cmd_frf(int argc, char **argv)
             free(freq);
             cli_common_free(&c);
             return 0;
+        }
+        if (strcmp(arg, "--quasi-linear") == 0) {
+            quasi = 1;
+            i += 1;
+            continue;
+        }
+        if (strcmp(arg, "--amplitude") == 0 || strcmp(arg, "--velocity") == 0) {
+            const int vel = arg[2] == 'v';
+            const char *unit = vel ? "m/s" : "m";
+            double x = NAN;
+            if (next == NULL) {
+                fprintf(stderr, "dampspec: error: %s needs a value (%s, > 0)\n", arg, unit);
+                rc = 2;
+                break;
+            }
+            rc = cli_parse_double(arg, next, &x);
+            if (rc == 0 && !(x > 0.0)) {
+                fprintf(stderr, "dampspec: error: %s = %s: must be a number > 0 (%s)\n", arg, next, unit);
+                rc = 2;
+            }
+            road_amp = x;
+            *(vel ? &vel_given : &amp_given) = 1;
+            i += 2;
+            continue;
         }
         if (strcmp(arg, "--freq") == 0 || strcmp(arg, "--fmin") == 0 || strcmp(arg, "--fmax") == 0 ||
             strcmp(arg, "--points") == 0 || strcmp(arg, "--phase") == 0) {
@@ -333,6 +413,17 @@ int cmd_frf(int argc, char **argv)
         fprintf(stderr, "dampspec: error: --fmin = %g Hz must be below --fmax = %g Hz\n", fmin, fmax);
         rc = 2;
     }
+    if (rc == 0 && (amp_given || vel_given) && !quasi) {
+        fprintf(stderr, "dampspec: error: --%s applies with --quasi-linear (the road of the quasi-linear response)\n",
+                vel_given ? "velocity" : "amplitude");
+        rc = 2;
+    }
+    if (rc == 0 && quasi && amp_given == vel_given) {
+        fprintf(stderr, "dampspec: error: --quasi-linear needs the road: give one of --amplitude A (m) or --velocity V "
+                        "(m/s)%s\n",
+                amp_given ? ", not both" : "");
+        rc = 2;
+    }
     if (rc == 0 && c.json && c.csv_path != NULL) {
         fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
         rc = 2;
@@ -366,13 +457,30 @@ int cmd_frf(int argc, char **argv)
         }
     }
     int linearised = 0;
+    ql_extra ql = {.on = quasi};
+    double *qbuf = NULL;
+    if (rc == 0 && quasi) {
+        qbuf = malloc(2 * n_freq * c.model.n_mounts * sizeof *qbuf);
+        if (qbuf == NULL) {
+            fprintf(stderr, "dampspec: error: %zu frequencies: out of memory\n", n_freq);
+            rc = 1;
+        }
+        ql.law.law = vel_given ? DS_AMPLITUDE_VELOCITY : DS_AMPLITUDE_DISPLACEMENT;
+        ql.law.amplitude = road_amp;
+        ql.law.anti_phase = anti_phase;
+        ql.v_amp = qbuf;
+        ql.c_eq = qbuf + n_freq * c.model.n_mounts;
+    }
     if (rc == 0) {
         ds_damper dampers[DS_MAX_MOUNTS];
         for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
             dampers[j] = c.damper;
         }
-        if (ds_frf_compute(&c.model, dampers, c.model.n_mounts, anti_phase, freq, n_freq, pts, &linearised, &err) !=
-            DS_OK) {
+        ds_status st = quasi ? ds_frf_quasilinear(&c.model, dampers, c.model.n_mounts, &ql.law, freq, n_freq, pts, qbuf,
+                                                  qbuf + n_freq * c.model.n_mounts, &err)
+                             : ds_frf_compute(&c.model, dampers, c.model.n_mounts, anti_phase, freq, n_freq, pts,
+                                              &linearised, &err);
+        if (st != DS_OK) {
             rc = cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
         }
     }
@@ -385,6 +493,32 @@ int cmd_frf(int argc, char **argv)
         }
     }
     if (rc == 0) {
+        if (quasi) {
+            json_t *q = json_object();
+            json_object_set_new(q, "law", json_string(vel_given ? "velocity" : "amplitude"));
+            json_object_set_new(q, vel_given ? "velocity" : "amplitude", ds_json_number(road_amp));
+            json_object_set_new(root, "quasi_linear", q);
+            const size_t nm = c.model.n_mounts;
+            for (size_t q2 = 0; q2 < 2; q2++) {
+                const double *src = q2 == 0 ? ql.v_amp : ql.c_eq;
+                json_t *val;
+                if (nm == 1) {
+                    val = ds_json_array(src, n_freq);
+                } else {
+                    /* Half cars: one array per mount, keyed by the mount's name as travel is. */
+                    val = json_object();
+                    double *tmp = malloc(n_freq * sizeof *tmp);
+                    for (size_t j = 0; j < nm && tmp != NULL; j++) {
+                        for (size_t i = 0; i < n_freq; i++) {
+                            tmp[i] = src[i * nm + j];
+                        }
+                        json_object_set_new(val, c.model.mount[j], ds_json_array(tmp, n_freq));
+                    }
+                    free(tmp);
+                }
+                json_object_set_new(root, q2 == 0 ? "damper_velocity_amplitude" : "c_eq", val);
+            }
+        }
         column cols[MAX_COLS];
         size_t ncols = 0;
         flatten("", root, cols, &ncols);
@@ -398,12 +532,13 @@ int cmd_frf(int argc, char **argv)
                 free(text);
             }
         } else if (c.csv_path != NULL) {
-            rc = write_csv(c.csv_path, root, cols, ncols);
+            rc = write_csv(c.csv_path, &c.model, root, cols, ncols, &ql);
         } else {
-            print_table(&c, root, cols, ncols, linearised, anti_phase);
+            print_table(&c, root, cols, ncols, linearised, anti_phase, &ql);
         }
     }
     json_decref(root);
+    free(qbuf);
     free(pts);
     free(freq);
     cli_common_free(&c);

@@ -14,5 +14,6 @@ int cmd_match(int argc, char **argv);
 int cmd_vary(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_init(int argc, char **argv);
+int cmd_damper(int argc, char **argv);
 
 #endif

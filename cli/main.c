@@ -28,6 +28,7 @@ static const command commands[] = {
     {"run", cmd_run, "run a study file (no file: the built-in thesis study) into a report"},
     {"init", cmd_init, "write a commented example study file"},
     {"serve", serve_command, "the interactive tool: a local web page and JSON API (dampspec serve --help)"},
+    {"damper", cmd_damper, "a damper curve's force and equivalent linear damping at velocity levels"},
 };
 
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
