@@ -41,8 +41,8 @@ static void usage(FILE *out)
                  "           velocity amplitude V or RMS velocity SIGMA (m/s, > 0); zeta v=0 is shown beside\n\n");
     cli_help_common(out, 0);
     fprintf(out, "OUTPUT:\n  --json   one JSON object on stdout (keys model, linearised, damping, modes[]; with\n"
-                 "           --equivalent also equivalent {kind, level, c_eq[]} and each mode's zeta_at_zero;\n"
-                 "           for a non-linear curve without it, effective {law, velocity, body, wheel_hop})\n");
+                 "           --equivalent also equivalent {kind, level, c_eq[], slope_at_zero[]} and each mode's\n"
+                 "           zeta_at_zero)\n");
 }
 
 /* A number for a table, "-" where there is none (NaN never reaches the output). */
@@ -246,7 +246,7 @@ int cmd_modes(int argc, char **argv)
             const ds_mode *m0 = ds_modes_find(&at_zero, modes.mode[i].label);
             z2.zeta[i] = m0 != NULL ? m0->zeta : NAN;
         }
-    } else if (nonlinear && effective_zetas(&c, dampers, &modes, &z2, &effective) != 0) {
+    } else if (nonlinear && !c.json && effective_zetas(&c, dampers, &modes, &z2, &effective) != 0) {
         fprintf(stderr, "dampspec: error: out of memory\n");
         cli_common_free(&c);
         return 1;
@@ -268,10 +268,6 @@ int cmd_modes(int argc, char **argv)
                 json_decref(root);
                 root = NULL;
             }
-        }
-        if (root != NULL && effective != NULL && json_object_set(root, "effective", effective) != 0) {
-            json_decref(root);
-            root = NULL;
         }
         char *text = root ? ds_json_dumps(root, 2) : NULL;
         json_decref(root);
