@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <dampspec/csv.h>
+#include <dampspec/equiv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
@@ -38,10 +39,11 @@ void serve_reply_error(serve_reply *out, unsigned status, const char *field, con
     out->len = out->body ? strlen(out->body) : 0;
 }
 
-/* The CLI's --json output of root: ds_json_dumps(root, 2) and a newline. Takes root. */
-static void reply_json(serve_reply *out, json_t *root)
+/* The CLI's --json output of root: ds_json_dumps(root, indent) and a newline (indent 2, as the CLI prints;
+ * answers no command prints are sent on one line, indent 0, a third of the bytes). Takes root. */
+static void reply_json_indent(serve_reply *out, json_t *root, int indent)
 {
-    char *text = root != NULL ? ds_json_dumps(root, 2) : NULL;
+    char *text = root != NULL ? ds_json_dumps(root, indent) : NULL;
     json_decref(root);
     if (text == NULL) {
         serve_reply_error(out, 500, NULL, "out of memory writing JSON");
@@ -60,6 +62,11 @@ static void reply_json(serve_reply *out, json_t *root)
     out->type = "application/json";
     out->body = body;
     out->len = n + 1;
+}
+
+static void reply_json(serve_reply *out, json_t *root)
+{
+    reply_json_indent(out, root, 2);
 }
 
 static void reply_status(serve_reply *out, const ds_error *err)
@@ -238,9 +245,99 @@ static void api_channels(serve_state *s, const json_t *req, serve_reply *out)
     if (bad) {
         json_decref(root);
     } else {
-        reply_json(out, root);
+        reply_json_indent(out, root, 0);
     }
     ds_channels_free(ch);
+    serve_request_free(&r);
+}
+
+/* POST /api/equiv: the quasi-linear response of the car on a sweep road law (ds_frf_quasilinear): {"frf":
+ * ds_json_frf of the response per unit road height (linearised false), "v_amp" and "c_eq" per frequency
+ * (first mount) [m/s, N s/m], "zeta": {"body", "wheel_hop"}: ds_equiv_zeta_compute's effective damping
+ * ratio, peak frequency, amplitudes and half-power reading, "modes": ds_json_modes of the car with the
+ * harmonic equivalent at the body peak's damper velocity, "c_eq_body": that coefficient [N s/m]}. */
+static json_t *zeta_json(const ds_equiv_zeta *z, size_t mounts)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "zeta", ds_json_number(z->zeta));
+    json_object_set_new(o, "f_peak_hz", ds_json_number(z->f_peak_hz));
+    json_object_set_new(o, "peak", ds_json_number(z->peak));
+    json_object_set_new(o, "zeta_half_power", ds_json_number(z->zeta_half_power));
+    json_object_set_new(o, "f_n", ds_json_number(z->mode.f_n));
+    json_object_set_new(o, "v_amp", ds_json_array(z->v_amp, mounts));
+    json_object_set_new(o, "c_eq", ds_json_array(z->c_eq, mounts));
+    return o;
+}
+
+static void api_equiv(serve_state *s, const json_t *req, serve_reply *out)
+{
+    serve_request r;
+    ds_error err;
+    ds_error_clear(&err);
+    if (serve_request_read(req, SERVE_KEYS_CAR | SERVE_KEYS_GRID | SERVE_KEYS_LAW, s->temp_dir, &r, &err) != DS_OK) {
+        reply_status(out, &err);
+        return;
+    }
+    const size_t nm = r.model.n_mounts;
+    ds_frf_point *pts = malloc(r.n_freq * sizeof *pts);
+    double *v_amp = malloc(r.n_freq * nm * sizeof *v_amp);
+    double *c_eq = malloc(r.n_freq * nm * sizeof *c_eq);
+    ds_damper dampers[DS_MAX_MOUNTS];
+    fill_dampers(&r.damper, dampers);
+    json_t *root = NULL;
+    if (pts == NULL || v_amp == NULL || c_eq == NULL) {
+        serve_reply_error(out, 500, "points", "out of memory");
+    } else if (ds_frf_quasilinear(&r.model, dampers, nm, &r.law, r.freq, r.n_freq, pts, v_amp, c_eq, &err) != DS_OK) {
+        reply_status(out, &err);
+    } else {
+        root = json_object();
+        json_object_set_new(root, "frf", ds_json_frf(&r.model, pts, r.n_freq, 0));
+        double *first = malloc(r.n_freq * sizeof *first);
+        if (first != NULL) {
+            for (size_t i = 0; i < r.n_freq; i++) {
+                first[i] = v_amp[i * nm];
+            }
+            json_object_set_new(root, "v_amp", ds_json_array(first, r.n_freq));
+            for (size_t i = 0; i < r.n_freq; i++) {
+                first[i] = c_eq[i * nm];
+            }
+            json_object_set_new(root, "c_eq", ds_json_array(first, r.n_freq));
+            free(first);
+        }
+        json_t *zeta = json_object();
+        static const char *const names[2] = {"body", "wheel_hop"};
+        for (int w = 0; w < 2; w++) {
+            if (w == 1 && !r.model.has_tyre) {
+                continue;
+            }
+            ds_equiv_zeta z;
+            ds_error zerr;
+            ds_error_clear(&zerr);
+            if (ds_equiv_zeta_compute(&r.model, dampers, nm, &r.law, w ? DS_RESONANCE_WHEEL_HOP : DS_RESONANCE_BODY, &z,
+                                      &zerr) == DS_OK) {
+                json_object_set_new(zeta, names[w], zeta_json(&z, nm));
+                if (w == 0) {
+                    ds_modes modes;
+                    if (ds_modes_equivalent(&r.model, dampers, nm, DS_EQUIV_HARMONIC, z.v_amp[0], &modes, NULL,
+                                            &zerr) == DS_OK) {
+                        json_object_set_new(root, "modes", ds_json_modes(&r.model, &modes));
+                    }
+                    json_object_set_new(root, "c_eq_body", ds_json_number(z.c_eq[0]));
+                }
+            } else {
+                /* an over-damped pair has no peak to read: said, not an error of the request */
+                json_t *o = json_object();
+                json_object_set_new(o, "zeta", json_null());
+                json_object_set_new(o, "reason", json_string(zerr.msg));
+                json_object_set_new(zeta, names[w], o);
+            }
+        }
+        json_object_set_new(root, "zeta", zeta);
+        reply_json_indent(out, root, 0);
+    }
+    free(pts);
+    free(v_amp);
+    free(c_eq);
     serve_request_free(&r);
 }
 
@@ -285,7 +382,7 @@ static void api_curve(serve_state *s, const json_t *req, serve_reply *out)
         reply_status(out, &err);
         return;
     }
-    reply_json(out, curve_json(&r.damper, r.vmax, r.curve_points));
+    reply_json_indent(out, curve_json(&r.damper, r.vmax, r.curve_points), 0);
     serve_request_free(&r);
 }
 
@@ -494,6 +591,7 @@ static const route posts[] = {
     {"/api/simulate", api_simulate, SERVE_KEYS_CAR | SERVE_KEYS_INPUT},
     {"/api/channels", api_channels, SERVE_KEYS_CAR | SERVE_KEYS_INPUT | SERVE_KEYS_CHANNELS},
     {"/api/curve", api_curve, SERVE_KEYS_CAR | SERVE_KEYS_CURVE},
+    {"/api/equiv", api_equiv, SERVE_KEYS_CAR | SERVE_KEYS_GRID | SERVE_KEYS_LAW},
 };
 
 static const route *job_route(const char *kind)

@@ -48,7 +48,10 @@ static int key_allowed(const char *key, unsigned keys)
     if ((keys & SERVE_KEYS_INPUT) && in_list(key, input_keys)) {
         return 1;
     }
-    if ((keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID)) && strcmp(key, "phase") == 0) {
+    if ((keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID | SERVE_KEYS_LAW)) && strcmp(key, "phase") == 0) {
+        return 1;
+    }
+    if ((keys & SERVE_KEYS_LAW) && (strcmp(key, "velocity") == 0 || strcmp(key, "amplitude") == 0)) {
         return 1;
     }
     if ((keys & SERVE_KEYS_GRID) && in_list(key, grid_keys)) {
@@ -70,7 +73,11 @@ static ds_status unknown_key(const char *key, unsigned keys, ds_error *err)
     if (keys & SERVE_KEYS_INPUT) {
         append_list(list, sizeof list, input_keys);
     }
-    if (keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID)) {
+    if (keys & SERVE_KEYS_LAW) {
+        static const char *const law[] = {"velocity", "amplitude", NULL};
+        append_list(list, sizeof list, law);
+    }
+    if (keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID | SERVE_KEYS_LAW)) {
         static const char *const phase[] = {"phase", NULL};
         append_list(list, sizeof list, phase);
     }
@@ -280,6 +287,31 @@ static ds_status read_phase(const json_t *root, serve_request *r, ds_error *err)
                             ds_model_kind_name(r->model.kind));
     }
     r->anti_phase = text[0] == 'a';
+    return DS_OK;
+}
+
+/* A sweep's road law without the sweep: velocity V [m/s] or amplitude A [m] (default velocity 0.3). */
+static ds_status read_law(const json_t *root, serve_request *r, ds_error *err)
+{
+    double vel = 0.3, amp = 0.0;
+    int g_vel = 0, g_amp = 0;
+    ds_status st;
+    if ((st = get_number(root, "velocity", &vel, &g_vel, err)) != DS_OK ||
+        (st = get_number(root, "amplitude", &amp, &g_amp, err)) != DS_OK) {
+        return st;
+    }
+    if (g_vel && g_amp) {
+        return ds_error_set(err, DS_EINVAL, "amplitude", NAN, "velocity and amplitude are alternatives: give one");
+    }
+    const double x = g_amp ? amp : (g_vel ? vel : 0.3);
+    if (!(x > 0.0 && x <= 100.0)) {
+        const char *key = g_amp ? "amplitude" : "velocity";
+        return ds_error_set(err, DS_EINVAL, key, x, "%s = %.17g: must be a number in (0, 100] (%s)", key, x,
+                            g_amp ? "m" : "m/s");
+    }
+    r->law.law = g_amp ? DS_AMPLITUDE_DISPLACEMENT : DS_AMPLITUDE_VELOCITY;
+    r->law.amplitude = x;
+    r->law.anti_phase = r->anti_phase;
     return DS_OK;
 }
 
@@ -511,8 +543,11 @@ ds_status serve_request_read(const json_t *root, unsigned keys, const char *tabl
         }
     }
     ds_status st = read_car(root, tables_dir, r, err);
-    if (st == DS_OK && (keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID))) {
+    if (st == DS_OK && (keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID | SERVE_KEYS_LAW))) {
         st = read_phase(root, r, err);
+    }
+    if (st == DS_OK && (keys & SERVE_KEYS_LAW)) {
+        st = read_law(root, r, err);
     }
     if (st == DS_OK && (keys & SERVE_KEYS_INPUT)) {
         st = read_input(root, r, err);

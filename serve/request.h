@@ -12,6 +12,7 @@
 #include <jansson.h>
 
 #include <dampspec/dampspec.h>
+#include <dampspec/equiv.h>
 
 /* Limits of one request (the CLI's rules, plus sizes a shared server must bound). */
 #define SERVE_MAX_BODY (1024u * 1024u)  /* request body [bytes] */
@@ -25,7 +26,8 @@ enum {
     SERVE_KEYS_INPUT = 2,   /* step ramp sweep sweep-law amplitude velocity phase duration rate substeps input-order */
     SERVE_KEYS_GRID = 4,    /* freq | fmin fmax points, phase */
     SERVE_KEYS_CURVE = 8,   /* vmax, points: the F-v curve */
-    SERVE_KEYS_CHANNELS = 16 /* channels: names of recorded channels */
+    SERVE_KEYS_CHANNELS = 16, /* channels: names of recorded channels */
+    SERVE_KEYS_LAW = 32       /* velocity | amplitude (a sweep's road law, for the quasi-linear response), phase */
 };
 
 typedef struct serve_request {
@@ -40,6 +42,7 @@ typedef struct serve_request {
     size_t n_freq;
     double vmax;               /* F-v curve: |v| range [m/s] (default 1) */
     size_t curve_points;       /* F-v curve points (default 201) */
+    ds_road_law law;           /* SERVE_KEYS_LAW: the road law (default constant velocity 0.3 m/s) */
     const char *channels[DS_MAX_CHANNELS]; /* borrowed from the JSON tree */
     size_t n_channels;
 } serve_request;

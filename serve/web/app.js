@@ -1,0 +1,684 @@
+// app.js: the dampspec serve page. It holds the current setting (vehicle, damper curve, load case), a
+// baseline and up to four candidates; every change asks the server's JSON API (the same numbers as the
+// CLI's --json) and redraws the uPlot charts and the metrics table. The page computes nothing itself.
+// SPDX-License-Identifier: MIT
+'use strict';
+
+const COLORS = { current: '#1565c0', baseline: '#5f6368' };
+const CANDIDATE_COLORS = ['#e65100', '#2e7d32', '#8e24aa', '#00838f'];
+const FREQ = { fmin: 0.1, fmax: 30, points: 300 };
+const SIDES = ['rebound', 'compression'];
+const KNOBS = [
+  { key: 'ls', label: 'LS [N s/m]', min: 0, max: 10000, step: 10 },
+  { key: 'hs', label: 'HS [N s/m]', min: 0, max: 6000, step: 10 },
+  { key: 'knee', label: 'knee [m/s]', min: 0.005, max: 0.5, step: 0.005 },
+];
+
+const state = {
+  info: null,
+  current: null,     // the setting being edited
+  baseline: null,    // {name, setting}
+  candidates: [],    // [{name, setting, color}]
+  results: new Map(),// request text -> answer
+  seq: 0,            // updates asked for
+  shown: 0,          // updates drawn
+  job: null,         // {id, kind, timer}
+  sweep: null,       // exact sweep answers by setting key
+  doe: null,
+  charts: {},
+  last: null,        // what was drawn last, for the tests: {requests, answers}
+};
+window.dampspec = state;
+
+// ---------- the API ----------
+async function api(path, body) {
+  const key = path + ' ' + JSON.stringify(body);
+  if (state.results.has(key)) return state.results.get(key);
+  const res = await fetch(path, { method: 'POST', body: JSON.stringify(body) });
+  const answer = await res.json();
+  if (!res.ok) {
+    const e = new Error(answer.error || res.statusText);
+    e.field = answer.field;
+    e.status = res.status;
+    throw e;
+  }
+  if (state.results.size > 200) state.results.clear();
+  state.results.set(key, answer);
+  return answer;
+}
+
+// The request fields of a setting: the CLI's flag names (numbers as text read back exactly).
+function carFields(s) {
+  const f = { model: s.model };
+  for (const [k, v] of Object.entries(s.params)) f[k] = v;
+  if (s.damper.table) {
+    f['damper-table'] = s.damper.table;
+  } else {
+    for (const side of SIDES) {
+      const d = s.damper[side];
+      f[side] = `${d.ls},${d.hs},${d.knee}`;
+    }
+  }
+  return f;
+}
+function requests(s) {
+  const car = carFields(s);
+  const half = s.model.startsWith('half');
+  const body = half ? 'bounce' : 'body';
+  const channels = ['time', `${body}_displacement`, `${body}_acceleration`];
+  return {
+    modes: ['/api/modes', car],
+    frf: ['/api/frf', { ...car, ...FREQ }],
+    curve: ['/api/curve', { ...car, vmax: 0.6, points: 241 }],
+    step: ['/api/simulate', { ...car, step: s.load.step, duration: s.load.duration }],
+    channels: ['/api/channels', { ...car, step: s.load.step, duration: s.load.duration, channels }],
+    equiv: ['/api/equiv', { ...car, velocity: s.load.velocity, ...FREQ }],
+  };
+}
+async function evaluate(s) {
+  const req = requests(s);
+  const names = Object.keys(req);
+  const answers = await Promise.all(names.map((n) => api(...req[n]).catch((e) => {
+    if (n === 'equiv' && e.status === 404) return null; // a server without the quasi-linear endpoint
+    throw e;
+  })));
+  const out = { requests: req };
+  names.forEach((n, i) => { out[n] = answers[i]; });
+  return out;
+}
+
+// ---------- the controls ----------
+const $ = (id) => document.getElementById(id);
+function el(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') e.className = v;
+    else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) e.append(c);
+  return e;
+}
+const clone = (x) => JSON.parse(JSON.stringify(x));
+
+function sideFromFields(text) {
+  const p = String(text).split(',').map(Number);
+  return p.length === 3 ? { ls: p[0], hs: p[1], knee: p[2] } : { ls: p[0], hs: p[0], knee: 0.1 };
+}
+function damperFromFields(f) {
+  if (f['damper-table']) return { table: f['damper-table'], rebound: { ls: 0, hs: 0, knee: 0.1 }, compression: { ls: 0, hs: 0, knee: 0.1 } };
+  if (f.cs !== undefined) return { table: null, rebound: { ls: f.cs, hs: f.cs, knee: 0.1 }, compression: { ls: f.cs, hs: f.cs, knee: 0.1 } };
+  return { table: null, rebound: sideFromFields(f.rebound), compression: sideFromFields(f.compression) };
+}
+
+function buildVehicle() {
+  const sel = $('model');
+  sel.innerHTML = '';
+  for (const m of Object.keys(state.info.models)) sel.append(el('option', { value: m }, m));
+  sel.value = state.current.model;
+  sel.onchange = () => {
+    const m = sel.value;
+    const study = state.info.study.vehicle;
+    state.current.model = m;
+    state.current.params = {};
+    for (const p of state.info.models[m]) state.current.params[p.name] = m === study.model ? study[p.name] : p.default;
+    buildParams();
+    changed();
+  };
+  buildParams();
+}
+function buildParams() {
+  const box = $('params');
+  box.innerHTML = '';
+  for (const p of state.info.models[state.current.model]) {
+    const input = el('input', { type: 'number', id: `param-${p.name}`, step: 'any', value: String(state.current.params[p.name]) });
+    input.addEventListener('input', () => {
+      const x = Number(input.value);
+      if (input.value !== '' && Number.isFinite(x)) { state.current.params[p.name] = x; changed(); }
+    });
+    box.append(el('label', { class: 'row' }, `${p.name} [${p.unit}]`, input));
+  }
+}
+
+function buildDamper() {
+  const src = $('damper-source');
+  src.innerHTML = '';
+  state.info.study.dampers.forEach((d, i) => src.append(el('option', { value: String(i) }, d.name)));
+  src.onchange = () => {
+    state.current.damper = damperFromFields(state.info.study.dampers[Number(src.value)].fields);
+    syncDamper();
+    changed();
+  };
+  const box = $('sides');
+  box.innerHTML = '';
+  for (const side of SIDES) {
+    const div = el('div', { class: 'side' }, el('h3', {}, side));
+    for (const k of KNOBS) {
+      const range = el('input', { type: 'range', id: `${side}-${k.key}`, min: k.min, max: k.max, step: k.step });
+      const num = el('input', { type: 'number', id: `${side}-${k.key}-value`, min: k.min, max: k.max, step: 'any' });
+      const set = (x, from) => {
+        if (!Number.isFinite(x)) return;
+        state.current.damper[side][k.key] = x;
+        if (from !== range) range.value = String(x);
+        if (from !== num) num.value = String(x);
+        changed();
+      };
+      range.addEventListener('input', () => set(Number(range.value), range));
+      num.addEventListener('input', () => { if (num.value !== '') set(Number(num.value), num); });
+      div.append(el('div', { class: 'slider' }, el('span', {}, k.label), range, num));
+    }
+    box.append(div);
+  }
+  $('table-file').addEventListener('change', async (ev) => {
+    const file = ev.target.files[0];
+    if (!file) return;
+    try {
+      const res = await fetch('/api/table', { method: 'POST', body: await file.text() });
+      const a = await res.json();
+      if (!res.ok) throw new Error(a.error);
+      state.current.damper.table = a.name;
+      $('table-note').textContent = `${file.name}: ${a.damper}`;
+      syncDamper();
+      changed();
+    } catch (e) {
+      showError(`dyno table: ${e.message}`);
+    }
+  });
+  syncDamper();
+}
+function syncDamper() {
+  const d = state.current.damper;
+  for (const side of SIDES) {
+    for (const k of KNOBS) {
+      $(`${side}-${k.key}`).value = String(d[side][k.key]);
+      $(`${side}-${k.key}-value`).value = String(d[side][k.key]);
+      $(`${side}-${k.key}`).disabled = !!d.table;
+      $(`${side}-${k.key}-value`).disabled = !!d.table;
+    }
+  }
+  if (!d.table) $('table-note').textContent = '';
+}
+
+function buildLoad() {
+  for (const id of ['step', 'duration', 'velocity']) {
+    const input = $(id);
+    input.value = String(state.current.load[id]);
+    input.addEventListener('input', () => {
+      const x = Number(input.value);
+      if (input.value !== '' && Number.isFinite(x)) { state.current.load[id] = x; changed(); }
+    });
+  }
+}
+
+function buildCompare() {
+  $('set-baseline').onclick = () => {
+    state.baseline = { name: 'baseline', setting: clone(state.current) };
+    renderCandidates();
+    changed();
+  };
+  $('add-candidate').onclick = () => {
+    if (state.candidates.length >= 4) { showError('at most four candidates: remove one first'); return; }
+    const used = new Set(state.candidates.map((c) => c.color));
+    const color = CANDIDATE_COLORS.find((c) => !used.has(c));
+    state.candidates.push({ name: `candidate ${state.candidates.length + 1}`, setting: clone(state.current), color });
+    renderCandidates();
+    changed();
+  };
+}
+function describe(s) {
+  if (s.damper.table) return `table ${s.damper.table}`;
+  const r = s.damper.rebound, c = s.damper.compression;
+  return `R ${r.ls}/${r.hs}@${r.knee} C ${c.ls}/${c.hs}@${c.knee}`;
+}
+function renderCandidates() {
+  const ul = $('candidates');
+  ul.innerHTML = '';
+  const rows = [];
+  if (state.baseline) rows.push({ ...state.baseline, color: COLORS.baseline, base: true });
+  rows.push(...state.candidates);
+  for (const c of rows) {
+    const li = el('li', {}, el('span', { class: 'swatch', style: `background:${c.color}` }),
+                  el('span', { class: 'name', title: describe(c.setting) }, `${c.name}: ${describe(c.setting)}`));
+    if (!c.base) {
+      li.append(el('button', { type: 'button', onclick: () => {
+        state.candidates = state.candidates.filter((x) => x !== c);
+        renderCandidates();
+        changed();
+      } }, 'remove'));
+    }
+    ul.append(li);
+  }
+}
+
+// ---------- updates ----------
+let pending = false;
+function changed() {
+  state.seq++;
+  if (pending) return;
+  pending = true;
+  requestAnimationFrame(() => { pending = false; update(); });
+}
+function showError(msg) {
+  const s = $('status');
+  s.textContent = msg;
+  s.className = 'error';
+}
+
+async function update() {
+  const seq = state.seq;
+  document.body.dataset.state = 'busy';
+  const settings = [{ name: 'current', setting: state.current, color: COLORS.current, main: true }];
+  if (state.baseline) settings.push({ ...state.baseline, color: COLORS.baseline, dash: [6, 4] });
+  for (const c of state.candidates) settings.push(c);
+  const t0 = performance.now();
+  let answers;
+  try {
+    answers = await Promise.all(settings.map((x) => evaluate(x.setting)));
+  } catch (e) {
+    if (seq === state.seq) {
+      showError(`${e.field ? e.field + ': ' : ''}${e.message}`);
+      document.body.dataset.state = 'error';
+    }
+    return;
+  }
+  if (seq !== state.seq) return; // a newer change is on its way
+  const shown = settings.map((x, i) => ({ ...x, res: answers[i] }));
+  draw(shown);
+  state.last = { seq, shown };
+  state.shown = seq;
+  const s = $('status');
+  s.className = '';
+  s.textContent = `updated in ${(performance.now() - t0).toFixed(0)} ms`;
+  document.body.dataset.state = 'ready';
+  document.body.dataset.seq = String(seq);
+}
+
+// ---------- charts (uPlot) ----------
+function chart(id, opts, data) {
+  const box = $(id);
+  const width = Math.max(300, box.clientWidth || 420);
+  const key = opts.series.map((s) => s.label).join('|');
+  let c = state.charts[id];
+  if (c && c.key === key) {
+    c.u.setData(data);
+    return c.u;
+  }
+  if (c) c.u.destroy();
+  const u = new uPlot({ width, height: 240, legend: { show: true, live: false }, cursor: { drag: { x: false, y: false } }, ...opts }, data, box);
+  state.charts[id] = { u, key };
+  return u;
+}
+function series(x, extra = {}) {
+  return { label: x.name, stroke: x.color, width: x.main ? 2 : 1.5, dash: x.dash, points: { show: false }, ...extra };
+}
+const logX = { x: { distr: 3, log: 10, time: false } };
+
+function wheelKey(frf) {
+  for (const k of ['wheel', 'left_wheel', 'front_wheel']) if (frf[k]) return k;
+  return null;
+}
+
+function draw(shown) {
+  // F-v: every curve on one velocity grid; the current one's equivalent damping line dotted.
+  const v = shown[0].res.curve.velocity;
+  const fvSeries = [{ label: 'v [m/s]' }];
+  const fvData = [v];
+  for (const x of shown) { fvSeries.push(series(x)); fvData.push(x.res.curve.force); }
+  const eq = shown[0].res.equiv;
+  if (eq && eq.c_eq_body !== undefined && eq.c_eq_body !== null) {
+    fvSeries.push({ label: `c_eq ${eq.c_eq_body.toFixed(0)} N s/m`, stroke: COLORS.current, dash: [2, 3], width: 1, points: { show: false } });
+    fvData.push(v.map((s) => eq.c_eq_body * s));
+  }
+  chart('plot-fv', {
+    series: fvSeries, scales: { x: { time: false } }, axes: [{ label: 'v [m/s]' }, { label: 'F [N]', size: 60 }],
+    hooks: { draw: [(u) => placeKnees(u)] },
+  }, fvData);
+
+  // Transmissibility: linear at v = 0 (solid) and quasi-linear (dashed) per setting.
+  for (const [id, pick] of [['plot-body', (f) => f.transmissibility], ['plot-wheel', (f) => (wheelKey(f) ? f[wheelKey(f)] : null)]]) {
+    const f = shown[0].res.frf.frequency_hz;
+    const s = [{ label: 'f [Hz]' }];
+    const d = [f];
+    for (const x of shown) {
+      const lin = pick(x.res.frf);
+      if (!lin) continue;
+      s.push(series(x, { label: `${x.name} v=0` }));
+      d.push(lin.mag);
+      if (x.res.equiv && pick(x.res.equiv.frf)) {
+        s.push(series(x, { label: `${x.name} quasi-linear`, dash: [5, 3] }));
+        d.push(pick(x.res.equiv.frf).mag);
+      }
+    }
+    const sw = state.sweep && state.sweep.key === JSON.stringify(carFields(state.current)) ? state.sweep : null;
+    let data = d, ser = s;
+    if (sw && id === 'plot-body' && sw.body) {
+      ser = [...s, { label: 'exact sweep', stroke: '#000', width: 0, paths: () => null, points: { show: true, size: 3, fill: '#000' } }];
+      data = uPlot.join([[f, ...d.slice(1)], [sw.body.f, sw.body.mag]].map((t) => t));
+      data = [data[0], ...data.slice(1)];
+    }
+    chart(id, { series: ser, scales: logX, axes: [{ label: 'f [Hz]' }, { label: '|H| [m/m]', size: 50 }] }, data);
+  }
+
+  // Step time histories.
+  const half = state.current.model.startsWith('half');
+  const body = half ? 'bounce' : 'body';
+  for (const [id, ch, unit] of [['plot-step', `${body}_displacement`, 'm'], ['plot-acc', `${body}_acceleration`, 'm/s²']]) {
+    const t = shown[0].res.channels.channels.time.data;
+    const s = [{ label: 't [s]' }];
+    const d = [t];
+    const tables = [];
+    for (const x of shown) {
+      s.push(series(x));
+      tables.push([x.res.channels.channels.time.data, x.res.channels.channels[ch].data]);
+    }
+    const joined = tables.every((tb) => tb[0].length === t.length) ? [t, ...tables.map((tb) => tb[1])] : uPlot.join(tables);
+    chart(id, { series: s, scales: { x: { time: false } }, axes: [{ label: 't [s]' }, { label: unit, size: 60 }] }, joined.length ? joined : d);
+  }
+
+  // Pole map: the upper half plane, one point per mode.
+  const tables = shown.map((x) => {
+    const pts = x.res.modes.modes.filter((m) => m.pole.im >= 0).map((m) => [m.pole.re, m.pole.im]).sort((a, b) => a[0] - b[0]);
+    return [pts.map((p) => p[0]), pts.map((p) => p[1])];
+  });
+  const poles = uPlot.join(tables, tables.map(() => [1]));
+  chart('plot-poles', {
+    series: [{ label: 'Re p' }, ...shown.map((x) => series(x, { paths: () => null, points: { show: true, size: 8, stroke: x.color, fill: x.color } }))],
+    scales: { x: { time: false } }, axes: [{ label: 'Re p [rad/s]' }, { label: 'Im p [rad/s]', size: 50 }],
+  }, poles);
+
+  drawBands();
+  drawDoe();
+  metricsTable(shown);
+}
+
+// Knee points on the F-v plot: HTML handles over the chart, dragged with the pointer; a drag sets the knee
+// velocity and the low-speed slope (force at the knee / knee velocity) of that side.
+function placeKnees(u) {
+  const over = u.over;
+  for (const side of SIDES) {
+    let h = over.querySelector(`.knee[data-side=${side}]`);
+    const d = state.current.damper;
+    if (d.table) { if (h) h.remove(); continue; }
+    if (!h) {
+      h = el('div', { class: 'knee', 'data-side': side, title: `${side} knee: drag` });
+      over.append(h);
+      h.addEventListener('pointerdown', (ev) => {
+        h.setPointerCapture(ev.pointerId);
+        h.classList.add('dragging');
+      });
+      h.addEventListener('pointermove', (ev) => {
+        if (!h.classList.contains('dragging')) return;
+        const r = over.getBoundingClientRect();
+        const vel = Math.abs(u.posToVal(ev.clientX - r.left, 'x'));
+        const force = Math.abs(u.posToVal(ev.clientY - r.top, 'y'));
+        if (!(vel > 0.005)) return;
+        const s = state.current.damper[side];
+        s.knee = Number(vel.toPrecision(4));
+        s.ls = Number((force / s.knee).toPrecision(5));
+        syncDamper();
+        changed();
+      });
+      const end = () => h.classList.remove('dragging');
+      h.addEventListener('pointerup', end);
+      h.addEventListener('pointercancel', end);
+    }
+    const s = d[side];
+    const sign = side === 'rebound' ? 1 : -1;
+    h.style.left = `${u.valToPos(sign * s.knee, 'x')}px`;
+    h.style.top = `${u.valToPos(sign * s.ls * s.knee, 'y')}px`;
+  }
+}
+
+function drawDoe() {
+  const fig = $('fig-doe');
+  const r = state.doe;
+  if (!r || !r.effects) { fig.style.display = 'none'; return; }
+  fig.style.display = '';
+  const names = Object.keys(r.effects);
+  const first = r.effects[names[0]];
+  const cols = first.map((e) => e.column);
+  const x = cols.map((_, i) => i + 1);
+  const bars = uPlot.paths.bars({ size: [0.7 / names.length, 60] });
+  const s = [{ label: 'column' }];
+  const d = [x];
+  names.forEach((n, i) => {
+    const color = [COLORS.current, ...CANDIDATE_COLORS][i % 5];
+    s.push({ label: `${n} (normalised)`, stroke: color, fill: color + '99', paths: bars, points: { show: false } });
+    d.push(cols.map((c) => { const e = r.effects[n].find((y) => y.column === c); return e ? e.normalised * Math.sign(e.effect) : null; }));
+  });
+  chart('plot-doe', {
+    series: s, scales: { x: { time: false, range: [0.5, cols.length + 0.5] } },
+    axes: [{ label: 'column (Pareto order of the first response)', values: (u, ticks) => ticks.map((t) => cols[t - 1] || '') }, { label: 'signed normalised effect', size: 50 }],
+  }, d);
+}
+
+function drawBands() {
+  const fig = $('fig-bands');
+  const sw = state.sweep;
+  if (!sw || !sw.bands) { fig.style.display = 'none'; return; }
+  fig.style.display = '';
+  const n = sw.bands.labels.length;
+  const x = Array.from({ length: n }, (_, i) => i + 1);
+  const s = [{ label: 'band' }];
+  const d = [x];
+  const bars = uPlot.paths.bars({ size: [0.6 / Math.max(1, sw.bands.series.length), 60] });
+  sw.bands.series.forEach((b, i) => {
+    s.push({ label: b.name, stroke: b.color, fill: b.color + '99', paths: bars, points: { show: false } });
+    d.push(b.values);
+    void i;
+  });
+  chart('plot-bands', {
+    series: s, scales: { x: { time: false, range: [0.5, n + 0.5] } },
+    axes: [{ label: 'sector [Hz]', values: (u, ticks) => ticks.map((t) => sw.bands.labels[t - 1] || '') }, { label: sw.bands.unit, size: 60 }],
+  }, d);
+}
+
+// ---------- the metrics table ----------
+// Each row: label, unit, value of an answer, and whether lower is better (the change is coloured green
+// when it improves, red when it worsens; rows with no better direction show up/down colours).
+function metricRows(res) {
+  const rows = [];
+  rows.push({ group: 'modes at v = 0 (slope of the curve)' });
+  for (const m of res.modes.modes) {
+    rows.push({ label: `${m.label} f_n`, unit: 'Hz', get: (r) => r.modes.modes.find((x) => x.label === m.label)?.f_n });
+    rows.push({ label: `${m.label} zeta`, unit: '-', get: (r) => r.modes.modes.find((x) => x.label === m.label)?.zeta });
+  }
+  if (res.equiv) {
+    rows.push({ group: 'equivalent damping at the sweep road velocity' });
+    for (const w of ['body', 'wheel_hop']) {
+      if (res.equiv.zeta && res.equiv.zeta[w]) {
+        rows.push({ label: `${w} zeta (equivalent)`, unit: '-', get: (r) => r.equiv?.zeta?.[w]?.zeta });
+        rows.push({ label: `${w} peak frequency`, unit: 'Hz', get: (r) => r.equiv?.zeta?.[w]?.f_peak_hz });
+      }
+    }
+  }
+  rows.push({ group: 'step' });
+  const metrics = res.step.metrics;
+  for (const [name, m] of Object.entries(metrics)) {
+    if (m.overshoot_pct === undefined) continue;
+    for (const [key, unit, better] of [['peak', 'm', 'lower'], ['overshoot_pct', '%', 'lower'], ['settling_time', 's', 'lower'],
+      ['rise_time', 's', null], ['peak_acceleration', 'm/s²', 'lower'], ['rms_acceleration', 'm/s²', 'lower']]) {
+      rows.push({ label: `${name} ${key}`, unit, better, get: (r) => r.step.metrics[name]?.[key], abs: true });
+    }
+  }
+  if (metrics.travel && metrics.travel.min !== undefined) {
+    rows.push({ label: 'travel min', unit: 'm', get: (r) => r.step.metrics.travel?.min });
+    rows.push({ label: 'travel max', unit: 'm', get: (r) => r.step.metrics.travel?.max });
+    rows.push({ label: 'damper force max', unit: 'N', get: (r) => r.step.metrics.damper_force?.max });
+  }
+  const sw = state.sweep;
+  if (sw && sw.rms) {
+    rows.push({ group: 'band RMS (exact sweep of the current setting)' });
+    for (const r of sw.rms) rows.push({ label: r.label, unit: r.unit, better: 'lower', fixed: r.value });
+  }
+  return rows;
+}
+function fmt(x) {
+  if (x === null || x === undefined || !Number.isFinite(x)) return '–';
+  const a = Math.abs(x);
+  return a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(4) : Number(x.toPrecision(5)).toString();
+}
+function metricsTable(shown) {
+  const thead = $('metrics').tHead, tbody = $('metrics').tBodies[0];
+  const cols = shown.slice().sort((a, b) => (a.name === 'baseline' ? -1 : b.name === 'baseline' ? 1 : 0));
+  thead.innerHTML = '';
+  tbody.innerHTML = '';
+  thead.append(el('tr', {}, el('th', {}, 'metric'), el('th', {}, 'unit'), ...cols.map((c) => el('th', { style: `color:${c.color}` }, c.name))));
+  const base = shown.find((x) => x.name === 'baseline');
+  const rows = metricRows(shown[0].res);
+  const csv = [['metric', 'unit', ...cols.map((c) => c.name)]];
+  for (const r of rows) {
+    if (r.group) {
+      tbody.append(el('tr', { class: 'group' }, el('td', { colspan: String(cols.length + 2) }, r.group)));
+      continue;
+    }
+    const tr = el('tr', { 'data-metric': r.label }, el('td', {}, r.label), el('td', {}, r.unit));
+    const line = [r.label, r.unit];
+    for (const c of cols) {
+      const val = r.fixed !== undefined ? (c.main ? r.fixed : undefined) : r.get(c.res);
+      const td = el('td', { 'data-col': c.name, 'data-value': val === undefined || val === null ? '' : String(val) }, fmt(val));
+      line.push(val === undefined || val === null ? '' : String(val));
+      if (base && c !== base && r.get && Number.isFinite(val)) {
+        const b = r.get(base.res);
+        if (Number.isFinite(b) && b !== 0 && val !== b) {
+          const change = r.abs ? (Math.abs(val) - Math.abs(b)) / Math.abs(b) : (val - b) / Math.abs(b);
+          td.className = r.better === 'lower' ? (change < 0 ? 'better' : 'worse') : (change > 0 ? 'up' : 'down');
+          td.append(el('span', { class: 'delta' }, `${change > 0 ? '+' : ''}${(100 * change).toFixed(1)}%`));
+        }
+      }
+      tr.append(td);
+    }
+    tbody.append(tr);
+    csv.push(line);
+  }
+  state.metricsCsv = csv;
+}
+
+// ---------- runs in the background (jobs) ----------
+async function startJob(kind, request, done) {
+  if (state.job) return;
+  const res = await fetch('/api/jobs', { method: 'POST', body: JSON.stringify({ kind, request }) });
+  const a = await res.json();
+  if (!res.ok) { showError(`${a.field ? a.field + ': ' : ''}${a.error}`); return; }
+  state.job = { id: a.id, kind };
+  $('cancel-job').disabled = false;
+  $('job-note').textContent = `${kind} running`;
+  const poll = async () => {
+    if (!state.job || state.job.id !== a.id) return;
+    const st = await (await fetch(`/api/jobs/${a.id}`)).json();
+    $('job-progress').max = st.total || 1;
+    $('job-progress').value = st.done || 0;
+    if (st.state === 'running') { state.job.timer = setTimeout(poll, 100); return; }
+    state.job = null;
+    $('cancel-job').disabled = true;
+    if (st.state === 'done') {
+      const result = await (await fetch(`/api/jobs/${a.id}/result`)).json();
+      await fetch(`/api/jobs/${a.id}`, { method: 'DELETE' });
+      $('job-note').textContent = `${kind} done`;
+      done(result);
+    } else {
+      $('job-note').textContent = `${kind} ${st.state}${st.error ? ': ' + st.error : ''}`;
+    }
+  };
+  poll();
+}
+function buildJobs() {
+  $('cancel-job').onclick = async () => {
+    if (!state.job) return;
+    const id = state.job.id;
+    clearTimeout(state.job.timer);
+    state.job = null;
+    await fetch(`/api/jobs/${id}`, { method: 'DELETE' });
+    $('cancel-job').disabled = true;
+    $('job-progress').value = 0;
+    $('job-note').textContent = 'cancelled';
+  };
+  $('run-sweep').onclick = () => {
+    const car = carFields(state.current);
+    const req = { ...car, sweep: '0.1:20:100', velocity: state.current.load.velocity, channels: ['time', 'road', 'body_displacement'] };
+    startJob('sweep', req, (r) => { state.sweep = { key: JSON.stringify(car), ...r }; changed(); });
+  };
+  $('run-doe').onclick = () => {
+    const car = carFields(state.current);
+    startJob('doe', { ...car, sweep: '0.1:20:100', velocity: state.current.load.velocity }, (r) => { state.doe = r; changed(); });
+  };
+}
+
+// ---------- export ----------
+function download(name, type, text) {
+  const a = el('a', { href: URL.createObjectURL(new Blob([text], { type })), download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+}
+function studyYaml() {
+  const all = [{ name: 'current', setting: state.current }];
+  if (state.baseline) all.unshift({ name: 'baseline', setting: state.baseline.setting });
+  state.candidates.forEach((c, i) => all.push({ name: `candidate_${i + 1}`, setting: c.setting }));
+  const s = state.current;
+  const lines = ['# dampspec study exported by dampspec serve', 'title: dampspec serve export', 'vehicle:', `  model: ${s.model}`];
+  for (const [k, v] of Object.entries(s.params)) lines.push(`  ${k}: ${v}`);
+  lines.push('dampers:');
+  for (const d of all) {
+    if (d.setting.damper.table) continue; // uploaded tables live in the server's scratch folder only
+    lines.push(`  ${d.name}:`);
+    for (const side of SIDES) {
+      const x = d.setting.damper[side];
+      lines.push(`    ${side}: {ls: ${x.ls}, hs: ${x.hs}, knee: ${x.knee}}`);
+    }
+  }
+  lines.push('load_cases:', '  step:', `    step: ${s.load.step}`, `    duration: ${s.load.duration}`);
+  lines.push('analyses:', '  modes: true', '  frf: {fmin: 0.1, fmax: 30, points: 300}', '  step: {load_case: step}');
+  return lines.join('\n') + '\n';
+}
+function buildExport() {
+  $('export-study').onclick = () => download('dampspec-study.yaml', 'text/yaml', studyYaml());
+  $('export-table').onclick = () => {
+    const last = state.last;
+    if (!last) return;
+    for (const x of last.shown) {
+      const c = x.res.curve;
+      const text = 'velocity [m/s],force [N]\n' + c.velocity.map((v, i) => `${v},${c.force[i]}`).join('\n') + '\n';
+      download(`dyno-${x.name.replace(/\s+/g, '_')}.csv`, 'text/csv', text);
+    }
+  };
+  $('export-metrics').onclick = () => {
+    if (!state.metricsCsv) return;
+    download('dampspec-metrics.csv', 'text/csv', state.metricsCsv.map((r) => r.join(',')).join('\n') + '\n');
+  };
+}
+
+// ---------- start ----------
+async function start() {
+  try {
+    const res = await fetch('/api/info');
+    state.info = await res.json();
+  } catch (e) {
+    showError(`cannot reach the server: ${e.message}`);
+    return;
+  }
+  const st = state.info.study;
+  $('study-title').textContent = `${st.title} (${st.source})`;
+  const params = {};
+  for (const p of state.info.models[st.vehicle.model]) params[p.name] = st.vehicle[p.name];
+  const knee = st.dampers.find((d) => d.fields.rebound && String(d.fields.rebound).includes(',')) || st.dampers[0];
+  const step = st.load_cases.find((c) => c.fields.step !== undefined);
+  const sweep = st.load_cases.find((c) => c.fields.sweep !== undefined);
+  state.current = {
+    model: st.vehicle.model, params,
+    damper: damperFromFields(knee ? knee.fields : { cs: 2113.62 }),
+    load: { step: step ? step.fields.step : 0.05, duration: step ? step.fields.duration : 5,
+            velocity: sweep && sweep.fields.velocity !== undefined ? sweep.fields.velocity : 0.3 },
+  };
+  if (st.dampers[0]) state.baseline = { name: 'baseline', setting: { ...clone(state.current), damper: damperFromFields(st.dampers[0].fields) } };
+  buildVehicle();
+  buildLoad();
+  buildDamper();
+  if (knee) $('damper-source').value = String(st.dampers.indexOf(knee));
+  buildCompare();
+  buildJobs();
+  buildExport();
+  renderCandidates();
+  changed();
+}
+start();

@@ -95,6 +95,21 @@ try {
           '/api/curve: the knee curve in closed form, named by the CLI\'s SPEC');
   }
 
+  // The quasi-linear response of a linear damper is its linear response, and its effective zeta the modes'.
+  {
+    const lin = { cs: 2113.62, fmin: 0.5, fmax: 15, points: 40 };
+    const eq = JSON.parse((await post(server, '/api/equiv', { ...lin, velocity: 0.2 })).text);
+    const frf = JSON.parse(cli('frf', flags(lin)));
+    const modes = JSON.parse(cli('modes', ['--cs', '2113.62']));
+    const rel = (a, b) => Math.abs(a - b) / Math.abs(b);
+    const worst = Math.max(...frf.transmissibility.mag.map((m, i) => rel(eq.frf.transmissibility.mag[i], m)));
+    check(worst < 1e-12 && rel(eq.zeta.body.zeta, modes.modes[0].zeta) < 1e-9 && eq.c_eq.every((c) => rel(c, 2113.62) < 1e-12),
+          `/api/equiv of a linear damper: its linear response (worst ${worst.toExponential(2)}) and the modes' zeta`);
+    const knee = JSON.parse((await post(server, '/api/equiv', { rebound: '3000,1200,0.1', compression: '1500,600,0.1', velocity: 0.3, points: 30 })).text);
+    check(knee.zeta.body.zeta < JSON.parse(cli('modes', ['--rebound', '3000,1200,0.1', '--compression', '1500,600,0.1'])).modes[0].zeta,
+          '/api/equiv of a knee curve at 0.3 m/s: less body damping than its slope at v = 0');
+  }
+
   // Dyno table upload: the modes of an uploaded table equal the CLI's with --damper-table.
   {
     const table = 'velocity [m/s],force [N]\n-1,-1450\n-0.1,-300\n0,0\n0.1,380\n1,1460\n';
@@ -137,6 +152,8 @@ try {
     ['/api/channels', { step: 0.05, channels: ['nosuch'] }, 'channels', 'an unknown channel'],
     ['/api/jobs', { kind: 'simulate', request: { step: 0.05, duration: 5000 } }, 'duration', 'an oversized job'],
     ['/api/jobs', { kind: 'format-disk' }, 'kind', 'an unknown job kind'],
+    ['/api/equiv', { velocity: -0.3 }, 'velocity', 'a negative road velocity'],
+    ['/api/equiv', { velocity: 0.3, amplitude: 0.01 }, 'amplitude', 'velocity and amplitude together'],
   ];
   for (const [endpoint, body, field, what] of refused) {
     const r = await post(server, endpoint, body);

@@ -1,0 +1,149 @@
+// browser_test.mjs: the page of `dampspec serve` in a real browser (Debian's Chromium driven by
+// playwright-core; it never downloads a browser). Loads the page from a server on a free loopback port,
+// moves the rebound low-speed slider with the mouse and drags a knee point on the F-v plot, and checks
+// that the metrics table and the plots changed to the numbers the API gives for the new setting, that
+// the change from the baseline is coloured, that nothing was fetched from anywhere else and that the
+// console stayed free of errors; saves a screenshot.
+// usage: node browser_test.mjs DAMPSPEC SCRATCH_DIR [CHROMIUM]   (exit 0 pass, 1 fail, 77 skipped)
+// DS_BREAK_PAGE=1 serves a page whose metrics table is never filled: the test must then fail (the twin).
+// SPDX-License-Identifier: MIT
+import fs from 'node:fs';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+import { fileURLToPath } from 'node:url';
+import { startServer } from './server.mjs';
+
+const [dampspec, scratch, chromiumArg] = process.argv.slice(2);
+const here = path.dirname(fileURLToPath(import.meta.url));
+const web = path.join(here, '..', '..', 'serve', 'web');
+const chromium = chromiumArg || '/usr/bin/chromium';
+let playwright;
+try {
+  playwright = createRequire(path.join(web, 'package.json'))('playwright-core');
+} catch {
+  console.log('skipped: playwright-core is not installed (scripts/setup runs npm ci in serve/web)');
+  process.exit(77);
+}
+if (!fs.existsSync(chromium)) {
+  console.log(`skipped: ${chromium} not found (scripts/setup installs chromium)`);
+  process.exit(77);
+}
+fs.rmSync(scratch, { recursive: true, force: true });
+fs.mkdirSync(path.join(scratch, 'tmp'), { recursive: true });
+
+let passed = 0, failed = 0;
+function check(ok, name, detail) {
+  if (ok) passed++; else failed++;
+  console.log(`${ok ? 'ok' : 'not ok'} ${passed + failed} ${name}${!ok && detail ? `\n  ${detail}` : ''}`);
+}
+
+const server = await startServer(dampspec, [], { TMPDIR: path.join(scratch, 'tmp') });
+const browser = await playwright.chromium.launch({
+  executablePath: chromium,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
+});
+const outside = [], consoleErrors = [];
+try {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  await page.route('**/*', async (route) => {
+    const url = route.request().url();
+    if (!url.startsWith(server.url + '/')) {
+      outside.push(url);
+      return route.abort();
+    }
+    if (process.env.DS_BREAK_PAGE === '1' && url === `${server.url}/app.js`) {
+      const res = await route.fetch();
+      const body = (await res.text()).replace('metricsTable(shown);', '');
+      return route.fulfill({ response: res, body });
+    }
+    return route.continue();
+  });
+  await page.goto(server.url + '/');
+  await page.waitForSelector('body[data-state=ready]', { timeout: 20000 });
+
+  // What the page shows, and what the API says for the setting the page drew.
+  const shown = () => page.evaluate(() => {
+    const st = window.dampspec;
+    const cur = st.last.shown.find((x) => x.name === 'current');
+    const cell = (m) => document.querySelector(`#metrics tr[data-metric="${m}"] td[data-col=current]`);
+    return {
+      seq: st.last.seq,
+      requests: cur.res.requests,
+      zeta: cell('body zeta')?.dataset.value,
+      overshoot: cell('body overshoot_pct')?.dataset.value,
+      zetaEq: cell('body zeta (equivalent)')?.dataset.value,
+      colored: !!cell('body overshoot_pct')?.className.match(/better|worse/),
+      body: Array.from(st.charts['plot-body'].u.data[1]),
+      step: Array.from(st.charts['plot-step'].u.data[1]),
+      fv: Array.from(st.charts['plot-fv'].u.data[1]),
+      ls: document.getElementById('rebound-ls-value').value,
+      knee: document.getElementById('rebound-knee-value').value,
+    };
+  });
+  async function agrees(s, what) {
+    const ask = async (name) => {
+      const [p, body] = s.requests[name];
+      const r = await fetch(server.url + p, { method: 'POST', body: JSON.stringify(body) });
+      return r.json();
+    };
+    const modes = await ask('modes'), frf = await ask('frf'), step = await ask('step'), ch = await ask('channels');
+    const curve = await ask('curve'), equiv = await ask('equiv');
+    const body = modes.modes.find((m) => m.label === 'body');
+    check(s.zeta === String(body.zeta), `${what}: the metrics table's body zeta is the API's`, `${s.zeta} vs ${body.zeta}`);
+    check(s.overshoot === String(step.metrics.body.overshoot_pct), `${what}: the step overshoot is the API's`);
+    check(s.zetaEq === String(equiv.zeta.body.zeta), `${what}: the equivalent zeta is the API's`);
+    check(s.body.length === frf.frequency_hz.length && s.body.every((x, i) => x === frf.transmissibility.mag[i]),
+          `${what}: the body transmissibility plot holds the API's numbers`);
+    check(s.step.every((x, i) => x === ch.channels.body_displacement.data[i]), `${what}: the step plot holds the API's numbers`);
+    check(s.fv.every((x, i) => x === curve.force[i]), `${what}: the F-v plot holds the API's curve`);
+  }
+  const before = await shown();
+  await agrees(before, 'at start');
+  const shotBefore = await page.locator('#plot-body').screenshot();
+
+  // Move the rebound LS slider with the mouse: from its thumb 20 px to the right.
+  const slider = page.locator('#rebound-ls');
+  const box = await slider.boundingBox();
+  const [min, max, value] = await slider.evaluate((e) => [Number(e.min), Number(e.max), Number(e.value)]);
+  const x0 = box.x + 8 + (box.width - 16) * (value - min) / (max - min);
+  await page.mouse.move(x0, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(x0 + 10, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.move(x0 + 20, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.up();
+  await page.waitForFunction((seq) => document.body.dataset.state === 'ready' && window.dampspec.last.seq > seq &&
+                                      window.dampspec.last.seq === window.dampspec.seq, before.seq, { timeout: 20000 });
+  const after = await shown();
+  check(Number(after.ls) > Number(before.ls), `the slider moved LS from ${before.ls} to ${after.ls}`);
+  check(after.zeta !== before.zeta && after.body.some((x, i) => x !== before.body[i]), 'the metrics and the plot changed');
+  await agrees(after, 'after the slider');
+  const shotAfter = await page.locator('#plot-body').screenshot();
+  check(!shotBefore.equals(shotAfter), 'the transmissibility chart was redrawn');
+  check(after.colored, 'the change from the baseline is coloured');
+
+  // Drag the rebound knee point on the F-v plot 30 px to the right: a larger knee velocity.
+  const knee = page.locator('.knee[data-side=rebound]');
+  const kb = await knee.boundingBox();
+  await page.mouse.move(kb.x + kb.width / 2, kb.y + kb.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(kb.x + kb.width / 2 + 30, kb.y + kb.height / 2, { steps: 5 });
+  await page.mouse.up();
+  await page.waitForFunction((seq) => document.body.dataset.state === 'ready' && window.dampspec.last.seq > seq &&
+                                      window.dampspec.last.seq === window.dampspec.seq, after.seq, { timeout: 20000 });
+  const dragged = await shown();
+  check(Number(dragged.knee) > Number(after.knee), `the knee point dragged the knee from ${after.knee} to ${dragged.knee} m/s`);
+  await agrees(dragged, 'after the knee drag');
+
+  await page.screenshot({ path: path.join(scratch, 'serve.png'), fullPage: false });
+  check(outside.length === 0, 'nothing was fetched from outside the server', outside.join(' '));
+  check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
+} catch (e) {
+  check(false, 'the page test ran to its end', String(e && e.stack ? e.stack : e));
+} finally {
+  await browser.close();
+  await server.stop();
+}
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
