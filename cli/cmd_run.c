@@ -338,6 +338,11 @@ int cmd_run(int argc, char **argv)
     if (study == NULL) {
         return cli_error(&err, err.code == DS_ENOMEM ? 1 : 2);
     }
+    ds_warnings warnings = {0}; /* printed once the run has finished; the report lists them too */
+    if (ds_study_plausibility(study, &warnings, &err) == DS_ENOMEM) {
+        ds_study_free(study);
+        return cli_error(&err, 1);
+    }
     bar b = {{0, 0}, 0, -1};
     clock_gettime(CLOCK_MONOTONIC, &b.start);
     ds_report_options opt;
@@ -367,6 +372,9 @@ int cmd_run(int argc, char **argv)
         rc = cli_error(&err, st == DS_EINVAL || st == DS_EPARSE ? 2 : 1);
     } else {
         printf("dampspec: ran %s into %s (report.html, results.json)\n", study->source, dir);
+    }
+    for (size_t k = 0; rc != 2 && k < warnings.n; k++) {
+        fprintf(stderr, "dampspec: warning: %s: %s\n", warnings.w[k].param, warnings.w[k].msg);
     }
     ds_study_free(study);
     return rc;

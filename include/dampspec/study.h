@@ -10,6 +10,7 @@
 #include <dampspec/damper.h>
 #include <dampspec/export.h>
 #include <dampspec/model.h>
+#include <dampspec/plausibility.h>
 #include <dampspec/road.h>
 #include <dampspec/sim.h>
 #include <dampspec/status.h>
@@ -135,6 +136,12 @@ DS_API void ds_study_free(ds_study *study);
 /* The load case / damper of a name, or NULL. */
 DS_API const ds_study_case *ds_study_find_case(const ds_study *study, const char *name);
 DS_API const ds_study_damper *ds_study_find_damper(const ds_study *study, const char *name);
+
+/* The plausibility warnings of a study (plausibility.h): each damper on the study's car, then each load
+ * case's road. A warning's param names where it comes from ("damper soft", "load case sweep"); a
+ * warning about the car alone (a body frequency) is given once, not once per damper. Statuses of
+ * ds_plausibility_check; out untouched on failure. */
+DS_API ds_status ds_study_plausibility(const ds_study *study, ds_warnings *out, ds_error *err);
 
 #ifdef __cplusplus
 }

@@ -118,6 +118,9 @@ static ds_status run_all(rctx *c)
         st = rp_dampers(c);
         rp_progress(c, 1, "dampers");
     }
+    if (st == DS_OK) {
+        st = rp_warnings(c);
+    }
     json_object_set_new(c->root, "load_cases", cases_json(c->s));
     /* Thesis order: modes (and their parameter study), frequency response, step comparison (and the full
      * metric comparison), sectors, DoE, matching, requirement chart. */

@@ -126,7 +126,8 @@ static const char css[] =
     "th,td{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f0f0f0}"
     "td:first-child,th:first-child{text-align:left}code{font-size:.9em}"
     "figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}"
-    "figcaption{font-size:.9em;color:#444}nav a{margin-right:1em}.meta{color:#555}";
+    "figcaption{font-size:.9em;color:#444}nav a{margin-right:1em}.meta{color:#555}"
+    "tr.warning td{background:#fff4e0;text-align:left}";
 
 void rp_page_head(rctx *c)
 {
@@ -143,7 +144,8 @@ void rp_page_head(rctx *c)
         rp_para(c, s->description);
     }
     const ds_study_analyses *a = &s->analyses;
-    ds_strbuf_printf(&c->html, "<nav><a href=\"#vehicle\">vehicle</a><a href=\"#dampers\">dampers</a>");
+    ds_strbuf_printf(&c->html, "<nav><a href=\"#vehicle\">vehicle</a><a href=\"#dampers\">dampers</a>"
+                               "<a href=\"#warnings\">input checks</a>");
     if (a->modes) {
         ds_strbuf_printf(&c->html, "<a href=\"#modes\">modes</a>");
     }

@@ -107,6 +107,8 @@ ds_status rp_velocity_figure(rctx *c, const char *name, ds_channels *const runs[
 
 ds_status rp_vehicle(rctx *c);
 ds_status rp_dampers(rctx *c);
+/* report_warnings.c */
+ds_status rp_warnings(rctx *c);
 ds_status rp_fv_figure(rctx *c);
 
 /* ---- sections (report_modes.c) ---- */
