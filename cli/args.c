@@ -2,6 +2,7 @@
  * notation, the damper curve, the road input, simulation and output options. Each bad value gets one
  * line naming the flag, the value and what is accepted, and exit status 2.
  * SPDX-License-Identifier: MIT */
+#define _XOPEN_SOURCE 700 /* realpath() */
 #include "args.h"
 
 #include <dampspec/atomic_file.h>
@@ -742,9 +743,36 @@ static int finish_road(cli_common *c)
     return 0;
 }
 
+static int check_output_folder(const char *flag, const char *path_given, const char *path);
+
 /* An output file must go into an existing folder we may write: a bad path is bad input (exit 2), found
  * before any run is paid for. Errors while writing into a good folder stay I/O failures (exit 1). */
 static int check_output_path(const char *flag, const char *path)
+{
+    /* What the target already is (atomic_file.h): "-", a device or a FIFO is written through; a folder,
+     * socket or block device is refused; a symbolic link is resolved (its target's folder is checked). */
+    ds_error err;
+    ds_error_clear(&err);
+    ds_atomic_mode mode = DS_ATOMIC_RENAME;
+    if (ds_atomic_check_target(path, &mode, &err) != DS_OK) {
+        ds_error_prefix(&err, flag);
+        return cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
+    }
+    if (mode != DS_ATOMIC_RENAME) {
+        return 0;
+    }
+    char *real = NULL;
+    struct stat lst;
+    if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+        real = realpath(path, NULL);
+    }
+    int rc = check_output_folder(flag, path, real != NULL ? real : path);
+    free(real);
+    return rc;
+}
+
+/* The folder of target (path itself, or its symbolic link's target) must exist and be writable. */
+static int check_output_folder(const char *flag, const char *path_given, const char *path)
 {
     char dir[4096];
     const char *slash = strrchr(path, '/');
@@ -760,18 +788,14 @@ static int check_output_path(const char *flag, const char *path)
         fprintf(stderr,
                 "dampspec: error: %s %s: the folder '%s' does not exist (accepted: a file in an existing, "
                 "writable folder)\n",
-                flag, path, dir);
+                flag, path_given, dir);
         return 2;
     }
     if (access(dir, W_OK | X_OK) != 0) {
         fprintf(stderr,
                 "dampspec: error: %s %s: the folder '%s' is not writable (accepted: a file in an existing, "
                 "writable folder)\n",
-                flag, path, dir);
-        return 2;
-    }
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "dampspec: error: %s %s: is a folder (accepted: a file name)\n", flag, path);
+                flag, path_given, dir);
         return 2;
     }
     return 0;
@@ -861,7 +885,7 @@ int cli_write_file(const char *path, const char *text)
     ds_error err;
     ds_error_clear(&err);
     if (ds_atomic_write_text(path, text ? text : "", &err) != DS_OK) {
-        return cli_error(&err, 1);
+        return cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
     }
     return 0;
 }

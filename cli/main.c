@@ -1,6 +1,7 @@
 /* main.c: the dampspec command: dispatch to a subcommand, usage, exit codes
  * (0 ok, 1 runtime failure, 2 bad input, 3 unreachable target; see commands.h).
  * SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -61,7 +62,36 @@ static const command *find(const char *name)
     return NULL;
 }
 
+/* Every command's text and JSON goes to stdout through stdio: a failed write (a full disk, /dev/full, a
+ * closed terminal) sets the stream's error flag and the buffered tail fails only at the flush, so the flag,
+ * the final flush and the close are checked once here for every command. A command that succeeded then
+ * exits 1 with one message; one that already failed keeps its status (its message came first). */
+static int finish_stdout(int rc)
+{
+    errno = 0;
+    int failed = fflush(stdout) != 0;
+    int e = errno;
+    failed = ferror(stdout) || failed;
+    if (fclose(stdout) != 0 && !failed) {
+        failed = 1;
+        e = errno;
+    }
+    if (failed && rc == 0) {
+        fprintf(stderr, "dampspec: error: cannot write standard output: %s\n",
+                e != 0 ? strerror(e) : "write error");
+        return 1;
+    }
+    return rc;
+}
+
+static int dispatch(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    return finish_stdout(dispatch(argc, argv));
+}
+
+static int dispatch(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     if (argc < 2) {

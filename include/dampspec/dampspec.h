@@ -25,6 +25,7 @@
 #include <dampspec/csv.h>
 #include <dampspec/json.h>
 #include <dampspec/atomic_file.h>
+#include <dampspec/text_input.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/study.h>
 #include <dampspec/plot.h>

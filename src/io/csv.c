@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include <dampspec/atomic_file.h>
+#include <dampspec/text_input.h>
 
 #define MAX_FIELD 128 /* longest numeric field accepted [characters] */
 
@@ -229,35 +230,33 @@ static ds_status check_header(const char *path, size_t lineno, char *f[2], const
     return DS_OK;
 }
 
-/* Read the file into c (rows with their line numbers). C locale must be active. */
+/* Read the file into c (rows with their line numbers). C locale must be active. The file is read whole
+ * under the shared text-input limits (text_input.h: size, line length, no NUL byte), then split into
+ * lines in place. */
 static ds_status read_two(const char *path, const char *const names[2], const char *const units[2], columns *c,
                           ds_error *err)
 {
-    errno = 0;
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL) {
-        const int e = errno;
-        char why[128];
-        if (strerror_r(e, why, sizeof why) != 0) {
-            snprintf(why, sizeof why, "error %d", e);
-        }
-        return ds_error_set(err, DS_EIO, "path", NAN, "cannot open '%s': %s", path, why);
-    }
     char *buf = NULL;
-    size_t bufsize = 0;
+    size_t len = 0;
+    ds_status st = ds_text_read_file(path, &buf, &len, err);
+    if (st != DS_OK) {
+        return st;
+    }
     size_t lineno = 0;
     int have_header = 0;
-    ds_status st = DS_OK;
-    ssize_t got;
-    while ((got = getline(&buf, &bufsize, fp)) >= 0) {
+    char *next = buf;
+    while (next != NULL && next < buf + len) {
         lineno++;
-        char *s = buf;
+        char *s = next;
+        char *nl = strchr(s, '\n');
+        if (nl != NULL) {
+            *nl = '\0';
+            next = nl + 1;
+        } else {
+            next = NULL;
+        }
         if (lineno == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF) {
             s += 3; /* UTF-8 byte-order mark written by spreadsheet exports */
-        }
-        if ((size_t)got != strlen(buf)) {
-            st = ds_error_set(err, DS_EPARSE, "path", (double)lineno, "%s:%zu: line contains a NUL byte", path, lineno);
-            break;
         }
         char *hash = strchr(s, '#');
         if (hash != NULL) {
@@ -310,9 +309,6 @@ static ds_status read_two(const char *path, const char *const names[2], const ch
             break;
         }
     }
-    if (st == DS_OK && ferror(fp)) {
-        st = ds_error_set(err, DS_EIO, "path", NAN, "%s: read error after line %zu", path, lineno);
-    }
     if (st == DS_OK && !have_header) {
         st = ds_error_set(err, DS_EPARSE, "path", NAN, "%s: no header line: the file is empty", path);
     }
@@ -320,7 +316,6 @@ static ds_status read_two(const char *path, const char *const names[2], const ch
         st = ds_error_set(err, DS_EPARSE, "path", NAN, "%s: no data rows after the header", path);
     }
     free(buf);
-    fclose(fp);
     return st;
 }
 

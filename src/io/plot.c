@@ -3,13 +3,17 @@
  * translucent region shading, dotted reference lines and grouped bars. Long lines are thinned to their
  * min/max envelope so a 200 s record stays a small file that still shows every peak.
  * SPDX-License-Identifier: MIT */
+#define _XOPEN_SOURCE 700 /* realpath() */
 #include <dampspec/plot.h>
+
+#include <dampspec/atomic_file.h>
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <plplot.h>
 
@@ -696,6 +700,8 @@ static ds_status check_figure(const ds_plot_figure *fig, ds_error *err)
     return DS_OK;
 }
 
+static ds_status plot_to(const ds_plot_figure *fig, const char *path, ds_plot_format format, ds_error *err);
+
 ds_status ds_plot_write(const ds_plot_figure *fig, const char *path, ds_plot_format format, ds_error *err)
 {
     ds_status st = check_figure(fig, err);
@@ -705,6 +711,37 @@ ds_status ds_plot_write(const ds_plot_figure *fig, const char *path, ds_plot_for
     if (path == NULL || path[0] == '\0') {
         return ds_error_set(err, DS_EINVAL, "path", NAN, "plot: no output path given");
     }
+    /* Special targets (atomic_file.h): a folder, socket or block device is refused as for every output;
+     * PLplot opens the file itself, so a device, FIFO or "-" is refused too (a plot goes to a file). A
+     * symbolic link is kept and its target replaced. */
+    ds_atomic_mode mode = DS_ATOMIC_RENAME;
+    st = ds_atomic_check_target(path, &mode, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (mode != DS_ATOMIC_RENAME) {
+        return ds_error_set(err, DS_EINVAL, "path", NAN,
+                            "plot: output '%s' is %s: plots are written to regular files only", path,
+                            mode == DS_ATOMIC_STDOUT ? "standard output" : "a device or FIFO");
+    }
+    char *resolved = NULL;
+    struct stat lst;
+    if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode)) {
+        resolved = realpath(path, NULL);
+        if (resolved == NULL) {
+            return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot resolve the symbolic link '%s': %s", path,
+                                strerror(errno));
+        }
+    }
+    ds_status written = plot_to(fig, resolved != NULL ? resolved : path, format, err);
+    free(resolved);
+    return written;
+}
+
+/* Render fig into "<path>.tmp" and rename it over path (a regular file or none). */
+static ds_status plot_to(const ds_plot_figure *fig, const char *path, ds_plot_format format, ds_error *err)
+{
+    ds_status st = DS_OK;
     char tmp[4096];
     if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp) {
         return ds_error_set(err, DS_EINVAL, "path", NAN, "plot: path '%s' is too long", path);

@@ -15,6 +15,7 @@
 #include <yaml.h>
 
 #include <dampspec/csv.h>
+#include <dampspec/text_input.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/metrics.h>
 #include <dampspec/vary.h>
@@ -1702,6 +1703,9 @@ ds_study *ds_study_parse(const char *text, size_t len, const char *file, const c
         ds_error_set(err, DS_EINVAL, "study", NAN, "%s: no study text given", file);
         return NULL;
     }
+    if (ds_text_check(text, len, file, err) != DS_OK) {
+        return NULL; /* the limits every text input shares (text_input.h) */
+    }
     ds_study *s = calloc(1, sizeof *s);
     if (s == NULL) {
         ds_error_set(err, DS_ENOMEM, "study", NAN, "%s: out of memory for the study", file);
@@ -1740,34 +1744,19 @@ ds_study *ds_study_parse(const char *text, size_t len, const char *file, const c
 
 ds_study *ds_study_load(const char *path, ds_error *err)
 {
-    FILE *f = path != NULL ? fopen(path, "rb") : NULL;
-    if (f == NULL) {
-        ds_error_set(err, DS_EIO, "study", NAN, "cannot open study file '%s': %s", path ? path : "(null)",
-                     strerror(errno));
-        return NULL;
-    }
-    size_t cap = 8192, len = 0;
-    char *buf = malloc(cap);
-    while (buf != NULL) {
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (len < cap) {
-            break;
+    /* Read whole under the shared text-input limits (text_input.h), so a huge or endless file is refused
+     * by its size or first long line, before libyaml sees it. */
+    char *buf = NULL;
+    size_t len = 0;
+    ds_status rs = ds_text_read_file(path, &buf, &len, err);
+    if (rs != DS_OK) {
+        if (err != NULL && strncmp(err->msg, "cannot open '", 13) == 0) {
+            char rest[sizeof err->msg];
+            snprintf(rest, sizeof rest, "%s", err->msg + 12);
+            ds_error_set(err, rs, "study", NAN, "cannot open study file %s", rest);
+        } else {
+            ds_error_prefix(err, "study file");
         }
-        char *b2 = realloc(buf, cap * 2);
-        if (b2 == NULL) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = b2;
-        cap *= 2;
-    }
-    int read_error = ferror(f);
-    fclose(f);
-    if (buf == NULL || read_error) {
-        free(buf);
-        ds_error_set(err, buf == NULL ? DS_ENOMEM : DS_EIO, "study", NAN, "cannot read study file '%s'", path);
         return NULL;
     }
     char dir[DS_STUDY_TEXT_MAX];

@@ -297,17 +297,17 @@ static void failed_write_leaves_no_file(void **state)
     assert_false(exists(tmp));
 }
 
-static void failed_rename_removes_the_temporary_file(void **state)
+static void a_folder_target_is_refused_before_writing(void **state)
 {
     (void)state;
-    /* The target is a non-empty directory: the file is written, the rename fails, the .tmp must go. */
+    /* The target is a non-empty directory: refused up front (atomic_file.h), nothing written, no .tmp. */
     char target[128], inner[160], tmp[160];
     in_dir(target, sizeof target, "occupied");
     assert_int_equal(mkdir(target, 0700), 0);
     snprintf(inner, sizeof inner, "%s/keep", target);
     write_raw(inner, "x");
     ds_error err;
-    expect_error(ds_atomic_write_text(target, "hello\n", &err), DS_EIO, &err, "cannot rename");
+    expect_error(ds_atomic_write_text(target, "hello\n", &err), DS_EINVAL, &err, "is a folder");
     snprintf(tmp, sizeof tmp, "%s.tmp", target);
     assert_false(exists(tmp));
     assert_true(exists(inner));
@@ -454,7 +454,7 @@ int main(void)
         cmocka_unit_test(headers_must_name_the_columns_in_si_units),
         cmocka_unit_test(profile_reads_times_and_names_a_bad_line),
         cmocka_unit_test(failed_write_leaves_no_file),
-        cmocka_unit_test(failed_rename_removes_the_temporary_file),
+        cmocka_unit_test(a_folder_target_is_refused_before_writing),
         cmocka_unit_test(existing_output_survives_a_failed_write),
         cmocka_unit_test(header_only_table_and_bad_table_arguments),
         cmocka_unit_test(reference_dyno_table_equals_its_knee_curve),
