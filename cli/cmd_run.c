@@ -1,9 +1,11 @@
 /* cmd_run.c: `dampspec run [STUDY.yaml] [-o DIR]`: run a study file (no file: the built-in thesis study)
  * into an output folder with results.json, report.html, CSV and plots; a progress bar on stderr when it
- * is a terminal and the run takes longer than a second (--quiet turns it off). Ctrl-C / SIGTERM remove the
- * unfinished temporary folder and exit 130 / 143.
+ * is a terminal and the run takes longer than a second (--quiet turns it off). One run per output folder
+ * (a lock beside it); SIGINT / SIGTERM / SIGHUP / SIGQUIT / SIGPIPE remove the unfinished temporary
+ * folder and exit 128 + signal; a later run removes what a killed run left.
  * SPDX-License-Identifier: MIT */
 #include <dirent.h>
+#include <fcntl.h>
 #include <errno.h>
 #include <pthread.h>
 #include <signal.h>
@@ -11,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -34,8 +37,11 @@ static void usage(FILE *out)
                  "  -o, --output DIR  output folder\n"
                  "  --quiet           no progress bar\n"
                  "  --threads N       DoE worker threads (default: every core)\n"
-                 "Interrupted (Ctrl-C, SIGTERM), it removes its temporary folder and exits 130 / 143.\n"
-                 "exit status: 0 ok, 1 run failed, 2 bad study file or arguments, 130/143 interrupted\n");
+                 "Interrupted (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE), it removes its temporary folder and exits\n"
+                 "128 + the signal (130, 143, 129, 131, 141). DIR.lock beside DIR is held while a run writes DIR: a\n"
+                 "second run on the same DIR at the same time refuses (exit 1). A temporary DIR.tmp-XXXXXX left\n"
+                 "by a run that was killed is removed by the next run on DIR, which says so on stderr.\n"
+                 "exit status: 0 ok, 1 run failed or DIR in use, 2 bad study file or arguments, 128+N signal N\n");
 }
 
 typedef struct bar {
@@ -113,14 +119,29 @@ static int check_output_creatable(const char *dir)
     return 2;
 }
 
-/* ---- interruption -----------------------------------------------------------------------------------
+/* ---- one run per output folder, interruption, stale leftovers -----------------------------------------
  * ds_report_run writes "<dir>.tmp-XXXXXX" (and, when replacing an old output, briefly "<dir>.old-XXXXXX")
- * beside dir, and report.h neither tells the caller that path nor lets it stop a run. So SIGINT and
- * SIGTERM are blocked in every thread (the DoE workers inherit the mask) and one watcher thread takes
- * them with sigwait: it runs in ordinary thread context, not in a signal handler, so it may read folders.
- * It removes the temporary folders that were not there before the run (a snapshot of the siblings'
- * names tells them from another run's), puts a moved-aside old output back if dir is gone, and exits
- * 128 + signal. */
+ * beside dir. Two things guard it here:
+ *
+ * The lock. "<dir>.lock" beside dir is held with flock() for the whole run and records the owner's pid.
+ * A second `dampspec run -o DIR` at the same time finds it held and refuses (exit 1) before it touches
+ * anything, so two runs never mix their files in one output. flock, not the pid, is the authority: the
+ * kernel releases it when its holder dies however it dies (even SIGKILL), while a pid can be reused by
+ * an unrelated process. The file is removed when the run ends; one left by a killed run is simply taken
+ * over (the inode check after flock makes that safe against a racing remover).
+ *
+ * Stale leftovers. A run killed outright (SIGKILL, a power cut) leaves its "<dir>.tmp-XXXXXX". Only a run
+ * holding the lock creates those folders, so once a run holds the lock every such sibling belongs to no
+ * live process: it is removed, and the run says so on stderr with the pid the lock file recorded.
+ *
+ * Signals. SIGINT, SIGTERM, SIGHUP (terminal closed), SIGQUIT and SIGPIPE (sent to the process) are
+ * blocked in every thread (the DoE workers inherit the mask) and one watcher thread takes them with
+ * sigwait: it runs in ordinary thread context, not in a signal handler, so it may read folders. It
+ * removes the temporary folders that were not there before the run (a snapshot of the siblings' names),
+ * puts a moved-aside old output back if dir is gone, removes the lock and exits 128 + signal. A SIGPIPE
+ * raised by our own write to a closed pipe is directed at the writing thread and stays blocked there:
+ * the write fails with EPIPE instead and the run ends as a failed write (exit 1), cleaning up the same
+ * way ds_report_run cleans up after any failure. */
 
 /* Set by the watcher before it deletes anything: the run's own errors after that (a file vanished under
  * it) are the interruption's doing, so the main thread then waits for the watcher's exit instead. */
@@ -131,6 +152,9 @@ typedef struct watch {
     char parent[4096]; /* folder holding dir */
     char base[1024];   /* dir's last component */
     char full[4096];   /* dir without trailing slashes */
+    char lock[4200];   /* "<full>.lock" */
+    int lock_fd;       /* held lock, or -1 */
+    atomic_int armed;  /* 1 once the lock is held and the snapshot taken: the watcher may clean up */
     char *known;       /* names of "<base>.tmp-" / ".old-" siblings before the run, each followed by '\n' */
     size_t known_len;
     int newline; /* a progress bar may be on the line: start the message on a new one */
@@ -160,6 +184,15 @@ static int was_known(const watch *w, const char *name)
     return 0;
 }
 
+static void sibling_path(const watch *w, const char *name, char *p, size_t cap)
+{
+    if (strcmp(w->parent, ".") == 0) {
+        snprintf(p, cap, "%s", name);
+    } else {
+        snprintf(p, cap, "%s/%s", w->parent, name);
+    }
+}
+
 static void snapshot(watch *w)
 {
     DIR *d = opendir(w->parent);
@@ -183,7 +216,8 @@ static void snapshot(watch *w)
 }
 
 /* The report's folders are flat (files only). Files the run is still creating may appear between the
- * listing and rmdir: list again, a bounded number of times. 1 when the folder is gone. */
+ * listing and rmdir: list again, a bounded number of times. 1 when the folder is gone. A folder holding
+ * a subfolder is not ours: rmdir fails and it stays. */
 static int remove_folder(const char *path)
 {
     for (int attempt = 0; attempt < 200; attempt++) {
@@ -196,15 +230,50 @@ static int remove_folder(const char *path)
             if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
                 char f[8192];
                 snprintf(f, sizeof f, "%s/%s", path, e->d_name);
-                unlink(f);
+                struct stat sb;
+                if (lstat(f, &sb) == 0 && !S_ISDIR(sb.st_mode)) {
+                    unlink(f);
+                }
             }
         }
         closedir(d);
         if (rmdir(path) == 0 || errno == ENOENT) {
             return 1;
         }
+        if (errno != ENOTEMPTY && errno != EEXIST) {
+            return 0;
+        }
     }
     return 0;
+}
+
+static const char *signal_name(int sig)
+{
+    switch (sig) {
+    case SIGINT:
+        return "SIGINT";
+    case SIGTERM:
+        return "SIGTERM";
+    case SIGHUP:
+        return "SIGHUP";
+    case SIGQUIT:
+        return "SIGQUIT";
+    case SIGPIPE:
+        return "SIGPIPE";
+    default:
+        return "signal";
+    }
+}
+
+static void unlock_output(watch *w)
+{
+    if (w->lock_fd >= 0) {
+        /* Unlink while still holding it: a run that opened this inode meanwhile sees it is no longer the
+         * lock file's (lock_output's inode check) and tries again on a fresh one. */
+        unlink(w->lock);
+        close(w->lock_fd);
+        w->lock_fd = -1;
+    }
 }
 
 static void *watcher(void *arg)
@@ -217,7 +286,7 @@ static void *watcher(void *arg)
     atomic_store(&interrupted, 1);
     size_t removed = 0, left = 0;
     char first[8192] = "";
-    DIR *d = opendir(w->parent);
+    DIR *d = atomic_load(&w->armed) ? opendir(w->parent) : NULL;
     struct dirent *e;
     while (d != NULL && (e = readdir(d)) != NULL) {
         int kind = our_sibling(w, e->d_name);
@@ -225,11 +294,7 @@ static void *watcher(void *arg)
             continue;
         }
         char p[8192];
-        if (strcmp(w->parent, ".") == 0) {
-            snprintf(p, sizeof p, "%s", e->d_name);
-        } else {
-            snprintf(p, sizeof p, "%s/%s", w->parent, e->d_name);
-        }
+        sibling_path(w, e->d_name, p, sizeof p);
         struct stat sb;
         if (kind == 2 && stat(w->full, &sb) != 0 && rename(p, w->full) == 0) {
             continue; /* the old output had been moved aside for the swap: it is back under its name */
@@ -246,7 +311,8 @@ static void *watcher(void *arg)
     if (d != NULL) {
         closedir(d);
     }
-    const char *name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+    unlock_output(w);
+    const char *name = signal_name(sig);
     if (left > 0) {
         fprintf(stderr, "%sdampspec: interrupted (%s): could not remove %zu temporary folder(s) beside '%s'\n",
                 w->newline ? "\n" : "", name, left, w->full);
@@ -260,11 +326,21 @@ static void *watcher(void *arg)
     _exit(128 + sig);
 }
 
-/* Blocks SIGINT / SIGTERM and starts the watcher for dir. On failure the signals keep their default
- * action (a leftover temporary folder is then possible, as before). */
-static void watch_start(watch *w, const char *dir, int newline)
+/* A library below us (PLplot) may call exit() when the watcher has just removed the file it was writing:
+ * once interrupted, the exiting thread waits here and the watcher's _exit(128 + signal) ends the process
+ * with the right status. */
+static void wait_for_watcher(void)
+{
+    while (atomic_load(&interrupted)) {
+        pause();
+    }
+}
+
+/* Fills w's names for dir. */
+static void watch_init(watch *w, const char *dir, int newline)
 {
     memset(w, 0, sizeof *w);
+    w->lock_fd = -1;
     w->newline = newline;
     snprintf(w->full, sizeof w->full, "%s", dir);
     for (size_t n = strlen(w->full); n > 1 && w->full[n - 1] == '/'; n--) {
@@ -278,10 +354,19 @@ static void watch_start(watch *w, const char *dir, int newline)
         snprintf(w->parent, sizeof w->parent, "%.*s", slash == w->full ? 1 : (int)(slash - w->full), w->full);
         snprintf(w->base, sizeof w->base, "%s", slash + 1);
     }
-    snapshot(w);
+    snprintf(w->lock, sizeof w->lock, "%s.lock", w->full);
+}
+
+/* Blocks the signals and starts the watcher. On failure the signals keep their default action (a
+ * leftover temporary folder is then possible; the next run removes it). */
+static void watch_start(watch *w)
+{
     sigemptyset(&w->set);
     sigaddset(&w->set, SIGINT);
     sigaddset(&w->set, SIGTERM);
+    sigaddset(&w->set, SIGHUP);
+    sigaddset(&w->set, SIGQUIT);
+    sigaddset(&w->set, SIGPIPE);
     if (pthread_sigmask(SIG_BLOCK, &w->set, NULL) != 0) {
         return;
     }
@@ -293,6 +378,110 @@ static void watch_start(watch *w, const char *dir, int newline)
     pthread_attr_destroy(&attr);
     if (!ok) {
         pthread_sigmask(SIG_UNBLOCK, &w->set, NULL);
+    } else {
+        atexit(wait_for_watcher);
+    }
+}
+
+/* The pid recorded in the lock file open at fd (0 if none). */
+static long lock_owner(int fd)
+{
+    char buf[32] = "";
+    ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+    if (n <= 0) {
+        return 0;
+    }
+    buf[n] = '\0';
+    return strtol(buf, NULL, 10);
+}
+
+/* Takes "<dir>.lock": 0, or 1 after the message when another run holds it (or it cannot be made).
+ * *previous gets the pid a stale lock file recorded (0: none). */
+static int lock_output(watch *w, long *previous)
+{
+    *previous = 0;
+    for (int attempt = 0; attempt < 20; attempt++) {
+        int fd = open(w->lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) {
+            fprintf(stderr, "dampspec: error: cannot create the lock file '%s' for output folder '%s': %s\n", w->lock,
+                    w->full, strerror(errno));
+            return 1;
+        }
+        if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            int e = errno;
+            long owner = lock_owner(fd);
+            close(fd);
+            if (e == EWOULDBLOCK) {
+                char who[64] = "";
+                if (owner > 0) {
+                    snprintf(who, sizeof who, "pid %ld, ", owner);
+                }
+                fprintf(stderr,
+                        "dampspec: error: output folder '%s' is being written by another dampspec run (%slock '%s'): "
+                        "wait for it to finish or choose another folder with -o\n",
+                        w->full, who, w->lock);
+            } else {
+                fprintf(stderr, "dampspec: error: cannot lock '%s' for output folder '%s': %s\n", w->lock, w->full,
+                        strerror(e));
+            }
+            return 1;
+        }
+        /* The holder before us may have removed the file between our open and flock: then we hold a lock on
+         * a name nobody else sees. Keep it only if the path still names this inode. */
+        struct stat a, b;
+        if (fstat(fd, &a) == 0 && stat(w->lock, &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
+            *previous = lock_owner(fd);
+            char pid[32];
+            int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+            if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)n, 0) != n) {
+                /* The pid is for people reading the file; the flock is what counts. */
+            }
+            w->lock_fd = fd;
+            return 0;
+        }
+        close(fd);
+    }
+    fprintf(stderr, "dampspec: error: cannot take the lock '%s' for output folder '%s': it keeps being replaced\n",
+            w->lock, w->full);
+    return 1;
+}
+
+/* With the lock held: every "<base>.tmp-XXXXXX" sibling is a dead run's (only the lock holder makes
+ * them) and is removed; a "<base>.old-XXXXXX" is put back as dir when dir is missing (a run died during
+ * its final swap), else removed. Each is named on stderr. */
+static void remove_stale(const watch *w, long previous)
+{
+    DIR *d = opendir(w->parent);
+    struct dirent *e;
+    char owner[64] = "";
+    if (previous > 0 && previous != (long)getpid()) {
+        snprintf(owner, sizeof owner, ", pid %ld", previous);
+    }
+    while (d != NULL && (e = readdir(d)) != NULL) {
+        int kind = our_sibling(w, e->d_name);
+        if (kind == 0) {
+            continue;
+        }
+        char p[8192];
+        sibling_path(w, e->d_name, p, sizeof p);
+        struct stat sb;
+        if (lstat(p, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+            continue;
+        }
+        if (kind == 2 && stat(w->full, &sb) != 0 && rename(p, w->full) == 0) {
+            fprintf(stderr, "dampspec: restored '%s' from '%s', left by an earlier run that did not finish%s\n",
+                    w->full, p, owner);
+            continue;
+        }
+        if (remove_folder(p)) {
+            fprintf(stderr, "dampspec: removed stale temporary folder '%s' (left by an earlier run that no longer "
+                            "runs%s)\n", p, owner);
+        } else {
+            fprintf(stderr, "dampspec: warning: could not remove stale temporary folder '%s'\n", p);
+        }
+    }
+    if (d != NULL) {
+        closedir(d);
     }
 }
 
@@ -359,11 +548,20 @@ int cmd_run(int argc, char **argv)
         return bad_dir;
     }
     static watch w; /* lives until the process exits: the watcher may still read it */
-    watch_start(&w, dir, opt.progress != NULL);
-    ds_status st = ds_report_run(study, dir, &opt, &err);
-    while (atomic_load(&interrupted)) {
-        pause(); /* the watcher is cleaning up and ends the process */
+    watch_init(&w, dir, opt.progress != NULL);
+    watch_start(&w);
+    long previous = 0;
+    int locked = lock_output(&w, &previous);
+    if (locked != 0) {
+        ds_study_free(study);
+        return locked;
     }
+    remove_stale(&w, previous);
+    snapshot(&w);
+    atomic_store(&w.armed, 1);
+    ds_status st = ds_report_run(study, dir, &opt, &err);
+    wait_for_watcher(); /* interrupted: the watcher is cleaning up and ends the process */
+    unlock_output(&w);
     if (b.shown) {
         fprintf(stderr, "\n");
     }
