@@ -22,6 +22,7 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(Threads REQUIRED)
 
 set(DS_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wno-unused-parameter -Wno-format-truncation)
@@ -49,7 +50,7 @@ set_source_files_properties(src/core/sim.c src/core/sim_region.c src/core/road.c
                             TARGET_DIRECTORY dampspec_core PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_link_libraries(dampspec_core PUBLIC PkgConfig::GSL m)
 ds_layer(dampspec_analysis src/analysis)
-target_link_libraries(dampspec_analysis PUBLIC dampspec_core PkgConfig::FFTW Threads::Threads)
+target_link_libraries(dampspec_analysis PUBLIC dampspec_core PkgConfig::FFTW PkgConfig::NLOPT Threads::Threads)
 ds_layer(dampspec_io src/io)
 target_link_libraries(dampspec_io PUBLIC dampspec_analysis PkgConfig::YAML PkgConfig::JANSSON PkgConfig::PLPLOT)
 
@@ -58,7 +59,7 @@ add_library(dampspec_shared SHARED $<TARGET_OBJECTS:dampspec_core> $<TARGET_OBJE
                                    $<TARGET_OBJECTS:dampspec_io>)
 set_target_properties(dampspec_shared PROPERTIES OUTPUT_NAME dampspec VERSION ${PROJECT_VERSION})
 target_link_libraries(dampspec_shared PRIVATE PkgConfig::GSL PkgConfig::FFTW PkgConfig::YAML
-                      PkgConfig::JANSSON PkgConfig::PLPLOT Threads::Threads m)
+                      PkgConfig::JANSSON PkgConfig::PLPLOT PkgConfig::NLOPT Threads::Threads m)
 
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
 add_executable(dampspec ${cli_srcs})

@@ -11,6 +11,7 @@
 #include <dampspec/compare.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
+#include <dampspec/metric.h>
 
 #include "args.h"
 #include "commands.h"
@@ -304,7 +305,7 @@ static int case_metrics(const cli_common *c, ds_compare_case *lc, ds_metric *out
     for (size_t i = 0; i < n_resp; i++) {
         ds_error err;
         ds_error_clear(&err);
-        if (ds_metric_parse(response_text[i], &c->model, &lc->road, &out[n], &err) != DS_OK) {
+        if (ds_metric_grammar_parse_run(response_text[i], &c->model, &lc->road, &out[n], &err) != DS_OK) {
             if (strict) {
                 return cli_error(&err, 2);
             }

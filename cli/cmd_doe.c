@@ -12,6 +12,7 @@
 #include <dampspec/damper_spec.h>
 #include <dampspec/doe.h>
 #include <dampspec/json.h>
+#include <dampspec/metric.h>
 
 #include "args.h"
 #include "commands.h"
@@ -531,7 +532,7 @@ int cmd_doe(int argc, char **argv)
             n_responses = n_responses > cap ? cap : n_responses;
         } else {
             for (size_t i = 0; rc == 0 && i < n_resp_text; i++) {
-                if (ds_metric_parse(response_text[i], &c.model, &c.road, &responses[i], &err) != DS_OK) {
+                if (ds_metric_grammar_parse_run(response_text[i], &c.model, &c.road, &responses[i], &err) != DS_OK) {
                     rc = cli_error(&err, 2);
                     break;
                 }

@@ -15,5 +15,6 @@ int cmd_vary(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_init(int argc, char **argv);
 int cmd_damper(int argc, char **argv);
+int cmd_design(int argc, char **argv);
 
 #endif

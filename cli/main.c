@@ -26,6 +26,7 @@ static const command commands[] = {
     {"compare", cmd_compare, "several dampers side by side on the same car and load case"},
     {"match", cmd_match, "keep the body's response for a heavier or lighter car"},
     {"vary", cmd_vary, "track every mode while one parameter varies"},
+    {"design", cmd_design, "find the damper curve that meets targets, and its specification with a tolerance band"},
     {"run", cmd_run, "run a study file (no file: the built-in thesis study) into a report"},
     {"init", cmd_init, "write a commented example study file"},
     {"serve", serve_command, "the interactive tool: a local web page and JSON API (dampspec serve --help)"},

@@ -33,6 +33,9 @@ DS_API ds_status ds_csv_read_columns(const char *path, const char *const names[2
 
 /* Read a dyno table (header `velocity,force`, units m/s and N) into a DS_DAMPER_TABLE curve with
  * ds_damper_table's rules; a row that breaks them is named by file and line ("f.csv:7: row 3: ...").
+ * A file of more than two columns (a design's spec.csv: velocity, force, force_min, force_max) gives
+ * its "velocity" and "force" columns; "PATH:COLUMN" (PATH not itself a file, COLUMN a plain name) its
+ * "velocity" and COLUMN columns, e.g. spec.csv:force_max for the band's upper corner curve.
  * *d untouched on failure. */
 DS_API ds_status ds_csv_read_damper_table(const char *path, ds_damper *d, ds_error *err);
 

@@ -30,5 +30,8 @@
 #include <dampspec/study.h>
 #include <dampspec/plot.h>
 #include <dampspec/report.h>
+#include <dampspec/design.h>
+#include <dampspec/metric.h>
+#include <dampspec/design_io.h>
 
 #endif

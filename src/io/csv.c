@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <dampspec/atomic_file.h>
 #include <dampspec/text_input.h>
@@ -358,6 +359,159 @@ ds_status ds_csv_read_columns(const char *path, const char *const names[2], cons
     return DS_OK;
 }
 
+/* A file of more than two columns (a design's spec.csv: velocity, force, force_min, force_max): the
+ * column named "velocity" and the column named col, under a header of named fields; every row has as
+ * many fields as the header. C locale must be active. */
+static ds_status read_picked(const char *path, const char *col, columns *c, ds_error *err)
+{
+    errno = 0;
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        const int e = errno;
+        char why[128];
+        if (strerror_r(e, why, sizeof why) != 0) {
+            snprintf(why, sizeof why, "error %d", e);
+        }
+        return ds_error_set(err, DS_EIO, "path", NAN, "cannot open '%s': %s", path, why);
+    }
+    char *buf = NULL;
+    size_t bufsize = 0, lineno = 0, nf_header = 0;
+    long iv = -1, ic = -1;
+    ds_status st = DS_OK;
+    while (st == DS_OK && getline(&buf, &bufsize, fp) >= 0) {
+        lineno++;
+        char *s = buf;
+        if (lineno == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF) {
+            s += 3;
+        }
+        char *hash = strchr(s, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        s = trim(s);
+        if (s[0] == '\0') {
+            continue;
+        }
+        char *f[16];
+        size_t nf = 0;
+        char *start = s;
+        for (char *p = s;; p++) {
+            if (*p == ',' || *p == '\0') {
+                int end = *p == '\0';
+                *p = '\0';
+                if (nf < 16) {
+                    f[nf] = field_text(start);
+                }
+                nf++;
+                start = p + 1;
+                if (end) {
+                    break;
+                }
+            }
+        }
+        if (nf > 16) {
+            st = ds_error_set(err, DS_EPARSE, "path", (double)lineno, "%s:%zu: %zu fields, at most 16", path, lineno, nf);
+            break;
+        }
+        if (nf_header == 0) {
+            nf_header = nf;
+            for (size_t k = 0; k < nf; k++) {
+                char *name, *unit;
+                if (split_unit(f[k], &name, &unit) != 0) {
+                    st = ds_error_set(err, DS_EPARSE, "path", (double)lineno,
+                                      "%s:%zu: header field %zu: unit must be written 'name [unit]'", path, lineno, k + 1);
+                    break;
+                }
+                if (same_name(name, "velocity")) {
+                    iv = (long)k;
+                } else if (same_name(name, col)) {
+                    ic = (long)k;
+                }
+            }
+            if (st == DS_OK && (iv < 0 || ic < 0)) {
+                st = ds_error_set(err, DS_EPARSE, "path", (double)lineno,
+                                  "%s:%zu: the header has no '%s' column (needed: velocity and %s)", path, lineno,
+                                  iv < 0 ? "velocity" : col, col);
+            }
+            continue;
+        }
+        if (nf != nf_header) {
+            st = ds_error_set(err, DS_EPARSE, "path", (double)lineno, "%s:%zu: %zu fields, expected %zu as the header",
+                              path, lineno, nf, nf_header);
+            break;
+        }
+        double a, b;
+        if (parse_number(f[iv], &a) != 0 || parse_number(f[ic], &b) != 0) {
+            st = ds_error_set(err, DS_EPARSE, "path", (double)lineno, "%s:%zu: a field is not a finite number", path,
+                              lineno);
+            break;
+        }
+        if (columns_push(c, a, b, lineno) != 0) {
+            st = ds_error_set(err, DS_ENOMEM, "path", NAN, "%s: out of memory at line %zu", path, lineno);
+        }
+    }
+    if (st == DS_OK && nf_header == 0) {
+        st = ds_error_set(err, DS_EPARSE, "path", NAN, "%s: no header line: the file is empty", path);
+    }
+    if (st == DS_OK && c->n == 0) {
+        st = ds_error_set(err, DS_EPARSE, "path", NAN, "%s: no data rows after the header", path);
+    }
+    free(buf);
+    fclose(fp);
+    return st;
+}
+
+/* Fields in the first line that is not blank or a comment (0 when none can be read). */
+static size_t header_fields(const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return 0;
+    }
+    char *buf = NULL;
+    size_t bufsize = 0, nf = 0;
+    while (getline(&buf, &bufsize, fp) >= 0) {
+        char *hash = strchr(buf, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        char *s = trim(buf);
+        if (s[0] == '\0') {
+            continue;
+        }
+        nf = 1;
+        for (char *p = s; *p; p++) {
+            nf += *p == ',';
+        }
+        break;
+    }
+    free(buf);
+    fclose(fp);
+    return nf;
+}
+
+/* PATH:COLUMN (a column of a many-column table such as a design's spec.csv) when PATH itself is not a
+ * file and COLUMN is a plain name: splits into file and column. */
+static int split_column(const char *path, char *file, size_t len, const char **col)
+{
+    const char *colon = strrchr(path, ':');
+    if (colon == NULL || colon == path || colon[1] == '\0' || access(path, F_OK) == 0) {
+        return 0;
+    }
+    for (const char *q = colon + 1; *q; q++) {
+        if (!(*q == '_' || (*q >= 'a' && *q <= 'z') || (*q >= 'A' && *q <= 'Z') || (*q >= '0' && *q <= '9'))) {
+            return 0;
+        }
+    }
+    if ((size_t)(colon - path) >= len) {
+        return 0;
+    }
+    memcpy(file, path, (size_t)(colon - path));
+    file[colon - path] = '\0';
+    *col = colon + 1;
+    return 1;
+}
+
 ds_status ds_csv_read_damper_table(const char *path, ds_damper *d, ds_error *err)
 {
     static const char *const names[2] = {"velocity", "force"};
@@ -366,7 +520,27 @@ ds_status ds_csv_read_damper_table(const char *path, ds_damper *d, ds_error *err
         return ds_error_set(err, DS_EINVAL, "d", NAN, "csv: damper pointer d is NULL");
     }
     columns c;
-    ds_status st = read_columns(path, names, units, &c, err);
+    ds_status st;
+    char file[1024];
+    const char *col = NULL;
+    if (path != NULL && split_column(path, file, sizeof file, &col)) {
+        path = file;
+    }
+    if (path != NULL && (col != NULL || header_fields(path) > 2)) {
+        /* A many-column table: velocity and the chosen column ("force" when none is named). */
+        memset(&c, 0, sizeof c);
+        c_numeric cn = {(locale_t)0, (locale_t)0};
+        st = c_numeric_enter(&cn, err);
+        if (st == DS_OK) {
+            st = read_picked(path, col != NULL ? col : "force", &c, err);
+            c_numeric_leave(&cn);
+        }
+        if (st != DS_OK) {
+            columns_free(&c);
+        }
+    } else {
+        st = read_columns(path, names, units, &c, err);
+    }
     if (st != DS_OK) {
         return st;
     }

@@ -1,0 +1,417 @@
+/* design.c: the design problem (defaults, free variables, checks) and the exact evaluation of one design
+ * point: the free variables applied to the base car and curve (the DoE's rules, doe.h), every load case
+ * simulated with its run metrics, the modes computed for the modal metrics, each target judged.
+ * SPDX-License-Identifier: MIT */
+#include "design_impl.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <dampspec/compare.h>
+
+const char *ds_design_op_text(ds_design_op op)
+{
+    switch (op) {
+    case DS_DESIGN_LE: return "<=";
+    case DS_DESIGN_GE: return ">=";
+    case DS_DESIGN_EQ: return "=";
+    }
+    return "?";
+}
+
+void ds_design_problem_init(ds_design_problem *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    memset(p, 0, sizeof *p);
+    ds_vehicle_default(&p->vehicle, DS_MODEL_QUARTER2);
+    ds_damper_linear(&p->base, 2113.62, NULL);
+    p->goal = DS_DESIGN_FEASIBLE;
+    p->pareto_points = 10;
+    static const double v[] = {0.05, 0.1, 0.2, 0.3, 0.5, 1.0};
+    p->n_spec = sizeof v / sizeof v[0];
+    memcpy(p->spec_velocities, v, sizeof v);
+    p->seed = 1;
+    p->budget = 600;
+    p->band = 1;
+}
+
+ds_status ds_design_free_parse(const char *text, ds_model_kind kind, ds_doe_factor *f, ds_error *err)
+{
+    if (text == NULL || f == NULL) {
+        return ds_error_set(err, DS_EINVAL, "free", NAN, "free variable text and output must not be NULL");
+    }
+    /* "cs" is the linear slope of both directions: the DoE's "ls" (on a base without a knee it stays a
+     * straight line). */
+    if (strncmp(text, "cs=", 3) == 0) {
+        char tmp[128];
+        snprintf(tmp, sizeof tmp, "ls=%s", text + 3);
+        ds_doe_factor g;
+        ds_status st = ds_doe_factor_parse(tmp, kind, &g, err);
+        if (st != DS_OK) {
+            if (err != NULL) {
+                /* name the variable as the user wrote it */
+                char *hit = strstr(err->msg, "factor ls");
+                if (hit != NULL) {
+                    char msg[sizeof err->msg];
+                    snprintf(msg, sizeof msg, "%.*sfree variable cs%s", (int)(hit - err->msg), err->msg, hit + 9);
+                    snprintf(err->msg, sizeof err->msg, "%s", msg);
+                }
+                snprintf(err->param, sizeof err->param, "cs");
+            }
+            return st;
+        }
+        snprintf(g.name, sizeof g.name, "cs");
+        snprintf(g.label, sizeof g.label, "CS");
+        *f = g;
+        return DS_OK;
+    }
+    ds_status st = ds_doe_factor_parse(text, kind, f, err);
+    if (st != DS_OK && err != NULL && strstr(err->msg, "unknown factor") != NULL) {
+        size_t n = strlen(err->msg);
+        snprintf(err->msg + n, sizeof err->msg - n, ", cs");
+    }
+    return st;
+}
+
+static int name_ok(const char *s)
+{
+    return ds_compare_case_name_ok(s);
+}
+
+ds_status ds_design_check(const ds_design_problem *p, ds_error *err)
+{
+    if (p == NULL) {
+        return ds_error_set(err, DS_EINVAL, "design", NAN, "design problem is NULL");
+    }
+    if (p->n_free < 1 || p->n_free > DS_DESIGN_MAX_FREE) {
+        return ds_error_set(err, DS_EINVAL, "free", (double)p->n_free,
+                            "%zu free variables: a design takes 1 to %d (--free NAME=LO:HI)", p->n_free,
+                            DS_DESIGN_MAX_FREE);
+    }
+    ds_status st = ds_doe_factors_check(p->free, p->n_free, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (p->n_loads > DS_DESIGN_MAX_LOADS || p->n_targets > DS_DESIGN_MAX_TARGETS) {
+        return ds_error_set(err, DS_EINVAL, p->n_loads > DS_DESIGN_MAX_LOADS ? "load" : "target", NAN,
+                            "at most %d load cases and %d targets", DS_DESIGN_MAX_LOADS, DS_DESIGN_MAX_TARGETS);
+    }
+    for (size_t i = 0; i < p->n_loads; i++) {
+        if (!name_ok(p->loads[i].name)) {
+            return ds_error_set(err, DS_EINVAL, "load", NAN, "load case name '%s': accepted letters, digits, _ and -",
+                                p->loads[i].name);
+        }
+        for (size_t j = 0; j < i; j++) {
+            if (strcmp(p->loads[i].name, p->loads[j].name) == 0) {
+                return ds_error_set(err, DS_EINVAL, "load", NAN, "load case '%s' is given twice", p->loads[i].name);
+            }
+        }
+    }
+    const size_t n_obj = p->goal == DS_DESIGN_PARETO ? 2 : p->goal == DS_DESIGN_FEASIBLE ? 0 : 1;
+    if (p->n_targets == 0 && n_obj == 0) {
+        return ds_error_set(err, DS_EINVAL, "target", NAN,
+                            "a design needs a target (--target 'METRIC OP VALUE') or an objective");
+    }
+    for (size_t i = 0; i < p->n_targets + n_obj; i++) {
+        const ds_design_metric *m = i < p->n_targets ? &p->targets[i].metric : &p->objective[i - p->n_targets];
+        if (m->kind != DS_DMETRIC_MODAL && m->load >= p->n_loads) {
+            return ds_error_set(err, DS_EINVAL, "metric", NAN, "metric %s: load case %zu does not exist", m->name,
+                                m->load);
+        }
+        if (m->kind == DS_DMETRIC_RIDE || m->kind == DS_DMETRIC_EQUIV) {
+            return ds_error_set(err, DS_EINVAL, "metric", NAN, "metric %s cannot be evaluated in this build",
+                                m->name);
+        }
+    }
+    for (size_t i = 0; i < p->n_targets; i++) {
+        const ds_design_target *t = &p->targets[i];
+        if (!isfinite(t->value)) {
+            return ds_error_set(err, DS_EINVAL, "target", t->value, "target %s: value must be finite",
+                                t->metric.name);
+        }
+        if (t->op == DS_DESIGN_EQ && !(t->tol_rel > 0.0 && t->tol_rel < 1.0)) {
+            return ds_error_set(err, DS_EINVAL, "target", t->tol_rel,
+                                "target %s = %g: tolerance %g must be > 0 and < 1 (relative)", t->metric.name,
+                                t->value, t->tol_rel);
+        }
+        if (t->op == DS_DESIGN_EQ && t->value == 0.0) {
+            return ds_error_set(err, DS_EINVAL, "target", t->value,
+                                "target %s = 0: a relative tolerance needs a non-zero value; use <= and >=",
+                                t->metric.name);
+        }
+    }
+    if (p->n_spec < 1 || p->n_spec > DS_DESIGN_MAX_SPEC) {
+        return ds_error_set(err, DS_EINVAL, "spec-velocities", (double)p->n_spec, "1 to %d spec velocities",
+                            DS_DESIGN_MAX_SPEC);
+    }
+    for (size_t i = 0; i < p->n_spec; i++) {
+        double v = p->spec_velocities[i];
+        if (!(v > 0.0) || !isfinite(v) || (i > 0 && !(v > p->spec_velocities[i - 1]))) {
+            return ds_error_set(err, DS_EINVAL, "spec-velocities", v,
+                                "spec velocity %g m/s: the list must be finite, > 0 and increasing", v);
+        }
+    }
+    if (p->goal == DS_DESIGN_PARETO && (p->pareto_points < 2 || p->pareto_points > DS_DESIGN_MAX_PARETO)) {
+        return ds_error_set(err, DS_EINVAL, "points", (double)p->pareto_points, "--points %zu: accepted 2 to %d",
+                            p->pareto_points, DS_DESIGN_MAX_PARETO);
+    }
+    if (p->budget < 10) {
+        return ds_error_set(err, DS_EINVAL, "budget", (double)p->budget, "--budget %zu: accepted >= 10 evaluations",
+                            p->budget);
+    }
+    return DS_OK;
+}
+
+/* ---------------------------------------------------------------- evaluation */
+
+static ds_status evaluate_with(const ds_design_problem *p, const ds_vehicle *veh, const ds_damper *d,
+                               ds_design_point *out, ds_error *err)
+{
+    ds_model model;
+    ds_status st = ds_model_build(&model, veh, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    ds_damper dampers[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        dampers[j] = *d;
+    }
+    const size_t n_obj = p->goal == DS_DESIGN_PARETO ? 2 : p->goal == DS_DESIGN_FEASIBLE ? 0 : 1;
+    const size_t n_all = p->n_targets + n_obj;
+    double value[DS_DESIGN_MAX_TARGETS + 2];
+    for (size_t i = 0; i < n_all; i++) {
+        value[i] = NAN;
+    }
+    /* Run metrics, one simulation per load case that has any. */
+    for (size_t l = 0; l < p->n_loads; l++) {
+        ds_metric ms[DS_DESIGN_MAX_TARGETS + 2];
+        size_t idx[DS_DESIGN_MAX_TARGETS + 2];
+        size_t n = 0;
+        for (size_t i = 0; i < n_all; i++) {
+            const ds_design_metric *m = i < p->n_targets ? &p->targets[i].metric : &p->objective[i - p->n_targets];
+            if (m->kind == DS_DMETRIC_RUN && m->load == l) {
+                ms[n] = m->run;
+                idx[n++] = i;
+            }
+        }
+        if (n == 0) {
+            continue;
+        }
+        double v[DS_DESIGN_MAX_TARGETS + 2];
+        st = ds_metrics_evaluate(&model, dampers, model.n_mounts, &p->loads[l].road, &p->loads[l].sim, ms, n, v,
+                                 err);
+        if (st != DS_OK) {
+            char pre[96];
+            snprintf(pre, sizeof pre, "load case %s", p->loads[l].name);
+            ds_error_prefix(err, pre);
+            return st;
+        }
+        for (size_t k = 0; k < n; k++) {
+            value[idx[k]] = v[k];
+        }
+    }
+    /* Modal metrics: the car with its dampers linearised at v = 0. */
+    int need_modes = 0;
+    for (size_t i = 0; i < n_all; i++) {
+        const ds_design_metric *m = i < p->n_targets ? &p->targets[i].metric : &p->objective[i - p->n_targets];
+        need_modes |= m->kind == DS_DMETRIC_MODAL;
+    }
+    if (need_modes) {
+        ds_modes modes;
+        st = ds_modes_compute(&model, dampers, model.n_mounts, &modes, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        for (size_t i = 0; i < n_all; i++) {
+            const ds_design_metric *m = i < p->n_targets ? &p->targets[i].metric : &p->objective[i - p->n_targets];
+            if (m->kind != DS_DMETRIC_MODAL) {
+                continue;
+            }
+            /* A mode that turned real (over-damped) under this design has no zeta < 1 pair: NaN. */
+            const ds_mode *md = ds_modes_find(&modes, m->mode);
+            if (md == NULL || !md->oscillatory) {
+                continue;
+            }
+            value[i] = strcmp(m->key, "zeta") == 0 ? md->zeta : strcmp(m->key, "f_n") == 0 ? md->f_n : md->omega_n;
+        }
+    }
+    out->vehicle = *veh;
+    out->damper = *d;
+    for (size_t i = 0; i < p->n_targets; i++) {
+        out->target_value[i] = value[i];
+    }
+    out->objective_value[0] = n_obj > 0 ? value[p->n_targets] : NAN;
+    out->objective_value[1] = n_obj > 1 ? value[p->n_targets + 1] : NAN;
+    return DS_OK;
+}
+
+static ds_status apply_x(const ds_design_problem *p, const double x[], ds_vehicle *veh, ds_damper *d, ds_error *err)
+{
+    return ds_doe_apply(p->free, p->n_free, x, &p->vehicle, &p->base, veh, d, err);
+}
+
+ds_status ds_design_evaluate(const ds_design_problem *p, const double x[], ds_design_point *out, ds_error *err)
+{
+    if (p == NULL || x == NULL || out == NULL) {
+        return ds_error_set(err, DS_EINVAL, "design", NAN, "ds_design_evaluate: NULL argument");
+    }
+    ds_vehicle veh;
+    ds_damper d;
+    ds_status st = apply_x(p, x, &veh, &d, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    ds_design_point pt;
+    memset(&pt, 0, sizeof pt);
+    memcpy(pt.x, x, p->n_free * sizeof *x);
+    st = evaluate_with(p, &veh, &d, &pt, err);
+    if (st == DS_OK) {
+        *out = pt;
+    }
+    return st;
+}
+
+ds_status ds_design_evaluate_damper(const ds_design_problem *p, const double x[], const ds_damper *d,
+                                    ds_design_point *out, ds_error *err)
+{
+    if (p == NULL || d == NULL || out == NULL) {
+        return ds_error_set(err, DS_EINVAL, "design", NAN, "ds_design_evaluate_damper: NULL argument");
+    }
+    ds_vehicle veh = p->vehicle;
+    if (x != NULL) {
+        ds_damper ignored;
+        ds_status st = apply_x(p, x, &veh, &ignored, err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    ds_design_point pt;
+    memset(&pt, 0, sizeof pt);
+    if (x != NULL) {
+        memcpy(pt.x, x, p->n_free * sizeof *x);
+    }
+    ds_status st = evaluate_with(p, &veh, d, &pt, err);
+    if (st == DS_OK) {
+        *out = pt;
+    }
+    return st;
+}
+
+/* ---------------------------------------------------------------- judging */
+
+double ds_design_target_violation(const ds_design_ctx *c, size_t i, double a)
+{
+    const ds_design_target *t = &c->p->targets[i];
+    if (!isfinite(a)) {
+        return 1e3;
+    }
+    const double s = c->target_scale[i];
+    switch (t->op) {
+    case DS_DESIGN_LE: return fmax(0.0, (a - t->value) / s);
+    case DS_DESIGN_GE: return fmax(0.0, (t->value - a) / s);
+    case DS_DESIGN_EQ: return fmax(0.0, fabs(a - t->value) / s - t->tol_rel);
+    }
+    return 0.0;
+}
+
+void ds_design_judge(const ds_design_ctx *c, ds_design_point *pt)
+{
+    const ds_design_problem *p = c->p;
+    double v = 0.0;
+    for (size_t i = 0; i < p->n_targets; i++) {
+        const ds_design_target *t = &p->targets[i];
+        const double a = pt->target_value[i];
+        switch (t->op) {
+        case DS_DESIGN_LE: pt->margin[i] = t->value - a; break;
+        case DS_DESIGN_GE: pt->margin[i] = a - t->value; break;
+        case DS_DESIGN_EQ: pt->margin[i] = t->tol_rel * fabs(t->value) - fabs(a - t->value); break;
+        }
+        v += ds_design_target_violation(c, i, a);
+    }
+    for (size_t k = 0; k < 2; k++) {
+        if ((p->goal == DS_DESIGN_MINIMIZE || p->goal == DS_DESIGN_MAXIMIZE) && k == 0 &&
+            !isfinite(pt->objective_value[0])) {
+            v += 1e3;
+        }
+        if (p->goal == DS_DESIGN_PARETO && !isfinite(pt->objective_value[k])) {
+            v += 1e3;
+        }
+    }
+    pt->violation = v;
+    pt->feasible = v == 0.0;
+}
+
+/* ---------------------------------------------------------------- threads */
+
+typedef struct pool {
+    size_t n, next, failures;
+    int (*fn)(void *, size_t);
+    void *user;
+    pthread_mutex_t lock;
+} pool;
+
+static void *pool_worker(void *arg)
+{
+    pool *q = arg;
+    for (;;) {
+        pthread_mutex_lock(&q->lock);
+        size_t i = q->next < q->n ? q->next++ : q->n;
+        pthread_mutex_unlock(&q->lock);
+        if (i >= q->n) {
+            return NULL;
+        }
+        int bad = q->fn(q->user, i);
+        if (bad) {
+            pthread_mutex_lock(&q->lock);
+            q->failures++;
+            pthread_mutex_unlock(&q->lock);
+        }
+    }
+}
+
+unsigned ds_design_threads(unsigned requested, size_t n)
+{
+    unsigned t = requested;
+    if (t == 0) {
+        long online = sysconf(_SC_NPROCESSORS_ONLN);
+        t = online > 0 ? (unsigned)online : 1u;
+    }
+    if (t > 64) {
+        t = 64;
+    }
+    if (n < t) {
+        t = n > 0 ? (unsigned)n : 1u;
+    }
+    return t;
+}
+
+size_t ds_design_parallel(size_t n, unsigned threads, int (*fn)(void *user, size_t i), void *user)
+{
+    pool q = {n, 0, 0, fn, user, PTHREAD_MUTEX_INITIALIZER};
+    unsigned nt = ds_design_threads(threads, n);
+    if (nt <= 1) {
+        pool_worker(&q);
+        return q.failures;
+    }
+    pthread_t tid[64];
+    unsigned started = 0;
+    for (unsigned t = 0; t < nt; t++) {
+        if (pthread_create(&tid[t], NULL, pool_worker, &q) != 0) {
+            break;
+        }
+        started++;
+    }
+    if (started == 0) {
+        pool_worker(&q);
+    }
+    for (unsigned t = 0; t < started; t++) {
+        pthread_join(tid[t], NULL);
+    }
+    return q.failures;
+}

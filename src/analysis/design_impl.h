@@ -1,0 +1,35 @@
+/* design_impl.h: what the design's files share (not installed): the search context with each target's
+ * scale, the deterministic parallel loop, and the normalised violation of a point.
+ * SPDX-License-Identifier: MIT */
+#ifndef DAMPSPEC_DESIGN_IMPL_H
+#define DAMPSPEC_DESIGN_IMPL_H
+
+#include <dampspec/design.h>
+
+/* Scales that make targets and objectives dimensionless: |value| of each target (or, for a target of
+ * 0, the magnitude of its metric at the base design), |objective| at the base. */
+typedef struct ds_design_ctx {
+    const ds_design_problem *p;
+    double target_scale[DS_DESIGN_MAX_TARGETS];
+    double objective_scale[2];
+    unsigned threads;
+} ds_design_ctx;
+
+/* Run fn(user, i) for i in [0, n) on up to threads threads; each i writes only its own slot, so results
+ * are the same for any thread count. fn returns 0, or non-zero to record a failure (which does not stop
+ * the others). Returns the number of failures. */
+size_t ds_design_parallel(size_t n, unsigned threads, int (*fn)(void *user, size_t i), void *user);
+
+/* Fill margins, violation and feasible of pt from its values. */
+void ds_design_judge(const ds_design_ctx *c, ds_design_point *pt);
+
+/* Normalised violation of target i at achieved value a (0 when it holds; 1e3 when a is not finite). */
+double ds_design_target_violation(const ds_design_ctx *c, size_t i, double a);
+
+/* The spec rows and the band of the curve of best (design_band.c); adds its evaluations to *evals. */
+ds_status ds_design_band(const ds_design_ctx *c, ds_design_result *r, ds_error *err);
+
+/* Worker threads for a request (0 = online cores), at most n, at least 1. */
+unsigned ds_design_threads(unsigned requested, size_t n);
+
+#endif
