@@ -26,7 +26,7 @@
 
 static void usage(FILE *out)
 {
-    fprintf(out, "usage: dampspec run [STUDY.yaml] [-o DIR] [--quiet] [--threads N]\n\n"
+    fprintf(out, "usage: dampspec run [STUDY.yaml] [-o DIR] [--quiet] [--histories] [--threads N]\n\n"
                  "Runs every analysis a study file names and writes DIR (default: the study's output.folder,\n"
                  "else dampspec-out): results.json, report.html (self-contained), CSV and PNG/SVG plots.\n"
                  "Without STUDY.yaml it runs the built-in default study: the thesis workflow on its reference\n"
@@ -36,6 +36,9 @@ static void usage(FILE *out)
                  "nothing half-written; an existing DIR is replaced only if it holds a results.json.\n\n"
                  "  -o, --output DIR  output folder\n"
                  "  --quiet           no progress bar\n"
+                 "  --histories       also write every run's full-rate channels as CSV (step_<damper>.csv,\n"
+                 "                    sweep_<damper>.csv; 18 MB per damper for a 200 s sweep), as the study's\n"
+                 "                    output.histories: true does\n"
                  "  --threads N       DoE worker threads (default: every core)\n"
                  "Interrupted (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE), it removes its temporary folder and exits\n"
                  "128 + the signal (130, 143, 129, 131, 141). DIR.lock beside DIR is held while a run writes DIR: a\n"
@@ -489,6 +492,7 @@ int cmd_run(int argc, char **argv)
 {
     const char *file = NULL, *out = NULL;
     int quiet = 0;
+    int histories = 0;
     size_t threads = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -503,6 +507,8 @@ int cmd_run(int argc, char **argv)
             out = argv[++i];
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
+        } else if (strcmp(a, "--histories") == 0) {
+            histories = 1;
         } else if (strcmp(a, "--threads") == 0) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "dampspec: error: --threads needs a number\n");
@@ -526,6 +532,9 @@ int cmd_run(int argc, char **argv)
     ds_study *study = file != NULL ? ds_study_load(file, &err) : ds_study_default(&err);
     if (study == NULL) {
         return cli_error(&err, err.code == DS_ENOMEM ? 1 : 2);
+    }
+    if (histories) {
+        study->output_histories = 1;
     }
     ds_warnings warnings = {0}; /* printed once the run has finished; the report lists them too */
     if (ds_study_plausibility(study, &warnings, &err) == DS_ENOMEM) {

@@ -15,7 +15,8 @@ extern "C" {
 #endif
 
 #define DS_PLOT_PALETTE 8       /* distinct series colours before they repeat */
-#define DS_PLOT_MAX_POINTS 6000 /* longer line series are thinned by min/max per bucket (envelope kept) */
+#define DS_PLOT_MAX_POINTS 2400 /* longer line series are thinned by min/max per bucket (envelope kept):
+                                   1200 buckets, about one per pixel column of a full-width figure */
 
 typedef enum ds_plot_format { DS_PLOT_PNG, DS_PLOT_SVG } ds_plot_format;
 

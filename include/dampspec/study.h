@@ -102,7 +102,9 @@ typedef struct ds_study {
     ds_study_analyses analyses;
     char
         output_folder[DS_STUDY_TEXT_MAX]; /* `output.folder`, default "dampspec-out" (relative to the current folder) */
-    unsigned output_formats;              /* `output.formats`, default PNG | SVG | CSV */
+    unsigned output_formats;              /* `output.formats`, default PNG | CSV (SVG on request) */
+    int output_histories;                 /* `output.histories`: 1 writes every run's full-rate channels as
+                                             CSV (step_<damper>.csv, sweep_<damper>.csv); default 0 */
 } ds_study;
 
 /* Parse a study from YAML text of len bytes. file names the text in messages ("study.yaml");

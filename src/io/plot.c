@@ -165,10 +165,32 @@ static ds_status series_points(const ds_plot_series *s, int logx, int logy, doub
         }
     } else {
         /* Envelope thinning: each bucket of consecutive samples contributes its minimum and its maximum,
-         * in their time order, so oscillations keep their peaks (a plain stride would alias them away). */
-        size_t buckets = DS_PLOT_MAX_POINTS / 2;
-        for (size_t b = 0; b < buckets; b++) {
-            size_t i0 = b * n / buckets, i1 = (b + 1) * n / buckets;
+         * in their time order, so oscillations keep their peaks (a plain stride would alias them away).
+         * Buckets are equal widths of the x axis as drawn (log or linear) when x only grows, so a log axis
+         * over linearly spaced bins keeps every sparse low-frequency bin and thins only where points
+         * crowd a pixel; other series are bucketed by index. */
+        const size_t buckets = DS_PLOT_MAX_POINTS / 2;
+        int by_axis = 1;
+        for (size_t i = 1; i < n && by_axis; i++) {
+            by_axis = s->x[i] >= s->x[i - 1];
+        }
+        const double a0 = axis_value(s->x[0], logx), a1 = axis_value(s->x[n - 1], logx);
+        by_axis = by_axis && isfinite(a0) && isfinite(a1) && a1 > a0;
+        size_t i0 = 0;
+        for (size_t b = 0; b < buckets && i0 < n; b++) {
+            size_t i1;
+            if (by_axis) {
+                const double edge = a0 + (a1 - a0) * (double)(b + 1) / (double)buckets;
+                i1 = i0;
+                while (i1 < n && (b + 1 == buckets || !(axis_value(s->x[i1], logx) >= edge))) {
+                    i1++;
+                }
+            } else {
+                i1 = (b + 1) * n / buckets;
+            }
+            if (i1 == i0) {
+                continue; /* an empty stretch of the axis */
+            }
             size_t imin = i0, imax = i0;
             for (size_t i = i0; i < i1; i++) {
                 if (!(s->y[i] >= s->y[imin])) {
@@ -178,6 +200,7 @@ static ds_status series_points(const ds_plot_series *s, int logx, int logy, doub
                     imax = i;
                 }
             }
+            i0 = i1;
             size_t first = imin < imax ? imin : imax, second = imin < imax ? imax : imin;
             x[m] = axis_value(s->x[first], logx);
             y[m] = axis_value(s->y[first], logy);

@@ -113,10 +113,12 @@ ds_status rp_write_labelled_csv(rctx *c, const char *name, size_t n_lab, const c
     return st;
 }
 
-/* Every channel of a run as CSV (csv.h): time first, "name [unit]" headers. */
+/* Every channel of a run as CSV (csv.h): time first, "name [unit]" headers. Full-rate histories are
+ * large (a 200 s sweep at 1 kHz is 18 MB per damper): written only when the study asks
+ * (`output.histories: true`, `dampspec run --histories`). */
 ds_status rp_write_channels_csv(rctx *c, const char *name, const ds_channels *ch)
 {
-    if (!(c->s->output_formats & DS_STUDY_OUT_CSV)) {
+    if (!(c->s->output_formats & DS_STUDY_OUT_CSV) || !c->s->output_histories) {
         return DS_OK;
     }
     char path[4200];

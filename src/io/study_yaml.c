@@ -105,7 +105,8 @@ static const char default_text[] =
     "\n"
     "output:\n"
     "  folder: dampspec-out\n"
-    "  formats: [png, svg, csv]  # results.json and report.html are always written\n";
+    "  formats: [png, csv]       # add svg for vector plots; results.json and report.html are always written\n"
+    "  histories: false          # true: every run's full-rate channels as CSV too (large)\n";
 
 const char *ds_study_default_text(void)
 {
@@ -1590,11 +1591,14 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
 
 static ds_status parse_output(const pctx *c, const yaml_node_t *n, ds_study *s)
 {
-    static const char *const keys[] = {"folder", "formats"};
+    static const char *const keys[] = {"folder", "formats", "histories"};
     static const char *const formats[] = {"png", "svg", "csv"};
     ds_status st = need_mapping(c, n, "output");
     if (st == DS_OK) {
-        st = check_keys(c, n, "output", keys, 2);
+        st = check_keys(c, n, "output", keys, 3);
+    }
+    if (st == DS_OK) {
+        st = get_bool(c, n, "output", "histories", &s->output_histories);
     }
     if (st == DS_OK) {
         st = get_string(c, n, "output", "folder", 0, s->output_folder, sizeof s->output_folder, NULL);
@@ -1648,7 +1652,7 @@ static void defaults(ds_study *s)
     s->analyses.n_ratios = 7;
     s->analyses.vary_points = 21;
     snprintf(s->output_folder, sizeof s->output_folder, "dampspec-out");
-    s->output_formats = DS_STUDY_OUT_PNG | DS_STUDY_OUT_SVG | DS_STUDY_OUT_CSV;
+    s->output_formats = DS_STUDY_OUT_PNG | DS_STUDY_OUT_CSV; /* SVG when asked: 8 MB on the default study */
 }
 
 static ds_status parse_root(const pctx *c, const yaml_node_t *root, ds_study *s)

@@ -46,3 +46,13 @@ foreach(args ${golden_cases})
                    ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_BINARY_DIR}/out/${name})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli)
 endforeach()
+
+# A default `dampspec run` writes under 5 MB (full-rate histories and SVG only when asked): measured on the
+# folder the golden case run_default leaves behind.
+find_program(DS_PYTHON3_CLI NAMES python3)
+if(DS_PYTHON3_CLI)
+  set_tests_properties(cli_run_default PROPERTIES FIXTURES_SETUP default_run_folder)
+  add_test(NAME cli_run_default_under_5mb
+           COMMAND ${DS_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/folder_size.py ${CMAKE_CURRENT_BINARY_DIR}/out/run_default/out 5000000)
+  set_tests_properties(cli_run_default_under_5mb PROPERTIES LABELS cli FIXTURES_REQUIRED default_run_folder)
+endif()
