@@ -21,6 +21,8 @@
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
+#include <dampspec/metrics.h>
+#include <dampspec/sweep.h>
 
 #include "jobs.h"
 #include "request.h"
@@ -248,6 +250,63 @@ static void api_channels(serve_state *s, const json_t *req, serve_reply *out)
         reply_json_indent(out, root, 0);
     }
     ds_channels_free(ch);
+    serve_request_free(&r);
+}
+
+/* POST /api/sweep = `dampspec sweep --json`: the sweep run judged per sector (ds_sweep_run), with the
+ * CLI's rules: the sweep's end below rate / 2, the bands checked, a record at least the sweep long
+ * (without a duration: the sweep plus its ring-out, ds_metrics_sweep_duration). */
+#define SWEEP_MAX_CROSSINGS 100000 /* knee crossings listed per mount, as the CLI lists them */
+static void api_sweep(serve_state *s, const json_t *req, serve_reply *out)
+{
+    serve_request r;
+    ds_error err;
+    ds_error_clear(&err);
+    if (serve_request_read(req, SERVE_KEYS_CAR | SERVE_KEYS_INPUT | SERVE_KEYS_SWEEP, s->temp_dir, &r, &err) !=
+        DS_OK) {
+        reply_status(out, &err);
+        return;
+    }
+    char msg[300];
+    const double nyquist = 0.5 * r.sim.rate;
+    ds_damper dampers[DS_MAX_MOUNTS];
+    fill_dampers(&r.damper, dampers);
+    if (!r.road_given || r.road.kind != DS_ROAD_SWEEP) {
+        serve_reply_error(out, 400, "sweep", "sweep needs sweep F0:F1:T (Hz, Hz, s) with amplitude A (m) or velocity V (m/s)");
+    } else if (!(r.road.f1_hz < nyquist)) {
+        snprintf(msg, sizeof msg, "rate = %g Hz: the sweep's end %g Hz must lie below rate/2 = %g Hz", r.sim.rate,
+                 r.road.f1_hz, nyquist);
+        serve_reply_error(out, 400, "rate", msg);
+    } else if (ds_bandrms_check(&r.bands, nyquist, r.road.f0_hz, r.road.f1_hz, &err) != DS_OK) {
+        snprintf(err.param, sizeof err.param, "bands");
+        reply_status(out, &err);
+    } else if (r.duration_given && r.sim.duration < r.road.sweep_time) {
+        snprintf(msg, sizeof msg, "duration %g s: must be >= the sweep time T = %g s", r.sim.duration,
+                 r.road.sweep_time);
+        serve_reply_error(out, 400, "duration", msg);
+    } else {
+        if (!r.duration_given) {
+            r.sim.duration = ds_metrics_sweep_duration(&r.model, dampers, r.model.n_mounts, &r.road);
+        }
+        const double samples = floor(r.sim.duration * r.sim.rate + 1e-9) + 1.0;
+        ds_sweep_options so;
+        ds_sweep_options_default(&so);
+        so.spectral = r.spectral;
+        so.bands = r.bands;
+        so.max_crossings = SWEEP_MAX_CROSSINGS;
+        ds_sweep_result *res = NULL;
+        if (!(samples <= (double)SERVE_MAX_SAMPLES)) {
+            snprintf(msg, sizeof msg, "duration %.6g s at rate %.6g Hz records %.6g samples: at most %u per run",
+                     r.sim.duration, r.sim.rate, samples, SERVE_MAX_SAMPLES);
+            serve_reply_error(out, 400, "duration", msg);
+        } else if (ds_sweep_run(&r.model, dampers, r.model.n_mounts, &r.road, &r.sim, &so, &res, &err) != DS_OK) {
+            reply_status(out, &err);
+        } else {
+            json_t *input = ds_json_input(&r.model, &r.road, &r.sim, res->run->n);
+            reply_json(out, ds_json_sweep(&r.model, &r.damper, input, res));
+            ds_sweep_result_free(res);
+        }
+    }
     serve_request_free(&r);
 }
 
@@ -592,14 +651,17 @@ static const route posts[] = {
     {"/api/channels", api_channels, SERVE_KEYS_CAR | SERVE_KEYS_INPUT | SERVE_KEYS_CHANNELS},
     {"/api/curve", api_curve, SERVE_KEYS_CAR | SERVE_KEYS_CURVE},
     {"/api/equiv", api_equiv, SERVE_KEYS_CAR | SERVE_KEYS_GRID | SERVE_KEYS_LAW},
+    {"/api/sweep", api_sweep, SERVE_KEYS_CAR | SERVE_KEYS_INPUT | SERVE_KEYS_SWEEP},
 };
 
 static const route *job_route(const char *kind)
 {
-    static const char *const kinds[] = {"modes", "frf", "simulate"};
+    static const char *const kinds[] = {"/api/modes", "/api/frf", "/api/simulate", "/api/sweep"};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
-        if (strcmp(kind, kinds[i]) == 0) {
-            return &posts[i];
+        for (size_t k = 0; k < sizeof posts / sizeof posts[0]; k++) {
+            if (strcmp(kind, kinds[i] + 5) == 0 && strcmp(posts[k].path, kinds[i]) == 0) {
+                return &posts[k];
+            }
         }
     }
     return NULL;
@@ -610,7 +672,7 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
     const route *r = job_route(kind);
     if (r == NULL) {
         char msg[160];
-        snprintf(msg, sizeof msg, "kind = %.40s: accepted: modes, frf, simulate", kind);
+        snprintf(msg, sizeof msg, "kind = %.40s: accepted: modes, frf, simulate, sweep", kind);
         serve_reply_error(out, 400, "kind", msg);
         return -1;
     }
@@ -622,9 +684,21 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
         return -1;
     }
     const int needs_road = (r->keys & SERVE_KEYS_INPUT) && !q.road_given;
+    int oversized = 0;
+    if (strcmp(kind, "sweep") == 0 && q.road_given && q.road.kind == DS_ROAD_SWEEP && !q.duration_given) {
+        /* The record the run will take: the sweep and its ring-out, as api_sweep sizes it. */
+        ds_damper dampers[DS_MAX_MOUNTS];
+        fill_dampers(&q.damper, dampers);
+        const double t = ds_metrics_sweep_duration(&q.model, dampers, q.model.n_mounts, &q.road);
+        oversized = !(floor(t * q.sim.rate + 1e-9) + 1.0 <= (double)SERVE_MAX_SAMPLES);
+    }
     serve_request_free(&q);
     if (needs_road) {
         serve_reply_error(out, 400, "step", "needs a road input: step A (m) | sweep F0:F1:T with amplitude or velocity");
+        return -1;
+    }
+    if (oversized) {
+        serve_reply_error(out, 400, "duration", "the sweep and its ring-out record more than 1000000 samples: shorten the sweep or lower the rate");
         return -1;
     }
     return 0;

@@ -21,6 +21,7 @@ static const char *const input_keys[] = {"step",     "ramp", "sweep",    "sweep-
 static const char *const grid_keys[] = {"freq", "fmin", "fmax", "points", NULL};
 static const char *const curve_keys[] = {"vmax", "points", NULL};
 static const char *const channel_keys[] = {"channels", NULL};
+static const char *const sweep_keys[] = {"bands", "estimator", "nfft", NULL};
 
 static int in_list(const char *key, const char *const list[])
 {
@@ -60,6 +61,9 @@ static int key_allowed(const char *key, unsigned keys)
     if ((keys & SERVE_KEYS_CURVE) && in_list(key, curve_keys)) {
         return 1;
     }
+    if ((keys & SERVE_KEYS_SWEEP) && in_list(key, sweep_keys)) {
+        return 1;
+    }
     return (keys & SERVE_KEYS_CHANNELS) && in_list(key, channel_keys);
 }
 
@@ -89,6 +93,9 @@ static ds_status unknown_key(const char *key, unsigned keys, ds_error *err)
     }
     if (keys & SERVE_KEYS_CHANNELS) {
         append_list(list, sizeof list, channel_keys);
+    }
+    if (keys & SERVE_KEYS_SWEEP) {
+        append_list(list, sizeof list, sweep_keys);
     }
     return ds_error_set(err, DS_EINVAL, key, NAN, "unknown field '%.60s' (accepted: %.180s)", key, list);
 }
@@ -330,6 +337,7 @@ static ds_status read_input(const json_t *root, serve_request *r, ds_error *err)
             return ds_error_set(err, DS_EINVAL, "duration", x, "duration = %.17g: must be a number > 0 (s)", x);
         }
         r->sim.duration = x;
+        r->duration_given = 1;
     }
     if ((st = get_number(root, "rate", &x, &given, err)) != DS_OK) {
         return st;
@@ -504,6 +512,41 @@ static ds_status read_curve(const json_t *root, serve_request *r, ds_error *err)
     return st;
 }
 
+/* The sweep analysis' own keys, as `dampspec sweep` takes them (--bands, --estimator, --nfft). */
+static ds_status read_sweep(const json_t *root, serve_request *r, ds_error *err)
+{
+    char text[512];
+    int given = 0;
+    ds_status st = get_text(root, "bands", text, sizeof text, 0, &given, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (given && ds_bandrms_parse(text, &r->bands, err) != DS_OK) {
+        ds_error_prefix(err, "bands");
+        snprintf(err->param, sizeof err->param, "bands");
+        return err->code;
+    }
+    if ((st = get_text(root, "estimator", text, sizeof text, 0, &given, err)) != DS_OK) {
+        return st;
+    }
+    if (given && ds_spectral_method_parse(text, &r->spectral.method, err) != DS_OK) {
+        ds_error_prefix(err, "estimator");
+        snprintf(err->param, sizeof err->param, "estimator");
+        return err->code;
+    }
+    size_t nfft = 0;
+    if ((st = get_count(root, "nfft", 2, SERVE_MAX_SAMPLES, &nfft, &given, err)) != DS_OK) {
+        return st;
+    }
+    if (given) {
+        if (r->spectral.method != DS_SPECTRAL_WELCH) {
+            return ds_error_set(err, DS_EINVAL, "nfft", (double)nfft, "nfft applies to estimator welch only");
+        }
+        r->spectral.nfft = nfft;
+    }
+    return DS_OK;
+}
+
 static ds_status read_channels(const json_t *root, serve_request *r, ds_error *err)
 {
     const json_t *list = json_object_get(root, "channels");
@@ -531,6 +574,8 @@ ds_status serve_request_read(const json_t *root, unsigned keys, const char *tabl
     ds_vehicle_default(&r->vehicle, DS_MODEL_QUARTER2);
     ds_damper_linear(&r->damper, 2113.62, NULL);
     ds_sim_options_default(&r->sim);
+    ds_bandrms_default_bands(&r->bands);
+    ds_spectral_options_default(&r->spectral);
     if (!json_is_object(root)) {
         return ds_error_set(err, DS_EINVAL, "body", NAN, "the request body must be one JSON object");
     }
@@ -560,6 +605,9 @@ ds_status serve_request_read(const json_t *root, unsigned keys, const char *tabl
     }
     if (st == DS_OK && (keys & SERVE_KEYS_CHANNELS)) {
         st = read_channels(root, r, err);
+    }
+    if (st == DS_OK && (keys & SERVE_KEYS_SWEEP)) {
+        st = read_sweep(root, r, err);
     }
     if (st != DS_OK) {
         serve_request_free(r);

@@ -27,7 +27,8 @@ enum {
     SERVE_KEYS_GRID = 4,    /* freq | fmin fmax points, phase */
     SERVE_KEYS_CURVE = 8,   /* vmax, points: the F-v curve */
     SERVE_KEYS_CHANNELS = 16, /* channels: names of recorded channels */
-    SERVE_KEYS_LAW = 32       /* velocity | amplitude (a sweep's road law, for the quasi-linear response), phase */
+    SERVE_KEYS_LAW = 32,      /* velocity | amplitude (a sweep's road law, for the quasi-linear response), phase */
+    SERVE_KEYS_SWEEP = 64     /* bands, estimator, nfft: the sweep analysis (dampspec sweep) */
 };
 
 typedef struct serve_request {
@@ -37,6 +38,9 @@ typedef struct serve_request {
     int road_given;
     ds_road road;
     ds_sim_options sim;
+    int duration_given;        /* 1 if "duration" was given */
+    ds_bands bands;            /* SERVE_KEYS_SWEEP: sectors (default the thesis's 0:1,1:3,3:8,8:15) */
+    ds_spectral_options spectral; /* SERVE_KEYS_SWEEP: estimator (default sweep) and nfft */
     int anti_phase;            /* "phase": "anti" */
     double *freq;              /* frequency grid [Hz], malloc'd */
     size_t n_freq;

@@ -23,7 +23,8 @@ const state = {
   seq: 0,            // updates asked for
   shown: 0,          // updates drawn
   job: null,         // {id, kind, timer}
-  sweep: null,       // exact sweep answers by setting key
+  sweeps: new Map(), // exact sweep answers (dampspec sweep --json) by setting key
+  bandChannel: 'body_acceleration',
   doe: null,
   charts: {},
   last: null,        // what was drawn last, for the tests: {requests, answers}
@@ -335,6 +336,7 @@ function draw(shown) {
   }, fvData);
 
   // Transmissibility: linear at v = 0 (solid) and quasi-linear (dashed) per setting.
+  const half = state.current.model.startsWith('half');
   for (const [id, pick] of [['plot-body', (f) => f.transmissibility], ['plot-wheel', (f) => (wheelKey(f) ? f[wheelKey(f)] : null)]]) {
     const f = shown[0].res.frf.frequency_hz;
     const s = [{ label: 'f [Hz]' }];
@@ -349,18 +351,28 @@ function draw(shown) {
         d.push(pick(x.res.equiv.frf).mag);
       }
     }
-    const sw = state.sweep && state.sweep.key === JSON.stringify(carFields(state.current)) ? state.sweep : null;
+    // The exact swept-sine estimate of each setting whose sweep has run, as points (every few bins).
     let data = d, ser = s;
-    if (sw && id === 'plot-body' && sw.body) {
-      ser = [...s, { label: 'exact sweep', stroke: '#000', width: 0, paths: () => null, points: { show: true, size: 3, fill: '#000' } }];
-      data = uPlot.join([[f, ...d.slice(1)], [sw.body.f, sw.body.mag]].map((t) => t));
-      data = [data[0], ...data.slice(1)];
+    const chName = id === 'plot-body' ? (half ? 'bounce_displacement' : 'body_displacement') : wheelChannel();
+    const extra = [];
+    for (const x of shown) {
+      const sw = state.sweeps.get(sweepKey(x.setting));
+      const est = sw && sw.tfestimate[chName];
+      if (!est) continue;
+      const fx = sw.tfestimate.frequency_hz;
+      const keep = [];
+      let last = 0;
+      fx.forEach((fv, i) => { if (fv >= 1.02 * last && fv <= FREQ.fmax) { keep.push(i); last = fv; } });
+      extra.push([keep.map((i) => fx[i]), keep.map((i) => est.mag[i])]);
+      ser = [...ser, { label: `${x.name} exact sweep`, stroke: x.color, paths: () => null, points: { show: true, size: 4, stroke: x.color, fill: '#fff' } }];
+    }
+    if (extra.length) {
+      data = uPlot.join([d, ...extra]);
     }
     chart(id, { series: ser, scales: logX, axes: [{ label: 'f [Hz]' }, { label: '|H| [m/m]', size: 50 }] }, data);
   }
 
   // Step time histories.
-  const half = state.current.model.startsWith('half');
   const body = half ? 'bounce' : 'body';
   for (const [id, ch, unit] of [['plot-step', `${body}_displacement`, 'm'], ['plot-acc', `${body}_acceleration`, 'm/s²']]) {
     const t = shown[0].res.channels.channels.time.data;
@@ -386,7 +398,7 @@ function draw(shown) {
     scales: { x: { time: false } }, axes: [{ label: 'Re p [rad/s]' }, { label: 'Im p [rad/s]', size: 50 }],
   }, poles);
 
-  drawBands();
+  drawBands(shown);
   drawDoe();
   metricsTable(shown);
 }
@@ -452,24 +464,48 @@ function drawDoe() {
   }, d);
 }
 
-function drawBands() {
+function sweepKey(setting) {
+  return JSON.stringify([carFields(setting), setting.load.velocity]);
+}
+function wheelChannel() {
+  const m = state.current.model;
+  return m === 'quarter1' ? null : m === 'quarter2' ? 'wheel_displacement' : m === 'half-roll' ? 'left_wheel_displacement' : 'front_wheel_displacement';
+}
+function bandLabel(b) { return `${b.lo_hz}-${b.hi_hz} Hz`; }
+
+// Band RMS per sector as bars: one group per sector, one bar per setting whose exact sweep has run.
+function drawBands(shown) {
   const fig = $('fig-bands');
-  const sw = state.sweep;
-  if (!sw || !sw.bands) { fig.style.display = 'none'; return; }
+  const have = shown.filter((x) => state.sweeps.has(sweepKey(x.setting)));
+  if (!have.length) { fig.style.display = 'none'; return; }
   fig.style.display = '';
-  const n = sw.bands.labels.length;
-  const x = Array.from({ length: n }, (_, i) => i + 1);
-  const s = [{ label: 'band' }];
+  const first = state.sweeps.get(sweepKey(have[0].setting));
+  const chSel = $('band-channel');
+  const names = Object.keys(first.bands[0].time_rms);
+  if (chSel.options.length !== names.length) {
+    chSel.innerHTML = '';
+    for (const n of names) chSel.append(el('option', { value: n }, n));
+    chSel.onchange = () => { state.bandChannel = chSel.value; changed(); };
+  }
+  if (!names.includes(state.bandChannel)) state.bandChannel = names[0];
+  chSel.value = state.bandChannel;
+  // Grouped bars: sector i, setting k at x = i (m + 1) + k + 1; each setting's series is null elsewhere.
+  const labels = first.bands.map(bandLabel);
+  const m = have.length;
+  const x = [];
+  for (let i = 0; i < labels.length; i++) for (let k = 0; k < m; k++) x.push(i * (m + 1) + k + 1);
+  const bars = uPlot.paths.bars({ size: [0.9, 60] });
+  const s = [{ label: 'sector' }];
   const d = [x];
-  const bars = uPlot.paths.bars({ size: [0.6 / Math.max(1, sw.bands.series.length), 60] });
-  sw.bands.series.forEach((b, i) => {
-    s.push({ label: b.name, stroke: b.color, fill: b.color + '99', paths: bars, points: { show: false } });
-    d.push(b.values);
-    void i;
+  have.forEach((h, k) => {
+    const sw = state.sweeps.get(sweepKey(h.setting));
+    s.push({ label: h.name, stroke: h.color, fill: h.color + 'aa', paths: bars, points: { show: false } });
+    d.push(x.map((_, j) => (j % m === k ? sw.bands[Math.floor(j / m)].time_rms[state.bandChannel] : null)));
   });
+  const centers = labels.map((_, i) => i * (m + 1) + (m + 1) / 2);
   chart('plot-bands', {
-    series: s, scales: { x: { time: false, range: [0.5, n + 0.5] } },
-    axes: [{ label: 'sector [Hz]', values: (u, ticks) => ticks.map((t) => sw.bands.labels[t - 1] || '') }, { label: sw.bands.unit, size: 60 }],
+    series: s, scales: { x: { time: false, range: [0, labels.length * (m + 1)] }, y: { range: (u, lo, hi) => [0, hi * 1.05] } },
+    axes: [{ label: 'sector', splits: () => centers, values: () => labels }, { label: `${state.bandChannel} time RMS`, size: 60 }],
   }, d);
 }
 
@@ -506,10 +542,16 @@ function metricRows(res) {
     rows.push({ label: 'travel max', unit: 'm', get: (r) => r.step.metrics.travel?.max });
     rows.push({ label: 'damper force max', unit: 'N', get: (r) => r.step.metrics.damper_force?.max });
   }
-  const sw = state.sweep;
-  if (sw && sw.rms) {
-    rows.push({ group: 'band RMS (exact sweep of the current setting)' });
-    for (const r of sw.rms) rows.push({ label: r.label, unit: r.unit, better: 'lower', fixed: r.value });
+  const sw = state.sweeps.get(sweepKey(state.current));
+  if (sw) {
+    rows.push({ group: 'band time RMS (exact sweep)' });
+    for (const [ci, ch] of Object.keys(sw.bands[0].time_rms).entries()) {
+      if (ci > 3) break; // displacements and accelerations of body and wheel; the CSV of dampspec sweep has all
+      sw.bands.forEach((b, bi) => {
+        rows.push({ label: `${ch} ${bandLabel(b)}`, unit: '', better: 'lower',
+                    get: (r, setting) => state.sweeps.get(sweepKey(setting))?.bands[bi]?.time_rms[ch] });
+      });
+    }
   }
   return rows;
 }
@@ -535,11 +577,11 @@ function metricsTable(shown) {
     const tr = el('tr', { 'data-metric': r.label }, el('td', {}, r.label), el('td', {}, r.unit));
     const line = [r.label, r.unit];
     for (const c of cols) {
-      const val = r.fixed !== undefined ? (c.main ? r.fixed : undefined) : r.get(c.res);
+      const val = r.get(c.res, c.setting);
       const td = el('td', { 'data-col': c.name, 'data-value': val === undefined || val === null ? '' : String(val) }, fmt(val));
       line.push(val === undefined || val === null ? '' : String(val));
       if (base && c !== base && r.get && Number.isFinite(val)) {
-        const b = r.get(base.res);
+        const b = r.get(base.res, base.setting);
         if (Number.isFinite(b) && b !== 0 && val !== b) {
           const change = r.abs ? (Math.abs(val) - Math.abs(b)) / Math.abs(b) : (val - b) / Math.abs(b);
           td.className = r.better === 'lower' ? (change < 0 ? 'better' : 'worse') : (change > 0 ? 'up' : 'down');
@@ -594,9 +636,22 @@ function buildJobs() {
     $('job-note').textContent = 'cancelled';
   };
   $('run-sweep').onclick = () => {
-    const car = carFields(state.current);
-    const req = { ...car, sweep: '0.1:20:100', velocity: state.current.load.velocity, channels: ['time', 'road', 'body_displacement'] };
-    startJob('sweep', req, (r) => { state.sweep = { key: JSON.stringify(car), ...r }; changed(); });
+    const todo = [{ setting: state.current }];
+    if (state.baseline) todo.push(state.baseline);
+    todo.push(...state.candidates);
+    const next = () => {
+      const item = todo.shift();
+      if (!item) { changed(); return; }
+      const key = sweepKey(item.setting);
+      if (state.sweeps.has(key)) { next(); return; }
+      const sw = state.info.study.load_cases.find((c) => c.fields.sweep !== undefined);
+      const law = sw ? { sweep: sw.fields.sweep, 'sweep-law': sw.fields['sweep-law'] } : { sweep: '0.1:20:100' };
+      startJob('sweep', { ...carFields(item.setting), ...law, velocity: item.setting.load.velocity }, (r) => {
+        state.sweeps.set(key, r);
+        next();
+      });
+    };
+    next();
   };
   $('run-doe').onclick = () => {
     const car = carFields(state.current);

@@ -61,6 +61,9 @@ try {
     ['simulate', { step: -0.03, ramp: 0.02, cs: 2500, duration: 2, rate: 2000 }],
     ['simulate', { sweep: '0.5:15:20', velocity: 0.1, ...knee, duration: 22, rate: 500 }],
     ['simulate', { model: 'half-roll', step: 0.04, phase: 'anti', duration: 2 }],
+    ['sweep', { sweep: '0.5:15:30', velocity: 0.1, ...knee, rate: 500 }],
+    ['sweep', { sweep: '1:12:20', amplitude: 0.01, cs: 3000, rate: 400, duration: 25, bands: '1:3,3:8,8:12' }],
+    ['sweep', { model: 'half-roll', sweep: '0.5:10:20', velocity: 0.05, phase: 'anti', rate: 200, estimator: 'welch', nfft: 1024 }],
   ];
   for (const [cmd, req] of cases) {
     const api = await post(server, `/api/${cmd}`, req);
@@ -153,6 +156,12 @@ try {
     ['/api/jobs', { kind: 'simulate', request: { step: 0.05, duration: 5000 } }, 'duration', 'an oversized job'],
     ['/api/jobs', { kind: 'format-disk' }, 'kind', 'an unknown job kind'],
     ['/api/equiv', { velocity: -0.3 }, 'velocity', 'a negative road velocity'],
+    ['/api/sweep', { step: 0.05 }, 'sweep', 'a sweep analysis of a step'],
+    ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, rate: 20 }, 'rate', 'a sweep past the Nyquist frequency'],
+    ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, duration: 10 }, 'duration', 'a record shorter than the sweep'],
+    ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, bands: '0:1,x' }, 'bands', 'bad bands'],
+    ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, nfft: 1024 }, 'nfft', 'nfft for the swept-sine estimate'],
+    ['/api/jobs', { kind: 'sweep', request: { sweep: '0.1:20:3000', velocity: 0.1 } }, 'duration', 'an oversized sweep job'],
     ['/api/equiv', { velocity: 0.3, amplitude: 0.01 }, 'amplitude', 'velocity and amplitude together'],
   ];
   for (const [endpoint, body, field, what] of refused) {
