@@ -7,3 +7,7 @@ foreach(src ${bench_srcs})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
   target_link_libraries(${name} PRIVATE dampspec_io)
 endforeach()
+# bench_serve measures dampspec serve in process and over loopback HTTP.
+if(TARGET bench_serve)
+  target_link_libraries(bench_serve PRIVATE dampspec_serve)
+endif()
