@@ -1,7 +1,15 @@
 # dampspec: objective numbers for damper specifications (quarter and half car models).
 # Layers (data flows one way): core <- analysis <- io <- cli (docs/README.md).
 cmake_minimum_required(VERSION 3.20)
-project(dampspec VERSION 0.1.0 LANGUAGES C)
+# The version's one source is include/dampspec/version.h (DS_VERSION_MAJOR/MINOR/PATCH).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/dampspec/version.h ds_version_lines
+     REGEX "^#define DS_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+foreach(line ${ds_version_lines})
+  string(REGEX MATCH "DS_VERSION_([A-Z]+) ([0-9]+)" _ "${line}")
+  set(ds_version_${CMAKE_MATCH_1} ${CMAKE_MATCH_2})
+endforeach()
+project(dampspec VERSION ${ds_version_MAJOR}.${ds_version_MINOR}.${ds_version_PATCH} LANGUAGES C)
+include(GNUInstallDirs)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -57,7 +65,10 @@ target_link_libraries(dampspec_io PUBLIC dampspec_analysis PkgConfig::YAML PkgCo
 # The installable shared library libdampspec: all layers, only DS_API symbols exported.
 add_library(dampspec_shared SHARED $<TARGET_OBJECTS:dampspec_core> $<TARGET_OBJECTS:dampspec_analysis>
                                    $<TARGET_OBJECTS:dampspec_io>)
-set_target_properties(dampspec_shared PROPERTIES OUTPUT_NAME dampspec VERSION ${PROJECT_VERSION})
+set_target_properties(dampspec_shared PROPERTIES OUTPUT_NAME dampspec EXPORT_NAME dampspec VERSION ${PROJECT_VERSION}
+                                                 SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(dampspec_shared INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dampspec_shared PRIVATE PkgConfig::GSL PkgConfig::FFTW PkgConfig::YAML
                       PkgConfig::JANSSON PkgConfig::PLPLOT PkgConfig::NLOPT Threads::Threads m)
 
@@ -70,8 +81,9 @@ target_link_libraries(dampspec PRIVATE dampspec_io)
 add_subdirectory(serve)
 target_link_libraries(dampspec PRIVATE dampspec_serve)
 
-install(TARGETS dampspec dampspec_shared)
-install(DIRECTORY include/dampspec DESTINATION include)
+# Install (cmake/install.cmake): the command, libdampspec.so.MAJOR, the headers, dampspec.pc and the
+# exported CMake package dampspec::dampspec.
+include(cmake/install.cmake)
 
 enable_testing()
 add_subdirectory(tests)

@@ -11,6 +11,8 @@
 #include <jansson.h>
 
 #include <dampspec/dampspec.h>
+#include <dampspec/json.h>
+#include <dampspec/json_doc.h>
 
 typedef struct cli_common {
     ds_vehicle vehicle;                 /* model + parameters (defaults: thesis reference car) */

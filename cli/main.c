@@ -50,7 +50,8 @@ static void usage(FILE *out)
                  "reference car), --ms kg --ks N/m ..., --cs N s/m | --rebound LS[,HS,KNEE] --compression\n"
                  "LS[,HS,KNEE] | --damper-table FILE, --json.\n"
                  "example: dampspec modes --rebound 3000,1200,0.15 --compression 1500,800,0.1\n"
-                 "exit status: 0 ok, 1 runtime failure, 2 bad input, 3 target cannot be reached.\n");
+                 "exit status: 0 ok, 1 runtime failure, 2 bad input, 3 target cannot be reached.\n"
+                 "dampspec --version prints the version.\n");
 }
 
 static const command *find(const char *name)
@@ -102,6 +103,11 @@ static int dispatch(int argc, char **argv)
     const char *name = argv[1];
     if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0) {
         usage(stdout);
+        return 0;
+    }
+    if (strcmp(name, "--version") == 0) {
+        /* The library's version as loaded (version.h), so a mismatched build shows. */
+        printf("dampspec %s\n", ds_version(NULL, NULL, NULL));
         return 0;
     }
     if (strcmp(name, "help") == 0) {

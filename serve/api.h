@@ -11,6 +11,7 @@
 #include <jansson.h>
 
 #include <dampspec/dampspec.h>
+#include <dampspec/json.h>
 
 #define DS_SERVE_VERSION "0.1.0"
 

@@ -42,3 +42,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/serve/CMakeLists.txt)
   add_subdirectory(serve)
 endif()
+
+# The layering rule (core <- analysis <- io <- front ends) on every include of src/ and include/, and its
+# self-test (an upward include must be caught).
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layers_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+set_tests_properties(layers layers_self_test PROPERTIES LABELS layers)
