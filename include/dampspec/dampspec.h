@@ -50,6 +50,6 @@
 #include <dampspec/report.h>
 #include <dampspec/design.h>
 #include <dampspec/metric.h>
-#include <dampspec/design_io.h>
+/* design_io.h, json.h and json_doc.h name jansson types: include them yourself (opt-in). */
 
 #endif
