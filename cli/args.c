@@ -815,6 +815,28 @@ void cli_flush_warnings(int exit_status)
     pending_warnings.n = 0;
 }
 
+/* A sweep that ends above the Nyquist frequency of the recording rate: the recorded channels alias, and
+ * the road between samples (a polynomial through them, --input-order) no longer follows the sine unless
+ * --substeps refines it. A warning, not a refusal: a run with enough substeps is still right at its
+ * samples, and a user may want a short look past the band. `dampspec sweep`, whose product is the
+ * spectrum of the record, refuses it outright, and every band edge of a response is checked. */
+static void warn_above_nyquist(const cli_common *c)
+{
+    if (!c->road_given || c->road.kind != DS_ROAD_SWEEP || !(c->road.f1_hz > 0.5 * c->sim.rate) ||
+        pending_warnings.n >= DS_WARNINGS_MAX) {
+        return;
+    }
+    ds_warning *w = &pending_warnings.w[pending_warnings.n++];
+    memset(w, 0, sizeof *w);
+    snprintf(w->code, sizeof w->code, "sweep_nyquist");
+    snprintf(w->param, sizeof w->param, "--sweep");
+    w->value = c->road.f1_hz;
+    snprintf(w->msg, sizeof w->msg,
+             "--sweep ends at %g Hz, above the Nyquist frequency %g Hz of --rate %g: the recorded channels alias "
+             "there and the road between samples is only interpolated; raise --rate above %g Hz",
+             c->road.f1_hz, 0.5 * c->sim.rate, c->sim.rate, 2.0 * c->road.f1_hz);
+}
+
 /* Valid but implausible input (a unit slip, most often) is said on stderr; the run goes on. */
 static int warn_implausible(const cli_common *c)
 {
@@ -872,6 +894,9 @@ int cli_common_finish(cli_common *c)
     }
     if (rc == 0) {
         rc = warn_implausible(c);
+    }
+    if (rc == 0) {
+        warn_above_nyquist(c);
     }
     return rc;
 }

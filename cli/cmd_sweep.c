@@ -462,6 +462,11 @@ int cmd_sweep(int argc, char **argv)
             rc = 2;
         }
     }
+    if (rc == 0 && c.json && c.csv_path != NULL) {
+        /* The help lists them as alternatives: --json prints everything, --csv writes the table(s). */
+        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
+        rc = 2;
+    }
     if (rc == 0) {
         rc = cli_common_finish(&c);
     }

@@ -78,7 +78,9 @@ typedef struct ds_match_result {
 /* Match target (the new car's parameters: masses, tyre, geometry; its spring rates are replaced) to the
  * reference car ref with `damper` at every mount. The 1dof rule uses r = sprung mass ratio target/ref.
  * 2dof: unknowns spring_gain and c_new; residual = (p' - p)/|p| in real and imaginary part, solved with
- * gsl_multiroot_fsolver_hybrids from the 1dof rule, converged when |p' - p| <= epsrel |p|.
+ * gsl_multiroot_fsolver_hybrids from the 1dof rule, converged when |p' - p| <= epsrel |p|, or within the
+ * eigen-solver's rounding of the body pole where that is larger (16 eps (w/|p|)^2 / 2, w^2 the largest
+ * K_ii/M_ii: about 1e-9 for k_t = 1e9 N/m on the reference car; below 1e-12 at ordinary tyre rates).
  * Returns DS_EINVAL (bad vehicle, damper with c_ref <= 0, target of another kind, bad options; message
  * names the parameter), DS_EUNREACHABLE when no positive spring rate and non-negative damping give the
  * reference's pole pair (the message gives the closest reachable pole pair and its k, c; out is then

@@ -25,6 +25,14 @@
 /* A closest point this near the target means hybrids merely started badly: polish it with hybrids. */
 #define POLISH_THRESHOLD 1e-6
 #define TWO_PI 6.283185307179586
+/* The eigen-solver's rounding in the body pole p: a perturbation of eps ||A|| in the state matrix, whose
+ * norm is about its stiffest entry w^2 = max K_ii / M_ii (k_t / m_u), moves the slow pole by about
+ * eps w^2 / (2 |p|), relative eps (w / |p|)^2 / 2. Stiff tyres (k_t 1e8..1e9 N/m, wheel hop
+ * 250-800 Hz) put that floor at 1e-11..1e-10, above the default epsrel 1e-12, and the residual cannot go
+ * below it however close (k, c) are: the stopping test takes the larger of epsrel and this floor times
+ * a margin. Where hybrids stalls, the residual sits at 0.1-2.7 times eps (w / |p|)^2 / 2 (k_t 1e8
+ * to 1e10 N/m on the reference car); at the default k_t the floor (4e-13) stays below epsrel 1e-12. */
+#define NOISE_MARGIN 16.0
 
 void ds_match_options_default(ds_match_options *opt)
 {
@@ -276,8 +284,28 @@ static double objective_fn(const gsl_vector *x, void *params)
     return 0.5 * (r[0] * r[0] + r[1] * r[1]);
 }
 
+/* The tolerance the residual can reach at x: epsrel, or the eigen-solver's rounding floor of the car at
+ * x when that is larger (NOISE_MARGIN). The state matrix's scale is its stiffness block, max K_ii / M_ii
+ * (k_t / m_u for a stiff tyre) [1/s^2]. */
+static double attainable(match_problem *pb, const double x[2], double epsrel)
+{
+    ds_model model;
+    set_springs(&pb->car, pb->ref, pb->ratio * exp(x[0]));
+    if (ds_model_build(&model, &pb->car, NULL) != DS_OK) {
+        return epsrel;
+    }
+    double w2 = 0.0;
+    for (size_t i = 0; i < model.dof; i++) {
+        if (model.M[i][i] > 0.0) {
+            w2 = fmax(w2, model.K[i][i] / model.M[i][i]);
+        }
+    }
+    return fmax(epsrel, NOISE_MARGIN * DBL_EPSILON * 0.5 * w2 / (pb->tmag * pb->tmag));
+}
+
 /* Hybrids from x; on return x holds the last iterate, *iter the iterations, *res the residual norm.
- * Returns 1 converged, 0 not (stalled, left the box, or out of iterations), -1 out of memory. */
+ * Converged when the residual is within attainable(epsrel). Returns 1 converged, 0 not (stalled, left
+ * the box, or out of iterations), -1 out of memory. */
 static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double epsrel, size_t *iter, double *res)
 {
     gsl_multiroot_function fn = {residual_fn, 2, pb};
@@ -300,7 +328,7 @@ static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double
             const gsl_vector *xr = gsl_multiroot_fsolver_root(s);
             x[0] = gsl_vector_get(xr, 0);
             x[1] = gsl_vector_get(xr, 1);
-            if (*res <= epsrel) {
+            if (*res <= epsrel || *res <= attainable(pb, x, epsrel)) {
                 converged = 1;
                 break;
             }

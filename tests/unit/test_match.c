@@ -217,6 +217,42 @@ static void two_dof_body_pole_matches_target_to_1e10(void **state)
     assert_true(fabs(r.k_new / (K_S * ratio) - 1.0) > 1e-4);
 }
 
+/* Review of issue 9: with stiff tyres the eigen-solver's rounding in the body pole (relative about
+ * eps (|p_hop| / |p_body|)^2 / 2: 2e-12 at k_t 1e8, 1e-10 at 1e9 N/m) is above the default epsrel 1e-12,
+ * and `match --method 2dof --kt 1e8` said "unreachable" while its closest pair was the target. Each must
+ * now converge, and (k', c') must equal the closed-form pole placement (an independent formula that never
+ * calls the eigen-solver) within what that rounding allows: TOL_STIFF_KC, the pole error times the 2x2
+ * system's conditioning (~1e2) with a margin. */
+#define TOL_STIFF_KC 1e-7
+static void two_dof_match_converges_with_stiff_tyres(void **state)
+{
+    (void)state;
+    const double kts[] = {1e8, 5e8, 1e9};
+    for (size_t i = 0; i < sizeof kts / sizeof kts[0]; i++) {
+        ds_vehicle ref, target;
+        ds_damper d;
+        ds_error err;
+        quarter(&ref, DS_MODEL_QUARTER2);
+        check_ok(ds_vehicle_set(&ref, "kt", kts[i], &err), &err);
+        check_ok(ds_damper_linear(&d, C_S, &err), &err);
+        const double ratio = 500.0 / M_S;
+        check_ok(ds_match_scale_mass(&ref, ratio, &target, &err), &err);
+        ds_match_result r;
+        ds_status st = ds_match_compute(&ref, &d, &target, NULL, &r, &err);
+        if (st != DS_OK) {
+            print_error("k_t = %g N/m: %s\n", kts[i], err.msg);
+        }
+        assert_int_equal(st, DS_OK);
+        double k = 0.0, c = 0.0;
+        pole_placement(M_S * ratio, M_U, kts[i], C_T, r.target_re, r.target_im, &k, &c);
+        printf("    k_t %g: k' = %.10g (closed form %.10g), c' = %.10g (%.10g), residual %.3g\n", kts[i], r.k_new, k,
+               r.c_new, c, r.residual);
+        ds_check_rel(r.k_new, k, TOL_STIFF_KC, "k' vs closed-form pole placement, k_t %g", kts[i]);
+        ds_check_rel(r.c_new, c, TOL_STIFF_KC, "c' vs closed-form pole placement, k_t %g", kts[i]);
+        ds_check_abs(r.residual, 0.0, 1e-8, "residual, k_t %g", kts[i]);
+    }
+}
+
 static void two_dof_matching_moves_the_wheel_hop_mode(void **state)
 {
     (void)state;
@@ -572,6 +608,7 @@ int main(void)
         cmocka_unit_test(half_car_wheel_shift_follows_its_wheel_mode),
         cmocka_unit_test(one_dof_step_response_of_new_car_equals_reference),
         cmocka_unit_test(two_dof_body_pole_matches_target_to_1e10),
+        cmocka_unit_test(two_dof_match_converges_with_stiff_tyres),
         cmocka_unit_test(two_dof_matching_moves_the_wheel_hop_mode),
         cmocka_unit_test(one_dof_rule_on_a_two_dof_car_misses_the_pole),
         cmocka_unit_test(unreachable_target_names_the_closest_pair),
