@@ -260,8 +260,9 @@ static void print_text(const ds_design_problem *p, const ds_design_result *r, co
         }
     }
     if (r->n_spec > 0) {
-        printf("\nspecification (band: rebound +-%.3g %%, compression +-%.3g %%%s; corner curves %s):\n",
-               100.0 * r->band_rebound, 100.0 * r->band_compression, r->band_limited ? "" : ", the search's cap",
+        printf("\nspecification (force band: rebound -%.3g/+%.3g %%, compression -%.3g/+%.3g %%%s; corner curves %s):\n",
+               100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3],
+               r->band_limited ? "" : ", the search's cap",
                r->corners_ok ? "meet every target (exact simulation)" : "DO NOT all meet the targets");
         printf("  v [m/s]    rebound F [N]        min        max   compression F [N]        min        max\n");
         for (size_t i = 0; i < r->n_spec; i++) {

@@ -41,7 +41,9 @@ typedef enum ds_design_metric_kind {
     DS_DMETRIC_MODAL, /* a modal quantity of the car with the dampers linearised at v = 0 (modes.h):
                          mode label + key zeta | f_n | omega_n */
     DS_DMETRIC_EQUIV, /* effective zeta of the quasi-linear response under load case `load` (a sweep):
-                         mode body | wheel_hop, key zeta_eq (equiv.h) */
+                         mode body | wheel_hop, key zeta_eq: ds_equiv_zeta_compute (equiv.h), the pole
+                         pair of the car linearised with the harmonic c_eq at the self-consistent damper
+                         velocity of the resonance's peak */
     DS_DMETRIC_RIDE   /* reserved for the random-road ride metrics (LOAD.ride.aw, LOAD.tyre.dlc):
                          the grammar's extension point; not evaluated yet */
 } ds_design_metric_kind;
@@ -153,7 +155,8 @@ typedef struct ds_design_result {
     ds_design_point pareto[DS_DESIGN_MAX_PARETO]; /* PARETO: front points, objective[0] increasing */
     size_t n_spec;
     ds_design_spec_row spec[DS_DESIGN_MAX_SPEC + 4]; /* spec velocities and the curve's knees, increasing */
-    double band_rebound, band_compression; /* relative half-width of the band per direction (0.05 = +-5 %) */
+    double band[4];              /* relative widths of the band [-] (0.05 = 5 %) in force magnitude, indexed by
+                                    DS_DESIGN_BAND_*: how much softer and harder each direction may be */
     int band_limited;            /* 1 when a target limits the band (else the search's cap, 50 %) */
     ds_design_point corner[4];   /* the band's corner curves (rebound min|max x compression min|max,
                                     as tables through the spec rows), each simulated exactly */
@@ -167,7 +170,9 @@ typedef struct ds_design_result {
 
 /* A target is binding when |margin| <= DS_DESIGN_BINDING_REL * max(|value|, scale). */
 #define DS_DESIGN_BINDING_REL 1e-3
-/* The band search's cap on the relative half-width. */
+enum { DS_DESIGN_BAND_REBOUND_SOFT, DS_DESIGN_BAND_REBOUND_HARD, DS_DESIGN_BAND_COMPRESSION_SOFT,
+       DS_DESIGN_BAND_COMPRESSION_HARD };
+/* The band search's cap on each relative width. */
 #define DS_DESIGN_BAND_MAX 0.5
 
 /* Evaluate the design at free-variable values x[0..n_free) exactly: apply (ds_doe_apply), simulate every

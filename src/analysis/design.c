@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <dampspec/compare.h>
+#include <dampspec/equiv.h>
 
 const char *ds_design_op_text(ds_design_op op)
 {
@@ -124,7 +125,10 @@ ds_status ds_design_check(const ds_design_problem *p, ds_error *err)
             return ds_error_set(err, DS_EINVAL, "metric", NAN, "metric %s: load case %zu does not exist", m->name,
                                 m->load);
         }
-        if (m->kind == DS_DMETRIC_RIDE || m->kind == DS_DMETRIC_EQUIV) {
+        if (m->kind == DS_DMETRIC_EQUIV && p->loads[m->load].road.kind != DS_ROAD_SWEEP) {
+            return ds_error_set(err, DS_EINVAL, "metric", NAN, "metric %s needs a sweep load case", m->name);
+        }
+        if (m->kind == DS_DMETRIC_RIDE) {
             return ds_error_set(err, DS_EINVAL, "metric", NAN, "metric %s cannot be evaluated in this build",
                                 m->name);
         }
@@ -239,6 +243,32 @@ static ds_status evaluate_with(const ds_design_problem *p, const ds_vehicle *veh
                 continue;
             }
             value[i] = strcmp(m->key, "zeta") == 0 ? md->zeta : strcmp(m->key, "f_n") == 0 ? md->f_n : md->omega_n;
+        }
+    }
+    /* Effective zeta of the quasi-linear response under a sweep's road law (equiv.h): the pole pair
+     * of the car linearised with c_eq(V) at the self-consistent damper velocity of the resonance. */
+    for (size_t i = 0; i < n_all; i++) {
+        const ds_design_metric *m = i < p->n_targets ? &p->targets[i].metric : &p->objective[i - p->n_targets];
+        if (m->kind != DS_DMETRIC_EQUIV) {
+            continue;
+        }
+        ds_road_law law;
+        st = ds_road_law_from_sweep(&law, &p->loads[m->load].road, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        ds_equiv_zeta ez;
+        ds_error inner;
+        ds_error_clear(&inner);
+        ds_equiv_resonance which = strcmp(m->mode, "body") == 0 ? DS_RESONANCE_BODY : DS_RESONANCE_WHEEL_HOP;
+        /* An over-damped pair or a peak outside its window has no effective zeta: NaN (infeasible). */
+        if (ds_equiv_zeta_compute(&model, dampers, model.n_mounts, &law, which, &ez, &inner) == DS_OK) {
+            value[i] = ez.zeta;
+        } else if (inner.code != DS_ENUMERIC) {
+            if (err != NULL) {
+                *err = inner;
+            }
+            return inner.code;
         }
     }
     out->vehicle = *veh;

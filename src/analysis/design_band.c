@@ -1,9 +1,11 @@
 /* design_band.c: the specification of a designed curve: rebound and compression force at the spec
  * velocities (and at the curve's knees, so the table through the rows is the curve itself), each with a
- * tolerance band. The band is relative, one half-width per direction: the corner curves (rebound at
- * F (1 - d_r) or F (1 + d_r), times compression at F (1 - d_c) or F (1 + d_c), as tables through the
- * rows) are simulated exactly and every target must hold on all four. The largest uniform d is found
- * by bisection on log d, then each direction is widened alone. The targets are assumed to vary
+ * tolerance band. The band is relative, in force magnitude, with four widths: how much softer and how
+ * much harder the rebound and the compression side may be. Its corner curves (rebound soft or hard
+ * times compression soft or hard, as tables through the rows) are simulated exactly and every target
+ * must hold on all four. The largest uniform width is found by bisection on its logarithm, then each
+ * of the four widths is widened alone, the others held (so a target that binds on one side, as at an
+ * optimum, leaves the other side its room). The targets are assumed to vary
  * monotonically between the corners (they do for the slopes of one direction and the usual metrics;
  * the corners are what is checked).
  * SPDX-License-Identifier: MIT */
@@ -15,7 +17,7 @@
 #include <string.h>
 
 #define BAND_MIN 1e-4       /* below this relative half-width the band is reported as 0 */
-#define BISECT_UNIFORM 12   /* steps of the uniform bisection on log d: (log 5000)/2^12 ~ 0.2 % of d */
+#define BISECT_UNIFORM 12   /* steps of the uniform bisection on log d: a 5000:1 range down to ~0.2 % of d */
 #define BISECT_SIDE 7
 
 ds_status ds_design_spec_table(const ds_design_spec_row rows[], size_t n, int rc, int cc, ds_damper *d,
@@ -96,14 +98,14 @@ static size_t make_rows(const ds_design_problem *p, const ds_damper *d, ds_desig
     return n;
 }
 
-static void set_band(ds_design_spec_row rows[], size_t n, double dr, double dc)
+static void set_band(ds_design_spec_row rows[], size_t n, const double b[4])
 {
     for (size_t i = 0; i < n; i++) {
-        rows[i].rebound_min = rows[i].rebound * (1.0 - dr);
-        rows[i].rebound_max = rows[i].rebound * (1.0 + dr);
+        rows[i].rebound_min = rows[i].rebound * (1.0 - b[DS_DESIGN_BAND_REBOUND_SOFT]);
+        rows[i].rebound_max = rows[i].rebound * (1.0 + b[DS_DESIGN_BAND_REBOUND_HARD]);
         /* compression forces are negative: min is the harder one */
-        rows[i].compression_min = rows[i].compression * (1.0 + dc);
-        rows[i].compression_max = rows[i].compression * (1.0 - dc);
+        rows[i].compression_min = rows[i].compression * (1.0 + b[DS_DESIGN_BAND_COMPRESSION_HARD]);
+        rows[i].compression_max = rows[i].compression * (1.0 - b[DS_DESIGN_BAND_COMPRESSION_SOFT]);
     }
 }
 
@@ -135,10 +137,10 @@ static int eval_corner(void *user, size_t k)
     return 0;
 }
 
-/* 1 when all four corners at (dr, dc) meet every target; their points in j->pt. */
-static int corners_hold(corner_job *j, double dr, double dc, size_t *evals)
+/* 1 when all four corners at band b meet every target; their points in j->pt. */
+static int corners_hold(corner_job *j, const double b[4], size_t *evals)
 {
-    set_band(j->rows, j->n, dr, dc);
+    set_band(j->rows, j->n, b);
     ds_design_parallel(4, j->c->threads, eval_corner, j);
     *evals += 4;
     for (int k = 0; k < 4; k++) {
@@ -149,24 +151,41 @@ static int corners_hold(corner_job *j, double dr, double dc, size_t *evals)
     return 1;
 }
 
-/* Largest d in [lo, hi] (log bisection) for which hold(d) is true, given hold(lo) is true. */
-static double widest(corner_job *j, int which, double lo, double other, size_t steps, size_t *evals,
-                     ds_design_point best_pts[4])
+/* Widen the widths selected by mask (bit k: b[k]) together, from their common value lo (which holds),
+ * by bisection on the logarithm up to DS_DESIGN_BAND_MAX; b holds the result. */
+static void widen(corner_job *j, double b[4], unsigned mask, double lo, size_t steps, size_t *evals)
 {
-    double hi = DS_DESIGN_BAND_MAX;
-    double a = fmax(lo, BAND_MIN);
+    double t[4];
+    memcpy(t, b, sizeof t);
+    double a = lo, hi = DS_DESIGN_BAND_MAX;
+    if (!(a > 0.0)) {
+        for (int k = 0; k < 4; k++) {
+            t[k] = (mask >> k) & 1u ? BAND_MIN : b[k];
+        }
+        if (!corners_hold(j, t, evals)) {
+            return;
+        }
+        a = BAND_MIN;
+    }
     for (size_t s = 0; s < steps; s++) {
-        double mid = sqrt(a * hi);
-        double dr = which == 2 ? other : mid;
-        double dc = which == 1 ? other : mid;
-        if (corners_hold(j, dr, dc, evals)) {
+        double mid = s == 0 ? hi : sqrt(a * hi);
+        for (int k = 0; k < 4; k++) {
+            t[k] = (mask >> k) & 1u ? mid : b[k];
+        }
+        if (corners_hold(j, t, evals)) {
             a = mid;
-            memcpy(best_pts, j->pt, 4 * sizeof *best_pts);
+            if (s == 0) {
+                break;
+            }
         } else {
             hi = mid;
         }
     }
-    return a;
+    for (int k = 0; k < 4; k++) {
+        if ((mask >> k) & 1u) {
+            b[k] = a;
+        }
+    }
 }
 
 ds_status ds_design_band(const ds_design_ctx *c, ds_design_result *r, ds_error *err)
@@ -179,32 +198,20 @@ ds_status ds_design_band(const ds_design_ctx *c, ds_design_result *r, ds_error *
     j->r = r;
     j->n = make_rows(c->p, &r->best.damper, j->rows, DS_DESIGN_MAX_SPEC + 4);
     size_t evals = 0;
-    double dr = 0.0, dc = 0.0;
-    ds_design_point pts[4];
-    int limited = 1;
-    if (corners_hold(j, DS_DESIGN_BAND_MAX, DS_DESIGN_BAND_MAX, &evals)) {
-        dr = dc = DS_DESIGN_BAND_MAX;
-        limited = 0;
-        memcpy(pts, j->pt, sizeof pts);
-    } else if (corners_hold(j, BAND_MIN, BAND_MIN, &evals)) {
-        memcpy(pts, j->pt, sizeof pts);
-        double d = widest(j, 0, BAND_MIN, 0.0, BISECT_UNIFORM, &evals, pts);
-        /* then each direction alone, the other held */
-        dr = widest(j, 1, d, d, BISECT_SIDE, &evals, pts);
-        dc = widest(j, 2, d, dr, BISECT_SIDE, &evals, pts);
-    } else {
-        /* even the table through the rows with a hair of band misses a target: report the rows with
-         * a zero band, and the corners as they came out */
-        corners_hold(j, 0.0, 0.0, &evals);
-        memcpy(pts, j->pt, sizeof pts);
+    double b[4] = {0.0, 0.0, 0.0, 0.0};
+    /* All four together, then each alone with the others held. */
+    widen(j, b, 15u, 0.0, BISECT_UNIFORM, &evals);
+    for (int k = 0; k < 4; k++) {
+        widen(j, b, 1u << k, b[k], BISECT_SIDE, &evals);
+    }
+    int limited = 0;
+    for (int k = 0; k < 4; k++) {
+        limited |= b[k] < DS_DESIGN_BAND_MAX;
     }
     /* The final check: the corners of the reported band, simulated once more as reported. */
-    int all = corners_hold(j, dr, dc, &evals);
+    r->corners_ok = corners_hold(j, b, &evals);
     memcpy(r->corner, j->pt, sizeof r->corner);
-    (void)pts;
-    r->corners_ok = all;
-    r->band_rebound = dr;
-    r->band_compression = dc;
+    memcpy(r->band, b, sizeof b);
     r->band_limited = limited;
     r->n_spec = j->n;
     memcpy(r->spec, j->rows, j->n * sizeof *j->rows);

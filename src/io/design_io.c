@@ -103,8 +103,12 @@ json_t *ds_design_json(const ds_design_problem *p, const ds_design_result *r)
     }
     json_object_set_new(root, "spec", spec);
     json_object_set_new(root, "band",
-                        json_pack("{s:o, s:o, s:b}", "rebound_rel", ds_json_number(r->band_rebound), "compression_rel",
-                                  ds_json_number(r->band_compression), "limited", r->band_limited));
+                        json_pack("{s:o, s:o, s:o, s:o, s:b}", "rebound_softer_rel",
+                                  ds_json_number(r->band[DS_DESIGN_BAND_REBOUND_SOFT]), "rebound_harder_rel",
+                                  ds_json_number(r->band[DS_DESIGN_BAND_REBOUND_HARD]), "compression_softer_rel",
+                                  ds_json_number(r->band[DS_DESIGN_BAND_COMPRESSION_SOFT]), "compression_harder_rel",
+                                  ds_json_number(r->band[DS_DESIGN_BAND_COMPRESSION_HARD]), "limited",
+                                  r->band_limited));
     json_t *par = json_array();
     for (size_t k = 0; k < r->n_pareto; k++) {
         const ds_design_point *pt = &r->pareto[k];
@@ -176,9 +180,10 @@ char *ds_design_spec_csv(const ds_design_problem *p, const ds_design_result *r)
     ds_damper_spec_format(&r->best.damper, spec, sizeof spec);
     snprintf(line, sizeof line,
              "# dampspec design: damper specification, curve %s\n"
-             "# band: rebound +-%.4g %%, compression +-%.4g %% of the force; every target holds on the four corner\n"
-             "# curves (simulated exactly). Rows: compression (negative velocity and force), 0, rebound.\n",
-             spec, 100.0 * r->band_rebound, 100.0 * r->band_compression);
+             "# band of the force magnitude: rebound -%.4g/+%.4g %%, compression -%.4g/+%.4g %%; every target holds on\n"
+             "# the four corner curves (simulated exactly). Rows: compression (negative velocity and force), 0,\n"
+             "# rebound.\n",
+             spec, 100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3]);
     ds_strbuf_puts(&b, line);
     ds_strbuf_puts(&b, "# read back: --damper-table spec.csv (nominal), spec.csv:force_min, spec.csv:force_max\n");
     ds_strbuf_puts(&b, "velocity [m/s],force [N],force_min [N],force_max [N]\n");
@@ -243,8 +248,8 @@ ds_status ds_design_plot_band(const ds_design_result *r, const char *path, ds_pl
         f[i] = ds_damper_force(&r->best.damper, v[i]);
     }
     char title[160];
-    snprintf(title, sizeof title, "designed damper and its tolerance band (rebound +-%.3g %%, compression +-%.3g %%)",
-             100.0 * r->band_rebound, 100.0 * r->band_compression);
+    snprintf(title, sizeof title, "designed damper and its band (rebound -%.3g/+%.3g %%, compression -%.3g/+%.3g %%)",
+             100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3]);
     ds_plot_series s[4] = {
         {"designed curve", v, f, NC, DS_PLOT_LINE, 0},
         {"band: lower force", lo_v, lo_f, m, DS_PLOT_DASH, 1},

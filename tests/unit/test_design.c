@@ -279,7 +279,9 @@ static void band_corner_curves_read_back_from_spec_csv_meet_every_target(void **
     ds_design_result *r = run_ok(&p);
     assert_int_equal(r->status, DS_OK);
     assert_true(r->corners_ok);
-    assert_true(r->band_rebound > 0.0 && r->band_compression > 0.0);
+    for (int k = 0; k < 4; k++) {
+        assert_true(r->band[k] > 0.0);
+    }
     char dir[] = "/tmp/ds_test_design_" "XX" "XX" "XX"; /* mkdtemp template */
     assert_non_null(mkdtemp(dir));
     char path[256], col[300];
