@@ -23,7 +23,7 @@
 #define DEFAULT_CS 2113.62 /* thesis Table 3.2 damping [N s/m] */
 
 /* Accepted range of a number. */
-typedef enum rule { POSITIVE, NON_NEGATIVE, NON_ZERO } rule;
+typedef enum rule { POSITIVE, NON_NEGATIVE, NON_ZERO, FINITE } rule;
 
 static const char *rule_text(rule r)
 {
@@ -32,6 +32,8 @@ static const char *rule_text(rule r)
         return "> 0";
     case NON_NEGATIVE:
         return ">= 0";
+    case FINITE:
+        return "(any sign)";
     case NON_ZERO:
     default:
         return "!= 0";
@@ -45,6 +47,8 @@ static int rule_ok(rule r, double x)
         return x > 0.0;
     case NON_NEGATIVE:
         return x >= 0.0;
+    case FINITE:
+        return 1;
     case NON_ZERO:
     default:
         return x != 0.0;
@@ -169,18 +173,27 @@ static void help_model(FILE *out, ds_model_kind kind)
 void cli_help_common(FILE *out, int with_input)
 {
     fprintf(out, "MODEL (SI units; shown with the thesis reference values that every parameter left out takes):\n"
-                 "  --model quarter1|quarter2|half-roll|half-pitch      (default quarter2)\n");
+                 "  --model quarter1|quarter2|half-roll|half-pitch|full (default quarter2)\n");
     for (int k = 0; k < (int)DS_MODEL_COUNT; k++) {
         help_model(out, (ds_model_kind)k);
     }
     fprintf(out, "  (half cars: k is per side, b1/b2 the CoG to the left/right wheel, kr the anti-roll bar,\n"
-                 "  a1/a2 the CoG to the front/rear axle, speed sets the rear wheel's delay (a1 + a2)/speed)\n"
+                 "  a1/a2 the CoG to the front/rear axle, speed sets the rear wheel's delay (a1 + a2)/speed;\n"
+                 "  arb: anti-roll bar on body roll relative to the wheels' roll (x1 - x2)/(b1 + b2), N m/rad.\n"
+                 "  full: a/b the CoG to the front/rear axle, tf/tr the tracks, y-cg the CoG left of the centre\n"
+                 "  line; k-front/k-rear, mu-front/mu-rear per corner; arb-front/arb-rear per axle; per-corner\n"
+                 "  overrides --k-fl --k-fr --k-rl --k-rr --mu-fl --mu-fr --mu-rl --mu-rr (default: the axle's))\n"
                  "DAMPER (the same curve at every mount; default linear 2113.62 N s/m):\n"
                  "  --cs C                               linear, C in N s/m\n"
                  "  --rebound LS[,HS,KNEE] --compression LS[,HS,KNEE]\n"
                  "                                       slopes N s/m, knee m/s; LS alone on both sides is an\n"
                  "                                       asymmetric linear curve; one side alone is symmetric\n"
-                 "  --damper-table FILE                  CSV velocity,force (m/s, N), e.g. a dyno export\n");
+                 "  --damper-table FILE                  CSV velocity,force (m/s, N), e.g. a dyno export\n"
+                 "  --mount-damper MOUNT=SPEC            (repeatable) this curve at one mount or a group, the base\n"
+                 "                                       curve above at the others; SPEC as compare's: C,\n"
+                 "                                       rebound:LS,HS,KNEE/compression:LS,HS,KNEE, table:FILE.\n"
+                 "                                       MOUNT: half-roll left right; half-pitch front rear;\n"
+                 "                                       full fl fr rl rr, groups front rear left right; all\n");
     if (with_input) {
         fprintf(out, "INPUT (road height at every wheel, m, positive up):\n"
                      "  --step A [--ramp T]                  step of A m (ideal, or ramped over T s)\n"
@@ -189,6 +202,11 @@ void cli_help_common(FILE *out, int with_input)
                      "                                       displacement A m or constant velocity V m/s; half cars:\n"
                      "                                       second wheel in phase or anti-phase (roll)\n"
                      "  --profile FILE                       CSV time,height (s, m)\n"
+                     "  --excitation NAME                    which wheels the input drives: road (default: every\n"
+                     "                                       wheel, the rear delayed by wheelbase/speed), bounce,\n"
+                     "                                       pitch (= road: the front-rear phase is the delay),\n"
+                     "                                       roll (right side -y), warp (FR, RL -y), or one wheel\n"
+                     "                                       (fl fr rl rr, left right, front rear); no delay but road's\n"
                      "SIMULATION AND OUTPUT:\n"
                      "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
                      "  --substeps N (internal steps per sample, default 1: exact for piecewise-linear curves;\n"
@@ -220,8 +238,28 @@ void cli_common_free(cli_common *c)
 }
 
 /* The vehicle parameter flags (all models); which apply is checked in cli_common_finish. */
-static const char *const vehicle_flags[] = {"ms", "mu", "ks", "kt", "ct", "m",  "ix", "iy", "m1",   "m2",
-                                            "k",  "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed"};
+static const char *const vehicle_flags[] = {
+    "ms",       "mu",      "ks",        "kt",       "ct",    "m",     "ix",    "iy",    "m1",    "m2",
+    "k",        "k1",      "k2",        "b1",       "b2",    "kr",    "a1",    "a2",    "speed", "arb",
+    "a",        "b",       "tf",        "tr",       "y-cg",  "k-front", "k-rear", "mu-front", "mu-rear",
+    "arb-front", "arb-rear", "k-fl",    "k-fr",     "k-rl",  "k-rr",  "mu-fl", "mu-fr", "mu-rl", "mu-rr"};
+
+/* The accepted range of a vehicle flag: the library's, except that a per-corner override given on the
+ * command line must be > 0 (the library's 0 means "not overridden"). */
+static rule vehicle_rule(const char *pname)
+{
+    if ((strncmp(pname, "k-", 2) == 0 || strncmp(pname, "mu-", 3) == 0) && strlen(strchr(pname, '-') + 1) == 2) {
+        return POSITIVE;
+    }
+    switch (ds_vehicle_param_range(pname)) {
+    case 1:
+        return NON_NEGATIVE;
+    case 2:
+        return FINITE;
+    default:
+        return POSITIVE;
+    }
+}
 
 /* "LS" or "LS,HS,KNEE" with slopes >= 0 and knee > 0. */
 static int check_side(const char *flag, const char *text)
@@ -379,6 +417,22 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     }
     const char *name = flag + 2;
 
+    /* Repeatable: --mount-damper MOUNT=SPEC (resolved against the model in cli_common_finish). */
+    if (strcmp(name, "mount-damper") == 0) {
+        if (value == NULL || value[0] == '\0') {
+            fprintf(stderr, "dampspec: error: --mount-damper needs MOUNT=SPEC (see --help)\n");
+            return -1;
+        }
+        if (c->pending.n_mount >= sizeof c->pending.mount_text / sizeof c->pending.mount_text[0]) {
+            fprintf(stderr, "dampspec: error: --mount-damper given more than %zu times\n",
+                    sizeof c->pending.mount_text / sizeof c->pending.mount_text[0]);
+            return -1;
+        }
+        c->pending.mount_text[c->pending.n_mount++] = value;
+        *i += inline_value ? 1 : 2;
+        return 1;
+    }
+
     /* Flags without a value. */
     if (strcmp(name, "json") == 0) {
         if (inline_value) {
@@ -394,7 +448,8 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     int known = 0;
     static const char *const valued[] = {
         "model",     "cs",       "rebound", "compression", "damper-table", "step", "ramp", "sweep",    "sweep-law",
-        "amplitude", "velocity", "phase",   "profile",     "duration",     "rate", "csv",  "substeps", "input-order"};
+        "amplitude", "velocity", "phase",   "profile",     "duration",     "rate", "csv",  "substeps", "input-order",
+        "excitation"};
     for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
         known = strcmp(name, valued[k]) == 0;
     }
@@ -448,9 +503,15 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
 
     if (vf != SIZE_MAX) {
         const char *pname = vehicle_flags[vf];
-        int zero_ok = strcmp(pname, "ct") == 0 || strcmp(pname, "kr") == 0;
         double x;
-        rc = parse_ranged(flag, value, zero_ok ? NON_NEGATIVE : POSITIVE, ds_vehicle_param_unit(pname), &x);
+        if ((strcmp(pname, "a") == 0 || strcmp(pname, "b") == 0) && to_double(value, &x) && !(x > 0.0)) {
+            fprintf(stderr,
+                    "dampspec: error: %s = %s: must be a number > 0 (m): the CoG to the %s axle; the CoG must lie "
+                    "inside the wheelbase\n",
+                    flag, value, pname[0] == 'a' ? "front" : "rear");
+            return -1;
+        }
+        rc = parse_ranged(flag, value, vehicle_rule(pname), ds_vehicle_param_unit(pname), &x);
         if (rc == 0) {
             size_t slot = p->n_params;
             for (size_t k = 0; k < p->n_params; k++) {
@@ -472,7 +533,8 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         ds_error err;
         ds_error_clear(&err);
         if (ds_model_kind_parse(value, &p->kind, &err) != DS_OK) {
-            fprintf(stderr, "dampspec: error: --model = %s: must be quarter1, quarter2, half-roll or half-pitch\n",
+            fprintf(stderr,
+                    "dampspec: error: --model = %s: must be quarter1, quarter2, half-roll, half-pitch or full\n",
                     value);
             rc = 2;
         } else {
@@ -565,6 +627,8 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         if (rc == 0) {
             *(is_order ? &c->sim.input_order : &c->sim.substeps) = (unsigned)k;
         }
+    } else if (strcmp(name, "excitation") == 0) {
+        p->excitation = value; /* checked against the model in cli_common_finish */
     } else if (strcmp(name, "csv") == 0) {
         if (value[0] == '\0') {
             fprintf(stderr, "dampspec: error: --csv needs a file name\n");
@@ -683,6 +747,105 @@ static int finish_damper(cli_common *c)
     return 0;
 }
 
+/* --mount-damper MOUNT=SPEC, in the order given (a later one wins on a mount both name: "front=...
+ * fl=..." gives FL its own), on top of the base damper at every mount. */
+static int finish_mounts(cli_common *c)
+{
+    struct cli_pending *p = &c->pending;
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        c->dampers[j] = c->damper;
+        c->mount_given[j] = 0;
+    }
+    char names[160];
+    ds_model_mount_names(&c->model, names, sizeof names);
+    for (size_t k = 0; k < p->n_mount; k++) {
+        const char *text = p->mount_text[k];
+        const char *eq = strchr(text, '=');
+        char mount[32];
+        size_t len = eq != NULL ? (size_t)(eq - text) : 0;
+        if (eq == NULL || len == 0 || len >= sizeof mount || eq[1] == '\0') {
+            fprintf(stderr, "dampspec: error: --mount-damper %s: must be MOUNT=SPEC, MOUNT one of the %s model's: %s\n",
+                    text, ds_model_kind_name(c->model.kind), names);
+            return 2;
+        }
+        memcpy(mount, text, len);
+        mount[len] = '\0';
+        int sel[DS_MAX_MOUNTS];
+        if (ds_model_mount_select(&c->model, mount, sel) == 0) {
+            fprintf(stderr, "dampspec: error: --mount-damper %s: the %s model has no mount '%s' (its mounts: %s)\n",
+                    text, ds_model_kind_name(c->model.kind), mount, names);
+            return 2;
+        }
+        ds_damper d;
+        ds_error err;
+        ds_error_clear(&err);
+        if (ds_damper_spec_parse(eq + 1, &d, &err) != DS_OK) {
+            char pre[320];
+            snprintf(pre, sizeof pre, "--mount-damper %s", text);
+            ds_error_prefix(&err, pre);
+            return cli_error(&err, 2);
+        }
+        for (size_t j = 0; j < c->model.n_mounts; j++) {
+            if (sel[j]) {
+                c->dampers[j] = d;
+                c->mount_given[j] = 1;
+                c->any_mount_given = 1;
+            }
+        }
+    }
+    if (p->excitation != NULL) {
+        ds_excitation e;
+        size_t wheel = 0;
+        ds_error err;
+        ds_error_clear(&err);
+        if (ds_model_excitation_parse(&c->model, p->excitation, &e, &wheel, &err) != DS_OK ||
+            ds_model_excite(&c->model, e, wheel, &err) != DS_OK) {
+            ds_error_prefix(&err, "--excitation");
+            return cli_error(&err, 2);
+        }
+        c->excitation_given = 1;
+    }
+    return 0;
+}
+
+void cli_mount_dampers(const cli_common *c, ds_damper out[DS_MAX_MOUNTS])
+{
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        out[j] = c->dampers[j];
+    }
+}
+
+void cli_add_mount_dampers_json(const cli_common *c, json_t *root)
+{
+    if (!c->any_mount_given || root == NULL) {
+        return;
+    }
+    json_t *obj = json_object();
+    for (size_t j = 0; obj != NULL && j < c->model.n_mounts; j++) {
+        char spec[512];
+        ds_damper_spec_format(&c->dampers[j], spec, sizeof spec);
+        json_object_set_new(obj, c->model.mount[j], json_string(spec));
+    }
+    json_object_set_new(root, "mount_dampers", obj);
+}
+
+void cli_dampers_text(const cli_common *c, char *buf, size_t len)
+{
+    char spec[512], shown[512];
+    if (!c->any_mount_given) {
+        ds_damper_spec_format(&c->damper, spec, sizeof spec);
+        snprintf(buf, len, "damper %s %s", ds_damper_kind_name(c->damper.kind), spec);
+        return;
+    }
+    size_t used = (size_t)snprintf(buf, len, "dampers");
+    for (size_t j = 0; j < c->model.n_mounts && used < len; j++) {
+        ds_damper_spec_format(&c->dampers[j], spec, sizeof spec);
+        cli_display_numbers(spec, shown, sizeof shown);
+        used += (size_t)snprintf(buf + used, len - used, "%s %s %s %s", j ? "," : "", c->model.mount[j],
+                                 ds_damper_kind_name(c->dampers[j].kind), shown);
+    }
+}
+
 static int finish_road(cli_common *c)
 {
     struct cli_pending *p = &c->pending;
@@ -703,9 +866,10 @@ static int finish_road(cli_common *c)
                                      : "--velocity");
         return 2;
     }
-    int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH;
+    int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH ||
+               c->vehicle.kind == DS_MODEL_FULL;
     if (p->phase_given && !half) {
-        fprintf(stderr, "dampspec: error: --phase applies to the half cars, not to --model %s\n",
+        fprintf(stderr, "dampspec: error: --phase applies to the half and full cars, not to --model %s\n",
                 ds_model_kind_name(c->vehicle.kind));
         return 2;
     }
@@ -886,6 +1050,9 @@ int cli_common_finish(cli_common *c)
         return cli_error(&err, 2);
     }
     int rc = finish_damper(c);
+    if (rc == 0) {
+        rc = finish_mounts(c);
+    }
     if (rc == 0) {
         rc = finish_road(c);
     }
@@ -1092,9 +1259,10 @@ int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
         }
         opt = next;
     }
-    int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH;
+    int half = c->vehicle.kind == DS_MODEL_HALF_ROLL || c->vehicle.kind == DS_MODEL_HALF_PITCH ||
+               c->vehicle.kind == DS_MODEL_FULL;
     if (phase_given && !half) {
-        return load_error(text, "phase applies to the half cars, not to --model %s",
+        return load_error(text, "phase applies to the half and full cars, not to --model %s",
                           ds_model_kind_name(c->vehicle.kind));
     }
     ds_error err;

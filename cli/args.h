@@ -17,8 +17,12 @@
 typedef struct cli_common {
     ds_vehicle vehicle;                 /* model + parameters (defaults: thesis reference car) */
     ds_model model;                     /* built by cli_common_finish */
-    ds_damper damper;                   /* the damper at every mount (default: linear c_s = 2113.62 N s/m) */
+    ds_damper damper;                   /* the base damper (default: linear c_s = 2113.62 N s/m) */
     int damper_given;                   /* 1 if --cs/--rebound/--compression/--damper-table given */
+    ds_damper dampers[DS_MAX_MOUNTS];   /* the damper at each mount: the base one unless --mount-damper */
+    int mount_given[DS_MAX_MOUNTS];     /* 1 where --mount-damper set the mount's curve */
+    int any_mount_given;                /* 1 if any --mount-damper was given */
+    int excitation_given;               /* --excitation given (c->model's sign/delay set by it) */
     ds_road road; int road_given;       /* --step / --sweep / --profile */
     double *profile_t, *profile_y;      /* owned storage for --profile */
     ds_sim_options sim;                 /* --duration --rate (defaults 5 s, 1000 Hz) */
@@ -29,7 +33,9 @@ typedef struct cli_common {
     struct cli_pending {
         ds_model_kind kind; int kind_given;
         size_t n_params;
-        struct { const char *name; double value; } params[24];
+        struct { const char *name; double value; } params[48];
+        const char *mount_text[16]; size_t n_mount;   /* --mount-damper MOUNT=SPEC, in the order given */
+        const char *excitation;                       /* --excitation NAME */
         const char *cs_text, *rebound_text, *compression_text, *table_path;
         double cs;
         const char *input_flag;          /* first of --step/--sweep/--profile given */
@@ -39,7 +45,7 @@ typedef struct cli_common {
         int phase_given, anti_phase;
         const char *profile_path;
         size_t n_seen;                   /* valued flags given so far, to refuse one given twice */
-        struct { const char *name, *value; } seen[48];
+        struct { const char *name, *value; } seen[80];
     } pending;
 } cli_common;
 
@@ -134,5 +140,12 @@ json_t *cli_modes_array(const ds_model *model, const ds_modes *modes);
 void cli_display_numbers(const char *text, char *out, size_t len);
 /* The same damper at every mount. */
 void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS]);
+/* The dampers of c at its model's mounts (c->dampers: the base curve, with --mount-damper's). */
+void cli_mount_dampers(const cli_common *c, ds_damper out[DS_MAX_MOUNTS]);
+/* {"fl": SPEC, ...} of every mount when --mount-damper was given (added to root as "mount_dampers"),
+   nothing otherwise. */
+void cli_add_mount_dampers_json(const cli_common *c, json_t *root);
+/* "linear 2113.62" for one curve at every mount, else "fl linear 2500, fr ..." per mount, into buf. */
+void cli_dampers_text(const cli_common *c, char *buf, size_t len);
 
 #endif

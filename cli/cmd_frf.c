@@ -167,10 +167,9 @@ static void print_table(const cli_common *c, const json_t *root, const column co
                         int anti_phase, const ql_extra *ql)
 {
     const size_t nm = c->model.n_mounts;
-    char spec[256];
-    ds_damper_spec_format(&c->damper, spec, sizeof spec);
-    printf("model %s, damper %s %s%s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec,
-           anti_phase ? ", wheels in anti-phase" : "");
+    char text[1200];
+    cli_dampers_text(c, text, sizeof text);
+    printf("model %s, %s%s\n", ds_model_kind_name(c->model.kind), text, anti_phase ? ", wheels in anti-phase" : "");
     if (linearised) {
         printf("damper curve linearised at v = 0: c = %.6g N s/m\n", ds_damper_linearised(&c->damper));
     }
@@ -474,7 +473,7 @@ int cmd_frf(int argc, char **argv)
     if (rc == 0) {
         ds_damper dampers[DS_MAX_MOUNTS];
         for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-            dampers[j] = c.damper;
+            dampers[j] = c.dampers[j];
         }
         ds_status st = quasi ? ds_frf_quasilinear(&c.model, dampers, c.model.n_mounts, &ql.law, freq, n_freq, pts, qbuf,
                                                   qbuf + n_freq * c.model.n_mounts, &err)
@@ -519,6 +518,7 @@ int cmd_frf(int argc, char **argv)
                 json_object_set_new(root, q2 == 0 ? "damper_velocity_amplitude" : "c_eq", val);
             }
         }
+        cli_add_mount_dampers_json(&c, root);
         column cols[MAX_COLS];
         size_t ncols = 0;
         flatten("", root, cols, &ncols);

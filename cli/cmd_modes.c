@@ -64,9 +64,9 @@ typedef struct second_zeta {
 
 static void print_table(const cli_common *c, const ds_modes *modes, const second_zeta *z2, const char *note)
 {
-    char spec[256];
-    ds_damper_spec_format(&c->damper, spec, sizeof spec);
-    printf("model %s, damper %s %s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec);
+    char text[1200];
+    cli_dampers_text(c, text, sizeof text);
+    printf("model %s, %s\n", ds_model_kind_name(c->model.kind), text);
     if (modes->linearised) {
         printf("damper curve linearised at v = 0: c = %.6g N s/m\n", modes->c_mount[0]);
     }
@@ -221,7 +221,7 @@ int cmd_modes(int argc, char **argv)
 
     ds_damper dampers[DS_MAX_MOUNTS];
     for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        dampers[j] = c.damper;
+        dampers[j] = c.dampers[j];
     }
     ds_modes modes, at_zero;
     double c_eq[DS_MAX_MOUNTS] = {0};
@@ -269,6 +269,7 @@ int cmd_modes(int argc, char **argv)
                 root = NULL;
             }
         }
+        cli_add_mount_dampers_json(&c, root);
         char *text = root ? ds_json_dumps(root, 2) : NULL;
         json_decref(root);
         json_decref(effective);

@@ -207,7 +207,7 @@ int cmd_simulate(int argc, char **argv)
     }
 
     ds_damper dampers[DS_MAX_MOUNTS];
-    cli_fill_dampers(&c.damper, dampers);
+    cli_mount_dampers(&c, dampers);
     warn_coarse_rate(&c, dampers);
     ds_error err;
     ds_error_clear(&err);
@@ -233,6 +233,7 @@ int cmd_simulate(int argc, char **argv)
         fprintf(stderr, "dampspec: error: out of memory building the response\n");
         rc = 1;
     }
+    cli_add_mount_dampers_json(&c, root);
     /* The CSV first: if it cannot be written, nothing is printed as if the run had succeeded. */
     if (rc == 0 && c.csv_path != NULL) {
         rc = write_channels(c.csv_path, ch);

@@ -360,7 +360,7 @@ static int run(cli_common *c, sweep_args *a)
         return cli_error(&err, 2);
     }
     ds_damper dampers[DS_MAX_MOUNTS];
-    cli_fill_dampers(&c->damper, dampers);
+    cli_mount_dampers(c, dampers);
     if (!a->duration_given) {
         /* T + 30 time constants of the slowest linearised mode (metrics.h): the rule doe and compare use. */
         c->sim.duration = ds_metrics_sweep_duration(&c->model, dampers, c->model.n_mounts, road);
@@ -405,6 +405,7 @@ static int run(cli_common *c, sweep_args *a)
                 fprintf(stderr, "dampspec: error: out of memory building the JSON output\n");
                 rc = 1;
             } else {
+                cli_add_mount_dampers_json(c, root);
                 rc = cli_print_json(root);
             }
             json_decref(root);

@@ -54,11 +54,14 @@ void cli_print_input(const ds_road *r)
 
 void cli_print_run_header(const cli_common *c, size_t samples)
 {
-    char spec[256];
-    ds_damper_spec_format(&c->damper, spec, sizeof spec);
-    printf("model %s, damper %s %s\n", ds_model_kind_name(c->model.kind), ds_damper_kind_name(c->damper.kind), spec);
+    char text[1200];
+    cli_dampers_text(c, text, sizeof text);
+    printf("model %s, %s\n", ds_model_kind_name(c->model.kind), text);
     printf("input ");
     cli_print_input(&c->road);
+    if (c->excitation_given) {
+        printf(", excitation %s", c->pending.excitation);
+    }
     if (c->model.n_wheels > 1) {
         printf(c->road.anti_phase ? ", wheels in anti-phase" : ", wheels in phase");
     }

@@ -2,7 +2,8 @@
  * matrices and damper mounts, so one integrator and one frequency-response solver serve every model.
  * Models: quarter1 (1-DoF, thesis eq. 2.1), quarter2 (2-DoF, eqs. 2.2-2.3), half-roll (4-DoF bounce,
  * roll, left and right wheel, eqs. 2.4-2.7 with anti-roll bar), half-pitch (4-DoF bounce, pitch, front
- * and rear axle, rear road input delayed by (a_1 + a_2)/speed).
+ * and rear axle, rear road input delayed by (a_1 + a_2)/speed), full (7-DoF bounce, pitch, roll and
+ * four wheels FL FR RL RR, a damper per corner, anti-roll bars per axle, rear delayed by (a + b)/speed).
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_MODEL_H
 #define DAMPSPEC_MODEL_H
@@ -16,22 +17,25 @@
 extern "C" {
 #endif
 
-#define DS_MAX_DOF 4    /* most generalised coordinates */
-#define DS_MAX_STATE 8  /* 2 * DS_MAX_DOF */
-#define DS_MAX_WHEELS 2 /* most road inputs */
-#define DS_MAX_MOUNTS 2 /* most dampers */
+#define DS_MAX_DOF 7    /* most generalised coordinates (full car) */
+#define DS_MAX_STATE 14 /* 2 * DS_MAX_DOF */
+#define DS_MAX_WHEELS 4 /* most road inputs */
+#define DS_MAX_MOUNTS 4 /* most dampers */
 
 typedef enum ds_model_kind {
     DS_MODEL_QUARTER1,
     DS_MODEL_QUARTER2,
     DS_MODEL_HALF_ROLL,
     DS_MODEL_HALF_PITCH,
+    DS_MODEL_FULL,
     DS_MODEL_COUNT
 } ds_model_kind;
 
 /* Vehicle parameters, SI units, as a plain value. Each model reads only its own fields:
  * quarter1: m_s k_s; quarter2: m_s m_u k_s k_t c_t; half-roll: m i_x m_1 m_2 k k_t c_t b_1 b_2 k_r;
- * half-pitch: m i_y m_1 m_2 k_1 k_2 k_t c_t a_1 a_2 speed. */
+ * half-pitch: m i_y m_1 m_2 k_1 k_2 k_t c_t a_1 a_2 speed;
+ * full: m i_x i_y a b t_f t_r y_cg k_front k_rear mu_front mu_rear k_t c_t arb_front arb_rear speed and
+ * the per-corner overrides k_fl .. k_rr, mu_fl .. mu_rr (0 = the corner takes its axle's value). */
 typedef struct ds_vehicle {
     ds_model_kind kind;
     double m_s;   /* sprung mass [kg] */
@@ -52,14 +56,33 @@ typedef struct ds_vehicle {
     double k_r;   /* half-roll: anti-roll bar rate [N m/rad], >= 0 */
     double a_1;   /* half-pitch: CoG to front axle [m] */
     double a_2;   /* half-pitch: CoG to rear axle [m] */
-    double speed; /* half-pitch: forward speed [m/s] (wheelbase delay) */
+    double speed; /* half-pitch, full: forward speed [m/s] (wheelbase delay) */
+    double arb;   /* half-roll: anti-roll bar [N m/rad] on body roll relative to the axle's wheel roll
+                     (x_1 - x_2) / (b_1 + b_2), >= 0 (k_r acts on body roll alone, as in the thesis) */
+    /* full car (m, i_x, i_y, k_t, c_t and speed above are shared) */
+    double a;           /* CoG to front axle [m] */
+    double b;           /* CoG to rear axle [m] */
+    double t_f;         /* front track [m] */
+    double t_r;         /* rear track [m] */
+    double y_cg;        /* lateral CoG offset from the centre line, positive to the left [m] */
+    double k_front;     /* spring per front corner [N/m] */
+    double k_rear;      /* spring per rear corner [N/m] */
+    double mu_front;    /* unsprung mass per front corner [kg] */
+    double mu_rear;     /* unsprung mass per rear corner [kg] */
+    double arb_front;   /* front anti-roll bar [N m/rad], >= 0 */
+    double arb_rear;    /* rear anti-roll bar [N m/rad], >= 0 */
+    double k_corner[4]; /* per-corner spring override FL FR RL RR [N/m]; 0 = the axle's k_front/k_rear */
+    double mu_corner[4];/* per-corner unsprung-mass override [kg]; 0 = the axle's mu_front/mu_rear */
 } ds_vehicle;
 
 /* The thesis's reference vehicle of a kind (Table 3.2; Table A.1 for the half cars). */
 DS_API void ds_vehicle_default(ds_vehicle *v, ds_model_kind kind);
 
 /* Parameter access by the CLI short name ("ms", "mu", "ks", "kt", "ct", "m", "ix", "iy", "m1", "m2",
- * "k", "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed"). Unknown name: DS_EINVAL naming it.
+ * "k", "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed", "arb"; full car: "a", "b", "tf", "tr", "y-cg",
+ * "k-front", "k-rear", "mu-front", "mu-rear", "arb-front", "arb-rear", "k-fl" .. "k-rr", "mu-fl" ..
+ * "mu-rr"). Setting an axle value ("k-front") leaves per-corner overrides alone; reading a corner
+ * ("k-fl") gives the value the corner uses (its override, else its axle's). Unknown name: DS_EINVAL.
  * set does not validate the value; call ds_vehicle_check. */
 DS_API ds_status ds_vehicle_set(ds_vehicle *v, const char *name, double value, ds_error *err);
 DS_API ds_status ds_vehicle_get(const ds_vehicle *v, const char *name, double *value, ds_error *err);
@@ -70,22 +93,31 @@ DS_API size_t ds_vehicle_param_names(ds_model_kind kind, const char *names[], si
 /* Unit text of a parameter name ("kg", "N/m", ...), "" if unknown. */
 DS_API const char *ds_vehicle_param_unit(const char *name);
 
-/* Check the parameters the kind reads: masses, inertias, stiffnesses, lengths, speed > 0; c_t, k_r >= 0.
+/* 1 if the parameter may be zero (damping, anti-roll bars, per-corner overrides), 2 if it may take any
+ * finite value (y-cg), 0 if it must be > 0; -1 for an unknown name. */
+DS_API int ds_vehicle_param_range(const char *name);
+
+/* Check the parameters the kind reads: masses, inertias, stiffnesses, lengths, speed > 0; c_t, k_r,
+ * bars >= 0; full car: per-corner overrides >= 0 (0 = not overridden), the CoG inside the track
+ * (|y_cg| < t_f / 2 and t_r / 2; a, b > 0 put it inside the wheelbase).
  * DS_EINVAL names the parameter, value and accepted range. */
 DS_API ds_status ds_vehicle_check(const ds_vehicle *v, ds_error *err);
 
-/* "quarter1", "quarter2", "half-roll", "half-pitch" and back. */
+/* "quarter1", "quarter2", "half-roll", "half-pitch", "full" and back. */
 DS_API const char *ds_model_kind_name(ds_model_kind kind);
 DS_API ds_status ds_model_kind_parse(const char *text, ds_model_kind *kind, ds_error *err);
 
 /* The assembled model. Generalised coordinates q (up positive, from static equilibrium):
  * quarter1: [x_s]; quarter2: [x_s, x_u]; half-roll: [x, phi, x_1, x_2] (left point moves x + b_1 phi,
  * right point x - b_2 phi); half-pitch: [x, theta, x_1, x_2] (front point x - a_1 theta, rear x + a_2 theta,
- * theta positive nose down).
+ * theta positive nose down); full: [x, theta, phi, x_fl, x_fr, x_rl, x_rr], the body point at
+ * (x_p forward of the CoG, y_p left of it) moving x - x_p theta + y_p phi (ds_model_point).
  * Equations: M qddot + C qdot + K q = Kt y + Ct ydot - sum_j g_j F_j(v_j),
  * damper j: v_j = g_j . qdot + gy_j . ydot, travel_j = g_j . q + gy_j . y (extension positive).
  * Tyre w: force variation k_tyre[w] (y_w - q[wheel_dof[w]]) + c_tyre[w] (ydot_w - qdot[wheel_dof[w]]).
- * Road input of wheel w: y_w(t) = sign * y(t - delay[w]) (sign -1 on wheel 1 for anti-phase). */
+ * Road input of wheel w: y_w(t) = ds_model_wheel_sign(model, w, anti_phase) * y(t - delay[w]): the
+ * in-phase pattern sign[w] (1 on every wheel unless ds_model_excite chose another), times anti_sign[w]
+ * when the road is anti-phase (-1 on the right wheels; half-pitch: on the rear axle). */
 typedef struct ds_model {
     ds_model_kind kind;
     ds_vehicle vehicle;                     /* the parameters it was built from */
@@ -110,7 +142,52 @@ typedef struct ds_model {
     const char *mount[DS_MAX_MOUNTS];       /* "" for quarter cars; "left"/"right", "front"/"rear" */
     const char *wheel[DS_MAX_WHEELS];       /* "" for quarter cars; "left"/"right", "front"/"rear" */
     int angular[DS_MAX_DOF];                /* 1 if coordinate is an angle [rad] */
+    double sign[DS_MAX_WHEELS];             /* in-phase input pattern (1, or 0 for an undriven wheel) */
+    double anti_sign[DS_MAX_WHEELS];        /* extra sign of wheel w under an anti-phase road */
+    double x_pos[DS_MAX_WHEELS];            /* full car: corner position forward of the CoG [m] */
+    double y_pos[DS_MAX_WHEELS];            /* full car: corner position left of the CoG [m] */
 } ds_model;
+
+/* The sign of wheel w's road input: sign[w] * (anti_phase ? anti_sign[w] : 1). */
+DS_API double ds_model_wheel_sign(const ds_model *model, size_t w, int anti_phase);
+
+/* Named excitations of the wheels (frequency responses, time runs): they set the model's sign[] and
+ * delay[]. DS_EXCITE_ROAD is what ds_model_build gives: every wheel driven, the rear delayed by the
+ * wheelbase / speed (half-pitch, full). The others drive the wheels at once, without delay:
+ *   bounce: every wheel in phase; pitch: the road as driven (the front-rear phase is the wheelbase
+ *   delay, as ROAD); roll: left +, right - ; warp: FL and RR +, FR and RL - ; wheel: one wheel alone. */
+typedef enum ds_excitation {
+    DS_EXCITE_ROAD,
+    DS_EXCITE_BOUNCE,
+    DS_EXCITE_PITCH,
+    DS_EXCITE_ROLL,
+    DS_EXCITE_WARP,
+    DS_EXCITE_WHEEL
+} ds_excitation;
+
+/* Set the pattern; wheel is the wheel index for DS_EXCITE_WHEEL (ignored otherwise). DS_EINVAL when
+ * the model has no such pattern (pitch needs a front and a rear axle, roll a left and a right side,
+ * warp both; wheel must be < n_wheels). model unchanged on failure. */
+DS_API ds_status ds_model_excite(ds_model *model, ds_excitation e, size_t wheel, ds_error *err);
+
+/* Parse "road", "bounce", "pitch", "roll", "warp" or a wheel name of the model ("fl", "left", ...)
+ * into an excitation and wheel; DS_EINVAL listing the accepted names. */
+DS_API ds_status ds_model_excitation_parse(const ds_model *model, const char *text, ds_excitation *e, size_t *wheel,
+                                           ds_error *err);
+
+/* Body displacement at the point (x_p forward of the CoG, y_p left of it) per unit coordinate: the
+ * row r with z = r . q (half-pitch: x_p only; half-roll: y_p only; quarter cars: the body). */
+DS_API void ds_model_point(const ds_model *model, double x_p, double y_p, double r[DS_MAX_DOF]);
+
+/* Mount names and groups: the mounts a name stands for ("fl", "front" = fl + fr, "left" = fl + rl on
+ * the full car; "left"/"right" on the half-roll car; "front"/"rear" on the half-pitch car; "all" on
+ * every model). Writes a 0/1 flag per mount into sel and returns how many are selected; 0 for a name
+ * the model does not have. */
+DS_API size_t ds_model_mount_select(const ds_model *model, const char *name, int sel[DS_MAX_MOUNTS]);
+
+/* The names ds_model_mount_select accepts for the model, space-separated ("fl fr rl rr front rear left
+ * right all"), into buf (len bytes). Returns the length it needs. */
+DS_API size_t ds_model_mount_names(const ds_model *model, char *buf, size_t len);
 
 /* Assemble the model of a vehicle (checked with ds_vehicle_check first). */
 DS_API ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err);

@@ -36,6 +36,11 @@ typedef struct ds_mode {
                                     are close, a small asymmetry makes them one wheel each (thesis car,
                                     heavier right wheel: beyond 2 % at 2113.62 N s/m, 0.04 % undamped).
                                     The two oscillatory wheel modes get distinct names.
+                                    Full car: "bounce", "pitch", "roll" and per axle "front_hop",
+                                    "front_tramp", "rear_hop", "rear_tramp" (hop: the axle's wheels in
+                                    phase, tramp: anti-phase, scored by the split of the axle's wheel
+                                    energy into |x_l + x_r|^2 and |x_l - x_r|^2), distinct by the best
+                                    assignment of shares; locked twins "<body>_on_tyres".
                                     Dampers so stiff that the masses move together on
                                     the tyres (the tyres hold most of the mode's potential energy, the
                                     body most of its kinetic energy): "body_and_wheel_on_tyre" (quarter2,

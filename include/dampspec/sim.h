@@ -19,7 +19,7 @@
 extern "C" {
 #endif
 
-#define DS_MAX_CHANNELS 48
+#define DS_MAX_CHANNELS 64
 
 /* Recorded channels: n samples of n_ch named series, sample i at time i / rate.
  * Channel 0 is "time" [s]. Names and units are static strings. Free with ds_channels_free. */
@@ -46,7 +46,8 @@ DS_API void ds_channels_free(ds_channels *ch);
  * half-roll body: bounce_displacement, bounce_velocity, bounce_acceleration, bounce_jerk, roll, roll_rate,
  *   roll_acceleration (half-pitch: pitch, pitch_rate, pitch_acceleration); per wheel <w>_road,
  *   <w>_road_velocity, <w>_wheel_displacement, <w>_wheel_velocity, <w>_wheel_acceleration, <w>_tyre_force;
- *   per mount <m>_travel, <m>_damper_velocity, <m>_damper_force, <m>_damper_region. */
+ *   per mount <m>_travel, <m>_damper_velocity, <m>_damper_force, <m>_damper_region.
+ * full: bounce_* as the half cars, pitch*, roll*, and per corner fl fr rl rr the wheel and mount channels. */
 
 typedef struct ds_sim_options {
     double duration;      /* simulated time [s], > 0 */

@@ -101,10 +101,10 @@ ds_status ds_frf_compute_linear(const ds_model *model, const double c_mount[], i
         return ds_error_set(err, DS_ENOMEM, NULL, NAN, "cannot allocate %zu frequency-response points", n);
     }
 
-    /* Wheel 1 runs on -y when the pair is driven in anti-phase (half cars only). */
+    /* The model's input pattern, and the anti-phase wheels on -y (ds_model_wheel_sign). */
     double sign[DS_MAX_WHEELS];
     for (size_t w = 0; w < nw; w++) {
-        sign[w] = (anti_phase && w == 1) ? -1.0 : 1.0;
+        sign[w] = ds_model_wheel_sign(model, w, anti_phase);
     }
 
     for (size_t i = 0; i < n; i++) {

@@ -78,7 +78,7 @@ static const key_def *find_key(const char *key, int has_band)
 
 /* ---------------------------------------------------------------- names of a model */
 
-#define MAX_NAMES 48
+#define MAX_NAMES 64
 typedef struct name_list {
     size_t n;
     char name[MAX_NAMES][48];
@@ -369,7 +369,7 @@ static int step_final_zero(const ds_model *model, const ds_road *road, int zero[
     for (size_t i = 0; i < dof; i++) {
         b[i] = 0.0;
         for (size_t w = 0; w < model->n_wheels; w++) {
-            double y_end = (road->anti_phase && w == 1) ? -road->amplitude : road->amplitude;
+            double y_end = ds_model_wheel_sign(model, w, road->anti_phase) * road->amplitude;
             b[i] += model->Kt[i][w] * y_end;
         }
         for (size_t j = 0; j < dof; j++) {

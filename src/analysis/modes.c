@@ -50,6 +50,14 @@ static const label_set labels_of[DS_MODEL_COUNT] = {
                              {"bounce_real", "pitch_real", "hop_in_phase_real", "hop_anti_phase_real"},
                              {"bounce_on_tyres", "pitch_on_tyres", NULL, NULL},
                              2},
+    /* Full car: the wheel modes are named by axle and shape directly in the scores (hop: the axle's
+     * wheels in phase, tramp: anti-phase), so no label is left to be named by shape. */
+    [DS_MODEL_FULL] = {7,
+                       {"bounce", "pitch", "roll", "front_hop", "front_tramp", "rear_hop", "rear_tramp"},
+                       {"bounce_real", "pitch_real", "roll_real", "front_hop_real", "front_tramp_real",
+                        "rear_hop_real", "rear_tramp_real"},
+                       {"bounce_on_tyres", "pitch_on_tyres", "roll_on_tyres", NULL, NULL, NULL, NULL},
+                       7},
 };
 
 /* Shapes of a half car's wheel mode (the two wheels are the model's wheel 0 and wheel 1: left and
@@ -149,6 +157,22 @@ static void mode_scores(const ds_model *model, const pole *pl, double score[MAX_
         score[3] = wheels * (1.0 - in_phase);
         break;
     }
+    case DS_MODEL_FULL:
+        /* Body coordinates score their own energy; each axle's wheel energy is split into its in-phase
+         * (hop) and anti-phase (tramp) parts as the half-roll car's. */
+        score[0] = pl->energy[0];
+        score[1] = pl->energy[1];
+        score[2] = pl->energy[2];
+        for (size_t axle = 0; axle < 2; axle++) {
+            const size_t l = 3 + 2 * axle, r = l + 1;
+            double complex sum = pl->q[l] + pl->q[r], dif = pl->q[l] - pl->q[r];
+            double s2 = creal(sum * conj(sum)), d2 = creal(dif * conj(dif));
+            double wheels = pl->energy[l] + pl->energy[r];
+            double in_phase = (s2 + d2) > 0.0 ? s2 / (s2 + d2) : 0.5;
+            score[3 + 2 * axle] = wheels * in_phase;
+            score[4 + 2 * axle] = wheels * (1.0 - in_phase);
+        }
+        break;
     default:
         for (size_t i = 0; i < model->dof; i++) {
             score[i] = pl->energy[i];
@@ -253,8 +277,8 @@ static void distinct_wheel_shapes(wheel_shape shape[2], const double share0[2], 
     shape[1 - keep] = twin[shape[keep]];
 }
 
-/* Best injective assignment of labels to the oscillatory poles (at most 4 poles and 4 labels, so
- * all 24 orderings are tried): each label names one mode, and the sum of scores is largest.
+/* Best injective assignment of labels to the oscillatory poles (at most 7 poles and 7 labels, so
+ * at most 5040 orderings are tried): each label names one mode, and the sum of scores is largest.
  * On ties the earlier assignment (lower-frequency pole gets the earlier label) is kept. */
 static void assign(const double score[][MAX_LABELS], size_t n_poles, size_t n_labels, size_t k, unsigned used,
                    size_t cur[], double cur_sum, size_t best[], double *best_sum)
@@ -292,6 +316,39 @@ static int by_pole_omega(const void *a, const void *b)
 {
     const pole *x = a, *y = b;
     return (x->omega_n > y->omega_n) - (x->omega_n < y->omega_n);
+}
+
+/* Full car wheel modes shared by both axles. When the axles' wheel modes are close in frequency (the
+ * thesis car has identical axles) a wheel mode spreads over both axles and a front/rear name says
+ * nothing: such a mode (front axle's share of the wheel energy between 1 - WHEEL_DOMINANT and
+ * WHEEL_DOMINANT) is named by the largest of its four whole-car shapes, |fl + fr + rl + rr|^2 "hop",
+ * |fl + fr - rl - rr|^2 "hop_pitch" (axles against each other), |fl - fr + rl - rr|^2 "tramp" (sides
+ * against each other), |fl - fr - rl + rr|^2 "tramp_warp" (diagonals). */
+static const char *const full_shape_osc[4] = {"hop", "hop_pitch", "tramp", "tramp_warp"};
+static const char *const full_shape_real[4] = {"hop_real", "hop_pitch_real", "tramp_real", "tramp_warp_real"};
+
+static int full_shared_shape(const pole *pl)
+{
+    const double front = pl->energy[3] + pl->energy[4], rear = pl->energy[5] + pl->energy[6];
+    const double share = (front + rear) > 0.0 ? front / (front + rear) : 0.5;
+    if (share > WHEEL_DOMINANT || share < 1.0 - WHEEL_DOMINANT) {
+        return -1;
+    }
+    static const double pattern[4][4] = {{1, 1, 1, 1}, {1, 1, -1, -1}, {1, -1, 1, -1}, {1, -1, -1, 1}};
+    int best = 0;
+    double best_p = -1.0;
+    for (int k = 0; k < 4; k++) {
+        double complex z = 0.0;
+        for (size_t c = 0; c < 4; c++) {
+            z += pattern[k][c] * pl->q[3 + c];
+        }
+        double pk = creal(z * conj(z));
+        if (pk > best_p) {
+            best_p = pk;
+            best = k;
+        }
+    }
+    return best;
 }
 
 ds_status ds_modes_check_linear(const ds_model *model, const double c_mount[], ds_error *err)
@@ -355,20 +412,25 @@ ds_status ds_modes_damper_slopes(const ds_model *model, const ds_damper dampers[
     return DS_OK;
 }
 
-ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[], ds_modes *out, ds_error *err)
+/* Poles of the model with its dampers at slopes c_mount (each pole once: pairs by im > 0), with the
+ * generalised-coordinate part of each eigenvector and its kinetic-energy shares (M of energy_model,
+ * the model the shares are measured in: the model itself, or the full car when model is one of its
+ * symmetry blocks and map turns block coordinates back into the car's). Appends to poles[*np]. */
+static ds_status solve_poles(const ds_model *model, const double c_mount[], const ds_model *energy_model,
+                             const double map[DS_MAX_DOF][DS_MAX_DOF], pole poles[], size_t *np_io, ds_error *err)
 {
-    ds_status st = ds_modes_check_linear(model, c_mount, err);
-    if (st != DS_OK) {
-        return st;
-    }
-    if (out == NULL) {
-        return ds_error_set(err, DS_EINVAL, "out", NAN, "out is NULL");
-    }
+    ds_status st = DS_OK;
+    size_t np = *np_io;
     const size_t dof = model->dof, n = 2 * dof;
+    /* No damper mounts (a symmetry block carries its damping in C): no slopes to read. */
+    const double none[DS_MAX_MOUNTS] = {0};
+    if (c_mount == NULL) {
+        c_mount = none;
+    }
     double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
     ds_model_state_space(model, c_mount, NULL, A, B0, B1, NULL);
 
-    /* One workspace per call: the state matrix is at most 8 x 8. */
+    /* One workspace per call: the state matrix is at most 14 x 14. */
     gsl_matrix *a = gsl_matrix_alloc(n, n);
     gsl_vector_complex *eval = gsl_vector_complex_alloc(n);
     gsl_matrix_complex *evec = gsl_matrix_complex_alloc(n, n);
@@ -405,8 +467,7 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
 
     /* GSL returns real eigenvalues with im exactly 0 (1 x 1 Schur blocks) and complex ones as exact
      * conjugate pairs (2 x 2 blocks): keep im > 0 once, and each real pole. */
-    pole poles[DS_MAX_STATE];
-    size_t np = 0, n_pos = 0, n_neg = 0;
+    size_t n_pos = 0, n_neg = 0;
     for (size_t i = 0; i < n; i++) {
         gsl_complex z = gsl_vector_complex_get(eval, i);
         double re = GSL_REAL(z), im = GSL_IMAG(z);
@@ -423,11 +484,18 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
         pl->p = re + I * im;
         pl->oscillatory = im > 0.0;
         pl->omega_n = cabs(pl->p);
+        double complex qb[DS_MAX_DOF] = {0};
         for (size_t k = 0; k < dof; k++) {
             gsl_complex e = gsl_matrix_complex_get(evec, k, i);
-            pl->q[k] = GSL_REAL(e) + I * GSL_IMAG(e);
+            qb[k] = GSL_REAL(e) + I * GSL_IMAG(e);
         }
-        if (energy_shares(model, pl) != 0) {
+        for (size_t r = 0; r < energy_model->dof; r++) {
+            pl->q[r] = map == NULL ? qb[r] : 0.0;
+            for (size_t k = 0; map != NULL && k < dof; k++) {
+                pl->q[r] += map[r][k] * qb[k];
+            }
+        }
+        if (energy_shares(energy_model, pl) != 0) {
             st = ds_error_set(err, DS_ENUMERIC, NULL, NAN,
                               "mode at %g%+gi rad/s has no kinetic energy: the model's mass matrix is not positive", re,
                               im);
@@ -438,6 +506,120 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
         st = ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigen-solver returned %zu upper and %zu lower complex poles",
                           n_pos, n_neg);
         goto done;
+    }
+    *np_io = np;
+    st = DS_OK;
+
+done:
+    gsl_eigen_nonsymmv_free(w);
+    gsl_matrix_complex_free(evec);
+    gsl_vector_complex_free(eval);
+    gsl_matrix_free(a);
+    return st;
+}
+
+/* A full car symmetric about its centre line (M, K and the damping C + sum c g g^T unchanged by the
+ * mirror that turns roll round and swaps left and right wheels) splits exactly into a symmetric block
+ * (bounce, pitch, the axles' wheel sums) and an antisymmetric one (roll, the axles' wheel differences).
+ * Solving the blocks apart keeps modes of the two apart when their frequencies coincide (the thesis car
+ * on four corners has pitch and roll at the same frequency): the roll mode then has no bounce or pitch
+ * share at all, where a solver of the whole matrix may return any mix of the two. 1 and the two blocks
+ * (with their maps back to the car's coordinates) when the car is symmetric, else 0. */
+static int full_symmetry_blocks(const ds_model *model, const double c_mount[], ds_model blk[2],
+                                double map[2][DS_MAX_DOF][DS_MAX_DOF])
+{
+    if (model->kind != DS_MODEL_FULL || model->dof != 7) {
+        return 0;
+    }
+    double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
+    ds_model_linear_damping(model, c_mount, C_lin, Ct_lin);
+    /* The mirror: q -> P q, P = diag(1, 1, -1) on the body, FL <-> FR and RL <-> RR on the wheels. */
+    static const size_t perm[7] = {0, 1, 2, 4, 3, 6, 5};
+    static const double flip[7] = {1, 1, -1, 1, 1, 1, 1};
+    const double(*X[3])[DS_MAX_DOF] = {model->M, model->K, C_lin};
+    for (size_t m = 0; m < 3; m++) {
+        double scale = 0.0;
+        for (size_t i = 0; i < 7; i++) {
+            for (size_t j = 0; j < 7; j++) {
+                scale = fmax(scale, fabs(X[m][i][j]));
+            }
+        }
+        for (size_t i = 0; i < 7; i++) {
+            for (size_t j = 0; j < 7; j++) {
+                double mirrored = flip[i] * flip[j] * X[m][perm[i]][perm[j]];
+                if (fabs(mirrored - X[m][i][j]) > 1e-14 * scale) {
+                    return 0;
+                }
+            }
+        }
+    }
+    /* Orthonormal symmetry coordinates u = T q; rows: x, theta, (fl+fr)/sqrt2, (rl+rr)/sqrt2 | phi,
+     * (fl-fr)/sqrt2, (rl-rr)/sqrt2. q = T^T u. */
+    const double h = 0.70710678118654752440;
+    double T[7][7] = {{0}};
+    T[0][0] = 1.0;
+    T[1][1] = 1.0;
+    T[2][3] = h, T[2][4] = h;
+    T[3][5] = h, T[3][6] = h;
+    T[4][2] = 1.0;
+    T[5][3] = h, T[5][4] = -h;
+    T[6][5] = h, T[6][6] = -h;
+    static const size_t first[2] = {0, 4}, size[2] = {4, 3};
+    for (size_t b = 0; b < 2; b++) {
+        ds_model *md = &blk[b];
+        memset(md, 0, sizeof *md);
+        md->kind = DS_MODEL_FULL;
+        md->dof = size[b];
+        md->n_wheels = 1;
+        md->n_mounts = 0;
+        md->has_tyre = 1;
+        for (size_t i = 0; i < size[b]; i++) {
+            for (size_t j = 0; j < size[b]; j++) {
+                double sm = 0.0, sk = 0.0, sc = 0.0;
+                for (size_t k = 0; k < 7; k++) {
+                    for (size_t l = 0; l < 7; l++) {
+                        double t = T[first[b] + i][k] * T[first[b] + j][l];
+                        sm += t * model->M[k][l];
+                        sk += t * model->K[k][l];
+                        sc += t * C_lin[k][l];
+                    }
+                }
+                md->M[i][j] = sm;
+                md->K[i][j] = sk;
+                md->C[i][j] = sc;
+            }
+        }
+        for (size_t r = 0; r < 7; r++) {
+            for (size_t k = 0; k < DS_MAX_DOF; k++) {
+                map[b][r][k] = k < size[b] ? T[first[b] + k][r] : 0.0;
+            }
+        }
+    }
+    return 1;
+}
+
+ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[], ds_modes *out, ds_error *err)
+{
+    ds_status st = ds_modes_check_linear(model, c_mount, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (out == NULL) {
+        return ds_error_set(err, DS_EINVAL, "out", NAN, "out is NULL");
+    }
+    pole poles[DS_MAX_STATE];
+    size_t np = 0;
+    ds_model blk[2];
+    double map[2][DS_MAX_DOF][DS_MAX_DOF];
+    if (full_symmetry_blocks(model, c_mount, blk, map)) {
+        for (size_t b = 0; b < 2 && st == DS_OK; b++) {
+            st = solve_poles(&blk[b], NULL, model, (const double(*)[DS_MAX_DOF])map[b], poles, &np, err);
+        }
+    } else {
+        st = solve_poles(model, c_mount, model, NULL, poles, &np, err);
+    }
+    if (st != DS_OK) {
+        return st;
     }
     qsort(poles, np, sizeof poles[0], by_pole_omega);
 
@@ -507,6 +689,12 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
             } else {
                 md->label = locked ? ls->locked[l] : ls->osc[l];
             }
+            if (model->kind == DS_MODEL_FULL && l >= 3) {
+                int sh = full_shared_shape(pl);
+                if (sh >= 0) {
+                    md->label = full_shape_osc[sh];
+                }
+            }
         } else {
             double s[MAX_LABELS];
             mode_scores(model, pl, s);
@@ -522,19 +710,34 @@ ds_status ds_modes_compute_linear(const ds_model *model, const double c_mount[],
             } else {
                 md->label = ls->real[arg];
             }
+            if (model->kind == DS_MODEL_FULL && arg >= 3 && full_shared_shape(pl) >= 0) {
+                md->label = full_shape_real[full_shared_shape(pl)];
+            }
         }
     }
 
+    /* Two oscillatory modes of one shared shape (strong, uneven damping): both keep their axle names. */
+    if (model->kind == DS_MODEL_FULL) {
+        size_t k = 0;
+        const char *axle_label[DS_MAX_STATE] = {0};
+        for (size_t i = 0; i < np; i++) {
+            if (poles[i].oscillatory) {
+                axle_label[i] = ls->osc[best[k++]];
+            }
+        }
+        for (size_t i = 0; i < np; i++) {
+            for (size_t j = i + 1; j < np; j++) {
+                if (res.mode[i].oscillatory && res.mode[j].oscillatory &&
+                    strcmp(res.mode[i].label, res.mode[j].label) == 0) {
+                    res.mode[i].label = axle_label[i];
+                    res.mode[j].label = axle_label[j];
+                }
+            }
+        }
+    }
     qsort(res.mode, res.n, sizeof res.mode[0], by_omega);
     *out = res;
-    st = DS_OK;
-
-done:
-    gsl_eigen_nonsymmv_free(w);
-    gsl_matrix_complex_free(evec);
-    gsl_vector_complex_free(eval);
-    gsl_matrix_free(a);
-    return st;
+    return DS_OK;
 }
 
 ds_status ds_modes_compute(const ds_model *model, const ds_damper dampers[], size_t n_dampers, ds_modes *out,
@@ -578,6 +781,17 @@ int ds_modes_is_wheel_label(const char *label)
     const label_set *q2 = &labels_of[DS_MODEL_QUARTER2];
     if (strcmp(label, q2->osc[1]) == 0 || strcmp(label, q2->real[1]) == 0) {
         return 1;
+    }
+    for (size_t k = 0; k < 4; k++) {
+        if (strcmp(label, full_shape_osc[k]) == 0 || strcmp(label, full_shape_real[k]) == 0) {
+            return 1;
+        }
+    }
+    const label_set *full = &labels_of[DS_MODEL_FULL];
+    for (size_t l = 3; l < full->n; l++) {
+        if (strcmp(label, full->osc[l]) == 0 || strcmp(label, full->real[l]) == 0) {
+            return 1;
+        }
     }
     for (int kind = 0; kind < DS_MODEL_COUNT; kind++) {
         const wheel_names *wn = &wheel_names_of[kind];

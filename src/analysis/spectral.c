@@ -441,7 +441,7 @@ size_t ds_spectral_run_impulses(const ds_model *model, const ds_damper dampers[]
             ds_road_jet right, left;
             ds_road_eval(road, tau, &right);
             ds_road_eval_left(road, tau, &left);
-            double sign = (w == 1 && road->anti_phase) ? -1.0 : 1.0;
+            double sign = ds_model_wheel_sign(model, w, road->anti_phase);
             dy[w] = sign * (right.y - left.y);
             any |= dy[w] != 0.0;
         }

@@ -1,6 +1,7 @@
 /* model.c: vehicle parameters and the assembled linear model (M, C, K, road-input matrices, damper
  * mounts) of the 1-DoF and 2-DoF quarter car (thesis eqs. 2.1-2.3) and the 4-DoF half cars (roll:
- * eqs. 2.4-2.13 with anti-roll bar; pitch: the same structure with a wheelbase delay).
+ * eqs. 2.4-2.13 with anti-roll bar; pitch: the same structure with a wheelbase delay) and the 7-DoF
+ * full car (bounce, pitch, roll, four wheels; a damper per corner; anti-roll bars per axle).
  * SPDX-License-Identifier: MIT */
 #include <dampspec/model.h>
 
@@ -27,6 +28,12 @@ typedef struct param_info {
         short_name, #fld, unit, offsetof(ds_vehicle, fld), zero_ok                                                     \
     }
 
+/* A field inside an array: its name in messages given explicitly ("k_fl"). */
+#define PARAM_AT(short_name, text, fld, unit, zero_ok)                                                                \
+    {                                                                                                                  \
+        short_name, text, unit, offsetof(ds_vehicle, fld), zero_ok                                                     \
+    }
+
 static const param_info params[] = {
     PARAM("ms", m_s, "kg", 0),       PARAM("mu", m_u, "kg", 0),     PARAM("ks", k_s, "N/m", 0),
     PARAM("kt", k_t, "N/m", 0),      PARAM("ct", c_t, "N s/m", 1),  PARAM("m", m, "kg", 0),
@@ -35,16 +42,30 @@ static const param_info params[] = {
     PARAM("k2", k_2, "N/m", 0),      PARAM("b1", b_1, "m", 0),      PARAM("b2", b_2, "m", 0),
     PARAM("kr", k_r, "N m/rad", 1),  PARAM("a1", a_1, "m", 0),      PARAM("a2", a_2, "m", 0),
     PARAM("speed", speed, "m/s", 0),
+    PARAM("arb", arb, "N m/rad", 1),
+    /* full car */
+    PARAM("a", a, "m", 0),           PARAM("b", b, "m", 0),         PARAM("tf", t_f, "m", 0),
+    PARAM("tr", t_r, "m", 0),        PARAM("y-cg", y_cg, "m", 2),   PARAM("k-front", k_front, "N/m", 0),
+    PARAM("k-rear", k_rear, "N/m", 0), PARAM("mu-front", mu_front, "kg", 0), PARAM("mu-rear", mu_rear, "kg", 0),
+    PARAM("arb-front", arb_front, "N m/rad", 1), PARAM("arb-rear", arb_rear, "N m/rad", 1),
+    PARAM_AT("k-fl", "k_fl", k_corner[0], "N/m", 1), PARAM_AT("k-fr", "k_fr", k_corner[1], "N/m", 1),
+    PARAM_AT("k-rl", "k_rl", k_corner[2], "N/m", 1), PARAM_AT("k-rr", "k_rr", k_corner[3], "N/m", 1),
+    PARAM_AT("mu-fl", "mu_fl", mu_corner[0], "kg", 1), PARAM_AT("mu-fr", "mu_fr", mu_corner[1], "kg", 1),
+    PARAM_AT("mu-rl", "mu_rl", mu_corner[2], "kg", 1), PARAM_AT("mu-rr", "mu_rr", mu_corner[3], "kg", 1),
 };
 
 #define N_PARAMS (sizeof params / sizeof params[0])
 
 /* The parameters each kind reads (CLI short names), in display order. */
-static const char *const kind_params[DS_MODEL_COUNT][12] = {
+static const char *const kind_params[DS_MODEL_COUNT][28] = {
     [DS_MODEL_QUARTER1] = {"ms", "ks", NULL},
     [DS_MODEL_QUARTER2] = {"ms", "mu", "ks", "kt", "ct", NULL},
-    [DS_MODEL_HALF_ROLL] = {"m", "ix", "m1", "m2", "k", "kt", "ct", "b1", "b2", "kr", NULL},
+    [DS_MODEL_HALF_ROLL] = {"m", "ix", "m1", "m2", "k", "kt", "ct", "b1", "b2", "kr", "arb", NULL},
     [DS_MODEL_HALF_PITCH] = {"m", "iy", "m1", "m2", "k1", "k2", "kt", "ct", "a1", "a2", "speed", NULL},
+    [DS_MODEL_FULL] = {"m",        "ix",      "iy",        "a",        "b",     "tf",    "tr",
+                       "y-cg",     "k-front", "k-rear",    "mu-front", "mu-rear", "kt",  "ct",
+                       "arb-front", "arb-rear", "speed",   "k-fl",     "k-fr",  "k-rl",  "k-rr",
+                       "mu-fl",    "mu-fr",   "mu-rl",     "mu-rr",    NULL},
 };
 
 static const char *const kind_names[DS_MODEL_COUNT] = {
@@ -52,6 +73,7 @@ static const char *const kind_names[DS_MODEL_COUNT] = {
     [DS_MODEL_QUARTER2] = "quarter2",
     [DS_MODEL_HALF_ROLL] = "half-roll",
     [DS_MODEL_HALF_PITCH] = "half-pitch",
+    [DS_MODEL_FULL] = "full",
 };
 
 /* Look a parameter up by its short name ("ms") or its field name ("m_s"). */
@@ -88,7 +110,8 @@ static ds_status unknown_param(const char *name, ds_error *err)
 {
     return ds_error_set(err, DS_EINVAL, name, NAN,
                         "unknown vehicle parameter '%s': expected one of ms mu ks kt ct m ix iy m1 m2 k k1 k2 "
-                        "b1 b2 kr a1 a2 speed",
+                        "b1 b2 kr arb a1 a2 speed a b tf tr y-cg k-front k-rear mu-front mu-rear arb-front "
+                        "arb-rear k-fl k-fr k-rl k-rr mu-fl mu-fr mu-rl mu-rr",
                         name != NULL ? name : "(null)");
 }
 
@@ -132,6 +155,29 @@ void ds_vehicle_default(ds_vehicle *v, ds_model_kind kind)
     v->a_2 = 0.7;
     /* Forward speed for the wheelbase delay: 20 m/s (72 km/h) is our choice, the thesis states none. */
     v->speed = 20.0;
+    v->arb = 0.0;
+
+    /* Full car: the thesis's car on four corners. Twice the half car's mass and inertias on two
+     * corners per axle and per side, so that its bounce and pitch are the half-pitch car's and its roll
+     * the half-roll car's (same frequencies and damping ratios, with the same damper at every corner);
+     * 1.4 m track = b_1 + b_2. Roll and pitch inertia 2 x 820 kg m^2. No tyre damping, no bars. */
+    v->a = 0.7;
+    v->b = 0.7;
+    v->t_f = 1.4;
+    v->t_r = 1.4;
+    v->y_cg = 0.0;
+    v->k_front = 22589.2;
+    v->k_rear = 22589.2;
+    v->mu_front = 42.27;
+    v->mu_rear = 42.27;
+    v->arb_front = 0.0;
+    v->arb_rear = 0.0;
+    if (v->kind == DS_MODEL_FULL) {
+        v->c_t = 0.0;
+        v->m = 2.0 * 878.76;
+        v->i_x = 2.0 * 820.0;
+        v->i_y = 2.0 * 820.0;
+    }
 }
 
 ds_status ds_vehicle_set(ds_vehicle *v, const char *name, double value, ds_error *err)
@@ -144,6 +190,17 @@ ds_status ds_vehicle_set(ds_vehicle *v, const char *name, double value, ds_error
     return DS_OK;
 }
 
+/* The spring and unsprung mass a full car's corner c (FL FR RL RR) uses: its override, else its axle's. */
+static double corner_k(const ds_vehicle *v, size_t c)
+{
+    return v->k_corner[c] != 0.0 ? v->k_corner[c] : (c < 2 ? v->k_front : v->k_rear);
+}
+
+static double corner_mu(const ds_vehicle *v, size_t c)
+{
+    return v->mu_corner[c] != 0.0 ? v->mu_corner[c] : (c < 2 ? v->mu_front : v->mu_rear);
+}
+
 ds_status ds_vehicle_get(const ds_vehicle *v, const char *name, double *value, ds_error *err)
 {
     const param_info *p = find_param(name);
@@ -151,6 +208,13 @@ ds_status ds_vehicle_get(const ds_vehicle *v, const char *name, double *value, d
         return unknown_param(name, err);
     }
     *value = field_value(v, p);
+    for (size_t c = 0; c < 4; c++) {
+        if (p->offset == offsetof(ds_vehicle, k_corner) + c * sizeof(double)) {
+            *value = corner_k(v, c);
+        } else if (p->offset == offsetof(ds_vehicle, mu_corner) + c * sizeof(double)) {
+            *value = corner_mu(v, c);
+        }
+    }
     return DS_OK;
 }
 
@@ -175,6 +239,28 @@ const char *ds_vehicle_param_unit(const char *name)
     return p != NULL ? p->unit : "";
 }
 
+int ds_vehicle_param_range(const char *name)
+{
+    const param_info *p = find_param(name);
+    return p != NULL ? p->zero_ok : -1;
+}
+
+/* Full car geometry beyond each parameter's own range: the CoG inside the track of both axles (a and
+ * b > 0, checked per parameter, put it inside the wheelbase). */
+static ds_status check_full_geometry(const ds_vehicle *v, ds_error *err)
+{
+    if (v->kind != DS_MODEL_FULL) {
+        return DS_OK;
+    }
+    const double half = 0.5 * fmin(v->t_f, v->t_r);
+    if (!(fabs(v->y_cg) < half)) {
+        return ds_error_set(err, DS_EINVAL, "y_cg", v->y_cg,
+                            "y_cg = %g m: the CoG must lie inside the track, |y_cg| < min(t_f, t_r) / 2 = %g m",
+                            v->y_cg, half);
+    }
+    return DS_OK;
+}
+
 ds_status ds_vehicle_check(const ds_vehicle *v, ds_error *err)
 {
     if (v == NULL) {
@@ -182,19 +268,22 @@ ds_status ds_vehicle_check(const ds_vehicle *v, ds_error *err)
     }
     if (!kind_valid(v->kind)) {
         return ds_error_set(err, DS_EINVAL, "kind", (double)v->kind,
-                            "model kind = %d: must be quarter1, quarter2, half-roll or half-pitch", (int)v->kind);
+                            "model kind = %d: must be quarter1, quarter2, half-roll, half-pitch or full", (int)v->kind);
     }
     for (size_t i = 0; kind_params[v->kind][i] != NULL; i++) {
         const param_info *p = find_param(kind_params[v->kind][i]);
         assert(p != NULL);
         double x = field_value(v, p);
+        if (p->zero_ok == 2 && isfinite(x)) {
+            continue; /* any finite value (y-cg); its range is the geometry's, below */
+        }
         const int bad = p->zero_ok ? !(x >= 0.0) : !(x > 0.0);
         if (bad || !isfinite(x)) {
             return ds_error_set(err, DS_EINVAL, p->field, x, "%s = %g %s: must be %s%s", p->field, x, p->unit,
                                 isfinite(x) ? "" : "finite and ", p->zero_ok ? ">= 0" : "> 0");
         }
     }
-    return DS_OK;
+    return check_full_geometry(v, err);
 }
 
 const char *ds_model_kind_name(ds_model_kind kind)
@@ -211,7 +300,7 @@ ds_status ds_model_kind_parse(const char *text, ds_model_kind *kind, ds_error *e
         }
     }
     return ds_error_set(err, DS_EINVAL, "model", NAN,
-                        "model = '%s': must be quarter1, quarter2, half-roll or half-pitch",
+                        "model = '%s': must be quarter1, quarter2, half-roll, half-pitch or full",
                         text != NULL ? text : "(null)");
 }
 
@@ -285,6 +374,51 @@ static void build_half(ds_model *md, const ds_vehicle *v, double inertia, const 
     md->angular[1] = 1;
 }
 
+/* The 7-DoF full car q = [x, theta, phi, x_fl, x_fr, x_rl, x_rr]. Corner c sits at (x_c forward of
+ * the CoG, y_c left of it): FL (a, t_f/2 - y_cg), FR (a, -t_f/2 - y_cg), RL (-b, t_r/2 - y_cg),
+ * RR (-b, -t_r/2 - y_cg). Its body point moves x - x_c theta + y_c phi (theta nose down, phi left
+ * side up, as the half cars), so suspension c (spring k_c, damper mount c) acts along
+ * g_c = [1, -x_c, y_c, -e_c] and contributes k_c g_c g_c^T. The anti-roll bar of an axle of track t
+ * resists body roll relative to the axle's wheel roll: its energy 1/2 k_arb (phi - (x_left -
+ * x_right) / t)^2 along [0, 0, 1, -1/t, +1/t, 0, 0] (front). Tyre c stands under wheel c; the rear
+ * wheels meet the road (a + b) / speed after the front ones. */
+static void build_full(ds_model *md, const ds_vehicle *v)
+{
+    static const char *const coord[DS_MAX_DOF] = {"bounce", "pitch", "roll", "fl_wheel", "fr_wheel", "rl_wheel",
+                                                  "rr_wheel"};
+    static const char *const corner[4] = {"fl", "fr", "rl", "rr"};
+    const double xc[4] = {v->a, v->a, -v->b, -v->b};
+    const double yc[4] = {0.5 * v->t_f - v->y_cg, -0.5 * v->t_f - v->y_cg, 0.5 * v->t_r - v->y_cg,
+                          -0.5 * v->t_r - v->y_cg};
+    set_sizes(md, 7, 4, 4, 1);
+    md->M[0][0] = v->m;
+    md->M[1][1] = v->i_y;
+    md->M[2][2] = v->i_x;
+    for (size_t c = 0; c < 4; c++) {
+        double g[DS_MAX_DOF] = {1.0, -xc[c], yc[c], 0.0, 0.0, 0.0, 0.0};
+        g[3 + c] = -1.0;
+        md->M[3 + c][3 + c] = corner_mu(v, c);
+        add_outer(md->K, g, corner_k(v, c), md->dof);
+        add_tyre(md, c, 3 + c, v->k_t, v->c_t);
+        memcpy(md->g[c], g, sizeof md->g[c]);
+        md->mount[c] = corner[c];
+        md->wheel[c] = corner[c];
+        md->x_pos[c] = xc[c];
+        md->y_pos[c] = yc[c];
+        md->delay[c] = c < 2 ? 0.0 : (v->a + v->b) / v->speed;
+        md->anti_sign[c] = (c % 2 == 0) ? 1.0 : -1.0;
+    }
+    const double bar_f[DS_MAX_DOF] = {0.0, 0.0, 1.0, -1.0 / v->t_f, 1.0 / v->t_f, 0.0, 0.0};
+    const double bar_r[DS_MAX_DOF] = {0.0, 0.0, 1.0, 0.0, 0.0, -1.0 / v->t_r, 1.0 / v->t_r};
+    add_outer(md->K, bar_f, v->arb_front, md->dof);
+    add_outer(md->K, bar_r, v->arb_rear, md->dof);
+    for (size_t i = 0; i < md->dof; i++) {
+        md->coord[i] = coord[i];
+    }
+    md->angular[1] = 1;
+    md->angular[2] = 1;
+}
+
 ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
 {
     ds_status s = ds_vehicle_check(v, err);
@@ -300,6 +434,8 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
     }
     for (size_t i = 0; i < DS_MAX_WHEELS; i++) {
         md.wheel[i] = "";
+        md.sign[i] = 1.0;
+        md.anti_sign[i] = i == 1 ? -1.0 : 1.0; /* half cars: the second wheel (full car: below) */
     }
 
     switch (v->kind) {
@@ -340,6 +476,12 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
         const double gr[DS_MAX_DOF] = {1.0, -v->b_2, 0.0, -1.0};
         build_half(&md, v, v->i_x, gl, v->k, gr, v->k, &roll_names);
         md.K[1][1] += v->k_r;
+        /* The bar in the full car's form: body roll relative to the wheels' roll (x_1 - x_2) / track. */
+        const double track = v->b_1 + v->b_2;
+        const double bar[DS_MAX_DOF] = {0.0, 1.0, -1.0 / track, 1.0 / track};
+        add_outer(md.K, bar, v->arb, md.dof);
+        md.y_pos[0] = v->b_1;
+        md.y_pos[1] = -v->b_2;
         break;
     }
 
@@ -352,8 +494,14 @@ ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err)
         build_half(&md, v, v->i_y, gf, v->k_1, gb, v->k_2, &pitch_names);
         md.delay[0] = 0.0;
         md.delay[1] = (v->a_1 + v->a_2) / v->speed;
+        md.x_pos[0] = v->a_1;
+        md.x_pos[1] = -v->a_2;
         break;
     }
+
+    case DS_MODEL_FULL:
+        build_full(&md, v);
+        break;
 
     default:
         assert(0 && "kind checked above");

@@ -112,6 +112,33 @@ static const ch_desc channels_quarter2[] = {
             {W0 "_tyre_force", "N", CH_TYRE_FORCE, 0}, {W1 "_tyre_force", "N", CH_TYRE_FORCE, 1},               \
     }
 
+/* Full car: the body's bounce, pitch and roll, then per wheel (FL FR RL RR) its road, wheel and tyre,
+ * per mount its travel and damper. */
+#define FULL_WHEEL(W, I)                                                                                        \
+    {W "_road", "m", CH_ROAD, I}, {W "_road_velocity", "m/s", CH_ROAD_RATE, I},                                \
+        {W "_wheel_displacement", "m", CH_Q, 3 + I}, {W "_wheel_velocity", "m/s", CH_QDOT, 3 + I},             \
+        {W "_wheel_acceleration", "m/s^2", CH_QDDOT, 3 + I}, {W "_travel", "m", CH_TRAVEL, I},                 \
+        {W "_damper_velocity", "m/s", CH_DAMPER_VELOCITY, I}, {W "_damper_force", "N", CH_DAMPER_FORCE, I},    \
+        {W "_damper_region", "", CH_DAMPER_REGION, I}, {W "_tyre_force", "N", CH_TYRE_FORCE, I}
+
+static const ch_desc channels_full[] = {
+    {"time", "s", CH_TIME, 0},
+    {"bounce_displacement", "m", CH_Q, 0},
+    {"bounce_velocity", "m/s", CH_QDOT, 0},
+    {"bounce_acceleration", "m/s^2", CH_QDDOT, 0},
+    {"bounce_jerk", "m/s^3", CH_JERK, 0},
+    {"pitch", "rad", CH_Q, 1},
+    {"pitch_rate", "rad/s", CH_QDOT, 1},
+    {"pitch_acceleration", "rad/s^2", CH_QDDOT, 1},
+    {"roll", "rad", CH_Q, 2},
+    {"roll_rate", "rad/s", CH_QDOT, 2},
+    {"roll_acceleration", "rad/s^2", CH_QDDOT, 2},
+    FULL_WHEEL("fl", 0),
+    FULL_WHEEL("fr", 1),
+    FULL_WHEEL("rl", 2),
+    FULL_WHEEL("rr", 3),
+};
+
 static const ch_desc channels_half_roll[] = HALF_CAR_CHANNELS("roll", "roll_rate", "roll_acceleration", "left", "right");
 static const ch_desc channels_half_pitch[] =
     HALF_CAR_CHANNELS("pitch", "pitch_rate", "pitch_acceleration", "front", "rear");
@@ -182,7 +209,7 @@ void ds_channels_free(ds_channels *ch)
 
 static void wheel_jet(const ds_sim *s, size_t w, double t, int left, double jet_out[3])
 {
-    double sign = (w == 1 && s->road.anti_phase) ? -1.0 : 1.0;
+    double sign = ds_model_wheel_sign(&s->model, w, s->road.anti_phase);
     ds_road_jet jet;
     double tw = t - s->model.delay[w];
     if (left) {
@@ -798,6 +825,10 @@ ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_
     case DS_MODEL_HALF_ROLL:
         ch = channels_half_roll;
         n_ch = sizeof channels_half_roll / sizeof channels_half_roll[0];
+        break;
+    case DS_MODEL_FULL:
+        ch = channels_full;
+        n_ch = sizeof channels_full / sizeof channels_full[0];
         break;
     default:
         ch = channels_half_pitch;

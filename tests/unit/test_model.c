@@ -427,9 +427,9 @@ static void check_rejects_each_bad_parameter_naming_it(void **state)
 {
     (void)state;
     for (int kind = 0; kind < DS_MODEL_COUNT; kind++) {
-        const char *names[16];
-        size_t n = ds_vehicle_param_names((ds_model_kind)kind, names, 16);
-        assert_true(n >= 2 && n <= 16);
+        const char *names[32];
+        size_t n = ds_vehicle_param_names((ds_model_kind)kind, names, 32);
+        assert_true(n >= 2 && n <= 32);
         for (size_t i = 0; i < n; i++) {
             ds_vehicle v;
             ds_vehicle_default(&v, (ds_model_kind)kind);
@@ -529,7 +529,8 @@ static void param_names_are_listed_per_kind_and_respect_cap(void **state)
     assert_string_equal(names[1], "mu");
     assert_string_equal(names[2], "untouched");
     assert_int_equal(ds_vehicle_param_names(DS_MODEL_QUARTER1, NULL, 0), 2);
-    assert_int_equal(ds_vehicle_param_names(DS_MODEL_HALF_ROLL, NULL, 0), 10);
+    assert_int_equal(ds_vehicle_param_names(DS_MODEL_HALF_ROLL, NULL, 0), 11);
+    assert_int_equal(ds_vehicle_param_names(DS_MODEL_FULL, NULL, 0), 25);
     assert_int_equal(ds_vehicle_param_names(DS_MODEL_HALF_PITCH, NULL, 0), 11);
     assert_int_equal(ds_vehicle_param_names(DS_MODEL_COUNT, NULL, 0), 0);
 }

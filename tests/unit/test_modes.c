@@ -1145,7 +1145,7 @@ static void damper_slopes_and_the_model_check_name_what_is_wrong(void **state)
     bad_kind.kind = DS_MODEL_COUNT;
     ds_error_clear(&err);
     assert_int_equal(ds_modes_check_linear(&bad_kind, c, &err), DS_EINVAL);
-    assert_non_null(strstr(err.msg, "kind 4"));
+    assert_non_null(strstr(err.msg, "kind 5"));
     const double bad_c[2] = {1911.7, -3.5};
     ds_error_clear(&err);
     assert_int_equal(ds_modes_check_linear(&md, bad_c, &err), DS_EINVAL);
