@@ -374,8 +374,13 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
                r->factors[i].low, r->factors[i].high, r->factors[i].unit);
     }
     printf("\nruns (coded levels, then settings):\n  run");
+    /* coded columns as wide as the longest label (mount-qualified ones: "FRONT.LS"), at least 5 */
+    int cw = 5;
     for (size_t i = 0; i < r->k; i++) {
-        printf(" %5.5s", r->factors[i].label);
+        cw = (int)strlen(r->factors[i].label) > cw ? (int)strlen(r->factors[i].label) : cw;
+    }
+    for (size_t i = 0; i < r->k; i++) {
+        printf(" %*.*s", cw, cw, r->factors[i].label);
     }
     for (size_t i = 0; i < r->k; i++) {
         printf(" %12.12s", r->factors[i].name);
@@ -384,7 +389,7 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
     for (size_t run = 0; run < r->n_runs; run++) {
         printf("  %3zu", run + 1);
         for (size_t i = 0; i < r->k; i++) {
-            printf(" %5d", ds_doe_coded(run, i));
+            printf(" %*d", cw, ds_doe_coded(run, i));
         }
         for (size_t i = 0; i < r->k; i++) {
             printf(" %12.6g", r->settings[run * r->k + i]);
@@ -394,7 +399,7 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
     if (r->has_center) {
         printf("  ctr");
         for (size_t i = 0; i < r->k; i++) {
-            printf(" %5d", 0);
+            printf(" %*d", cw, 0);
         }
         for (size_t i = 0; i < r->k; i++) {
             printf(" %12.6g", r->center_settings[i]);
@@ -571,8 +576,8 @@ int cmd_doe(int argc, char **argv)
         if (isatty(2)) {
             opt.progress = progress_line;
         }
-        ds_status st = ds_doe_simulate(factors, n_factors, &c.vehicle, &c.damper, &c.road, &c.sim, responses,
-                                       n_responses, &opt, &r, &err);
+        ds_status st = ds_doe_simulate_mounts(factors, n_factors, &c.vehicle, c.dampers, c.model.n_mounts, &c.road,
+                                              &c.sim, responses, n_responses, &opt, &r, &err);
         if (st != DS_OK) {
             if (err.param[0] != '\0' && strcmp(err.param, "response") != 0 && strcmp(err.param, "run") != 0 &&
                 st == DS_EINVAL) {

@@ -56,9 +56,13 @@ typedef struct ds_doe_factor {
     ds_doe_target target;
     double low, high;     /* physical levels, low < high, in unit */
     char unit[16];        /* "N s/m", "m/s", "", "kg", "N/m", ... */
+    char mount[16];       /* damper factors: the mount or group it acts on ("front" of "front.ls", a name
+                             ds_model_mount_select knows); "" = every mount */
 } ds_doe_factor;
 
-/* Parse "NAME=LOW:HIGH" (levels in the factor's unit) for a model kind. DS_EINVAL names the factor
+/* Parse "NAME=LOW:HIGH" (levels in the factor's unit) for a model kind. A damper factor may be
+ * qualified by a mount or group of the model, "MOUNT.NAME" ("front.ls", "rr.hs", "left.knee"): it then
+ * acts on those mounts only (ds_doe_apply_mounts); the label is "FRONT.LS". DS_EINVAL names the factor
  * when the name is unknown for that model (the message lists the accepted names), when low >= high,
  * or when a level is outside the parameter's range (slopes >= 0, knees and ratio > 0, vehicle
  * parameters as ds_vehicle_check accepts them); DS_EPARSE for text without '=' or ':' or with
@@ -66,7 +70,8 @@ typedef struct ds_doe_factor {
 DS_API ds_status ds_doe_factor_parse(const char *text, ds_model_kind kind, ds_doe_factor *f, ds_error *err);
 
 /* Check a factor set: 1 <= k <= DS_DOE_MAX_FACTORS, no name twice, no two factors that set the same
- * quantity ("ls" with "ls_rebound", "ratio" with "ls_compression" or "hs_compression", ...).
+ * quantity ("ls" with "ls_rebound", "ratio" with "ls_compression" or "hs_compression", ...) on the same
+ * mount qualifier ("front.ls" with "rear.ls" is fine; with "ls" or "front.ls_rebound" it is not).
  * DS_EINVAL names the offending factor ("factors" for k). */
 DS_API ds_status ds_doe_factors_check(const ds_doe_factor f[], size_t k, ds_error *err);
 
@@ -80,6 +85,15 @@ DS_API ds_status ds_doe_factors_check(const ds_doe_factor f[], size_t k, ds_erro
 DS_API ds_status ds_doe_apply(const ds_doe_factor f[], size_t k, const double x[], const ds_vehicle *base_vehicle,
                               const ds_damper *base_damper, ds_vehicle *vehicle, ds_damper *damper,
                               ds_error *err);
+
+/* The same per mount: the vehicle factors on base_vehicle, then at each of the model's mounts j the
+ * damper factors whose qualifier selects j (unqualified ones everywhere) applied to base_dampers[j] as
+ * ds_doe_apply does, into dampers[j] (n_dampers == the model's mounts). A mount no damper factor
+ * selects keeps its base damper (which may then be a table). DS_EINVAL as ds_doe_apply, and for a
+ * qualifier the model has no mount for. Outputs untouched on failure. */
+DS_API ds_status ds_doe_apply_mounts(const ds_doe_factor f[], size_t k, const double x[],
+                                     const ds_vehicle *base_vehicle, const ds_damper base_dampers[],
+                                     size_t n_dampers, ds_vehicle *vehicle, ds_damper dampers[], ds_error *err);
 
 /* Design matrix access (pure combinatorics, no allocation). */
 DS_API size_t ds_doe_n_runs(size_t k);                       /* 2^k (0 when k > DS_DOE_MAX_FACTORS) */
@@ -203,6 +217,13 @@ DS_API ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_veh
                                  const ds_damper *base_damper, const ds_road *road, const ds_sim_options *sim,
                                  const ds_metric responses[], size_t n_responses, const ds_doe_options *opt,
                                  ds_doe_result **out, ds_error *err);
+
+/* The same with a base damper per mount (base_dampers[j] at mount j of the base vehicle's model,
+ * n_dampers of them) and mount-qualified factors applied with ds_doe_apply_mounts. */
+DS_API ds_status ds_doe_simulate_mounts(const ds_doe_factor f[], size_t k, const ds_vehicle *base_vehicle,
+                                        const ds_damper base_dampers[], size_t n_dampers, const ds_road *road,
+                                        const ds_sim_options *sim, const ds_metric responses[], size_t n_responses,
+                                        const ds_doe_options *opt, ds_doe_result **out, ds_error *err);
 
 /* The sign of column c's effect on response j in words, e.g. "raising HS lowers wheel displacement
  * time RMS in 8-15 Hz"; interactions read "the HS*KP interaction raises ..."; an effect of exactly 0

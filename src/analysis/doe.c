@@ -147,7 +147,38 @@ ds_status ds_doe_factor_parse(const char *text, ds_model_kind kind, ds_doe_facto
         return ds_error_set(err, DS_EPARSE, out.name, NAN,
                             "factor '%s': levels must be finite numbers, as NAME=LOW:HIGH", text);
     }
-    const damper_factor_def *def = find_damper_def(out.name);
+    /* "MOUNT.NAME": a damper factor on some of the model's mounts. */
+    const char *base_name = out.name;
+    const char *dot = strchr(out.name, '.');
+    if (dot != NULL) {
+        size_t mlen = (size_t)(dot - out.name);
+        ds_vehicle dv;
+        ds_vehicle_default(&dv, kind);
+        ds_model dm;
+        int sel[DS_MAX_MOUNTS];
+        char names[160] = "";
+        if (ds_model_build(&dm, &dv, NULL) == DS_OK) {
+            ds_model_mount_names(&dm, names, sizeof names);
+        }
+        if (mlen == 0 || mlen >= sizeof out.mount) {
+            return ds_error_set(err, DS_EINVAL, out.name, NAN, "factor '%s': expected MOUNT.NAME (mounts: %s)",
+                                out.name, names);
+        }
+        memcpy(out.mount, out.name, mlen);
+        out.mount[mlen] = '\0';
+        base_name = dot + 1;
+        if (ds_model_mount_select(&dm, out.mount, sel) == 0) {
+            return ds_error_set(err, DS_EINVAL, out.name, NAN,
+                                "factor '%s': the %s model has no mount '%s' (its mounts: %s)", out.name,
+                                ds_model_kind_name(kind), out.mount, names);
+        }
+        if (find_damper_def(base_name) == NULL) {
+            return ds_error_set(err, DS_EINVAL, out.name, NAN,
+                                "factor '%s': only damper factors take a mount (ls, hs, knee, ls_rebound, ...)",
+                                out.name);
+        }
+    }
+    const damper_factor_def *def = find_damper_def(base_name);
     if (def != NULL) {
         out.target = def->target;
         snprintf(out.unit, sizeof out.unit, "%s", def->unit);
@@ -178,9 +209,9 @@ ds_status ds_doe_factor_parse(const char *text, ds_model_kind kind, ds_doe_facto
     }
     out.low = lo;
     out.high = hi;
-    /* Column label: the name in upper case, with the thesis's "KP" for the knee point. */
-    if (strncmp(out.name, "knee", 4) == 0) {
-        snprintf(out.label, sizeof out.label, "KP%s", out.name + 4);
+    /* Column label: the name in upper case, with the thesis's "KP" for the knee point ("FRONT.KP"). */
+    if (strncmp(base_name, "knee", 4) == 0) {
+        snprintf(out.label, sizeof out.label, "%s%sKP%s", out.mount, out.mount[0] ? "." : "", base_name + 4);
     } else {
         snprintf(out.label, sizeof out.label, "%s", out.name);
     }
@@ -231,7 +262,8 @@ ds_status ds_doe_factors_check(const ds_doe_factor f[], size_t k, ds_error *err)
             if (strcmp(f[i].name, f[j].name) == 0) {
                 return ds_error_set(err, DS_EINVAL, f[i].name, NAN, "factor %s is given twice", f[i].name);
             }
-            if (quantities(f[i].target) & quantities(f[j].target)) {
+            if ((quantities(f[i].target) & quantities(f[j].target)) &&
+                (f[i].mount[0] == '\0' || f[j].mount[0] == '\0' || strcmp(f[i].mount, f[j].mount) == 0)) {
                 return ds_error_set(err, DS_EINVAL, f[i].name, NAN,
                                     "factors %s and %s set the same damper quantity; keep one", f[j].name,
                                     f[i].name);
@@ -384,6 +416,72 @@ ds_status ds_doe_apply(const ds_doe_factor f[], size_t k, const double x[], cons
     }
     *vehicle = v;
     *damper = d;
+    return DS_OK;
+}
+
+ds_status ds_doe_apply_mounts(const ds_doe_factor f[], size_t k, const double x[], const ds_vehicle *base_vehicle,
+                              const ds_damper base_dampers[], size_t n_dampers, ds_vehicle *vehicle,
+                              ds_damper dampers[], ds_error *err)
+{
+    if (f == NULL || x == NULL || base_vehicle == NULL || base_dampers == NULL || vehicle == NULL ||
+        dampers == NULL || k > DS_DOE_MAX_FACTORS) {
+        return ds_error_set(err, DS_EINVAL, "doe", NAN, "ds_doe_apply_mounts: NULL argument");
+    }
+    /* The vehicle factors alone give the vehicle (and its model, for the mount names). */
+    ds_doe_factor fv[DS_DOE_MAX_FACTORS];
+    double xv[DS_DOE_MAX_FACTORS];
+    size_t kv = 0;
+    for (size_t i = 0; i < k; i++) {
+        if (f[i].target == DS_DOE_VEHICLE) {
+            fv[kv] = f[i];
+            xv[kv++] = x[i];
+        }
+    }
+    ds_vehicle v;
+    ds_damper unused;
+    ds_status st = ds_doe_apply(fv, kv, xv, base_vehicle, &base_dampers[0], &v, &unused, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    ds_model md;
+    st = ds_model_build(&md, &v, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    if (n_dampers != md.n_mounts) {
+        return ds_error_set(err, DS_EBADLEN, "dampers", (double)n_dampers,
+                            "%zu base dampers given: the %s model has %zu damper mounts", n_dampers,
+                            ds_model_kind_name(md.kind), md.n_mounts);
+    }
+    ds_damper out[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < md.n_mounts; j++) {
+        ds_doe_factor fd[DS_DOE_MAX_FACTORS];
+        double xd[DS_DOE_MAX_FACTORS];
+        size_t kd = 0;
+        for (size_t i = 0; i < k; i++) {
+            if (f[i].target == DS_DOE_VEHICLE) {
+                continue;
+            }
+            int sel[DS_MAX_MOUNTS] = {0};
+            if (f[i].mount[0] != '\0' && ds_model_mount_select(&md, f[i].mount, sel) == 0) {
+                return ds_error_set(err, DS_EINVAL, f[i].name, NAN, "factor %s: the %s model has no mount '%s'",
+                                    f[i].name, ds_model_kind_name(md.kind), f[i].mount);
+            }
+            if (f[i].mount[0] == '\0' || sel[j]) {
+                fd[kd] = f[i];
+                xd[kd++] = x[i];
+            }
+        }
+        ds_vehicle same;
+        st = ds_doe_apply(fd, kd, xd, &v, &base_dampers[j], &same, &out[j], err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    *vehicle = v;
+    for (size_t j = 0; j < md.n_mounts; j++) {
+        dampers[j] = out[j];
+    }
     return DS_OK;
 }
 
@@ -817,7 +915,8 @@ typedef struct sim_case {
     const ds_doe_factor *f;
     size_t k;
     const ds_vehicle *base_vehicle;
-    const ds_damper *base_damper;
+    const ds_damper *base_dampers; /* one per mount */
+    size_t n_dampers;
     const ds_road *road;
     const ds_sim_options *sim;
     const ds_metric *responses;
@@ -828,19 +927,12 @@ typedef struct sim_case {
 static ds_status run_car(const sim_case *c, const double x[], ds_model *model, ds_damper dampers[], ds_error *err)
 {
     ds_vehicle v;
-    ds_damper d;
-    ds_status st = ds_doe_apply(c->f, c->k, x, c->base_vehicle, c->base_damper, &v, &d, err);
+    ds_status st = ds_doe_apply_mounts(c->f, c->k, x, c->base_vehicle, c->base_dampers, c->n_dampers, &v, dampers,
+                                       err);
     if (st != DS_OK) {
         return st;
     }
-    st = ds_model_build(model, &v, err);
-    if (st != DS_OK) {
-        return st;
-    }
-    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        dampers[j] = d;
-    }
-    return DS_OK;
+    return ds_model_build(model, &v, err);
 }
 
 static int simulate_run(void *user, size_t run, const double x[], const double coded[], size_t k, double y[],
@@ -907,7 +999,33 @@ ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *b
         return ds_error_set(err, DS_EINVAL, "out", NAN, "output pointer must not be NULL");
     }
     *out = NULL;
-    if (base_vehicle == NULL || base_damper == NULL || road == NULL || sim == NULL || responses == NULL) {
+    if (base_vehicle == NULL || base_damper == NULL) {
+        return ds_error_set(err, DS_EINVAL, "doe", NAN, "ds_doe_simulate: NULL argument");
+    }
+    ds_model md;
+    ds_status st = ds_model_build(&md, base_vehicle, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    ds_damper at[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        at[j] = *base_damper;
+    }
+    return ds_doe_simulate_mounts(f, k, base_vehicle, at, md.n_mounts, road, sim, responses, n_responses, opt, out,
+                                  err);
+}
+
+ds_status ds_doe_simulate_mounts(const ds_doe_factor f[], size_t k, const ds_vehicle *base_vehicle,
+                                 const ds_damper base_dampers[], size_t n_dampers, const ds_road *road,
+                                 const ds_sim_options *sim, const ds_metric responses[], size_t n_responses,
+                                 const ds_doe_options *opt, ds_doe_result **out, ds_error *err)
+{
+    if (out == NULL) {
+        return ds_error_set(err, DS_EINVAL, "out", NAN, "output pointer must not be NULL");
+    }
+    *out = NULL;
+    if (base_vehicle == NULL || base_dampers == NULL || road == NULL || sim == NULL || responses == NULL ||
+        n_dampers > DS_MAX_MOUNTS) {
         return ds_error_set(err, DS_EINVAL, "doe", NAN, "ds_doe_simulate: NULL argument");
     }
     ds_status st = ds_doe_factors_check(f, k, err);
@@ -930,8 +1048,8 @@ ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *b
             x[j] = (i == k) ? 0.5 * (f[j].low + f[j].high) : (j == i ? f[j].high : f[j].low);
         }
         ds_vehicle v;
-        ds_damper d;
-        st = ds_doe_apply(f, k, x, base_vehicle, base_damper, &v, &d, err);
+        ds_damper d[DS_MAX_MOUNTS];
+        st = ds_doe_apply_mounts(f, k, x, base_vehicle, base_dampers, n_dampers, &v, d, err);
         if (st != DS_OK) {
             return st;
         }
@@ -948,7 +1066,7 @@ ds_status ds_doe_simulate(const ds_doe_factor f[], size_t k, const ds_vehicle *b
         return ds_error_set(err, DS_ENOMEM, "runs", (double)n_slots, "out of memory for %zu runs", n_slots);
     }
     double *ring_out = durations + n_slots;
-    sim_case c = {f, k, base_vehicle, base_damper, road, sim, responses, durations};
+    sim_case c = {f, k, base_vehicle, base_dampers, n_dampers, road, sim, responses, durations};
     /* Each run's duration (a sweep: its own ring-out, DS_METRICS_DURATION_AUTO) and the largest run. */
     const int is_sweep = road->kind == DS_ROAD_SWEEP;
     const int auto_duration = is_sweep && sim->duration == DS_METRICS_DURATION_AUTO;
