@@ -13,6 +13,9 @@
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
 
+#include <dampspec/json_stream.h>
+#include <dampspec/stream.h>
+
 #include "args.h"
 #include "commands.h"
 
@@ -171,6 +174,52 @@ static int write_channels(const char *path, const ds_channels *ch)
     return 0;
 }
 
+/* The ETOOBIG / EINVAL exit status and --duration --rate context of a failed run. */
+static int run_failed(const cli_common *c, ds_error *err)
+{
+    if (err->code == DS_ETOOBIG) {
+        char pre[96];
+        snprintf(pre, sizeof pre, "--duration %g --rate %g", c->sim.duration, c->sim.rate);
+        ds_error_prefix(err, pre);
+    }
+    return cli_error(err, (err->code == DS_EINVAL || err->code == DS_ETOOBIG) ? 2 : 1);
+}
+
+/* A sweep or profile run whose channels are not written: its summary accumulated while it runs
+ * (ds_sim_run_observed + ds_stream), the same numbers the stored channels give. */
+static int simulate_streamed(const cli_common *c, const ds_damper dampers[])
+{
+    ds_error err;
+    ds_error_clear(&err);
+    ds_sim *sim = ds_sim_alloc(&c->model, dampers, c->model.n_mounts, &c->road, &c->sim, &err);
+    if (sim == NULL) {
+        return run_failed(c, &err);
+    }
+    ds_stream *st = ds_stream_alloc(sim, &c->model, dampers, c->model.n_mounts, &c->road, &c->sim, NULL, &err);
+    int rc = 0;
+    if (st == NULL || ds_stream_run(st, sim, &err) != DS_OK) {
+        rc = run_failed(c, &err);
+    }
+    json_t *root = rc == 0 ? ds_json_simulate_stream_doc(&c->model, &c->damper, &c->road, &c->sim, st) : NULL;
+    if (rc == 0 && root == NULL) {
+        fprintf(stderr, "dampspec: error: out of memory building the response\n");
+        rc = 1;
+    }
+    if (rc == 0) {
+        if (c->json) {
+            rc = cli_print_json(root);
+        } else {
+            cli_print_run_header(c, ds_stream_samples(st));
+            printf("\n");
+            print_summary(json_object_get(root, "summary"));
+        }
+    }
+    json_decref(root);
+    ds_stream_free(st);
+    ds_sim_free(sim);
+    return rc;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     cli_common c;
@@ -211,6 +260,12 @@ int cmd_simulate(int argc, char **argv)
     warn_coarse_rate(&c, dampers);
     ds_error err;
     ds_error_clear(&err);
+    if (c.road.kind != DS_ROAD_STEP && c.csv_path == NULL) {
+        /* Only the summary is asked for: stream it, store nothing (issue 15). */
+        rc = simulate_streamed(&c, dampers);
+        cli_common_free(&c);
+        return rc;
+    }
     ds_channels *ch = NULL;
     if (ds_simulate(&c.model, dampers, c.model.n_mounts, &c.road, &c.sim, &ch, &err) != DS_OK) {
         if (err.code == DS_ETOOBIG) {

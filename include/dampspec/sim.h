@@ -91,6 +91,28 @@ DS_API ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err);
 
 DS_API void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *stats);
 
+/* The streaming path: every recorded sample handed to a callback instead of stored (issue 15).
+ * The channels a run records (the columns of ds_sim_run, in its order: channel 0 is "time"): their count,
+ * and the static name and unit of channel c (NULL for c out of range). */
+DS_API size_t ds_sim_channel_count(const ds_sim *sim);
+DS_API const char *ds_sim_channel_name(const ds_sim *sim, size_t c);
+DS_API const char *ds_sim_channel_unit(const ds_sim *sim, size_t c);
+
+/* Samples a run from the current state to opt->duration records (the current instant included). */
+DS_API size_t ds_sim_samples_left(const ds_sim *sim);
+
+/* Called once per recorded sample i (0 = the current instant when the run starts) with row[c] the value
+ * of channel c, n_ch = ds_sim_channel_count values, exactly the values ds_sim_run would store in column
+ * i. row is valid during the call only. Return 0 to go on; any other value stops the run after this
+ * sample (not an error). */
+typedef int (*ds_sim_observer)(void *user, size_t i, const double row[], size_t n_ch);
+
+/* Run from the current state to opt->duration like ds_sim_run, handing each sample to observer instead
+ * of storing it: no allocation. OUT *n_done (may be NULL): samples handed over. Statuses as ds_sim_step,
+ * and DS_EINVAL for a NULL observer. */
+DS_API ds_status ds_sim_run_observed(ds_sim *sim, ds_sim_observer observer, void *user, size_t *n_done,
+                                     ds_error *err);
+
 /* One call: alloc, run, free. */
 DS_API ds_status ds_simulate(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
                              const ds_road *road, const ds_sim_options *opt, ds_channels **out,

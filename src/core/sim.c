@@ -961,8 +961,8 @@ void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *stats)
     *stats = sim->stats;
 }
 
-/* Write every channel's value at the current instant into column i. */
-static void record(const ds_sim *s, ds_channels *out, size_t i)
+/* Every channel's value at the current instant, in channel order, into row[0..n_ch). */
+static void sample_row(const ds_sim *s, double row[])
 {
     const ds_model *m = &s->model;
     size_t dof = m->dof;
@@ -1029,18 +1029,77 @@ static void record(const ds_sim *s, ds_channels *out, size_t i)
         val[SLOT_DAMPER_FORCE + j] = ds_damper_force(&s->damper[j], v);
         val[SLOT_DAMPER_REGION + j] = (double)ds_damper_region(&s->damper[j], v);
     }
+    for (size_t c = 0; c < s->n_ch; c++) {
+        row[c] = val[s->slot_of_channel[c]];
+    }
+}
+
+/* Write every channel's value at the current instant into column i. */
+static void record(const ds_sim *s, ds_channels *out, size_t i)
+{
+    double row[DS_MAX_CHANNELS];
+    sample_row(s, row);
     double *col = out->data + i;
     size_t stride = out->n;
     for (size_t c = 0; c < s->n_ch; c++, col += stride) {
-        *col = val[s->slot_of_channel[c]];
+        *col = row[c];
     }
+}
+
+size_t ds_sim_channel_count(const ds_sim *sim)
+{
+    return sim->n_ch;
+}
+
+const char *ds_sim_channel_name(const ds_sim *sim, size_t c)
+{
+    return c < sim->n_ch ? sim->ch[c].name : NULL;
+}
+
+const char *ds_sim_channel_unit(const ds_sim *sim, size_t c)
+{
+    return c < sim->n_ch ? sim->ch[c].unit : NULL;
+}
+
+size_t ds_sim_samples_left(const ds_sim *sim)
+{
+    double remaining = sim->opt.duration - ds_sim_time(sim);
+    return (size_t)floor(remaining * sim->opt.rate + 1e-9) + 1;
+}
+
+/* The streaming path (issue 15): the same samples as ds_sim_run, handed to the observer one row at a
+ * time instead of being stored, so a summary costs no memory traffic beyond the row. */
+ds_status ds_sim_run_observed(ds_sim *sim, ds_sim_observer observer, void *user, size_t *n_done, ds_error *err)
+{
+    if (observer == NULL) {
+        return ds_error_set(err, DS_EINVAL, "observer", NAN, "observer is NULL");
+    }
+    const size_t n = ds_sim_samples_left(sim);
+    double row[DS_MAX_CHANNELS];
+    size_t i = 0;
+    ds_status st = DS_OK;
+    for (; i < n; i++) {
+        if (i > 0) {
+            st = ds_sim_step(sim, err);
+            if (st != DS_OK) {
+                break;
+            }
+        }
+        sample_row(sim, row);
+        if (observer(user, i, row, sim->n_ch) != 0) {
+            i++;
+            break;
+        }
+    }
+    if (n_done != NULL) {
+        *n_done = i;
+    }
+    return st;
 }
 
 ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err)
 {
-    double t0 = ds_sim_time(sim);
-    double remaining = sim->opt.duration - t0;
-    size_t n = (size_t)floor(remaining * sim->opt.rate + 1e-9) + 1;
+    size_t n = ds_sim_samples_left(sim);
     ds_channels *ch = calloc(1, sizeof *ch);
     if (ch == NULL) {
         return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the channels");
