@@ -3,7 +3,8 @@
  * simulation's swept-sine estimate (200 s log sweep 0.1-20 Hz at constant velocity, 1 kHz, rung out) and
  * the linearisation at v = 0, for body displacement and acceleration over 0.5-15 Hz, at road velocities
  * 0.3 and 0.1 m/s: deviations bin by bin, smoothed (power mean over +-10 % in frequency) and per thesis
- * band; the time of each (medians); and the figure quasilinear.png (argument 1: its path).
+ * band; the time of each (medians); and the figure (argument 1: its path; default
+ * build/bench/quasilinear.png, as scripts/bench runs it from the repository root).
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdio.h>
@@ -162,7 +163,7 @@ static int run(const ds_model *m, const ds_damper *d, double vel, curves *c)
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
-    const char *png = argc > 1 ? argv[1] : "quasilinear.png";
+    const char *png = argc > 1 ? argv[1] : "build/bench/quasilinear.png";
     ds_vehicle veh;
     ds_vehicle_default(&veh, DS_MODEL_QUARTER2);
     ds_model m;

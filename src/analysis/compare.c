@@ -1,13 +1,14 @@
 /* compare.c: N named dampers on one vehicle and one or several load cases (thesis section 3.5): every
  * metric per case and damper, relative to the first damper (the baseline), with the best of each row.
- * The (case, damper) runs execute on pthreads into per-run slots, so the table is bit-identical for any
- * thread count and equal to one case run alone.
+ * The (case, damper) runs execute on the shared batch runner (batch.h) into per-run slots, so the table is
+ * bit-identical for any thread count and equal to one case run alone.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/compare.h>
 
+#include <dampspec/batch.h>
+
 #include <ctype.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -91,31 +92,22 @@ typedef struct compare_pool {
     double *slot_values; /* case c, damper d: n row0[c] + d cases[c].n_metrics, n_metrics values */
     ds_error *errs;
     ds_status *status;
-    pthread_mutex_t lock;
-    size_t next;
 } compare_pool;
 
-static void *compare_worker(void *arg)
+/* One batch job (batch.h): load case j / n, damper j % n, into its own slot. */
+static ds_status compare_job(void *user, size_t j, ds_error *err)
 {
-    compare_pool *p = arg;
-    for (;;) {
-        pthread_mutex_lock(&p->lock);
-        size_t j = p->next < p->n_jobs ? p->next++ : p->n_jobs;
-        pthread_mutex_unlock(&p->lock);
-        if (j >= p->n_jobs) {
-            return NULL;
-        }
-        const size_t c = j / p->n, d = j % p->n;
-        const ds_compare_case *lc = &p->cases[c];
-        ds_damper at[DS_MAX_MOUNTS];
-        for (size_t k = 0; k < DS_MAX_MOUNTS; k++) {
-            at[k] = p->dampers[d].damper;
-        }
-        ds_error_clear(&p->errs[j]);
-        p->status[j] =
-            ds_metrics_evaluate(p->model, at, p->model->n_mounts, &lc->road, &lc->sim, lc->metrics, lc->n_metrics,
-                                p->slot_values + p->n * p->row0[c] + d * lc->n_metrics, &p->errs[j]);
+    compare_pool *p = user;
+    const size_t c = j / p->n, d = j % p->n;
+    const ds_compare_case *lc = &p->cases[c];
+    ds_damper at[DS_MAX_MOUNTS];
+    for (size_t k = 0; k < DS_MAX_MOUNTS; k++) {
+        at[k] = p->dampers[d].damper;
     }
+    p->status[j] = ds_metrics_evaluate(p->model, at, p->model->n_mounts, &lc->road, &lc->sim, lc->metrics,
+                                       lc->n_metrics, p->slot_values + p->n * p->row0[c] + d * lc->n_metrics, err);
+    p->errs[j] = *err;
+    return p->status[j];
 }
 
 ds_status ds_compare_run(const ds_vehicle *vehicle, const ds_compare_entry dampers[], size_t n, const ds_road *road,
@@ -302,31 +294,13 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
     p.cases = cases;
     p.row0 = row0;
     p.n_jobs = n_jobs;
-    pthread_mutex_init(&p.lock, NULL);
-    unsigned nt = threads;
-    if (nt == 0) {
-        long cores = sysconf(_SC_NPROCESSORS_ONLN);
-        nt = cores > 0 ? (unsigned)cores : 1u;
-    }
-    if (nt > n_jobs) {
-        nt = (unsigned)n_jobs;
-    }
-    if (nt > DS_COMPARE_MAX_DAMPERS) {
-        nt = DS_COMPARE_MAX_DAMPERS;
-    }
-    pthread_t tid[DS_COMPARE_MAX_DAMPERS];
-    unsigned started = 0;
-    for (unsigned t = 0; t + 1 < nt; t++) {
-        if (pthread_create(&tid[t], NULL, compare_worker, &p) != 0) {
-            break;
-        }
-        started++;
-    }
-    compare_worker(&p);
-    for (unsigned t = 0; t < started; t++) {
-        pthread_join(tid[t], NULL);
-    }
-    pthread_mutex_destroy(&p.lock);
+    /* Every run on the shared batch runner (each into its own slot), all of them even after a failure, so
+     * the first failure in (case, damper) order is reported whatever the thread count. */
+    ds_batch_options bo;
+    ds_batch_options_default(&bo);
+    bo.threads = threads > DS_COMPARE_MAX_DAMPERS ? DS_COMPARE_MAX_DAMPERS : threads;
+    bo.keep_going = 1;
+    (void)ds_batch_run(n_jobs, compare_job, &p, &bo, NULL, NULL);
     for (size_t j = 0; j < n_jobs; j++) {
         if (p.status[j] != DS_OK) {
             st = p.status[j];

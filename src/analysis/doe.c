@@ -1,13 +1,15 @@
 /* doe.c: two-level full factorial Design of Experiments (thesis 3.3.5, 4.3.2; DESIGN 4): factors and
  * their application to a vehicle and damper, the Yates-ordered design, effects by Yates' algorithm,
- * Pareto ranks, and the runs executed on pthreads into per-run slots (bit-identical for any thread count).
+ * Pareto ranks, and the runs executed on the shared batch runner (batch.h) into per-run slots (bit-identical
+ * for any thread count).
  * SPDX-License-Identifier: MIT */
 #include <dampspec/doe.h>
+
+#include <dampspec/batch.h>
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -728,20 +730,12 @@ typedef struct run_pool {
     ds_doe_response_fn fn;
     void *user;
     size_t total;              /* factorial runs + centre */
-    ds_error *errs;            /* one per run slot */
-    int *failed;               /* one per run slot */
-    pthread_mutex_t lock;
-    size_t next;               /* next run to hand out */
-    size_t done;
-    int stop;                  /* a run failed: hand out no more (runs go out in index order, so every
-                                  run below the failing one has been handed out and completes) */
-    ds_doe_progress_fn progress;
-    void *progress_user;
 } run_pool;
 
-/* Run one slot: slot n_runs is the centre point. Writes only that slot's outputs. */
-static void run_slot(run_pool *p, size_t slot)
+/* One batch job (batch.h): slot n_runs is the centre point. Writes only that slot's outputs. */
+static ds_status run_slot(void *user, size_t slot, ds_error *err)
 {
+    run_pool *p = user;
     ds_doe_result *r = p->r;
     double coded[DS_DOE_MAX_FACTORS];
     const double *x;
@@ -759,50 +753,15 @@ static void run_slot(run_pool *p, size_t slot)
         x = r->center_settings;
         y = r->center_values;
     }
-    ds_error_clear(&p->errs[slot]);
-    int rc = p->fn(p->user, slot, x, coded, r->k, y, r->n_responses, &p->errs[slot]);
+    int rc = p->fn(p->user, slot, x, coded, r->k, y, r->n_responses, err);
     if (rc != 0) {
-        p->failed[slot] = 1;
-        if (p->errs[slot].code == DS_OK) {
-            ds_error_set(&p->errs[slot], DS_ENUMERIC, "run", (double)slot, "run %zu failed (callback returned %d)",
-                         slot, rc);
+        if (err->code == DS_OK) {
+            return ds_error_set(err, DS_ENUMERIC, "run", (double)slot, "run %zu failed (callback returned %d)", slot,
+                                rc);
         }
+        return err->code;
     }
-}
-
-static void *worker(void *arg)
-{
-    run_pool *p = arg;
-    for (;;) {
-        pthread_mutex_lock(&p->lock);
-        size_t slot = (p->next < p->total && !p->stop) ? p->next++ : p->total;
-        pthread_mutex_unlock(&p->lock);
-        if (slot >= p->total) {
-            break;
-        }
-        run_slot(p, slot);
-        pthread_mutex_lock(&p->lock);
-        p->stop |= p->failed[slot];
-        p->done++;
-        if (p->progress) {
-            p->progress(p->progress_user, p->done, p->total);
-        }
-        pthread_mutex_unlock(&p->lock);
-    }
-    return NULL;
-}
-
-static unsigned thread_count(unsigned asked, size_t total)
-{
-    unsigned n = asked;
-    if (n == 0) {
-        long cores = sysconf(_SC_NPROCESSORS_ONLN);
-        n = cores > 0 ? (unsigned)cores : 1u;
-    }
-    if ((size_t)n > total) {
-        n = (unsigned)total;
-    }
-    return n ? n : 1u;
+    return DS_OK;
 }
 
 ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_doe_response_fn fn, void *user,
@@ -830,55 +789,22 @@ ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_d
         return ds_error_set(err, DS_ENOMEM, "runs", (double)ds_doe_n_runs(k), "out of memory for %zu runs",
                             ds_doe_n_runs(k));
     }
-    run_pool p;
-    memset(&p, 0, sizeof p);
-    p.r = r;
-    p.fn = fn;
-    p.user = user;
-    p.total = r->n_runs + (size_t)r->has_center;
-    p.progress = o.progress;
-    p.progress_user = o.progress_user;
-    p.errs = calloc(p.total, sizeof *p.errs);
-    p.failed = calloc(p.total, sizeof *p.failed);
+    run_pool p = {.r = r, .fn = fn, .user = user, .total = r->n_runs + (size_t)r->has_center};
     double *ycol = malloc(r->n_runs * sizeof *ycol);
-    if (!p.errs || !p.failed || !ycol) {
-        free(p.errs);
-        free(p.failed);
-        free(ycol);
+    if (!ycol) {
         ds_doe_result_free(r);
         return ds_error_set(err, DS_ENOMEM, "runs", (double)p.total, "out of memory for %zu runs", p.total);
     }
-    pthread_mutex_init(&p.lock, NULL);
-    unsigned n_threads = thread_count(o.threads, p.total);
-    pthread_t tid[256];
-    if (n_threads > 256) {
-        n_threads = 256;
-    }
-    unsigned started = 0;
-    if (n_threads > 1) {
-        for (unsigned t = 0; t + 1 < n_threads; t++) {
-            if (pthread_create(&tid[t], NULL, worker, &p) != 0) {
-                break; /* fewer threads: the ones running (or this one) take the rest */
-            }
-            started++;
-        }
-    }
-    r->threads_used = started + 1;
-    worker(&p); /* the calling thread works too (and does everything when serial) */
-    for (unsigned t = 0; t < started; t++) {
-        pthread_join(tid[t], NULL);
-    }
-    pthread_mutex_destroy(&p.lock);
-    st = DS_OK;
-    for (size_t s = 0; s < p.total; s++) {
-        if (p.failed[s]) {
-            if (err) {
-                *err = p.errs[s];
-            }
-            st = p.errs[s].code;
-            break;
-        }
-    }
+    /* The runs on the shared batch runner: handed out in order, each into its own slot, so the result is
+     * bit-identical for any thread count and a failure reported is the lowest failing run. */
+    ds_batch_options bo;
+    ds_batch_options_default(&bo);
+    bo.threads = o.threads > DS_BATCH_MAX_THREADS ? DS_BATCH_MAX_THREADS : o.threads;
+    bo.progress = o.progress;
+    bo.progress_user = o.progress_user;
+    ds_batch_report rep;
+    st = ds_batch_run(p.total, run_slot, &p, &bo, &rep, err);
+    r->threads_used = rep.threads_used;
     /* Effects of each response, in run order, after every run: independent of scheduling. */
     for (size_t j = 0; st == DS_OK && j < n_responses; j++) {
         double mean = 0.0;
@@ -898,8 +824,6 @@ ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_d
             r->curvature[j] = r->center_values[j] - mean;
         }
     }
-    free(p.errs);
-    free(p.failed);
     free(ycol);
     if (st != DS_OK) {
         ds_doe_result_free(r);

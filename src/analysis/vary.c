@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dampspec/batch.h>
 #include <dampspec/match.h>
 
 #define MAX_POINTS 1000000u /* a range of more points is a typo, not a study */
@@ -358,6 +359,17 @@ static ds_status unknown_param(const ds_vehicle *v, const char *name, ds_error *
                         ds_model_kind_name(v->kind), list);
 }
 
+typedef struct vary_jobs {
+    const study *s;
+    ds_vary_point *points;
+} vary_jobs;
+
+static ds_status vary_job(void *user, size_t i, ds_error *err)
+{
+    const vary_jobs *j = user;
+    return eval_point(j->s, ds_vary_value(j->s->spec, i), &j->points[i], err);
+}
+
 ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_vary_spec *spec, ds_vary_point points[],
                       size_t n_points, ds_vary_result *out, ds_error *err)
 {
@@ -397,11 +409,12 @@ ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_var
         return st;
     }
     memset(out, 0, sizeof *out);
-    for (size_t i = 0; i < spec->points; i++) {
-        st = eval_point(&s, ds_vary_value(spec, i), &points[i], err);
-        if (st != DS_OK) {
-            return st;
-        }
+    /* The grid points are independent: on the shared batch runner (batch.h), each into its own slot; the
+     * first failing point in grid order is the one reported. */
+    vary_jobs jobs = {&s, points};
+    st = ds_batch_run(spec->points, vary_job, &jobs, NULL, NULL, err);
+    if (st != DS_OK) {
+        return st;
     }
     for (size_t i = 0; i + 1 < spec->points; i++) {
         st = scan(&s, &points[i], &points[i + 1], 0, out, err);

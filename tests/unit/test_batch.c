@@ -1,0 +1,132 @@
+/* test_batch.c: the shared batch runner. Each job's output depends only on its index, so any thread count
+ * gives the same arrays; the failure reported is the lowest failing job whatever the schedule; keep_going
+ * runs every job; progress counts up by one to n; errors name their parameter.
+ * SPDX-License-Identifier: MIT */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <dampspec/batch.h>
+
+#include "ds_check.h"
+
+#define N_JOBS 257
+
+typedef struct jobs {
+    double out[N_JOBS];
+    int ran[N_JOBS];
+    size_t fail_from; /* jobs >= this with odd index fail */
+    size_t progress_calls, last_done;
+    int progress_monotone;
+} jobs;
+
+/* A little real work per job, so threads overlap. */
+static ds_status job(void *user, size_t i, ds_error *err)
+{
+    jobs *j = user;
+    double x = 0.0;
+    for (size_t k = 1; k <= 2000 + 37 * (i % 11); k++) {
+        x += sin(0.4391 * (double)(i + 1) * (double)k) / (double)k;
+    }
+    j->out[i] = x;
+    j->ran[i] = 1;
+    if (i >= j->fail_from && i % 2 == 1) {
+        return ds_error_set(err, DS_ENUMERIC, "job", (double)i, "job %zu fails on purpose", i);
+    }
+    return DS_OK;
+}
+
+static void progress(void *user, size_t done, size_t total)
+{
+    jobs *j = user;
+    j->progress_monotone &= done == j->last_done + 1 && total == N_JOBS;
+    j->last_done = done;
+    j->progress_calls++;
+}
+
+static void results_do_not_depend_on_the_thread_count(void **state)
+{
+    (void)state;
+    static jobs ref, got;
+    memset(&ref, 0, sizeof ref);
+    ref.fail_from = N_JOBS;
+    ds_batch_options o;
+    ds_batch_options_default(&o);
+    o.threads = 1;
+    ds_batch_report rep;
+    assert_int_equal(ds_batch_run(N_JOBS, job, &ref, &o, &rep, NULL), DS_OK);
+    assert_int_equal(rep.threads_used, 1);
+    assert_int_equal(rep.done, N_JOBS);
+    const unsigned threads[] = {2, 3, 8, 0};
+    for (size_t t = 0; t < 4; t++) {
+        memset(&got, 0, sizeof got);
+        got.fail_from = N_JOBS;
+        got.progress_monotone = 1;
+        o.threads = threads[t];
+        o.progress = progress;
+        o.progress_user = &got;
+        assert_int_equal(ds_batch_run(N_JOBS, job, &got, &o, &rep, NULL), DS_OK);
+        assert_int_equal(rep.failed, 0);
+        assert_int_equal(rep.first_failed, N_JOBS);
+        assert_int_equal(got.progress_calls, N_JOBS);
+        assert_true(got.progress_monotone);
+        for (size_t i = 0; i < N_JOBS; i++) {
+            ds_check_rel(got.out[i], ref.out[i], 0.0, "job %zu at %u threads", i, threads[t]);
+        }
+    }
+}
+
+static void the_lowest_failing_job_is_reported(void **state)
+{
+    (void)state;
+    static jobs j;
+    const unsigned threads[] = {1, 2, 5};
+    for (size_t t = 0; t < 3; t++) {
+        for (int keep = 0; keep < 2; keep++) {
+            memset(&j, 0, sizeof j);
+            j.fail_from = 100; /* 101, 103, ... fail */
+            ds_batch_options o;
+            ds_batch_options_default(&o);
+            o.threads = threads[t];
+            o.keep_going = keep;
+            ds_batch_report rep;
+            ds_error err;
+            assert_int_equal(ds_batch_run(N_JOBS, job, &j, &o, &rep, &err), DS_ENUMERIC);
+            assert_int_equal(rep.first_failed, 101);
+            ds_check_rel(err.value, 101.0, 0.0, "failed job in the error record");
+            /* Every job below the failure ran. */
+            for (size_t i = 0; i <= 101; i++) {
+                assert_true(j.ran[i]);
+            }
+            if (keep) {
+                assert_int_equal(rep.done, N_JOBS);
+                assert_int_equal(rep.failed, (N_JOBS - 101 + 1) / 2);
+            } else {
+                /* At most one job per thread is still handed out after the first failure. */
+                assert_true(rep.done <= 102 + 2 * threads[t]);
+            }
+        }
+    }
+}
+
+static void bad_batches_name_their_parameter(void **state)
+{
+    (void)state;
+    ds_error err;
+    assert_int_equal(ds_batch_run(3, NULL, NULL, NULL, NULL, &err), DS_EINVAL);
+    assert_string_equal(err.param, "fn");
+    ds_batch_report rep;
+    assert_int_equal(ds_batch_run(0, NULL, NULL, NULL, &rep, &err), DS_OK);
+    assert_int_equal(rep.done, 0);
+}
+
+int main(void)
+{
+    ds_check_setup();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(results_do_not_depend_on_the_thread_count),
+        cmocka_unit_test(the_lowest_failing_job_is_reported),
+        cmocka_unit_test(bad_batches_name_their_parameter),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
