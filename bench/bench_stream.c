@@ -16,6 +16,7 @@
 #include <gsl/gsl_errno.h>
 
 #include <dampspec/dampspec.h>
+#include <dampspec/json.h>
 #include <dampspec/json_doc.h>
 #include <dampspec/json_stream.h>
 #include <dampspec/stream.h>

@@ -39,6 +39,9 @@
 #include <dampspec/compare.h>
 #include <dampspec/match.h>
 #include <dampspec/vary.h>
+#include <dampspec/equiv.h>
+#include <dampspec/stream.h>
+#include <dampspec/batch.h>
 #include <dampspec/sweep.h>
 #include <dampspec/plausibility.h>
 #include <dampspec/csv.h>
@@ -50,6 +53,6 @@
 #include <dampspec/report.h>
 #include <dampspec/design.h>
 #include <dampspec/metric.h>
-/* design_io.h, json.h and json_doc.h name jansson types: include them yourself (opt-in). */
+/* design_io.h, json.h, json_doc.h and json_stream.h name jansson types: include them yourself (opt-in). */
 
 #endif
