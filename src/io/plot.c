@@ -597,6 +597,29 @@ static void draw_legend(const ds_plot_panel *p)
              t.lcol, t.lsty, t.lwidth, t.scol, t.sscale, t.snum, (const char *const *)t.sym);
 }
 
+/* Tick labels as plain numbers in the axis unit, so PLplot never adds an "x10^k" multiplier beside the
+ * axis (callers scale to engineering units such as mm or kN instead). A log axis gets its decades:
+ * 0.001 ... 1000 written out, beyond that 10^k. */
+static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPointer data)
+{
+    (void)axis;
+    const int logaxis = data != NULL && ((const int *)data)[axis == PL_X_AXIS ? 0 : 1];
+    if (logaxis) {
+        const double k = round(value);
+        if (fabs(k) <= 3.0) {
+            snprintf(label, (size_t)length, "%g", pow(10.0, k));
+        } else {
+            snprintf(label, (size_t)length, "10#u%d#d", (int)k);
+        }
+        return;
+    }
+    double v = value;
+    if (fabs(v) < 1e-12 * (fabs(v) + 1.0)) {
+        v = 0.0; /* no "-0" or 1e-17 at the origin */
+    }
+    snprintf(label, (size_t)length, "%.6g", v);
+}
+
 static ds_status draw_panel(const ds_plot_panel *p)
 {
     double w[4];
@@ -661,9 +684,12 @@ static ds_status draw_panel(const ds_plot_panel *p)
     plschr(0, 0.8);
     plwidth(1.0);
     char xb[16], yb[16];
-    snprintf(xb, sizeof xb, "bc%s%s", p->bars != NULL ? "" : "nst", p->logx ? "l" : "");
-    snprintf(yb, sizeof yb, "bcnstv%s", p->logy ? "l" : "");
+    snprintf(xb, sizeof xb, "bc%s%s", p->bars != NULL ? "" : "nsto", p->logx ? "l" : "");
+    snprintf(yb, sizeof yb, "bcnstvo%s", p->logy ? "l" : "");
+    int logs[2] = {p->logx, p->logy};
+    plslabelfunc(tick_label, logs);
     plbox(xb, 0, 0, yb, 0, 0);
+    plslabelfunc(NULL, NULL);
     plschr(0, 0.85);
     pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
     plschr(0, 1.0);

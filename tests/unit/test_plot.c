@@ -194,6 +194,41 @@ static void a_long_record_is_thinned_to_a_bounded_file(void **state)
     remove_with_folder(path);
 }
 
+/* Tick labels are plain numbers: a force axis to 20 000 N and a frequency axis over four decades carry no
+ * "(x10^k)" multiplier (PLplot's default for large or small values), and the log axis is labelled by its
+ * decades written out (0.1, 1, 10, 100). */
+static void ticks_are_plain_numbers_without_a_multiplier(void **state)
+{
+    (void)state;
+    double f[50], force[50];
+    for (size_t i = 0; i < 50; i++) {
+        f[i] = 0.1 * pow(10.0, 3.0 * (double)i / 49.0);
+        force[i] = 400.0 * (double)i;
+    }
+    ds_plot_series se = {"force", f, force, 50, DS_PLOT_LINE, -1};
+    ds_plot_panel p;
+    ds_plot_panel_init(&p);
+    p.xlabel = "frequency f [Hz]";
+    p.ylabel = "force F [N]";
+    p.logx = 1;
+    p.series = &se;
+    p.n_series = 1;
+    ds_plot_figure fig = {&p, 1, 1, 900, 500};
+    char path[128];
+    scratch_file(path, "ticks.svg");
+    ds_error err;
+    assert_int_equal(ds_plot_write(&fig, path, DS_PLOT_SVG, &err), DS_OK);
+    char *svg = slurp(path, NULL);
+    char *text = svg_text(svg);
+    assert_null(strstr(text, "x10"));
+    assert_non_null(strstr(text, "15000"));
+    assert_non_null(strstr(text, "0.1"));
+    assert_non_null(strstr(text, "100"));
+    free(text);
+    free(svg);
+    remove_with_folder(path);
+}
+
 static void an_unwritable_path_is_an_io_error_and_leaves_nothing(void **state)
 {
     (void)state;
@@ -354,6 +389,7 @@ int main(void)
         cmocka_unit_test(png_has_the_requested_size),
         cmocka_unit_test(svg_has_a_white_background_labels_title_and_legend),
         cmocka_unit_test(a_long_record_is_thinned_to_a_bounded_file),
+        cmocka_unit_test(ticks_are_plain_numbers_without_a_multiplier),
         cmocka_unit_test(an_unwritable_path_is_an_io_error_and_leaves_nothing),
         cmocka_unit_test(bad_figures_are_refused_naming_the_field),
         cmocka_unit_test(grouped_bars_draw_every_group_label),
