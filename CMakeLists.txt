@@ -87,4 +87,6 @@ include(cmake/install.cmake)
 
 enable_testing()
 add_subdirectory(tests)
+# Bindings beside the front ends, on the public API alone: Python (python/).
+add_subdirectory(python)
 add_subdirectory(bench)

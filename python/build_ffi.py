@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""build_ffi.py: compile the dampspec Python package's C glue, dampspec/_dampspec_ffi (cffi, API mode),
+against libdampspec's headers and shared library. Struct layouts come from the compiler (the "...;"
+declarations below), so the package follows the headers instead of copying them.
+
+usage: build_ffi.py INCLUDE_DIR LIBRARY_DIR OUT_DIR
+"""
+import os
+import sys
+
+import cffi
+
+CDEF = r"""
+typedef int... ds_status;
+typedef int... ds_model_kind;
+typedef int... ds_sweep_law;
+typedef int... ds_amplitude_law;
+typedef int... ds_spectral_method;
+#define DS_MAX_MOUNTS ...
+typedef struct { ds_status code; char param[...]; double value; int has_value; char msg[...]; ...; } ds_error;
+typedef struct { ...; } ds_vehicle;
+typedef struct { size_t dof; size_t n_mounts; ...; } ds_model;
+typedef struct { ...; } ds_damper;
+typedef struct { int anti_phase; double amplitude; ...; } ds_road;
+typedef struct { double duration; double rate; ...; } ds_sim_options;
+typedef struct { size_t n; size_t n_ch; double rate; const char *name[...]; const char *unit[...]; double *data; ...; } ds_channels;
+typedef struct { ...; } ds_modes;
+typedef struct { ...; } ds_frf_point;
+typedef struct { ...; } ds_step_metrics;
+typedef struct { ...; } ds_spectral_options;
+typedef struct { ...; } ds_bands;
+typedef struct { ds_spectral_options spectral; ds_bands bands; size_t max_crossings; ...; } ds_sweep_options;
+typedef struct { ds_channels *run; ...; } ds_sweep_result;
+typedef struct json_t json_t;
+
+const char *ds_version(int *major, int *minor, int *patch);
+ds_status ds_init(ds_error *err);
+void ds_vehicle_default(ds_vehicle *v, ds_model_kind kind);
+ds_status ds_vehicle_set(ds_vehicle *v, const char *name, double value, ds_error *err);
+ds_status ds_model_kind_parse(const char *text, ds_model_kind *kind, ds_error *err);
+ds_status ds_model_build(ds_model *model, const ds_vehicle *v, ds_error *err);
+ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err);
+ds_status ds_modes_compute(const ds_model *model, const ds_damper dampers[], size_t n_dampers, ds_modes *out,
+                           ds_error *err);
+ds_status ds_frf_log_grid(double fmin_hz, double fmax_hz, size_t n, double f_hz[], ds_error *err);
+ds_status ds_frf_compute(const ds_model *model, const ds_damper dampers[], size_t n_dampers, int anti_phase,
+                         const double f_hz[], size_t n, ds_frf_point out[], int *linearised, ds_error *err);
+ds_status ds_road_step(ds_road *r, double amplitude, double ramp, ds_error *err);
+ds_status ds_road_sweep(ds_road *r, double f0_hz, double f1_hz, double sweep_time, ds_sweep_law law,
+                        ds_amplitude_law amplitude_law, double amplitude_or_velocity, ds_error *err);
+void ds_sim_options_default(ds_sim_options *opt);
+ds_status ds_simulate(const ds_model *model, const ds_damper dampers[], size_t n_dampers, const ds_road *road,
+                      const ds_sim_options *opt, ds_channels **out, ds_error *err);
+void ds_channels_free(ds_channels *ch);
+ds_status ds_step_metrics_compute(const ds_model *model, const ds_channels *ch, double amplitude,
+                                  ds_step_metrics *out, ds_error *err);
+double ds_metrics_sweep_duration(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                 const ds_road *road);
+ds_status ds_spectral_method_parse(const char *text, ds_spectral_method *method, ds_error *err);
+ds_status ds_bandrms_parse(const char *text, ds_bands *bands, ds_error *err);
+void ds_sweep_options_default(ds_sweep_options *opt);
+ds_status ds_sweep_run(const ds_model *m, const ds_damper dampers[], size_t n_dampers, const ds_road *road,
+                       const ds_sim_options *sim, const ds_sweep_options *opt, ds_sweep_result **out,
+                       ds_error *err);
+void ds_sweep_result_free(ds_sweep_result *r);
+
+json_t *ds_json_input(const ds_model *model, const ds_road *r, const ds_sim_options *sim, size_t samples);
+json_t *ds_json_modes_doc(const ds_model *model, const ds_damper *damper, const ds_modes *modes);
+json_t *ds_json_frf_doc(const ds_model *model, const ds_damper *damper, const ds_frf_point pts[], size_t n,
+                        int linearised, int anti_phase);
+json_t *ds_json_simulate_doc(const ds_model *model, const ds_damper *damper, const ds_road *road,
+                             const ds_sim_options *sim, const ds_channels *ch, const ds_step_metrics *metrics);
+json_t *ds_json_sweep(const ds_model *model, const ds_damper *damper, json_t *input, const ds_sweep_result *r);
+char *ds_json_dumps(const json_t *root, int indent);
+void json_decref(json_t *json);
+void free(void *p);
+void ds_glue_set_spectral(ds_spectral_options *o, ds_spectral_method method, size_t nfft, double overlap);
+int ds_glue_is_sweep_method(ds_spectral_method method);
+"""
+
+SOURCE = r"""
+#include <stdlib.h>
+#include <dampspec/dampspec.h>
+#include <dampspec/json.h>
+#include <dampspec/json_doc.h>
+
+/* Field access cffi cannot express by name on a partly declared struct. */
+static void ds_glue_set_spectral(ds_spectral_options *o, ds_spectral_method method, size_t nfft, double overlap)
+{
+    o->method = method;
+    if (nfft > 0) {
+        o->nfft = nfft;
+    }
+    if (overlap >= 0) {
+        o->overlap = overlap;
+    }
+}
+
+static int ds_glue_is_sweep_method(ds_spectral_method method)
+{
+    return method == DS_SPECTRAL_SWEEP;
+}
+"""
+
+
+def main():
+    if len(sys.argv) != 4:
+        print(__doc__.strip().splitlines()[-1], file=sys.stderr)
+        return 2
+    include_dir, library_dir, out_dir = (os.path.abspath(a) for a in sys.argv[1:])
+    ffi = cffi.FFI()
+    ffi.cdef(CDEF)
+    ffi.set_source("dampspec._dampspec_ffi", SOURCE, include_dirs=[include_dir], library_dirs=[library_dir],
+                   runtime_library_dirs=[library_dir], libraries=["dampspec", "jansson"],
+                   extra_compile_args=["-std=c17", "-D_POSIX_C_SOURCE=200809L"])
+    os.makedirs(out_dir, exist_ok=True)
+    ffi.compile(tmpdir=out_dir, verbose=False)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,215 @@
+"""dampspec: libdampspec from Python (objective damper specification: quarter and half car models,
+exact piecewise-linear simulation, modes, frequency response, sine sweeps judged per frequency sector).
+
+Each call takes the command line's option names as keywords (``ms=``, ``cs=``, ``rebound=``, ``step=``,
+``sweep=``, ...; SI units) and returns the dict the command prints with ``--json``, built by the same C
+serialisers, so its numbers are the CLI's to the last bit. Time histories come as numpy arrays in
+``result["channels"]`` (one array per channel, sampled at ``result["input"]["rate"]`` from t = 0).
+
+    >>> import dampspec
+    >>> m = dampspec.modes(cs=2113.62)
+    >>> m["modes"][0]["label"], round(m["modes"][0]["f_n"], 4)
+    ('body', 1.1022)
+
+Errors raise dampspec.Error with the library's status, parameter name and one-line message.
+"""
+import json
+
+import numpy as np
+
+from ._dampspec_ffi import ffi, lib
+
+__all__ = ["Error", "version", "modes", "frf", "simulate", "sweep"]
+
+
+class Error(Exception):
+    """A libdampspec call failed: .status (the ds_status code), .param (the offending parameter), message."""
+
+    def __init__(self, status, param, message):
+        super().__init__(message)
+        self.status = status
+        self.param = param
+
+
+def _check(status, err):
+    if status != 0:
+        raise Error(int(status), ffi.string(err.param).decode(), ffi.string(err.msg).decode())
+
+
+def version():
+    """The loaded library's version, "MAJOR.MINOR.PATCH"."""
+    return ffi.string(lib.ds_version(ffi.NULL, ffi.NULL, ffi.NULL)).decode()
+
+
+def _to_dict(tree):
+    """A jansson tree from a ds_json_* serialiser as a Python dict (text as the CLI prints it)."""
+    if tree == ffi.NULL:
+        raise MemoryError("dampspec: out of memory building the result")
+    text = lib.ds_json_dumps(tree, 0)
+    lib.json_decref(tree)
+    if text == ffi.NULL:
+        raise MemoryError("dampspec: out of memory printing the result")
+    try:
+        return json.loads(ffi.string(text).decode())
+    finally:
+        lib.free(text)
+
+
+def _number(x):
+    """A float as text that reads back to the same double (the library parses with strtod)."""
+    return repr(float(x))
+
+
+class _Car:
+    """Model, vehicle parameters and the damper at every mount, from the CLI's keywords."""
+
+    def __init__(self, model="quarter2", damper=None, cs=None, rebound=None, compression=None, **params):
+        self.err = ffi.new("ds_error *")
+        kind = ffi.new("ds_model_kind *")
+        _check(lib.ds_model_kind_parse(model.encode(), kind, self.err), self.err)
+        vehicle = ffi.new("ds_vehicle *")
+        lib.ds_vehicle_default(vehicle, kind[0])
+        for name, value in params.items():
+            _check(lib.ds_vehicle_set(vehicle, name.encode(), float(value), self.err), self.err)
+        self.model = ffi.new("ds_model *")
+        _check(lib.ds_model_build(self.model, vehicle, self.err), self.err)
+        if sum(x is not None for x in (damper, cs)) + (rebound is not None or compression is not None) > 1:
+            raise Error(1, "damper", "give one of damper=SPEC, cs=C or rebound=/compression=")
+        if damper is not None:
+            spec = damper
+        elif rebound is not None or compression is not None:
+            sides = []
+            if rebound is not None:
+                sides.append("rebound:" + str(rebound))
+            if compression is not None:
+                sides.append("compression:" + str(compression))
+            spec = "/".join(sides)
+        else:
+            spec = _number(2113.62 if cs is None else cs)  # the CLI's default: thesis Table 3.2
+        self.dampers = ffi.new("ds_damper[]", lib.DS_MAX_MOUNTS)
+        _check(lib.ds_damper_spec_parse(spec.encode(), self.dampers, self.err), self.err)
+        for j in range(1, lib.DS_MAX_MOUNTS):
+            self.dampers[j] = self.dampers[0]
+
+
+def _channels(ch):
+    """Every channel of a run as a numpy array (copied; the run is freed by the caller)."""
+    n = ch.n
+    data = np.frombuffer(ffi.buffer(ch.data, ch.n_ch * n * ffi.sizeof("double")), dtype=np.float64)
+    out, units = {}, {}
+    for c in range(ch.n_ch):
+        name = ffi.string(ch.name[c]).decode()
+        out[name] = data[c * n:(c + 1) * n].copy()
+        units[name] = ffi.string(ch.unit[c]).decode() if ch.unit[c] != ffi.NULL else ""
+    return out, units
+
+
+def _road(err, step=None, ramp=0.0, sweep=None, sweep_law="log", amplitude=None, velocity=None, phase="in"):
+    road = ffi.new("ds_road *")
+    if (step is None) == (sweep is None):
+        raise Error(1, "road", "give step=A (m) or sweep='F0:F1:T' (Hz:Hz:s)")
+    if step is not None:
+        _check(lib.ds_road_step(road, float(step), float(ramp), err), err)
+    else:
+        f0, f1, t = (float(x) for x in str(sweep).split(":")) if isinstance(sweep, str) else map(float, sweep)
+        if (amplitude is None) == (velocity is None):
+            raise Error(1, "amplitude", "a sweep needs amplitude=A (m) or velocity=V (m/s)")
+        law = {"log": 0, "linear": 1}[sweep_law]
+        alaw, a = (1, velocity) if velocity is not None else (0, amplitude)
+        _check(lib.ds_road_sweep(road, f0, f1, t, law, alaw, float(a), err), err)
+    if phase not in ("in", "anti"):
+        raise Error(1, "phase", "phase must be 'in' or 'anti'")
+    road.anti_phase = 1 if phase == "anti" else 0
+    return road
+
+
+def _sim(duration=None, rate=None):
+    sim = ffi.new("ds_sim_options *")
+    lib.ds_sim_options_default(sim)
+    if duration is not None:
+        sim.duration = float(duration)
+    if rate is not None:
+        sim.rate = float(rate)
+    return sim
+
+
+def modes(**car):
+    """`dampspec modes --json` as a dict: poles, natural frequencies, damping ratios, energy shares."""
+    c = _Car(**car)
+    out = ffi.new("ds_modes *")
+    _check(lib.ds_modes_compute(c.model, c.dampers, c.model.n_mounts, out, c.err), c.err)
+    return _to_dict(lib.ds_json_modes_doc(c.model, c.dampers, out))
+
+
+def frf(fmin=0.1, fmax=20.0, points=400, freq=None, phase="in", **car):
+    """`dampspec frf --json` as a dict: the analytic response of the (linearised) car per metre of road."""
+    c = _Car(**car)
+    if freq is not None:
+        f = ffi.new("double[]", [float(x) for x in freq])
+        n = len(freq)
+    else:
+        n = int(points)
+        f = ffi.new("double[]", n)
+        _check(lib.ds_frf_log_grid(float(fmin), float(fmax), n, f, c.err), c.err)
+    pts = ffi.new("ds_frf_point[]", n)
+    linearised = ffi.new("int *")
+    anti = 1 if phase == "anti" else 0
+    _check(lib.ds_frf_compute(c.model, c.dampers, c.model.n_mounts, anti, f, n, pts, linearised, c.err), c.err)
+    return _to_dict(lib.ds_json_frf_doc(c.model, c.dampers, pts, n, linearised[0], anti))
+
+
+def simulate(step=None, ramp=0.0, sweep=None, sweep_law="log", amplitude=None, velocity=None, phase="in",
+             duration=None, rate=None, **car):
+    """`dampspec simulate --json` as a dict (step metrics for a step, a channel summary otherwise), plus
+    "channels": {name: numpy array} and "units": {name: unit} of the whole run."""
+    c = _Car(**car)
+    road = _road(c.err, step, ramp, sweep, sweep_law, amplitude, velocity, phase)
+    sim = _sim(duration, rate)
+    run = ffi.new("ds_channels **")
+    _check(lib.ds_simulate(c.model, c.dampers, c.model.n_mounts, road, sim, run, c.err), c.err)
+    ch = run[0]
+    try:
+        metrics = ffi.NULL
+        if step is not None:
+            metrics = ffi.new("ds_step_metrics *")
+            _check(lib.ds_step_metrics_compute(c.model, ch, road.amplitude, metrics, c.err), c.err)
+        result = _to_dict(lib.ds_json_simulate_doc(c.model, c.dampers, road, sim, ch, metrics))
+        result["channels"], result["units"] = _channels(ch)
+    finally:
+        lib.ds_channels_free(ch)
+    return result
+
+
+def sweep(sweep, amplitude=None, velocity=None, sweep_law="log", phase="in", duration=None, rate=None,
+          estimator="sweep", nfft=None, overlap=None, bands=None, max_crossings=100000, **car):
+    """`dampspec sweep --json` as a dict: the transfer-function estimate of every output channel against
+    the road, band RMS (time and spectral), peaks, damper regions and knee crossings per band, plus the
+    run's "channels" and "units". duration None: the sweep plus 30 time constants of its slowest mode."""
+    c = _Car(**car)
+    road = _road(c.err, None, 0.0, sweep, sweep_law, amplitude, velocity, phase)
+    sim = _sim(duration, rate)
+    if duration is None:
+        sim.duration = lib.ds_metrics_sweep_duration(c.model, c.dampers, c.model.n_mounts, road)
+    opt = ffi.new("ds_sweep_options *")
+    lib.ds_sweep_options_default(opt)
+    method = ffi.new("ds_spectral_method *")
+    _check(lib.ds_spectral_method_parse(estimator.encode(), method, c.err), c.err)
+    lib.ds_glue_set_spectral(ffi.addressof(opt.spectral), method[0], int(nfft or 0),
+                             -1.0 if overlap is None else float(overlap))
+    if bands is not None:
+        text = bands if isinstance(bands, str) else ",".join("%s:%s" % (_number(a), _number(b)) for a, b in bands)
+        _check(lib.ds_bandrms_parse(text.encode(), ffi.addressof(opt.bands), c.err), c.err)
+    opt.max_crossings = int(max_crossings)
+    res = ffi.new("ds_sweep_result **")
+    _check(lib.ds_sweep_run(c.model, c.dampers, c.model.n_mounts, road, sim, opt, res, c.err), c.err)
+    r = res[0]
+    try:
+        tree = lib.ds_json_sweep(c.model, c.dampers, lib.ds_json_input(c.model, road, sim, r.run.n), r)
+        result = _to_dict(tree)
+        result["channels"], result["units"] = _channels(r.run)
+    finally:
+        lib.ds_sweep_result_free(r)
+    return result
+
+
+lib.ds_init(ffi.NULL)
