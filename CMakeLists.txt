@@ -87,6 +87,7 @@ include(cmake/install.cmake)
 
 enable_testing()
 add_subdirectory(tests)
-# Bindings beside the front ends, on the public API alone: Python (python/).
+# Bindings beside the front ends, on the public API alone: Python (python/) and Octave/MATLAB (octave/).
 add_subdirectory(python)
+add_subdirectory(octave)
 add_subdirectory(bench)
