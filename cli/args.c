@@ -207,7 +207,9 @@ void cli_help_common(FILE *out, int with_input)
                      "                                       pitch (= road: the front-rear phase is the delay),\n"
                      "                                       roll (right side -y), warp (FR, RL -y), or one wheel\n"
                      "                                       (fl fr rl rr, left right, front rear); no delay but road's\n"
-                     "SIMULATION AND OUTPUT:\n"
+                     );
+        cli_help_road(out);
+        fprintf(out, "SIMULATION AND OUTPUT:\n"
                      "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
                      "  --substeps N (internal steps per sample, default 1: exact for piecewise-linear curves;\n"
                      "  more only refines the road inside a step)  --input-order 1|3|5 (road polynomial, default 5)\n"
@@ -235,6 +237,8 @@ void cli_common_free(cli_common *c)
     free(c->profile_y);
     c->profile_t = NULL;
     c->profile_y = NULL;
+    ds_road_lines_free(c->road_lines);
+    c->road_lines = NULL;
 }
 
 /* The vehicle parameter flags (all models); which apply is checked in cli_common_finish. */
@@ -442,6 +446,12 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         c->json = 1;
         *i += 1;
         return 1;
+    }
+
+    /* Road, bump and car-limit flags (cli/args_road.c). */
+    int road_took = cli_take_road(c, name, flag, value, inline_value, i);
+    if (road_took != 0) {
+        return road_took;
     }
 
     /* Every other common flag takes a value: recognise it first, then demand the value. */
@@ -1035,6 +1045,9 @@ int cli_common_finish(cli_common *c)
     ds_vehicle_default(&c->vehicle, p->kind);
     for (size_t k = 0; k < p->n_params; k++) {
         const char *pname = p->params[k].name;
+        if (strcmp(pname, "speed") == 0 && cli_road_uses_speed(c) && !model_reads(p->kind, pname)) {
+            continue; /* the road's speed (cli/args_road.c) */
+        }
         if (!model_reads(p->kind, pname)) {
             char list[256];
             model_flags(p->kind, list, sizeof list);
@@ -1055,6 +1068,9 @@ int cli_common_finish(cli_common *c)
     }
     if (rc == 0) {
         rc = finish_road(c);
+    }
+    if (rc == 0) {
+        rc = cli_finish_road_extra(c);
     }
     if (rc == 0 && c->csv_path != NULL) {
         rc = check_output_path("--csv", c->csv_path);
@@ -1083,7 +1099,10 @@ int cli_write_file(const char *path, const char *text)
 }
 
 const char *const cli_input_flags[] = {"step",    "ramp",     "sweep", "sweep-law", "amplitude",   "velocity", "phase",
-                                       "profile", "duration", "rate",  "substeps",  "input-order", NULL};
+                                       "profile", "duration", "rate",  "substeps",  "input-order",
+                                       /* cli/args_road.c */
+                                       "road", "bump", "pothole", "seed", "length", "band", "tracks", "lines", "fade",
+                                       "gravity", "lift-off", "bump-stop", "rebound-stop", NULL};
 
 int cli_flag_in(const char *arg, const char *const names[])
 {

@@ -28,6 +28,14 @@ typedef struct cli_common {
     ds_sim_options sim;                 /* --duration --rate (defaults 5 s, 1000 Hz) */
     int json;                           /* --json */
     const char *csv_path;               /* --csv FILE or NULL */
+    /* Random roads, bumps and potholes, and the car's limits (cli/args_road.c). */
+    ds_road_lines *road_lines;          /* owned storage for --road */
+    struct cli_road_pending {
+        const char *road, *bump, *pothole, *band, *tracks, *seed, *length, *lines, *fade;
+        const char *bump_stop, *rebound_stop;
+        int gravity, lift_off;
+        double speed; int speed_given;  /* --speed (m/s): road speed; half-pitch also its wheelbase delay */
+    } roadp;
     /* Private to args.c: flags remembered until cli_common_finish, so their order does not matter
        (--ms before --model works). Commands never read these. */
     struct cli_pending {
@@ -48,6 +56,16 @@ typedef struct cli_common {
         struct { const char *name, *value; } seen[80];
     } pending;
 } cli_common;
+
+/* cli/args_road.c: --road --speed --length --seed --band --tracks --lines --fade --bump --pothole and
+   --gravity --lift-off --bump-stop --rebound-stop. cli_take_road: 1 consumed (*i advanced), 0 not one of
+   them, -1 bad (message printed). cli_finish_road_extra: after the model is built; builds the road (when one
+   of these inputs was given) and sets the car's limits in c->sim; 0 or 2. cli_road_uses_speed: 1 when --speed
+   belongs to the road (a road input that needs it was given). */
+int  cli_take_road(cli_common *c, const char *name, const char *flag, const char *value, int inline_value, int *i);
+int  cli_finish_road_extra(cli_common *c);
+int  cli_road_uses_speed(const cli_common *c);
+void cli_help_road(FILE *out);
 
 /* Defaults: quarter2 reference car (thesis Table 3.2), linear c_s = 2113.62 N s/m, no road,
  * ds_sim_options_default (5 s, 1000 Hz), no --json, no --csv. */

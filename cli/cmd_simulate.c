@@ -18,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "ride_output.h"
 
 static void usage(FILE *out)
 {
@@ -239,7 +240,8 @@ int cmd_simulate(int argc, char **argv)
     }
     if (rc == 0 && !c.road_given) {
         fprintf(stderr, "dampspec: error: simulate needs an INPUT: --step A (m) | --sweep F0:F1:T (Hz, Hz, s) "
-                        "with --amplitude A or --velocity V | --profile FILE\n");
+                        "with --amplitude A or --velocity V | --profile FILE | --road iso8608:CLASS | --bump H,L | "
+                        "--pothole D,L\n");
         rc = 2;
     }
     if (rc == 0 && c.road.kind == DS_ROAD_STEP && !(c.sim.duration * c.sim.rate >= 1.0)) {
@@ -289,6 +291,15 @@ int cmd_simulate(int argc, char **argv)
         rc = 1;
     }
     cli_add_mount_dampers_json(&c, root);
+    json_t *ride = NULL;
+    if (rc == 0 && cli_ride_applies(&c)) {
+        ride = cli_ride_json(&c, dampers, ch, &err);
+        if (ride == NULL) {
+            rc = cli_error(&err, 1);
+        } else {
+            json_object_set_new(root, "ride", ride);
+        }
+    }
     /* The CSV first: if it cannot be written, nothing is printed as if the run had succeeded. */
     if (rc == 0 && c.csv_path != NULL) {
         rc = write_channels(c.csv_path, ch);
@@ -304,6 +315,7 @@ int cmd_simulate(int argc, char **argv)
             } else {
                 print_summary(json_object_get(root, "summary"));
             }
+            cli_ride_print(ride);
             if (c.csv_path != NULL) {
                 printf("\nwrote %zu channels x %zu samples to %s\n", ch->n_ch, ch->n, c.csv_path);
             }

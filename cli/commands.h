@@ -16,5 +16,7 @@ int cmd_run(int argc, char **argv);
 int cmd_init(int argc, char **argv);
 int cmd_damper(int argc, char **argv);
 int cmd_design(int argc, char **argv);
+int cmd_road(int argc, char **argv);
+int cmd_weighting(int argc, char **argv);
 
 #endif

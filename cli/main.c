@@ -31,6 +31,8 @@ static const command commands[] = {
     {"init", cmd_init, "write a commented example study file"},
     {"serve", serve_command, "the interactive tool: a local web page and JSON API (dampspec serve --help)"},
     {"damper", cmd_damper, "a damper curve's force and equivalent linear damping at velocity levels"},
+    {"road", cmd_road, "write a road (ISO 8608 random road, bump, pothole, any input) as time,height"},
+    {"weighting", cmd_weighting, "ISO 2631-1 comfort weighting |W(f)| (wk vertical, wd horizontal)"},
 };
 
 #define N_COMMANDS (sizeof commands / sizeof commands[0])

@@ -47,6 +47,14 @@ void cli_print_input(const ds_road *r)
         } else {
             printf("constant amplitude %.6g m", r->amplitude);
         }
+    } else if (r->kind == DS_ROAD_RANDOM && r->lines != NULL) {
+        printf("random road Gd(0.1) %.6g m^3, w %.6g, %.6g-%.6g cycles/m at %.6g m/s (seed %lu, %zu lines)",
+               r->lines->gd0, r->lines->waviness, r->lines->n_lo, r->lines->n_hi, r->lines->speed, r->lines->seed,
+               r->lines->n);
+    } else if (r->kind == DS_ROAD_BUMP) {
+        printf("(1 - cos) bump %.6g m high, %.6g m long at %.6g m/s", r->amplitude, r->length, r->speed);
+    } else if (r->kind == DS_ROAD_POTHOLE) {
+        printf("pothole %.6g m deep, %.6g m long at %.6g m/s", r->amplitude, r->length, r->speed);
     } else {
         printf("profile of %zu points", r->n);
     }

@@ -57,9 +57,18 @@ typedef struct ds_sim_options {
     unsigned input_order; /* road polynomial degree inside a step: 1, 3 or 5 (Hermite from y; y, ydot;
                              y, ydot, yddot at both ends) */
     size_t max_samples;   /* refuse runs of more samples than this with DS_ETOOBIG (0: 2e7 samples) */
+    /* The car's limits, all off by default (0), so the thesis's linear tyre and free travel stay as they are.
+       Coordinates stay measured from static equilibrium; the static loads are ds_model_static_loads. */
+    int gravity;          /* 1: static loads known (callers report the tyre force as total load too) */
+    int lift_off;         /* 1: a tyre only pushes: contact is lost where its total load would go negative
+                             and comes back where the wheel meets the road (needs a tyre) */
+    double bump_gap;      /* bump stop: engaged when travel < -bump_gap [m] (> 0), rate bump_k [N/m]; k 0 = none */
+    double bump_k;
+    double rebound_gap;   /* rebound stop: engaged when travel > rebound_gap [m] (> 0), rate rebound_k [N/m] */
+    double rebound_k;
 } ds_sim_options;
 
-/* duration 5 s, rate 1000 Hz, substeps 1, input_order 5, max_samples 0. */
+/* duration 5 s, rate 1000 Hz, substeps 1, input_order 5, max_samples 0, no limits. */
 DS_API void ds_sim_options_default(ds_sim_options *opt);
 
 typedef struct ds_sim_stats {

@@ -1,8 +1,11 @@
 /* road.c: closed-form road inputs (include/dampspec/road.h): ideal and ramped steps, log and linear
- * sine sweeps with constant-displacement or constant-velocity amplitude, and sampled profiles, each with
+ * sine sweeps with constant-displacement or constant-velocity amplitude, sampled profiles, random roads
+ * (lines in road_random.c), (1 - cos) bumps and rectangular potholes, each with
  * analytic height, rate and second derivative and one-sided limits at its discontinuities (DESIGN 1).
  * SPDX-License-Identifier: MIT */
 #include <dampspec/road.h>
+
+#include "road_impl.h"
 
 #include <math.h>
 #include <string.h>
@@ -127,6 +130,86 @@ ds_status ds_road_profile(ds_road *r, const double t[], const double y[], size_t
     out.t = t;
     out.y = y;
     out.n = n;
+    *r = out;
+    return DS_OK;
+}
+
+ds_status ds_road_random(ds_road *r, const ds_road_lines *lines, ds_error *err)
+{
+    ds_status s;
+    if ((s = check_road_out(r, err)) != DS_OK) {
+        return s;
+    }
+    if (lines == NULL || lines->n == 0) {
+        return ds_error_set(err, DS_EINVAL, "lines", NAN, "random road needs its lines (ds_road_lines_alloc)");
+    }
+    ds_road out;
+    memset(&out, 0, sizeof out);
+    out.kind = DS_ROAD_RANDOM;
+    out.lines = lines;
+    out.speed = lines->speed;
+    *r = out;
+    return DS_OK;
+}
+
+static ds_status check_event_road(double length, double speed, double start, ds_error *err)
+{
+    if (!(isfinite(length) && length > 0.0)) {
+        return ds_error_set(err, DS_EINVAL, "length", length, "length = %g m: must be a finite number > 0", length);
+    }
+    if (!(isfinite(speed) && speed > 0.0)) {
+        return ds_error_set(err, DS_EINVAL, "speed", speed, "speed = %g m/s: must be a finite number > 0", speed);
+    }
+    if (!(isfinite(start) && start >= 0.0)) {
+        return ds_error_set(err, DS_EINVAL, "start", start, "start = %g s: must be a finite number >= 0", start);
+    }
+    return DS_OK;
+}
+
+ds_status ds_road_bump(ds_road *r, double height, double length, double speed, double start, ds_error *err)
+{
+    ds_status s;
+    if ((s = check_road_out(r, err)) != DS_OK) {
+        return s;
+    }
+    if (!(isfinite(height) && height != 0.0)) {
+        return ds_error_set(err, DS_EINVAL, "height", height, "bump height = %g m: must be finite and non-zero",
+                            height);
+    }
+    if ((s = check_event_road(length, speed, start, err)) != DS_OK) {
+        return s;
+    }
+    ds_road out;
+    memset(&out, 0, sizeof out);
+    out.kind = DS_ROAD_BUMP;
+    out.amplitude = height;
+    out.length = length;
+    out.speed = speed;
+    out.start = start;
+    *r = out;
+    return DS_OK;
+}
+
+ds_status ds_road_pothole(ds_road *r, double depth, double length, double speed, double start, ds_error *err)
+{
+    ds_status s;
+    if ((s = check_road_out(r, err)) != DS_OK) {
+        return s;
+    }
+    if (!(isfinite(depth) && depth > 0.0)) {
+        return ds_error_set(err, DS_EINVAL, "depth", depth, "pothole depth = %g m: must be a finite number > 0",
+                            depth);
+    }
+    if ((s = check_event_road(length, speed, start, err)) != DS_OK) {
+        return s;
+    }
+    ds_road out;
+    memset(&out, 0, sizeof out);
+    out.kind = DS_ROAD_POTHOLE;
+    out.amplitude = depth;
+    out.length = length;
+    out.speed = speed;
+    out.start = start;
     *r = out;
     return DS_OK;
 }
@@ -281,7 +364,35 @@ static void profile_eval(const ds_road *r, double t, int left, ds_road_jet *out)
     out->ydot = slope;
 }
 
-static void road_eval(const ds_road *r, double t, int left, ds_road_jet *out)
+/* (1 - cos) bump over [start, start + L/V]: y = H/2 (1 - cos(a u)), a = 2 pi V / L, u = t - start. Outside
+ * the bump the road is flat; at the ends y and ydot are continuous and yddot jumps. */
+static void bump_eval(const ds_road *r, double t, int left, ds_road_jet *out)
+{
+    const double t1 = r->start + r->length / r->speed;
+    *out = REST;
+    if (t < r->start || (left && t == r->start) || t > t1 || (!left && t == t1)) {
+        return;
+    }
+    const double a = 2.0 * M_PI * r->speed / r->length;
+    const double u = t - r->start;
+    const double H = r->amplitude;
+    out->y = 0.5 * H * (1.0 - cos(a * u));
+    out->ydot = 0.5 * H * a * sin(a * u);
+    out->yddot = 0.5 * H * a * a * cos(a * u);
+}
+
+/* Rectangular pothole: -depth on [start, start + L/V), edges as jumps (right limits at the edges). */
+static void pothole_eval(const ds_road *r, double t, int left, ds_road_jet *out)
+{
+    const double t1 = r->start + r->length / r->speed;
+    *out = REST;
+    if (t < r->start || (left && t == r->start) || t > t1 || (!left && t == t1)) {
+        return;
+    }
+    out->y = -r->amplitude;
+}
+
+static void road_eval_track(const ds_road *r, size_t track, double t, int left, ds_road_jet *out)
 {
     if (out == NULL) {
         return;
@@ -306,10 +417,33 @@ static void road_eval(const ds_road *r, double t, int left, ds_road_jet *out)
     case DS_ROAD_PROFILE:
         profile_eval(r, t, left, out);
         return;
+    case DS_ROAD_RANDOM:
+        if (t < 0.0 || (left && t == 0.0) || r->lines == NULL) {
+            *out = REST;
+            return;
+        }
+        ds_road_lines_eval(r->lines, track, t, out);
+        return;
+    case DS_ROAD_BUMP:
+        bump_eval(r, t, left, out);
+        return;
+    case DS_ROAD_POTHOLE:
+        pothole_eval(r, t, left, out);
+        return;
     default:
         *out = REST;
         return;
     }
+}
+
+static void road_eval(const ds_road *r, double t, int left, ds_road_jet *out)
+{
+    road_eval_track(r, 0, t, left, out);
+}
+
+void ds_road_eval_track(const ds_road *r, size_t track, double t, int left, ds_road_jet *out)
+{
+    road_eval_track(r, track, t, left, out);
 }
 
 void ds_road_eval(const ds_road *r, double t, ds_road_jet *out)
@@ -380,6 +514,16 @@ size_t ds_road_events(const ds_road *r, double t_from, double t_to, double event
         }
         return count;
     }
+    case DS_ROAD_RANDOM:
+        /* Leaves rest at 0 (a jump unless faded in); the fade-in's end is a kink in yddot. */
+        cand[0] = 0.0;
+        cand[1] = r->lines != NULL ? r->lines->fade : 0.0;
+        return keep_events(cand, cand[1] > 0.0 ? 2 : 1, t_from, t_to, events, cap, 0);
+    case DS_ROAD_BUMP:
+    case DS_ROAD_POTHOLE:
+        cand[0] = r->start;
+        cand[1] = r->start + r->length / r->speed;
+        return keep_events(cand, 2, t_from, t_to, events, cap, 0);
     default:
         return 0;
     }

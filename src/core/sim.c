@@ -175,6 +175,12 @@ void ds_sim_options_default(ds_sim_options *opt)
     opt->substeps = 1;
     opt->input_order = 5;
     opt->max_samples = 0;
+    opt->gravity = 0;
+    opt->lift_off = 0;
+    opt->bump_gap = 0.0;
+    opt->bump_k = 0.0;
+    opt->rebound_gap = 0.0;
+    opt->rebound_k = 0.0;
 }
 
 const double *ds_channels_get(const ds_channels *ch, const char *name)
@@ -212,11 +218,10 @@ static void wheel_jet(const ds_sim *s, size_t w, double t, int left, double jet_
     double sign = ds_model_wheel_sign(&s->model, w, s->road.anti_phase);
     ds_road_jet jet;
     double tw = t - s->model.delay[w];
-    if (left) {
-        ds_road_eval_left(&s->road, tw, &jet);
-    } else {
-        ds_road_eval(&s->road, tw, &jet);
-    }
+    /* The half-roll car's wheels run on the road's two tracks (left, right), the full car's too (fl, fr, rl,
+     * rr: left wheels on track 0, right on 1, the rear delayed); the other cars on one. */
+    size_t track = s->model.kind == DS_MODEL_HALF_ROLL ? w : (s->model.kind == DS_MODEL_FULL ? w % 2 : 0);
+    ds_road_eval_track(&s->road, track, tw, left, &jet);
     jet_out[0] = sign * jet.y;
     jet_out[1] = sign * jet.ydot;
     jet_out[2] = sign * jet.yddot;

@@ -49,6 +49,28 @@ json_t *ds_json_input(const ds_model *model, const ds_road *r, const ds_sim_opti
             put(&o, "amplitude", ds_json_number(r->amplitude));
         }
         break;
+    case DS_ROAD_RANDOM:
+        put(&o, "kind", json_string("random"));
+        if (r->lines != NULL) {
+            static const char *const tracks[] = {"identical", "independent", "coherent"};
+            put(&o, "gd0", ds_json_number(r->lines->gd0));
+            put(&o, "waviness", ds_json_number(r->lines->waviness));
+            put(&o, "band", json_pack("[o,o]", ds_json_number(r->lines->n_lo), ds_json_number(r->lines->n_hi)));
+            put(&o, "speed", ds_json_number(r->lines->speed));
+            put(&o, "seed", json_integer((json_int_t)r->lines->seed));
+            put(&o, "lines", json_integer((json_int_t)r->lines->n));
+            put(&o, "fade", ds_json_number(r->lines->fade));
+            put(&o, "tracks", json_string(tracks[r->lines->tracks]));
+        }
+        break;
+    case DS_ROAD_BUMP:
+    case DS_ROAD_POTHOLE:
+        put(&o, "kind", json_string(r->kind == DS_ROAD_BUMP ? "bump" : "pothole"));
+        put(&o, r->kind == DS_ROAD_BUMP ? "height" : "depth", ds_json_number(r->amplitude));
+        put(&o, "length", ds_json_number(r->length));
+        put(&o, "speed", ds_json_number(r->speed));
+        put(&o, "start", ds_json_number(r->start));
+        break;
     case DS_ROAD_PROFILE:
     default:
         put(&o, "kind", json_string("profile"));
