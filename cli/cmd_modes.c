@@ -293,7 +293,8 @@ int cmd_modes(int argc, char **argv)
         if (!equiv_given && nonlinear) {
             printf("\nzeta_eq: the pole pair of the car with c_eq(V) at the damper velocity amplitude V of the quasi-linear\n"
                    "response at the resonance peak, under a constant-velocity %g m/s sweep (dampspec frf --quasi-linear);\n"
-                   "--equivalent harmonic:V or gaussian:SIGMA gives the modes at a level of your choice\n",
+                   "- where that road drives no resonance of the mode; --equivalent harmonic:V or gaussian:SIGMA gives\n"
+                   "the modes at a level of your choice\n",
                    DEFAULT_ROAD_VELOCITY);
         }
         json_decref(effective);

@@ -84,8 +84,9 @@ DS_API ds_status ds_frf_quasilinear(const ds_model *model, const ds_damper dampe
 
 /* Which resonance ds_equiv_zeta reads. */
 typedef enum ds_equiv_resonance {
-    DS_RESONANCE_BODY,     /* the body coordinate's peak (quarter cars: body; half cars: bounce, or roll /
-                              pitch under an anti-phase law) near the body mode */
+    DS_RESONANCE_BODY,     /* the body coordinate's peak (quarter cars: body; half and full cars: bounce,
+                              or under an anti-phase law roll, pitch where there is no roll) near the body
+                              mode */
     DS_RESONANCE_WHEEL_HOP /* the wheel coordinate's peak (wheel 0) near the wheel-hop mode */
 } ds_equiv_resonance;
 
@@ -95,8 +96,9 @@ typedef enum ds_equiv_resonance {
  * f_body/3 and sqrt(f_body f_wheel), wheel hop between sqrt(f_body f_wheel) and 2.5 f_wheel), take
  * the self-consistent damper velocity amplitudes there, and report the pole pair of the car linearised
  * with c_eq(V) at those amplitudes: zeta = -Re p / |p| of its body (or wheel-hop) mode, the mode whose
- * f_n is closest to f_peak among the body (or wheel) labels (a half car's wheel: the mode the law drives
- * when it exists, "hop" / "hop_in_phase" in phase, "tramp" / "hop_anti_phase" in anti-phase). For a linear curve this is exactly the
+ * f_n is closest to f_peak among the body (or wheel) labels, unless the mode the law drives exists: the
+ * body mode named as the coordinate ("body", "bounce", "roll", "pitch"), the wheel mode "hop" /
+ * "hop_in_phase" in phase, "tramp" / "hop_anti_phase" in anti-phase (half and full cars). For a linear curve this is exactly the
  * modes' zeta. Also reported: the half-power reading of the same peak, (f_hi - f_lo) / (2 f_peak) of
  * the displacement magnitude at |X_peak| / sqrt 2 (a second opinion: on the 2-DoF car it differs from
  * the pole's zeta by the coupling and the damper's zero, a few per cent on the reference car).

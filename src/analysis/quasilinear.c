@@ -146,8 +146,8 @@ static ds_status reduce(const ds_model *model, const ds_damper dampers[], const 
         }
     }
     for (size_t w = 0; w < nw; w++) {
-        const double sign = (law->anti_phase && w == 1) ? -1.0 : 1.0;
-        Yw[w] = sign * cexp(-I * omega * model->delay[w]);
+        /* The model's input pattern, and the anti-phase wheels on -y, as ds_frf_compute_linear drives them. */
+        Yw[w] = ds_model_wheel_sign(model, w, law->anti_phase) * cexp(-I * omega * model->delay[w]);
     }
     for (size_t i = 0; i < dof; i++) {
         R[i][0] = 0.0;
@@ -190,19 +190,63 @@ static ds_status reduce(const ds_model *model, const ds_damper dampers[], const 
     return DS_OK;
 }
 
-/* Travel per unit road height t = (I + i w B C)^-1 (a + beta) for coefficients c[]. */
+/* Travel per unit road height t = (I + i w B C)^-1 (a + beta) for coefficients c[]: closed forms for one
+ * and two mounts, Gaussian elimination with partial pivoting beyond (the full car's four). */
 static void travel_of(const reduced *r, const double c[], cplx t[])
 {
     const cplx iw = I * r->omega;
-    if (r->nm == 1) {
+    const size_t nm = r->nm;
+    if (nm == 1) {
         t[0] = r->ab[0] / (1.0 + iw * r->B[0][0] * c[0]);
         return;
     }
-    const cplx m00 = 1.0 + iw * r->B[0][0] * c[0], m01 = iw * r->B[0][1] * c[1];
-    const cplx m10 = iw * r->B[1][0] * c[0], m11 = 1.0 + iw * r->B[1][1] * c[1];
-    const cplx det = m00 * m11 - m01 * m10;
-    t[0] = (m11 * r->ab[0] - m01 * r->ab[1]) / det;
-    t[1] = (m00 * r->ab[1] - m10 * r->ab[0]) / det;
+    if (nm == 2) {
+        const cplx m00 = 1.0 + iw * r->B[0][0] * c[0], m01 = iw * r->B[0][1] * c[1];
+        const cplx m10 = iw * r->B[1][0] * c[0], m11 = 1.0 + iw * r->B[1][1] * c[1];
+        const cplx det = m00 * m11 - m01 * m10;
+        t[0] = (m11 * r->ab[0] - m01 * r->ab[1]) / det;
+        t[1] = (m00 * r->ab[1] - m10 * r->ab[0]) / det;
+        return;
+    }
+    cplx Mx[DS_MAX_MOUNTS][DS_MAX_MOUNTS];
+    for (size_t i = 0; i < nm; i++) {
+        for (size_t k = 0; k < nm; k++) {
+            Mx[i][k] = (i == k ? 1.0 : 0.0) + iw * r->B[i][k] * c[k];
+        }
+        t[i] = r->ab[i];
+    }
+    for (size_t k = 0; k < nm; k++) {
+        size_t piv = k;
+        for (size_t i = k + 1; i < nm; i++) {
+            if (cabs(Mx[i][k]) > cabs(Mx[piv][k])) {
+                piv = i;
+            }
+        }
+        if (piv != k) {
+            for (size_t j = 0; j < nm; j++) {
+                const cplx tmp = Mx[k][j];
+                Mx[k][j] = Mx[piv][j];
+                Mx[piv][j] = tmp;
+            }
+            const cplx tmp = t[k];
+            t[k] = t[piv];
+            t[piv] = tmp;
+        }
+        for (size_t i = k + 1; i < nm; i++) {
+            const cplx l = Mx[i][k] / Mx[k][k];
+            for (size_t j = k + 1; j < nm; j++) {
+                Mx[i][j] -= l * Mx[k][j];
+            }
+            t[i] -= l * t[k];
+        }
+    }
+    for (size_t k = nm; k-- > 0;) {
+        cplx sum = t[k];
+        for (size_t j = k + 1; j < nm; j++) {
+            sum -= Mx[k][j] * t[j];
+        }
+        t[k] = sum / Mx[k][k];
+    }
 }
 
 static double c_eq_at(const ds_damper *d, double V, double c0)
@@ -507,7 +551,16 @@ ds_status ds_equiv_zeta_compute(const ds_model *model, const ds_damper dampers[]
     }
     const double f_mid = sqrt(f_body * f_wheel);
     double f_lo = f_body / 3.0, f_hi = f_mid;
-    size_t coord = (law->anti_phase && model->dof == 4) ? 1 : 0;
+    /* The body coordinate the road drives: bounce in phase; under an anti-phase road the roll (or, where
+     * the car has none, the pitch) coordinate. */
+    size_t coord = 0;
+    if (law->anti_phase) {
+        for (size_t k = model->dof; k-- > 0;) {
+            if (strcmp(model->coord[k], "roll") == 0 || (coord == 0 && strcmp(model->coord[k], "pitch") == 0)) {
+                coord = k;
+            }
+        }
+    }
     if (which == DS_RESONANCE_WHEEL_HOP) {
         f_lo = f_mid;
         f_hi = 2.5 * f_wheel;
@@ -608,10 +661,13 @@ ds_status ds_equiv_zeta_compute(const ds_model *model, const ds_damper dampers[]
     }
     /* The mode of that kind closest to the peak in frequency; a symmetric half car's two wheel modes are
      * close together, so there the one the road law drives (in phase: hop; anti-phase: tramp) wins. */
-    const char *preferred = NULL;
-    if (which == DS_RESONANCE_WHEEL_HOP && model->n_wheels == 2) {
-        preferred = model->kind == DS_MODEL_HALF_ROLL ? (law->anti_phase ? "tramp" : "hop")
-                                                      : (law->anti_phase ? "hop_anti_phase" : "hop_in_phase");
+    const char *preferred = model->coord[coord]; /* body: the mode named as its coordinate */
+    if (which == DS_RESONANCE_WHEEL_HOP) {
+        preferred = NULL;
+        if (model->n_wheels >= 2) {
+            preferred = model->kind == DS_MODEL_HALF_PITCH ? (law->anti_phase ? "hop_anti_phase" : "hop_in_phase")
+                                                           : (law->anti_phase ? "tramp" : "hop");
+        }
     }
     const ds_mode *pick = NULL;
     for (size_t i = 0; i < mq.n; i++) {

@@ -138,17 +138,21 @@ static void knee_response_satisfies_its_definition(void **state)
     }
 }
 
-static void half_car_mounts_are_each_self_consistent(void **state)
+static void half_and_full_car_mounts_are_each_self_consistent(void **state)
 {
     (void)state;
-    const ds_model_kind kinds[] = {DS_MODEL_HALF_ROLL, DS_MODEL_HALF_PITCH};
-    ds_damper d[2];
+    const ds_model_kind kinds[] = {DS_MODEL_HALF_ROLL, DS_MODEL_HALF_PITCH, DS_MODEL_FULL};
+    ds_damper d[DS_MAX_MOUNTS];
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        /* A different curve at every mount, so no symmetry hides a mount mixed up with another. */
+        const ds_damper_side r2 = {.ls = 2713.9 + 311.0 * (double)j, .hs = 911.3, .knee = 0.0613 + 0.011 * (double)j};
+        const ds_damper_side c2 = {.ls = 1402.1, .hs = 488.7 + 57.0 * (double)j, .knee = 0.137};
+        assert_int_equal(ds_damper_knee(&d[j], &r2, &c2, NULL), DS_OK);
+    }
     d[0] = knee();
-    const ds_damper_side r2 = {.ls = 2713.9, .hs = 911.3, .knee = 0.0613}, c2 = {.ls = 1402.1, .hs = 488.7, .knee = 0.137};
-    assert_int_equal(ds_damper_knee(&d[1], &r2, &c2, NULL), DS_OK);
     double f[37];
     assert_int_equal(ds_frf_log_grid(0.27, 19.7, 37, f, NULL), DS_OK);
-    for (size_t k = 0; k < 2; k++) {
+    for (size_t k = 0; k < 3; k++) {
         ds_vehicle veh;
         ds_vehicle_default(&veh, kinds[k]);
         ds_model m;
@@ -372,7 +376,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(linear_car_quasilinear_response_is_the_linear_response),
         cmocka_unit_test(knee_response_satisfies_its_definition),
-        cmocka_unit_test(half_car_mounts_are_each_self_consistent),
+        cmocka_unit_test(half_and_full_car_mounts_are_each_self_consistent),
         cmocka_unit_test(quasilinear_response_is_close_to_the_exact_sweep_estimate),
         cmocka_unit_test(effective_zeta_of_a_linear_car_is_its_pole_zeta),
         cmocka_unit_test(effective_zeta_of_a_knee_curve_uses_the_peak_amplitude),
