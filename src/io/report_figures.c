@@ -119,6 +119,69 @@ static size_t history_channels(const ds_channels *ch, const char *out[], size_t 
     return n;
 }
 
+/* How a time-history channel is drawn: its axis title in words with the thesis symbol, and the
+ * engineering unit it is plotted in (displacements in mm, angles in mrad). */
+typedef struct history_axis {
+    const char *channel;
+    const char *title; /* words and symbol, e.g. "body displacement x_s" */
+    const char *unit;  /* plotted unit */
+    double scale;      /* plotted value = SI value * scale */
+} history_axis;
+
+static const history_axis history_axes[] = {
+    {"body_displacement", "body displacement x#ds#u", "mm", 1e3},
+    {"bounce_displacement", "bounce displacement x", "mm", 1e3},
+    {"roll", "roll angle #gf", "mrad", 1e3},
+    {"pitch", "pitch angle #gh", "mrad", 1e3},
+    {"wheel_displacement", "wheel displacement x#du#u", "mm", 1e3},
+    {"left_wheel_displacement", "left wheel displacement x#d1#u", "mm", 1e3},
+    {"front_wheel_displacement", "front wheel displacement x#d1#u", "mm", 1e3},
+    {"body_acceleration", "body acceleration", "m/s^2", 1.0},
+    {"bounce_acceleration", "bounce acceleration", "m/s^2", 1.0},
+    {"roll_acceleration", "roll acceleration", "rad/s^2", 1.0},
+    {"pitch_acceleration", "pitch acceleration", "rad/s^2", 1.0},
+    {"wheel_acceleration", "wheel acceleration", "m/s^2", 1.0},
+    {"left_wheel_acceleration", "left wheel acceleration", "m/s^2", 1.0},
+    {"front_wheel_acceleration", "front wheel acceleration", "m/s^2", 1.0},
+    {"body_jerk", "body jerk", "m/s^3", 1.0},
+    {"bounce_jerk", "bounce jerk", "m/s^3", 1.0},
+    {"travel", "suspension travel x#ds#u - x#du#u", "mm", 1e3},
+    {"left_travel", "left suspension travel", "mm", 1e3},
+    {"front_travel", "front suspension travel", "mm", 1e3},
+};
+
+static const history_axis *history_axis_of(const char *channel)
+{
+    for (size_t i = 0; i < sizeof history_axes / sizeof history_axes[0]; i++) {
+        if (strcmp(history_axes[i].channel, channel) == 0) {
+            return &history_axes[i];
+        }
+    }
+    return NULL;
+}
+
+/* The time window a step's histories need: 1.5 x the latest 2 % settling time of any damper's body or
+ * wheel (at least 1 s), on a nice limit, never beyond the record. NaN settling times are ignored; none
+ * at all gives the record's length. */
+double rp_step_window(const ds_step_metrics met[], size_t nd, double duration)
+{
+    double latest = 0.0;
+    for (size_t i = 0; i < nd; i++) {
+        for (size_t b = 0; b < met[i].n_bodies; b++) {
+            const double ts = met[i].body[b].info.settling_time;
+            if (isfinite(ts) && ts > latest) {
+                latest = ts;
+            }
+        }
+    }
+    if (latest <= 0.0) {
+        return duration;
+    }
+    double w = rp_nice_ceil(1.5 * latest);
+    w = w < 1.0 ? 1.0 : w;
+    return w < duration ? w : duration;
+}
+
 ds_status rp_overlay_figure(rctx *c, const char *name, ds_channels *const runs[], size_t nd, const char *caption,
                             double t_max)
 {
@@ -141,21 +204,52 @@ ds_status rp_overlay_figure(rctx *c, const char *name, ds_channels *const runs[]
         free(ylab);
         return rp_oom(c, name);
     }
+    /* Channels plotted in another unit are drawn from scaled copies, one per damper and channel. */
+    double **scaled = calloc(nc * nd + 1, sizeof *scaled);
+    if (scaled == NULL) {
+        free(zeros);
+        free(series);
+        free(titles);
+        free(ylab);
+        return rp_oom(c, name);
+    }
+    ds_status st = DS_OK;
     for (size_t k = 0; k < nc; k++) {
         ds_plot_panel_init(&p[k]);
         size_t idx = ds_channels_index(runs[0], chans[k]);
         rp_words(chans[k], titles[k], sizeof titles[k]);
-        snprintf(ylab[k], sizeof ylab[k], "%s [%s]", chans[k], runs[0]->unit[idx]);
+        const history_axis *ax = history_axis_of(chans[k]);
+        if (ax != NULL) {
+            snprintf(ylab[k], sizeof ylab[k], "%s [%s]", ax->title, ax->unit);
+        } else {
+            snprintf(ylab[k], sizeof ylab[k], "%s [%s]", chans[k], runs[0]->unit[idx]);
+        }
         int all_zero = 1;
         for (size_t i = 0; i < nd; i++) {
             int z = rp_round_off_zero(runs[i], chans[k]) && runs[i]->n <= runs[0]->n;
             all_zero = all_zero && z;
+            const double *y = z ? zeros : ds_channels_get(runs[i], chans[k]);
+            if (!z && ax != NULL && ax->scale != 1.0) {
+                double *copy = malloc((runs[i]->n + 1) * sizeof *copy);
+                if (copy == NULL) {
+                    st = rp_oom(c, name);
+                    break;
+                }
+                for (size_t j = 0; j < runs[i]->n; j++) {
+                    copy[j] = ax->scale * y[j];
+                }
+                scaled[k * nd + i] = copy;
+                y = copy;
+            }
             series[k * nd + i] = (ds_plot_series){c->s->dampers[i].name,
                                                   ds_channels_get(runs[i], "time"),
-                                                  z ? zeros : ds_channels_get(runs[i], chans[k]),
+                                                  y,
                                                   runs[i]->n,
                                                   DS_PLOT_LINE,
                                                   (int)i};
+        }
+        if (st != DS_OK) {
+            break;
         }
         if (all_zero) {
             size_t len = strlen(titles[k]);
@@ -172,8 +266,14 @@ ds_status rp_overlay_figure(rctx *c, const char *name, ds_channels *const runs[]
         p[k].legend = k == 0 ? DS_LEGEND_AUTO : DS_LEGEND_NONE;
     }
     ds_plot_figure fig = {p, nc, 2, FIG_W, 330 * (int)((nc + 1) / 2) + 40};
-    ds_status st = rp_figure(c, name, &fig, caption);
+    if (st == DS_OK) {
+        st = rp_figure(c, name, &fig, caption);
+    }
     (void)t;
+    for (size_t k = 0; k < nc * nd; k++) {
+        free(scaled[k]);
+    }
+    free(scaled);
     free(zeros);
     free(series);
     free(titles);

@@ -98,6 +98,8 @@ ds_status rp_write_channels_csv(rctx *c, const char *name, const ds_channels *ch
 
 ds_status rp_figure(rctx *c, const char *name, const ds_plot_figure *fig, const char *caption);
 int rp_round_off_zero(const ds_channels *ch, const char *name);
+/* The window a step's time histories need (1.5 x the latest settling time, >= 1 s, <= duration) [s]. */
+double rp_step_window(const ds_step_metrics met[], size_t nd, double duration);
 ds_status rp_overlay_figure(rctx *c, const char *name, ds_channels *const runs[], size_t nd, const char *caption,
                             double t_max);
 ds_status rp_velocity_figure(rctx *c, const char *name, ds_channels *const runs[], size_t nd, double t_max,

@@ -92,12 +92,14 @@ ds_status rp_step(rctx *c)
                              rp_cell(met[i].mount[0].velocity_max, t7));
         }
         ds_strbuf_printf(&c->html, "</table>\n");
+        const double window = rp_step_window(met, nd, lc->sim.duration);
         st = rp_overlay_figure(c, "step_time_histories", runs, nd,
                                "Time histories on the step, all dampers overlaid: displacements, accelerations, jerk "
-                               "and suspension travel.",
-                               lc->sim.duration);
+                               "and suspension travel, up to 1.5 times the latest 2 % settling time (the whole record is "
+                               "in results.json's metrics, and in the CSV with output.histories).",
+                               window);
         if (st == DS_OK) {
-            st = rp_velocity_figure(c, "step_damper_velocity", runs, nd, lc->sim.duration, NULL, 0);
+            st = rp_velocity_figure(c, "step_damper_velocity", runs, nd, window, NULL, 0);
         }
         rp_section_end(c);
     }
