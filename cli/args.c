@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -122,10 +123,79 @@ static int parse_ranged(const char *flag, const char *text, rule r, const char *
     return 0;
 }
 
+/* Wide but finite ranges of the inputs (issue 9): beyond them a run loses its digits or means nothing
+ * (a 1e300 m step, a 1e-300 m/s knee), so they are refused up front naming the option. --help states
+ * them. The vehicle's ranges live with the vehicle (ds_vehicle_param_bounds). */
+#define SLOPE_MAX 1e8    /* damper slope [N s/m] */
+#define KNEE_MIN 1e-6    /* knee velocity [m/s] */
+#define KNEE_MAX 1e2     /* [m/s] */
+#define HEIGHT_MIN 1e-9  /* |step|, sweep amplitude [m] */
+#define HEIGHT_MAX 10.0  /* [m] */
+#define VEL_MIN 1e-9     /* sweep velocity [m/s] */
+#define VEL_MAX 1e2      /* [m/s] */
+#define FREQ_MIN 1e-4    /* sweep frequencies [Hz] */
+#define FREQ_MAX 1e6     /* [Hz] */
+#define TIME_MAX 1e7     /* duration, ramp, sweep time [s] (116 days) */
+#define RATE_MIN 1e-3    /* recording rate [Hz] */
+#define RATE_MAX 1e8     /* [Hz] */
+
+/* |x| within [lo, hi] (0 passes: the rule decides about zero): 0, else 2 after the message. */
+static int check_range(const char *flag, const char *text, double x, double lo, double hi, const char *unit)
+{
+    if (x == 0.0 || (fabs(x) >= lo && fabs(x) <= hi)) {
+        return 0;
+    }
+    fprintf(stderr, "dampspec: error: %s = %s: outside the accepted range %s[%g, %g] %s (see --help)\n", flag, text,
+            x < 0.0 ? "|value| " : "", lo, hi, unit);
+    return 2;
+}
+
+/* parse_ranged, then check_range. */
+static int parse_bounded(const char *flag, const char *text, rule r, double lo, double hi, const char *unit,
+                         double *out)
+{
+    int rc = parse_ranged(flag, text, r, unit, out);
+    return rc != 0 ? rc : check_range(flag, text, *out, lo, hi, unit);
+}
+
+/* The flags of the last finished cli_common (cli_common_finish), for naming them when a run turns
+ * non-finite far from the input checks. */
+static const struct cli_pending *last_flags;
+
+/* 1 if text has "nan" or "inf" as a word (as printf writes a non-finite number). */
+static int mentions_non_finite(const char *text)
+{
+    for (const char *p = text; *p != '\0'; p++) {
+        const int start = p == text || !isalnum((unsigned char)p[-1]);
+        if (start && (strncasecmp(p, "nan", 3) == 0 || strncasecmp(p, "inf", 3) == 0) &&
+            !isalpha((unsigned char)p[3]) && strncasecmp(p, "infinity", 8) != 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 int cli_error(const ds_error *err, int exit_status)
 {
     if (err == NULL) {
         fprintf(stderr, "dampspec: error: unknown failure\n");
+    } else if (err->msg[0] != '\0' && (mentions_non_finite(err->msg) || err->code == DS_ENUMERIC) &&
+               last_flags != NULL) {
+        /* A run turned non-finite inside an analysis: the message names an internal quantity, so name the
+         * options given as well, the only thing the user can change. */
+        char given[1024] = "";
+        size_t used = 0;
+        for (size_t k = 0; k < last_flags->n_seen && used + 1 < sizeof given; k++) {
+            int w = snprintf(given + used, sizeof given - used, " --%s %s", last_flags->seen[k].name,
+                             last_flags->seen[k].value);
+            used += w > 0 ? (size_t)w : 0;
+        }
+        if (used >= sizeof given) {
+            used = sizeof given - 1;
+        }
+        fprintf(stderr, "dampspec: error: %s (the run turned %s; options given:%s; accepted ranges in --help)\n",
+                err->msg, mentions_non_finite(err->msg) ? "non-finite" : "numerically singular",
+                used > 0 ? given : " none");
     } else if (err->msg[0] != '\0') {
         fprintf(stderr, "dampspec: error: %s\n", err->msg);
     } else {
@@ -215,6 +285,11 @@ void cli_help_common(FILE *out, int with_input)
                      "  more only refines the road inside a step)  --input-order 1|3|5 (road polynomial, default 5)\n"
                      "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
     }
+    fprintf(out, "ACCEPTED RANGES (wide but finite; beyond them a run loses its digits): masses 1e-3..1e7 kg,\n"
+                 "  inertias 1e-3..1e8 kg m^2, springs and tyres 1e-9..1e13 N/m, ct 0..1e9 N s/m, kr 0..1e13 N m/rad,\n"
+                 "  lengths 1e-3..1e3 m, speed 1e-2..1e3 m/s; damper slopes 0..1e8 N s/m, knees 1e-6..100 m/s;\n"
+                 "  |step| and sweep amplitude 1e-9..10 m, sweep velocity 1e-9..100 m/s, sweep 1e-4..1e6 Hz;\n"
+                 "  duration, ramp and sweep time up to 1e7 s; rate 1e-3..1e8 Hz.\n");
     fprintf(out, "Every option also takes the form --name=value.\n");
 }
 
@@ -293,6 +368,12 @@ static int check_side(const char *flag, const char *text)
         if (!rule_ok(r, x)) {
             fprintf(stderr, "dampspec: error: %s = %s: %s = %s must be a number %s (%s)\n", flag, text, what[count], p,
                     rule_text(r), unit[count]);
+            return 2;
+        }
+        const double lo = count == 2 ? KNEE_MIN : 0.0, hi = count == 2 ? KNEE_MAX : SLOPE_MAX;
+        if (x > hi || (x != 0.0 && x < lo)) {
+            fprintf(stderr, "dampspec: error: %s = %s: %s = %s outside the accepted range [%g, %g] %s (see --help)\n",
+                    flag, text, what[count], p, lo, hi, unit[count]);
             return 2;
         }
         count++;
@@ -389,6 +470,12 @@ static int parse_sweep(cli_common *c, const char *flag, const char *text)
     }
     if (k == -2) {
         fprintf(stderr, "dampspec: error: %s = %s: needs 0 < F0 < F1 (Hz) and T > 0 (s)\n", flag, text);
+        return 2;
+    }
+    if (v[0] < FREQ_MIN || v[1] > FREQ_MAX || v[2] > TIME_MAX) {
+        fprintf(stderr,
+                "dampspec: error: %s = %s: outside the accepted range (F0 >= %g Hz, F1 <= %g Hz, T <= %g s; see --help)\n",
+                flag, text, FREQ_MIN, FREQ_MAX, TIME_MAX);
         return 2;
     }
     c->pending.f0 = v[0];
@@ -553,7 +640,7 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     } else if (strcmp(name, "cs") == 0) {
         rc = damper_conflict(c, flag_stable);
         if (rc == 0) {
-            rc = parse_ranged(flag, value, NON_NEGATIVE, "N s/m", &p->cs);
+            rc = parse_bounded(flag, value, NON_NEGATIVE, 0.0, SLOPE_MAX, "N s/m", &p->cs);
         }
         if (rc == 0) {
             p->cs_text = value;
@@ -578,10 +665,10 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     } else if (strcmp(name, "step") == 0) {
         rc = set_input(c, flag_stable);
         if (rc == 0) {
-            rc = parse_ranged(flag, value, NON_ZERO, "m", &p->step);
+            rc = parse_bounded(flag, value, NON_ZERO, HEIGHT_MIN, HEIGHT_MAX, "m", &p->step);
         }
     } else if (strcmp(name, "ramp") == 0) {
-        rc = parse_ranged(flag, value, NON_NEGATIVE, "s", &p->ramp);
+        rc = parse_bounded(flag, value, NON_NEGATIVE, 0.0, TIME_MAX, "s", &p->ramp);
         p->ramp_given = rc == 0;
     } else if (strcmp(name, "sweep") == 0) {
         rc = set_input(c, flag_stable);
@@ -599,10 +686,10 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         }
         p->law_given = rc == 0;
     } else if (strcmp(name, "amplitude") == 0) {
-        rc = parse_ranged(flag, value, POSITIVE, "m", &p->amplitude);
+        rc = parse_bounded(flag, value, POSITIVE, HEIGHT_MIN, HEIGHT_MAX, "m", &p->amplitude);
         p->amplitude_given = rc == 0;
     } else if (strcmp(name, "velocity") == 0) {
-        rc = parse_ranged(flag, value, POSITIVE, "m/s", &p->velocity);
+        rc = parse_bounded(flag, value, POSITIVE, VEL_MIN, VEL_MAX, "m/s", &p->velocity);
         p->velocity_given = rc == 0;
     } else if (strcmp(name, "phase") == 0) {
         if (strcmp(value, "in") == 0) {
@@ -620,9 +707,9 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
             p->profile_path = value;
         }
     } else if (strcmp(name, "duration") == 0) {
-        rc = parse_ranged(flag, value, POSITIVE, "s", &c->sim.duration);
+        rc = parse_bounded(flag, value, POSITIVE, 0.0, TIME_MAX, "s", &c->sim.duration);
     } else if (strcmp(name, "rate") == 0) {
-        rc = parse_ranged(flag, value, POSITIVE, "Hz", &c->sim.rate);
+        rc = parse_bounded(flag, value, POSITIVE, RATE_MIN, RATE_MAX, "Hz", &c->sim.rate);
     } else if (strcmp(name, "substeps") == 0 || strcmp(name, "input-order") == 0) {
         size_t k = 0;
         int is_order = name[0] == 'i';
@@ -1038,6 +1125,7 @@ static int warn_implausible(const cli_common *c)
 int cli_common_finish(cli_common *c)
 {
     struct cli_pending *p = &c->pending;
+    last_flags = p;
     ds_error err;
     ds_error_clear(&err);
 
@@ -1059,7 +1147,28 @@ int cli_common_finish(cli_common *c)
             return cli_error(&err, 2);
         }
     }
-    if (ds_vehicle_check(&c->vehicle, &err) != DS_OK || ds_model_build(&c->model, &c->vehicle, &err) != DS_OK) {
+    if (ds_vehicle_check(&c->vehicle, &err) != DS_OK) {
+        /* Name the option: the field "m_s" is the flag --ms, "k_front" is --k-front (a short name is the
+         * field with its underscores dashed, else dropped). */
+        char dashed[64], dropped[64], opt[80];
+        size_t nd = 0;
+        for (const char *q = err.param; *q != '\0' && nd + 1 < sizeof dropped; q++) {
+            if (*q != '_') {
+                dropped[nd++] = *q;
+            }
+        }
+        dropped[nd] = '\0';
+        snprintf(dashed, sizeof dashed, "%s", err.param);
+        for (char *q = dashed; *q != '\0'; q++) {
+            *q = *q == '_' ? '-' : *q;
+        }
+        snprintf(opt, sizeof opt, "--%s", model_reads(p->kind, dashed) ? dashed : dropped);
+        if (err.param[0] != '\0') {
+            ds_error_prefix(&err, opt);
+        }
+        return cli_error(&err, 2);
+    }
+    if (ds_model_build(&c->model, &c->vehicle, &err) != DS_OK) {
         return cli_error(&err, 2);
     }
     int rc = finish_damper(c);

@@ -97,7 +97,14 @@ DS_API const char *ds_vehicle_param_unit(const char *name);
  * finite value (y-cg), 0 if it must be > 0; -1 for an unknown name. */
 DS_API int ds_vehicle_param_range(const char *name);
 
-/* Check the parameters the kind reads: masses, inertias, stiffnesses, lengths, speed > 0; c_t, k_r,
+/* The accepted range [lo, hi] of a parameter (short or field name) in its unit: masses 1e-3..1e7 kg,
+ * inertias 1e-3..1e8 kg m^2, springs and tyres 1e-9..1e13 N/m, c_t 0..1e9 N s/m, k_r and bars
+ * 0..1e13 N m/rad, lengths 1e-3..1e3 m, speed 1e-2..1e3 m/s: wide, but finite so the numerics keep
+ * their digits (lo is 0 where zero is allowed). DS_EINVAL (nothing written) for an unknown name. */
+DS_API ds_status ds_vehicle_param_bounds(const char *name, double *lo, double *hi);
+
+/* Check the parameters the kind reads: finite and within ds_vehicle_param_bounds; masses, inertias,
+ * stiffnesses, lengths, speed > 0; c_t, k_r,
  * bars >= 0; full car: per-corner overrides >= 0 (0 = not overridden), the CoG inside the track
  * (|y_cg| < t_f / 2 and t_r / 2; a, b > 0 put it inside the wheelbase).
  * DS_EINVAL names the parameter, value and accepted range. */

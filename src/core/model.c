@@ -261,6 +261,38 @@ static ds_status check_full_geometry(const ds_vehicle *v, ds_error *err)
     return DS_OK;
 }
 
+/* Wide but finite physical ranges per unit (issue 9): beyond them the modal solution and the
+ * integrator lose every digit (a 1e-300 kg body, a 1e300 N/m spring), so they are refused up front,
+ * naming the parameter. Each bound is far outside any road vehicle: a 1 g to 10000 t mass, a spring of
+ * 1e-9 to 1e13 N/m (the matcher's search box, 1e-12..1e12 of a reference rate, stays inside it). */
+typedef struct param_range {
+    const char *unit;
+    double lo, hi;
+} param_range;
+
+static const param_range ranges[] = {
+    {"kg", 1e-3, 1e7},     {"kg m^2", 1e-3, 1e8}, {"N/m", 1e-9, 1e13}, {"N s/m", 0.0, 1e9},
+    {"N m/rad", 0.0, 1e13}, {"m", 1e-3, 1e3},      {"m/s", 1e-2, 1e3},
+};
+
+ds_status ds_vehicle_param_bounds(const char *name, double *lo, double *hi)
+{
+    const param_info *p = find_param(name);
+    if (p == NULL) {
+        return DS_EINVAL;
+    }
+    for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++) {
+        if (strcmp(ranges[i].unit, p->unit) == 0) {
+            *lo = p->zero_ok ? 0.0 : ranges[i].lo;
+            *hi = ranges[i].hi;
+            return DS_OK;
+        }
+    }
+    *lo = 0.0;
+    *hi = INFINITY;
+    return DS_OK;
+}
+
 ds_status ds_vehicle_check(const ds_vehicle *v, ds_error *err)
 {
     if (v == NULL) {
@@ -281,6 +313,12 @@ ds_status ds_vehicle_check(const ds_vehicle *v, ds_error *err)
         if (bad || !isfinite(x)) {
             return ds_error_set(err, DS_EINVAL, p->field, x, "%s = %g %s: must be %s%s", p->field, x, p->unit,
                                 isfinite(x) ? "" : "finite and ", p->zero_ok ? ">= 0" : "> 0");
+        }
+        double lo = 0.0, hi = INFINITY;
+        ds_vehicle_param_bounds(p->name, &lo, &hi);
+        if (x < lo || x > hi) {
+            return ds_error_set(err, DS_EINVAL, p->field, x, "%s = %g %s: outside the physical range [%g, %g] %s",
+                                p->field, x, p->unit, lo, hi, p->unit);
         }
     }
     return check_full_geometry(v, err);

@@ -348,6 +348,28 @@ static void a_write_error_on_stdout_or_a_device_is_exit_1(void **state)
     assert_false(exists("/dev/full.tmp"));
 }
 
+static void a_numerical_failure_names_the_options_given(void **state)
+{
+    (void)state;
+    /* Every value within its range, but together singular (a 1e13 N/m spring on a 1e-9 N/m tyre): the
+     * library's message names an internal step, so the CLI adds the options the user gave. */
+    char out[128], err[128];
+    in_dir(out, sizeof out, "sing.out");
+    in_dir(err, sizeof err, "sing.err");
+    const char *args[] = {"simulate", "--ms", "1e-3", "--ks", "1e13", "--mu", "1e7", "--kt", "1e-9",
+                          "--step", "0.05", "--duration", "1", NULL};
+    assert_int_equal(run(args, out, err), 1);
+    const char *msg = read_text(err);
+    if (strstr(msg, "options given: --ms 1e-3 --ks 1e13 --mu 1e7 --kt 1e-9 --step 0.05 --duration 1") == NULL) {
+        print_error("stderr: %s\n", msg);
+        fail();
+    }
+    /* An absurd value never gets that far: refused up front naming the option. */
+    const char *absurd[] = {"simulate", "--ms", "1e-300", "--step", "0.05", NULL};
+    assert_int_equal(run(absurd, out, err), 2);
+    assert_non_null(strstr(read_text(err), "dampspec: error: --ms: m_s = 1e-300 kg: outside the physical range"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +378,7 @@ int main(void)
         cmocka_unit_test(a_killed_runs_temporary_folder_is_removed_by_the_next_run),
         cmocka_unit_test(a_folder_guarded_by_a_live_lock_is_left_alone),
         cmocka_unit_test(a_write_error_on_stdout_or_a_device_is_exit_1),
+        cmocka_unit_test(a_numerical_failure_names_the_options_given),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
