@@ -41,16 +41,24 @@ static void every_bound_passes_and_just_outside_fails(void **state)
                 }
                 assert_int_equal(ds_vehicle_set(&v, names[i], outside[b], &err), DS_OK);
                 assert_int_equal(ds_vehicle_check(&v, &err), DS_EINVAL);
-                /* The message names the field ("m_s" for "ms"): its letters without the underscore. */
-                char field[40] = "";
+                /* The message names the field: "m_s" for "ms", "k_front" for "k-front" (the underscores
+                 * dropped or dashed). */
+                char dropped[40] = "", dashed[40] = "";
                 size_t m = 0;
-                for (const char *q = err.param; *q != '\0' && m + 1 < sizeof field; q++) {
+                for (const char *q = err.param; *q != '\0' && m + 1 < sizeof dropped; q++) {
                     if (*q != '_') {
-                        field[m++] = *q;
+                        dropped[m++] = *q;
                     }
                 }
-                field[m] = '\0';
-                assert_string_equal(field, names[i]);
+                dropped[m] = '\0';
+                snprintf(dashed, sizeof dashed, "%s", err.param);
+                for (char *q = dashed; *q != '\0'; q++) {
+                    *q = *q == '_' ? '-' : *q;
+                }
+                if (strcmp(dropped, names[i]) != 0 && strcmp(dashed, names[i]) != 0) {
+                    print_error("%s: the error names '%s'\n", names[i], err.param);
+                    fail();
+                }
                 assert_non_null(strstr(err.msg, err.param));
                 checked++;
             }
