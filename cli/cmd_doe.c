@@ -17,7 +17,6 @@
 #include "args.h"
 #include "commands.h"
 
-
 static void usage(FILE *out)
 {
     fprintf(
@@ -77,120 +76,6 @@ static void progress_line(void *user, size_t done, size_t total)
         fprintf(stderr, "\r%40s\r", "");
     }
     fflush(stderr);
-}
-
-/* "significant", "below_rounding" or "undefined" (doe.h ds_doe_effect_state). */
-static const char *effect_state_name(ds_doe_effect_state st)
-{
-    switch (st) {
-    case DS_DOE_EFFECT_BELOW_ROUNDING:
-        return "below_rounding";
-    case DS_DOE_EFFECT_UNDEFINED:
-        return "undefined";
-    case DS_DOE_EFFECT_SIGNIFICANT:
-    default:
-        return "significant";
-    }
-}
-
-static json_t *result_json(const cli_common *c, const ds_doe_result *r, const char *spec)
-{
-    json_t *root = json_object();
-    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
-    json_object_set_new(root, "base_damper", json_string(spec));
-    json_object_set_new(root, "input", cli_input_json(NULL, &c->road, &c->sim, 0));
-    json_t *factors = json_array();
-    for (size_t i = 0; i < r->k; i++) {
-        json_t *f = json_object();
-        json_object_set_new(f, "name", json_string(r->factors[i].name));
-        json_object_set_new(f, "label", json_string(r->factors[i].label));
-        json_object_set_new(f, "low", ds_json_number(r->factors[i].low));
-        json_object_set_new(f, "high", ds_json_number(r->factors[i].high));
-        json_object_set_new(f, "unit", json_string(r->factors[i].unit));
-        json_array_append_new(factors, f);
-    }
-    json_object_set_new(root, "factors", factors);
-    char col[DS_DOE_MAX_FACTORS * 34];
-    json_t *columns = json_array();
-    for (size_t c2 = 0; c2 < r->n_columns; c2++) {
-        ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
-        json_array_append_new(columns, json_string(col));
-    }
-    json_object_set_new(root, "columns", columns);
-    json_t *runs = json_array();
-    for (size_t run = 0; run < r->n_runs; run++) {
-        json_t *o = json_object();
-        json_t *coded = json_array();
-        for (size_t c2 = 0; c2 < r->n_columns; c2++) {
-            json_array_append_new(coded, json_integer(ds_doe_sign(run, c2)));
-        }
-        json_object_set_new(o, "coded", coded);
-        json_t *values = json_object();
-        for (size_t i = 0; i < r->k; i++) {
-            json_object_set_new(values, r->factors[i].name, ds_json_number(r->settings[run * r->k + i]));
-        }
-        json_object_set_new(o, "values", values);
-        json_t *resp = json_object();
-        for (size_t j = 0; j < r->n_responses; j++) {
-            json_object_set_new(resp, r->responses[j].name, ds_json_number(r->values[run * r->n_responses + j]));
-        }
-        json_object_set_new(o, "responses", resp);
-        json_array_append_new(runs, o);
-    }
-    json_object_set_new(root, "runs", runs);
-    if (r->has_center) {
-        json_t *o = json_object();
-        json_t *values = json_object();
-        for (size_t i = 0; i < r->k; i++) {
-            json_object_set_new(values, r->factors[i].name, ds_json_number(r->center_settings[i]));
-        }
-        json_object_set_new(o, "values", values);
-        json_t *resp = json_object(), *curv = json_object();
-        for (size_t j = 0; j < r->n_responses; j++) {
-            json_object_set_new(resp, r->responses[j].name, ds_json_number(r->center_values[j]));
-            json_object_set_new(curv, r->responses[j].name, ds_json_number(r->curvature[j]));
-        }
-        json_object_set_new(o, "responses", resp);
-        json_object_set_new(o, "curvature", curv);
-        json_object_set_new(root, "center", o);
-    }
-    json_t *effects = json_object();
-    size_t *order = malloc(r->n_columns * sizeof *order);
-    for (size_t j = 0; order && j < r->n_responses; j++) {
-        ds_doe_pareto_order(r, j, order, r->n_columns, NULL);
-        json_t *list = json_array();
-        for (size_t p = 0; p < r->n_columns; p++) {
-            const size_t c2 = order[p];
-            const ds_doe_effect *e = &r->effects[j * r->n_columns + c2];
-            char reading[320];
-            ds_doe_column_name(r->factors, r->k, c2, col, sizeof col);
-            ds_doe_sign_text(r, j, c2, reading, sizeof reading);
-            json_t *o = json_object();
-            json_object_set_new(o, "column", json_string(col));
-            json_object_set_new(o, "effect", ds_json_number(e->effect));
-            json_object_set_new(o, "magnitude", ds_json_number(e->magnitude));
-            json_object_set_new(o, "normalised", ds_json_number(e->normalised));
-            json_object_set_new(o, "rank", json_integer((json_int_t)e->rank));
-            json_object_set_new(o, "state", json_string(effect_state_name(e->state)));
-            json_object_set_new(o, "reading", json_string(reading));
-            json_array_append_new(list, o);
-        }
-        json_object_set_new(effects, r->responses[j].name, list);
-    }
-    free(order);
-    json_object_set_new(root, "effects", effects);
-    /* Responses some run leaves undefined: the first such run (from 1) and why. */
-    json_t *undefined = json_object();
-    for (size_t j = 0; r->undefined_run != NULL && j < r->n_responses; j++) {
-        if (r->undefined_run[j] < r->n_runs) {
-            json_t *o = json_object();
-            json_object_set_new(o, "run", json_integer((json_int_t)r->undefined_run[j] + 1));
-            json_object_set_new(o, "reason", json_string(r->undefined_reason ? r->undefined_reason[j] : ""));
-            json_object_set_new(undefined, r->responses[j].name, o);
-        }
-    }
-    json_object_set_new(root, "undefined", undefined);
-    return root;
 }
 
 /* The run table as CSV text (malloc'd). */
@@ -607,7 +492,7 @@ int cmd_doe(int argc, char **argv)
             }
         }
         if (rc == 0 && c.json) {
-            json_t *root = result_json(&c, r, spec);
+            json_t *root = ds_json_doe(c.model.kind, spec, cli_input_json(NULL, &c.road, &c.sim, 0), r);
             rc = cli_print_json(root);
             json_decref(root);
         } else if (rc == 0) {

@@ -19,7 +19,7 @@ typedef int... ds_spectral_method;
 #define DS_MAX_MOUNTS ...
 typedef struct { ds_status code; char param[...]; double value; int has_value; char msg[...]; ...; } ds_error;
 typedef struct { ...; } ds_vehicle;
-typedef struct { size_t dof; size_t n_mounts; ...; } ds_model;
+typedef struct { ds_model_kind kind; size_t dof; size_t n_mounts; ...; } ds_model;
 typedef struct { ...; } ds_damper;
 typedef struct { int anti_phase; double amplitude; ...; } ds_road;
 typedef struct { double duration; double rate; ...; } ds_sim_options;
@@ -32,6 +32,12 @@ typedef struct { ...; } ds_bands;
 typedef struct { ds_spectral_options spectral; ds_bands bands; size_t max_crossings; ...; } ds_sweep_options;
 typedef struct { ds_channels *run; ...; } ds_sweep_result;
 typedef struct json_t json_t;
+#define DS_DOE_MAX_FACTORS ...
+#define DS_METRICS_MAX ...
+typedef struct { ...; } ds_doe_factor;
+typedef struct { ...; } ds_metric;
+typedef struct { int center; unsigned threads; ...; } ds_doe_options;
+typedef struct { ...; } ds_doe_result;
 
 const char *ds_version(int *major, int *minor, int *patch);
 ds_status ds_init(ds_error *err);
@@ -71,6 +77,19 @@ json_t *ds_json_frf_doc(const ds_model *model, const ds_damper *damper, const ds
 json_t *ds_json_simulate_doc(const ds_model *model, const ds_damper *damper, const ds_road *road,
                              const ds_sim_options *sim, const ds_channels *ch, const ds_step_metrics *metrics);
 json_t *ds_json_sweep(const ds_model *model, const ds_damper *damper, json_t *input, const ds_sweep_result *r);
+ds_status ds_doe_factor_parse(const char *text, ds_model_kind kind, ds_doe_factor *f, ds_error *err);
+ds_status ds_doe_factors_check(const ds_doe_factor f[], size_t k, ds_error *err);
+size_t ds_metrics_default(const ds_model *model, const ds_road *road, ds_metric out[], size_t cap);
+ds_status ds_metric_grammar_parse_run(const char *text, const ds_model *model, const ds_road *road, ds_metric *m,
+                                      ds_error *err);
+void ds_doe_options_default(ds_doe_options *opt);
+ds_status ds_doe_simulate_mounts(const ds_doe_factor f[], size_t k, const ds_vehicle *base_vehicle,
+                                 const ds_damper base_dampers[], size_t n_dampers, const ds_road *road,
+                                 const ds_sim_options *sim, const ds_metric responses[], size_t n_responses,
+                                 const ds_doe_options *opt, ds_doe_result **out, ds_error *err);
+void ds_doe_result_free(ds_doe_result *r);
+size_t ds_damper_spec_format(const ds_damper *d, char *buf, size_t len);
+json_t *ds_json_doe(ds_model_kind kind, const char *base_damper, json_t *input, const ds_doe_result *r);
 char *ds_json_dumps(const json_t *root, int indent);
 void json_decref(json_t *json);
 void free(void *p);
@@ -83,6 +102,7 @@ SOURCE = r"""
 #include <dampspec/dampspec.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
+#include <dampspec/metric.h>
 
 /* Field access cffi cannot express by name on a partly declared struct. */
 static void ds_glue_set_spectral(ds_spectral_options *o, ds_spectral_method method, size_t nfft, double overlap)

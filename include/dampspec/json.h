@@ -18,6 +18,7 @@
 #include <dampspec/status.h>
 #include <dampspec/stepinfo.h>
 #include <dampspec/sweep.h>
+#include <dampspec/doe.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -77,6 +78,14 @@ DS_API json_t *ds_json_channel_summary(const ds_channels *ch);
  *  "leaves_low_speed": {"t", "f_hz", "crossings"} (half cars: keyed by mount)}.
  * New reference; NULL on ENOMEM (never a tree with keys missing) or a NULL argument. */
 DS_API json_t *ds_json_sweep(const ds_model *model, const ds_damper *damper, json_t *input, const ds_sweep_result *r);
+
+/* A two-level full factorial (doe.h) as `dampspec doe --json` prints it: {"model": kind's name,
+ * "base_damper": SPEC text, "input": input (a new reference, stolen), "factors": [{"name", "label", "low",
+ * "high", "unit"}], "columns": [names], "runs": [{"coded": [+-1 per column], "values": {factor: x},
+ * "responses": {name: y}}], ["center": {"values", "responses", "curvature"}], "effects": {response:
+ * [{"column", "effect", "magnitude", "normalised", "rank", "state", "reading"} in Pareto order]},
+ * "undefined": {response: {"run" (from 1), "reason"}}}. New reference; NULL on ENOMEM or a NULL argument. */
+DS_API json_t *ds_json_doe(ds_model_kind kind, const char *base_damper, json_t *input, const ds_doe_result *r);
 
 #ifdef __cplusplus
 }

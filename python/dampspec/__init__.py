@@ -19,7 +19,7 @@ import numpy as np
 
 from ._dampspec_ffi import ffi, lib
 
-__all__ = ["Error", "version", "modes", "frf", "simulate", "sweep"]
+__all__ = ["Error", "version", "modes", "frf", "simulate", "sweep", "doe"]
 
 
 class Error(Exception):
@@ -67,7 +67,7 @@ class _Car:
         self.err = ffi.new("ds_error *")
         kind = ffi.new("ds_model_kind *")
         _check(lib.ds_model_kind_parse(model.encode(), kind, self.err), self.err)
-        vehicle = ffi.new("ds_vehicle *")
+        self.vehicle = vehicle = ffi.new("ds_vehicle *")
         lib.ds_vehicle_default(vehicle, kind[0])
         for name, value in params.items():
             _check(lib.ds_vehicle_set(vehicle, name.encode(), float(value), self.err), self.err)
@@ -210,6 +210,46 @@ def sweep(sweep, amplitude=None, velocity=None, sweep_law="log", phase="in", dur
     finally:
         lib.ds_sweep_result_free(r)
     return result
+
+
+def doe(factors, response=None, center=False, threads=0, step=None, ramp=0.0, sweep=None, sweep_law="log",
+        amplitude=None, velocity=None, phase="in", duration=None, rate=None, **car):
+    """`dampspec doe --json` as a dict: the two-level full factorial of factors ("NAME=LOW:HIGH", e.g.
+    "hs=500:2000") on a step or sweep load case, responses as the CLI's --response texts (default: the
+    load case's default metrics), effects in Pareto order. A sweep without duration records each run for
+    its own ring-out, as the command does."""
+    c = _Car(**car)
+    road = _road(c.err, step, ramp, sweep, sweep_law, amplitude, velocity, phase)
+    sim = _sim(duration, rate)
+    if sweep is not None and duration is None:
+        sim.duration = 0.0  # DS_METRICS_DURATION_AUTO
+    factors = [factors] if isinstance(factors, str) else list(factors)
+    f = ffi.new("ds_doe_factor[]", max(1, len(factors)))
+    for i, text in enumerate(factors):
+        _check(lib.ds_doe_factor_parse(text.encode(), c.model.kind, ffi.addressof(f[i]), c.err), c.err)
+    _check(lib.ds_doe_factors_check(f, len(factors), c.err), c.err)
+    if response is None:
+        resp = ffi.new("ds_metric[]", lib.DS_METRICS_MAX)
+        n_resp = min(lib.ds_metrics_default(c.model, road, resp, lib.DS_METRICS_MAX), lib.DS_METRICS_MAX)
+    else:
+        texts = [response] if isinstance(response, str) else list(response)
+        resp = ffi.new("ds_metric[]", max(1, len(texts)))
+        for i, text in enumerate(texts):
+            _check(lib.ds_metric_grammar_parse_run(text.encode(), c.model, road, ffi.addressof(resp[i]), c.err), c.err)
+        n_resp = len(texts)
+    opt = ffi.new("ds_doe_options *")
+    lib.ds_doe_options_default(opt)
+    opt.center = 1 if center else 0
+    opt.threads = int(threads)
+    res = ffi.new("ds_doe_result **")
+    _check(lib.ds_doe_simulate_mounts(f, len(factors), c.vehicle, c.dampers, c.model.n_mounts, road, sim, resp, n_resp,
+                                      opt, res, c.err), c.err)
+    try:
+        spec = ffi.new("char[]", 256)
+        lib.ds_damper_spec_format(c.dampers, spec, 256)
+        return _to_dict(lib.ds_json_doe(c.model.kind, spec, lib.ds_json_input(ffi.NULL, road, sim, 0), res[0]))
+    finally:
+        lib.ds_doe_result_free(res[0])
 
 
 lib.ds_init(ffi.NULL)

@@ -91,6 +91,19 @@ def test_sweep_equals_the_cli(kw, args):
     assert py["channels"]["time"][-1] == pytest.approx(py["input"]["duration"])
 
 
+def test_doe_equals_the_cli():
+    py = dampspec.doe(["hs=500:2000", "ls=1500:3500"], step=0.05, duration=3, center=True,
+                      response=["body.overshoot_pct", "body.peak_acceleration"],
+                      rebound="3000,1200,0.1", compression="1500,800,0.1")
+    assert py == cli_json("doe", "--factor", "hs=500:2000", "--factor", "ls=1500:3500", "--step", "0.05",
+                          "--duration", "3", "--center", "--response", "body.overshoot_pct",
+                          "--response", "body.peak_acceleration", "--rebound", "3000,1200,0.1",
+                          "--compression", "1500,800,0.1")
+    sweep = dampspec.doe("hs=500:2000", sweep="0.5:15:20", velocity=0.1, rebound="3000,1200,0.1")
+    assert sweep == cli_json("doe", "--factor", "hs=500:2000", "--sweep", "0.5:15:20", "--velocity", "0.1",
+                             "--rebound", "3000,1200,0.1")
+
+
 def test_errors_name_the_parameter():
     with pytest.raises(dampspec.Error) as e:
         dampspec.modes(ms=-5)
