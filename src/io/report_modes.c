@@ -1,7 +1,10 @@
 /* report_modes.c: the report's Modes section (natural frequency and damping ratio of each mode, each damper
- * linearised at v = 0).
+ * linearised at v = 0, and beside it the effective damping ratio at the damper velocity the study's sweep
+ * drives each resonance to: the pole pair of the quasi-linear response's peak, equiv.h).
  * SPDX-License-Identifier: MIT */
 #include "report_impl.h"
+
+#include <dampspec/equiv.h>
 
 /* When every damper has the same slope at v = 0 the linear analyses cannot tell them apart: say so. */
 void rp_same_linearisation_note(rctx *c)
@@ -26,6 +29,47 @@ void rp_same_linearisation_note(rctx *c)
 
 /* ---- modes ---------------------------------------------------------------------------------------- */
 
+/* The road under which the effective zeta is read: the study's first sweep load case, else a constant-velocity
+ * 0.3 m/s sweep (the thesis's, and what `dampspec modes` uses). *name is the case's name or NULL. */
+static ds_road_law effective_law(const ds_study *s, const char **name)
+{
+    ds_road_law law = {DS_AMPLITUDE_VELOCITY, 0.3, 0};
+    *name = NULL;
+    for (size_t k = 0; k < s->n_cases; k++) {
+        if (s->cases[k].road.kind == DS_ROAD_SWEEP && ds_road_law_from_sweep(&law, &s->cases[k].road, NULL) == DS_OK) {
+            *name = s->cases[k].name;
+            break;
+        }
+    }
+    return law;
+}
+
+/* zeta_eq[k] for each mode of m (NaN where the road drives no resonance of it): body and wheel hop under the
+ * law, and for cars with two or more wheels also under the anti-phase law (roll or pitch, tramp). */
+static void effective_zetas(const rctx *c, const ds_damper dampers[], const ds_modes *m, ds_road_law law,
+                            double zeta_eq[])
+{
+    for (size_t k = 0; k < m->n; k++) {
+        zeta_eq[k] = NAN;
+    }
+    const int phases = c->model.n_wheels > 1 ? 2 : 1;
+    for (int ap = 0; ap < phases; ap++) {
+        law.anti_phase = ap ? !law.anti_phase : law.anti_phase;
+        for (int w = 0; w < (c->model.has_tyre ? 2 : 1); w++) {
+            ds_equiv_zeta ez;
+            if (ds_equiv_zeta_compute(&c->model, dampers, c->model.n_mounts, &law, (ds_equiv_resonance)w, &ez, NULL) !=
+                DS_OK) {
+                continue; /* over-damped or no peak: that row keeps "-" */
+            }
+            for (size_t k = 0; k < m->n; k++) {
+                if (m->mode[k].label != NULL && strcmp(m->mode[k].label, ez.mode.label) == 0) {
+                    zeta_eq[k] = ez.zeta;
+                }
+            }
+        }
+    }
+}
+
 ds_status rp_modes(rctx *c)
 {
     const ds_study *s = c->s;
@@ -36,7 +80,16 @@ ds_status rp_modes(rctx *c)
                "mode near 1 Hz sets ride, the wheel-hop mode near 10 Hz sets road holding; zeta near 0.3 is "
                "well damped, below 0.2 the mode rings.");
     ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>mode</th><th>f_n [Hz]</th><th>zeta [-]</th>"
-                               "<th>omega_n [rad/s]</th><th>pole [rad/s]</th></tr>\n");
+                               "<th>omega_n [rad/s]</th><th>pole [rad/s]</th><th>zeta_eq [-]</th></tr>\n");
+    const char *law_case = NULL;
+    const ds_road_law law = effective_law(s, &law_case);
+    json_t *eo = json_object();
+    json_object_set_new(c->root, "modes_effective", eo);
+    json_object_set_new(eo, "load_case", law_case ? json_string(law_case) : json_null());
+    json_object_set_new(eo, "law", json_string(law.law == DS_AMPLITUDE_VELOCITY ? "velocity" : "amplitude"));
+    json_object_set_new(eo, law.law == DS_AMPLITUDE_VELOCITY ? "velocity" : "amplitude", ds_json_number(law.amplitude));
+    json_t *ez_dampers = json_object();
+    json_object_set_new(eo, "zeta_eq", ez_dampers);
     ds_modes *all = malloc(s->n_dampers * sizeof *all);
     if (all == NULL) {
         return rp_oom(c, "modes");
@@ -51,14 +104,23 @@ ds_status rp_modes(rctx *c)
             break;
         }
         json_object_set_new(o, s->dampers[i].name, ds_json_modes(&c->model, &all[i]));
+        double zeta_eq[DS_MAX_STATE];
+        effective_zetas(c, m, &all[i], law, zeta_eq);
+        json_t *ez = json_object();
+        json_object_set_new(ez_dampers, s->dampers[i].name, ez);
         for (size_t k = 0; k < all[i].n; k++) {
             const ds_mode *md = &all[i].mode[k];
-            char a[40], b[40], w[40], re[40], im[40];
+            char a[40], b[40], w[40], re[40], im[40], ze[40];
+            if (!isnan(zeta_eq[k])) {
+                json_object_set_new(ez, md->label, ds_json_number(zeta_eq[k]));
+            }
             ds_strbuf_printf(&c->html, "<tr><td>");
             rp_html(&c->html, s->dampers[i].name);
-            ds_strbuf_printf(&c->html, "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td></tr>\n",
+            ds_strbuf_printf(&c->html,
+                             "</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s %s %si</td><td>%s</td></tr>\n",
                              md->label, rp_cell(md->f_n, a), rp_cell(md->zeta, b), rp_cell(md->omega_n, w),
-                             rp_cell(md->re, re), md->im < 0 ? "-" : "&plusmn;", rp_cell(fabs(md->im), im));
+                             rp_cell(md->re, re), md->im < 0 ? "-" : "&plusmn;", rp_cell(fabs(md->im), im),
+                             isnan(zeta_eq[k]) ? "-" : rp_cell(zeta_eq[k], ze));
             if (md->omega_n > rmax) {
                 rmax = md->omega_n;
             }
@@ -70,6 +132,28 @@ ds_status rp_modes(rctx *c)
         return st;
     }
     rp_same_linearisation_note(c);
+    {
+        char t[600];
+        if (law_case != NULL) {
+            snprintf(t, sizeof t,
+                     "zeta_eq is the effective damping ratio of the body and wheel-hop resonances under the load case "
+                     "'%s' (a sweep at constant %s %g %s): each damper replaced by its harmonic equivalent at the damper "
+                     "velocity amplitude that the self-consistent (quasi-linear) response reaches at the resonance "
+                     "peak, read as that car's pole pair. A linear curve's zeta_eq is its zeta; a knee curve driven "
+                     "beyond its knees is damped less than its slope at v = 0 says. '-': that road drives no "
+                     "resonance of the mode.",
+                     law_case, law.law == DS_AMPLITUDE_VELOCITY ? "velocity" : "amplitude", law.amplitude,
+                     law.law == DS_AMPLITUDE_VELOCITY ? "m/s" : "m");
+        } else {
+            snprintf(t, sizeof t,
+                     "zeta_eq is the effective damping ratio of the body and wheel-hop resonances under a sweep at "
+                     "constant velocity 0.3 m/s (the study has no sweep load case): each damper replaced by its "
+                     "harmonic equivalent at the damper velocity amplitude that the self-consistent (quasi-linear) "
+                     "response reaches at the resonance peak, read as that car's pole pair. '-': that road drives no "
+                     "resonance of the mode.");
+        }
+        rp_para(c, t);
+    }
     if (all[0].linearised) {
         rp_para(c, "Non-linear curves enter through their slope at v = 0 (the mean of the two slopes where v = 0 is "
                    "a breakpoint, as for asymmetric curves).");
