@@ -64,95 +64,12 @@ static void usage(FILE *out)
     cli_help_load(out);
 }
 
-/* "METRIC OP VALUE [+- X%]" */
+/* "METRIC OP VALUE [+- X%]" (design_io.h) */
 static int parse_target(const char *text, const ds_metric_context *ctx, ds_design_target *t)
 {
-    const char *op = strpbrk(text, "<>=");
-    if (op == NULL) {
-        fprintf(stderr,
-                "dampspec: error: --target '%s': expected 'METRIC OP VALUE' with OP one of <=, >=, = (e.g. "
-                "'body.zeta = 0.3')\n",
-                text);
-        return 2;
-    }
-    memset(t, 0, sizeof *t);
-    size_t oplen = 1;
-    if (op[0] == '<' || op[0] == '>') {
-        if (op[1] != '=') {
-            fprintf(stderr, "dampspec: error: --target '%s': operator '%c' is not accepted: use <=, >= or =\n", text,
-                    op[0]);
-            return 2;
-        }
-        t->op = op[0] == '<' ? DS_DESIGN_LE : DS_DESIGN_GE;
-        oplen = 2;
-    } else {
-        t->op = DS_DESIGN_EQ;
-        if (op[1] == '=') {
-            oplen = 2;
-        }
-    }
-    char metric[256];
-    size_t ml = (size_t)(op - text);
-    while (ml > 0 && isspace((unsigned char)text[ml - 1])) {
-        ml--;
-    }
-    const char *ms = text;
-    while (*ms && isspace((unsigned char)*ms)) {
-        ms++;
-        ml--;
-    }
-    if (ml == 0 || ml >= sizeof metric) {
-        fprintf(stderr, "dampspec: error: --target '%s': no metric before the operator\n", text);
-        return 2;
-    }
-    memcpy(metric, ms, ml);
-    metric[ml] = '\0';
-    const char *rest = op + oplen;
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(rest, &end);
-    if (end == rest || errno == ERANGE || !isfinite(v)) {
-        fprintf(stderr, "dampspec: error: --target '%s': the value after '%.*s' must be a finite number\n", text,
-                (int)oplen, op);
-        return 2;
-    }
-    t->value = v;
-    t->tol_rel = DS_DESIGN_EQ_TOL_DEFAULT;
-    while (*end && isspace((unsigned char)*end)) {
-        end++;
-    }
-    if (strncmp(end, "+-", 2) == 0 || strncmp(end, "\xc2\xb1", 2) == 0) {
-        const char *q = end + 2;
-        char *e2 = NULL;
-        errno = 0;
-        double tol = strtod(q, &e2);
-        while (e2 && *e2 && isspace((unsigned char)*e2)) {
-            e2++;
-        }
-        if (t->op != DS_DESIGN_EQ || e2 == q || *e2 != '%' || !(tol > 0.0 && tol < 100.0)) {
-            fprintf(stderr,
-                    "dampspec: error: --target '%s': a tolerance is written '+- X%%' with 0 < X < 100, after an "
-                    "'=' target\n",
-                    text);
-            return 2;
-        }
-        t->tol_rel = tol / 100.0;
-        t->tol_given = 1;
-        end = e2 + 1;
-        while (*end && isspace((unsigned char)*end)) {
-            end++;
-        }
-    }
-    if (*end != '\0') {
-        fprintf(stderr, "dampspec: error: --target '%s': unexpected '%s' after the value\n", text, end);
-        return 2;
-    }
     ds_error err;
     ds_error_clear(&err);
-    if (ds_metric_grammar_parse(metric, ctx, &t->metric, &err) != DS_OK) {
-        char pre[300];
-        snprintf(pre, sizeof pre, "--target '%s'", text);
-        ds_error_prefix(&err, pre);
+    if (ds_design_target_parse("--target", text, ctx, t, &err) != DS_OK) {
         return cli_error(&err, 2);
     }
     return 0;

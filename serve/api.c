@@ -24,6 +24,7 @@
 #include <dampspec/metrics.h>
 #include <dampspec/sweep.h>
 
+#include "design.h"
 #include "jobs.h"
 #include "request.h"
 
@@ -652,11 +653,12 @@ static const route posts[] = {
     {"/api/curve", api_curve, SERVE_KEYS_CAR | SERVE_KEYS_CURVE},
     {"/api/equiv", api_equiv, SERVE_KEYS_CAR | SERVE_KEYS_GRID | SERVE_KEYS_LAW},
     {"/api/sweep", api_sweep, SERVE_KEYS_CAR | SERVE_KEYS_INPUT | SERVE_KEYS_SWEEP},
+    {"/api/design", serve_api_design, 0},
 };
 
 static const route *job_route(const char *kind)
 {
-    static const char *const kinds[] = {"/api/modes", "/api/frf", "/api/simulate", "/api/sweep"};
+    static const char *const kinds[] = {"/api/modes", "/api/frf", "/api/simulate", "/api/sweep", "/api/design"};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
         for (size_t k = 0; k < sizeof posts / sizeof posts[0]; k++) {
             if (strcmp(kind, kinds[i] + 5) == 0 && strcmp(posts[k].path, kinds[i]) == 0) {
@@ -672,9 +674,12 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
     const route *r = job_route(kind);
     if (r == NULL) {
         char msg[160];
-        snprintf(msg, sizeof msg, "kind = %.40s: accepted: modes, frf, simulate, sweep", kind);
+        snprintf(msg, sizeof msg, "kind = %.40s: accepted: modes, frf, simulate, sweep, design", kind);
         serve_reply_error(out, 400, "kind", msg);
         return -1;
+    }
+    if (strcmp(kind, "design") == 0) {
+        return serve_design_check(s, req, out);
     }
     serve_request q;
     ds_error err;

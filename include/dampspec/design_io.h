@@ -8,6 +8,7 @@
 
 #include <dampspec/design.h>
 #include <dampspec/export.h>
+#include <dampspec/metric.h>
 #include <dampspec/plot.h>
 #include <dampspec/status.h>
 
@@ -46,6 +47,13 @@ DS_API ds_status ds_design_plot_band(const ds_design_result *r, const char *path
 /* The Pareto front: objective 1 against objective 2, each point a design. */
 DS_API ds_status ds_design_plot_pareto(const ds_design_problem *p, const ds_design_result *r, const char *path,
                                        ds_plot_format format, ds_error *err);
+
+/* A target from its text "METRIC OP VALUE [+- X%]": OP one of <=, >=, = ('=' holds within
+ * DS_DESIGN_EQ_TOL_DEFAULT unless "+- X%" with 0 < X < 100 follows), METRIC read with
+ * ds_metric_grammar_parse in ctx. what names the text in messages ("--target"; "target[2]"):
+ * DS_EINVAL / DS_EPARSE with msg "<what> '<text>': ..." and param what. *t undefined on failure. */
+DS_API ds_status ds_design_target_parse(const char *what, const char *text, const ds_metric_context *ctx,
+                                        ds_design_target *t, ds_error *err);
 
 #ifdef __cplusplus
 }

@@ -25,7 +25,7 @@ const state = {
   job: null,         // {id, kind, timer}
   sweeps: new Map(), // exact sweep answers (dampspec sweep --json) by setting key
   bandChannel: 'body_acceleration',
-  doe: null,
+  design: null,      // the last design (dampspec design --json)
   charts: {},
   last: null,        // what was drawn last, for the tests: {requests, answers}
 };
@@ -399,7 +399,7 @@ function draw(shown) {
   }, poles);
 
   drawBands(shown);
-  drawDoe();
+  drawDesign();
   metricsTable(shown);
 }
 
@@ -441,27 +441,26 @@ function placeKnees(u) {
   }
 }
 
-function drawDoe() {
-  const fig = $('fig-doe');
-  const r = state.doe;
-  if (!r || !r.effects) { fig.style.display = 'none'; return; }
+// The design's specification: the nominal force at each spec velocity and its band, both directions.
+function drawDesign() {
+  const fig = $('fig-design');
+  const r = state.design;
+  if (!r || !r.spec) { fig.style.display = 'none'; return; }
   fig.style.display = '';
-  const names = Object.keys(r.effects);
-  const first = r.effects[names[0]];
-  const cols = first.map((e) => e.column);
-  const x = cols.map((_, i) => i + 1);
-  const bars = uPlot.paths.bars({ size: [0.7 / names.length, 60] });
-  const s = [{ label: 'column' }];
-  const d = [x];
-  names.forEach((n, i) => {
-    const color = [COLORS.current, ...CANDIDATE_COLORS][i % 5];
-    s.push({ label: `${n} (normalised)`, stroke: color, fill: color + '99', paths: bars, points: { show: false } });
-    d.push(cols.map((c) => { const e = r.effects[n].find((y) => y.column === c); return e ? e.normalised * Math.sign(e.effect) : null; }));
-  });
-  chart('plot-doe', {
-    series: s, scales: { x: { time: false, range: [0.5, cols.length + 0.5] } },
-    axes: [{ label: 'column (Pareto order of the first response)', values: (u, ticks) => ticks.map((t) => cols[t - 1] || '') }, { label: 'signed normalised effect', size: 50 }],
+  const rows = [];
+  for (const x of r.spec.slice().reverse()) rows.push([-x.velocity, x.compression.force, x.compression.min, x.compression.max]);
+  rows.push([0, 0, 0, 0]);
+  for (const x of r.spec) rows.push([x.velocity, x.rebound.force, x.rebound.min, x.rebound.max]);
+  const d = [rows.map((q) => q[0]), rows.map((q) => q[1]), rows.map((q) => q[2]), rows.map((q) => q[3])];
+  chart('plot-design', {
+    series: [{ label: 'v [m/s]' },
+      { label: 'designed', stroke: CANDIDATE_COLORS[1], width: 2, points: { show: true, size: 5 } },
+      { label: 'band min', stroke: CANDIDATE_COLORS[1], dash: [4, 3], width: 1, points: { show: false } },
+      { label: 'band max', stroke: CANDIDATE_COLORS[1], dash: [4, 3], width: 1, points: { show: false } }],
+    scales: { x: { time: false } }, axes: [{ label: 'v [m/s]' }, { label: 'F [N]', size: 60 }],
   }, d);
+  const t = (r.targets || []).map((x) => `${x.metric} ${x.op} ${x.value}: ${fmt(x.achieved)}`).join('; ');
+  $('design-note').textContent = `${r.damper.spec} | ${t} | band ±${(100 * r.band.rebound_rel).toFixed(1)} % rebound, ±${(100 * r.band.compression_rel).toFixed(1)} % compression${r.infeasible ? ' | the targets cannot all be met' : ''}`;
 }
 
 function sweepKey(setting) {
@@ -653,9 +652,26 @@ function buildJobs() {
     };
     next();
   };
-  $('run-doe').onclick = () => {
-    const car = carFields(state.current);
-    startJob('doe', { ...car, sweep: '0.1:20:100', velocity: state.current.load.velocity }, (r) => { state.doe = r; changed(); });
+  $('run-design').onclick = () => {
+    const list = (id) => $(id).value.split(/[,;]\s*(?=[a-z_]+[=.])/i).map((x) => x.trim()).filter(Boolean);
+    const req = { ...carFields(state.current), step: state.current.load.step, duration: state.current.load.duration,
+                  free: list('design-free'), target: $('design-target').value.split(';').map((x) => x.trim()).filter(Boolean),
+                  budget: 200 };
+    if ($('design-objective').value.trim()) req.minimize = $('design-objective').value.trim();
+    startJob('design', req, (r) => {
+      state.design = r;
+      $('export-spec').disabled = false;
+      // The designed curve joins the comparison as a candidate.
+      const m = /^rebound:([^/]+)\/compression:(.+)$/.exec(r.damper.spec);
+      if (m && state.candidates.length < 4) {
+        const setting = clone(state.current);
+        setting.damper = damperFromFields({ rebound: m[1], compression: m[2] });
+        const used = new Set(state.candidates.map((c) => c.color));
+        state.candidates.push({ name: 'design', setting, color: CANDIDATE_COLORS.find((c) => !used.has(c)) });
+        renderCandidates();
+      }
+      changed();
+    });
   };
 }
 
@@ -696,6 +712,17 @@ function buildExport() {
       const text = 'velocity [m/s],force [N]\n' + c.velocity.map((v, i) => `${v},${c.force[i]}`).join('\n') + '\n';
       download(`dyno-${x.name.replace(/\s+/g, '_')}.csv`, 'text/csv', text);
     }
+  };
+  // The supplier's table: one row per signed spec velocity, compression first (as spec.csv of dampspec design).
+  $('export-spec').onclick = () => {
+    const r = state.design;
+    if (!r) return;
+    const rows = [];
+    for (const x of r.spec.slice().reverse()) rows.push([-x.velocity, x.compression.force, x.compression.min, x.compression.max]);
+    rows.push([0, 0, 0, 0]);
+    for (const x of r.spec) rows.push([x.velocity, x.rebound.force, x.rebound.min, x.rebound.max]);
+    download('spec.csv', 'text/csv', '# damper specification from dampspec serve (dampspec design)\n' +
+             'velocity [m/s],force [N],force_min [N],force_max [N]\n' + rows.map((q) => q.join(',')).join('\n') + '\n');
   };
   $('export-metrics').onclick = () => {
     if (!state.metricsCsv) return;

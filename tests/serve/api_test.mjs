@@ -72,6 +72,28 @@ try {
           api.status !== 200 ? api.text : `first difference at byte ${[...api.text].findIndex((c, i) => c !== want[i])}`);
   }
 
+  // A design: the CLI's document, every byte but the solver's wall time.
+  {
+    const req = { step: 0.05, duration: 3, ...knee, free: ['ls=1500:4000', 'knee=0.05:0.15'],
+                  target: ['body.overshoot_pct <= 40'], minimize: 'body.peak_acceleration', budget: 40 };
+    const args = ['--step', '0.05', '--duration', '3', '--rebound', knee.rebound, '--compression', knee.compression,
+                  '--free', 'ls=1500:4000', '--free', 'knee=0.05:0.15', '--target', 'body.overshoot_pct <= 40',
+                  '--minimize', 'body.peak_acceleration', '--budget', '40'];
+    const wall = (t) => t.replace(/"wall_s": [^,\n]*/, '"wall_s": WALL');
+    const api = await post(server, '/api/design', req);
+    const want = cli('design', args);
+    check(api.status === 200 && wall(api.text) === wall(want) && /"wall_s"/.test(want),
+          '/api/design equals dampspec design --json (but the wall time)', api.text.slice(0, 300));
+    const job = JSON.parse((await post(server, '/api/jobs', { kind: 'design', request: req })).text);
+    let st = 'running';
+    for (let i = 0; i < 600 && st === 'running'; i++) {
+      st = JSON.parse(await (await fetch(`${server.url}/api/jobs/${job.id}`)).text()).state;
+      if (st === 'running') await new Promise((r) => setTimeout(r, 50));
+    }
+    const res = await (await fetch(`${server.url}/api/jobs/${job.id}/result`)).text();
+    check(st === 'done' && wall(res) === wall(want), 'a design job: done, its result equals dampspec design --json');
+  }
+
   // Channels: the numbers simulate --csv writes (every sample).
   {
     const req = { step: 0.05, ...knee, duration: 1 };
@@ -157,6 +179,11 @@ try {
     ['/api/jobs', { kind: 'format-disk' }, 'kind', 'an unknown job kind'],
     ['/api/equiv', { velocity: -0.3 }, 'velocity', 'a negative road velocity'],
     ['/api/sweep', { step: 0.05 }, 'sweep', 'a sweep analysis of a step'],
+    ['/api/design', { step: 0.05, target: ['body.overshoot_pct <= 40'] }, 'free', 'a design without free variables'],
+    ['/api/design', { step: 0.05, free: 'ls=1500:4000', target: ['body.overshoot <= 40'] }, 'metric', 'a design target naming no metric'],
+    ['/api/design', { step: 0.05, free: 'ls=1500:4000', target: ['body.overshoot_pct < 40'] }, 'target', 'a design target with <'],
+    ['/api/design', { step: 0.05, free: 'ls=1500:4000', minimize: 'body.peak', budget: 1e6 }, 'budget', 'an oversized design'],
+    ['/api/design', { free: 'ls=1500:4000', minimize: 'body.peak' }, 'step', 'a design without a load case'],
     ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, rate: 20 }, 'rate', 'a sweep past the Nyquist frequency'],
     ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, duration: 10 }, 'duration', 'a record shorter than the sweep'],
     ['/api/sweep', { sweep: '0.5:15:30', velocity: 0.1, bands: '0:1,x' }, 'bands', 'bad bands'],
