@@ -535,9 +535,9 @@ static json_t *vehicle_fields(const ds_vehicle *v)
 {
     json_t *o = json_object();
     json_object_set_new(o, "model", json_string(ds_model_kind_name(v->kind)));
-    const char *names[24];
-    size_t n = ds_vehicle_param_names(v->kind, names, 24);
-    for (size_t i = 0; i < n; i++) {
+    const char *names[96];
+    size_t n = ds_vehicle_param_names(v->kind, names, 96);
+    for (size_t i = 0; i < n && i < 96; i++) {
         double x = NAN;
         ds_vehicle_get(v, names[i], &x, NULL);
         json_object_set_new(o, names[i], ds_json_number(x));
@@ -616,10 +616,10 @@ static void api_info(serve_state *s, serve_reply *out)
     for (int k = 0; k < DS_MODEL_COUNT; k++) {
         ds_vehicle v;
         ds_vehicle_default(&v, (ds_model_kind)k);
-        const char *names[24];
-        size_t n = ds_vehicle_param_names((ds_model_kind)k, names, 24);
+        const char *names[96];
+        size_t n = ds_vehicle_param_names((ds_model_kind)k, names, 96);
         json_t *list = json_array();
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; i < n && i < 96; i++) {
             double x = NAN;
             ds_vehicle_get(&v, names[i], &x, NULL);
             json_t *o = json_object();

@@ -13,8 +13,31 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 
-static const char *const vehicle_keys[] = {"ms", "mu", "ks", "kt", "ct", "m",  "ix", "iy", "m1",   "m2",
-                                           "k",  "k1", "k2", "b1", "b2", "kr", "a1", "a2", "speed", NULL};
+#define MAX_PARAMS 96 /* vehicle parameter names of one model kind */
+
+/* 1 if key is a vehicle parameter of model kind (ds_vehicle_param_names). */
+static int kind_reads(ds_model_kind kind, const char *key)
+{
+    const char *names[MAX_PARAMS];
+    size_t n = ds_vehicle_param_names(kind, names, MAX_PARAMS);
+    for (size_t i = 0; i < n && i < MAX_PARAMS; i++) {
+        if (strcmp(names[i], key) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* 1 if key is a vehicle parameter of any model. */
+static int is_vehicle_param(const char *key)
+{
+    for (int k = 0; k < DS_MODEL_COUNT; k++) {
+        if (kind_reads((ds_model_kind)k, key)) {
+            return 1;
+        }
+    }
+    return 0;
+}
 static const char *const car_keys[] = {"model", "cs", "rebound", "compression", "damper-table", NULL};
 static const char *const input_keys[] = {"step",     "ramp", "sweep",    "sweep-law",   "amplitude", "velocity",
                                          "duration", "rate", "substeps", "input-order", NULL};
@@ -43,7 +66,7 @@ static void append_list(char *buf, size_t len, const char *const list[])
 
 static int key_allowed(const char *key, unsigned keys)
 {
-    if ((keys & SERVE_KEYS_CAR) && (in_list(key, car_keys) || in_list(key, vehicle_keys))) {
+    if ((keys & SERVE_KEYS_CAR) && (in_list(key, car_keys) || is_vehicle_param(key))) {
         return 1;
     }
     if ((keys & SERVE_KEYS_INPUT) && in_list(key, input_keys)) {
@@ -72,7 +95,8 @@ static ds_status unknown_key(const char *key, unsigned keys, ds_error *err)
     char list[600] = "";
     if (keys & SERVE_KEYS_CAR) {
         append_list(list, sizeof list, car_keys);
-        append_list(list, sizeof list, vehicle_keys);
+        size_t used = strlen(list);
+        snprintf(list + used, sizeof list - used, ", the model's parameters (GET /api/info)");
     }
     if (keys & SERVE_KEYS_INPUT) {
         append_list(list, sizeof list, input_keys);
@@ -173,24 +197,23 @@ static ds_status read_car(const json_t *root, const char *tables_dir, serve_requ
         return st;
     }
     ds_vehicle_default(&r->vehicle, kind);
-    const char *reads[24];
-    size_t n_reads = ds_vehicle_param_names(kind, reads, 24);
-    for (size_t i = 0; vehicle_keys[i] != NULL; i++) {
-        const char *key = vehicle_keys[i];
+    const char *pkey;
+    const json_t *jv;
+    json_object_foreach((json_t *)root, pkey, jv)
+    {
+        if (!is_vehicle_param(pkey)) {
+            continue;
+        }
+        const char *key = pkey;
         double x = 0.0;
         if ((st = get_number(root, key, &x, &given, err)) != DS_OK) {
             return st;
         }
-        if (!given) {
-            continue;
-        }
-        int applies = 0;
-        for (size_t k = 0; k < n_reads; k++) {
-            applies |= strcmp(reads[k], key) == 0;
-        }
-        if (!applies) {
-            char list[256] = "";
-            reads[n_reads < 24 ? n_reads : 23] = NULL;
+        if (!kind_reads(kind, key)) {
+            char list[400] = "";
+            const char *reads[MAX_PARAMS + 1];
+            size_t n_reads = ds_vehicle_param_names(kind, reads, MAX_PARAMS);
+            reads[n_reads < MAX_PARAMS ? n_reads : MAX_PARAMS] = NULL;
             append_list(list, sizeof list, reads);
             return ds_error_set(err, DS_EINVAL, key, x, "%s does not apply to model %s (its parameters: %s)", key,
                                 ds_model_kind_name(kind), list);
@@ -201,11 +224,10 @@ static ds_status read_car(const json_t *root, const char *tables_dir, serve_requ
     }
     if (ds_vehicle_check(&r->vehicle, err) != DS_OK || ds_model_build(&r->model, &r->vehicle, err) != DS_OK) {
         /* The library names the parameter in the thesis's notation ("k_s"); the field is the request's key. */
-        for (size_t i = 0; vehicle_keys[i] != NULL; i++) {
-            double x = 0.0;
-            if (json_object_get(root, vehicle_keys[i]) != NULL &&
-                get_number(root, vehicle_keys[i], &x, &given, NULL) == DS_OK && err->has_value && x == err->value) {
-                snprintf(err->param, sizeof err->param, "%s", vehicle_keys[i]);
+        json_object_foreach((json_t *)root, pkey, jv)
+        {
+            if (is_vehicle_param(pkey) && json_is_number(jv) && err->has_value && json_number_value(jv) == err->value) {
+                snprintf(err->param, sizeof err->param, "%s", pkey);
                 break;
             }
         }

@@ -64,8 +64,7 @@ function carFields(s) {
 }
 function requests(s) {
   const car = carFields(s);
-  const half = s.model.startsWith('half');
-  const body = half ? 'bounce' : 'body';
+  const body = s.model.startsWith('quarter') ? 'body' : 'bounce';
   const channels = ['time', `${body}_displacement`, `${body}_acceleration`];
   return {
     modes: ['/api/modes', car],
@@ -336,7 +335,7 @@ function draw(shown) {
   }, fvData);
 
   // Transmissibility: linear at v = 0 (solid) and quasi-linear (dashed) per setting.
-  const half = state.current.model.startsWith('half');
+  const half = !state.current.model.startsWith('quarter');
   for (const [id, pick] of [['plot-body', (f) => f.transmissibility], ['plot-wheel', (f) => (wheelKey(f) ? f[wheelKey(f)] : null)]]) {
     const f = shown[0].res.frf.frequency_hz;
     const s = [{ label: 'f [Hz]' }];
