@@ -912,6 +912,15 @@ void cli_mount_dampers(const cli_common *c, ds_damper out[DS_MAX_MOUNTS])
     }
 }
 
+int cli_refuse_mount_dampers(const cli_common *c, const char *cmd, const char *why)
+{
+    if (!c->any_mount_given) {
+        return 0;
+    }
+    fprintf(stderr, "dampspec: error: --mount-damper does not apply to 'dampspec %s': %s\n", cmd, why);
+    return 2;
+}
+
 void cli_add_mount_dampers_json(const cli_common *c, json_t *root)
 {
     if (!c->any_mount_given || root == NULL) {

@@ -160,6 +160,9 @@ void cli_display_numbers(const char *text, char *out, size_t len);
 void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS]);
 /* The dampers of c at its model's mounts (c->dampers: the base curve, with --mount-damper's). */
 void cli_mount_dampers(const cli_common *c, ds_damper out[DS_MAX_MOUNTS]);
+/* For commands whose analysis puts one curve at every mount (compare's candidates, match, vary): 0, or 2
+   after "dampspec: error: --mount-damper does not apply to 'dampspec CMD' ..." when one was given. */
+int cli_refuse_mount_dampers(const cli_common *c, const char *cmd, const char *why);
 /* {"fl": SPEC, ...} of every mount when --mount-damper was given (added to root as "mount_dampers"),
    nothing otherwise. */
 void cli_add_mount_dampers_json(const cli_common *c, json_t *root);

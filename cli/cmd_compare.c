@@ -419,6 +419,9 @@ int cmd_compare(int argc, char **argv)
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
+        if (rc == 0) {
+            rc = cli_refuse_mount_dampers(&c, "compare", "each candidate (--damper NAME=SPEC) goes on every mount");
+        }
     }
     if (rc == 0 && n_loads > 0 && c.road_given) {
         fprintf(stderr, "dampspec: error: --load and --step/--sweep/--profile are alternatives: give every load case "

@@ -34,7 +34,12 @@ static void usage(FILE *out)
                  "  --freq LIST      comma-separated frequencies, e.g. 0.5,1,10\n"
                  "  --fmin HZ --fmax HZ --points N\n"
                  "                   N log-spaced frequencies from fmin to fmax (default 0.1, 20, 400)\n"
-                 "  --phase in|anti  half cars: second wheel in phase (default) or anti-phase (roll)\n\n"
+                 "  --phase in|anti  half cars: second wheel in phase (default) or anti-phase (roll); full car:\n"
+                 "                   the right side\n"
+                 "  --excitation NAME  the input pattern: road (default), bounce, pitch, roll, warp, or one wheel\n"
+                 "                   (fl fr rl rr; left right; front rear) alone\n"
+                 "  --point X,Y      (repeatable, up to 8) also the body at X m forward of and Y m left of the\n"
+                 "                   CoG (a driver's seat): columns point_N_displacement, point_N_acceleration\n\n"
                  "QUASI-LINEAR (non-linear curves at the amplitude the road drives them to):\n"
                  "  --quasi-linear   at each frequency the road is a sine of height A (--amplitude A, m) or\n"
                  "                   V / (2 pi f) (--velocity V, m/s: constant velocity), as a sweep load case\n"
@@ -153,6 +158,45 @@ static const char *mag_unit(const ds_model *model, const char *name)
         return angle ? "rad/s^2/m" : "m/s^2/m";
     }
     return angle ? "rad/m" : "m/m";
+}
+
+#define MAX_BODY_POINTS 8
+
+/* The body at each --point (x forward, y left of the CoG) per unit road height: z = r . q with r from
+ * ds_model_point, and its acceleration -w^2 z, as "point_1": {"x", "y", "displacement": {mag,
+ * phase_deg}, "acceleration": {...}} (columns point_1_displacement_mag, ...). */
+static void add_body_points(const ds_model *model, const ds_frf_point pts[], size_t n, const double xy[][2],
+                            size_t n_points, json_t *root)
+{
+    for (size_t p = 0; p < n_points && root != NULL; p++) {
+        double r[DS_MAX_DOF];
+        ds_model_point(model, xy[p][0], xy[p][1], r);
+        json_t *obj = json_object(), *disp = json_object(), *acc = json_object();
+        json_t *dm = json_array(), *dp = json_array(), *am = json_array(), *ap = json_array();
+        for (size_t i = 0; i < n; i++) {
+            double re = 0.0, im = 0.0;
+            for (size_t k = 0; k < model->dof; k++) {
+                re += r[k] * pts[i].q_re[k];
+                im += r[k] * pts[i].q_im[k];
+            }
+            const double w = 2.0 * 3.14159265358979323846 * pts[i].f_hz, w2 = w * w;
+            json_array_append_new(dm, ds_json_number(ds_frf_mag(re, im)));
+            json_array_append_new(dp, ds_json_number(ds_frf_phase_deg(re, im)));
+            json_array_append_new(am, ds_json_number(ds_frf_mag(-w2 * re, -w2 * im)));
+            json_array_append_new(ap, ds_json_number(ds_frf_phase_deg(-w2 * re, -w2 * im)));
+        }
+        json_object_set_new(disp, "mag", dm);
+        json_object_set_new(disp, "phase_deg", dp);
+        json_object_set_new(acc, "mag", am);
+        json_object_set_new(acc, "phase_deg", ap);
+        json_object_set_new(obj, "x", ds_json_number(xy[p][0]));
+        json_object_set_new(obj, "y", ds_json_number(xy[p][1]));
+        json_object_set_new(obj, "displacement", disp);
+        json_object_set_new(obj, "acceleration", acc);
+        char key[16];
+        snprintf(key, sizeof key, "point_%zu", p + 1);
+        json_object_set_new(root, key, obj);
+    }
 }
 
 /* The quasi-linear extras: per frequency and mount, the damper velocity amplitude and c_eq. */
@@ -306,6 +350,8 @@ int cmd_frf(int argc, char **argv)
     double *freq = NULL;
     size_t n_freq = 0;
     double fmin = 0.1, fmax = 20.0;
+    double body_point[MAX_BODY_POINTS][2];
+    size_t n_body_points = 0;
     size_t points = 400;
     int grid_given = 0, anti_phase = 0, phase_given = 0;
     int quasi = 0, amp_given = 0, vel_given = 0;
@@ -345,6 +391,30 @@ int cmd_frf(int argc, char **argv)
             }
             road_amp = x;
             *(vel ? &vel_given : &amp_given) = 1;
+            i += 2;
+            continue;
+        }
+        if (strcmp(arg, "--point") == 0) {
+            /* --point X,Y: the body at X m forward of the CoG and Y m left of it (a driver's seat) */
+            char *end = NULL;
+            double px = next ? strtod(next, &end) : NAN, py = NAN;
+            if (next != NULL && end != next && *end == ',') {
+                char *end2 = NULL;
+                py = strtod(end + 1, &end2);
+                if (end2 == end + 1 || *end2 != '\0') {
+                    py = NAN;
+                }
+            }
+            if (!isfinite(px) || !isfinite(py) || n_body_points >= MAX_BODY_POINTS) {
+                fprintf(stderr,
+                        "dampspec: error: --point = %s: must be X,Y (m forward of and left of the CoG), at most %d "
+                        "points\n",
+                        next ? next : "(missing)", MAX_BODY_POINTS);
+                rc = 2;
+                break;
+            }
+            body_point[n_body_points][0] = px;
+            body_point[n_body_points++][1] = py;
             i += 2;
             continue;
         }
@@ -519,6 +589,7 @@ int cmd_frf(int argc, char **argv)
             }
         }
         cli_add_mount_dampers_json(&c, root);
+        add_body_points(&c.model, pts, n_freq, body_point, n_body_points, root);
         column cols[MAX_COLS];
         size_t ncols = 0;
         flatten("", root, cols, &ncols);

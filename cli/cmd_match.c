@@ -37,6 +37,8 @@ static void usage(FILE *out)
                  "  --new-ms M         new sprung mass [kg] (half cars: the body mass m)\n"
                  "  --mass-ratio R     new sprung mass / reference, > 0\n"
                  "  --method 1dof|2dof (default 2dof)\n"
+                 "  --mode bounce|pitch|roll  the body pole pair kept (default bounce; pitch: half-pitch and full,\n"
+                 "                     roll: half-roll and full)\n"
                  "  --verify           simulate both cars on a 0.05 m step (--duration, default 5 s) and on a log\n"
                  "                     sweep 0.1..20 Hz over 200 s at 0.1 m/s road velocity (203 s recorded), at\n"
                  "                     --rate; a --step or --sweep given replaces that case, --profile adds one.\n"
@@ -57,6 +59,10 @@ static size_t spring_names(ds_model_kind kind, const char *names[2])
     case DS_MODEL_HALF_PITCH:
         names[0] = "k1";
         names[1] = "k2";
+        return 2;
+    case DS_MODEL_FULL:
+        names[0] = "k-front";
+        names[1] = "k-rear";
         return 2;
     default:
         names[0] = "ks";
@@ -379,7 +385,7 @@ int cmd_match(int argc, char **argv)
     ds_error err;
     ds_error_clear(&err);
     /* Each of these once: a second value would otherwise silently replace the first. */
-    static const char *const once[] = {"--new-ms", "--mass-ratio", "--method", NULL};
+    static const char *const once[] = {"--new-ms", "--mass-ratio", "--method", "--mode", NULL};
     if (rc == 0) {
         rc = cli_refuse_repeats(argc, argv, once);
     }
@@ -394,6 +400,15 @@ int cmd_match(int argc, char **argv)
         if (strcmp(arg, "--verify") == 0) {
             verify = 1;
             i++;
+        } else if (strcmp(arg, "--mode") == 0) {
+            if (next == NULL || (strcmp(next, "bounce") != 0 && strcmp(next, "pitch") != 0 && strcmp(next, "roll") != 0)) {
+                fprintf(stderr, "dampspec: error: --mode = %s: must be bounce, pitch or roll (the body pair kept)\n",
+                        next ? next : "(missing)");
+                rc = 2;
+            } else {
+                opt.mode = next; /* argv outlives the match */
+            }
+            i += 2;
         } else if (strcmp(arg, "--new-ms") == 0 || strcmp(arg, "--mass-ratio") == 0 || strcmp(arg, "--method") == 0) {
             if (next == NULL) {
                 fprintf(stderr, "dampspec: error: %s needs a value\n", arg);
@@ -434,6 +449,9 @@ int cmd_match(int argc, char **argv)
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
+        if (rc == 0) {
+            rc = cli_refuse_mount_dampers(&c, "match", "matching scales the one curve at every mount");
+        }
     }
     if (rc == 0 && c.road_given && !verify) {
         fprintf(stderr, "dampspec: error: a road input (--step, --sweep, --profile) applies to 'match' only "

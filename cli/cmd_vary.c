@@ -412,6 +412,9 @@ int cmd_vary(int argc, char **argv)
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);
+        if (rc == 0) {
+            rc = cli_refuse_mount_dampers(&c, "vary", "the parameter study keeps one curve at every mount");
+        }
     }
     if (rc != 0) {
         cli_common_free(&c);

@@ -29,9 +29,12 @@ typedef struct ds_match_options {
     ds_match_method method; /* default DS_MATCH_2DOF */
     double epsrel;          /* converged when |p' - p| <= epsrel |p| (default 1e-12; must be in (0, 1e-3]) */
     size_t max_iter;        /* root-finder iterations allowed (default 100, >= 1) */
+    const char *mode;       /* the body pair kept: NULL = ds_match_body_label(kind) ("body", "bounce");
+                               "pitch" (half-pitch, full) or "roll" (half-roll, full); static or the
+                               caller's (default NULL) */
 } ds_match_options;
 
-/* method 2dof, epsrel 1e-12, max_iter 100. */
+/* method 2dof, epsrel 1e-12, max_iter 100, mode NULL. */
 DS_API void ds_match_options_default(ds_match_options *opt);
 
 /* "1dof", "2dof" and back (DS_EINVAL naming "method" otherwise). */

@@ -38,6 +38,7 @@ void ds_match_options_default(ds_match_options *opt)
 {
     opt->method = DS_MATCH_2DOF;
     opt->epsrel = DEFAULT_EPSREL;
+    opt->mode = NULL;
     opt->max_iter = DEFAULT_MAX_ITER;
 }
 
@@ -83,6 +84,7 @@ static const char *wheel_label(ds_model_kind kind)
     case DS_MODEL_HALF_ROLL:
         return "hop";
     case DS_MODEL_HALF_PITCH:
+    case DS_MODEL_FULL:
         return "front_hop";
     default:
         return NULL;
@@ -102,6 +104,8 @@ static double spring_rate(const ds_vehicle *v)
         return v->k;
     case DS_MODEL_HALF_PITCH:
         return v->k_1;
+    case DS_MODEL_FULL:
+        return v->k_front;
     default:
         return v->k_s;
     }
@@ -118,6 +122,14 @@ static void set_springs(ds_vehicle *car, const ds_vehicle *ref, double gain)
     case DS_MODEL_HALF_PITCH:
         car->k_1 = ref->k_1 * gain;
         car->k_2 = ref->k_2 * gain;
+        break;
+    case DS_MODEL_FULL:
+        /* every corner's spring alike, per-corner overrides included (0 stays "the axle's") */
+        car->k_front = ref->k_front * gain;
+        car->k_rear = ref->k_rear * gain;
+        for (size_t c = 0; c < 4; c++) {
+            car->k_corner[c] = ref->k_corner[c] * gain;
+        }
         break;
     default:
         car->k_s = ref->k_s * gain;
@@ -430,7 +442,7 @@ static ds_status finish(ds_match_result *out, const ds_vehicle *ref, const ds_da
      * their shape (hop, tramp, left_hop, hop_in_phase, ...), so take the slowest oscillating one of the
      * reference car and follow that name into the new car. */
     r->wheel_label = wheel_label(ref->kind);
-    if (ref->kind == DS_MODEL_HALF_ROLL || ref->kind == DS_MODEL_HALF_PITCH) {
+    if (ref->kind == DS_MODEL_HALF_ROLL || ref->kind == DS_MODEL_HALF_PITCH || ref->kind == DS_MODEL_FULL) {
         for (size_t i = 0; i < ref_modes->n; i++) {
             const ds_mode *md = &ref_modes->mode[i];
             if (md->oscillatory && ds_modes_is_wheel_label(md->label)) {
@@ -507,6 +519,19 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
         return st;
     }
     const char *label = ds_match_body_label(ref->kind);
+    if (o.mode != NULL) {
+        /* the body pair to keep: bounce on every car, pitch or roll where the model has them */
+        int ok = strcmp(o.mode, label) == 0 ||
+                 (strcmp(o.mode, "pitch") == 0 && (ref->kind == DS_MODEL_HALF_PITCH || ref->kind == DS_MODEL_FULL)) ||
+                 (strcmp(o.mode, "roll") == 0 && (ref->kind == DS_MODEL_HALF_ROLL || ref->kind == DS_MODEL_FULL));
+        if (!ok) {
+            return ds_error_set(err, DS_EINVAL, "mode", NAN, "mode '%s': the %s model matches %s%s%s", o.mode,
+                                ds_model_kind_name(ref->kind), label,
+                                ref->kind == DS_MODEL_HALF_PITCH || ref->kind == DS_MODEL_FULL ? ", pitch" : "",
+                                ref->kind == DS_MODEL_HALF_ROLL || ref->kind == DS_MODEL_FULL ? ", roll" : "");
+        }
+        label = o.mode;
+    }
     const ds_mode *ref_body = reference_body(&ref_modes, label);
     if (ref_body == NULL) {
         return ds_error_set(err, DS_EINVAL, "c_s", c_ref,

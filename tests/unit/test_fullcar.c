@@ -15,6 +15,7 @@
 #include <gsl/gsl_matrix.h>
 
 #include <dampspec/freq.h>
+#include <dampspec/match.h>
 #include <dampspec/model.h>
 #include <dampspec/modes.h>
 
@@ -548,6 +549,52 @@ static void mount_names_and_groups(void **state)
     assert_int_equal(ds_model_mount_select(&md, "front", sel), 0);
 }
 
+/* Matching the full car's pitch (or roll) pair for a heavier body is the half car's matching: with identical
+ * sides the full car's symmetric half is the half-pitch car, so the spring and damper gains agree; and the
+ * matched car's pitch pole is the reference's. */
+static void match_on_pitch_and_roll_reduces_to_the_half_cars(void **state)
+{
+    (void)state;
+    ds_damper d;
+    assert_int_equal(ds_damper_linear(&d, 2113.62, NULL), DS_OK);
+    const char *modes[2] = {"pitch", "roll"};
+    for (size_t k = 0; k < 2; k++) {
+        ds_vehicle f, h, ft, ht;
+        ds_vehicle_default(&f, DS_MODEL_FULL);
+        ds_vehicle_default(&h, k == 0 ? DS_MODEL_HALF_PITCH : DS_MODEL_HALF_ROLL);
+        assert_int_equal(ds_match_scale_mass(&f, 1.2, &ft, NULL), DS_OK);
+        assert_int_equal(ds_match_scale_mass(&h, 1.2, &ht, NULL), DS_OK);
+        ds_match_options o;
+        ds_match_options_default(&o);
+        o.mode = modes[k];
+        ds_match_result rf, rh;
+        assert_int_equal(ds_match_compute(&f, &d, &ft, &o, &rf, NULL), DS_OK);
+        assert_int_equal(ds_match_compute(&h, &d, &ht, &o, &rh, NULL), DS_OK);
+        ds_check_rel(rf.spring_gain, rh.spring_gain, 1e-9, "%s spring gain", modes[k]);
+        ds_check_rel(rf.gain, rh.gain, 1e-9, "%s damper gain", modes[k]);
+        assert_string_equal(rf.body_label, modes[k]);
+        ds_model m;
+        ds_modes s;
+        assert_int_equal(ds_model_build(&m, &rf.vehicle, NULL), DS_OK);
+        ds_damper at[4] = {rf.damper, rf.damper, rf.damper, rf.damper};
+        assert_int_equal(ds_modes_compute(&m, at, 4, &s, NULL), DS_OK);
+        const ds_mode *p = find(&s, modes[k]);
+        ds_check_rel(p->re, rf.target_re, 1e-9, "%s matched Re p", modes[k]);
+        ds_check_rel(p->im, rf.target_im, 1e-9, "%s matched Im p", modes[k]);
+    }
+    ds_vehicle h, ht;
+    ds_vehicle_default(&h, DS_MODEL_HALF_ROLL);
+    assert_int_equal(ds_match_scale_mass(&h, 1.2, &ht, NULL), DS_OK);
+    ds_match_options o;
+    ds_match_options_default(&o);
+    o.mode = "pitch";
+    ds_match_result r;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_match_compute(&h, &d, &ht, &o, &r, &err), DS_EINVAL);
+    assert_non_null(strstr(err.msg, "bounce, roll"));
+}
+
 /* ---- parameters and bad input ---- */
 
 static void defaults_are_the_thesis_car_on_four_corners(void **state)
@@ -623,6 +670,7 @@ int main(void)
         cmocka_unit_test(excitation_names_and_refusals),
         cmocka_unit_test(body_point_is_the_rigid_body_kinematics),
         cmocka_unit_test(mount_names_and_groups),
+        cmocka_unit_test(match_on_pitch_and_roll_reduces_to_the_half_cars),
         cmocka_unit_test(defaults_are_the_thesis_car_on_four_corners),
         cmocka_unit_test(bad_geometry_and_masses_are_refused),
     };
