@@ -1061,13 +1061,20 @@ static int check_output_folder(const char *flag, const char *path_given, const c
                 flag, path_given, dir);
         return 2;
     }
-    if (access(dir, W_OK | X_OK) != 0) {
+    /* access() answers yes to root even on a read-only or virtual file system (/proc, /sys): a probe file
+     * made and removed at once says whether the temporary output can really be created there. */
+    char probe[4200];
+    snprintf(probe, sizeof probe, "%s/.dampspec-probe-XXXXXX", dir);
+    int fd = access(dir, W_OK | X_OK) == 0 ? mkstemp(probe) : -1;
+    if (fd < 0) {
         fprintf(stderr,
                 "dampspec: error: %s %s: the folder '%s' is not writable (accepted: a file in an existing, "
                 "writable folder)\n",
                 flag, path_given, dir);
         return 2;
     }
+    close(fd);
+    unlink(probe);
     return 0;
 }
 

@@ -526,6 +526,17 @@ ds_status ds_csv_read_damper_table(const char *path, ds_damper *d, ds_error *err
     if (path != NULL && split_column(path, file, sizeof file, &col)) {
         path = file;
     }
+    if (path != NULL) {
+        /* The shared text-input limits first (text_input.h): the many-column reader below goes line by
+         * line, and an endless or binary file (/dev/zero) must be refused before any of it. */
+        char *text = NULL;
+        size_t len = 0;
+        st = ds_text_read_file(path, &text, &len, err);
+        free(text);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
     if (path != NULL && (col != NULL || header_fields(path) > 2)) {
         /* A many-column table: velocity and the chosen column ("force" when none is named). */
         memset(&c, 0, sizeof c);
