@@ -27,6 +27,7 @@
 #include <dampspec/version.h>
 #include <dampspec/damper.h>
 #include <dampspec/model.h>
+#include <dampspec/equilibrium.h>
 #include <dampspec/road.h>
 #include <dampspec/sim.h>
 #include <dampspec/modes.h>

@@ -8,6 +8,7 @@
 #include <dampspec/freq.h>
 #include <dampspec/modes.h>
 #include <dampspec/spectral.h>
+#include <dampspec/equilibrium.h>
 #include <dampspec/stepinfo.h>
 
 #include <gsl/gsl_errno.h>
@@ -358,38 +359,17 @@ size_t ds_metrics_default_bands(double lo_hz[], double hi_hz[])
 static int step_final_zero(const ds_model *model, const ds_road *road, int zero[])
 {
     const size_t dof = model->dof;
-    double a[DS_MAX_DOF * DS_MAX_DOF], b[DS_MAX_DOF], q[DS_MAX_DOF];
-    size_t perm_data[DS_MAX_DOF];
+    double y_end[DS_MAX_WHEELS], q[DS_MAX_DOF];
     for (size_t i = 0; i < DS_MAX_DOF; i++) {
         zero[i] = 0;
     }
     if (dof == 0 || dof > DS_MAX_DOF || road->kind != DS_ROAD_STEP) {
         return -1;
     }
-    for (size_t i = 0; i < dof; i++) {
-        b[i] = 0.0;
-        for (size_t w = 0; w < model->n_wheels; w++) {
-            double y_end = ds_model_wheel_sign(model, w, road->anti_phase) * road->amplitude;
-            b[i] += model->Kt[i][w] * y_end;
-        }
-        for (size_t j = 0; j < dof; j++) {
-            a[i * dof + j] = model->K[i][j];
-        }
+    for (size_t w = 0; w < model->n_wheels && w < DS_MAX_WHEELS; w++) {
+        y_end[w] = ds_model_wheel_sign(model, w, road->anti_phase) * road->amplitude;
     }
-    gsl_matrix_view A = gsl_matrix_view_array(a, dof, dof);
-    gsl_vector_view B = gsl_vector_view_array(b, dof);
-    gsl_vector_view X = gsl_vector_view_array(q, dof);
-    gsl_permutation p = {dof, perm_data};
-    int signum;
-    if (gsl_linalg_LU_decomp(&A.matrix, &p, &signum) != GSL_SUCCESS) {
-        return -1;
-    }
-    for (size_t i = 0; i < dof; i++) {
-        if (gsl_matrix_get(&A.matrix, i, i) == 0.0) {
-            return -1;
-        }
-    }
-    if (gsl_linalg_LU_solve(&A.matrix, &p, &B.vector, &X.vector) != GSL_SUCCESS) {
+    if (ds_model_static_equilibrium(model, y_end, q, NULL) != DS_OK) {
         return -1;
     }
     double scale = 0.0;

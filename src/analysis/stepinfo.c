@@ -5,6 +5,8 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/stepinfo.h>
 
+#include <dampspec/equilibrium.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -141,43 +143,14 @@ static ds_status need_channel(const ds_channels *ch, const char *name, const dou
     return DS_OK;
 }
 
-/* The coordinates' static values once the road stands still at y_end: K q = Kt y_end (at rest the
- * dampers carry no force, F(0) = 0). */
+/* The coordinates' static values once the road stands still at y_end (equilibrium.h). */
 static ds_status static_final(const ds_model *model, const double y_end[], double q[], ds_error *err)
 {
-    const size_t dof = model->dof;
-    double a[DS_MAX_DOF * DS_MAX_DOF], b[DS_MAX_DOF];
-    size_t perm_data[DS_MAX_DOF];
-    for (size_t i = 0; i < dof; i++) {
-        b[i] = 0.0;
-        for (size_t w = 0; w < model->n_wheels; w++) {
-            b[i] += model->Kt[i][w] * y_end[w];
-        }
-        for (size_t j = 0; j < dof; j++) {
-            a[i * dof + j] = model->K[i][j];
-        }
+    ds_status st = ds_model_static_equilibrium(model, y_end, q, err);
+    if (st != DS_OK) {
+        ds_error_prefix(err, "step metrics");
     }
-    gsl_matrix_view A = gsl_matrix_view_array(a, dof, dof);
-    gsl_vector_view B = gsl_vector_view_array(b, dof);
-    gsl_vector_view X = gsl_vector_view_array(q, dof);
-    gsl_permutation p = {dof, perm_data};
-    int signum;
-    int rc = gsl_linalg_LU_decomp(&A.matrix, &p, &signum);
-    if (rc == GSL_SUCCESS) {
-        for (size_t i = 0; i < dof; i++) {
-            if (gsl_matrix_get(&A.matrix, i, i) == 0.0) {
-                rc = GSL_ESING;
-            }
-        }
-    }
-    if (rc == GSL_SUCCESS) {
-        rc = gsl_linalg_LU_solve(&A.matrix, &p, &B.vector, &X.vector);
-    }
-    if (rc != GSL_SUCCESS) {
-        return ds_error_set(err, DS_ENUMERIC, "K", NAN,
-                            "step metrics: stiffness matrix is singular (%s): no static equilibrium", gsl_strerror(rc));
-    }
-    return DS_OK;
+    return st;
 }
 
 static void signed_peak(const double x[], const double t[], size_t n, double *peak, double *when)
@@ -212,8 +185,8 @@ static void join(char *buf, size_t size, const char *prefix, const char *what)
     }
 }
 
-ds_status ds_step_metrics_compute(const ds_model *model, const ds_channels *ch, double amplitude,
-                                  ds_step_metrics *out, ds_error *err)
+ds_status ds_step_metrics_compute(const ds_model *model, const ds_channels *ch, double amplitude, ds_step_metrics *out,
+                                  ds_error *err)
 {
     if (model == NULL || ch == NULL || out == NULL) {
         const char *which = model == NULL ? "model" : (ch == NULL ? "ch" : "out");
