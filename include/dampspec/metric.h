@@ -9,9 +9,9 @@
  *                                body, wheel_hop (quarter cars), bounce, roll / pitch, hop, tramp, ...
  *   [LOAD.]MODE.zeta_eq          the effective damping ratio of body or wheel_hop read from the
  *                                quasi-linear response under sweep load case LOAD (equiv.h)
- *   LOAD.ride.KEY, LOAD.tyre.KEY reserved for the random-road ride metrics (comfort aw, dynamic load
- *                                coefficient): the extension point is family_ride() in
- *                                src/io/metric_grammar.c, which today answers "not available yet"
+ *   [LOAD.]ride.aw|vdv|mtvv|crest, [LOAD.]tyre.dlc|min_load, [LOAD.]travel.rms
+ *                                the ride metrics (ISO 2631-1 comfort, road holding, travel): run metrics of
+ *                                the catalogue (metrics.h, DS_METRIC_RIDE) on any load case but a step
  *
  * Names are matched exactly; an unknown name is a DS_EINVAL whose message lists the closest known
  * names (edit distance) when the context asks for suggestions.

@@ -4,6 +4,9 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/metrics.h>
 
+#include <dampspec/limits.h>
+#include <dampspec/ride.h>
+
 #include <dampspec/bandrms.h>
 #include <dampspec/freq.h>
 #include <dampspec/modes.h>
@@ -205,6 +208,126 @@ static void step_unit(const char *key, const char *u, char *out, size_t len)
     }
 }
 
+/* The ride family (ride.h): -1 when out's channel is not ride/tyre/travel, 0 parsed (out filled), 1 bad
+ * (err filled). */
+static int ride_parse(const char *text, const ds_model *model, const ds_road *road, ds_metric *out, ds_error *err)
+{
+    static const struct {
+        const char *channel, *key, *unit;
+    } defs[] = {
+        {"ride", "aw", "m/s^2"}, {"ride", "vdv", "m/s^1.75"}, {"ride", "mtvv", "m/s^2"}, {"ride", "crest", ""},
+        {"tyre", "dlc", ""},     {"tyre", "min_load", "N"},   {"travel", "rms", "m"},
+    };
+    const char *fam = out->channel;
+    if (strcmp(fam, "ride") != 0 && strcmp(fam, "tyre") != 0 && strcmp(fam, "travel") != 0) {
+        return -1;
+    }
+    for (size_t k = 0; k < sizeof defs / sizeof defs[0]; k++) {
+        if (strcmp(fam, defs[k].channel) == 0 && strcmp(out->key, defs[k].key) == 0) {
+            if (out->has_band) {
+                ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': ride metrics take no band", text);
+                return 1;
+            }
+            if (road->kind == DS_ROAD_STEP) {
+                ds_error_set(err, DS_EINVAL, "response", NAN,
+                             "response '%s': ride metrics need a road, a sweep or a profile, not a step", text);
+                return 1;
+            }
+            if (strcmp(fam, "tyre") == 0 && !model->has_tyre) {
+                ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': %s has no tyre", text,
+                             ds_model_kind_name(model->kind));
+                return 1;
+            }
+            snprintf(out->name, sizeof out->name, "%s", text);
+            out->source = DS_METRIC_RIDE;
+            out->best = strcmp(out->key, "min_load") == 0 || strcmp(out->key, "crest") == 0 ? DS_BEST_NONE
+                                                                                             : DS_BEST_LOWER;
+            snprintf(out->unit, sizeof out->unit, "%s", defs[k].unit);
+            return 0;
+        }
+    }
+    if (strcmp(fam, "travel") == 0) {
+        return -1; /* "travel" is also a recorded channel (travel.rms is handled above) */
+    }
+    ds_error_set(err, DS_EINVAL, "response", NAN,
+                 "unknown ride metric '%s'; accepted: ride.aw, ride.vdv, ride.mtvv, ride.crest, tyre.dlc, "
+                 "tyre.min_load, travel.rms",
+                 text);
+    return 1;
+}
+
+/* Value of a ride metric on a run (the window starts after a random road's fade-in). */
+static ds_status ride_value(const ds_model *model, const ds_road *road, const ds_channels *ch, const ds_metric *m,
+                            double *value, ds_error *err)
+{
+    size_t i0 = 0;
+    if (road->kind == DS_ROAD_RANDOM && road->lines != NULL) {
+        i0 = (size_t)llround(road->lines->fade * ch->rate);
+    }
+    if (i0 + 2 > ch->n) {
+        i0 = 0;
+    }
+    const int quarter = model->kind == DS_MODEL_QUARTER1 || model->kind == DS_MODEL_QUARTER2;
+    if (strcmp(m->channel, "ride") == 0) {
+        const double *a = ds_channels_get(ch, quarter ? "body_acceleration" : "bounce_acceleration");
+        if (a == NULL) {
+            return ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': no body acceleration", m->name);
+        }
+        ds_comfort cf;
+        ds_status st = ds_ride_comfort(DS_WEIGHTING_WK, a, ch->n, ch->rate, i0, &cf, NULL, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        *value = strcmp(m->key, "aw") == 0    ? cf.aw
+                 : strcmp(m->key, "vdv") == 0 ? cf.vdv
+                 : strcmp(m->key, "mtvv") == 0 ? cf.mtvv
+                                               : cf.crest;
+        return DS_OK;
+    }
+    if (strcmp(m->channel, "tyre") == 0) {
+        ds_static_state ss;
+        ds_model_static_state(model, &ss);
+        double worst = strcmp(m->key, "dlc") == 0 ? -INFINITY : INFINITY;
+        for (size_t w = 0; w < model->n_wheels; w++) {
+            char name[64];
+            if (model->wheel[w][0]) {
+                snprintf(name, sizeof name, "%s_tyre_force", model->wheel[w]);
+            } else {
+                snprintf(name, sizeof name, "tyre_force");
+            }
+            const double *f = ds_channels_get(ch, name);
+            ds_road_holding rh;
+            if (f == NULL) {
+                continue;
+            }
+            ds_status st = ds_ride_road_holding(f, ch->n, ch->rate, i0, ss.tyre_load[w], &rh, err);
+            if (st != DS_OK) {
+                return st;
+            }
+            worst = strcmp(m->key, "dlc") == 0 ? fmax(worst, rh.dlc) : fmin(worst, rh.min_load);
+        }
+        *value = worst;
+        return DS_OK;
+    }
+    double worst = 0.0;
+    for (size_t j = 0; j < model->n_mounts; j++) {
+        char name[64];
+        if (model->mount[j][0]) {
+            snprintf(name, sizeof name, "%s_travel", model->mount[j]);
+        } else {
+            snprintf(name, sizeof name, "travel");
+        }
+        const double *x = ds_channels_get(ch, name);
+        if (x != NULL) {
+            double rms;
+            ds_ride_rms_range(x, ch->n, i0, &rms, NULL, NULL);
+            worst = fmax(worst, rms);
+        }
+    }
+    *value = worst;
+    return DS_OK;
+}
+
 ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road *road, ds_metric *m,
                           ds_error *err)
 {
@@ -242,6 +365,14 @@ ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road
             return ds_error_set(err, DS_EINVAL, "response", out.lo_hz,
                                 "response '%s': band %g:%g Hz must have 0 <= LO < HI", text, out.lo_hz, out.hi_hz);
         }
+    }
+    int ride_status = ride_parse(text, model, road, &out, err);
+    if (ride_status >= 0) {
+        if (ride_status == 0) {
+            *m = out;
+            return DS_OK;
+        }
+        return err ? err->code : DS_EINVAL;
     }
     const key_def *kd = find_key(out.key, out.has_band);
     if (kd == NULL) {
@@ -874,6 +1005,15 @@ ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper damper
                 }
                 done[i] = 1;
             }
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (!done[i] && m[i].source == DS_METRIC_RIDE) {
+            st = ride_value(model, road, ch, &m[i], &tmp[i], err);
+            if (st != DS_OK) {
+                return st;
+            }
+            done[i] = 1;
         }
     }
     for (size_t i = 0; i < n; i++) {

@@ -159,14 +159,15 @@ static void close_names(const ds_metric_context *ctx, const char *text, char *bu
 static int family_ride(const char *rest, const ds_metric_context *ctx, const char *text, ds_design_metric *out,
                        ds_status *st, ds_error *err)
 {
+    /* The ride metrics (ride.aw, ride.vdv, ride.mtvv, ride.crest, tyre.dlc, tyre.min_load, travel.rms) are run
+     * metrics of the catalogue (metrics.h, DS_METRIC_RIDE): they go the run-metric way. */
+    (void)rest;
     (void)ctx;
+    (void)text;
     (void)out;
-    if (strncmp(rest, "ride.", 5) != 0 && strncmp(rest, "tyre.", 5) != 0) {
-        return 0;
-    }
-    *st = ds_error_set(err, DS_EINVAL, "metric", NAN,
-                       "metric '%s': the random-road ride metrics are not available in this build yet", text);
-    return 1;
+    (void)st;
+    (void)err;
+    return 0;
 }
 
 static int find_load(const ds_metric_context *ctx, const char *text, size_t *load, const char **rest)
