@@ -560,26 +560,32 @@ static ds_status parse_vehicle(const pctx *c, const yaml_node_t *n, ds_vehicle *
     ds_model_kind kind;
     ds_error tmp;
     if (ds_model_kind_parse(model, &kind, &tmp) != DS_OK) {
-        static const char *const kinds[] = {"quarter1", "quarter2", "half-roll", "half-pitch"};
+        static const char *const kinds[] = {"quarter1", "quarter2", "half-roll", "half-pitch", "full"};
         char tail[200];
-        hint(tail, sizeof tail, model, kinds, 4, "accepted");
+        hint(tail, sizeof tail, model, kinds, 5, "accepted");
         return fail(c, DS_EINVAL, where, "vehicle.model", NAN, "unknown model '%s'%s", model, tail);
     }
     ds_vehicle_default(v, kind);
-    const char *names[24];
+    const char *names[48];
     size_t np = ds_vehicle_param_names(kind, names + 1, sizeof names / sizeof names[0] - 1);
+    if (np > sizeof names / sizeof names[0] - 1) {
+        np = sizeof names / sizeof names[0] - 1; /* never: the full car reads 25 */
+    }
     names[0] = "model";
     st = check_keys(c, n, "vehicle", names, np + 1);
     if (st != DS_OK) {
         return st;
     }
     for (size_t i = 1; i <= np; i++) {
-        int nonneg = strcmp(names[i], "ct") == 0 || strcmp(names[i], "kr") == 0;
+        /* the parameter's own range: zero allowed (damping, bars, per-corner overrides), any sign (y-cg) */
+        const int range = ds_vehicle_param_range(names[i]);
+        const int nonneg = range == 1;
         double x;
         int given = 0;
         char unit[24];
         snprintf(unit, sizeof unit, "%s", ds_vehicle_param_unit(names[i]));
-        st = get_number(c, n, "vehicle", names[i], 0, nonneg ? NONNEG : POSITIVE, unit, &x, &given);
+        st = get_number(c, n, "vehicle", names[i], 0, range == 2 ? ANY : nonneg ? NONNEG : POSITIVE, unit, &x,
+                        &given);
         if (st != DS_OK) {
             return st;
         }

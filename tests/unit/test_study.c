@@ -273,7 +273,7 @@ static void unknown_name_far_from_every_valid_one_lists_them_without_a_guess(voi
     const char *h[] = {"unknown key 'report'", "accepted here: modes, frf, step", NULL};
     expect_error_without("vehicle: {model: quarter2}\ndampers: {a: {cs: 1}}\nanalyses: {report: true}\n", DS_EINVAL,
                          "analyses.report", h, no_guess);
-    const char *k[] = {"unknown model 'truck'", "(accepted: quarter1, quarter2, half-roll, half-pitch)", NULL};
+    const char *k[] = {"unknown model 'truck'", "(accepted: quarter1, quarter2, half-roll, half-pitch, full)", NULL};
     expect_error_without("vehicle: {model: truck}\ndampers: {a: {cs: 1}}\nanalyses: {modes: true}\n", DS_EINVAL,
                          "vehicle.model", k, no_guess);
     const char *m[] = {"no damper 'stiff'", "(dampers here: linear, asym)", NULL};
