@@ -654,11 +654,12 @@ static const route posts[] = {
     {"/api/equiv", api_equiv, SERVE_KEYS_CAR | SERVE_KEYS_GRID | SERVE_KEYS_LAW},
     {"/api/sweep", api_sweep, SERVE_KEYS_CAR | SERVE_KEYS_INPUT | SERVE_KEYS_SWEEP},
     {"/api/design", serve_api_design, 0},
+    {"/api/doe", serve_api_doe, 0},
 };
 
 static const route *job_route(const char *kind)
 {
-    static const char *const kinds[] = {"/api/modes", "/api/frf", "/api/simulate", "/api/sweep", "/api/design"};
+    static const char *const kinds[] = {"/api/modes", "/api/frf", "/api/simulate", "/api/sweep", "/api/design", "/api/doe"};
     for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++) {
         for (size_t k = 0; k < sizeof posts / sizeof posts[0]; k++) {
             if (strcmp(kind, kinds[i] + 5) == 0 && strcmp(posts[k].path, kinds[i]) == 0) {
@@ -674,12 +675,15 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
     const route *r = job_route(kind);
     if (r == NULL) {
         char msg[160];
-        snprintf(msg, sizeof msg, "kind = %.40s: accepted: modes, frf, simulate, sweep, design", kind);
+        snprintf(msg, sizeof msg, "kind = %.40s: accepted: modes, frf, simulate, sweep, design, doe", kind);
         serve_reply_error(out, 400, "kind", msg);
         return -1;
     }
     if (strcmp(kind, "design") == 0) {
         return serve_design_check(s, req, out);
+    }
+    if (strcmp(kind, "doe") == 0) {
+        return 0; /* read and refused by the worker's run (a 2^k DoE is checked before any run) */
     }
     serve_request q;
     ds_error err;

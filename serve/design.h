@@ -16,5 +16,7 @@
 int serve_design_check(serve_state *s, const json_t *req, serve_reply *out);
 /* POST /api/design. */
 void serve_api_design(serve_state *s, const json_t *req, serve_reply *out);
+/* POST /api/doe (doe.c): = dampspec doe --json (keys factor, response, center, threads). */
+void serve_api_doe(serve_state *s, const json_t *req, serve_reply *out);
 
 #endif

@@ -32,7 +32,9 @@ function check(ok, name, detail) {
 function flags(req) {
   const out = [];
   for (const [k, v] of Object.entries(req)) {
-    out.push(`--${k}`, Array.isArray(v) ? v.map(String).join(',') : String(v));
+    if (k === 'factor' || k === 'response') v.forEach((x) => out.push(`--${k}`, x));
+    else if (v === true) out.push(`--${k}`);
+    else out.push(`--${k}`, Array.isArray(v) ? v.map(String).join(',') : String(v));
   }
   return out;
 }
@@ -65,6 +67,9 @@ try {
     ['simulate', { sweep: '0.5:15:20', velocity: 0.1, ...knee, duration: 22, rate: 500 }],
     ['simulate', { model: 'half-roll', step: 0.04, phase: 'anti', duration: 2 }],
     ['sweep', { sweep: '0.5:15:30', velocity: 0.1, ...knee, rate: 500 }],
+    ['doe', { step: 0.05, duration: 3, rebound: '2113.62,1000,0.1', factor: ['hs=500:2000', 'ls=1500:4000', 'knee=0.05:0.15'] }],
+    ['doe', { sweep: '0.5:15:30', velocity: 0.1, rate: 400, rebound: '2113.62,1000,0.1', factor: ['hs=500:2000', 'ms=400:480'],
+              response: ['wheel_displacement.time_rms@8:15', 'body_acceleration.time_rms@1:3'], center: true }],
     ['sweep', { sweep: '1:12:20', amplitude: 0.01, cs: 3000, rate: 400, duration: 25, bands: '1:3,3:8,8:12' }],
     ['sweep', { model: 'half-roll', sweep: '0.5:10:20', velocity: 0.05, phase: 'anti', rate: 200, estimator: 'welch', nfft: 1024 }],
   ];
@@ -183,6 +188,9 @@ try {
     ['/api/equiv', { velocity: -0.3 }, 'velocity', 'a negative road velocity'],
     ['/api/sweep', { step: 0.05 }, 'sweep', 'a sweep analysis of a step'],
     ['/api/design', { step: 0.05, target: ['body.overshoot_pct <= 40'] }, 'free', 'a design without free variables'],
+    ['/api/doe', { step: 0.05, factor: ['nosuch=1:2'] }, 'factor', 'a DoE factor that does not exist'],
+    ['/api/doe', { step: 0.05, factor: ['ls=1500:4000'], response: ['body.nosuch'] }, 'response', 'a DoE response that does not exist'],
+    ['/api/doe', { step: 0.05 }, 'factor', 'a DoE without factors'],
     ['/api/design', { step: 0.05, free: 'ls=1500:4000', target: ['body.overshoot <= 40'] }, 'metric', 'a design target naming no metric'],
     ['/api/design', { step: 0.05, free: 'ls=1500:4000', target: ['body.overshoot_pct < 40'] }, 'target', 'a design target with <'],
     ['/api/design', { step: 0.05, free: 'ls=1500:4000', minimize: 'body.peak', budget: 1e6 }, 'budget', 'an oversized design'],
