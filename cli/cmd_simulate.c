@@ -262,8 +262,9 @@ int cmd_simulate(int argc, char **argv)
     warn_coarse_rate(&c, dampers);
     ds_error err;
     ds_error_clear(&err);
-    if (c.road.kind != DS_ROAD_STEP && c.csv_path == NULL) {
-        /* Only the summary is asked for: stream it, store nothing (issue 15). */
+    if (c.road.kind != DS_ROAD_STEP && c.csv_path == NULL && !cli_ride_applies(&c)) {
+        /* Only the summary is asked for: stream it, store nothing (issue 15). The ride block (a random road,
+           a bump, a pothole, the car's limits) weights the whole record, so those runs keep it. */
         rc = simulate_streamed(&c, dampers);
         cli_common_free(&c);
         return rc;
