@@ -83,6 +83,27 @@ typedef struct ds_study_analyses {
     char vary_damper[DS_STUDY_NAME_MAX]; /* damper used (default: the first damper) */
     int vary_log;                        /* `spacing: log` (default linear) */
     int vary_keep_body;                  /* `keep-body: true`: re-match the body pole at every point */
+    /* `design:` the words of `dampspec design` (design.h, metric.h):
+     *   design: {base: DAMPER, free: [cs=500:8000, ...], targets: ['body.zeta = 0.3', ...],
+     *            minimize: METRIC | maximize: METRIC | pareto: [M1, M2], points: N,
+     *            load_cases: [NAME, ...] (default every load case), spec_velocities: [0.05, ...],
+     *            seed: N, budget: N}
+     * free variables, targets and metrics are checked when the study is read (file:line:column). */
+    int design;
+    char design_base[DS_STUDY_NAME_MAX];       /* base damper (default: the first damper) */
+    size_t n_design_free;
+    char design_free[10][64];                  /* "NAME=LO:HI" */
+    size_t n_design_targets;
+    char design_targets[32][160];              /* "METRIC OP VALUE [+- X%]" */
+    int design_goal;                           /* 0 none, 1 minimize, 2 maximize, 3 pareto */
+    char design_objective[2][DS_STUDY_METRIC_MAX + 64];
+    size_t design_points;                      /* Pareto points (default 10) */
+    size_t n_design_loads;                     /* 0 = every load case */
+    char design_loads[8][DS_STUDY_NAME_MAX];
+    size_t n_design_spec;                      /* 0 = the default spec velocities */
+    double design_spec[32];                    /* [m/s] */
+    unsigned long design_seed;                 /* default 1 */
+    size_t design_budget;                      /* default 600 */
 } ds_study_analyses;
 
 /* Output formats, a bit set. results.json and report.html are always written. */

@@ -71,12 +71,15 @@ size_t ds_metric_grammar_names(const ds_metric_context *ctx, char (*names)[NAME_
         size_t n = ds_metrics_all(ctx->model, &ctx->roads[l], all, DS_METRICS_MAX);
         n = n > DS_METRICS_MAX ? DS_METRICS_MAX : n;
         for (size_t i = 0; i < n; i++, total++) {
-            if (total < cap) {
-                if (ctx->n_loads > 1) {
-                    snprintf(names[total], NAME_LEN, "%s.%s", ctx->load_names[l], all[i].name);
-                } else {
+            /* one load case: the name with and without its (optional) prefix */
+            if (ctx->n_loads == 1) {
+                if (total < cap) {
                     snprintf(names[total], NAME_LEN, "%s", all[i].name);
                 }
+                total++;
+            }
+            if (total < cap) {
+                snprintf(names[total], NAME_LEN, "%s.%s", ctx->load_names[l], all[i].name);
             }
         }
     }
@@ -319,3 +322,4 @@ ds_status ds_metric_grammar_parse(const char *text, const ds_metric_context *ctx
     *out = m;
     return DS_OK;
 }
+

@@ -172,6 +172,12 @@ static ds_status run_all(rctx *c)
             ds_error_prefix(c->err, "match");
         }
     }
+    if (st == DS_OK && a->design) {
+        st = rp_design(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "design");
+        }
+    }
     if (st == DS_OK && a->doe) {
         st = rp_requirement(c);
         if (st != DS_OK) {

@@ -147,6 +147,10 @@ ds_status rp_doe(rctx *c);
 
 ds_status rp_match(rctx *c);
 
+/* ---- sections (report_design.c) ---- */
+
+ds_status rp_design(rctx *c);
+
 /* ---- sections (report_requirement.c) ---- */
 
 ds_status rp_requirement(rctx *c);
