@@ -17,6 +17,10 @@ const [dampspec, scratch, chromiumArg] = process.argv.slice(2);
 const here = path.dirname(fileURLToPath(import.meta.url));
 const web = path.join(here, '..', '..', 'serve', 'web');
 const chromium = chromiumArg || '/usr/bin/chromium';
+// How long to wait for the page to get ready or to redraw. Not a speed bar (speed is measured in
+// bench/bench_serve): generous, so a loaded machine (2 cores running the whole suite) does not fail it.
+// The twin (DS_BREAK_PAGE) is meant to fail, so it need not wait as long.
+const WAIT_MS = process.env.DS_BREAK_PAGE === '1' ? 30000 : 120000;
 let playwright;
 try {
   playwright = createRequire(path.join(web, 'package.json'))('playwright-core');
@@ -61,7 +65,7 @@ try {
     return route.continue();
   });
   await page.goto(server.url + '/');
-  await page.waitForSelector('body[data-state=ready]', { timeout: 20000 });
+  await page.waitForSelector('body[data-state=ready]', { timeout: WAIT_MS });
 
   // What the page shows, and what the API says for the setting the page drew.
   const shown = () => page.evaluate(() => {
@@ -114,7 +118,7 @@ try {
   await page.mouse.move(x0 + 20, box.y + box.height / 2, { steps: 4 });
   await page.mouse.up();
   await page.waitForFunction((seq) => document.body.dataset.state === 'ready' && window.dampspec.last.seq > seq &&
-                                      window.dampspec.last.seq === window.dampspec.seq, before.seq, { timeout: 20000 });
+                                      window.dampspec.last.seq === window.dampspec.seq, before.seq, { timeout: WAIT_MS });
   const after = await shown();
   check(Number(after.ls) > Number(before.ls), `the slider moved LS from ${before.ls} to ${after.ls}`);
   check(after.zeta !== before.zeta && after.body.some((x, i) => x !== before.body[i]), 'the metrics and the plot changed');
@@ -131,7 +135,7 @@ try {
   await page.mouse.move(kb.x + kb.width / 2 + 30, kb.y + kb.height / 2, { steps: 5 });
   await page.mouse.up();
   await page.waitForFunction((seq) => document.body.dataset.state === 'ready' && window.dampspec.last.seq > seq &&
-                                      window.dampspec.last.seq === window.dampspec.seq, after.seq, { timeout: 20000 });
+                                      window.dampspec.last.seq === window.dampspec.seq, after.seq, { timeout: WAIT_MS });
   const dragged = await shown();
   check(Number(dragged.knee) > Number(after.knee), `the knee point dragged the knee from ${after.knee} to ${dragged.knee} m/s`);
   await agrees(dragged, 'after the knee drag');
