@@ -61,7 +61,8 @@ typedef struct ds_sim_options {
        Coordinates stay measured from static equilibrium; the static loads are ds_model_static_loads. */
     int gravity;          /* 1: static loads known (callers report the tyre force as total load too) */
     int lift_off;         /* 1: a tyre only pushes: contact is lost where its total load would go negative
-                             and comes back where the wheel meets the road (needs a tyre) */
+                             and comes back where the wheel meets the road (needs a tyre). Reserved: lift-off
+                             and the stops below are not implemented yet; ds_sim_alloc refuses them (DS_EINVAL) */
     double bump_gap;      /* bump stop: engaged when travel < -bump_gap [m] (> 0), rate bump_k [N/m]; k 0 = none */
     double bump_k;
     double rebound_gap;   /* rebound stop: engaged when travel > rebound_gap [m] (> 0), rate rebound_k [N/m] */

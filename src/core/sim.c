@@ -788,6 +788,10 @@ static ds_status check_options(const ds_sim_options *opt, size_t n_ch, ds_error 
         return ds_error_set(err, DS_EINVAL, "substeps", (double)opt->substeps,
                             "substeps = %u: must be 1 to 10000", opt->substeps);
     }
+    if (opt->lift_off || opt->bump_k != 0.0 || opt->rebound_k != 0.0) {
+        return ds_error_set(err, DS_EINVAL, opt->lift_off ? "lift_off" : "bump_k", NAN,
+                            "tyre lift-off and travel stops are not supported by the simulator yet");
+    }
     if (opt->input_order != 1 && opt->input_order != 3 && opt->input_order != 5) {
         return ds_error_set(err, DS_EINVAL, "input_order", (double)opt->input_order,
                             "input_order = %u: must be 1, 3 or 5", opt->input_order);
