@@ -4,6 +4,8 @@
 #ifndef DAMPSPEC_STATUS_H
 #define DAMPSPEC_STATUS_H
 
+#include <stddef.h>
+
 #include <dampspec/export.h>
 
 #ifdef __cplusplus
@@ -56,6 +58,10 @@ DS_API ds_status ds_error_set(ds_error *err, ds_status code, const char *param, 
 
 /* Prefix the message of err with "prefix: " (used to add context such as a study path). */
 DS_API void ds_error_prefix(ds_error *err, const char *prefix);
+
+/* The system's text for errno value e in buf (len bytes, "error E" when the system has none), returned:
+ * strerror without its shared static buffer (XSI strerror_r), so threads may call it at once. */
+DS_API const char *ds_strerror(int e, char *buf, size_t len);
 
 #ifdef __cplusplus
 }

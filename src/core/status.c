@@ -10,8 +10,8 @@
 const char *ds_status_str(ds_status code)
 {
     switch (code) {
-#define DS_STATUS_CASE(name, text) \
-    case name:                     \
+#define DS_STATUS_CASE(name, text)                                                                                     \
+    case name:                                                                                                         \
         return text;
         DS_STATUS_LIST(DS_STATUS_CASE)
 #undef DS_STATUS_CASE
@@ -56,4 +56,15 @@ void ds_error_prefix(ds_error *err, const char *prefix)
     char buf[sizeof err->msg];
     snprintf(buf, sizeof buf, "%s: %s", prefix, err->msg);
     memcpy(err->msg, buf, sizeof buf);
+}
+
+const char *ds_strerror(int e, char *buf, size_t len)
+{
+    if (buf == NULL || len == 0) {
+        return "";
+    }
+    if (strerror_r(e, buf, len) != 0) {
+        snprintf(buf, len, "error %d", e);
+    }
+    return buf;
 }

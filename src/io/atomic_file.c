@@ -17,13 +17,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* The system's text for errno e (XSI strerror_r: thread-safe, no allocation). */
+/* The system's text for errno e (status.h: thread-safe, no allocation). */
 static const char *reason(int e, char *buf, size_t size)
 {
-    if (strerror_r(e, buf, size) != 0) {
-        snprintf(buf, size, "error %d", e);
-    }
-    return buf;
+    return ds_strerror(e, buf, size);
 }
 
 static void release(ds_atomic_file *af)
@@ -100,8 +97,8 @@ static ds_status resolve(const char *path, char **final, ds_atomic_mode *mode, m
             if (stat(resolved, &st) != 0) {
                 char why[128];
                 const int e = errno;
-                ds_status s = ds_error_set(err, DS_EIO, "path", NAN, "cannot read '%s' (target of '%s'): %s",
-                                           resolved, path, reason(e, why, sizeof why));
+                ds_status s = ds_error_set(err, DS_EIO, "path", NAN, "cannot read '%s' (target of '%s'): %s", resolved,
+                                           path, reason(e, why, sizeof why));
                 free(resolved);
                 return s;
             }
@@ -202,7 +199,7 @@ ds_status ds_atomic_commit(ds_atomic_file *af, ds_error *err)
     }
     char why[128];
     ds_status st = DS_OK;
-    const char *shown = af->mode == DS_ATOMIC_STDOUT  ? "standard output"
+    const char *shown = af->mode == DS_ATOMIC_STDOUT   ? "standard output"
                         : af->mode == DS_ATOMIC_DIRECT ? af->path
                                                        : af->tmp_path;
     /* A failed write sets the stream's error flag (the buffered tail fails only at the flush or close):

@@ -779,7 +779,7 @@ ds_status ds_plot_write(const ds_plot_figure *fig, const char *path, ds_plot_for
         resolved = realpath(path, NULL);
         if (resolved == NULL) {
             return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot resolve the symbolic link '%s': %s", path,
-                                strerror(errno));
+                                ds_strerror(errno, (char[128]){0}, 128));
         }
     }
     ds_status written = plot_to(fig, resolved != NULL ? resolved : path, format, err);
@@ -798,7 +798,7 @@ static ds_status plot_to(const ds_plot_figure *fig, const char *path, ds_plot_fo
     /* PLplot would only warn about an unwritable file; find out first, so the error names the path. */
     FILE *probe = fopen(tmp, "wb");
     if (probe == NULL) {
-        return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot write '%s': %s", tmp, strerror(errno));
+        return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot write '%s': %s", tmp, ds_strerror(errno, (char[128]){0}, 128));
     }
     fclose(probe);
 
@@ -838,7 +838,7 @@ static ds_status plot_to(const ds_plot_figure *fig, const char *path, ds_plot_fo
     if (rename(tmp, path) != 0) {
         int e = errno;
         remove(tmp);
-        return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot rename '%s' to '%s': %s", tmp, path, strerror(e));
+        return ds_error_set(err, DS_EIO, "path", NAN, "plot: cannot rename '%s' to '%s': %s", tmp, path, ds_strerror(e, (char[128]){0}, 128));
     }
     return DS_OK;
 }

@@ -252,7 +252,7 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
         int e = errno;
         free(c);
         return ds_error_set(err, DS_EIO, "output", NAN, "cannot create a temporary folder beside '%s': %s", dir,
-                            strerror(e));
+                            ds_strerror(e, (char[128]){0}, 128));
     }
     chmod(c->dir, 0755); /* mkdtemp makes it private; the output is an ordinary folder */
     c->root = json_object();
@@ -291,7 +291,7 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
             snprintf(old, sizeof old, "%s.old-XXXXXX", dir);
             if (mkdtemp(old) == NULL || rename(dir, old) != 0) {
                 st = ds_error_set(err, DS_EIO, "output", NAN, "cannot move the old '%s' aside: %s", dir,
-                                  strerror(errno));
+                                  ds_strerror(errno, (char[128]){0}, 128));
                 if (old[0] != '\0') {
                     rmdir(old);
                 }
@@ -299,7 +299,7 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
         }
         if (st == DS_OK && rename(c->dir, dir) != 0) {
             st = ds_error_set(err, DS_EIO, "output", NAN, "cannot rename '%s' to '%s': %s", c->dir, dir,
-                              strerror(errno));
+                              ds_strerror(errno, (char[128]){0}, 128));
             if (exists) {
                 rename(old, dir);
             }

@@ -63,7 +63,8 @@ ds_status rp_embed_png(rctx *c, const char *path, const char *alt, const char *c
 {
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
-        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot read back '%s': %s", path, strerror(errno));
+        return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot read back '%s': %s", path,
+                            ds_strerror(errno, (char[128]){0}, 128));
     }
     fseek(f, 0, SEEK_END);
     long size = ftell(f);

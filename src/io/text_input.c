@@ -78,7 +78,7 @@ ds_status ds_text_read_file(const char *path, char **text, size_t *len, ds_error
     FILE *fp = fopen(path, "rb");
     if (fp == NULL) {
         const int e = errno;
-        return ds_error_set(err, DS_EIO, "path", NAN, "cannot open '%s': %s", path, strerror(e));
+        return ds_error_set(err, DS_EIO, "path", NAN, "cannot open '%s': %s", path, ds_strerror(e, (char[128]){0}, 128));
     }
     struct stat sb;
     if (fstat(fileno(fp), &sb) == 0) {
@@ -114,7 +114,7 @@ ds_status ds_text_read_file(const char *path, char **text, size_t *len, ds_error
             if (ferror(fp)) {
                 const int e = errno;
                 st = ds_error_set(err, DS_EIO, "path", NAN, "cannot read '%s': %s", path,
-                                  e != 0 ? strerror(e) : "read error");
+                                  e != 0 ? ds_strerror(e, (char[128]){0}, 128) : "read error");
             }
             break;
         }
