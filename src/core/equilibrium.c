@@ -4,8 +4,7 @@
 
 #include <math.h>
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
+#include <dampspec/lu.h>
 
 ds_status ds_model_static_equilibrium(const ds_model *model, const double y_end[], double q[], ds_error *err)
 {
@@ -24,26 +23,11 @@ ds_status ds_model_static_equilibrium(const ds_model *model, const double y_end[
             a[i * dof + j] = model->K[i][j];
         }
     }
-    gsl_matrix_view A = gsl_matrix_view_array(a, dof, dof);
-    gsl_vector_view B = gsl_vector_view_array(b, dof);
-    gsl_vector_view X = gsl_vector_view_array(x, dof);
-    gsl_permutation p = {dof, perm_data};
-    int signum;
-    int rc = gsl_linalg_LU_decomp(&A.matrix, &p, &signum);
-    if (rc == GSL_SUCCESS) {
-        for (size_t i = 0; i < dof; i++) {
-            if (gsl_matrix_get(&A.matrix, i, i) == 0.0) {
-                rc = GSL_ESING;
-            }
-        }
+    /* Our own LU in caller storage: GSL 2.7's gsl_linalg_LU_decomp allocates its pivots unchecked. */
+    if (ds_lu_decomp(dof, a, dof, perm_data, NULL, NULL) != DS_OK) {
+        return ds_error_set(err, DS_ENUMERIC, "K", NAN, "stiffness matrix is singular: no static equilibrium");
     }
-    if (rc == GSL_SUCCESS) {
-        rc = gsl_linalg_LU_solve(&A.matrix, &p, &B.vector, &X.vector);
-    }
-    if (rc != GSL_SUCCESS) {
-        return ds_error_set(err, DS_ENUMERIC, "K", NAN, "stiffness matrix is singular (%s): no static equilibrium",
-                            gsl_strerror(rc));
-    }
+    ds_lu_solve(dof, a, dof, perm_data, b, x);
     for (size_t i = 0; i < dof; i++) {
         q[i] = x[i];
     }

@@ -10,7 +10,6 @@
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_matrix.h>
-#include <gsl/gsl_permutation.h>
 
 #include <dampspec/damper.h>
 #include <dampspec/model.h>
@@ -60,9 +59,6 @@ typedef struct ds_region_ws {
     gsl_matrix *A;
     gsl_vector_complex *eval;
     gsl_matrix_complex *evec;
-    gsl_matrix_complex *lu;
-    gsl_matrix_complex *inv;
-    gsl_permutation *perm;
     gsl_eigen_nonsymmv_workspace *eig;
 } ds_region_ws;
 

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
+#include <dampspec/lu.h>
 
 /* Largest accepted condition estimate of the eigenvector matrix: beyond it the region is too close to a
  * defective (critically damped) system for the modal form to keep 1e-9 accuracy. */
@@ -77,11 +77,8 @@ ds_status ds_region_ws_init(ds_region_ws *ws, size_t n, size_t n_wheels, unsigne
     ws->A = gsl_matrix_alloc(n, n);
     ws->eval = gsl_vector_complex_alloc(n);
     ws->evec = gsl_matrix_complex_alloc(n, n);
-    ws->lu = gsl_matrix_complex_alloc(n, n);
-    ws->inv = gsl_matrix_complex_alloc(n, n);
-    ws->perm = gsl_permutation_alloc(n);
     ws->eig = gsl_eigen_nonsymmv_alloc(n);
-    if (!ws->A || !ws->eval || !ws->evec || !ws->lu || !ws->inv || !ws->perm || !ws->eig) {
+    if (!ws->A || !ws->eval || !ws->evec || !ws->eig) {
         ds_region_ws_free(ws);
         return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the eigen-solver workspace");
     }
@@ -91,16 +88,8 @@ ds_status ds_region_ws_init(ds_region_ws *ws, size_t n, size_t n_wheels, unsigne
      * (order-1)/2 derivatives at both ends. Row m of the constraint matrix evaluates datum m. */
     size_t nj = ws->n_jet;
     size_t per_end = nj / 2;
-    gsl_matrix *C = gsl_matrix_calloc(nj, nj);
-    gsl_matrix *Ci = gsl_matrix_alloc(nj, nj);
-    gsl_permutation *p = gsl_permutation_alloc(nj);
-    if (!C || !Ci || !p) {
-        gsl_matrix_free(C);
-        gsl_matrix_free(Ci);
-        gsl_permutation_free(p);
-        ds_region_ws_free(ws);
-        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the Hermite matrix");
-    }
+    double C[DS_SIM_MAX_JET * DS_SIM_MAX_JET];
+    size_t p[DS_SIM_MAX_JET];
     for (size_t m = 0; m < nj; m++) {
         unsigned d = jet_derivative(order, m);
         int at_one = m >= per_end;
@@ -109,26 +98,15 @@ ds_status ds_region_ws_init(ds_region_ws *ws, size_t n, size_t n_wheels, unsigne
             if (k >= d) {
                 v = at_one ? falling(k, d) : (k == d ? falling(k, d) : 0.0);
             }
-            gsl_matrix_set(C, m, k, v);
+            C[m * nj + k] = v;
         }
     }
-    int sign = 0;
-    int rc = gsl_linalg_LU_decomp(C, p, &sign);
-    if (rc == GSL_SUCCESS) {
-        rc = gsl_linalg_LU_invert(C, p, Ci);
-    }
-    for (size_t k = 0; k < nj; k++) {
-        for (size_t m = 0; m < nj; m++) {
-            ws->H[k][m] = gsl_matrix_get(Ci, k, m);
-        }
-    }
-    gsl_matrix_free(C);
-    gsl_matrix_free(Ci);
-    gsl_permutation_free(p);
-    if (rc != GSL_SUCCESS) {
+    /* Our own LU in caller storage: GSL 2.7's LU decompositions allocate their pivots unchecked. */
+    if (ds_lu_decomp(nj, C, nj, p, NULL, NULL) != DS_OK) {
         ds_region_ws_free(ws);
-        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "Hermite matrix is singular (%s)", gsl_strerror(rc));
+        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "Hermite matrix of order %u is singular", order);
     }
+    ds_lu_invert(nj, C, nj, p, &ws->H[0][0], DS_SIM_MAX_JET);
     return DS_OK;
 }
 
@@ -140,9 +118,6 @@ void ds_region_ws_free(ds_region_ws *ws)
     gsl_matrix_free(ws->A);
     gsl_vector_complex_free(ws->eval);
     gsl_matrix_complex_free(ws->evec);
-    gsl_matrix_complex_free(ws->lu);
-    gsl_matrix_complex_free(ws->inv);
-    gsl_permutation_free(ws->perm);
     if (ws->eig) {
         gsl_eigen_nonsymmv_free(ws->eig);
     }
@@ -292,25 +267,26 @@ ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *
         return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigen-solver failed on a damper region (%s)",
                             gsl_strerror(rc));
     }
-    gsl_matrix_complex_memcpy(ws->lu, ws->evec);
-    int sign = 0;
-    rc = gsl_linalg_complex_LU_decomp(ws->lu, ws->perm, &sign);
-    if (rc == GSL_SUCCESS) {
-        rc = gsl_linalg_complex_LU_invert(ws->lu, ws->perm, ws->inv);
+    /* W = V^-1 by our own LU (no allocation inside). */
+    double complex lu[DS_MAX_STATE * DS_MAX_STATE];
+    size_t perm[DS_MAX_STATE];
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < n; j++) {
+            gsl_complex v = gsl_matrix_complex_get(ws->evec, i, j);
+            lu[i * n + j] = GSL_REAL(v) + I * GSL_IMAG(v);
+        }
     }
-    if (rc != GSL_SUCCESS) {
-        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigenvectors of a damper region are singular (%s)",
-                            gsl_strerror(rc));
+    if (ds_lu_complex_decomp(n, lu, n, perm, NULL, NULL) != DS_OK) {
+        return ds_error_set(err, DS_ENUMERIC, NULL, NAN, "eigenvectors of a damper region are singular");
     }
+    ds_lu_complex_invert(n, lu, n, perm, &sys->W[0][0], DS_MAX_STATE);
     double vmax = 0.0, wmax = 0.0;
     for (size_t i = 0; i < n; i++) {
         gsl_complex e = gsl_vector_complex_get(ws->eval, i);
         sys->lam[i] = GSL_REAL(e) + I * GSL_IMAG(e);
         for (size_t j = 0; j < n; j++) {
             gsl_complex v = gsl_matrix_complex_get(ws->evec, i, j);
-            gsl_complex w = gsl_matrix_complex_get(ws->inv, i, j);
             sys->V[i][j] = GSL_REAL(v) + I * GSL_IMAG(v);
-            sys->W[i][j] = GSL_REAL(w) + I * GSL_IMAG(w);
             vmax = fmax(vmax, cabs(sys->V[i][j]));
             wmax = fmax(wmax, cabs(sys->W[i][j]));
         }
