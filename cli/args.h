@@ -156,6 +156,10 @@ json_t *cli_modes_array(const ds_model *model, const ds_modes *modes);
    with each number rewritten to 10 significant digits (%.10g) for a person to read: "2536.3439999999996"
    becomes "2536.344". Words and separators are kept; JSON and CSV keep the full text. */
 void cli_display_numbers(const char *text, char *out, size_t len);
+/* Once at start (main): remember any failed jansson allocation (cli/json_memory.c); then
+   cli_json_out_of_memory() is 1 and no JSON built since may be printed or written as complete. */
+void cli_json_track_memory(void);
+int  cli_json_out_of_memory(void);
 /* The same damper at every mount. */
 void cli_fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS]);
 /* The dampers of c at its model's mounts (c->dampers: the base curve, with --mount-damper's). */

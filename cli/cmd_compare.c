@@ -332,8 +332,8 @@ static int case_metrics(const cli_common *c, ds_compare_case *lc, ds_metric *out
 /* Record length of a sweep case given without a duration: the library's ring-out rule
  * (ds_metrics_sweep_duration: T + 30 time constants of the slowest mode), the longest over the dampers, so
  * every damper is judged on the same record. */
-static double sweep_case_duration(const ds_model *model, const ds_compare_entry entries[], size_t n_dampers,
-                                  const ds_road *road)
+static int sweep_case_duration(const ds_model *model, const ds_compare_entry entries[], size_t n_dampers,
+                               const ds_road *road, double *out)
 {
     double longest = 0.0;
     for (size_t d = 0; d < n_dampers; d++) {
@@ -341,10 +341,16 @@ static double sweep_case_duration(const ds_model *model, const ds_compare_entry 
         for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
             at_mounts[j] = entries[d].damper;
         }
-        double t = ds_metrics_sweep_duration(model, at_mounts, model->n_mounts, road);
+        double t = 0.0;
+        ds_error err;
+        ds_error_clear(&err);
+        if (ds_metrics_sweep_record(model, at_mounts, model->n_mounts, road, &t, &err) != DS_OK) {
+            return cli_error(&err, err.code == DS_EINVAL ? 2 : 1); /* no default length hides a failure */
+        }
         longest = t > longest ? t : longest;
     }
-    return longest;
+    *out = longest;
+    return 0;
 }
 
 int cmd_compare(int argc, char **argv)
@@ -472,7 +478,7 @@ int cmd_compare(int argc, char **argv)
     size_t n_parsed = 0;
     if (rc == 0 && !grouped) {
         if (c.road.kind == DS_ROAD_SWEEP && !duration_given) {
-            c.sim.duration = sweep_case_duration(&c.model, entries, n_dampers, &c.road);
+            rc = sweep_case_duration(&c.model, entries, n_dampers, &c.road, &c.sim.duration);
         }
         snprintf(cases[0].name, sizeof cases[0].name, "%s",
                  c.road.kind == DS_ROAD_STEP    ? "step"
@@ -498,7 +504,7 @@ int cmd_compare(int argc, char **argv)
         cases[k].road = loads[k].road;
         cases[k].sim = loads[k].sim;
         if (loads[k].road.kind == DS_ROAD_SWEEP && !loads[k].duration_given && !duration_given) {
-            cases[k].sim.duration = sweep_case_duration(&c.model, entries, n_dampers, &loads[k].road);
+            rc = sweep_case_duration(&c.model, entries, n_dampers, &loads[k].road, &cases[k].sim.duration);
         }
     }
     const size_t cap = n_resp_text ? n_resp_text : DS_METRICS_MAX;

@@ -363,7 +363,9 @@ static int run(cli_common *c, sweep_args *a)
     cli_mount_dampers(c, dampers);
     if (!a->duration_given) {
         /* T + 30 time constants of the slowest linearised mode (metrics.h): the rule doe and compare use. */
-        c->sim.duration = ds_metrics_sweep_duration(&c->model, dampers, c->model.n_mounts, road);
+        if (ds_metrics_sweep_record(&c->model, dampers, c->model.n_mounts, road, &c->sim.duration, &err) != DS_OK) {
+            return cli_error(&err, err.code == DS_EINVAL ? 2 : 1);
+        }
     } else if (c->sim.duration < road->sweep_time) {
         /* A record that stops inside the sweep never saw its upper frequencies: their bins would hold
            leakage, not a response, and the band numbers there would mean nothing. */

@@ -98,6 +98,7 @@ int main(int argc, char **argv)
 static int dispatch(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    cli_json_track_memory();
     if (argc < 2) {
         usage(stdout);
         return 0;
@@ -128,7 +129,13 @@ static int dispatch(int argc, char **argv)
     } else {
         const command *cmd = find(name);
         if (cmd != NULL) {
-            const int rc = cmd->run(argc - 1, argv + 1);
+            int rc = cmd->run(argc - 1, argv + 1);
+            if (rc == 0 && cli_json_out_of_memory()) {
+                /* A result was built while an allocation failed: it may be incomplete. */
+                fprintf(stderr, "dampspec: error: out of memory: the results may be incomplete
+");
+                rc = 1;
+            }
             cli_flush_warnings(rc);
             return rc;
         }

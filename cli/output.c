@@ -79,7 +79,8 @@ void cli_print_run_header(const cli_common *c, size_t samples)
 int cli_print_json(const json_t *root)
 {
     char *text = root != NULL ? ds_json_dumps(root, 2) : NULL;
-    if (text == NULL) {
+    if (text == NULL || cli_json_out_of_memory()) {
+        free(text);
         fprintf(stderr, "dampspec: error: out of memory writing JSON\n");
         return 1;
     }
@@ -90,7 +91,8 @@ int cli_print_json(const json_t *root)
 
 int cli_write_text(const char *path, char *text)
 {
-    if (text == NULL) {
+    if (text == NULL || cli_json_out_of_memory()) {
+        free(text);
         fprintf(stderr, "dampspec: error: out of memory writing %s\n", path);
         return 1;
     }

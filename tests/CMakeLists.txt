@@ -48,3 +48,6 @@ endif()
 add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
 add_test(NAME layers_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
 set_tests_properties(layers layers_self_test PROPERTIES LABELS layers)
+
+# Allocation-failure injection (label alloc).
+add_subdirectory(alloc)

@@ -120,13 +120,20 @@ DS_API size_t ds_metric_undefined_reason(const ds_metric *m, const ds_model *mod
  * DS_METRICS_RING_OUT_TIME_CONSTANTS time constants 1/|Re p| of the slowest decaying mode of model with
  * dampers linearised as ds_modes_compute does (e^-30 ~ 1e-13 of the response is left), rounded up to
  * whole seconds and at least DS_METRICS_RING_OUT_MIN_S; DS_METRICS_RING_OUT_FALLBACK_S when no mode decays
- * or the modes cannot be computed. */
+ * (an undamped car). */
 #define DS_METRICS_RING_OUT_TIME_CONSTANTS 30.0
 #define DS_METRICS_RING_OUT_MIN_S 2.0      /* [s] */
 #define DS_METRICS_RING_OUT_FALLBACK_S 10.0 /* [s] */
 
 /* Record length [s] a sweep run of model with dampers[0..n_dampers) on road needs so its response has
- * rung out: road->sweep_time + the tail above. NaN for a road that is not a sweep or a NULL argument. */
+ * rung out: *duration (OUT) = road->sweep_time + the tail above. Statuses: DS_EINVAL for a NULL argument
+ * or a road that is not a sweep; those of ds_modes_compute (DS_ENOMEM, DS_ENUMERIC, DS_EBADLEN), never
+ * hidden behind a default length. *duration is untouched on failure. */
+DS_API ds_status ds_metrics_sweep_record(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                         const ds_road *road, double *duration, ds_error *err);
+
+/* ds_metrics_sweep_record's length, or NaN when it fails (use the status form where a failure must be
+ * reported). */
 DS_API double ds_metrics_sweep_duration(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
                                         const ds_road *road);
 

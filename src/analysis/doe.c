@@ -1007,7 +1007,11 @@ ds_status ds_doe_simulate_mounts(const ds_doe_factor f[], size_t k, const ds_veh
                 free(durations);
                 return st;
             }
-            ring_out[slot] = ds_metrics_sweep_duration(&model, dampers, model.n_mounts, road);
+            st = ds_metrics_sweep_record(&model, dampers, model.n_mounts, road, &ring_out[slot], err);
+            if (st != DS_OK) {
+                free(durations);
+                return st;
+            }
             if (auto_duration) {
                 durations[slot] = ring_out[slot];
             }

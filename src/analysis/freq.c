@@ -18,6 +18,7 @@ static const double RAD_TO_DEG = 57.295779513082320876798154814105;
  * before they cancel) means the system is singular to working precision: an undamped car driven
  * exactly at a natural frequency. The solution would be pure rounding noise (condition >~ 1e14). */
 #define SINGULAR_ROUNDINGS 16.0
+#define FRF_STACK_POINTS 8 /* up to this many points the scratch results live on the stack */
 
 typedef double complex cplx;
 
@@ -96,9 +97,10 @@ ds_status ds_frf_compute_linear(const ds_model *model, const double c_mount[], i
 
     /* Results go to a scratch array first (allocated once per call), so out is untouched if a
      * frequency turns out singular. */
-    ds_frf_point *res = malloc(n * sizeof *res);
+    ds_frf_point small[FRF_STACK_POINTS]; /* a few points need no allocation (no failure to hide) */
+    ds_frf_point *res = n <= FRF_STACK_POINTS ? small : malloc(n * sizeof *res);
     if (res == NULL) {
-        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "cannot allocate %zu frequency-response points", n);
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for %zu frequency-response points", n);
     }
 
     /* The model's input pattern, and the anti-phase wheels on -y (ds_model_wheel_sign). */
@@ -130,7 +132,9 @@ ds_status ds_frf_compute_linear(const ds_model *model, const double c_mount[], i
             }
         }
         if (complex_solve(Z, X, dof, SINGULAR_ROUNDINGS * (double)dof * DBL_EPSILON * scale) != 0) {
-            free(res);
+            if (res != small) {
+                free(res);
+            }
             return ds_error_set(err, DS_ENUMERIC, "f_hz", f_hz[i],
                                 "the %s model is singular at f_hz[%zu] = %.17g Hz (undamped resonance): add damping "
                                 "or move the frequency",
@@ -170,7 +174,9 @@ ds_status ds_frf_compute_linear(const ds_model *model, const double c_mount[], i
         }
     }
     memcpy(out, res, n * sizeof *res);
-    free(res);
+    if (res != small) {
+        free(res);
+    }
     return DS_OK;
 }
 

@@ -239,6 +239,7 @@ typedef struct match_problem {
     const char *label;     /* body label */
     double tre, tim, tmag; /* target pole and |p| */
     ds_status status;      /* failure inside an evaluation */
+    int out_of_memory;     /* an evaluation ran out of memory: the search must stop, not wander */
     ds_error err;
 } match_problem;
 
@@ -249,6 +250,7 @@ static ds_status evaluate(match_problem *pb, double a, double b, double f[2], do
     ds_status st = car_modes(&pb->car, pb->c0 * exp(b), &modes, &pb->err);
     if (st != DS_OK) {
         pb->status = st;
+        pb->out_of_memory |= st == DS_ENOMEM;
         return st;
     }
     const ds_mode *m = pick_body(&modes, pb->label, pb->tre, pb->tim);
@@ -332,7 +334,8 @@ static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double
     gsl_vector_set(x0, 1, x[1]);
     int converged = 0;
     *res = INFINITY;
-    if (gsl_multiroot_fsolver_set(s, &fn, x0) == GSL_SUCCESS) {
+    int gs = gsl_multiroot_fsolver_set(s, &fn, x0);
+    if (gs == GSL_SUCCESS) {
         size_t it = 0;
         for (;;) {
             const gsl_vector *f = gsl_multiroot_fsolver_f(s);
@@ -344,7 +347,7 @@ static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double
                 converged = 1;
                 break;
             }
-            if (it >= max_iter || gsl_multiroot_fsolver_iterate(s) != GSL_SUCCESS) {
+            if (it >= max_iter || (gs = gsl_multiroot_fsolver_iterate(s)) != GSL_SUCCESS) {
                 break;
             }
             it++;
@@ -355,6 +358,10 @@ static int solve_hybrids(match_problem *pb, double x[2], size_t max_iter, double
     }
     gsl_multiroot_fsolver_free(s);
     gsl_vector_free(x0);
+    /* GSL's finite-difference Jacobian allocates at every step: its failure is ours to report. */
+    if (gs == GSL_ENOMEM || pb->out_of_memory) {
+        return -1;
+    }
     return converged;
 }
 
@@ -579,7 +586,7 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
         /* Hybrids stalls where |f| has a local minimum: either the target is out of reach, or the start
          * was poor. Search the closest reachable pole; if it is (nearly) the target, polish it. */
         pb.status = DS_OK;
-        if (closest_reachable(&pb, x) < 0) {
+        if (closest_reachable(&pb, x) < 0 || pb.out_of_memory) {
             return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the minimiser");
         }
         double f[2];
@@ -589,6 +596,9 @@ ds_status ds_match_compute(const ds_vehicle *ref, const ds_damper *damper, const
         if (hypot(f[0], f[1]) <= POLISH_THRESHOLD) {
             double x2[2] = {x[0], x[1]};
             conv = solve_hybrids(&pb, x2, o.max_iter, o.epsrel, &iter2, &res);
+            if (conv < 0) {
+                return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the root finder");
+            }
             if (conv > 0) {
                 x[0] = x2[0];
                 x[1] = x2[1];

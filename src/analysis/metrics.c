@@ -597,29 +597,45 @@ size_t ds_metric_undefined_reason(const ds_metric *m, const ds_model *model, con
 
 /* ---------------------------------------------------------------- sweep duration */
 
-double ds_metrics_sweep_duration(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
-                                 const ds_road *road)
+ds_status ds_metrics_sweep_record(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                  const ds_road *road, double *duration, ds_error *err)
 {
-    if (model == NULL || dampers == NULL || road == NULL || road->kind != DS_ROAD_SWEEP) {
-        return NAN;
+    if (model == NULL || dampers == NULL || road == NULL || duration == NULL) {
+        return ds_error_set(err, DS_EINVAL, NULL, NAN, "sweep record: model, dampers, road and duration are required");
+    }
+    if (road->kind != DS_ROAD_SWEEP) {
+        return ds_error_set(err, DS_EINVAL, "road", NAN, "sweep record: the road is not a sweep");
     }
     /* The slowest decay rate sigma = |Re p| of the linearised car: its free response after the sweep's
-     * end falls as exp(-sigma t), so 30 / sigma seconds take it to e^-30 (1e-13) of where it was. */
+     * end falls as exp(-sigma t), so 30 / sigma seconds take it to e^-30 (1e-13) of where it was. A
+     * failure of the modes (out of memory, a numerical failure) is the caller's to report: a default
+     * length would silently change the record and every number read from it. */
     ds_modes modes;
+    ds_status st = ds_modes_compute(model, dampers, n_dampers, &modes, err);
+    if (st != DS_OK) {
+        return st;
+    }
     double sigma = INFINITY;
-    if (n_dampers == model->n_mounts && ds_modes_compute(model, dampers, n_dampers, &modes, NULL) == DS_OK) {
-        for (size_t k = 0; k < modes.n; k++) {
-            double s = fabs(modes.mode[k].re);
-            if (s > 0.0 && s < sigma) {
-                sigma = s;
-            }
+    for (size_t k = 0; k < modes.n; k++) {
+        double s = fabs(modes.mode[k].re);
+        if (s > 0.0 && s < sigma) {
+            sigma = s;
         }
     }
+    /* No decaying mode at all (an undamped car) is an outcome, not a failure: the documented fallback. */
     double tail = isfinite(sigma) ? ceil(DS_METRICS_RING_OUT_TIME_CONSTANTS / sigma) : DS_METRICS_RING_OUT_FALLBACK_S;
     if (tail < DS_METRICS_RING_OUT_MIN_S) {
         tail = DS_METRICS_RING_OUT_MIN_S;
     }
-    return road->sweep_time + tail;
+    *duration = road->sweep_time + tail;
+    return DS_OK;
+}
+
+double ds_metrics_sweep_duration(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                 const ds_road *road)
+{
+    double d = NAN;
+    return ds_metrics_sweep_record(model, dampers, n_dampers, road, &d, NULL) == DS_OK ? d : NAN;
 }
 
 /* ---------------------------------------------------------------- default and full sets */
@@ -907,9 +923,11 @@ static ds_status spectral_metrics(const ds_model *model, const ds_damper dampers
     if (u == NULL) {
         return st;
     }
-    ds_spectral *sp = ds_spectral_alloc(ch->n, &so, err);
+    ds_error local; /* says why when the caller passes no record (DS_ENOMEM, not a guess) */
+    ds_error_clear(&local);
+    ds_spectral *sp = ds_spectral_alloc(ch->n, &so, err != NULL ? err : &local);
     if (sp == NULL) {
-        return err ? err->code : DS_ENUMERIC;
+        return err != NULL ? err->code : local.code;
     }
     size_t nb = ds_spectral_bins(sp);
     double *f_hz = malloc(2 * nb * sizeof *f_hz);
@@ -1058,7 +1076,10 @@ ds_status ds_metrics_evaluate(const ds_model *model, const ds_damper dampers[], 
     if (opt != NULL && road != NULL && road->kind == DS_ROAD_SWEEP && opt->duration == DS_METRICS_DURATION_AUTO) {
         /* The sweep plus its ring-out, so the whole-record estimate sees the response die away. */
         o = *opt;
-        o.duration = ds_metrics_sweep_duration(model, dampers, n_dampers, road);
+        ds_status st = ds_metrics_sweep_record(model, dampers, n_dampers, road, &o.duration, err);
+        if (st != DS_OK) {
+            return st;
+        }
         opt = &o;
     }
     ds_status st = ds_simulate(model, dampers, n_dampers, road, opt, &ch, err);

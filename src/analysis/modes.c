@@ -436,7 +436,7 @@ static ds_status solve_poles(const ds_model *model, const double c_mount[], cons
     gsl_matrix_complex *evec = gsl_matrix_complex_alloc(n, n);
     gsl_eigen_nonsymmv_workspace *w = gsl_eigen_nonsymmv_alloc(n);
     if (a == NULL || eval == NULL || evec == NULL || w == NULL) {
-        st = ds_error_set(err, DS_ENOMEM, NULL, NAN, "cannot allocate the %zu x %zu eigen-solver workspace", n, n);
+        st = ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the %zu x %zu eigen-solver workspace", n, n);
         goto done;
     }
     for (size_t i = 0; i < n; i++) {

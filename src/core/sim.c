@@ -1123,8 +1123,9 @@ ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err)
     ch->data = malloc(n * sim->n_ch * sizeof *ch->data);
     if (ch->data == NULL) {
         free(ch);
-        return ds_error_set(err, DS_ETOOBIG, "duration", sim->opt.duration,
-                            "cannot allocate %zu samples of %zu channels", n, sim->n_ch);
+        /* The size was accepted by check_options: failing now is the machine's memory, not the input. */
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for %zu samples of %zu channels (%.3g GB)",
+                            n, sim->n_ch, (double)n * (double)sim->n_ch * (double)sizeof *ch->data / 1e9);
     }
     for (size_t i = 0; i < n; i++) {
         if (i > 0) {
@@ -1143,9 +1144,12 @@ ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err)
 ds_status ds_simulate(const ds_model *model, const ds_damper dampers[], size_t n_dampers, const ds_road *road,
                       const ds_sim_options *opt, ds_channels **out, ds_error *err)
 {
-    ds_sim *s = ds_sim_alloc(model, dampers, n_dampers, road, opt, err);
+    /* A local record when the caller passes none, so the status says why (DS_ENOMEM, DS_ETOOBIG, ...). */
+    ds_error local;
+    ds_error_clear(&local);
+    ds_sim *s = ds_sim_alloc(model, dampers, n_dampers, road, opt, err != NULL ? err : &local);
     if (s == NULL) {
-        return err ? err->code : DS_EINVAL;
+        return err != NULL ? err->code : local.code;
     }
     ds_status st = ds_sim_run(s, out, err);
     ds_sim_free(s);
