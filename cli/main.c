@@ -98,7 +98,9 @@ int main(int argc, char **argv)
 static int dispatch(int argc, char **argv)
 {
     gsl_set_error_handler_off();
-    cli_json_track_memory();
+    if (argc < 2 || strcmp(argv[1], "serve") != 0) {
+        cli_json_track_memory(); /* one result per process (the server answers each request itself) */
+    }
     if (argc < 2) {
         usage(stdout);
         return 0;
@@ -132,8 +134,7 @@ static int dispatch(int argc, char **argv)
             int rc = cmd->run(argc - 1, argv + 1);
             if (rc == 0 && cli_json_out_of_memory()) {
                 /* A result was built while an allocation failed: it may be incomplete. */
-                fprintf(stderr, "dampspec: error: out of memory: the results may be incomplete
-");
+                fprintf(stderr, "dampspec: error: out of memory: the results may be incomplete\n");
                 rc = 1;
             }
             cli_flush_warnings(rc);
