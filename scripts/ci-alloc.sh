@@ -1,0 +1,9 @@
+#!/bin/sh
+# ci-alloc.sh: allocation-failure injection (tests/alloc): builds into build-alloc with the alloc tests
+# registered and runs them (ctest label alloc). Every N-th allocation of a small case of simulate,
+# sweep, doe, match and run fails once; see tests/alloc/run.sh for what each outcome must be.
+set -eu
+cd "$(dirname "$0")/.."
+cmake -S . -B build-alloc -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDS_ALLOC_TESTS=ON >/dev/null
+cmake --build build-alloc -j "$(nproc)" --target dampspec ds_failalloc
+ctest --test-dir build-alloc -L alloc --output-on-failure -j "$(nproc)"
