@@ -218,7 +218,10 @@ ds_status ds_sweep_run(const ds_model *m, const ds_damper dampers[], size_t n_da
     }
     ds_sim_options so_sim = *sim;
     if (so_sim.duration == DS_METRICS_DURATION_AUTO) {
-        so_sim.duration = ds_metrics_sweep_duration(m, dampers, n_dampers, road);
+        st = ds_metrics_sweep_record(m, dampers, n_dampers, road, &so_sim.duration, err); /* no default hides a failure */
+        if (st != DS_OK) {
+            return st;
+        }
     }
     sim = &so_sim;
     ds_spectral_options so = opt->spectral;
