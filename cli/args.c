@@ -290,6 +290,11 @@ void cli_help_common(FILE *out, int with_input)
                  "  lengths 1e-3..1e3 m, speed 1e-2..1e3 m/s; damper slopes 0..1e8 N s/m, knees 1e-6..100 m/s;\n"
                  "  |step| and sweep amplitude 1e-9..10 m, sweep velocity 1e-9..100 m/s, sweep 1e-4..1e6 Hz;\n"
                  "  duration, ramp and sweep time up to 1e7 s; rate 1e-3..1e8 Hz.\n");
+    fprintf(out, "LIMITS:\n"
+                 "  --max-memory BYTES  budget for the work every command estimates before it starts (recorded\n"
+                 "                      channels, FFT buffers, DoE runs; default %.3g): larger work is refused,\n"
+                 "                      exit 2, naming the options that make it large\n",
+            DS_BUDGET_DEFAULT_BYTES);
     fprintf(out, "Every option also takes the form --name=value.\n");
 }
 
@@ -546,7 +551,7 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
     static const char *const valued[] = {
         "model",     "cs",       "rebound", "compression", "damper-table", "step", "ramp", "sweep",    "sweep-law",
         "amplitude", "velocity", "phase",   "profile",     "duration",     "rate", "csv",  "substeps", "input-order",
-        "excitation"};
+        "excitation", "max-memory"};
     for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
         known = strcmp(name, valued[k]) == 0;
     }
@@ -710,6 +715,10 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         rc = parse_bounded(flag, value, POSITIVE, 0.0, TIME_MAX, "s", &c->sim.duration);
     } else if (strcmp(name, "rate") == 0) {
         rc = parse_bounded(flag, value, POSITIVE, RATE_MIN, RATE_MAX, "Hz", &c->sim.rate);
+    } else if (strcmp(name, "max-memory") == 0) {
+        /* One budget for every up-front estimate (budget.h): the recorded channels, FFT buffers, DoE runs. */
+        rc = parse_ranged(flag, value, POSITIVE, "bytes", &c->max_memory);
+        c->sim.max_bytes = c->max_memory;
     } else if (strcmp(name, "substeps") == 0 || strcmp(name, "input-order") == 0) {
         size_t k = 0;
         int is_order = name[0] == 'i';

@@ -26,6 +26,8 @@ typedef struct cli_common {
     ds_road road; int road_given;       /* --step / --sweep / --profile */
     double *profile_t, *profile_y;      /* owned storage for --profile */
     ds_sim_options sim;                 /* --duration --rate (defaults 5 s, 1000 Hz) */
+    double max_memory;                  /* --max-memory BYTES: the budget of every estimate (budget.h);
+                                           0 = DS_BUDGET_DEFAULT_BYTES */
     int json;                           /* --json */
     const char *csv_path;               /* --csv FILE or NULL */
     /* Random roads, bumps and potholes, and the car's limits (cli/args_road.c). */

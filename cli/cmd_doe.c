@@ -458,6 +458,7 @@ int cmd_doe(int argc, char **argv)
         ds_doe_options_default(&opt);
         opt.center = center;
         opt.threads = (unsigned)threads;
+        opt.memory_budget = c.max_memory; /* --max-memory: the budget every command shares */
         if (isatty(2)) {
             opt.progress = progress_line;
         }

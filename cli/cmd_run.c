@@ -339,6 +339,12 @@ static void wait_for_watcher(void)
     }
 }
 
+static int json_incomplete(void *user)
+{
+    (void)user;
+    return cli_json_out_of_memory();
+}
+
 /* Fills w's names for dir. */
 static void watch_init(watch *w, const char *dir, int newline)
 {
@@ -546,6 +552,7 @@ int cmd_run(int argc, char **argv)
     ds_report_options opt;
     ds_report_options_default(&opt);
     opt.threads = (unsigned)threads;
+    opt.incomplete = json_incomplete; /* a failed jansson allocation: no folder that may lack a key */
     if (!quiet && isatty(2)) {
         opt.progress = on_progress;
         opt.progress_user = &b;
@@ -576,7 +583,7 @@ int cmd_run(int argc, char **argv)
     }
     int rc = 0;
     if (st != DS_OK) {
-        rc = cli_error(&err, st == DS_EINVAL || st == DS_EPARSE ? 2 : 1);
+        rc = cli_error(&err, st == DS_EINVAL || st == DS_EPARSE || st == DS_ETOOBIG ? 2 : 1);
     } else {
         printf("dampspec: ran %s into %s (report.html, results.json)\n", study->source, dir);
     }

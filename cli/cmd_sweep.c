@@ -375,6 +375,19 @@ static int run(cli_common *c, sweep_args *a)
                 c->sim.duration, road->sweep_time);
         return 2;
     }
+    /* The work up front (budget.h): the recorded channels and the whole-record FFT, against the one
+       budget every command shares; refused before seconds of setup and an allocation that cannot work. */
+    const double samples = ds_budget_samples(c->sim.duration, c->sim.rate);
+    const double bytes = ds_budget_run_bytes(c->sim.duration, c->sim.rate, DS_MAX_CHANNELS / 3) +
+                         ds_budget_spectral_bytes(samples);
+    if (ds_budget_check(bytes, c->max_memory, "duration", "the sweep", &err) != DS_OK) {
+        fprintf(stderr,
+                "dampspec: error: --sweep %g:%g:%g --duration %g --rate %g: %.0f samples; %s; shorten the sweep, "
+                "lower --rate or raise --max-memory BYTES\n",
+                road->f0_hz, road->f1_hz, road->sweep_time, c->sim.duration, c->sim.rate, samples, err.msg);
+        return 2;
+    }
+    a->spec.max_bytes = c->max_memory;
     /* One analysis call (sweep.h): the spectral options are checked before the run is paid for. */
     ds_sweep_options so;
     ds_sweep_options_default(&so);

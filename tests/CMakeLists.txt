@@ -51,3 +51,8 @@ set_tests_properties(layers layers_self_test PROPERTIES LABELS layers)
 
 # Allocation-failure injection (label alloc).
 add_subdirectory(alloc)
+
+# libFuzzer harnesses (-DDS_FUZZ=ON with clang; scripts/ci-fuzz.sh).
+if(DS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -25,6 +25,9 @@
 
 #include <dampspec/status.h>
 #include <dampspec/version.h>
+
+#include <dampspec/budget.h>
+#include <dampspec/lu.h>
 #include <dampspec/damper.h>
 #include <dampspec/model.h>
 #include <dampspec/equilibrium.h>

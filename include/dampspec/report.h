@@ -23,9 +23,15 @@ typedef struct ds_report_options {
     ds_report_progress_fn progress; /* NULL for none */
     void *progress_user;
     unsigned threads; /* DoE worker threads; 0 = every online core */
+    /* Asked once, just before the folder is committed (NULL: never asked): nonzero when something the
+     * caller tracks failed while the results were built (the CLI: a jansson allocation, which jansson
+     * reports only by dropping a key), so the run fails with DS_ENOMEM instead of committing a folder
+     * that may be incomplete. */
+    int (*incomplete)(void *user);
+    void *incomplete_user;
 } ds_report_options;
 
-/* No progress, threads 0. */
+/* No progress, threads 0, no incomplete check. */
 DS_API void ds_report_options_default(ds_report_options *opt);
 
 /* Run every analysis the study names and write the folder dir (NULL: study->output_folder).

@@ -56,7 +56,10 @@ typedef struct ds_sim_options {
                              curves; only the road representation depends on it) */
     unsigned input_order; /* road polynomial degree inside a step: 1, 3 or 5 (Hermite from y; y, ydot;
                              y, ydot, yddot at both ends) */
-    size_t max_samples;   /* refuse runs of more samples than this with DS_ETOOBIG (0: 2e7 samples) */
+    size_t max_samples;   /* refuse runs of more samples than this with DS_ETOOBIG (0: those whose channels
+                             fit max_bytes) */
+    double max_bytes;     /* memory budget of the recorded channels [bytes]; 0: DS_BUDGET_DEFAULT_BYTES
+                             (budget.h, the budget every command shares) */
     /* The car's limits, all off by default (0), so the thesis's linear tyre and free travel stay as they are.
        Coordinates stay measured from static equilibrium; the static loads are ds_model_static_loads. */
     int gravity;          /* 1: static loads known (callers report the tyre force as total load too) */
@@ -69,7 +72,7 @@ typedef struct ds_sim_options {
     double rebound_k;
 } ds_sim_options;
 
-/* duration 5 s, rate 1000 Hz, substeps 1, input_order 5, max_samples 0, no limits. */
+/* duration 5 s, rate 1000 Hz, substeps 1, input_order 5, max_samples 0, max_bytes 0, no limits. */
 DS_API void ds_sim_options_default(ds_sim_options *opt);
 
 typedef struct ds_sim_stats {

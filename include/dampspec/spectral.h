@@ -56,6 +56,8 @@ typedef struct ds_spectral_options {
     double overlap;          /* overlap fraction of consecutive segments, 0 <= overlap < 1 (default 0.5) */
     ds_window_kind window;   /* default DS_WINDOW_HANN */
     ds_detrend_kind detrend; /* default DS_DETREND_NONE (as tfestimate) */
+    double max_bytes;        /* memory budget of the workspace [bytes]; 0 (default): DS_BUDGET_DEFAULT_BYTES
+                                (budget.h); beyond it ds_spectral_alloc fails with DS_ETOOBIG */
 } ds_spectral_options;
 
 /* method sweep, rate 1000 Hz, fmin 0, fmax 0 (Nyquist), nfft 8192, overlap 0.5, Hann, no detrend. */

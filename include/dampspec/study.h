@@ -126,6 +126,9 @@ typedef struct ds_study {
     unsigned output_formats;              /* `output.formats`, default PNG | CSV (SVG on request) */
     int output_histories;                 /* `output.histories`: 1 writes every run's full-rate channels as
                                              CSV (step_<damper>.csv, sweep_<damper>.csv); default 0 */
+    double max_memory;                    /* `max-memory:` budget of every up-front estimate [bytes] (budget.h,
+                                             the CLI's --max-memory); 0 = DS_BUDGET_DEFAULT_BYTES. Copied into
+                                             every load case's sim.max_bytes */
 } ds_study;
 
 /* Parse a study from YAML text of len bytes. file names the text in messages ("study.yaml");

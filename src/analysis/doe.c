@@ -6,6 +6,7 @@
 #include <dampspec/doe.h>
 
 #include <dampspec/batch.h>
+#include <dampspec/budget.h>
 
 #include <ctype.h>
 #include <errno.h>
@@ -1031,12 +1032,12 @@ ds_status ds_doe_simulate_mounts(const ds_doe_factor f[], size_t k, const ds_veh
     }
     const double samples = floor(durations[largest] * sim->rate + 1e-9) + 1.0;
     const double run_bytes = samples * (double)n_ch * (double)sizeof(double);
-    const double budget = o.memory_budget > 0.0 ? o.memory_budget : DS_DOE_MEMORY_BUDGET;
+    const double budget = ds_budget_bytes(o.memory_budget > 0.0 ? o.memory_budget : DS_DOE_MEMORY_BUDGET);
     if (!(run_bytes <= budget)) {
         ds_status code = ds_error_set(
             err, DS_ETOOBIG, "duration", durations[largest],
             "run %zu records %g s at %g Hz: %.0f samples of %zu channels = %.3g GB, more than the %.3g GB a DoE may "
-            "hold%s; shorten the sweep, lower the rate or give --duration",
+            "hold%s; shorten the sweep, lower the rate, give --duration or raise --max-memory",
             largest + 1, durations[largest], sim->rate, samples, n_ch, run_bytes / 1e9, budget / 1e9,
             auto_duration ? " (the sweep plus 30 time constants of that run's slowest mode)" : "");
         free(durations);

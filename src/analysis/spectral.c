@@ -4,6 +4,8 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/spectral.h>
 
+#include <dampspec/budget.h>
+
 #include <complex.h>
 #include <fftw3.h>
 #include <math.h>
@@ -49,6 +51,7 @@ void ds_spectral_options_default(ds_spectral_options *opt)
     opt->overlap = 0.5;
     opt->window = DS_WINDOW_HANN;
     opt->detrend = DS_DETREND_NONE;
+    opt->max_bytes = 0.0;
 }
 
 const char *ds_spectral_method_name(ds_spectral_method method)
@@ -169,6 +172,12 @@ ds_spectral *ds_spectral_alloc(size_t n_record, const ds_spectral_options *opt, 
         return NULL;
     }
     if (check_options(n_record, opt, err) != DS_OK) {
+        return NULL;
+    }
+    /* Refuse a workspace beyond the shared budget before the padded length is searched for (that search
+     * alone takes seconds for 1e12 samples) and before any allocation. */
+    if (ds_budget_check(ds_budget_spectral_bytes((double)n_record), opt->max_bytes, "n_record", "the spectral estimate",
+                        err) != DS_OK) {
         return NULL;
     }
     ds_spectral *sp = calloc(1, sizeof *sp);

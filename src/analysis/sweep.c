@@ -225,6 +225,9 @@ ds_status ds_sweep_run(const ds_model *m, const ds_damper dampers[], size_t n_da
     }
     sim = &so_sim;
     ds_spectral_options so = opt->spectral;
+    if (so.max_bytes == 0.0) {
+        so.max_bytes = sim->max_bytes; /* the run's budget covers its estimate too (budget.h) */
+    }
     so.rate = sim->rate;
     so.fmin_hz = road->f0_hz;
     so.fmax_hz = road->f1_hz < sim->rate / 2 ? road->f1_hz : sim->rate / 2;

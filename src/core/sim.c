@@ -8,6 +8,8 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/sim.h>
 
+#include <dampspec/budget.h>
+
 #include <complex.h>
 #include <math.h>
 #include <stdint.h>
@@ -20,7 +22,6 @@
 #define EVENT_TIME_TOLERANCE 1e-9    /* events this close to a step end (in steps) count as at the end */
 #define NEWTON_MAX_ITERATIONS 60
 #define CROSSING_SIGMA_TOLERANCE 1e-14 /* crossing instant resolved to this fraction of a segment */
-#define DEFAULT_MAX_DOUBLES 400000000.0 /* 3.2 GB of recorded channels */
 #define MAX_REGION_POOL 4096
 
 /* What a recorded channel measures. */
@@ -181,6 +182,7 @@ void ds_sim_options_default(ds_sim_options *opt)
     opt->bump_k = 0.0;
     opt->rebound_gap = 0.0;
     opt->rebound_k = 0.0;
+    opt->max_bytes = 0.0;
 }
 
 const double *ds_channels_get(const ds_channels *ch, const char *name)
@@ -797,12 +799,14 @@ static ds_status check_options(const ds_sim_options *opt, size_t n_ch, ds_error 
                             "input_order = %u: must be 1, 3 or 5", opt->input_order);
     }
     double samples = floor(opt->duration * opt->rate + 1e-9) + 1.0;
-    double limit = opt->max_samples ? (double)opt->max_samples : DEFAULT_MAX_DOUBLES / (double)n_ch;
+    double limit = opt->max_samples ? (double)opt->max_samples
+                                    : floor(ds_budget_bytes(opt->max_bytes) / (sizeof(double) * (double)n_ch));
     if (samples > limit) {
         return ds_error_set(err, DS_ETOOBIG, "duration", opt->duration,
                             "duration %g s at rate %g Hz is %.0f samples of %zu channels: more than the %.0f "
-                            "samples allowed; shorten the run or lower the rate",
-                            opt->duration, opt->rate, samples, n_ch, limit);
+                            "samples allowed (%.3g GB); shorten the run, lower the rate or raise --max-memory",
+                            opt->duration, opt->rate, samples, n_ch, limit,
+                            limit * (double)n_ch * sizeof(double) / 1e9);
     }
     return DS_OK;
 }

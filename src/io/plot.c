@@ -481,7 +481,7 @@ static PLINT legend_place(const ds_plot_panel *p, PLINT n, const char *const tex
     occupancy *o = malloc(sizeof *o);
     if (o == NULL || occupancy_fill(p, w, 0.62 * 0.6 * def_mm / vp_w, 0.6 * def_mm / vp_h, o) != DS_OK) {
         free(o);
-        return PL_POSITION_TOP | PL_POSITION_RIGHT;
+        return -1; /* out of memory: the caller fails, rather than drawing the legend somewhere else */
     }
     /* The four corners first (ties keep the earlier), then the middles of the four sides. */
     static const PLINT place[8] = {
@@ -539,10 +539,10 @@ static int legend_add_box(legend_table *t, const char *label, PLINT box_color)
     return n;
 }
 
-static void draw_legend(const ds_plot_panel *p)
+static ds_status draw_legend(const ds_plot_panel *p)
 {
     if (p->legend == DS_LEGEND_NONE) {
-        return;
+        return DS_OK;
     }
     legend_table t;
     t.n = 0;
@@ -578,11 +578,15 @@ static void draw_legend(const ds_plot_panel *p)
     }
     PLINT n = t.n;
     if (n == 0) {
-        return;
+        return DS_OK;
     }
     PLINT pos = PL_POSITION_INSIDE;
     if (p->legend == DS_LEGEND_AUTO) {
-        pos |= legend_place(p, n, t.text);
+        PLINT place = legend_place(p, n, t.text);
+        if (place < 0) {
+            return DS_ENOMEM;
+        }
+        pos |= place;
     } else {
         pos |= (p->legend == DS_LEGEND_TOP_RIGHT || p->legend == DS_LEGEND_TOP_LEFT) ? PL_POSITION_TOP
                                                                                      : PL_POSITION_BOTTOM;
@@ -595,6 +599,7 @@ static void draw_legend(const ds_plot_panel *p)
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG, COL_GRID, 1, 0, 0,
              n, t.opt, 0.8, 0.7, 1.8, 0.0, t.tcol, (const char *const *)t.text, t.bcol, t.bpat, t.bscale, t.bwidth,
              t.lcol, t.lsty, t.lwidth, t.scol, t.sscale, t.snum, (const char *const *)t.sym);
+    return DS_OK;
 }
 
 /* Tick labels as plain numbers in the axis unit, so PLplot never adds an "x10^k" multiplier beside the
@@ -697,8 +702,7 @@ static ds_status draw_panel(const ds_plot_panel *p)
         plmtex("t", 1.2, 0.5, 0.5, p->title);
     }
     plschr(0, 0.8);
-    draw_legend(p);
-    return DS_OK;
+    return draw_legend(p);
 }
 
 /* PLplot reports recoverable problems through plabort; keep the last one instead of printing it. */

@@ -283,6 +283,9 @@ ds_status ds_report_run(const ds_study *study, const char *dir, const ds_report_
         rp_path_of(c, "results.json", p, sizeof p);
         st = ds_json_dump_file(p, c->root, err);
     }
+    if (st == DS_OK && c->opt != NULL && c->opt->incomplete != NULL && c->opt->incomplete(c->opt->incomplete_user)) {
+        st = ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory while the results were built: nothing written");
+    }
     if (st == DS_OK) {
         /* Swap: an old output moves aside (rename onto a fresh empty folder), the new one takes its name,
          * then the old one is removed. */

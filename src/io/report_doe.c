@@ -53,6 +53,7 @@ ds_status rp_doe(rctx *c)
     ds_doe_options_default(&dopt);
     dopt.threads = c->opt ? c->opt->threads : 0;
     dopt.center = a->doe_center;
+    dopt.memory_budget = s->max_memory; /* the study's max-memory (0: the shared default) */
     doe_relay relay = {c, c->done};
     dopt.progress = doe_progress;
     dopt.progress_user = &relay;

@@ -72,6 +72,9 @@ ds_status rp_embed_png(rctx *c, const char *path, const char *alt, const char *c
     unsigned char *data = size > 0 ? malloc((size_t)size) : NULL;
     size_t got = data ? fread(data, 1, (size_t)size, f) : 0;
     fclose(f);
+    if (data == NULL && size > 0) {
+        return rp_oom(c, "report"); /* the machine's memory, not the file */
+    }
     if (data == NULL || got != (size_t)size) {
         free(data);
         return ds_error_set(c->err, DS_EIO, "output", NAN, "cannot read back '%s'", path);

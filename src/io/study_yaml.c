@@ -1856,7 +1856,7 @@ static void defaults(ds_study *s)
 static ds_status parse_root(const pctx *c, const yaml_node_t *root, ds_study *s)
 {
     static const char *const keys[] = {"title",      "description", "vehicle", "dampers",
-                                       "load_cases", "analyses",    "output"};
+                                       "load_cases", "analyses",    "output",  "max-memory"};
     if (root == NULL) {
         return fail(c, DS_EINVAL, NULL, "", NAN, "the study is empty: it needs at least vehicle, dampers, analyses");
     }
@@ -1869,6 +1869,9 @@ static ds_status parse_root(const pctx *c, const yaml_node_t *root, ds_study *s)
     }
     if (st == DS_OK) {
         st = get_string(c, root, "", "description", 0, s->description, sizeof s->description, NULL);
+    }
+    if (st == DS_OK) {
+        st = get_number(c, root, "", "max-memory", 0, POSITIVE, "bytes", &s->max_memory, NULL);
     }
     static const char *const required[] = {"vehicle", "dampers", "analyses"};
     for (size_t i = 0; st == DS_OK && i < 3; i++) {
@@ -1892,6 +1895,9 @@ static ds_status parse_root(const pctx *c, const yaml_node_t *root, ds_study *s)
     yaml_node_t *out = map_find(c, root, "output");
     if (st == DS_OK && out != NULL) {
         st = parse_output(c, out, s);
+    }
+    for (size_t i = 0; st == DS_OK && i < s->n_cases; i++) {
+        s->cases[i].sim.max_bytes = s->max_memory; /* one budget for every run of the study */
     }
     return st;
 }
@@ -1924,6 +1930,14 @@ ds_study *ds_study_parse(const char *text, size_t len, const char *file, const c
     }
     yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
     if (!yaml_parser_load(&parser, &doc)) {
+        /* The machine's memory, not the file's syntax: libyaml 0.2.5 marks some failed allocations of its
+         * composer with no error at all, while every syntax error names its kind and problem. */
+        if (parser.error == YAML_MEMORY_ERROR || parser.error == YAML_NO_ERROR) {
+            yaml_parser_delete(&parser);
+            free(s);
+            ds_error_set(err, DS_ENOMEM, NULL, NAN, "%s: out of memory parsing the study", file);
+            return NULL;
+        }
         /* libyaml marks are 0-based; editors count from 1. */
         ds_error_set(err, DS_EPARSE, "study", NAN, "%s:%zu:%zu: YAML syntax error: %s%s%s", file,
                      (size_t)parser.problem_mark.line + 1, (size_t)parser.problem_mark.column + 1,
