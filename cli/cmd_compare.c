@@ -364,6 +364,9 @@ int cmd_compare(int argc, char **argv)
     size_t n_resp_text = 0, threads = 0;
     int duration_given = 0;
     int rc = response_text ? 0 : 1;
+    if (rc != 0) {
+        fprintf(stderr, "dampspec: error: out of memory for the command line\n");
+    }
     /* Each of these once: a second value would otherwise silently replace the first. */
     static const char *const once[] = {"--threads", NULL};
     if (rc == 0) {

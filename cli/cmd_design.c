@@ -253,6 +253,9 @@ int cmd_design(int argc, char **argv)
     size_t threads = 0, seed = 1, budget = p.budget, points = p.pareto_points;
     int duration_given = 0;
     int rc = free_text && target_text && load_text ? 0 : 1;
+    if (rc != 0) {
+        fprintf(stderr, "dampspec: error: out of memory for the command line\n");
+    }
     static const char *const once[] = {"--base",    "--minimize", "--maximize", "--pareto", "--points", "--seed",
                                        "--budget",  "--threads",  "--spec-velocities", "-o", NULL};
     if (rc == 0) {

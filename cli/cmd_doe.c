@@ -333,6 +333,9 @@ int cmd_doe(int argc, char **argv)
     int center = 0, duration_given = 0;
     size_t threads = 0;
     int rc = response_text ? 0 : 1;
+    if (rc != 0) {
+        fprintf(stderr, "dampspec: error: out of memory for the command line\n");
+    }
     /* Each of these once: a second value would otherwise silently replace the first. */
     static const char *const once[] = {"--threads", NULL};
     if (rc == 0) {

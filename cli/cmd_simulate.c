@@ -301,13 +301,22 @@ int cmd_simulate(int argc, char **argv)
             json_object_set_new(root, "ride", ride);
         }
     }
+    /* The JSON text before the CSV, so running out of memory making it leaves no CSV behind. */
+    char *json_text = NULL;
+    if (rc == 0 && c.json) {
+        json_text = ds_json_dumps(root, 2);
+    }
+    if (rc == 0 && ((c.json && json_text == NULL) || cli_json_out_of_memory())) {
+        fprintf(stderr, "dampspec: error: out of memory writing the results\n");
+        rc = 1;
+    }
     /* The CSV first: if it cannot be written, nothing is printed as if the run had succeeded. */
     if (rc == 0 && c.csv_path != NULL) {
         rc = write_channels(c.csv_path, ch);
     }
     if (rc == 0) {
         if (c.json) {
-            rc = cli_print_json(root);
+            printf("%s\n", json_text);
         } else {
             cli_print_run_header(&c, ch->n);
             printf("\n");
@@ -322,6 +331,7 @@ int cmd_simulate(int argc, char **argv)
             }
         }
     }
+    free(json_text);
     json_decref(root);
     ds_channels_free(ch);
     cli_common_free(&c);
