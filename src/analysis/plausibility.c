@@ -44,7 +44,7 @@ static void check_modes(const ds_modes *modes, ds_warnings *out)
                 body_real = 1;
                 char fmt[256];
                 snprintf(fmt, sizeof fmt, "%s: the body is over-damped at v = 0 (a real pole at %%.4g rad/s), "
-                         "unlike a road car: %s, damping in N s/m%%.0s%%.0s", m->label, units);
+                         "unlike a road car: %s, damping in N s/m", m->label, units);
                 add(out, "body_over_damped", m->label, m->omega_n, fmt, m->omega_n, 0.0, 0.0);
             }
             continue;
@@ -60,7 +60,7 @@ static void check_modes(const ds_modes *modes, ds_warnings *out)
             if (m->zeta < DS_PLAUSIBLE_BODY_ZETA_MIN) {
                 char fmt[256];
                 snprintf(fmt, sizeof fmt, "%s damping ratio %%.3g at v = 0 is below %%g: is the damping given in "
-                         "N s/mm? dampspec takes N s/m%%.0s", m->label);
+                         "N s/mm? dampspec takes N s/m", m->label);
                 add(out, "body_zeta", m->label, m->zeta, fmt, m->zeta, DS_PLAUSIBLE_BODY_ZETA_MIN, 0.0);
             }
         } else if (ds_modes_is_wheel_label(m->label)) {
@@ -88,11 +88,11 @@ static void check_knee(double knee, const char *side, size_t mount, size_t n_mou
     }
     char fmt[256];
     if (knee > DS_PLAUSIBLE_KNEE_MAX) {
-        snprintf(fmt, sizeof fmt, "%s at %%g m/s is above %%g m/s: is it given in mm/s? dampspec takes m/s%%.0s", param);
+        snprintf(fmt, sizeof fmt, "%s at %%g m/s is above %%g m/s: is it given in mm/s? dampspec takes m/s", param);
         add(out, "knee", param, knee, fmt, knee, DS_PLAUSIBLE_KNEE_MAX, 0.0);
     } else if (knee < DS_PLAUSIBLE_KNEE_MIN) {
         snprintf(fmt, sizeof fmt, "%s at %%g m/s is below %%g m/s (1 mm/s): the curve is high-speed almost "
-                 "everywhere; dampspec takes m/s%%.0s", param);
+                 "everywhere; dampspec takes m/s", param);
         add(out, "knee", param, knee, fmt, knee, DS_PLAUSIBLE_KNEE_MIN, 0.0);
     }
 }
