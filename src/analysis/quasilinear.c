@@ -576,7 +576,7 @@ ds_status ds_equiv_zeta_compute(const ds_model *model, const ds_damper dampers[]
     if (p.s == NULL || mz == NULL) {
         gsl_root_fsolver_free(p.s);
         gsl_min_fminimizer_free(mz);
-        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "cannot allocate the peak search");
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the peak search");
     }
     /* Log scan of the window, then Brent minimisation of -|X| in log f around the largest sample. */
     const double l0 = log(f_lo), l1 = log(f_hi);

@@ -46,8 +46,8 @@ static ds_road_law effective_law(const ds_study *s, const char **name)
 
 /* zeta_eq[k] for each mode of m (NaN where the road drives no resonance of it): body and wheel hop under the
  * law, and for cars with two or more wheels also under the anti-phase law (roll or pitch, tramp). */
-static void effective_zetas(const rctx *c, const ds_damper dampers[], const ds_modes *m, ds_road_law law,
-                            double zeta_eq[])
+static ds_status effective_zetas(const rctx *c, const ds_damper dampers[], const ds_modes *m, ds_road_law law,
+                                 double zeta_eq[])
 {
     for (size_t k = 0; k < m->n; k++) {
         zeta_eq[k] = NAN;
@@ -57,9 +57,14 @@ static void effective_zetas(const rctx *c, const ds_damper dampers[], const ds_m
         law.anti_phase = ap ? !law.anti_phase : law.anti_phase;
         for (int w = 0; w < (c->model.has_tyre ? 2 : 1); w++) {
             ds_equiv_zeta ez;
-            if (ds_equiv_zeta_compute(&c->model, dampers, c->model.n_mounts, &law, (ds_equiv_resonance)w, &ez, NULL) !=
-                DS_OK) {
+            ds_status st = ds_equiv_zeta_compute(&c->model, dampers, c->model.n_mounts, &law, (ds_equiv_resonance)w, &ez,
+                                                 c->err);
+            if (st == DS_ENUMERIC) {
+                ds_error_clear(c->err);
                 continue; /* over-damped or no peak: that row keeps "-" */
+            }
+            if (st != DS_OK) {
+                return st; /* out of memory and the like: reported, not shown as "-" */
             }
             for (size_t k = 0; k < m->n; k++) {
                 if (m->mode[k].label != NULL && strcmp(m->mode[k].label, ez.mode.label) == 0) {
@@ -68,6 +73,7 @@ static void effective_zetas(const rctx *c, const ds_damper dampers[], const ds_m
             }
         }
     }
+    return DS_OK;
 }
 
 ds_status rp_modes(rctx *c)
@@ -105,7 +111,10 @@ ds_status rp_modes(rctx *c)
         }
         json_object_set_new(o, s->dampers[i].name, ds_json_modes(&c->model, &all[i]));
         double zeta_eq[DS_MAX_STATE];
-        effective_zetas(c, m, &all[i], law, zeta_eq);
+        st = effective_zetas(c, m, &all[i], law, zeta_eq);
+        if (st != DS_OK) {
+            break;
+        }
         json_t *ez = json_object();
         json_object_set_new(ez_dampers, s->dampers[i].name, ez);
         for (size_t k = 0; k < all[i].n; k++) {
