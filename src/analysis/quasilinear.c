@@ -426,7 +426,7 @@ ds_status ds_frf_quasilinear(const ds_model *model, const ds_damper dampers[], s
         gsl_root_fsolver_free(s);
         free(res);
         free(vbuf);
-        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "cannot allocate a quasi-linear response of %zu points", n);
+        return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for a quasi-linear response of %zu points", n);
     }
     for (size_t i = 0; i < n && st == DS_OK; i++) {
         st = point_at(model, dampers, law, f_hz[i], s, &res[i], vbuf + i * nm, vbuf + (n + i) * nm, err);
@@ -487,7 +487,7 @@ static ds_status find_crossing(peak_ctx *p, double a, double b, double *f_out)
 {
     gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (rs == NULL) {
-        return ds_error_set(p->err, DS_ENOMEM, NULL, NAN, "cannot allocate a root solver");
+        return ds_error_set(p->err, DS_ENOMEM, NULL, NAN, "out of memory for a root solver");
     }
     gsl_function fn = {half_fn, p};
     const double lo = fmin(a, b), hi = fmax(a, b);
