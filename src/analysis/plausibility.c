@@ -112,7 +112,7 @@ static void check_road(const ds_road *road, ds_warnings *out)
 {
     if (road->kind == DS_ROAD_STEP && fabs(road->amplitude) > DS_PLAUSIBLE_STEP_MAX) {
         add(out, "step", "step", road->amplitude,
-            "a step of %g m is larger than the %g m a road car's suspension meets: check the unit (m)%.0s",
+            "a step of %g m is larger than the %g m a road car's suspension meets: check the unit (m)",
             road->amplitude, DS_PLAUSIBLE_STEP_MAX, 0.0);
     }
     if (road->kind == DS_ROAD_SWEEP) {
@@ -125,7 +125,7 @@ static void check_road(const ds_road *road, ds_warnings *out)
                     a, road->f0_hz, road->velocity);
             } else {
                 add(out, "sweep_amplitude", "sweep", a,
-                    "the sweep's road amplitude %.3g m is more than the %g m of a plausible road%.0s", a,
+                    "the sweep's road amplitude %.3g m is more than the %g m of a plausible road", a,
                     DS_PLAUSIBLE_ROAD_AMPLITUDE_MAX, 0.0);
             }
         }
