@@ -11,4 +11,6 @@ cmake --build build-asan -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp:print_suppressions=0"
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+# The bindings tests load libdampspec into python3 and octave, which would need the ASan runtime preloaded
+# into an uninstrumented interpreter: they run in the main job only.
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE bindings

@@ -16,8 +16,9 @@ ds_status rp_vehicle(rctx *c)
                      "<table><tr><th>parameter</th><th>value</th><th>unit</th></tr>\n"
                      "<tr><td>model</td><td>%s</td><td></td></tr>\n",
                      ds_model_kind_name(v->kind));
-    const char *names[24];
-    size_t n = ds_vehicle_param_names(v->kind, names, 24);
+    const char *names[64];
+    size_t n = ds_vehicle_param_names(v->kind, names, 64);
+    n = n < 64 ? n : 64; /* the count is the model's, not what fits (a full car has more than 24) */
     for (size_t i = 0; i < n; i++) {
         double x = NAN;
         ds_vehicle_get(v, names[i], &x, NULL);

@@ -1741,8 +1741,9 @@ static ds_status parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s
             }
         }
         if (st == DS_OK) {
-            const char *names[26];
-            size_t np = ds_vehicle_param_names(s->vehicle.kind, names, 24);
+            const char *names[66];
+            size_t np = ds_vehicle_param_names(s->vehicle.kind, names, 64);
+            np = np < 64 ? np : 64; /* the model's count, not what fits */
             names[np++] = "cs";    /* the linear damping at every mount (vary.h) */
             names[np++] = "ratio"; /* sprung mass / the study car's, as the CLI's --param ratio=... */
             int known = 0;

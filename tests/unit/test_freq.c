@@ -206,7 +206,7 @@ static void tyre_forces_carry_the_whole_car(void **state)
         v.k_2 = 24123.0;
         v.k_r = 3100.0;
         ds_model md = build((ds_model_kind)kind, &v);
-        const double c_mount[2] = {1873.2, 2411.9};
+        const double c_mount[DS_MAX_MOUNTS] = {1873.2, 2411.9, 1873.2, 2411.9}; /* every mount, full car too */
         for (int anti = 0; anti < 2; anti++) {
             ds_frf_point out[N_GRID];
             assert_int_equal(ds_frf_compute_linear(&md, c_mount, anti, f, N_GRID, out, NULL), DS_OK);

@@ -404,7 +404,7 @@ static void energy_shares_sum_to_one_for_every_model(void **state)
         }
         ds_model md = built(&v);
         for (size_t k = 0; k < 5; k++) {
-            const double c_mount[2] = {c_list[k], 0.9 * c_list[k]};
+            const double c_mount[DS_MAX_MOUNTS] = {c_list[k], 0.9 * c_list[k], c_list[k], 0.9 * c_list[k]};
             const ds_modes res = modes_of(&md, c_mount);
             size_t n_poles = 0;
             for (size_t i = 0; i < res.n; i++) {
