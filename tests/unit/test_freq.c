@@ -249,7 +249,7 @@ static void symmetric_half_roll_is_two_quarter_cars_or_pure_roll(void **state)
     v.k_r = 5231.7;
     ds_model md = build(DS_MODEL_HALF_ROLL, &v);
     const double c = 1873.4, b = v.b_1;
-    const double c_mount[2] = {c, c};
+    const double c_mount[DS_MAX_MOUNTS] = {c, c, c, c};
     double f[N_GRID];
     ds_frf_point in[N_GRID], anti[N_GRID];
     frf_on_grid(&md, c_mount, 0, f, in);
@@ -288,7 +288,7 @@ static void wheelbase_delay_filters_bounce_and_pitch(void **state)
     ds_model md = build(DS_MODEL_HALF_PITCH, NULL);
     const double tau = md.delay[1];
     ds_check_rel(tau, 1.4 / 20.0, 4 * DBL_EPSILON, "tau = (a_1 + a_2) / speed");
-    const double c_mount[2] = {2113.62, 2113.62};
+    const double c_mount[DS_MAX_MOUNTS] = {2113.62, 2113.62, 2113.62, 2113.62};
     const double f[2] = {1.0 / (2.0 * tau), 1.0 / tau};
     ds_frf_point out[2];
     assert_int_equal(ds_frf_compute_linear(&md, c_mount, 0, f, 2, out, NULL), DS_OK);
@@ -321,7 +321,7 @@ static void delay_is_a_rear_only_phase_shift(void **state)
     }
     rear.delay[1] = 0.0;
     const double tau = md.delay[1];
-    const double c_mount[2] = {1911.3, 2389.7};
+    const double c_mount[DS_MAX_MOUNTS] = {1911.3, 2389.7, 1911.3, 2389.7};
     double f[N_GRID];
     ds_frf_point full[N_GRID], pf[N_GRID], pr[N_GRID];
     frf_on_grid(&md, c_mount, 0, f, full);
@@ -349,7 +349,7 @@ static void the_car_follows_the_road_at_low_frequency(void **state)
     const double f = 1e-4; /* quasi-static: every point rises with the road, no travel */
     for (int kind = 0; kind < DS_MODEL_COUNT; kind++) {
         ds_model md = build((ds_model_kind)kind, NULL);
-        const double c_mount[2] = {2113.62, 2113.62};
+        const double c_mount[DS_MAX_MOUNTS] = {2113.62, 2113.62, 2113.62, 2113.62};
         ds_frf_point out;
         assert_int_equal(ds_frf_compute_linear(&md, c_mount, 0, &f, 1, &out, NULL), DS_OK);
         ds_check_abs(out.q_re[0], 1.0, 1e-5, "%s bounce -> 1", ds_model_kind_name(md.kind));

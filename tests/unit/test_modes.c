@@ -261,7 +261,7 @@ static void symmetric_half_roll_decouples_into_bounce_and_roll(void **state)
     ds_model md = symmetric_roll_model();
     const ds_vehicle *v = &md.vehicle;
     const double c = 1873.4, b = v->b_1, m1 = v->m_1, k = v->k, kt = v->k_t, ct = v->c_t;
-    const double c_mount[2] = {c, c};
+    const double c_mount[DS_MAX_MOUNTS] = {c, c, c, c};
     const ds_modes res = modes_of(&md, c_mount);
     assert_int_equal(res.n, 4);
 
@@ -361,7 +361,7 @@ static void asymmetric_half_car_poles_make_the_dynamic_stiffness_singular(void *
         v.c_t = 157.3;
         v.i_y = 1237.0;
         ds_model md = built(&v);
-        const double c_mount[2] = {1733.1, 2519.4};
+        const double c_mount[DS_MAX_MOUNTS] = {1733.1, 2519.4, 1733.1, 2519.4};
         double C_lin[DS_MAX_DOF][DS_MAX_DOF], Ct_lin[DS_MAX_DOF][DS_MAX_WHEELS];
         ds_model_linear_damping(&md, c_mount, C_lin, Ct_lin);
         const ds_modes res = modes_of(&md, c_mount);
@@ -506,7 +506,7 @@ static void very_stiff_dampers_lock_the_half_roll_car_on_its_tyres(void **state)
     const double c_list[] = {1e5, 1e6, 1e7};
     double err_b[3], err_r[3];
     for (size_t k = 0; k < 3; k++) {
-        const double c_mount[2] = {c_list[k], c_list[k]};
+        const double c_mount[DS_MAX_MOUNTS] = {c_list[k], c_list[k], c_list[k], c_list[k]};
         const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(oscillatory_count(&res), 2);
         const ds_mode *mb = ds_modes_find(&res, "bounce_on_tyres"), *mr = ds_modes_find(&res, "roll_on_tyres");
@@ -567,7 +567,7 @@ static void very_stiff_dampers_lock_an_asymmetric_half_pitch_car_on_its_tyres(vo
     const char *names[2] = {"bounce_on_tyres", "pitch_on_tyres"};
     double err_w[2][2], err_p[2][2];
     for (size_t k = 0; k < 2; k++) {
-        const double c_mount[2] = {c_front[k], 1.3 * c_front[k]};
+        const double c_mount[DS_MAX_MOUNTS] = {c_front[k], 1.3 * c_front[k], c_front[k], 1.3 * c_front[k]};
         const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(oscillatory_count(&res), 2);
         assert_null(ds_modes_find(&res, "bounce"));
@@ -613,7 +613,7 @@ static void half_cars_name_each_mode_once(void **state)
         ds_vehicle v;
         ds_vehicle_default(&v, (ds_model_kind)kind);
         ds_model md = built(&v);
-        const double c_mount[2] = {2113.62, 2113.62};
+        const double c_mount[DS_MAX_MOUNTS] = {2113.62, 2113.62, 2113.62, 2113.62};
         const ds_modes res = modes_of(&md, c_mount);
         assert_int_equal(res.n, 4);
         const char **names = kind == DS_MODEL_HALF_ROLL ? roll : pitch;
@@ -641,7 +641,7 @@ static void half_pitch_wheel_modes_are_named_by_their_axle(void **state)
     v.a_2 = 1.43;
     v.i_y = 1315.0;
     ds_model md = built(&v);
-    const double c_mount[2] = {1900.0, 2300.0};
+    const double c_mount[DS_MAX_MOUNTS] = {1900.0, 2300.0, 1900.0, 2300.0};
     const ds_modes res = modes_of(&md, c_mount);
     const ds_mode *f = ds_modes_find(&res, "front_hop"), *r = ds_modes_find(&res, "rear_hop");
     assert_non_null(f);
@@ -710,7 +710,7 @@ static void symmetric_half_cars_name_their_wheel_modes_by_phase(void **state)
         ds_model md = built(&v);
         double worst = 0.0;
         for (size_t k = 0; k < sizeof c_list / sizeof c_list[0]; k++) {
-            const double c_mount[2] = {c_list[k], c_list[k]};
+            const double c_mount[DS_MAX_MOUNTS] = {c_list[k], c_list[k], c_list[k], c_list[k]};
             const ds_modes res = modes_of(&md, c_mount);
             const int real = c_list[k] > 1e4; /* the wheel pairs are over-damped there */
             const ds_mode *in = ds_modes_find(&res, in_name[real]), *anti = ds_modes_find(&res, anti_name[real]);
@@ -761,7 +761,7 @@ static void asymmetric_half_roll_wheel_modes_are_named_by_their_wheel(void **sta
     v.m_1 = 30.0;
     v.m_2 = 50.0;
     ds_model md = built(&v);
-    const double c_mount[2] = {2113.62, 2113.62};
+    const double c_mount[DS_MAX_MOUNTS] = {2113.62, 2113.62, 2113.62, 2113.62};
     const ds_modes res = modes_of(&md, c_mount);
     const ds_mode *l = ds_modes_find(&res, "left_hop"), *r = ds_modes_find(&res, "right_hop");
     assert_non_null(l);
@@ -856,7 +856,7 @@ static void wheel_labels_follow_the_wheels_energy_as_the_car_grows_asymmetric(vo
             for (size_t step = 0; step <= 80; step++) {
                 v.m_2 = m_sym * (1.0 + rel_step[k] * (double)step);
                 ds_model md = built(&v);
-                const double c_mount[2] = {c_list[k], c_list[k]};
+                const double c_mount[DS_MAX_MOUNTS] = {c_list[k], c_list[k], c_list[k], c_list[k]};
                 const ds_modes res = modes_of(&md, c_mount);
                 const ds_mode *wheel[2];
                 size_t n_wheel = 0;
@@ -928,7 +928,7 @@ static void an_eigen_solver_stall_is_rescued_by_balancing(void **state)
     v.a_2 = 1.6753583654180906;
     v.k_2 = 23516.996793664995;
     ds_model md = built(&v);
-    const double c_mount[2] = {174.68387583384239, 266.3692783109048};
+    const double c_mount[DS_MAX_MOUNTS] = {174.68387583384239, 266.3692783109048, 174.68387583384239, 266.3692783109048};
 
     /* The stall itself, so that this test keeps exercising the fallback (GSL 2.x, no balancing). */
     double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
@@ -1015,7 +1015,7 @@ static void wheel_labels_are_told_from_body_labels(void **state)
             }
             ds_model md = built(&v);
             for (size_t k = 0; k < sizeof c_list / sizeof c_list[0]; k++) {
-                const double c_mount[2] = {c_list[k], 1.2 * c_list[k]};
+                const double c_mount[DS_MAX_MOUNTS] = {c_list[k], 1.2 * c_list[k], c_list[k], 1.2 * c_list[k]};
                 const ds_modes res = modes_of(&md, c_mount);
                 for (size_t i = 0; i < res.n; i++) {
                     const ds_mode *m = &res.mode[i];
