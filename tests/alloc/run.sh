@@ -16,7 +16,7 @@ set -u
 shim=$1 exe=$2 name=$3
 shift 4
 timeout_s=${DS_ALLOC_TIMEOUT:-60}
-work=$(mktemp -d "${TMPDIR:-/tmp}/ds-alloc-$name.XXXXXX")
+work=$(mktemp -d -p "${TMPDIR:-/tmp}") # a fresh scratch folder for this case
 trap 'rm -rf "$work"' EXIT
 
 snapshot() { # folder -> sorted list of "hash path" for every file below it

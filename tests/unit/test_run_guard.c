@@ -134,7 +134,7 @@ static int run(const char *const args[], const char *out_path, const char *err_p
     return WEXITSTATUS(status);
 }
 
-/* Files in the first "<base>.tmp-XXXXXX" folder of dir (-1: there is none). */
+/* Files in the first "<base>.tmp-<6 random characters>" folder of dir (-1: there is none). */
 static int files_in_temporary(const char *base)
 {
     DIR *d = opendir(dir);
