@@ -1,0 +1,217 @@
+/* study_yaml_cases.c: the study file's named load cases (step, sweep, profile; recording and phase).
+ * SPDX-License-Identifier: MIT */
+#include "study_yaml_impl.h"
+
+/* ---- load cases ----------------------------------------------------------------------------------- */
+
+/* A profile CSV (csv.h: header time,height in s and m), borrowed by the case's road. */
+static ds_status read_profile(const pctx *c, const yaml_node_t *at, const char *path, const char *file,
+                              ds_study_case *out)
+{
+    ds_error e;
+    ds_error_clear(&e);
+    double *t = NULL, *y = NULL;
+    size_t n = 0;
+    ds_status st = ds_csv_read_profile(file, &t, &y, &n, &e);
+    if (st != DS_OK) {
+        return sy_fail(c, st, at, path, NAN, "profile file: %s", e.msg);
+    }
+    if (ds_road_profile(&out->road, t, y, n, &e) != DS_OK) {
+        free(t);
+        free(y);
+        return sy_fail(c, DS_EPARSE, at, path, NAN, "profile file '%s': %s", file, e.msg);
+    }
+    out->profile_t = t;
+    out->profile_y = y;
+    return DS_OK;
+}
+
+static ds_status parse_sweep_spec(const pctx *c, const yaml_node_t *v, const char *path, double f[3])
+{
+    if (v->type == YAML_SEQUENCE_NODE) {
+        size_t k;
+        return sy_get_list(c, v, path, 3, 3, f, &k);
+    }
+    if (v->type == YAML_SCALAR_NODE) {
+        char buf[128];
+        snprintf(buf, sizeof buf, "%s", sy_scalar(v));
+        char *a = buf, *b = strchr(a, ':'), *d = b ? strchr(b + 1, ':') : NULL;
+        if (b != NULL && d != NULL) {
+            *b = '\0';
+            *d = '\0';
+            if (sy_parse_double_text(a, &f[0]) && sy_parse_double_text(b + 1, &f[1]) &&
+                sy_parse_double_text(d + 1, &f[2])) {
+                return DS_OK;
+            }
+        }
+    }
+    return sy_fail(c, DS_EINVAL, v, path, NAN, "expected F0:F1:T (start Hz, end Hz, duration s), e.g. 0.1:20:200");
+}
+
+static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, ds_study_case *out)
+{
+    static const char *const keys[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude", "velocity",
+                                       "phase", "profile", "duration", "rate",      "substeps",  "input-order"};
+    ds_status st = sy_need_mapping(c, n, path);
+    if (st == DS_OK) {
+        st = sy_check_keys(c, n, path, keys, sizeof keys / sizeof keys[0]);
+    }
+    if (st != DS_OK) {
+        return st;
+    }
+    yaml_node_t *step = sy_map_find(c, n, "step"), *sweep = sy_map_find(c, n, "sweep"),
+                *prof = sy_map_find(c, n, "profile");
+    int forms = (step != NULL) + (sweep != NULL) + (prof != NULL);
+    if (forms != 1) {
+        return sy_fail(c, DS_EINVAL, n, path, NAN,
+                       forms == 0 ? "missing required field: give one of step, sweep, profile"
+                                  : "give only one of step, sweep, profile");
+    }
+    ds_error e;
+    char full[160];
+    ds_sim_options_default(&out->sim);
+    double default_duration = 5;
+    if (step != NULL) {
+        double a, ramp = 0;
+        sy_join(full, sizeof full, path, "step");
+        st = sy_get_number(c, n, path, "step", 1, ANY, "m", &a, NULL);
+        if (st == DS_OK && a == 0) {
+            st = sy_fail(c, DS_EINVAL, step, full, a, "= 0 m: a step height must be non-zero");
+        }
+        if (st == DS_OK) {
+            st = sy_get_number(c, n, path, "ramp", 0, NONNEG, "s", &ramp, NULL);
+        }
+        if (st == DS_OK && ds_road_step(&out->road, a, ramp, &e) != DS_OK) {
+            st = sy_fail(c, DS_EINVAL, step, full, a, "%s", e.msg);
+        }
+    } else if (sweep != NULL) {
+        double f[3];
+        sy_join(full, sizeof full, path, "sweep");
+        st = parse_sweep_spec(c, sweep, full, f);
+        if (st == DS_OK && !(f[0] > 0 && f[1] > f[0])) {
+            st = sy_fail(c, DS_EINVAL, sweep, full, f[0], "F0 = %g Hz, F1 = %g Hz: must be 0 < F0 < F1", f[0], f[1]);
+        }
+        if (st == DS_OK && !(f[2] > 0)) {
+            st = sy_fail(c, DS_EINVAL, sweep, full, f[2], "T = %g s: must be > 0", f[2]);
+        }
+        ds_sweep_law law = DS_SWEEP_LOG;
+        char text[32] = "log";
+        const yaml_node_t *where = NULL;
+        if (st == DS_OK) {
+            st = sy_get_string(c, n, path, "sweep-law", 0, text, sizeof text, &where);
+        }
+        if (st == DS_OK) {
+            if (strcmp(text, "log") == 0) {
+                law = DS_SWEEP_LOG;
+            } else if (strcmp(text, "linear") == 0) {
+                law = DS_SWEEP_LINEAR;
+            } else {
+                sy_join(full, sizeof full, path, "sweep-law");
+                st = sy_fail(c, DS_EINVAL, where, full, NAN, "'%s' is not a sweep law (accepted: log, linear)", text);
+            }
+        }
+        double amp = 0, vel = 0;
+        int g_amp = 0, g_vel = 0;
+        if (st == DS_OK) {
+            st = sy_get_number(c, n, path, "amplitude", 0, POSITIVE, "m", &amp, &g_amp);
+        }
+        if (st == DS_OK) {
+            st = sy_get_number(c, n, path, "velocity", 0, POSITIVE, "m/s", &vel, &g_vel);
+        }
+        if (st == DS_OK && g_amp + g_vel != 1) {
+            sy_join(full, sizeof full, path, g_amp ? "velocity" : "amplitude");
+            st = sy_fail(c, DS_EINVAL, n, full, NAN,
+                         g_amp ? "give amplitude [m] or velocity [m/s], not both"
+                               : "missing required field: a sweep needs amplitude [m] or velocity [m/s]");
+        }
+        if (st == DS_OK &&
+            ds_road_sweep(&out->road, f[0], f[1], f[2], law, g_vel ? DS_AMPLITUDE_VELOCITY : DS_AMPLITUDE_DISPLACEMENT,
+                          g_vel ? vel : amp, &e) != DS_OK) {
+            sy_join(full, sizeof full, path, "sweep");
+            st = sy_fail(c, DS_EINVAL, sweep, full, NAN, "%s", e.msg);
+        }
+        default_duration = f[2] + 3;
+    } else {
+        sy_join(full, sizeof full, path, "profile");
+        if (prof->type != YAML_SCALAR_NODE || sy_scalar(prof)[0] == '\0') {
+            return sy_fail(c, DS_EINVAL, prof, full, NAN, "expected a CSV file path, got %s", sy_type_name(prof));
+        }
+        sy_resolve_path(c, sy_scalar(prof), out->profile_path, sizeof out->profile_path);
+        st = read_profile(c, prof, full, out->profile_path, out);
+        if (st == DS_OK) {
+            default_duration = out->profile_t[out->road.n - 1];
+        }
+    }
+    if (st != DS_OK) {
+        return st;
+    }
+    char phase[16] = "in";
+    const yaml_node_t *where = NULL;
+    st = sy_get_string(c, n, path, "phase", 0, phase, sizeof phase, &where);
+    if (st == DS_OK) {
+        if (strcmp(phase, "anti") == 0) {
+            out->road.anti_phase = 1;
+        } else if (strcmp(phase, "in") != 0) {
+            sy_join(full, sizeof full, path, "phase");
+            st = sy_fail(c, DS_EINVAL, where, full, NAN, "'%s' is not a phase (accepted: in, anti)", phase);
+        }
+    }
+    out->sim.duration = default_duration > 0 ? default_duration : 5;
+    if (st == DS_OK) {
+        st = sy_get_number(c, n, path, "duration", 0, POSITIVE, "s", &out->sim.duration, NULL);
+    }
+    if (st == DS_OK) {
+        st = sy_get_number(c, n, path, "rate", 0, POSITIVE, "Hz", &out->sim.rate, NULL);
+    }
+    /* The CLI's --substeps N (1 to 1e6) and --input-order 1|3|5 (sim.h), same ranges as there. */
+    size_t k = out->sim.substeps;
+    if (st == DS_OK) {
+        st = sy_get_count(c, n, path, "substeps", 1, 1000000, &k);
+        out->sim.substeps = (unsigned)k;
+    }
+    k = out->sim.input_order;
+    if (st == DS_OK) {
+        st = sy_get_count(c, n, path, "input-order", 1, 5, &k);
+    }
+    if (st == DS_OK && k != 1 && k != 3 && k != 5) {
+        sy_join(full, sizeof full, path, "input-order");
+        st = sy_fail(c, DS_EINVAL, sy_map_find(c, n, "input-order"), full, (double)k,
+                     "= %zu: must be 1, 3 or 5 (road polynomial degree inside a step)", k);
+    }
+    out->sim.input_order = (unsigned)k;
+    return st;
+}
+
+ds_status sy_parse_cases(const pctx *c, const yaml_node_t *n, ds_study *s)
+{
+    ds_status st = sy_need_mapping(c, n, "load_cases");
+    if (st != DS_OK) {
+        return st;
+    }
+    size_t count = (size_t)(n->data.mapping.pairs.top - n->data.mapping.pairs.start);
+    if (count > DS_STUDY_MAX_CASES) {
+        return sy_fail(c, DS_EINVAL, n, "load_cases", (double)count, "%zu load cases: at most %d are accepted", count,
+                       DS_STUDY_MAX_CASES);
+    }
+    for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; p++) {
+        yaml_node_t *k = sy_node_at(c, p->key);
+        if (k->type != YAML_SCALAR_NODE || !sy_good_name(sy_scalar(k))) {
+            return sy_fail(c, DS_EINVAL, k, "load_cases", NAN,
+                           "load case names are 1 to %d letters, digits, '_', '-' or '.'", DS_STUDY_NAME_MAX - 1);
+        }
+        if (ds_study_find_case(s, sy_scalar(k)) != NULL) {
+            return sy_fail(c, DS_EINVAL, k, "load_cases", NAN, "load case '%s' given twice", sy_scalar(k));
+        }
+        ds_study_case *lc = &s->cases[s->n_cases];
+        memset(lc, 0, sizeof *lc);
+        snprintf(lc->name, sizeof lc->name, "%s", sy_scalar(k));
+        char path[128];
+        sy_join(path, sizeof path, "load_cases", lc->name);
+        st = parse_case(c, sy_node_at(c, p->value), path, lc);
+        s->n_cases++; /* counted even on failure so ds_study_free releases its profile */
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    return DS_OK;
+}
