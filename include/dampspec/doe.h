@@ -238,6 +238,31 @@ DS_API size_t ds_doe_sign_text(const ds_doe_result *r, size_t response, size_t c
 DS_API ds_status ds_doe_pareto_order(const ds_doe_result *r, size_t response, size_t order[], size_t n,
                                      ds_error *err);
 
+/* ---- screening (doe_screen.c) ---- */
+
+/* Lenth's pseudo standard error of m effects of an unreplicated factorial (R. V. Lenth, "Quick and easy
+ * analysis of unreplicated factorials", Technometrics 31, 1989): s0 = 1.5 median |c_j|,
+ * PSE = 1.5 median { |c_j| : |c_j| < 2.5 s0 } (0 when nothing is left, i.e. s0 = 0), on df = m / 3 degrees
+ * of freedom. An effect beyond the margin of error ME = t(0.975; df) PSE stands out of the noise at the
+ * 5 % level on its own; beyond the simultaneous margin SME = t(gamma; df) PSE, gamma = (1 + 0.95^(1/m)) / 2,
+ * when all m are judged together. Units: those of the effects. */
+#define DS_DOE_LENTH_MAX 1023 /* 2^DS_DOE_MAX_FACTORS - 1 columns at most */
+typedef struct ds_doe_lenth {
+    double pse;         /* pseudo standard error */
+    double df;          /* m / 3 */
+    double t_me, t_sme; /* the Student t quantiles */
+    double me, sme;     /* t_me pse, t_sme pse */
+} ds_doe_lenth;
+
+/* DS_EINVAL for m outside 3..DS_DOE_LENTH_MAX or a non-finite effect; *out untouched on failure. */
+DS_API ds_status ds_doe_lenth_compute(const double effects[], size_t m, ds_doe_lenth *out, ds_error *err);
+
+/* 1 when the runs never exercised factor i: every pair of factorial runs that differ only in factor i
+ * gives the same value of every finite response (to DS_DOE_ROUNDING_REL of that response's largest
+ * |y|), e.g. a knee velocity the damper reaches at neither level (its slope above the knee is then not
+ * exercised either). 0 otherwise, when no response is finite in every run, or for a bad index. */
+DS_API int ds_doe_factor_unexercised(const ds_doe_result *r, size_t factor);
+
 #ifdef __cplusplus
 }
 #endif

@@ -75,9 +75,11 @@ typedef enum ds_plot_legend {
     DS_LEGEND_BOTTOM_RIGHT,
     DS_LEGEND_BOTTOM_LEFT,
     DS_LEGEND_NONE,
-    DS_LEGEND_AUTO /* inside, where its box covers the fewest drawn points (lines sampled along their
+    DS_LEGEND_AUTO, /* inside, where its box covers the fewest drawn points (lines sampled along their
                       length, bars, reference-line labels): a corner (ties: top right, top left, bottom
                       right, bottom left) or, if all four cover more, the middle of a side */
+    DS_LEGEND_OUTSIDE /* to the right of the plot area, top aligned: the plot area narrows to make room, so
+                         the legend never covers data */
 } ds_plot_legend;
 
 /* One chart. Axis limits NaN = from the data (with a small margin). Log axes need positive data. */
@@ -96,6 +98,10 @@ typedef struct ds_plot_panel {
     const ds_plot_note *notes;
     size_t n_notes;
     const ds_plot_bars *bars; /* non-NULL: a bar chart (series still drawn over it) */
+    const int *markers; /* NULL: markers are small dots; else one per series: 0 a small dot, k >= 1 a
+                           filled glyph (1 disc, 2 square, 3 triangle, 4 down, 5 left, 6 right triangle, then
+                           again), -k the larger open glyph of slot k (circle, square, triangle, diamond, star,
+                           cross): open glyphs at one point all stay visible, and a filled one fits inside */
     ds_plot_legend legend;
 } ds_plot_panel;
 

@@ -539,6 +539,22 @@ static int legend_add_box(legend_table *t, const char *label, PLINT box_color)
     return n;
 }
 
+/* The glyph of a series' markers and its size (character scale). */
+static const char *marker_glyph(int marker, double *scale)
+{
+    static const char *const filled[6] = {"#(850)", "#(851)", "#(852)", "#(854)", "#(853)", "#(855)"};
+    static const char *const open[6] = {"#(840)", "#(841)", "#(842)", "#(843)", "#(844)", "#(846)"};
+    if (marker == 0) {
+        *scale = 0.8;
+        return "#(850)";
+    }
+    int k = (marker > 0 ? marker : -marker) - 1;
+    /* Open glyphs large, filled ones smaller, so a filled glyph inside an open one leaves both visible (the
+     * disc glyph is drawn small: it needs a larger scale). */
+    *scale = marker > 0 ? (k == 0 ? 1.7 : 0.95) : 1.5;
+    return marker > 0 ? filled[k % 6] : open[k % 6];
+}
+
 static ds_status draw_legend(const ds_plot_panel *p)
 {
     if (p->legend == DS_LEGEND_NONE) {
@@ -562,8 +578,9 @@ static ds_status draw_legend(const ds_plot_panel *p)
         t.lcol[k] = t.scol[k] = c;
         t.lsty[k] = se->style == DS_PLOT_DASH ? 2 : 1;
         t.lwidth[k] = 1.6;
-        t.sym[k] = "#(850)";
-        t.sscale[k] = 0.9;
+        double scale;
+        t.sym[k] = marker_glyph(p->markers != NULL ? p->markers[s] : 0, &scale);
+        t.sscale[k] = scale / 0.8 * 0.9;
         t.snum[k] = 1;
     }
     for (size_t i = 0; i < p->n_shades; i++) {
@@ -581,7 +598,12 @@ static ds_status draw_legend(const ds_plot_panel *p)
         return DS_OK;
     }
     PLINT pos = PL_POSITION_INSIDE;
-    if (p->legend == DS_LEGEND_AUTO) {
+    PLFLT off_x = 0.015, off_y = 0.02;
+    if (p->legend == DS_LEGEND_OUTSIDE) {
+        pos = PL_POSITION_OUTSIDE | PL_POSITION_RIGHT;
+        off_x = 0.02;
+        off_y = 0.0;
+    } else if (p->legend == DS_LEGEND_AUTO) {
         PLINT place = legend_place(p, n, t.text);
         if (place < 0) {
             return DS_ENOMEM;
@@ -596,7 +618,7 @@ static ds_status draw_legend(const ds_plot_panel *p)
     PLFLT lw, lh;
     pllsty(1);
     plwidth(1.0);
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG, COL_GRID, 1, 0, 0,
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, off_x, off_y, 0.07, COL_BG, COL_GRID, 1, 0, 0,
              n, t.opt, 0.8, 0.7, 1.8, 0.0, t.tcol, (const char *const *)t.text, t.bcol, t.bpat, t.bscale, t.bwidth,
              t.lcol, t.lsty, t.lwidth, t.scol, t.sscale, t.snum, (const char *const *)t.sym);
     return DS_OK;
@@ -625,12 +647,57 @@ static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPoi
     snprintf(label, (size_t)length, "%.6g", v);
 }
 
+/* The longest legend text of a panel (characters). */
+static size_t legend_longest(const ds_plot_panel *p)
+{
+    size_t longest = 0;
+    for (size_t s = 0; s < p->n_series; s++) {
+        longest = p->series[s].label != NULL && strlen(p->series[s].label) > longest ? strlen(p->series[s].label)
+                                                                                     : longest;
+    }
+    for (size_t i = 0; i < p->n_shades; i++) {
+        longest = p->shades[i].label != NULL && strlen(p->shades[i].label) > longest ? strlen(p->shades[i].label)
+                                                                                     : longest;
+    }
+    for (size_t s = 0; p->bars != NULL && p->bars->set_labels != NULL && s < p->bars->n_sets; s++) {
+        const char *l = p->bars->set_labels[s];
+        longest = l != NULL && strlen(l) > longest ? strlen(l) : longest;
+    }
+    return longest;
+}
+
+/* DS_LEGEND_OUTSIDE: narrow the standard viewport from the right by the legend's estimated width (as
+ * legend_place estimates it: a 0.07 symbol column, the longest text at 0.7 x 0.8 of the default height). */
+static void viewport_for_outside_legend(const ds_plot_panel *p)
+{
+    size_t longest = legend_longest(p);
+    if (longest == 0) {
+        return;
+    }
+    PLFLT sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1;
+    double vp_w, vp_h, def_mm;
+    viewport_mm(&vp_w, &vp_h, &def_mm);
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    const double page_w = (sx1 - sx0) * (double)fig_cols, page_h = (sy1 - sy0) * (double)fig_rows;
+    const double ch = 0.7 * 0.8 * def_mm;
+    const double legend_mm = 1.25 * (0.8 + (double)longest) * 0.62 * ch + 0.12 * vp_w + 3.0;
+    double x0 = vx0 * page_w - sx0, x1 = vx1 * page_w - sx0, y0 = vy0 * page_h - sy0, y1 = vy1 * page_h - sy0;
+    if (x1 - legend_mm > x0 + 0.4 * (x1 - x0)) {
+        x1 -= legend_mm;
+    }
+    plsvpa(x0, x1, y0, y1);
+}
+
 static ds_status draw_panel(const ds_plot_panel *p)
 {
     double w[4];
     panel_window(p, w);
     pladv(0);
     plvsta();
+    if (p->legend == DS_LEGEND_OUTSIDE) {
+        viewport_for_outside_legend(p);
+    }
     plwind(w[0], w[1], w[2], w[3]);
     draw_shades(p, w);
     /* Grid first, in light grey, so the data and the frame draw over it. */
@@ -668,11 +735,15 @@ static ds_status draw_panel(const ds_plot_panel *p)
             }
         }
         if (se->style == DS_PLOT_MARKERS || se->style == DS_PLOT_LINE_MARKERS) {
+            double scale;
+            const char *glyph = marker_glyph(p->markers != NULL ? p->markers[s] : 0, &scale);
+            plschr(0, scale);
             for (size_t i = 0; i < n; i++) {
                 if (isfinite(x[i]) && isfinite(y[i])) {
-                    plstring(1, &x[i], &y[i], "#(850)");
+                    plstring(1, &x[i], &y[i], glyph);
                 }
             }
+            plschr(0, 0.8);
         }
         pllsty(1);
         free(x);
