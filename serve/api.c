@@ -683,7 +683,7 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
         return serve_design_check(s, req, out);
     }
     if (strcmp(kind, "doe") == 0) {
-        return 0; /* read and refused by the worker's run (a 2^k DoE is checked before any run) */
+        return serve_doe_check(s, req, out);
     }
     serve_request q;
     ds_error err;
@@ -713,8 +713,7 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
     return 0;
 }
 
-void serve_api_job_run(serve_state *s, const char *kind, const json_t *req, serve_progress_fn progress, void *user,
-                       serve_reply *out)
+void serve_api_job_run(serve_state *s, const char *kind, const json_t *req, const serve_watch *w, serve_reply *out)
 {
     memset(out, 0, sizeof *out);
     const route *r = job_route(kind);
@@ -722,12 +721,19 @@ void serve_api_job_run(serve_state *s, const char *kind, const json_t *req, serv
         serve_reply_error(out, 400, "kind", "unknown job kind");
         return;
     }
-    if (progress != NULL) {
-        progress(user, 0, 1);
+    const int watched = strcmp(kind, "design") == 0 || strcmp(kind, "doe") == 0;
+    if (w != NULL && w->progress != NULL && !watched) {
+        w->progress(w->user, 0, 1);
     }
-    r->fn(s, req, out);
-    if (progress != NULL) {
-        progress(user, 1, 1);
+    if (strcmp(kind, "design") == 0) {
+        serve_design_run(s, req, w, out); /* progress: evaluations; cancel between them */
+    } else if (strcmp(kind, "doe") == 0) {
+        serve_doe_run(s, req, w, out); /* progress: runs; cancel between them */
+    } else {
+        r->fn(s, req, out); /* one library call: a cancel drops its answer when it returns */
+    }
+    if (w != NULL && w->progress != NULL && !watched) {
+        w->progress(w->user, 1, 1);
     }
 }
 

@@ -46,11 +46,18 @@ void serve_api(serve_state *s, const char *method, const char *path, const char 
 
 /* Jobs (jobs.h): the endpoints that may run as a job ("simulate", "frf", "modes", "doe" where built).
  * check reads the request without running it: 0, or -1 after a 400 / 404 reply in *out. run answers it
- * like the endpoint, calling progress(user, done, total) as it goes (may be NULL). */
+ * like the endpoint, calling w->progress(w->user, done, total) as it goes and stopping early when
+ * w->cancel says so (w may be NULL). */
 typedef void (*serve_progress_fn)(void *user, size_t done, size_t total);
+/* A job's watch, handed to the library's long calls (the DoE's batch, the design search): progress as
+ * they go, and cancel(user), non-zero once the job was cancelled, which stops them between runs. */
+typedef struct serve_watch {
+    serve_progress_fn progress; /* may be NULL */
+    int (*cancel)(void *user);  /* may be NULL */
+    void *user;
+} serve_watch;
 int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, serve_reply *out);
-void serve_api_job_run(serve_state *s, const char *kind, const json_t *req, serve_progress_fn progress, void *user,
-                       serve_reply *out);
+void serve_api_job_run(serve_state *s, const char *kind, const json_t *req, const serve_watch *w, serve_reply *out);
 
 /* A JSON error reply {"error": msg, "field": param}. */
 void serve_reply_error(serve_reply *out, unsigned status, const char *field, const char *msg);

@@ -192,6 +192,11 @@ int serve_design_check(serve_state *s, const json_t *req, serve_reply *out)
 
 void serve_api_design(serve_state *s, const json_t *req, serve_reply *out)
 {
+    serve_design_run(s, req, NULL, out);
+}
+
+void serve_design_run(serve_state *s, const json_t *req, const serve_watch *w, serve_reply *out)
+{
     ds_design_problem *p = malloc(sizeof *p);
     if (p == NULL) {
         serve_reply_error(out, 500, NULL, "out of memory");
@@ -200,6 +205,11 @@ void serve_api_design(serve_state *s, const json_t *req, serve_reply *out)
     if (problem(s, req, p, out) != 0) {
         free(p);
         return;
+    }
+    if (w != NULL) {
+        p->progress = w->progress;
+        p->cancel = w->cancel;
+        p->watch_user = w->user;
     }
     ds_design_result *r = NULL;
     ds_error err;

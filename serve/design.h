@@ -16,7 +16,13 @@
 int serve_design_check(serve_state *s, const json_t *req, serve_reply *out);
 /* POST /api/design. */
 void serve_api_design(serve_state *s, const json_t *req, serve_reply *out);
+/* A design job: the same, watched (progress: evaluations of the budget; cancel between evaluations). */
+void serve_design_run(serve_state *s, const json_t *req, const serve_watch *w, serve_reply *out);
 /* POST /api/doe (doe.c): = dampspec doe --json (keys factor, response, center, threads). */
 void serve_api_doe(serve_state *s, const json_t *req, serve_reply *out);
+/* A DoE job: check reads it without running (0, or -1 after a 400 reply); run is the endpoint, watched
+ * (progress: runs done; cancel between runs). */
+int serve_doe_check(serve_state *s, const json_t *req, serve_reply *out);
+void serve_doe_run(serve_state *s, const json_t *req, const serve_watch *w, serve_reply *out);
 
 #endif

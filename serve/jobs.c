@@ -1,8 +1,9 @@
 /* jobs.c: the job table of `dampspec serve` (jobs.h). A job is a request copied out of its client's
  * connection and answered in its own detached worker thread; the table is guarded by one mutex, and a
  * job's memory is touched by its worker only until it finishes and by the table afterwards. Cancelling a
- * running job marks it: the library call it is in finishes (the runs are short), its answer is then
- * dropped and nothing of it is kept.
+ * running job marks it: a DoE or a design asks the mark before each run and stops (DS_ECANCELLED), any
+ * other job's one library call finishes; the answer is then dropped and nothing of it is kept but the
+ * job's status (state cancelled, stopped, the runs it did), until it is dropped or its slot is needed.
  * SPDX-License-Identifier: MIT */
 #include "jobs.h"
 
@@ -21,6 +22,7 @@ typedef struct job {
     char kind[16];
     json_t *req;         /* owned copy of the request */
     size_t done, total;  /* progress */
+    int stopped;         /* cancelled: its worker has ended */
     serve_reply result;  /* when finished */
 } job;
 
@@ -93,11 +95,22 @@ static void progress(void *user, size_t done, size_t total)
     worker_arg *a = user;
     pthread_mutex_lock(&a->j->lock);
     job *b = &a->j->jobs[a->slot];
-    if (b->id == a->id && b->state == JOB_RUNNING) {
-        b->done = done;
+    if (b->id == a->id && (b->state == JOB_RUNNING || b->state == JOB_CANCELLED)) {
+        b->done = done; /* a cancelled job counts on: its status shows where it stopped */
         b->total = total;
     }
     pthread_mutex_unlock(&a->j->lock);
+}
+
+/* The watch's cancel question: 1 once the job was cancelled (or dropped). */
+static int cancelled(void *user)
+{
+    worker_arg *a = user;
+    pthread_mutex_lock(&a->j->lock);
+    const job *b = &a->j->jobs[a->slot];
+    const int stop = b->id != a->id || b->state != JOB_RUNNING;
+    pthread_mutex_unlock(&a->j->lock);
+    return stop;
 }
 
 static void *worker(void *arg)
@@ -113,7 +126,8 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&j->lock);
 
     serve_reply r;
-    serve_api_job_run(j->state, kind, req, progress, a, &r);
+    const serve_watch w = {progress, cancelled, a};
+    serve_api_job_run(j->state, kind, req, &w, &r);
     json_decref(req);
 
     pthread_mutex_lock(&j->lock);
@@ -121,9 +135,11 @@ static void *worker(void *arg)
         b->result = r;
         b->state = r.status == 200 ? JOB_DONE : JOB_FAILED;
     } else {
-        free(r.body); /* cancelled: nothing of it is kept */
+        free(r.body); /* cancelled: nothing of it is kept but its status */
         if (b->id == a->id) {
-            clear(b);
+            json_decref(b->req);
+            b->req = NULL;
+            b->stopped = 1;
         }
     }
     j->running--;
@@ -141,6 +157,9 @@ static json_t *status_json(const job *b)
     json_object_set_new(o, "state", json_string(state_names[b->state]));
     json_object_set_new(o, "done", json_integer((json_int_t)b->done));
     json_object_set_new(o, "total", json_integer((json_int_t)b->total));
+    if (b->state == JOB_CANCELLED) {
+        json_object_set_new(o, "stopped", json_boolean(b->stopped));
+    }
     if (b->state == JOB_FAILED && b->result.body != NULL) {
         json_t *e = json_loads(b->result.body, 0, NULL);
         if (e != NULL) {
@@ -299,7 +318,7 @@ void serve_jobs_api(serve_state *s, const char *method, const char *path, const 
     if (strcmp(method, "DELETE") == 0 && !want_result) {
         json_t *o = status_json(b);
         if (b->state == JOB_RUNNING) {
-            b->state = JOB_CANCELLED; /* the worker drops its answer and frees the slot */
+            b->state = JOB_CANCELLED; /* the library call stops; the worker drops its answer */
         } else {
             clear(b);
         }

@@ -28,6 +28,11 @@ typedef ds_status (*ds_batch_fn)(void *user, size_t job, ds_error *err);
  * done increasing by 1). Keep it short. */
 typedef void (*ds_batch_progress_fn)(void *user, size_t done, size_t total);
 
+/* Asked before each job is handed out, from any of the batch's threads (possibly at the same time, never
+ * under the runner's lock): non-zero stops the batch, handing out no more jobs (those running finish). The
+ * caller's way to cancel from another thread; it reads its own flag with its own synchronisation. */
+typedef int (*ds_batch_cancel_fn)(void *user);
+
 typedef struct ds_batch_options {
     unsigned threads;              /* 0: one per online core; else at most this many (capped at n_jobs and
                                       DS_BATCH_MAX_THREADS); the calling thread is one of them */
@@ -35,9 +40,11 @@ typedef struct ds_batch_options {
                                       finish); 1: run every job */
     ds_batch_progress_fn progress; /* may be NULL */
     void *progress_user;
+    ds_batch_cancel_fn cancel;     /* may be NULL */
+    void *cancel_user;
 } ds_batch_options;
 
-/* threads 0, keep_going 0, no progress. */
+/* threads 0, keep_going 0, no progress, no cancel. */
 DS_API void ds_batch_options_default(ds_batch_options *opt);
 
 /* What a batch did. */
@@ -52,6 +59,7 @@ typedef struct ds_batch_report {
  * failing job with *err its record. Because jobs go out in index order, every job below a failing one was
  * handed out and finished, so the reported failure is the same for any thread count. rep may be NULL.
  * DS_EINVAL for a NULL fn with n_jobs > 0; DS_ENOMEM if the per-job records cannot be allocated.
+ * DS_ECANCELLED when opt->cancel stopped the batch before every job was handed out (and no job failed).
  * n_jobs == 0 does nothing and returns DS_OK. */
 DS_API ds_status ds_batch_run(size_t n_jobs, ds_batch_fn fn, void *user, const ds_batch_options *opt,
                               ds_batch_report *rep, ds_error *err);

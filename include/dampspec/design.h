@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 
+#include <dampspec/batch.h>
 #include <dampspec/damper.h>
 #include <dampspec/doe.h>
 #include <dampspec/export.h>
@@ -107,6 +108,14 @@ typedef struct ds_design_problem {
     size_t budget;                              /* evaluations of the search (each is every load case) */
     unsigned threads;                           /* 0 = every online core; results do not depend on it */
     int band;                                   /* 1: compute the spec band (default) */
+    /* Optional watch of ds_design_run (NULL for none): progress(watch_user, done, total) after each exact
+     * evaluation, one call at a time, done increasing by 1 of total = the budget plus the band's
+     * evaluations so far (the band's count is known only as it goes); cancel(watch_user) is asked before
+     * each evaluation from any of the search's threads: non-zero stops the run, which returns
+     * DS_ECANCELLED and allocates nothing. Neither changes the result of a run that is not cancelled. */
+    ds_batch_progress_fn progress;
+    ds_batch_cancel_fn cancel;
+    void *watch_user;
 } ds_design_problem;
 
 /* Defaults: thesis quarter2 car, linear 2113.62 N s/m base, no free variables, loads or targets,
@@ -197,7 +206,8 @@ DS_API ds_status ds_design_check(const ds_design_problem *p, ds_error *err);
  * (*out)->status is DS_OK or DS_EUNREACHABLE (the targets cannot all be met: the closest design, each
  * target's violation and the conflicts are filled). A failing evaluation of a search point counts as
  * infeasible; a failing evaluation of the final design or the base is returned as its status.
- * Deterministic for a seed and independent of p->threads. *out NULL on failure. */
+ * Deterministic for a seed and independent of p->threads. *out NULL on failure; DS_ECANCELLED when
+ * p->cancel stopped it. */
 DS_API ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_error *err);
 
 /* The table curve through the spec rows (signed: -v compression, 0, +v rebound) with the rebound forces

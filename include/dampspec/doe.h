@@ -182,9 +182,12 @@ typedef struct ds_doe_options {
     void *progress_user;
     double memory_budget;        /* ds_doe_simulate: bytes of recorded channels all concurrent runs may
                                     hold; 0 = DS_DOE_MEMORY_BUDGET. threads are reduced to fit. */
+    int (*cancel)(void *user);   /* NULL for none: asked before each run (from worker threads, at once);
+                                    non-zero stops the DoE: DS_ECANCELLED, no result (batch.h) */
+    void *cancel_user;
 } ds_doe_options;
 
-/* center 0, threads 0, no progress, memory_budget 0 (DS_DOE_MEMORY_BUDGET). */
+/* center 0, threads 0, no progress, memory_budget 0 (DS_DOE_MEMORY_BUDGET), no cancel. */
 DS_API void ds_doe_options_default(ds_doe_options *opt);
 
 /* Response callback of ds_doe_run: write the n_responses values of the run with physical settings x[k]
@@ -199,7 +202,8 @@ typedef int (*ds_doe_response_fn)(void *user, size_t run, const double x[], cons
  * runs in run order, so the result is bit-identical whatever opt->threads is. opt may be NULL
  * (defaults). Statuses: those of ds_doe_factors_check, DS_EINVAL (n_responses 0, fn NULL),
  * DS_ENOMEM, and the status fn put into its err (DS_ENUMERIC if it returned non-zero without one;
- * the failing run with the lowest index is reported). *out is NULL on failure. */
+ * the failing run with the lowest index is reported), DS_ECANCELLED (opt->cancel). *out is NULL on
+ * failure. */
 DS_API ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_doe_response_fn fn,
                             void *user, const ds_doe_options *opt, ds_doe_result **out, ds_error *err);
 

@@ -21,7 +21,8 @@ extern "C" {
     X(DS_EUNREACHABLE, "target cannot be reached")                           \
     X(DS_EIO, "input/output error")                                          \
     X(DS_EPARSE, "cannot parse input")                                       \
-    X(DS_ETOOBIG, "run too large for memory")
+    X(DS_ETOOBIG, "run too large for memory")                                \
+    X(DS_ECANCELLED, "cancelled by the caller")
 
 typedef enum ds_status {
 #define DS_STATUS_ENUM(name, text) name,

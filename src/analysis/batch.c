@@ -20,14 +20,19 @@ typedef struct pool {
     size_t next;       /* next job to hand out */
     size_t done;
     int stop;          /* a job failed and keep_going is 0 */
+    int cancelled;     /* opt->cancel said stop */
 } pool;
 
 static void *worker(void *arg)
 {
     pool *p = arg;
     for (;;) {
+        const int cancel = p->opt->cancel != NULL && p->opt->cancel(p->opt->cancel_user) != 0;
         pthread_mutex_lock(&p->lock);
-        const size_t job = (p->next < p->n_jobs && !p->stop) ? p->next++ : p->n_jobs;
+        if (cancel) {
+            p->cancelled = 1;
+        }
+        const size_t job = (p->next < p->n_jobs && !p->stop && !p->cancelled) ? p->next++ : p->n_jobs;
         pthread_mutex_unlock(&p->lock);
         if (job >= p->n_jobs) {
             return NULL;
@@ -56,6 +61,8 @@ void ds_batch_options_default(ds_batch_options *opt)
     opt->keep_going = 0;
     opt->progress = NULL;
     opt->progress_user = NULL;
+    opt->cancel = NULL;
+    opt->cancel_user = NULL;
 }
 
 ds_status ds_batch_run(size_t n_jobs, ds_batch_fn fn, void *user, const ds_batch_options *opt, ds_batch_report *rep,
@@ -124,6 +131,10 @@ ds_status ds_batch_run(size_t n_jobs, ds_batch_fn fn, void *user, const ds_batch
                 }
             }
         }
+    }
+    if (st == DS_OK && p.next < n_jobs) {
+        st = ds_error_set(err, DS_ECANCELLED, "jobs", (double)p.done, "cancelled after %zu of %zu jobs", p.done,
+                          n_jobs);
     }
     if (rep != NULL) {
         rep->threads_used = started + 1;

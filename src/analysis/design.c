@@ -421,6 +421,39 @@ unsigned ds_design_threads(unsigned requested, size_t n)
     return t;
 }
 
+int ds_design_watch_stop(const ds_design_ctx *c)
+{
+    ds_design_watch *w = c->watch;
+    if (w == NULL || c->p->cancel == NULL) {
+        return 0;
+    }
+    if (atomic_load(&w->stopped)) {
+        return 1;
+    }
+    if (c->p->cancel(c->p->watch_user) != 0) {
+        atomic_store(&w->stopped, 1);
+        return 1;
+    }
+    return 0;
+}
+
+void ds_design_watch_done(const ds_design_ctx *c)
+{
+    ds_design_watch *w = c->watch;
+    if (w == NULL) {
+        return;
+    }
+    pthread_mutex_lock(&w->lock);
+    w->done++;
+    w->band += c->in_band ? 1u : 0u;
+    if (c->p->progress != NULL) {
+        /* The search may end below its budget, and refinements may overrun it a little. */
+        size_t total = c->p->budget + w->band;
+        c->p->progress(c->p->watch_user, w->done, w->done > total ? w->done : total);
+    }
+    pthread_mutex_unlock(&w->lock);
+}
+
 size_t ds_design_parallel(size_t n, unsigned threads, int (*fn)(void *user, size_t i), void *user)
 {
     pool q = {n, 0, 0, fn, user, PTHREAD_MUTEX_INITIALIZER};

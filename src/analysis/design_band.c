@@ -126,10 +126,15 @@ static int eval_corner(void *user, size_t k)
     ds_error_clear(&err);
     /* corner k: bit 0 rebound max (else min), bit 1 compression max (else min) */
     j->ok[k] = 0;
+    if (ds_design_watch_stop(j->c)) {
+        return 1; /* cancelled: the run says so when the band returns */
+    }
     if (ds_design_spec_table(j->rows, j->n, (k & 1) ? 2 : 1, (k & 2) ? 2 : 1, &d, &err) != DS_OK) {
         return 1;
     }
-    if (ds_design_evaluate_damper(j->c->p, j->r->best.x, &d, &j->pt[k], &err) != DS_OK) {
+    const ds_status st = ds_design_evaluate_damper(j->c->p, j->r->best.x, &d, &j->pt[k], &err);
+    ds_design_watch_done(j->c);
+    if (st != DS_OK) {
         return 1;
     }
     ds_design_judge(j->c, &j->pt[k]);

@@ -4,7 +4,18 @@
 #ifndef DAMPSPEC_DESIGN_IMPL_H
 #define DAMPSPEC_DESIGN_IMPL_H
 
+#include <pthread.h>
+#include <stdatomic.h>
+
 #include <dampspec/design.h>
+
+/* The run's watch (design.h: progress and cancel): evaluations done, the band's so far, the stop flag. */
+typedef struct ds_design_watch {
+    pthread_mutex_t lock; /* one progress call at a time */
+    size_t done;          /* under lock */
+    size_t band;          /* evaluations of the band phase so far (they raise the total); under lock */
+    atomic_int stopped;   /* 1 once p->cancel said stop */
+} ds_design_watch;
 
 /* Scales that make targets and objectives dimensionless: |value| of each target (or, for a target of
  * 0, the magnitude of its metric at the base design), |objective| at the base. */
@@ -13,7 +24,15 @@ typedef struct ds_design_ctx {
     double target_scale[DS_DESIGN_MAX_TARGETS];
     double objective_scale[2];
     unsigned threads;
+    ds_design_watch *watch; /* NULL: nothing watched */
+    int in_band;            /* the band phase: its evaluations raise the progress total */
 } ds_design_ctx;
+
+/* Before an exact evaluation: 1 when the run is cancelled (asks p->cancel; once it said stop every later
+ * call says 1 without asking), else 0. */
+int ds_design_watch_stop(const ds_design_ctx *c);
+/* After an exact evaluation: count it and report progress. */
+void ds_design_watch_done(const ds_design_ctx *c);
 
 /* Run fn(user, i) for i in [0, n) on up to threads threads; each i writes only its own slot, so results
  * are the same for any thread count. fn returns 0, or non-zero to record a failure (which does not stop

@@ -51,6 +51,7 @@ typedef struct task {
     double last_u[DS_DESIGN_MAX_FREE];
     int last_ok, have_last;
     ds_design_point last;
+    nlopt_opt opt; /* while refining: stopped when the run is cancelled */
 } task;
 
 static void to_x(const ds_design_problem *p, const double u[], double x[])
@@ -142,12 +143,20 @@ static int eval_u(task *t, const double u[])
     }
     memcpy(t->last_u, u, p->n_free * sizeof *u);
     t->have_last = 1;
+    if (ds_design_watch_stop(t->c)) {
+        t->last_ok = 0;
+        if (t->opt != NULL) {
+            nlopt_force_stop(t->opt);
+        }
+        return 0;
+    }
     double x[DS_DESIGN_MAX_FREE];
     to_x(p, u, x);
     ds_error err;
     ds_error_clear(&err);
     t->evals++;
     t->last_ok = ds_design_evaluate(p, x, &t->last, &err) == DS_OK;
+    ds_design_watch_done(t->c);
     if (t->last_ok) {
         ds_design_judge(t->c, &t->last);
         note_met(t, &t->last);
@@ -247,7 +256,9 @@ static int run_local(void *user, size_t i)
         nlopt_set_stopval(opt, 0.1 * DS_DESIGN_EQ_DRIVE_REL);
     }
     double f = 0.0;
+    t->opt = opt;
     nlopt_optimize(opt, u, &f); /* the best point is tracked in t; NLopt's own status is not needed */
+    t->opt = NULL;
     nlopt_destroy(opt);
     return 0;
 }
@@ -290,11 +301,16 @@ typedef struct sample_set {
 static int eval_sample(void *user, size_t i)
 {
     sample_set *s = user;
+    if (ds_design_watch_stop(s->c)) {
+        s->ok[i] = 0;
+        return 1;
+    }
     double x[DS_DESIGN_MAX_FREE];
     to_x(s->c->p, s->u + i * s->c->p->n_free, x);
     ds_error err;
     ds_error_clear(&err);
     s->ok[i] = ds_design_evaluate(s->c->p, x, &s->pt[i], &err) == DS_OK;
+    ds_design_watch_done(s->c);
     if (s->ok[i]) {
         ds_design_judge(s->c, &s->pt[i]);
     }
@@ -397,6 +413,10 @@ ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_e
     memset(&c, 0, sizeof c);
     c.p = p;
     c.threads = p->threads;
+    ds_design_watch watch = {PTHREAD_MUTEX_INITIALIZER, 0, 0, 0};
+    if (p->progress != NULL || p->cancel != NULL) {
+        c.watch = &watch;
+    }
     const size_t n = p->n_free;
 
     /* Scales: at the centre of the box (an exact evaluation that must succeed: it also checks that
@@ -406,7 +426,13 @@ ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_e
         xc[k] = 0.5 * (p->free[k].low + p->free[k].high);
     }
     ds_design_point centre;
-    st = ds_design_evaluate(p, xc, &centre, err);
+    st = ds_design_watch_stop(&c) ? ds_error_set(err, DS_ECANCELLED, "design", NAN, "design cancelled")
+                                  : ds_design_evaluate(p, xc, &centre, err);
+    if (st == DS_ECANCELLED) {
+        free(r);
+        return st;
+    }
+    ds_design_watch_done(&c);
     if (st != DS_OK) {
         ds_error_prefix(err, "design at the centre of the box");
         free(r);
@@ -444,6 +470,13 @@ ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_e
     }
     sample_set ss = {&c, u, pts, ok};
     ds_design_parallel(n0, p->threads, eval_sample, &ss);
+    if (ds_design_watch_stop(&c)) {
+        free(u);
+        free(pts);
+        free(ok);
+        free(r);
+        return ds_error_set(err, DS_ECANCELLED, "design", NAN, "design cancelled in its start set");
+    }
     evals += n0;
     pts[n0] = centre;
     ok[n0] = 1;
@@ -560,6 +593,10 @@ ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_e
     free(u);
     free(pts);
     free(ok);
+    if (ds_design_watch_stop(&c)) {
+        free(r);
+        return ds_error_set(err, DS_ECANCELLED, "design", NAN, "design cancelled while refining");
+    }
 
     ds_design_judge(&c, &r->best);
     r->status = r->best.feasible ? DS_OK : DS_EUNREACHABLE;
@@ -602,7 +639,11 @@ ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_e
         }
     }
     if (p->band && r->status == DS_OK) {
+        c.in_band = 1;
         st = ds_design_band(&c, r, err);
+        if (st == DS_OK && ds_design_watch_stop(&c)) {
+            st = ds_error_set(err, DS_ECANCELLED, "design", NAN, "design cancelled while sizing the band");
+        }
         if (st != DS_OK) {
             free(r);
             return st;

@@ -684,6 +684,8 @@ void ds_doe_options_default(ds_doe_options *opt)
         opt->progress = NULL;
         opt->progress_user = NULL;
         opt->memory_budget = 0.0;
+        opt->cancel = NULL;
+        opt->cancel_user = NULL;
     }
 }
 
@@ -803,6 +805,8 @@ ds_status ds_doe_run(const ds_doe_factor f[], size_t k, size_t n_responses, ds_d
     bo.threads = o.threads > DS_BATCH_MAX_THREADS ? DS_BATCH_MAX_THREADS : o.threads;
     bo.progress = o.progress;
     bo.progress_user = o.progress_user;
+    bo.cancel = o.cancel;
+    bo.cancel_user = o.cancel_user;
     ds_batch_report rep;
     st = ds_batch_run(p.total, run_slot, &p, &bo, &rep, err);
     r->threads_used = rep.threads_used;

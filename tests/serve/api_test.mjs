@@ -100,6 +100,66 @@ try {
     }
     const res = await (await fetch(`${server.url}/api/jobs/${job.id}/result`)).text();
     check(st === 'done' && wall(res) === wall(want), 'a design job: done, its result equals dampspec design --json');
+    const fin = JSON.parse(await (await fetch(`${server.url}/api/jobs/${job.id}`)).text());
+    const evals = JSON.parse(want).solver.evaluations;
+    check(fin.done === evals && fin.total >= 40 && Number.isInteger(evals) && evals > 1,
+          'a design job\'s progress counts its exact evaluations', JSON.stringify(fin) + ` evaluations ${evals}`);
+  }
+
+  // A DoE job: progress counts its runs; the result equals dampspec doe --json.
+  {
+    const req = { step: 0.05, duration: 2, rebound: '2113.62,1000,0.1', factor: ['hs=500:2000', 'ls=1500:4000', 'knee=0.05:0.15'] };
+    const job = JSON.parse((await post(server, '/api/jobs', { kind: 'doe', request: req })).text);
+    const seen = new Set();
+    let st = { state: 'running' };
+    for (let i = 0; i < 1200 && st.state === 'running'; i++) {
+      st = JSON.parse(await (await fetch(`${server.url}/api/jobs/${job.id}`)).text());
+      seen.add(st.done);
+      if (st.state === 'running') await new Promise((r) => setTimeout(r, 10));
+    }
+    const res = await (await fetch(`${server.url}/api/jobs/${job.id}/result`)).text();
+    check(st.state === 'done' && st.done === 8 && st.total === 8 && res === cli('doe', flags(req)),
+          'a DoE job: progress 8 of 8 runs, its result equals dampspec doe --json', `${JSON.stringify(st)} seen ${[...seen]}`);
+    await fetch(`${server.url}/api/jobs/${job.id}`, { method: 'DELETE' });
+  }
+
+  // Cancelling a long DoE and a long design stops them between runs: the status of the stopped job shows
+  // a few more runs than when DELETE was sent (those already under way), far fewer than asked for (a job
+  // whose cancel went unheard counts them all: 256 runs, or at least the design's 512 start points),
+  // nothing else of it is kept, and DELETE then drops it.
+  for (const [kind, req, what] of [
+    ['doe', { step: 0.05, duration: 5, rebound: '2113.62,1000,0.1',
+              factor: ['hs=500:2000', 'ls=1500:4000', 'knee=0.05:0.15', 'ms=400:480', 'ks=20000:30000', 'mu=40:50',
+                       'kt=150000:200000', 'ct=0:50'] },
+     '256 runs'],
+    ['design', { step: 0.05, duration: 5, rebound: '3000,1200,0.1', compression: '1500,600,0.1',
+                 free: ['ls=1500:4000', 'knee=0.05:0.15'], minimize: 'body.peak_acceleration', budget: 5000 },
+     '5000 evaluations'],
+  ]) {
+    const count = () => fs.readdirSync(tmp).map((d) => fs.readdirSync(path.join(tmp, d)).length).reduce((a, b) => a + b, 0);
+    const before = count();
+    const start = await post(server, '/api/jobs', { kind, request: req });
+    const id = start.status === 202 ? JSON.parse(start.text).id : 0;
+    let st = { state: 'running', done: 0 };
+    for (let i = 0; i < 20000 && st.state === 'running' && !(st.done > 0); i++) {
+      st = JSON.parse(await (await fetch(`${server.url}/api/jobs/${id}`)).text());
+    }
+    const del = JSON.parse(await (await fetch(`${server.url}/api/jobs/${id}`, { method: 'DELETE' })).text());
+    let end = del;
+    for (let i = 0; i < 20000 && end.state === 'cancelled' && !end.stopped; i++) {
+      end = JSON.parse(await (await fetch(`${server.url}/api/jobs/${id}`)).text());
+      if (!end.stopped) await new Promise((r) => setTimeout(r, 20));
+    }
+    const result = await fetch(`${server.url}/api/jobs/${id}/result`);
+    await fetch(`${server.url}/api/jobs/${id}`, { method: 'DELETE' });
+    const gone = (await fetch(`${server.url}/api/jobs/${id}`)).status === 404;
+    const again = await post(server, '/api/jobs', { kind: 'modes', request: {} });
+    const files = count();
+    check(start.status === 202 && st.state === 'running' && st.done > 0 && del.state === 'cancelled' &&
+          end.state === 'cancelled' && end.stopped === true && end.done < st.done + 40 && end.done < 200 && result.status === 409 &&
+          gone && again.status === 202 && files === before,
+          `a cancelled ${kind} (${what}) stops between runs and leaves nothing behind`,
+          `${start.text} ${JSON.stringify(st)} end ${JSON.stringify(end)} result ${result.status} gone ${gone} again ${again.status} files ${before} -> ${files}`);
   }
 
   // Channels: the numbers simulate --csv writes (every sample).
@@ -191,6 +251,8 @@ try {
     ['/api/doe', { step: 0.05, factor: ['nosuch=1:2'] }, 'factor', 'a DoE factor that does not exist'],
     ['/api/doe', { step: 0.05, factor: ['ls=1500:4000'], response: ['body.nosuch'] }, 'response', 'a DoE response that does not exist'],
     ['/api/doe', { step: 0.05 }, 'factor', 'a DoE without factors'],
+    ['/api/jobs', { kind: 'doe', request: { step: 0.05, factor: ['ls=4000:1500'] } }, 'factor', 'a DoE job with a bad factor'],
+    ['/api/jobs', { kind: 'design', request: { step: 0.05, free: 'ls=1500:4000', minimize: 'body.peak', budget: 1e6 } }, 'budget', 'an oversized design job'],
     ['/api/design', { step: 0.05, free: 'ls=1500:4000', target: ['body.overshoot <= 40'] }, 'metric', 'a design target naming no metric'],
     ['/api/design', { step: 0.05, free: 'ls=1500:4000', target: ['body.overshoot_pct < 40'] }, 'target', 'a design target with <'],
     ['/api/design', { step: 0.05, free: 'ls=1500:4000', minimize: 'body.peak', budget: 1e6 }, 'budget', 'an oversized design'],

@@ -1,8 +1,10 @@
 /* test_batch.c: the shared batch runner. Each job's output depends only on its index, so any thread count
  * gives the same arrays; the failure reported is the lowest failing job whatever the schedule; keep_going
- * runs every job; progress counts up by one to n; errors name their parameter.
+ * runs every job; progress counts up by one to n; a cancel stops handing out jobs (DS_ECANCELLED, the jobs
+ * done are those finished before it); errors name their parameter.
  * SPDX-License-Identifier: MIT */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -109,6 +111,72 @@ static void the_lowest_failing_job_is_reported(void **state)
     }
 }
 
+/* Cancelled once `after` jobs have finished (counted by the progress callback, read from every thread). */
+typedef struct canceller {
+    jobs j;
+    atomic_size_t finished;
+    size_t after;
+} canceller;
+
+static void count_finished(void *user, size_t done, size_t total)
+{
+    (void)total;
+    atomic_store(&((canceller *)user)->finished, done);
+}
+
+static int cancel_after(void *user)
+{
+    canceller *c = user;
+    return atomic_load(&c->finished) >= c->after;
+}
+
+static void a_cancel_stops_handing_out_jobs(void **state)
+{
+    (void)state;
+    const unsigned threads[] = {1, 3};
+    for (size_t t = 0; t < 2; t++) {
+        static canceller c;
+        memset(&c.j, 0, sizeof c.j);
+        c.j.fail_from = N_JOBS;
+        atomic_init(&c.finished, 0);
+        c.after = 50;
+        ds_batch_options o;
+        ds_batch_options_default(&o);
+        o.threads = threads[t];
+        o.progress = count_finished;
+        o.progress_user = &c;
+        o.cancel = cancel_after;
+        o.cancel_user = &c;
+        ds_batch_report rep;
+        ds_error err;
+        assert_int_equal(ds_batch_run(N_JOBS, job, &c.j, &o, &rep, &err), DS_ECANCELLED);
+        assert_string_equal(err.param, "jobs");
+        size_t ran = 0;
+        for (size_t i = 0; i < N_JOBS; i++) {
+            ran += (size_t)c.j.ran[i];
+        }
+        /* Serial: exactly the 50 before the cancel; threaded: at most one more per other thread, which had
+           asked before the 50th finished. */
+        assert_int_equal(ran, rep.done);
+        assert_true(rep.done >= 50 && rep.done <= 50 + threads[t] - 1);
+        assert_int_equal(rep.failed, 0);
+    }
+    /* A cancel that comes after every job was handed out changes nothing. */
+    static canceller late;
+    memset(&late.j, 0, sizeof late.j);
+    late.j.fail_from = N_JOBS;
+    atomic_init(&late.finished, 0);
+    late.after = N_JOBS;
+    ds_batch_options o;
+    ds_batch_options_default(&o);
+    o.threads = 2;
+    o.progress = count_finished;
+    o.progress_user = &late;
+    o.cancel = cancel_after;
+    o.cancel_user = &late;
+    assert_int_equal(ds_batch_run(N_JOBS, job, &late.j, &o, NULL, NULL), DS_OK);
+}
+
 static void bad_batches_name_their_parameter(void **state)
 {
     (void)state;
@@ -126,6 +194,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(results_do_not_depend_on_the_thread_count),
         cmocka_unit_test(the_lowest_failing_job_is_reported),
+        cmocka_unit_test(a_cancel_stops_handing_out_jobs),
         cmocka_unit_test(bad_batches_name_their_parameter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,12 +1,14 @@
 /* test_design.c: dampspec design (design.h): the linear sanity check against an independent root of the
  * 2-DoF quartic, recovery of a known knee curve from its own metrics, optimality against a grid of exact
- * runs, the spec band's corner curves read back from spec.csv, thread independence, and the error paths
+ * runs, the spec band's corner curves read back from spec.csv, thread independence, the watch (progress
+ * counts every exact evaluation and changes nothing; a cancel stops the run with nothing allocated), the error paths
  * (bounds, unknown metric with close names, infeasible targets with their conflict, an `=` without a
  * tolerance that cannot be met).
  * SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -365,6 +367,69 @@ static void result_does_not_depend_on_the_thread_count(void **state)
     free(c);
 }
 
+typedef struct watch_log {
+    size_t calls, last, total_min;
+    int monotone;
+    atomic_size_t done;
+    size_t cancel_after; /* 0: never */
+} watch_log;
+
+static void watch_progress(void *user, size_t done, size_t total)
+{
+    watch_log *w = user;
+    w->monotone &= done == w->last + 1 && total >= done;
+    w->total_min = w->calls == 0 || total < w->total_min ? total : w->total_min;
+    w->last = done;
+    w->calls++;
+    atomic_store(&w->done, done);
+}
+
+static int watch_cancel(void *user)
+{
+    watch_log *w = user;
+    return w->cancel_after > 0 && atomic_load(&w->done) >= w->cancel_after;
+}
+
+static void a_watched_design_counts_its_evaluations_and_stops_when_cancelled(void **state)
+{
+    (void)state;
+    ds_design_problem p;
+    knee_problem(&p);
+    p.budget = 60;
+    p.band = 0;
+    add_target(&p, "kerb.body.overshoot_pct", DS_DESIGN_EQ, 28.0, 0.0);
+    ds_design_result *plain = run_ok(&p);
+    static watch_log w;
+    memset(&w, 0, sizeof w);
+    w.monotone = 1;
+    atomic_init(&w.done, 0);
+    p.progress = watch_progress;
+    p.cancel = watch_cancel;
+    p.watch_user = &w;
+    ds_design_result *watched = run_ok(&p);
+    /* One progress call per exact evaluation, counting up by one, against at least the budget. */
+    assert_true(w.monotone);
+    assert_int_equal(w.calls, watched->evaluations);
+    assert_true(w.total_min >= p.budget);
+    assert_memory_equal(plain->best.x, watched->best.x, p.n_free * sizeof(double));
+    assert_int_equal(plain->evaluations, watched->evaluations);
+    /* Cancelled after 10 evaluations: DS_ECANCELLED, nothing allocated, and no more than the evaluations
+       already started on the other thread run after the cancel. */
+    memset(&w, 0, sizeof w);
+    w.monotone = 1;
+    atomic_init(&w.done, 0);
+    w.cancel_after = 10;
+    ds_design_result *r = (ds_design_result *)&w; /* must be overwritten with NULL */
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_design_run(&p, &r, &err), DS_ECANCELLED);
+    assert_null(r);
+    assert_string_equal(err.param, "design");
+    assert_true(w.calls >= 10 && w.calls <= 10 + p.threads);
+    free(plain);
+    free(watched);
+}
+
 static void infeasible_targets_report_the_closest_design_and_the_conflict(void **state)
 {
     (void)state;
@@ -437,6 +502,7 @@ int main(void)
         cmocka_unit_test(optimum_is_no_worse_than_the_best_feasible_grid_point),
         cmocka_unit_test(band_corner_curves_read_back_from_spec_csv_meet_every_target),
         cmocka_unit_test(result_does_not_depend_on_the_thread_count),
+        cmocka_unit_test(a_watched_design_counts_its_evaluations_and_stops_when_cancelled),
         cmocka_unit_test(infeasible_targets_report_the_closest_design_and_the_conflict),
         cmocka_unit_test(errors_name_the_bad_input),
     };
