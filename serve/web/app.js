@@ -26,6 +26,8 @@ const state = {
   sweeps: new Map(), // exact sweep answers (dampspec sweep --json) by setting key
   bandChannel: 'body_acceleration',
   design: null,      // the last design (dampspec design --json)
+  doe: null,         // the last DoE (dampspec doe --json)
+  doeResponse: null, // the response whose effects are drawn
   charts: {},
   last: null,        // what was drawn last, for the tests: {requests, answers}
 };
@@ -398,6 +400,8 @@ function draw(shown) {
   }, poles);
 
   drawBands(shown);
+  drawDoe();
+  drawPareto();
   drawDesign();
   metricsTable(shown);
 }
@@ -440,6 +444,7 @@ function placeKnees(u) {
   }
 }
 
+const pct = (x) => (Number.isFinite(x) ? (100 * x).toFixed(1) : '–');
 // The design's specification: the nominal force at each spec velocity and its band, both directions.
 function drawDesign() {
   const fig = $('fig-design');
@@ -459,7 +464,57 @@ function drawDesign() {
     scales: { x: { time: false } }, axes: [{ label: 'v [m/s]' }, { label: 'F [N]', size: 60 }],
   }, d);
   const t = (r.targets || []).map((x) => `${x.metric} ${x.op} ${x.value}: ${fmt(x.achieved)}`).join('; ');
-  $('design-note').textContent = `${r.damper.spec} | ${t} | band ±${(100 * r.band.rebound_rel).toFixed(1)} % rebound, ±${(100 * r.band.compression_rel).toFixed(1)} % compression${r.infeasible ? ' | the targets cannot all be met' : ''}`;
+  $('design-note').textContent = `${r.damper.spec} | ${t} | band rebound -${pct(r.band.rebound_softer_rel)} / +${pct(r.band.rebound_harder_rel)} %, compression -${pct(r.band.compression_softer_rel)} / +${pct(r.band.compression_harder_rel)} %${r.infeasible ? ' | the targets cannot all be met' : ''}`;
+}
+
+// The DoE's Pareto of effects for one response: the columns by rank, bar height |effect|, orange when
+// raising the column raises the response, blue when it lowers it (the CLI's reading says which).
+function drawDoe() {
+  const fig = $('fig-doe');
+  const r = state.doe;
+  if (!r || !r.effects) { fig.style.display = 'none'; return; }
+  fig.style.display = '';
+  const names = Object.keys(r.effects);
+  const sel = $('doe-response');
+  if (sel.dataset.key !== names.join('|')) {
+    sel.innerHTML = '';
+    for (const n of names) sel.append(el('option', { value: n }, n));
+    sel.dataset.key = names.join('|');
+    sel.onchange = () => { state.doeResponse = sel.value; drawDoe(); };
+  }
+  if (!names.includes(state.doeResponse)) state.doeResponse = names[0];
+  sel.value = state.doeResponse;
+  const eff = r.effects[state.doeResponse].slice().sort((a, b) => a.rank - b.rank);
+  const x = eff.map((_, i) => i + 1);
+  const bars = uPlot.paths.bars({ size: [0.7, 60] });
+  const up = eff.map((e) => (e.effect > 0 ? e.magnitude : null));
+  const down = eff.map((e) => (e.effect > 0 ? null : e.magnitude));
+  chart('plot-doe', {
+    series: [{ label: 'column' },
+      { label: 'raises', stroke: CANDIDATE_COLORS[0], fill: CANDIDATE_COLORS[0] + 'aa', paths: bars, points: { show: false } },
+      { label: 'lowers', stroke: COLORS.current, fill: COLORS.current + 'aa', paths: bars, points: { show: false } }],
+    scales: { x: { time: false, range: [0.3, eff.length + 0.7] }, y: { range: (u, lo, hi) => [0, (hi || 1) * 1.08] } },
+    axes: [{ label: 'column (by rank)', splits: () => x, values: () => eff.map((e) => e.column) }, { label: '|effect|', size: 60 }],
+  }, [x, up, down]);
+  const top = eff.filter((e) => e.state === 'significant').slice(0, 3).map((e) => e.reading);
+  $('doe-note').textContent = `${r.runs.length} runs on ${r.base_damper}${top.length ? ' | ' + top.join('; ') : ''}`;
+}
+
+// The design's Pareto front (pareto objective): objective 1 against objective 0, the design itself larger.
+function drawPareto() {
+  const fig = $('fig-pareto');
+  const r = state.design;
+  if (!r || !r.pareto || r.pareto.length < 2) { fig.style.display = 'none'; return; }
+  fig.style.display = '';
+  const pts = r.pareto.slice().sort((a, b) => a.objectives[0] - b.objectives[0]);
+  const chosen = pts.map((p) => (p.damper === r.damper.spec ? p.objectives[1] : null));
+  const [m0, m1] = r.objective.metric;
+  chart('plot-pareto', {
+    series: [{ label: m0 },
+      { label: 'front', stroke: CANDIDATE_COLORS[1], width: 1.5, points: { show: true, size: 6, stroke: CANDIDATE_COLORS[1], fill: '#fff' } },
+      { label: 'design', stroke: CANDIDATE_COLORS[1], paths: () => null, points: { show: true, size: 12, stroke: CANDIDATE_COLORS[1], fill: CANDIDATE_COLORS[1] } }],
+    scales: { x: { time: false } }, axes: [{ label: m0 }, { label: m1, size: 60 }],
+  }, [pts.map((p) => p.objectives[0]), pts.map((p) => p.objectives[1]), chosen]);
 }
 
 function sweepKey(setting) {
@@ -601,6 +656,7 @@ async function startJob(kind, request, done) {
   const a = await res.json();
   if (!res.ok) { showError(`${a.field ? a.field + ': ' : ''}${a.error}`); return; }
   state.job = { id: a.id, kind };
+  state.lastJob = a.id;
   $('cancel-job').disabled = false;
   $('job-note').textContent = `${kind} running`;
   const poll = async () => {
@@ -608,13 +664,17 @@ async function startJob(kind, request, done) {
     const st = await (await fetch(`/api/jobs/${a.id}`)).json();
     $('job-progress').max = st.total || 1;
     $('job-progress').value = st.done || 0;
-    if (st.state === 'running') { state.job.timer = setTimeout(poll, 100); return; }
+    if (st.state === 'running') {
+      $('job-note').textContent = `${kind} running: ${st.done} of ${st.total} ${kind === 'design' ? 'evaluations' : kind === 'doe' ? 'runs' : ''}`;
+      state.job.timer = setTimeout(poll, 100);
+      return;
+    }
     state.job = null;
     $('cancel-job').disabled = true;
     if (st.state === 'done') {
       const result = await (await fetch(`/api/jobs/${a.id}/result`)).json();
       await fetch(`/api/jobs/${a.id}`, { method: 'DELETE' });
-      $('job-note').textContent = `${kind} done`;
+      $('job-note').textContent = `${kind} done: ${st.done} ${kind === 'design' ? 'evaluations' : kind === 'doe' ? 'runs' : 'of ' + st.total}`;
       done(result);
     } else {
       $('job-note').textContent = `${kind} ${st.state}${st.error ? ': ' + st.error : ''}`;
@@ -628,10 +688,11 @@ function buildJobs() {
     const id = state.job.id;
     clearTimeout(state.job.timer);
     state.job = null;
-    await fetch(`/api/jobs/${id}`, { method: 'DELETE' });
+    const st = await (await fetch(`/api/jobs/${id}`, { method: 'DELETE' })).json();
     $('cancel-job').disabled = true;
     $('job-progress').value = 0;
-    $('job-note').textContent = 'cancelled';
+    $('job-note').textContent = `${st.kind || 'job'} cancelled after ${st.done} of ${st.total}`;
+    document.body.dataset.job = 'cancelled';
   };
   $('run-sweep').onclick = () => {
     const todo = [{ setting: state.current }];
@@ -651,12 +712,18 @@ function buildJobs() {
     };
     next();
   };
+  $('run-doe').onclick = () => {
+    const factor = $('doe-factors').value.split(/[,;]\s*(?=[a-z_]+=)/i).map((x) => x.trim()).filter(Boolean);
+    const req = { ...carFields(state.current), step: state.current.load.step, duration: state.current.load.duration, factor };
+    startJob('doe', req, (r) => { state.doe = r; state.doeRequest = req; changed(); });
+  };
   $('run-design').onclick = () => {
     const list = (id) => $(id).value.split(/[,;]\s*(?=[a-z_]+[=.])/i).map((x) => x.trim()).filter(Boolean);
     const req = { ...carFields(state.current), step: state.current.load.step, duration: state.current.load.duration,
                   free: list('design-free'), target: $('design-target').value.split(';').map((x) => x.trim()).filter(Boolean),
                   budget: 200 };
-    if ($('design-objective').value.trim()) req.minimize = $('design-objective').value.trim();
+    req.budget = Number($('design-budget').value) || 200;
+    if ($('design-objective').value.trim()) req[$('design-goal').value] = $('design-objective').value.trim();
     startJob('design', req, (r) => {
       state.design = r;
       $('export-spec').disabled = false;

@@ -2,8 +2,10 @@
 // playwright-core; it never downloads a browser). Loads the page from a server on a free loopback port,
 // moves the rebound low-speed slider with the mouse and drags a knee point on the F-v plot, and checks
 // that the metrics table and the plots changed to the numbers the API gives for the new setting, that
-// the change from the baseline is coloured, that nothing was fetched from anywhere else and that the
-// console stayed free of errors; saves a screenshot.
+// the change from the baseline is coloured; runs a DoE on the current setting and watches its progress
+// bar count the runs, checks its Pareto chart against the API's DoE; starts a long design and cancels it
+// (the server's job stops within a few evaluations); checks that nothing was fetched from anywhere else
+// and that the console stayed free of errors; saves a screenshot.
 // usage: node browser_test.mjs DAMPSPEC SCRATCH_DIR [CHROMIUM]   (exit 0 pass, 1 fail, 77 skipped)
 // DS_BREAK_PAGE=1 serves a page whose metrics table is never filled: the test must then fail (the twin).
 // SPDX-License-Identifier: MIT
@@ -140,7 +142,47 @@ try {
   check(Number(dragged.knee) > Number(after.knee), `the knee point dragged the knee from ${after.knee} to ${dragged.knee} m/s`);
   await agrees(dragged, 'after the knee drag');
 
+  // A DoE on the current setting: the progress bar counts its 8 runs; the Pareto chart holds the API's effects.
+  await page.click('#run-doe');
+  const seen = new Set();
+  let bar = null;
+  for (let i = 0; i < WAIT_MS / 20 && !(bar && bar.doe); i++) {
+    bar = await page.evaluate(() => ({ value: document.getElementById('job-progress').value, max: document.getElementById('job-progress').max,
+                                       note: document.getElementById('job-note').textContent, doe: !!window.dampspec.doe }));
+    seen.add(`${bar.value}/${bar.max}`);
+    if (!bar.doe) await page.waitForTimeout(20);
+  }
+  await page.waitForFunction(() => document.body.dataset.state === 'ready' && window.dampspec.charts['plot-doe'], null, { timeout: WAIT_MS });
+  const doe = await page.evaluate(() => ({ req: window.dampspec.doeRequest, res: window.dampspec.doe,
+                                           chart: window.dampspec.charts['plot-doe'].u.data.map((a) => Array.from(a)),
+                                           response: document.getElementById('doe-response').value,
+                                           shown: getComputedStyle(document.getElementById('fig-doe')).display }));
+  const apiDoe = await (await fetch(server.url + '/api/doe', { method: 'POST', body: JSON.stringify(doe.req) })).json();
+  const eff = apiDoe.effects[doe.response].slice().sort((a, b) => a.rank - b.rank);
+  check(bar.doe && seen.has('8/8') && bar.max === 8 && /doe done: 8 runs/.test(bar.note),
+        `the DoE's progress bar counted its runs to 8 of 8 (${[...seen].join(' ')})`, bar.note);
+  check(JSON.stringify(doe.res) === JSON.stringify(apiDoe) && doe.shown !== 'none' &&
+        eff.every((e, i) => (e.effect > 0 ? doe.chart[1][i] : doe.chart[2][i]) === e.magnitude),
+        `the DoE's Pareto chart holds the API's effects on ${doe.response}`);
+
+  // A long design, cancelled from the page: the server's job stops within a few evaluations.
+  await page.fill('#design-budget', '5000');
+  await page.click('#run-design');
+  await page.waitForFunction(() => document.getElementById('job-progress').value > 0, null, { timeout: WAIT_MS });
+  await page.click('#cancel-job');
+  await page.waitForFunction(() => document.body.dataset.job === 'cancelled', null, { timeout: WAIT_MS });
+  const jobId = await page.evaluate(() => window.dampspec.lastJob);
+  let job = {};
+  for (let i = 0; i < WAIT_MS / 50 && !job.stopped; i++) {
+    job = await (await fetch(`${server.url}/api/jobs/${jobId}`)).json();
+    if (!job.stopped) await new Promise((r) => setTimeout(r, 50));
+  }
+  const note = await page.evaluate(() => document.getElementById('job-note').textContent);
+  check(job.state === 'cancelled' && job.stopped === true && job.done < 200 && /design cancelled after \d+ of \d+/.test(note),
+        `the cancelled design stopped after ${job.done} of its ${job.total} evaluations; the page says "${note}"`, JSON.stringify(job));
+
   await page.screenshot({ path: path.join(scratch, 'serve.png'), fullPage: false });
+  await page.screenshot({ path: path.join(scratch, 'serve-full.png'), fullPage: true });
   check(outside.length === 0, 'nothing was fetched from outside the server', outside.join(' '));
   check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
 } catch (e) {
