@@ -121,14 +121,15 @@ static void print_text(const ds_design_problem *p, const ds_design_result *r, co
     ds_damper_spec_format(&r->best.damper, spec, sizeof spec);
     cli_display_numbers(spec, shown, sizeof shown);
     printf("design %s: %s\n", r->status == DS_OK ? "found" : "NOT FEASIBLE (closest design below)", shown);
-    printf("\nfree variable             low            high           value\n");
+    printf("\nfree variable             low            high  value (optimum)\n");
     for (size_t k = 0; k < p->n_free; k++) {
         char name[64];
         snprintf(name, sizeof name, "%s [%s]", p->free[k].name, p->free[k].unit[0] ? p->free[k].unit : "-");
         printf("%-20s %12.6g %15.6g %15.10g\n", name, p->free[k].low, p->free[k].high, r->best.x[k]);
     }
     if (p->n_targets > 0) {
-        printf("\ntarget                                      op        value        achieved          margin  binding\n");
+        printf("\ntarget (achieved and margin of the design; binding at the optimum)\n");
+        printf("                                            op        value        achieved          margin  binding\n");
         for (size_t i = 0; i < p->n_targets; i++) {
             const ds_design_target *t = &p->targets[i];
             char opv[32];
@@ -181,6 +182,21 @@ static void print_text(const ds_design_problem *p, const ds_design_result *r, co
                100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3],
                r->band_limited ? "" : ", the search's cap",
                r->corners_ok ? "meet every target (exact simulation)" : "DO NOT all meet the targets");
+        printf("  limited by: rebound softer %s, harder %s; compression softer %s, harder %s\n",
+               ds_design_band_limit_text(p, r, 0), ds_design_band_limit_text(p, r, 1),
+               ds_design_band_limit_text(p, r, 2), ds_design_band_limit_text(p, r, 3));
+        if (r->nominal_scale[0] != 1.0 || r->nominal_scale[1] != 1.0) {
+            char os[512], osh[512];
+            ds_damper_spec_format(&r->optimum.damper, os, sizeof os);
+            cli_display_numbers(os, osh, sizeof osh);
+            printf("  nominal: the optimum %s moved into the band (rebound forces x%.5g, compression x%.5g", osh,
+                   r->nominal_scale[0], r->nominal_scale[1]);
+            if (isfinite(r->objective_loss)) {
+                printf("; objective %+.3g %% against the optimum, at most +%.3g %%", 100.0 * r->objective_loss,
+                       100.0 * DS_DESIGN_ROBUST_LOSS);
+            }
+            printf(")\n");
+        }
         printf("  v [m/s]    rebound F [N]        min        max   compression F [N]        min        max\n");
         for (size_t i = 0; i < r->n_spec; i++) {
             const ds_design_spec_row *s = &r->spec[i];

@@ -2,8 +2,8 @@
  * can build: free variables (the DoE's factor names) inside a box, targets METRIC OP VALUE on exact
  * simulations and modes, an objective (minimise, maximise, a Pareto front of two metrics, or none: drive
  * every `=` target to its value), searched with NLopt (a Sobol start set over the box, then COBYLA from
- * the best starts), and the tolerance band of the final curve at the spec velocities, checked by exact
- * simulation of the band's corner curves.
+ * the best starts), the tolerance band at the spec velocities (the widest box of force scales per
+ * direction whose corner curves, simulated exactly, meet every target) and the robust nominal inside it.
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_DESIGN_H
 #define DAMPSPEC_DESIGN_H
@@ -151,8 +151,16 @@ typedef struct ds_design_spec_row {
 
 typedef struct ds_design_result {
     ds_status status;            /* DS_OK, or DS_EUNREACHABLE when no feasible design was found */
-    ds_design_point best;        /* the design (or the closest one when infeasible) */
-    int binding[DS_DESIGN_MAX_TARGETS]; /* 1: the target is active at the design (its margin within
+    ds_design_point best;        /* the design: the robust nominal inside the band (with the band), else the
+                                    search's optimum (or the closest design when infeasible); every number
+                                    in it from its own exact simulation */
+    ds_design_point optimum;     /* the search's optimum (the best point found), exactly evaluated */
+    double nominal_scale[2];     /* the nominal's rebound [0] and compression [1] forces over the optimum's
+                                    (1, 1 when the nominal is the optimum) */
+    double objective_loss;       /* the nominal's relative objective loss against the optimum (<=
+                                    DS_DESIGN_ROBUST_LOSS; Pareto: the larger of the two; NaN without an
+                                    objective) */
+    int binding[DS_DESIGN_MAX_TARGETS]; /* 1: the target is active at the optimum (its margin within
                                            DS_DESIGN_BINDING_REL of its scale; every `=` target) */
     /* infeasible: conflict[i * n_targets + j] = 1 when no sampled or refined design met both i and j
        though each alone was met by some; alone_unmet[i] = 1 when no design met target i even alone */
@@ -164,8 +172,12 @@ typedef struct ds_design_result {
     ds_design_point pareto[DS_DESIGN_MAX_PARETO]; /* PARETO: front points, objective[0] increasing */
     size_t n_spec;
     ds_design_spec_row spec[DS_DESIGN_MAX_SPEC + 4]; /* spec velocities and the curve's knees, increasing */
-    double band[4];              /* relative widths of the band [-] (0.05 = 5 %) in force magnitude, indexed by
-                                    DS_DESIGN_BAND_*: how much softer and harder each direction may be */
+    double band[4];              /* relative widths of the band [-] (0.05 = 5 %) in force magnitude about the
+                                    nominal, indexed by DS_DESIGN_BAND_*: how much softer and harder each
+                                    direction may be (possibly asymmetric) */
+    int band_limit[4];           /* what stops each side: the index of the target that a wider side breaks,
+                                    DS_DESIGN_LIMIT_CAP (the search's cap) or DS_DESIGN_LIMIT_UNKNOWN (a
+                                    corner could not be evaluated) */
     int band_limited;            /* 1 when a target limits the band (else the search's cap, 50 %) */
     ds_design_point corner[4];   /* the band's corner curves (rebound min|max x compression min|max,
                                     as tables through the spec rows), each simulated exactly */
@@ -181,8 +193,16 @@ typedef struct ds_design_result {
 #define DS_DESIGN_BINDING_REL 1e-3
 enum { DS_DESIGN_BAND_REBOUND_SOFT, DS_DESIGN_BAND_REBOUND_HARD, DS_DESIGN_BAND_COMPRESSION_SOFT,
        DS_DESIGN_BAND_COMPRESSION_HARD };
-/* The band search's cap on each relative width. */
+/* The band search's cap on each relative width (from the optimum). */
 #define DS_DESIGN_BAND_MAX 0.5
+#define DS_DESIGN_LIMIT_CAP -1     /* band_limit: the side reached DS_DESIGN_BAND_MAX */
+#define DS_DESIGN_LIMIT_UNKNOWN -2 /* band_limit: a corner beyond the side could not be evaluated */
+/* The robust nominal: the optimum's forces scaled per direction towards the centre of the band, as far
+ * as costs at most this relative loss of the objective (no objective: to the centre; `=` targets and no
+ * objective: the nominal stays at the optimum). */
+#define DS_DESIGN_ROBUST_LOSS 0.01
+/* ... and no further than this relative change of either direction's forces from the optimum's. */
+#define DS_DESIGN_NOMINAL_SHIFT 0.1
 
 /* Evaluate the design at free-variable values x[0..n_free) exactly: apply (ds_doe_apply), simulate every
  * load case with its run metrics, compute the modal and equivalent metrics; fills *out.

@@ -18,12 +18,16 @@ extern "C" {
 
 /* The design as JSON (a new reference, NULL when out of memory):
  * {"free":[{"name","unit","low","high","value"}],
- *  "targets":[{"metric","unit","op","value","tolerance_rel" (`=`),"achieved","margin","binding",
- *              "violation"}],
- *  "objective":{"goal","metric","value"} (FEASIBLE: {"goal":"feasible","eq_residual"}),
- *  "damper":{"spec","kind"}, "vehicle":{name: value of each free vehicle variable},
+ *  "targets":[{"metric","unit","op","value","tolerance_rel" (`=`),"achieved","margin" (at the nominal),
+ *              "binding" (at the optimum),"achieved_optimum"}],
+ *  "objective":{"goal","metric","value"} (the nominal's; FEASIBLE: {"goal":"feasible","eq_residual"}),
+ *  "damper":{"spec","kind"} (the nominal), "vehicle":{name: value of each free vehicle variable},
  *  "spec":[{"velocity","knee","rebound":{"force","min","max"},"compression":{...}}],
- *  "band":{"rebound_rel","compression_rel","limited"},
+ *  "band":{"rebound_softer_rel","rebound_harder_rel","compression_softer_rel","compression_harder_rel"
+ *          (about the nominal),"limited","limited_by":{"rebound_softer": metric | "cap" | "unknown", ...}},
+ *  "nominal":{"rebound_scale","compression_scale" (its forces over the optimum's),"objective_loss_rel",
+ *             "max_objective_loss_rel"},
+ *  "optimum":{"free":{name: value},"damper":{"spec","kind"},"achieved":[...],"objective"},
  *  "pareto":[{"free":{name: value},"objectives":[m1, m2],"damper":SPEC,"feasible"}],
  *  "solver":{"evaluations","band_evaluations","wall_s","algorithm","seed","budget","threads"},
  *  "verification":{"exact":true,"feasible","corners":[{"rebound","compression","feasible","achieved":[...]}]},
@@ -31,6 +35,9 @@ extern "C" {
  *               "conflicts":[[metric, metric]], "unmet_alone":[metric]}}
  * NaN is written as null. */
 DS_API json_t *ds_design_json(const ds_design_problem *p, const ds_design_result *r);
+
+/* What limits side k (DS_DESIGN_BAND_*) of the band: the target's metric name, "cap" or "unknown". */
+DS_API const char *ds_design_band_limit_text(const ds_design_problem *p, const ds_design_result *r, int side);
 
 /* spec.csv as text (malloc'd; NULL when out of memory): '#' comment lines (what it is and how to read
  * it back), the header "velocity [m/s],force [N],force_min [N],force_max [N]", and one row per signed

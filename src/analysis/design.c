@@ -5,12 +5,12 @@
 #include "design_impl.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include <dampspec/batch.h>
 #include <dampspec/compare.h>
 #include <dampspec/equiv.h>
 
@@ -377,33 +377,27 @@ void ds_design_judge(const ds_design_ctx *c, ds_design_point *pt)
     pt->feasible = v == 0.0;
 }
 
-/* ---------------------------------------------------------------- threads */
-
-typedef struct pool {
-    size_t n, next, failures;
-    int (*fn)(void *, size_t);
-    void *user;
-    pthread_mutex_t lock;
-} pool;
-
-static void *pool_worker(void *arg)
+double ds_design_objective_loss(const ds_design_ctx *c, const ds_design_point *opt, const ds_design_point *pt)
 {
-    pool *q = arg;
-    for (;;) {
-        pthread_mutex_lock(&q->lock);
-        size_t i = q->next < q->n ? q->next++ : q->n;
-        pthread_mutex_unlock(&q->lock);
-        if (i >= q->n) {
-            return NULL;
-        }
-        int bad = q->fn(q->user, i);
-        if (bad) {
-            pthread_mutex_lock(&q->lock);
-            q->failures++;
-            pthread_mutex_unlock(&q->lock);
-        }
+    const ds_design_problem *p = c->p;
+    if (p->goal == DS_DESIGN_FEASIBLE) {
+        return NAN;
     }
+    const size_t n_obj = p->goal == DS_DESIGN_PARETO ? 2 : 1;
+    const double sign = p->goal == DS_DESIGN_MAXIMIZE ? -1.0 : 1.0;
+    double loss = -INFINITY;
+    for (size_t k = 0; k < n_obj; k++) {
+        const double a = pt->objective_value[k], o = opt->objective_value[k];
+        if (!isfinite(a) || !isfinite(o)) {
+            return INFINITY;
+        }
+        const double s = fabs(o) > 0.0 ? fabs(o) : c->objective_scale[k];
+        loss = fmax(loss, sign * (a - o) / s);
+    }
+    return loss;
 }
+
+/* ---------------------------------------------------------------- threads */
 
 unsigned ds_design_threads(unsigned requested, size_t n)
 {
@@ -412,8 +406,8 @@ unsigned ds_design_threads(unsigned requested, size_t n)
         long online = sysconf(_SC_NPROCESSORS_ONLN);
         t = online > 0 ? (unsigned)online : 1u;
     }
-    if (t > 64) {
-        t = 64;
+    if (t > DS_BATCH_MAX_THREADS) {
+        t = DS_BATCH_MAX_THREADS;
     }
     if (n < t) {
         t = n > 0 ? (unsigned)n : 1u;
@@ -454,27 +448,34 @@ void ds_design_watch_done(const ds_design_ctx *c)
     pthread_mutex_unlock(&w->lock);
 }
 
+typedef struct loop_job {
+    int (*fn)(void *, size_t);
+    void *user;
+} loop_job;
+
+static ds_status loop_one(void *user, size_t i, ds_error *err)
+{
+    const loop_job *j = user;
+    if (j->fn(j->user, i) != 0) {
+        return ds_error_set(err, DS_ENUMERIC, "design", (double)i, "design job %zu failed", i);
+    }
+    return DS_OK;
+}
+
+/* The shared batch runner (batch.h) with every job run: a failed candidate is an infeasible point, not
+ * a reason to stop the others. */
 size_t ds_design_parallel(size_t n, unsigned threads, int (*fn)(void *user, size_t i), void *user)
 {
-    pool q = {n, 0, 0, fn, user, PTHREAD_MUTEX_INITIALIZER};
-    unsigned nt = ds_design_threads(threads, n);
-    if (nt <= 1) {
-        pool_worker(&q);
-        return q.failures;
+    loop_job j = {fn, user};
+    ds_batch_options o;
+    ds_batch_options_default(&o);
+    o.threads = ds_design_threads(threads, n);
+    o.keep_going = 1;
+    ds_batch_report rep;
+    ds_error err;
+    ds_error_clear(&err);
+    if (ds_batch_run(n, loop_one, &j, &o, &rep, &err) == DS_ENOMEM && rep.done == 0) {
+        return n; /* the runner could not start: every job counts as failed */
     }
-    pthread_t tid[64];
-    unsigned started = 0;
-    for (unsigned t = 0; t < nt; t++) {
-        if (pthread_create(&tid[t], NULL, pool_worker, &q) != 0) {
-            break;
-        }
-        started++;
-    }
-    if (started == 0) {
-        pool_worker(&q);
-    }
-    for (unsigned t = 0; t < started; t++) {
-        pthread_join(tid[t], NULL);
-    }
-    return q.failures;
+    return rep.failed;
 }

@@ -34,9 +34,9 @@ int ds_design_watch_stop(const ds_design_ctx *c);
 /* After an exact evaluation: count it and report progress. */
 void ds_design_watch_done(const ds_design_ctx *c);
 
-/* Run fn(user, i) for i in [0, n) on up to threads threads; each i writes only its own slot, so results
- * are the same for any thread count. fn returns 0, or non-zero to record a failure (which does not stop
- * the others). Returns the number of failures. */
+/* Run fn(user, i) for i in [0, n) on up to threads threads, on the shared batch runner (batch.h); each i
+ * writes only its own slot, so results are the same for any thread count. fn returns 0, or non-zero to
+ * record a failure (which does not stop the others). Returns the number of failures. */
 size_t ds_design_parallel(size_t n, unsigned threads, int (*fn)(void *user, size_t i), void *user);
 
 /* Fill margins, violation and feasible of pt from its values. */
@@ -45,7 +45,12 @@ void ds_design_judge(const ds_design_ctx *c, ds_design_point *pt);
 /* Normalised violation of target i at achieved value a (0 when it holds; 1e3 when a is not finite). */
 double ds_design_target_violation(const ds_design_ctx *c, size_t i, double a);
 
-/* The spec rows and the band of the curve of best (design_band.c); adds its evaluations to *evals. */
+/* Relative objective loss of pt against the optimum opt (> 0 worse; Pareto: the larger of the two;
+ * NaN without an objective, +inf when pt's objective is not finite). */
+double ds_design_objective_loss(const ds_design_ctx *c, const ds_design_point *opt, const ds_design_point *pt);
+
+/* The spec rows, the band and the robust nominal (r->best) around r->optimum (design_band.c); the
+ * evaluations in r->band_evaluations. */
 ds_status ds_design_band(const ds_design_ctx *c, ds_design_result *r, ds_error *err);
 
 /* Worker threads for a request (0 = online cores), at most n, at least 1. */

@@ -599,6 +599,12 @@ ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_e
     }
 
     ds_design_judge(&c, &r->best);
+    r->optimum = r->best;
+    r->nominal_scale[0] = r->nominal_scale[1] = 1.0;
+    r->objective_loss = ds_design_objective_loss(&c, &r->best, &r->best);
+    for (int k = 0; k < 4; k++) {
+        r->band_limit[k] = DS_DESIGN_LIMIT_UNKNOWN;
+    }
     r->status = r->best.feasible ? DS_OK : DS_EUNREACHABLE;
     r->eq_residual = NAN;
     for (size_t i = 0; i < p->n_targets; i++) {

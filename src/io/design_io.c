@@ -70,6 +70,7 @@ json_t *ds_design_json(const ds_design_problem *p, const ds_design_result *r)
         json_object_set_new(o, "achieved", ds_json_number(r->best.target_value[i]));
         json_object_set_new(o, "margin", ds_json_number(r->best.margin[i]));
         json_object_set_new(o, "binding", json_boolean(r->binding[i]));
+        json_object_set_new(o, "achieved_optimum", ds_json_number(r->optimum.target_value[i]));
         json_array_append_new(tg, o);
     }
     json_object_set_new(root, "targets", tg);
@@ -102,13 +103,35 @@ json_t *ds_design_json(const ds_design_problem *p, const ds_design_result *r)
                             force_json(s->compression, s->compression_min, s->compression_max)));
     }
     json_object_set_new(root, "spec", spec);
-    json_object_set_new(root, "band",
-                        json_pack("{s:o, s:o, s:o, s:o, s:b}", "rebound_softer_rel",
-                                  ds_json_number(r->band[DS_DESIGN_BAND_REBOUND_SOFT]), "rebound_harder_rel",
-                                  ds_json_number(r->band[DS_DESIGN_BAND_REBOUND_HARD]), "compression_softer_rel",
-                                  ds_json_number(r->band[DS_DESIGN_BAND_COMPRESSION_SOFT]), "compression_harder_rel",
-                                  ds_json_number(r->band[DS_DESIGN_BAND_COMPRESSION_HARD]), "limited",
-                                  r->band_limited));
+    json_t *band = json_pack("{s:o, s:o, s:o, s:o, s:b}", "rebound_softer_rel",
+                             ds_json_number(r->band[DS_DESIGN_BAND_REBOUND_SOFT]), "rebound_harder_rel",
+                             ds_json_number(r->band[DS_DESIGN_BAND_REBOUND_HARD]), "compression_softer_rel",
+                             ds_json_number(r->band[DS_DESIGN_BAND_COMPRESSION_SOFT]), "compression_harder_rel",
+                             ds_json_number(r->band[DS_DESIGN_BAND_COMPRESSION_HARD]), "limited", r->band_limited);
+    if (band != NULL && r->n_spec > 0) {
+        static const char *const side_key[4] = {"rebound_softer", "rebound_harder", "compression_softer",
+                                                "compression_harder"};
+        json_t *lim = json_object();
+        for (int k = 0; lim != NULL && k < 4; k++) {
+            json_object_set_new(lim, side_key[k], json_string(ds_design_band_limit_text(p, r, k)));
+        }
+        json_object_set_new(band, "limited_by", lim);
+    }
+    json_object_set_new(root, "band", band);
+    json_t *nom = json_pack("{s:o, s:o, s:o, s:o}", "rebound_scale", ds_json_number(r->nominal_scale[0]),
+                            "compression_scale", ds_json_number(r->nominal_scale[1]), "objective_loss_rel",
+                            ds_json_number(r->objective_loss), "max_objective_loss_rel",
+                            ds_json_number(DS_DESIGN_ROBUST_LOSS));
+    json_object_set_new(root, "nominal", nom);
+    json_t *optj = json_pack("{s:o, s:o, s:o}", "free", free_values(p, r->optimum.x), "damper",
+                             damper_json(&r->optimum.damper), "achieved",
+                             ds_json_array(r->optimum.target_value, p->n_targets));
+    if (optj != NULL && p->goal != DS_DESIGN_FEASIBLE) {
+        json_object_set_new(optj, "objective",
+                            p->goal == DS_DESIGN_PARETO ? ds_json_array(r->optimum.objective_value, 2)
+                                                        : ds_json_number(r->optimum.objective_value[0]));
+    }
+    json_object_set_new(root, "optimum", optj);
     json_t *par = json_array();
     for (size_t k = 0; k < r->n_pareto; k++) {
         const ds_design_point *pt = &r->pareto[k];
@@ -159,6 +182,21 @@ json_t *ds_design_json(const ds_design_problem *p, const ds_design_result *r)
     return root;
 }
 
+const char *ds_design_band_limit_text(const ds_design_problem *p, const ds_design_result *r, int side)
+{
+    if (p == NULL || r == NULL || side < 0 || side > 3) {
+        return "unknown";
+    }
+    const int k = r->band_limit[side];
+    if (k == DS_DESIGN_LIMIT_CAP) {
+        return "cap";
+    }
+    if (k >= 0 && (size_t)k < p->n_targets) {
+        return p->targets[k].metric.name;
+    }
+    return "unknown";
+}
+
 static void put_number(ds_strbuf *b, double x)
 {
     char t[40];
@@ -175,15 +213,20 @@ char *ds_design_spec_csv(const ds_design_problem *p, const ds_design_result *r)
         return NULL;
     }
     ds_strbuf b = {NULL, 0, 0, 0};
-    char line[512];
+    char line[1024];
     char spec[512];
     ds_damper_spec_format(&r->best.damper, spec, sizeof spec);
     snprintf(line, sizeof line,
-             "# dampspec design: damper specification, curve %s\n"
-             "# band of the force magnitude: rebound -%.4g/+%.4g %%, compression -%.4g/+%.4g %%; every target holds on\n"
-             "# the four corner curves (simulated exactly). Rows: compression (negative velocity and force), 0,\n"
-             "# rebound.\n",
+             "# dampspec design: damper specification, nominal curve %s\n"
+             "# band of the force magnitude about the nominal: rebound -%.4g/+%.4g %%, compression -%.4g/+%.4g %%;\n"
+             "# every target holds on the four corner curves (simulated exactly). Rows: compression (negative\n"
+             "# velocity and force), 0, rebound.\n",
              spec, 100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3]);
+    ds_strbuf_puts(&b, line);
+    snprintf(line, sizeof line,
+             "# limited by: rebound softer %s, harder %s; compression softer %s, harder %s\n",
+             ds_design_band_limit_text(p, r, 0), ds_design_band_limit_text(p, r, 1), ds_design_band_limit_text(p, r, 2),
+             ds_design_band_limit_text(p, r, 3));
     ds_strbuf_puts(&b, line);
     ds_strbuf_puts(&b, "# read back: --damper-table spec.csv (nominal), spec.csv:force_min, spec.csv:force_max\n");
     ds_strbuf_puts(&b, "velocity [m/s],force [N],force_min [N],force_max [N]\n");
@@ -224,7 +267,7 @@ ds_status ds_design_plot_band(const ds_design_result *r, const char *path, ds_pl
     }
     const double vmax = r->spec[r->n_spec - 1].velocity;
     enum { NC = 401 };
-    static double v[NC], f[NC];
+    double v[NC], f[NC], fo[NC];
     double lo_v[2 * DS_DESIGN_MAX_SPEC + 9], lo_f[2 * DS_DESIGN_MAX_SPEC + 9], hi_f[2 * DS_DESIGN_MAX_SPEC + 9];
     double nom_f[2 * DS_DESIGN_MAX_SPEC + 9];
     size_t m = 0;
@@ -246,15 +289,18 @@ ds_status ds_design_plot_band(const ds_design_result *r, const char *path, ds_pl
     for (size_t i = 0; i < NC; i++) {
         v[i] = -vmax + 2.0 * vmax * (double)i / (NC - 1);
         f[i] = ds_damper_force(&r->best.damper, v[i]);
+        fo[i] = ds_damper_force(&r->optimum.damper, v[i]);
     }
+    const int moved = r->nominal_scale[0] != 1.0 || r->nominal_scale[1] != 1.0;
     char title[160];
     snprintf(title, sizeof title, "designed damper and its band (rebound -%.3g/+%.3g %%, compression -%.3g/+%.3g %%)",
              100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3]);
-    ds_plot_series s[4] = {
-        {"designed curve", v, f, NC, DS_PLOT_LINE, 0},
+    ds_plot_series s[5] = {
+        {"designed curve (nominal)", v, f, NC, DS_PLOT_LINE, 0},
         {"band: lower force", lo_v, lo_f, m, DS_PLOT_DASH, 1},
         {"band: upper force", lo_v, hi_f, m, DS_PLOT_DASH, 2},
         {"spec rows", lo_v, nom_f, m, DS_PLOT_MARKERS, 3},
+        {"search optimum (on a target's edge)", v, fo, NC, DS_PLOT_LINE, 4},
     };
     ds_plot_refline zero[2] = {{1, 0.0, NULL, -1}, {0, 0.0, NULL, -1}};
     ds_plot_panel pn;
@@ -263,7 +309,7 @@ ds_status ds_design_plot_band(const ds_design_result *r, const char *path, ds_pl
     pn.xlabel = "damper velocity v [m/s] (rebound > 0)";
     pn.ylabel = "damper force F [N]";
     pn.series = s;
-    pn.n_series = 4;
+    pn.n_series = moved ? 5 : 4;
     pn.lines = zero;
     pn.n_lines = 2;
     pn.legend = DS_LEGEND_AUTO;

@@ -116,7 +116,7 @@ ds_status rp_design(rctx *c)
         ds_strbuf_printf(&c->html, "<p>Curve: <code>");
         rp_html(&c->html, spec);
         ds_strbuf_printf(&c->html, "</code></p>\n<table><tr><th>target</th><th>op</th><th>value</th>"
-                                   "<th>achieved</th><th>margin</th><th>binding</th></tr>\n");
+                                   "<th>achieved</th><th>margin</th><th>binding at the optimum</th></tr>\n");
         for (size_t i = 0; i < p->n_targets; i++) {
             char a1[40], a2[40], a3[40];
             ds_strbuf_printf(&c->html, "<tr><td>");
@@ -127,7 +127,41 @@ ds_status rp_design(rctx *c)
                              rp_cell(p->targets[i].value, a1), rp_cell(r->best.target_value[i], a2),
                              rp_cell(r->best.margin[i], a3), r->binding[i] ? "yes" : "no");
         }
-        ds_strbuf_printf(&c->html, "</table>\n<table><tr><th>v [m/s]</th><th>rebound F [N]</th><th>min</th>"
+        ds_strbuf_printf(&c->html, "</table>\n");
+        if (r->n_spec > 0) {
+            ds_strbuf_printf(&c->html,
+                             "<p>Band about the nominal: rebound -%.3g/+%.3g %%, compression -%.3g/+%.3g %%; "
+                             "corner curves %s. Each side stops where the next wider one breaks a target: "
+                             "rebound softer <code>",
+                             100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3],
+                             r->corners_ok ? "meet every target (exact simulation)" : "do NOT all meet the targets");
+            rp_html(&c->html, ds_design_band_limit_text(p, r, 0));
+            ds_strbuf_printf(&c->html, "</code>, harder <code>");
+            rp_html(&c->html, ds_design_band_limit_text(p, r, 1));
+            ds_strbuf_printf(&c->html, "</code>; compression softer <code>");
+            rp_html(&c->html, ds_design_band_limit_text(p, r, 2));
+            ds_strbuf_printf(&c->html, "</code>, harder <code>");
+            rp_html(&c->html, ds_design_band_limit_text(p, r, 3));
+            ds_strbuf_printf(&c->html, "</code>.");
+            if (r->nominal_scale[0] != 1.0 || r->nominal_scale[1] != 1.0) {
+                char os[512];
+                ds_damper_spec_format(&r->optimum.damper, os, sizeof os);
+                ds_strbuf_printf(&c->html,
+                                 " The nominal is the search's optimum (<code>");
+                rp_html(&c->html, os);
+                ds_strbuf_printf(&c->html,
+                                 "</code>, where a target binds) moved into the band: rebound forces x%.4g, "
+                                 "compression x%.4g",
+                                 r->nominal_scale[0], r->nominal_scale[1]);
+                if (isfinite(r->objective_loss)) {
+                    ds_strbuf_printf(&c->html, ", objective %+.3g %% against the optimum (at most +%.3g %%)",
+                                     100.0 * r->objective_loss, 100.0 * DS_DESIGN_ROBUST_LOSS);
+                }
+                ds_strbuf_printf(&c->html, ".");
+            }
+            ds_strbuf_printf(&c->html, "</p>\n");
+        }
+        ds_strbuf_printf(&c->html, "<table><tr><th>v [m/s]</th><th>rebound F [N]</th><th>min</th>"
                                    "<th>max</th><th>compression F [N]</th><th>min</th><th>max</th></tr>\n");
         for (size_t i = 0; i < r->n_spec; i++) {
             const ds_design_spec_row *s = &r->spec[i];

@@ -1,7 +1,9 @@
 /* test_design.c: dampspec design (design.h): the linear sanity check against an independent root of the
  * 2-DoF quartic, recovery of a known knee curve from its own metrics, optimality against a grid of exact
- * runs, the spec band's corner curves read back from spec.csv, thread independence, the watch (progress
- * counts every exact evaluation and changes nothing; a cancel stops the run with nothing allocated), the error paths
+ * runs, the spec band's corner curves read back from spec.csv, the robust nominal's band (every corner
+ * meets every target, 10 % wider breaks one), thread independence (the JSON for 1 and 2 threads), the watch
+ * (progress counts every exact evaluation and changes nothing; a cancel stops the run with nothing
+ * allocated), the error paths
  * (bounds, unknown metric with close names, infeasible targets with their conflict, an `=` without a
  * tolerance that cannot be met).
  * SPDX-License-Identifier: MIT */
@@ -262,11 +264,14 @@ static void optimum_is_no_worse_than_the_best_feasible_grid_point(void **state)
         }
     }
     assert_true(feasible > 0 && feasible < 49);
-    assert_true(r->best.target_value[0] <= bound);
-    fprintf(stderr, "design %.9g, best feasible grid point %.9g (%zu of 49 feasible)\n", r->best.objective_value[0],
+    assert_true(r->optimum.target_value[0] <= bound);
+    fprintf(stderr, "design %.9g, best feasible grid point %.9g (%zu of 49 feasible)\n", r->optimum.objective_value[0],
             best, feasible);
-    assert_true(r->best.objective_value[0] <= best * (1.0 + 1e-12));
+    assert_true(r->optimum.objective_value[0] <= best * (1.0 + 1e-12));
     assert_true(r->binding[0]); /* the overshoot bound is what limits the acceleration */
+    /* the robust nominal gives up at most DS_DESIGN_ROBUST_LOSS of it and still meets the bound */
+    assert_true(r->best.objective_value[0] <= r->optimum.objective_value[0] * (1.0 + DS_DESIGN_ROBUST_LOSS));
+    assert_true(r->best.target_value[0] <= bound);
     free(r);
 }
 
@@ -343,6 +348,135 @@ static void band_corner_curves_read_back_from_spec_csv_meet_every_target(void **
     unlink(path);
     rmdir(dir);
     free(r);
+}
+
+/* 1 when the table through rows (rebound column rc, compression column cc: 0 nominal, 1 min, 2 max)
+ * meets every target of p on an exact evaluation done here. */
+static int corner_meets(const ds_design_problem *p, const ds_design_spec_row rows[], size_t n, int rc, int cc)
+{
+    ds_damper d;
+    assert_int_equal(ds_design_spec_table(rows, n, rc, cc, &d, NULL), DS_OK);
+    ds_design_point pt;
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_design_evaluate_damper(p, NULL, &d, &pt, &err), DS_OK);
+    int all = 1;
+    for (size_t i = 0; i < p->n_targets; i++) {
+        const ds_design_target *t = &p->targets[i];
+        const double a = pt.target_value[i];
+        all &= t->op == DS_DESIGN_LE   ? a <= t->value
+               : t->op == DS_DESIGN_GE ? a >= t->value
+                                       : fabs(a - t->value) <= t->tol_rel * fabs(t->value);
+    }
+    return all;
+}
+
+/* The thesis example (examples/design_knee.yaml): both targets bind at the optimum, whose band would be
+ * -0 % on a side. The robust nominal has a band on every side; its four corners meet every target; the
+ * band 10 % wider (about the nominal) breaks one. */
+static void robust_nominal_has_a_band_every_corner_meets_and_a_wider_one_breaks(void **state)
+{
+    (void)state;
+    ds_design_problem p;
+    ds_design_problem_init(&p);
+    assert_int_equal(ds_damper_spec_parse("rebound:3000,1200,0.1/compression:1500,600,0.1", &p.base, NULL), DS_OK);
+    add_free(&p, "ls=1500:6000");
+    add_free(&p, "hs=400:2500");
+    add_free(&p, "knee=0.05:0.2");
+    step_load(&p, "kerb", 0.05, 3.0);
+    add_target(&p, "body.zeta", DS_DESIGN_EQ, 0.3, 0.02);
+    add_target(&p, "kerb.body.overshoot_pct", DS_DESIGN_LE, 35.0, 0.0);
+    ds_model model;
+    const char *nm[DS_DESIGN_MAX_LOADS];
+    ds_road roads[DS_DESIGN_MAX_LOADS];
+    ds_metric_context c = context(&p, &model, nm, roads);
+    assert_int_equal(ds_metric_grammar_parse("kerb.body.peak_acceleration", &c, &p.objective[0], NULL), DS_OK);
+    p.goal = DS_DESIGN_MINIMIZE;
+    p.budget = 200;
+    p.threads = 2;
+    ds_design_result *r = run_ok(&p);
+    assert_int_equal(r->status, DS_OK);
+    assert_true(r->binding[0] && r->binding[1]); /* the optimum sits on both targets' edges */
+    fprintf(stderr, "band: rebound -%.3g/+%.3g %%, compression -%.3g/+%.3g %%, nominal x%.5g, x%.5g, loss %.3g %%\n",
+            100.0 * r->band[0], 100.0 * r->band[1], 100.0 * r->band[2], 100.0 * r->band[3], r->nominal_scale[0],
+            r->nominal_scale[1], 100.0 * r->objective_loss);
+    for (int k = 0; k < 4; k++) {
+        assert_true(r->band[k] >= 0.005); /* at least +-0.5 % on every side */
+        assert_true(r->band_limit[k] >= 0 && (size_t)r->band_limit[k] < p.n_targets);
+    }
+    assert_true(r->corners_ok);
+    assert_true(r->objective_loss <= DS_DESIGN_ROBUST_LOSS);
+    /* every reported number of the nominal is its own exact run */
+    static const char *const names[] = {"body.overshoot_pct", "body.peak_acceleration"};
+    double got[2];
+    kerb_metrics(&r->best.damper, names, 2, got);
+    ds_check_rel(got[0], r->best.target_value[1], 1e-12, "nominal overshoot is the exact run's");
+    ds_check_rel(got[1], r->best.objective_value[0], 1e-12, "nominal peak acceleration is the exact run's");
+    for (size_t i = 0; i < r->n_spec; i++) {
+        ds_check_rel(r->spec[i].rebound, ds_damper_force(&r->best.damper, r->spec[i].velocity), 1e-12,
+                     "spec row %zu is the nominal curve", i);
+    }
+    /* the four corners, built here from the rows */
+    for (int k = 0; k < 4; k++) {
+        assert_true(corner_meets(&p, r->spec, r->n_spec, (k & 1) ? 2 : 1, (k & 2) ? 2 : 1));
+    }
+    /* 10 % wider about the nominal: some corner breaks a target */
+    ds_design_spec_row wide[DS_DESIGN_MAX_SPEC + 4];
+    for (size_t i = 0; i < r->n_spec; i++) {
+        const ds_design_spec_row *o = &r->spec[i];
+        wide[i] = *o;
+        wide[i].rebound_min = o->rebound - 1.1 * (o->rebound - o->rebound_min);
+        wide[i].rebound_max = o->rebound + 1.1 * (o->rebound_max - o->rebound);
+        wide[i].compression_min = o->compression - 1.1 * (o->compression - o->compression_min);
+        wide[i].compression_max = o->compression + 1.1 * (o->compression_max - o->compression);
+    }
+    int broken = 0;
+    for (int k = 0; k < 4; k++) {
+        broken += !corner_meets(&p, wide, r->n_spec, (k & 1) ? 2 : 1, (k & 2) ? 2 : 1);
+    }
+    assert_true(broken > 0);
+    free(r);
+}
+
+/* The JSON of a design without the fields that say how it ran (wall time, threads). */
+static char *json_without_run(const ds_design_problem *p, const ds_design_result *r)
+{
+    json_t *j = ds_design_json(p, r);
+    assert_non_null(j);
+    json_t *solver = json_object_get(j, "solver");
+    assert_non_null(solver);
+    json_object_del(solver, "wall_s");
+    json_object_del(solver, "threads");
+    char *text = json_dumps(j, JSON_SORT_KEYS | JSON_REAL_PRECISION(17));
+    json_decref(j);
+    assert_non_null(text);
+    return text;
+}
+
+static void json_is_the_same_for_one_and_two_threads(void **state)
+{
+    (void)state;
+    ds_design_problem p;
+    knee_problem(&p);
+    p.budget = 60;
+    add_target(&p, "kerb.body.overshoot_pct", DS_DESIGN_LE, 30.0, 0.0);
+    p.goal = DS_DESIGN_MINIMIZE;
+    ds_model model;
+    const char *nm[DS_DESIGN_MAX_LOADS];
+    ds_road roads[DS_DESIGN_MAX_LOADS];
+    ds_metric_context c = context(&p, &model, nm, roads);
+    assert_int_equal(ds_metric_grammar_parse("kerb.body.peak_acceleration", &c, &p.objective[0], NULL), DS_OK);
+    p.threads = 1;
+    ds_design_result *a = run_ok(&p);
+    p.threads = 2;
+    ds_design_result *b = run_ok(&p);
+    char *ja = json_without_run(&p, a), *jb = json_without_run(&p, b);
+    assert_string_equal(ja, jb);
+    assert_true(a->n_spec > 0); /* the band is in it */
+    free(ja);
+    free(jb);
+    free(a);
+    free(b);
 }
 
 static void result_does_not_depend_on_the_thread_count(void **state)
@@ -501,6 +635,8 @@ int main(void)
         cmocka_unit_test(recovery_of_a_known_knee_curve_from_its_metrics),
         cmocka_unit_test(optimum_is_no_worse_than_the_best_feasible_grid_point),
         cmocka_unit_test(band_corner_curves_read_back_from_spec_csv_meet_every_target),
+        cmocka_unit_test(robust_nominal_has_a_band_every_corner_meets_and_a_wider_one_breaks),
+        cmocka_unit_test(json_is_the_same_for_one_and_two_threads),
         cmocka_unit_test(result_does_not_depend_on_the_thread_count),
         cmocka_unit_test(a_watched_design_counts_its_evaluations_and_stops_when_cancelled),
         cmocka_unit_test(infeasible_targets_report_the_closest_design_and_the_conflict),
