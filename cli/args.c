@@ -4,15 +4,18 @@
  * SPDX-License-Identifier: MIT */
 #define _XOPEN_SOURCE 700 /* realpath() */
 #include "args.h"
+#include "options.h"
 
 #include <dampspec/atomic_file.h>
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
+#include <dampspec/number_text.h>
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,57 +26,10 @@
 
 #define DEFAULT_CS 2113.62 /* thesis Table 3.2 damping [N s/m] */
 
-/* Accepted range of a number. */
-typedef enum rule { POSITIVE, NON_NEGATIVE, NON_ZERO, FINITE } rule;
-
-static const char *rule_text(rule r)
-{
-    switch (r) {
-    case POSITIVE:
-        return "> 0";
-    case NON_NEGATIVE:
-        return ">= 0";
-    case FINITE:
-        return "(any sign)";
-    case NON_ZERO:
-    default:
-        return "!= 0";
-    }
-}
-
-static int rule_ok(rule r, double x)
-{
-    switch (r) {
-    case POSITIVE:
-        return x > 0.0;
-    case NON_NEGATIVE:
-        return x >= 0.0;
-    case FINITE:
-        return 1;
-    case NON_ZERO:
-    default:
-        return x != 0.0;
-    }
-}
-
-/* strtod over the whole text, finite only. */
+/* The one strict reader of a number's text (number_text.h). */
 static int to_double(const char *text, double *out)
 {
-    if (text == NULL || text[0] == '\0') {
-        return 0;
-    }
-    /* C decimals only ("-1.25e-3"): strtod would also take hex, "inf" and "nan". */
-    if (strspn(text, "0123456789+-.eE") != strlen(text)) {
-        return 0;
-    }
-    char *end = NULL;
-    errno = 0;
-    double x = strtod(text, &end);
-    if (end == text || *end != '\0' || !isfinite(x)) {
-        return 0;
-    }
-    *out = x;
-    return 1;
+    return ds_number_parse(text, out);
 }
 
 int cli_parse_double(const char *flag, const char *text, double *out)
@@ -110,19 +66,6 @@ int cli_parse_size(const char *flag, const char *text, size_t *out)
     return 0;
 }
 
-/* A number with a range, the message naming the unit: "--ks = -5: must be a number > 0 (N/m)". */
-static int parse_ranged(const char *flag, const char *text, rule r, const char *unit, double *out)
-{
-    double x;
-    if (!to_double(text, &x) || !rule_ok(r, x)) {
-        fprintf(stderr, "dampspec: error: %s = %s: must be a number %s%s%s%s\n", flag, text, rule_text(r),
-                unit[0] ? " (" : "", unit, unit[0] ? ")" : "");
-        return 2;
-    }
-    *out = x;
-    return 0;
-}
-
 /* Wide but finite ranges of the inputs (issue 9): beyond them a run loses its digits or means nothing
  * (a 1e300 m step, a 1e-300 m/s knee), so they are refused up front naming the option. --help states
  * them. The vehicle's ranges live with the vehicle (ds_vehicle_param_bounds). */
@@ -139,23 +82,18 @@ static int parse_ranged(const char *flag, const char *text, rule r, const char *
 #define RATE_MIN 1e-3    /* recording rate [Hz] */
 #define RATE_MAX 1e8     /* [Hz] */
 
-/* |x| within [lo, hi] (0 passes: the rule decides about zero): 0, else 2 after the message. */
-static int check_range(const char *flag, const char *text, double x, double lo, double hi, const char *unit)
-{
-    if (x == 0.0 || (fabs(x) >= lo && fabs(x) <= hi)) {
-        return 0;
-    }
-    fprintf(stderr, "dampspec: error: %s = %s: outside the accepted range %s[%g, %g] %s (see --help)\n", flag, text,
-            x < 0.0 ? "|value| " : "", lo, hi, unit);
-    return 2;
-}
-
-/* parse_ranged, then check_range. */
-static int parse_bounded(const char *flag, const char *text, rule r, double lo, double hi, const char *unit,
+/* A number with a sign rule and |x| within [lo, hi] (hi = 0: no range), read by the option table's one
+ * reader (options.h): "--ks = -5: must be a number > 0 (N/m)". */
+static int parse_bounded(const char *flag, const char *text, cli_rule r, double lo, double hi, const char *unit,
                          double *out)
 {
-    int rc = parse_ranged(flag, text, r, unit, out);
-    return rc != 0 ? rc : check_range(flag, text, *out, lo, hi, unit);
+    const cli_option o = {.name = flag + 2, .kind = CLI_NUMBER, .unit = unit, .rule = r, .lo = lo, .hi = hi};
+    return cli_option_number(&o, text, out);
+}
+
+static int parse_ranged(const char *flag, const char *text, cli_rule r, const char *unit, double *out)
+{
+    return parse_bounded(flag, text, r, 0.0, 0.0, unit, out);
 }
 
 /* The flags of the last finished cli_common (cli_common_finish), for naming them when a run turns
@@ -205,99 +143,6 @@ int cli_error(const ds_error *err, int exit_status)
     return exit_status;
 }
 
-int cli_unknown_flag(const char *cmd, const char *flag)
-{
-    if (flag != NULL && flag[0] == '-') {
-        fprintf(stderr, "dampspec: error: unknown option '%s' for 'dampspec %s'; see 'dampspec %s --help'\n", flag, cmd,
-                cmd);
-    } else {
-        fprintf(stderr,
-                "dampspec: error: unexpected argument '%s' for 'dampspec %s' (options start with --); "
-                "see 'dampspec %s --help'\n",
-                flag ? flag : "", cmd, cmd);
-    }
-    return 2;
-}
-
-/* One model's flags with their units and reference values, wrapped at about 100 columns. */
-static void help_model(FILE *out, ds_model_kind kind)
-{
-    ds_vehicle v;
-    ds_vehicle_default(&v, kind);
-    const char *names[32];
-    size_t n = ds_vehicle_param_names(kind, names, 32);
-    int col = fprintf(out, "  %-11s", ds_model_kind_name(kind));
-    for (size_t k = 0; k < n && k < 32; k++) {
-        double x = 0.0;
-        ds_vehicle_get(&v, names[k], &x, NULL);
-        char item[96];
-        snprintf(item, sizeof item, " --%s %g %s", names[k], x, ds_vehicle_param_unit(names[k]));
-        if (col + (int)strlen(item) > 100) {
-            col = fprintf(out, "\n%13s", "");
-        }
-        col += fprintf(out, "%s", item);
-    }
-    fprintf(out, "\n");
-}
-
-void cli_help_common(FILE *out, int with_input)
-{
-    fprintf(out, "MODEL (SI units; shown with the thesis reference values that every parameter left out takes):\n"
-                 "  --model quarter1|quarter2|half-roll|half-pitch|full (default quarter2)\n");
-    for (int k = 0; k < (int)DS_MODEL_COUNT; k++) {
-        help_model(out, (ds_model_kind)k);
-    }
-    fprintf(out, "  (half cars: k is per side, b1/b2 the CoG to the left/right wheel, kr the anti-roll bar,\n"
-                 "  a1/a2 the CoG to the front/rear axle, speed sets the rear wheel's delay (a1 + a2)/speed;\n"
-                 "  arb: anti-roll bar on body roll relative to the wheels' roll (x1 - x2)/(b1 + b2), N m/rad.\n"
-                 "  full: a/b the CoG to the front/rear axle, tf/tr the tracks, y-cg the CoG left of the centre\n"
-                 "  line; k-front/k-rear, mu-front/mu-rear per corner; arb-front/arb-rear per axle; per-corner\n"
-                 "  overrides --k-fl --k-fr --k-rl --k-rr --mu-fl --mu-fr --mu-rl --mu-rr (default: the axle's))\n"
-                 "DAMPER (the same curve at every mount; default linear 2113.62 N s/m):\n"
-                 "  --cs C                               linear, C in N s/m\n"
-                 "  --rebound LS[,HS,KNEE] --compression LS[,HS,KNEE]\n"
-                 "                                       slopes N s/m, knee m/s; LS alone on both sides is an\n"
-                 "                                       asymmetric linear curve; one side alone is symmetric\n"
-                 "  --damper-table FILE                  CSV velocity,force (m/s, N), e.g. a dyno export\n"
-                 "  --mount-damper MOUNT=SPEC            (repeatable) this curve at one mount or a group, the base\n"
-                 "                                       curve above at the others; SPEC as compare's: C,\n"
-                 "                                       rebound:LS,HS,KNEE/compression:LS,HS,KNEE, table:FILE.\n"
-                 "                                       MOUNT: half-roll left right; half-pitch front rear;\n"
-                 "                                       full fl fr rl rr, groups front rear left right; all\n");
-    if (with_input) {
-        fprintf(out, "INPUT (road height at every wheel, m, positive up):\n"
-                     "  --step A [--ramp T]                  step of A m (ideal, or ramped over T s)\n"
-                     "  --sweep F0:F1:T [--sweep-law log|linear] (--amplitude A | --velocity V) [--phase in|anti]\n"
-                     "                                       sine sweep F0 -> F1 Hz over T s (default log), constant\n"
-                     "                                       displacement A m or constant velocity V m/s; half cars:\n"
-                     "                                       second wheel in phase or anti-phase (roll)\n"
-                     "  --profile FILE                       CSV time,height (s, m)\n"
-                     "  --excitation NAME                    which wheels the input drives: road (default: every\n"
-                     "                                       wheel, the rear delayed by wheelbase/speed), bounce,\n"
-                     "                                       pitch (= road: the front-rear phase is the delay),\n"
-                     "                                       roll (right side -y), warp (FR, RL -y), or one wheel\n"
-                     "                                       (fl fr rl rr, left right, front rear); no delay but road's\n"
-                     );
-        cli_help_road(out);
-        fprintf(out, "SIMULATION AND OUTPUT:\n"
-                     "  --duration S (s, default 5)  --rate HZ (recording rate, default 1000)\n"
-                     "  --substeps N (internal steps per sample, default 1: exact for piecewise-linear curves;\n"
-                     "  more only refines the road inside a step)  --input-order 1|3|5 (road polynomial, default 5)\n"
-                     "  --json (one JSON object on stdout)  --csv FILE (write every channel)\n");
-    }
-    fprintf(out, "ACCEPTED RANGES (wide but finite; beyond them a run loses its digits): masses 1e-3..1e7 kg,\n"
-                 "  inertias 1e-3..1e8 kg m^2, springs and tyres 1e-9..1e13 N/m, ct 0..1e9 N s/m, kr 0..1e13 N m/rad,\n"
-                 "  lengths 1e-3..1e3 m, speed 1e-2..1e3 m/s; damper slopes 0..1e8 N s/m, knees 1e-6..100 m/s;\n"
-                 "  |step| and sweep amplitude 1e-9..10 m, sweep velocity 1e-9..100 m/s, sweep 1e-4..1e6 Hz;\n"
-                 "  duration, ramp and sweep time up to 1e7 s; rate 1e-3..1e8 Hz.\n");
-    fprintf(out, "LIMITS:\n"
-                 "  --max-memory BYTES  budget for the work every command estimates before it starts (recorded\n"
-                 "                      channels, FFT buffers, DoE runs; default %.3g): larger work is refused,\n"
-                 "                      exit 2, naming the options that make it large\n",
-            DS_BUDGET_DEFAULT_BYTES);
-    fprintf(out, "Every option also takes the form --name=value.\n");
-}
-
 void cli_common_init(cli_common *c)
 {
     memset(c, 0, sizeof *c);
@@ -330,18 +175,18 @@ static const char *const vehicle_flags[] = {
 
 /* The accepted range of a vehicle flag: the library's, except that a per-corner override given on the
  * command line must be > 0 (the library's 0 means "not overridden"). */
-static rule vehicle_rule(const char *pname)
+static cli_rule vehicle_rule(const char *pname)
 {
     if ((strncmp(pname, "k-", 2) == 0 || strncmp(pname, "mu-", 3) == 0) && strlen(strchr(pname, '-') + 1) == 2) {
-        return POSITIVE;
+        return CLI_POSITIVE;
     }
     switch (ds_vehicle_param_range(pname)) {
     case 1:
-        return NON_NEGATIVE;
+        return CLI_NON_NEGATIVE;
     case 2:
-        return FINITE;
+        return CLI_ANY;
     default:
-        return POSITIVE;
+        return CLI_POSITIVE;
     }
 }
 
@@ -369,10 +214,10 @@ static int check_side(const char *flag, const char *text)
                     flag, text);
             return 2;
         }
-        rule r = count == 2 ? POSITIVE : NON_NEGATIVE;
-        if (!rule_ok(r, x)) {
+        cli_rule r = count == 2 ? CLI_POSITIVE : CLI_NON_NEGATIVE;
+        if (!cli_rule_ok(r, x)) {
             fprintf(stderr, "dampspec: error: %s = %s: %s = %s must be a number %s (%s)\n", flag, text, what[count], p,
-                    rule_text(r), unit[count]);
+                    cli_rule_text(r), unit[count]);
             return 2;
         }
         const double lo = count == 2 ? KNEE_MIN : 0.0, hi = count == 2 ? KNEE_MAX : SLOPE_MAX;
@@ -489,6 +334,355 @@ static int parse_sweep(cli_common *c, const char *flag, const char *text)
     return 0;
 }
 
+/* ---- the shared options' table ------------------------------------------------------------------- */
+
+/* The flag text that stays valid after parsing (messages made in cli_common_finish name it). */
+static const char *stable_flag(const char *name)
+{
+    static const char *const stable[] = {"--cs",   "--rebound", "--compression", "--damper-table",
+                                         "--step", "--sweep",   "--profile"};
+    for (size_t k = 0; k < sizeof stable / sizeof stable[0]; k++) {
+        if (strcmp(name, stable[k] + 2) == 0) {
+            return stable[k];
+        }
+    }
+    return NULL;
+}
+
+static int take_model(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    struct cli_pending *p = &((cli_common *)ctx)->pending;
+    ds_error err;
+    ds_error_clear(&err);
+    if (ds_model_kind_parse(value, &p->kind, &err) != DS_OK) {
+        fprintf(stderr, "dampspec: error: --model = %s: must be quarter1, quarter2, half-roll, half-pitch or full\n",
+                value);
+        return 2;
+    }
+    p->kind_given = 1;
+    return 0;
+}
+
+static int take_cs(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    cli_common *c = ctx;
+    int rc = damper_conflict(c, stable_flag(o->name));
+    if (rc == 0) {
+        rc = cli_option_number(o, value, &c->pending.cs);
+    }
+    (void)flag;
+    if (rc == 0) {
+        c->pending.cs_text = value;
+    }
+    return rc;
+}
+
+static int take_side(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    cli_common *c = ctx;
+    int rc = damper_conflict(c, stable_flag(o->name));
+    if (rc == 0) {
+        rc = check_side(flag, value);
+    }
+    if (rc == 0) {
+        *(o->name[0] == 'r' ? &c->pending.rebound_text : &c->pending.compression_text) = value;
+    }
+    return rc;
+}
+
+static int take_table(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)flag;
+    cli_common *c = ctx;
+    int rc = damper_conflict(c, stable_flag(o->name));
+    if (rc == 0) {
+        c->pending.table_path = value;
+    }
+    return rc;
+}
+
+/* Repeatable: --mount-damper MOUNT=SPEC (resolved against the model in cli_common_finish). */
+static int take_mount(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    struct cli_pending *p = &((cli_common *)ctx)->pending;
+    if (value == NULL || value[0] == '\0') {
+        fprintf(stderr, "dampspec: error: --mount-damper needs MOUNT=SPEC (see --help)\n");
+        return 2;
+    }
+    if (p->n_mount >= sizeof p->mount_text / sizeof p->mount_text[0]) {
+        fprintf(stderr, "dampspec: error: --mount-damper given more than %zu times\n",
+                sizeof p->mount_text / sizeof p->mount_text[0]);
+        return 2;
+    }
+    p->mount_text[p->n_mount++] = value;
+    return 0;
+}
+
+/* --step, --sweep, --profile: one road input. */
+static int take_input(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    cli_common *c = ctx;
+    int rc = set_input(c, stable_flag(o->name));
+    if (rc != 0) {
+        return rc;
+    }
+    if (o->name[1] == 't') {
+        return cli_option_number(o, value, &c->pending.step);
+    }
+    if (o->name[1] == 'w') {
+        return parse_sweep(c, flag, value);
+    }
+    c->pending.profile_path = value;
+    return 0;
+}
+
+/* --ramp, --amplitude, --velocity: a number and that it was given. */
+static int take_given(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)flag;
+    struct cli_pending *p = &((cli_common *)ctx)->pending;
+    int *given = o->name[0] == 'r' ? &p->ramp_given : o->name[0] == 'a' ? &p->amplitude_given : &p->velocity_given;
+    double *x = o->name[0] == 'r' ? &p->ramp : o->name[0] == 'a' ? &p->amplitude : &p->velocity;
+    int rc = cli_option_number(o, value, x);
+    *given = rc == 0;
+    return rc;
+}
+
+static int take_law(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    struct cli_pending *p = &((cli_common *)ctx)->pending;
+    if (strcmp(value, "log") != 0 && strcmp(value, "linear") != 0) {
+        fprintf(stderr, "dampspec: error: --sweep-law = %s: must be log or linear\n", value);
+        return 2;
+    }
+    p->law = value[1] == 'o' ? DS_SWEEP_LOG : DS_SWEEP_LINEAR;
+    p->law_given = 1;
+    return 0;
+}
+
+static int take_phase(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    struct cli_pending *p = &((cli_common *)ctx)->pending;
+    if (strcmp(value, "in") != 0 && strcmp(value, "anti") != 0) {
+        fprintf(stderr, "dampspec: error: --phase = %s: must be in or anti\n", value);
+        return 2;
+    }
+    p->anti_phase = value[0] == 'a';
+    p->phase_given = 1;
+    return 0;
+}
+
+/* --substeps N and --input-order 1|3|5. */
+static int take_sim_whole(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    cli_common *c = ctx;
+    size_t k = 0;
+    int is_order = o->name[0] == 'i';
+    int rc = cli_parse_size(flag, value, &k);
+    if (rc == 0 && is_order && k != 1 && k != 3 && k != 5) {
+        fprintf(stderr, "dampspec: error: --input-order = %s: must be 1, 3 or 5 (road polynomial degree)\n", value);
+        rc = 2;
+    } else if (rc == 0 && !is_order && (k < 1 || k > 1000000)) {
+        fprintf(stderr, "dampspec: error: --substeps = %s: must be a whole number from 1 to 1000000\n", value);
+        rc = 2;
+    }
+    if (rc == 0) {
+        *(is_order ? &c->sim.input_order : &c->sim.substeps) = (unsigned)k;
+    }
+    return rc;
+}
+
+static int take_excitation(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    ((cli_common *)ctx)->pending.excitation = value; /* checked against the model in cli_common_finish */
+    return 0;
+}
+
+static int take_csv(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    if (value[0] == '\0') {
+        fprintf(stderr, "dampspec: error: --csv needs a file name\n");
+        return 2;
+    }
+    ((cli_common *)ctx)->csv_path = value;
+    return 0;
+}
+
+/* One budget for every up-front estimate (budget.h): the recorded channels, FFT buffers, DoE runs. */
+static int take_memory(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)flag;
+    cli_common *c = ctx;
+    int rc = cli_option_number(o, value, &c->max_memory);
+    c->sim.max_bytes = c->max_memory;
+    return rc;
+}
+
+static int take_json(void *ctx, const cli_option *o, const char *flag, const char *value)
+{
+    (void)o;
+    (void)flag;
+    (void)value;
+    ((cli_common *)ctx)->json = 1;
+    return 0;
+}
+
+/* Every shared option but the car's parameters (ds_vehicle_param_names); rows with take NULL are read by
+ * cli/args_road.c (cli_take_road) and listed by cli_help_road. */
+static const cli_option shared_options[] = {
+    {.name = "model", .value = "quarter1|quarter2|half-roll|half-pitch|full", .kind = CLI_TEXT, .group = CLI_MODEL,
+     .study = "vehicle.model", .help = "the car (default quarter2, the thesis reference quarter car)",
+     .take = take_model},
+    {.name = "cs", .value = "C", .kind = CLI_NUMBER, .unit = "N s/m", .rule = CLI_NON_NEGATIVE, .hi = SLOPE_MAX,
+     .group = CLI_DAMPER, .study = "dampers.NAME.cs", .help = "linear, C in N s/m", .take = take_cs},
+    {.name = "rebound", .value = "LS[,HS,KNEE]", .kind = CLI_TEXT, .group = CLI_DAMPER,
+     .study = "dampers.NAME.rebound",
+     .help = "slopes N s/m, knee m/s; LS alone on both sides is an asymmetric linear curve; one side alone is "
+             "symmetric",
+     .take = take_side},
+    {.name = "compression", .value = "LS[,HS,KNEE]", .kind = CLI_TEXT, .group = CLI_DAMPER,
+     .study = "dampers.NAME.compression", .help = "the compression side, as --rebound (magnitudes)",
+     .take = take_side},
+    {.name = "damper-table", .value = "FILE", .kind = CLI_TEXT, .group = CLI_DAMPER, .study = "dampers.NAME.table",
+     .help = "CSV velocity,force (m/s, N), e.g. a dyno export", .take = take_table},
+    {.name = "mount-damper", .value = "MOUNT=SPEC", .kind = CLI_TEXT, .group = CLI_DAMPER,
+     .help = "(repeatable) this curve at one mount or a group, the base curve above at the others; SPEC as "
+             "compare's: C, rebound:LS,HS,KNEE/compression:LS,HS,KNEE, table:FILE. MOUNT: half-roll left right; "
+             "half-pitch front rear; full fl fr rl rr, groups front rear left right; all",
+     .take = take_mount},
+    {.name = "step", .value = "A", .kind = CLI_NUMBER, .unit = "m", .rule = CLI_NON_ZERO, .lo = HEIGHT_MIN,
+     .hi = HEIGHT_MAX, .group = CLI_INPUT, .study = "load_cases.NAME.step",
+     .help = "step of A m (ideal, or ramped over --ramp T s)", .take = take_input},
+    {.name = "ramp", .value = "T", .kind = CLI_NUMBER, .unit = "s", .rule = CLI_NON_NEGATIVE, .hi = TIME_MAX,
+     .group = CLI_INPUT, .study = "load_cases.NAME.ramp", .help = "the step's rise time", .take = take_given},
+    {.name = "sweep", .value = "F0:F1:T", .kind = CLI_TEXT, .group = CLI_INPUT, .study = "load_cases.NAME.sweep",
+     .help = "sine sweep F0 -> F1 Hz over T s, with --amplitude A or --velocity V", .take = take_input},
+    {.name = "sweep-law", .value = "log|linear", .kind = CLI_TEXT, .group = CLI_INPUT,
+     .study = "load_cases.NAME.sweep-law", .help = "the sweep's frequency law (default log)", .take = take_law},
+    {.name = "amplitude", .value = "A", .kind = CLI_NUMBER, .unit = "m", .rule = CLI_POSITIVE, .lo = HEIGHT_MIN,
+     .hi = HEIGHT_MAX, .group = CLI_INPUT, .study = "load_cases.NAME.amplitude",
+     .help = "the sweep at constant displacement A m", .take = take_given},
+    {.name = "velocity", .value = "V", .kind = CLI_NUMBER, .unit = "m/s", .rule = CLI_POSITIVE, .lo = VEL_MIN,
+     .hi = VEL_MAX, .group = CLI_INPUT, .study = "load_cases.NAME.velocity",
+     .help = "the sweep at constant velocity V m/s (A = V / (2 pi f))", .take = take_given},
+    {.name = "phase", .value = "in|anti", .kind = CLI_TEXT, .group = CLI_INPUT, .study = "load_cases.NAME.phase",
+     .help = "half cars: the second wheel in phase (default) or anti-phase (roll)", .take = take_phase},
+    {.name = "profile", .value = "FILE", .kind = CLI_TEXT, .group = CLI_INPUT, .study = "load_cases.NAME.profile",
+     .help = "CSV time,height (s, m)", .take = take_input},
+    {.name = "excitation", .value = "NAME", .kind = CLI_TEXT, .group = CLI_INPUT,
+     .help = "which wheels the input drives: road (default: every wheel, the rear delayed by wheelbase/speed), "
+             "bounce, pitch (= road: the front-rear phase is the delay), roll (right side -y), warp (FR, RL -y), "
+             "or one wheel (fl fr rl rr, left right, front rear); no delay but road's",
+     .take = take_excitation},
+    {.name = "road", .value = "SPEC", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "bump", .value = "H,L[,T0]", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "pothole", .value = "D,L[,T0]", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "seed", .value = "N", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "length", .value = "L", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "band", .value = "N_LO,N_HI", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "tracks", .value = "MODE", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "lines", .value = "N", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "fade", .value = "T", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "gravity", .kind = CLI_SWITCH, .group = CLI_INPUT},
+    {.name = "lift-off", .kind = CLI_SWITCH, .group = CLI_INPUT},
+    {.name = "bump-stop", .value = "GAP,K", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "rebound-stop", .value = "GAP,K", .kind = CLI_TEXT, .group = CLI_INPUT},
+    {.name = "duration", .value = "S", .kind = CLI_NUMBER, .unit = "s", .rule = CLI_POSITIVE, .hi = TIME_MAX,
+     .group = CLI_SIMULATION, .study = "load_cases.NAME.duration", .help = "simulated time (default 5 s)",
+     .take = cli_take_double, .at = offsetof(cli_common, sim.duration)},
+    {.name = "rate", .value = "HZ", .kind = CLI_NUMBER, .unit = "Hz", .rule = CLI_POSITIVE, .lo = RATE_MIN,
+     .hi = RATE_MAX, .group = CLI_SIMULATION, .study = "load_cases.NAME.rate",
+     .help = "recording rate (default 1000 Hz)", .take = cli_take_double, .at = offsetof(cli_common, sim.rate)},
+    {.name = "substeps", .value = "N", .kind = CLI_WHOLE, .lo = 1, .hi = 1000000, .group = CLI_SIMULATION,
+     .study = "load_cases.NAME.substeps",
+     .help = "internal steps per sample (default 1: exact for piecewise-linear curves; more only refines the "
+             "road inside a step)",
+     .take = take_sim_whole},
+    {.name = "input-order", .value = "1|3|5", .kind = CLI_WHOLE, .lo = 1, .hi = 5, .group = CLI_SIMULATION,
+     .study = "load_cases.NAME.input-order", .help = "the road polynomial inside a step (default 5)",
+     .take = take_sim_whole},
+    {.name = "json", .kind = CLI_SWITCH, .group = CLI_OUTPUT, .help = "one JSON object on stdout",
+     .take = take_json},
+    {.name = "csv", .value = "FILE", .kind = CLI_TEXT, .group = CLI_OUTPUT, .help = "write every channel",
+     .take = take_csv},
+    {.name = "max-memory", .value = "BYTES", .kind = CLI_NUMBER, .unit = "bytes", .rule = CLI_POSITIVE,
+     .group = CLI_LIMITS, .study = "max-memory",
+     .help = "budget for the work every command estimates before it starts (recorded channels, FFT buffers, DoE "
+             "runs): larger work is refused, exit 2, naming the options that make it large",
+     .take = take_memory},
+};
+
+const cli_option *cli_shared_options(size_t *n)
+{
+    *n = sizeof shared_options / sizeof shared_options[0];
+    return shared_options;
+}
+
+/* A car parameter (--ms, --k-fl, ...): the library's unit and range; the last value given wins. */
+static int take_vehicle(cli_common *c, const char *pname, const char *flag, const char *value)
+{
+    struct cli_pending *p = &c->pending;
+    double x;
+    if ((strcmp(pname, "a") == 0 || strcmp(pname, "b") == 0) && to_double(value, &x) && !(x > 0.0)) {
+        fprintf(stderr,
+                "dampspec: error: %s = %s: must be a number > 0 (m): the CoG to the %s axle; the CoG must lie "
+                "inside the wheelbase\n",
+                flag, value, pname[0] == 'a' ? "front" : "rear");
+        return 2;
+    }
+    int rc = parse_ranged(flag, value, vehicle_rule(pname), ds_vehicle_param_unit(pname), &x);
+    if (rc != 0) {
+        return rc;
+    }
+    size_t slot = p->n_params;
+    for (size_t k = 0; k < p->n_params; k++) {
+        if (strcmp(p->params[k].name, pname) == 0) {
+            slot = k;
+        }
+    }
+    if (slot >= sizeof p->params / sizeof p->params[0]) {
+        fprintf(stderr, "dampspec: error: too many model parameters\n");
+        return 2;
+    }
+    p->params[slot].name = pname;
+    p->params[slot].value = x;
+    if (slot == p->n_params) {
+        p->n_params++;
+    }
+    return 0;
+}
+
+/* Each valued option once: "--cs 1000 --cs 2000" would otherwise silently keep one of them. 0 or 2. */
+static int note_given(cli_common *c, const char *canon, const char *value)
+{
+    struct cli_pending *p = &c->pending;
+    for (size_t k = 0; k < p->n_seen; k++) {
+        if (p->seen[k].name == canon) {
+            fprintf(stderr, "dampspec: error: --%s given twice (%s, then %s): give each option once\n", canon,
+                    p->seen[k].value, value);
+            return 2;
+        }
+    }
+    if (p->n_seen < sizeof p->seen / sizeof p->seen[0]) {
+        p->seen[p->n_seen].name = canon;
+        p->seen[p->n_seen].value = value;
+        p->n_seen++;
+    }
+    return 0;
+}
+
 int cli_take_common(cli_common *c, int argc, char **argv, int *i)
 {
     const char *arg = argv[*i];
@@ -512,237 +706,50 @@ int cli_take_common(cli_common *c, int argc, char **argv, int *i)
         value = argv[*i + 1];
     }
     const char *name = flag + 2;
-
-    /* Repeatable: --mount-damper MOUNT=SPEC (resolved against the model in cli_common_finish). */
-    if (strcmp(name, "mount-damper") == 0) {
-        if (value == NULL || value[0] == '\0') {
-            fprintf(stderr, "dampspec: error: --mount-damper needs MOUNT=SPEC (see --help)\n");
+    if (cli_command_refuses(name)) {
+        cli_refuse_option(name, arg);
+        return -1;
+    }
+    const cli_option *o = cli_option_find(shared_options, sizeof shared_options / sizeof shared_options[0], name);
+    if (o != NULL && o->take == take_mount) {
+        if (take_mount(c, o, flag, value) != 0) {
             return -1;
         }
-        if (c->pending.n_mount >= sizeof c->pending.mount_text / sizeof c->pending.mount_text[0]) {
-            fprintf(stderr, "dampspec: error: --mount-damper given more than %zu times\n",
-                    sizeof c->pending.mount_text / sizeof c->pending.mount_text[0]);
-            return -1;
-        }
-        c->pending.mount_text[c->pending.n_mount++] = value;
         *i += inline_value ? 1 : 2;
         return 1;
     }
-
-    /* Flags without a value. */
-    if (strcmp(name, "json") == 0) {
+    if (o != NULL && o->kind == CLI_SWITCH && o->take != NULL) {
         if (inline_value) {
-            fprintf(stderr, "dampspec: error: --json takes no value\n");
+            fprintf(stderr, "dampspec: error: %s takes no value\n", flag);
             return -1;
         }
-        c->json = 1;
+        o->take(c, o, flag, NULL);
         *i += 1;
         return 1;
     }
-
     /* Road, bump and car-limit flags (cli/args_road.c). */
     int road_took = cli_take_road(c, name, flag, value, inline_value, i);
     if (road_took != 0) {
         return road_took;
     }
-
-    /* Every other common flag takes a value: recognise it first, then demand the value. */
-    int known = 0;
-    static const char *const valued[] = {
-        "model",     "cs",       "rebound", "compression", "damper-table", "step", "ramp", "sweep",    "sweep-law",
-        "amplitude", "velocity", "phase",   "profile",     "duration",     "rate", "csv",  "substeps", "input-order",
-        "excitation", "max-memory"};
-    for (size_t k = 0; k < sizeof valued / sizeof valued[0] && !known; k++) {
-        known = strcmp(name, valued[k]) == 0;
-    }
-    const char *canon = NULL; /* the flag's name in a static table, for the given-twice check */
-    for (size_t k = 0; k < sizeof valued / sizeof valued[0]; k++) {
-        if (strcmp(name, valued[k]) == 0) {
-            canon = valued[k];
-        }
-    }
-    size_t vf = SIZE_MAX;
-    for (size_t k = 0; k < sizeof vehicle_flags / sizeof vehicle_flags[0]; k++) {
+    const char *canon = o != NULL && o->take != NULL ? o->name : NULL; /* static: for the given-twice check */
+    for (size_t k = 0; k < sizeof vehicle_flags / sizeof vehicle_flags[0] && canon == NULL; k++) {
         if (strcmp(name, vehicle_flags[k]) == 0) {
-            vf = k;
-            known = 1;
             canon = vehicle_flags[k];
+            o = NULL;
         }
     }
-    if (!known) {
+    if (canon == NULL) {
         return 0;
     }
     if (value == NULL || (!inline_value && strncmp(value, "--", 2) == 0 && !isdigit((unsigned char)value[2]))) {
         fprintf(stderr, "dampspec: error: %s needs a value (see --help)\n", flag);
         return -1;
     }
-    /* Each option once: "--cs 1000 --cs 2000" would otherwise silently keep one of them. */
-    for (size_t k = 0; k < c->pending.n_seen; k++) {
-        if (c->pending.seen[k].name == canon) {
-            fprintf(stderr, "dampspec: error: --%s given twice (%s, then %s): give each option once\n", canon,
-                    c->pending.seen[k].value, value);
-            return -1;
-        }
+    if (note_given(c, canon, value) != 0) {
+        return -1;
     }
-    if (c->pending.n_seen < sizeof c->pending.seen / sizeof c->pending.seen[0]) {
-        c->pending.seen[c->pending.n_seen].name = canon;
-        c->pending.seen[c->pending.n_seen].value = value;
-        c->pending.n_seen++;
-    }
-    /* The flag text stays valid (it points into argv) for messages made after parsing. */
-    const char *flag_stable = NULL;
-    static const char *const stable[] = {"--model",        "--cs",        "--rebound",  "--compression",
-                                         "--damper-table", "--step",      "--ramp",     "--sweep",
-                                         "--sweep-law",    "--amplitude", "--velocity", "--phase",
-                                         "--profile",      "--duration",  "--rate",     "--csv"};
-    for (size_t k = 0; k < sizeof stable / sizeof stable[0]; k++) {
-        if (strcmp(flag, stable[k]) == 0) {
-            flag_stable = stable[k];
-        }
-    }
-    int rc = 0;
-    struct cli_pending *p = &c->pending;
-
-    if (vf != SIZE_MAX) {
-        const char *pname = vehicle_flags[vf];
-        double x;
-        if ((strcmp(pname, "a") == 0 || strcmp(pname, "b") == 0) && to_double(value, &x) && !(x > 0.0)) {
-            fprintf(stderr,
-                    "dampspec: error: %s = %s: must be a number > 0 (m): the CoG to the %s axle; the CoG must lie "
-                    "inside the wheelbase\n",
-                    flag, value, pname[0] == 'a' ? "front" : "rear");
-            return -1;
-        }
-        rc = parse_ranged(flag, value, vehicle_rule(pname), ds_vehicle_param_unit(pname), &x);
-        if (rc == 0) {
-            size_t slot = p->n_params;
-            for (size_t k = 0; k < p->n_params; k++) {
-                if (strcmp(p->params[k].name, pname) == 0) {
-                    slot = k; /* the last value given wins */
-                }
-            }
-            if (slot >= sizeof p->params / sizeof p->params[0]) {
-                fprintf(stderr, "dampspec: error: too many model parameters\n");
-                return -1;
-            }
-            p->params[slot].name = pname;
-            p->params[slot].value = x;
-            if (slot == p->n_params) {
-                p->n_params++;
-            }
-        }
-    } else if (strcmp(name, "model") == 0) {
-        ds_error err;
-        ds_error_clear(&err);
-        if (ds_model_kind_parse(value, &p->kind, &err) != DS_OK) {
-            fprintf(stderr,
-                    "dampspec: error: --model = %s: must be quarter1, quarter2, half-roll, half-pitch or full\n",
-                    value);
-            rc = 2;
-        } else {
-            p->kind_given = 1;
-        }
-    } else if (strcmp(name, "cs") == 0) {
-        rc = damper_conflict(c, flag_stable);
-        if (rc == 0) {
-            rc = parse_bounded(flag, value, NON_NEGATIVE, 0.0, SLOPE_MAX, "N s/m", &p->cs);
-        }
-        if (rc == 0) {
-            p->cs_text = value;
-        }
-    } else if (strcmp(name, "rebound") == 0 || strcmp(name, "compression") == 0) {
-        rc = damper_conflict(c, flag_stable);
-        if (rc == 0) {
-            rc = check_side(flag, value);
-        }
-        if (rc == 0) {
-            if (name[0] == 'r') {
-                p->rebound_text = value;
-            } else {
-                p->compression_text = value;
-            }
-        }
-    } else if (strcmp(name, "damper-table") == 0) {
-        rc = damper_conflict(c, flag_stable);
-        if (rc == 0) {
-            p->table_path = value;
-        }
-    } else if (strcmp(name, "step") == 0) {
-        rc = set_input(c, flag_stable);
-        if (rc == 0) {
-            rc = parse_bounded(flag, value, NON_ZERO, HEIGHT_MIN, HEIGHT_MAX, "m", &p->step);
-        }
-    } else if (strcmp(name, "ramp") == 0) {
-        rc = parse_bounded(flag, value, NON_NEGATIVE, 0.0, TIME_MAX, "s", &p->ramp);
-        p->ramp_given = rc == 0;
-    } else if (strcmp(name, "sweep") == 0) {
-        rc = set_input(c, flag_stable);
-        if (rc == 0) {
-            rc = parse_sweep(c, flag, value);
-        }
-    } else if (strcmp(name, "sweep-law") == 0) {
-        if (strcmp(value, "log") == 0) {
-            p->law = DS_SWEEP_LOG;
-        } else if (strcmp(value, "linear") == 0) {
-            p->law = DS_SWEEP_LINEAR;
-        } else {
-            fprintf(stderr, "dampspec: error: --sweep-law = %s: must be log or linear\n", value);
-            rc = 2;
-        }
-        p->law_given = rc == 0;
-    } else if (strcmp(name, "amplitude") == 0) {
-        rc = parse_bounded(flag, value, POSITIVE, HEIGHT_MIN, HEIGHT_MAX, "m", &p->amplitude);
-        p->amplitude_given = rc == 0;
-    } else if (strcmp(name, "velocity") == 0) {
-        rc = parse_bounded(flag, value, POSITIVE, VEL_MIN, VEL_MAX, "m/s", &p->velocity);
-        p->velocity_given = rc == 0;
-    } else if (strcmp(name, "phase") == 0) {
-        if (strcmp(value, "in") == 0) {
-            p->anti_phase = 0;
-        } else if (strcmp(value, "anti") == 0) {
-            p->anti_phase = 1;
-        } else {
-            fprintf(stderr, "dampspec: error: --phase = %s: must be in or anti\n", value);
-            rc = 2;
-        }
-        p->phase_given = rc == 0;
-    } else if (strcmp(name, "profile") == 0) {
-        rc = set_input(c, flag_stable);
-        if (rc == 0) {
-            p->profile_path = value;
-        }
-    } else if (strcmp(name, "duration") == 0) {
-        rc = parse_bounded(flag, value, POSITIVE, 0.0, TIME_MAX, "s", &c->sim.duration);
-    } else if (strcmp(name, "rate") == 0) {
-        rc = parse_bounded(flag, value, POSITIVE, RATE_MIN, RATE_MAX, "Hz", &c->sim.rate);
-    } else if (strcmp(name, "max-memory") == 0) {
-        /* One budget for every up-front estimate (budget.h): the recorded channels, FFT buffers, DoE runs. */
-        rc = parse_ranged(flag, value, POSITIVE, "bytes", &c->max_memory);
-        c->sim.max_bytes = c->max_memory;
-    } else if (strcmp(name, "substeps") == 0 || strcmp(name, "input-order") == 0) {
-        size_t k = 0;
-        int is_order = name[0] == 'i';
-        rc = cli_parse_size(flag, value, &k);
-        if (rc == 0 && is_order && k != 1 && k != 3 && k != 5) {
-            fprintf(stderr, "dampspec: error: --input-order = %s: must be 1, 3 or 5 (road polynomial degree)\n", value);
-            rc = 2;
-        } else if (rc == 0 && !is_order && (k < 1 || k > 1000000)) {
-            fprintf(stderr, "dampspec: error: --substeps = %s: must be a whole number from 1 to 1000000\n", value);
-            rc = 2;
-        }
-        if (rc == 0) {
-            *(is_order ? &c->sim.input_order : &c->sim.substeps) = (unsigned)k;
-        }
-    } else if (strcmp(name, "excitation") == 0) {
-        p->excitation = value; /* checked against the model in cli_common_finish */
-    } else if (strcmp(name, "csv") == 0) {
-        if (value[0] == '\0') {
-            fprintf(stderr, "dampspec: error: --csv needs a file name\n");
-            rc = 2;
-        } else {
-            c->csv_path = value;
-        }
-    }
+    int rc = o != NULL ? o->take(c, o, flag, value) : take_vehicle(c, canon, flag, value);
     if (rc != 0) {
         return -1;
     }
@@ -1299,10 +1306,10 @@ static int load_error(const char *text, const char *fmt, ...)
 }
 
 /* A key=value option's number with its range, "ramp = -1: must be a number >= 0 (s)". */
-static int load_number(const char *text, const char *key, const char *value, rule r, const char *unit, double *out)
+static int load_number(const char *text, const char *key, const char *value, cli_rule r, const char *unit, double *out)
 {
-    if (!to_double(value, out) || !rule_ok(r, *out)) {
-        return load_error(text, "%s = %s: must be a number %s (%s)", key, value, rule_text(r), unit);
+    if (!to_double(value, out) || !cli_rule_ok(r, *out)) {
+        return load_error(text, "%s = %s: must be a number %s (%s)", key, value, cli_rule_text(r), unit);
     }
     return 0;
 }
@@ -1351,7 +1358,7 @@ int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
     int amplitude_given = 0, velocity_given = 0, phase_given = 0, anti = 0;
     ds_sweep_law law = DS_SWEEP_LOG;
     l->sim = c->sim;
-    if (is_step && load_number(text, "A", main_value, NON_ZERO, "m", &a) != 0) {
+    if (is_step && load_number(text, "A", main_value, CLI_NON_ZERO, "m", &a) != 0) {
         return 2;
     }
     if (is_sweep) {
@@ -1378,17 +1385,17 @@ int cli_parse_load(const cli_common *c, const char *text, cli_load *l)
         *v++ = '\0';
         int rc = 0;
         if (strcmp(opt, "duration") == 0) {
-            rc = load_number(text, "duration", v, POSITIVE, "s", &l->sim.duration);
+            rc = load_number(text, "duration", v, CLI_POSITIVE, "s", &l->sim.duration);
             l->duration_given = 1;
         } else if (strcmp(opt, "rate") == 0) {
-            rc = load_number(text, "rate", v, POSITIVE, "Hz", &l->sim.rate);
+            rc = load_number(text, "rate", v, CLI_POSITIVE, "Hz", &l->sim.rate);
         } else if (is_step && strcmp(opt, "ramp") == 0) {
-            rc = load_number(text, "ramp", v, NON_NEGATIVE, "s", &ramp);
+            rc = load_number(text, "ramp", v, CLI_NON_NEGATIVE, "s", &ramp);
         } else if (is_sweep && strcmp(opt, "amplitude") == 0) {
-            rc = load_number(text, "amplitude", v, POSITIVE, "m", &amplitude);
+            rc = load_number(text, "amplitude", v, CLI_POSITIVE, "m", &amplitude);
             amplitude_given = 1;
         } else if (is_sweep && strcmp(opt, "velocity") == 0) {
-            rc = load_number(text, "velocity", v, POSITIVE, "m/s", &velocity);
+            rc = load_number(text, "velocity", v, CLI_POSITIVE, "m/s", &velocity);
             velocity_given = 1;
         } else if (is_sweep && strcmp(opt, "law") == 0) {
             if (strcmp(v, "log") != 0 && strcmp(v, "linear") != 0) {

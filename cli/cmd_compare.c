@@ -15,6 +15,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 
 static void usage(FILE *out)
@@ -353,8 +354,22 @@ static int sweep_case_duration(const ds_model *model, const ds_compare_entry ent
     return 0;
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "load", .value = "NAME=SPEC", .kind = CLI_TEXT},
+    {.name = "damper", .value = "NAME=SPEC", .kind = CLI_TEXT},
+    {.name = "response", .value = "CHANNEL.KEY[,...]", .kind = CLI_TEXT},
+    {.name = "threads", .value = "N", .kind = CLI_TEXT},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {
+    "cs", "rebound", "compression", "damper-table",
+    "mount-damper: each candidate (--damper NAME=SPEC) goes on every mount", NULL};
+
 int cmd_compare(int argc, char **argv)
 {
+    cli_command_begin("compare", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     cli_common c;
     cli_common_init(&c);
     const char *damper_text[DS_COMPARE_MAX_DAMPERS + 1];

@@ -14,6 +14,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 #include "equiv_args.h"
 
 /* The specification velocities (issue 15), used when --velocity is not given. */
@@ -44,8 +45,16 @@ static const char *const not_here[] = {"model", "ms", "mu", "ks", "kt", "ct", "m
                                        "ramp", "sweep", "sweep-law", "amplitude", "phase", "profile",
                                        "duration", "rate", "substeps", "input-order", NULL};
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "equivalent", .value = "KIND", .kind = CLI_TEXT},
+    {.name = "velocity", .value = "LIST", .kind = CLI_TEXT},
+};
+
 int cmd_damper(int argc, char **argv)
 {
+    cli_command_begin("damper", own_options, sizeof own_options / sizeof own_options[0], not_here);
     static const char *const once[] = {"--equivalent", "--velocity", NULL};
     cli_common c;
     cli_common_init(&c);

@@ -18,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 static void usage(FILE *out)
 {
@@ -255,8 +256,26 @@ static int write_outputs(const char *dir, const ds_design_problem *p, const ds_d
     return rc;
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "base", .value = "DAMPER", .kind = CLI_TEXT},
+    {.name = "free", .value = "NAME=LO:HI", .kind = CLI_TEXT},
+    {.name = "target", .value = "'METRIC OP VALUE'", .kind = CLI_TEXT},
+    {.name = "minimize", .value = "METRIC", .kind = CLI_TEXT},
+    {.name = "maximize", .value = "METRIC", .kind = CLI_TEXT},
+    {.name = "pareto", .value = "METRIC1,METRIC2", .kind = CLI_TEXT},
+    {.name = "points", .value = "N", .kind = CLI_TEXT},
+    {.name = "load", .value = "NAME=CASE", .kind = CLI_TEXT},
+    {.name = "seed", .value = "N", .kind = CLI_TEXT},
+    {.name = "spec-velocities", .value = "LIST", .kind = CLI_TEXT},
+    {.name = "budget", .value = "EVALS", .kind = CLI_TEXT},
+    {.name = "threads", .value = "N", .kind = CLI_TEXT},
+};
+
 int cmd_design(int argc, char **argv)
 {
+    cli_command_begin("design", own_options, sizeof own_options / sizeof own_options[0], NULL);
     cli_common c;
     cli_common_init(&c);
     static ds_design_problem p;

@@ -16,6 +16,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 static void usage(FILE *out)
 {
@@ -322,8 +323,18 @@ static void print_text(const cli_common *c, const ds_doe_result *r, const char *
     free(order);
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "factor", .value = "NAME=LOW:HIGH", .kind = CLI_TEXT},
+    {.name = "center", .value = NULL, .kind = CLI_SWITCH},
+    {.name = "response", .value = "CHANNEL.KEY[,...]", .kind = CLI_TEXT},
+    {.name = "threads", .value = "N", .kind = CLI_TEXT},
+};
+
 int cmd_doe(int argc, char **argv)
 {
+    cli_command_begin("doe", own_options, sizeof own_options / sizeof own_options[0], NULL);
     cli_common c;
     cli_common_init(&c);
     const char *factor_text[DS_DOE_MAX_FACTORS + 1];

@@ -18,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 #define MAX_POINTS 100000 /* more frequencies are refused: the JSON tree of 1e5 points is ~150 MB */
 #define MAX_COLS 64       /* columns of the flattened response */
@@ -340,8 +341,26 @@ static int write_csv(const char *path, const ds_model *model, const json_t *root
     return 0;
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "freq", .value = "F1,F2,...", .kind = CLI_TEXT},
+    {.name = "fmin", .value = "HZ", .kind = CLI_TEXT},
+    {.name = "fmax", .value = "HZ", .kind = CLI_TEXT},
+    {.name = "points", .value = "N", .kind = CLI_TEXT},
+    {.name = "phase", .value = "in|anti", .kind = CLI_TEXT},
+    {.name = "quasi-linear", .value = NULL, .kind = CLI_SWITCH},
+    {.name = "amplitude", .value = "A", .kind = CLI_TEXT},
+    {.name = "velocity", .value = "V", .kind = CLI_TEXT},
+    {.name = "point", .value = "X,Y", .kind = CLI_TEXT},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"step",     "ramp", "sweep",    "sweep-law",   "profile",
+                                              "duration", "rate", "substeps", "input-order", NULL};
+
 int cmd_frf(int argc, char **argv)
 {
+    cli_command_begin("frf", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     static const char *const input_only[] = {"step",    "ramp",     "sweep", "sweep-law", "amplitude",   "velocity",
                                              "profile", "duration", "rate",  "substeps",  "input-order", NULL};
     cli_common c;

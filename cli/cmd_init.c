@@ -9,6 +9,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 static void usage(FILE *out)
 {
@@ -18,8 +19,17 @@ static void usage(FILE *out)
                  "An existing FILE is kept unless --force is given.\n");
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "force", .value = NULL, .kind = CLI_SWITCH},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"*", NULL};
+
 int cmd_init(int argc, char **argv)
 {
+    cli_command_begin("init", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     const char *file = NULL;
     int force = 0;
     for (int i = 1; i < argc; i++) {

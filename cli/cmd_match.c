@@ -14,6 +14,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 #define TWO_PI 6.283185307179586
 #define VERIFY_STEP 0.05    /* thesis 3.3.1: 0.05 m step */
@@ -373,8 +374,22 @@ static void print_text(const ds_match_result *r, const verify_case cases[], size
     }
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "new-ms", .value = "M", .kind = CLI_TEXT},
+    {.name = "mass-ratio", .value = "R", .kind = CLI_TEXT},
+    {.name = "method", .value = "1dof|2dof", .kind = CLI_TEXT},
+    {.name = "mode", .value = "bounce|pitch|roll", .kind = CLI_TEXT},
+    {.name = "verify", .value = NULL, .kind = CLI_SWITCH},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"csv",
+    "mount-damper: matching scales the one curve at every mount", NULL};
+
 int cmd_match(int argc, char **argv)
 {
+    cli_command_begin("match", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     static const char *const not_here[] = {"csv", NULL};
     cli_common c;
     cli_common_init(&c);

@@ -17,6 +17,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 #include "equiv_args.h"
 
 /* The road under which a non-linear curve's effective zeta is shown when --equivalent is not given: a
@@ -171,8 +172,17 @@ static int effective_zetas(const cli_common *c, const ds_damper dampers[], const
     return 0;
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "equivalent", .value = "harmonic:V|gaussian:SIGMA", .kind = CLI_TEXT},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"@input", "csv", NULL};
+
 int cmd_modes(int argc, char **argv)
 {
+    cli_command_begin("modes", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     static const char *const not_here[] = {"csv", NULL};
     static const char *const once[] = {"--equivalent", NULL};
     cli_common c;

@@ -10,6 +10,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 static void usage(FILE *out)
 {
@@ -23,6 +24,7 @@ static void usage(FILE *out)
 
 int cmd_road(int argc, char **argv)
 {
+    cli_command_begin("road", NULL, 0, NULL);
     cli_common c;
     cli_common_init(&c);
     int rc = 0;

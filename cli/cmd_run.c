@@ -23,6 +23,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 static void usage(FILE *out)
 {
@@ -494,8 +495,20 @@ static void remove_stale(const watch *w, long previous)
     }
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "output", .value = "DIR", .kind = CLI_TEXT},
+    {.name = "threads", .value = "N", .kind = CLI_TEXT},
+    {.name = "quiet", .value = NULL, .kind = CLI_SWITCH},
+    {.name = "histories", .value = NULL, .kind = CLI_SWITCH},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"*", NULL};
+
 int cmd_run(int argc, char **argv)
 {
+    cli_command_begin("run", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     const char *file = NULL, *out = NULL;
     int quiet = 0;
     int histories = 0;

@@ -18,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 #include "ride_output.h"
 
 static void usage(FILE *out)
@@ -223,6 +224,7 @@ static int simulate_streamed(const cli_common *c, const ds_damper dampers[])
 
 int cmd_simulate(int argc, char **argv)
 {
+    cli_command_begin("simulate", NULL, 0, NULL);
     cli_common c;
     cli_common_init(&c);
     int rc = 0;

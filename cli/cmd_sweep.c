@@ -18,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 #define MAX_EST DS_MAX_CHANNELS /* estimated channels at most */
 #define MAX_CROSSINGS 100000    /* knee crossings listed per mount (the count is always exact) */
@@ -436,8 +437,20 @@ static int run(cli_common *c, sweep_args *a)
     return rc;
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "estimator", .value = "sweep|welch", .kind = CLI_TEXT},
+    {.name = "nfft", .value = "N", .kind = CLI_TEXT},
+    {.name = "overlap", .value = "F", .kind = CLI_TEXT},
+    {.name = "window", .value = "hann|hamming|rect", .kind = CLI_TEXT},
+    {.name = "detrend", .value = "none|mean|linear", .kind = CLI_TEXT},
+    {.name = "bands", .value = "LO:HI,...", .kind = CLI_TEXT},
+};
+
 int cmd_sweep(int argc, char **argv)
 {
+    cli_command_begin("sweep", own_options, sizeof own_options / sizeof own_options[0], NULL);
     cli_common c;
     cli_common_init(&c);
     sweep_args a;

@@ -15,6 +15,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 #define MAX_COLUMNS 32 /* distinct mode labels over a study: 8 modes each, a few relabellings */
 
@@ -352,8 +353,20 @@ static void print_text(const cli_common *c, const ds_vary_spec *spec, const ds_v
     }
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "param", .value = "NAME=FROM:TO[:POINTS]", .kind = CLI_TEXT},
+    {.name = "spacing", .value = "linear|log", .kind = CLI_TEXT},
+    {.name = "keep-body", .value = NULL, .kind = CLI_SWITCH},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"@input",
+    "mount-damper: the parameter study keeps one curve at every mount", NULL};
+
 int cmd_vary(int argc, char **argv)
 {
+    cli_command_begin("vary", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     cli_common c;
     cli_common_init(&c);
     ds_vary_spec spec;

@@ -11,6 +11,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 
 #define MAX_FREQ 4096
 
@@ -44,8 +45,18 @@ static int parse_freqs(const char *text, double f[], size_t *n)
     }
 }
 
+/* This command's own options (options.h): their names for "did you mean"; the usage text above
+ * describes them. */
+static const cli_option own_options[] = {
+    {.name = "freq", .value = "F1,F2,...", .kind = CLI_TEXT},
+    {.name = "json", .value = NULL, .kind = CLI_SWITCH},
+};
+/* The shared options it refuses ("*": every one): help leaves them out. */
+static const char *const refused_options[] = {"*", NULL};
+
 int cmd_weighting(int argc, char **argv)
 {
+    cli_command_begin("weighting", own_options, sizeof own_options / sizeof own_options[0], refused_options);
     const char *which = NULL, *freq = NULL;
     int json = 0;
     for (int i = 1; i < argc; i++) {

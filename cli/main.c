@@ -9,6 +9,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "options.h"
 #include "serve.h"
 
 typedef struct command {
@@ -53,6 +54,7 @@ static void usage(FILE *out)
                  "LS[,HS,KNEE] | --damper-table FILE, --json.\n"
                  "example: dampspec modes --rebound 3000,1200,0.15 --compression 1500,800,0.1\n"
                  "exit status: 0 ok, 1 runtime failure, 2 bad input, 3 target cannot be reached.\n"
+                 "dampspec help models|dampers|inputs lists the shared options in full.\n"
                  "dampspec --version prints the version.\n");
 }
 
@@ -120,6 +122,9 @@ static int dispatch(int argc, char **argv)
         if (argc < 3) {
             usage(stdout);
             return 0;
+        }
+        if (cli_help_topic(argv[2], stdout) == 0) {
+            return 0; /* models, dampers, inputs: the shared options in full */
         }
         const command *cmd = find(argv[2]);
         if (cmd != NULL) {

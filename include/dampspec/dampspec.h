@@ -25,6 +25,7 @@
 
 #include <dampspec/status.h>
 #include <dampspec/version.h>
+#include <dampspec/number_text.h>
 
 #include <dampspec/budget.h>
 #include <dampspec/lu.h>

@@ -4,6 +4,7 @@
  * reads back exactly; output goes through atomic_file so a failure leaves no partial file.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/csv.h>
+#include <dampspec/number_text.h>
 
 #include <ctype.h>
 #include <errno.h>
@@ -71,59 +72,10 @@ static char *field_text(char *s)
     return s;
 }
 
-/* 1 if s is a decimal number in C syntax: [+-] digits [. digits] [(e|E) [+-] digits], at least one
- * mantissa digit. strtod alone would also take hex, inf, nan and a locale's own decimal point. */
-static int is_c_number(const char *s)
-{
-    size_t i = 0, digits = 0;
-    if (s[i] == '+' || s[i] == '-') {
-        i++;
-    }
-    while (isdigit((unsigned char)s[i])) {
-        i++;
-        digits++;
-    }
-    if (s[i] == '.') {
-        i++;
-        while (isdigit((unsigned char)s[i])) {
-            i++;
-            digits++;
-        }
-    }
-    if (digits == 0) {
-        return 0;
-    }
-    if (s[i] == 'e' || s[i] == 'E') {
-        i++;
-        if (s[i] == '+' || s[i] == '-') {
-            i++;
-        }
-        size_t exp_digits = 0;
-        while (isdigit((unsigned char)s[i])) {
-            i++;
-            exp_digits++;
-        }
-        if (exp_digits == 0) {
-            return 0;
-        }
-    }
-    return s[i] == '\0';
-}
-
 /* Parse field text under the C locale (already active). 0 on success. */
 static int parse_number(const char *s, double *out)
 {
-    if (strlen(s) >= MAX_FIELD || !is_c_number(s)) {
-        return -1;
-    }
-    errno = 0;
-    char *end;
-    const double x = strtod(s, &end);
-    if (*end != '\0' || !isfinite(x)) {
-        return -1; /* overflow to inf; underflow to a subnormal or 0 is accepted as the nearest double */
-    }
-    *out = x;
-    return 0;
+    return strlen(s) < MAX_FIELD && ds_number_parse(s, out) ? 0 : -1;
 }
 
 /* Split a header field "name [unit]" / "name (unit)" into trimmed name and unit ("" if none). 0 on success. */

@@ -3,6 +3,7 @@
  * through the core constructors, and format a curve back into text that reads back exactly.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/damper_spec.h>
+#include <dampspec/number_text.h>
 
 #include <dampspec/csv.h>
 
@@ -55,17 +56,7 @@ static int parse_number(const char *token, double *out)
     if (!trimmed(token, strlen(token), buf, sizeof buf) || buf[0] == '\0') {
         return 0;
     }
-    /* C decimals only ("-1.25e-3"): strtod would also take hex, "inf" and "nan". */
-    if (strspn(buf, "0123456789+-.eE") != strlen(buf)) {
-        return 0;
-    }
-    char *end = NULL;
-    double x = strtod(buf, &end);
-    if (end == buf || *end != '\0' || !isfinite(x)) {
-        return 0;
-    }
-    *out = x;
-    return 1;
+    return ds_number_parse(buf, out);
 }
 
 static ds_status bad_spec(ds_error *err, const char *text, const char *why)

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include <dampspec/modes.h>
+#include <dampspec/suggest.h>
 
 #define NAME_LEN (DS_METRIC_NAME_MAX + 48)
 
@@ -87,32 +88,6 @@ size_t ds_metric_grammar_names(const ds_metric_context *ctx, char (*names)[NAME_
     return total;
 }
 
-/* Levenshtein distance of a and b (both shorter than NAME_LEN). */
-static size_t edit_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la >= NAME_LEN || lb >= NAME_LEN) {
-        return (size_t)-1;
-    }
-    size_t row[NAME_LEN + 1];
-    for (size_t j = 0; j <= lb; j++) {
-        row[j] = j;
-    }
-    for (size_t i = 1; i <= la; i++) {
-        size_t diag = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= lb; j++) {
-            size_t up = row[j];
-            size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            size_t best = diag + cost;
-            best = row[j] + 1 < best ? row[j] + 1 : best;
-            best = row[j - 1] + 1 < best ? row[j - 1] + 1 : best;
-            row[j] = best;
-            diag = up;
-        }
-    }
-    return row[lb];
-}
 
 /* "close ones: a, b, c" (the names within a third of the text's length, at most 5, nearest first), or
  * "" when none is close. */
@@ -129,7 +104,7 @@ static void close_names(const ds_metric_context *ctx, const char *text, char *bu
     size_t limit = strlen(text) / 3 + 1;
     size_t best_i[5], best_d[5], nb = 0;
     for (size_t i = 0; i < n; i++) {
-        size_t d = edit_distance(text, names[i]);
+        size_t d = ds_edit_distance(text, names[i]);
         if (d > limit) {
             continue;
         }

@@ -25,6 +25,8 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/metrics.h>
+#include <dampspec/number_text.h>
+#include <dampspec/suggest.h>
 #include <dampspec/text_input.h>
 #include <dampspec/vary.h>
 

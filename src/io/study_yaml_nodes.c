@@ -61,68 +61,6 @@ const char *sy_scalar(const yaml_node_t *n)
     return (const char *)n->data.scalar.value;
 }
 
-/* Edit distance (insert, delete, substitute, swap of two neighbours) for "did you mean" hints; names
- * are short. */
-static size_t edit_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 63 || lb > 63) {
-        return la > lb ? la : lb;
-    }
-    size_t pp[64], prev[64], cur[64];
-    for (size_t j = 0; j <= lb; j++) {
-        prev[j] = j;
-        pp[j] = j;
-    }
-    for (size_t i = 1; i <= la; i++) {
-        cur[0] = i;
-        for (size_t j = 1; j <= lb; j++) {
-            int ca = tolower((unsigned char)a[i - 1]), cb = tolower((unsigned char)b[j - 1]);
-            size_t sub = prev[j - 1] + (ca != cb);
-            size_t del = prev[j] + 1, ins = cur[j - 1] + 1;
-            size_t best = sub < del ? sub : del;
-            best = best < ins ? best : ins;
-            if (i > 1 && j > 1 && ca == tolower((unsigned char)b[j - 2]) && tolower((unsigned char)a[i - 2]) == cb &&
-                pp[j - 2] + 1 < best) {
-                best = pp[j - 2] + 1;
-            }
-            cur[j] = best;
-        }
-        memcpy(pp, prev, (lb + 1) * sizeof prev[0]);
-        memcpy(prev, cur, (lb + 1) * sizeof prev[0]);
-    }
-    return prev[lb];
-}
-
-static const char *closest(const char *word, const char *const options[], size_t n)
-{
-    const char *best = NULL;
-    size_t best_d = (size_t)-1;
-    for (size_t i = 0; i < n; i++) {
-        size_t d = edit_distance(word, options[i]);
-        if (d < best_d) {
-            best_d = d;
-            best = options[i];
-        }
-    }
-    return best;
-}
-
-/* The closest option only when it is a plausible typo of word: at most a third of the word's letters
- * edited (at least 1 edit allowed, at most 3), and not the whole word; else NULL, so that `response`
- * suggests nothing instead of 'knee'. */
-static const char *suggest(const char *word, const char *const options[], size_t n)
-{
-    const char *best = closest(word, options, n);
-    if (best == NULL) {
-        return NULL;
-    }
-    size_t len = strlen(word), d = edit_distance(word, best);
-    size_t limit = len / 3;
-    limit = limit < 1 ? 1 : limit > 3 ? 3 : limit;
-    return d <= limit && d < len ? best : NULL;
-}
-
 static void list_options(char *out, size_t cap, const char *const options[], size_t n)
 {
     size_t used = 0;
@@ -142,7 +80,7 @@ void sy_hint(char *out, size_t cap, const char *word, const char *const options[
 {
     char accepted[400];
     list_options(accepted, sizeof accepted, options, n);
-    const char *s = suggest(word, options, n);
+    const char *s = ds_suggest(word, options, n);
     if (n == 0) {
         snprintf(out, cap, " (%s: none)", label);
     } else if (s != NULL) {
@@ -243,20 +181,7 @@ ds_status sy_check_keys(const pctx *c, const yaml_node_t *map, const char *path,
 /* A C-locale decimal number that is the whole scalar, finite. */
 int sy_parse_double_text(const char *s, double *out)
 {
-    if (s == NULL || *s == '\0') {
-        return 0;
-    }
-    errno = 0;
-    char *end = NULL;
-    double x = strtod(s, &end);
-    while (end != NULL && isspace((unsigned char)*end)) {
-        end++;
-    }
-    if (end == s || end == NULL || *end != '\0' || errno == ERANGE || !isfinite(x)) {
-        return 0;
-    }
-    *out = x;
-    return 1;
+    return ds_number_parse(s, out);
 }
 
 ds_status sy_node_number(const pctx *c, const yaml_node_t *n, const char *path, double *out)

@@ -56,3 +56,12 @@ if(DS_PYTHON3_CLI)
            COMMAND ${DS_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/folder_size.py ${CMAKE_CURRENT_BINARY_DIR}/out/run_default/out 5000000)
   set_tests_properties(cli_run_default_under_5mb PROPERTIES LABELS cli FIXTURES_REQUIRED default_run_folder)
 endif()
+
+# Every option a command's --help lists is one it takes (no `match --csv` listed and then refused).
+if(DS_PYTHON3_CLI)
+  add_test(NAME cli_help_lists_only_taken_options
+           COMMAND ${DS_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/help_options.py $<TARGET_FILE:dampspec>)
+  add_test(NAME cli_help_options_self_test
+           COMMAND ${DS_PYTHON3_CLI} ${CMAKE_CURRENT_SOURCE_DIR}/help_options.py --self-test $<TARGET_FILE:dampspec>)
+  set_tests_properties(cli_help_lists_only_taken_options cli_help_options_self_test PROPERTIES LABELS cli)
+endif()
