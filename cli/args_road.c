@@ -29,7 +29,7 @@ void cli_help_road(FILE *out)
             "  --bump H,L[,T0]                      (1 - cos) bump of height H m (negative: a dip) and length L m\n"
             "                                       at --speed, starting at T0 s (default 0)\n"
             "  --pothole D,L[,T0]                   rectangular pothole D m deep and L m long at --speed\n"
-            "CAR LIMITS (off by default; --lift-off and the stops are refused: not in the simulator yet):\n"
+            "CAR LIMITS (off by default, so the thesis's linear tyre and free travel stay as they are):\n"
             "  --gravity                            static loads: tyre force also as total load (N)\n"
             "  --lift-off                           tyres only push: contact is lost at zero load (implies --gravity)\n"
             "  --bump-stop GAP,K  --rebound-stop GAP,K\n"
@@ -360,16 +360,9 @@ int cli_finish_road_extra(cli_common *c)
     c->sim.lift_off = r->lift_off;
     c->sim.gravity = r->gravity || r->lift_off || r->bump_stop != NULL || r->rebound_stop != NULL;
     if (r->lift_off && !c->model.has_tyre) {
-        fprintf(stderr, "dampspec: error: --lift-off needs a tyre: --model %s has none (quarter2, half-roll or "
-                        "half-pitch)\n",
+        fprintf(stderr, "dampspec: error: --lift-off needs a tyre: --model %s has none (quarter2, half-roll, "
+                        "half-pitch or full)\n",
                 ds_model_kind_name(c->model.kind));
-        return 2;
-    }
-    /* Lift-off and the stops are not in the simulator yet: refuse them rather than run without them. */
-    if (r->lift_off || r->bump_stop != NULL || r->rebound_stop != NULL) {
-        fprintf(stderr, "dampspec: error: %s is not supported yet (the simulator has no tyre lift-off or travel "
-                        "stops in this build)\n",
-                r->lift_off ? "--lift-off" : (r->bump_stop ? "--bump-stop" : "--rebound-stop"));
         return 2;
     }
     return 0;

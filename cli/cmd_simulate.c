@@ -18,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "limits_output.h"
 #include "options.h"
 #include "ride_output.h"
 
@@ -303,6 +304,9 @@ int cmd_simulate(int argc, char **argv)
             json_object_set_new(root, "ride", ride);
         }
     }
+    if (rc == 0) {
+        cli_limits_add_json(&c, ch, root);
+    }
     /* The JSON text before the CSV, so running out of memory making it leaves no CSV behind. */
     char *json_text = NULL;
     if (rc == 0 && c.json) {
@@ -328,6 +332,7 @@ int cmd_simulate(int argc, char **argv)
                 print_summary(json_object_get(root, "summary"));
             }
             cli_ride_print(ride);
+            cli_limits_print(root);
             if (c.csv_path != NULL) {
                 printf("\nwrote %zu channels x %zu samples to %s\n", ch->n_ch, ch->n, c.csv_path);
             }

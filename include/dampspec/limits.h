@@ -19,7 +19,9 @@ extern "C" {
 #define DS_GRAVITY 9.80665 /* standard gravity [m/s^2] */
 
 /* Static equilibrium of a model under gravity DS_GRAVITY. Half-roll: the body's weight splits over the
- * left and right springs as b_2 : b_1; half-pitch: front and rear as a_2 : a_1. */
+ * left and right springs as b_2 : b_1; half-pitch: front and rear as a_2 : a_1; full car (four tyres, one
+ * more than statics needs): the elastic equilibrium K q0 = -g M e, each tyre carrying k_t times its
+ * compression. */
 typedef struct ds_static_state {
     double tyre_load[DS_MAX_WHEELS];        /* [N], 0 for quarter1 (no tyre) */
     double tyre_deflection[DS_MAX_WHEELS];  /* [m] compression at rest, 0 for quarter1 */
@@ -42,6 +44,9 @@ typedef struct ds_limit_event {
     ds_limit_event_kind kind;
     size_t index;             /* wheel (lift-off, touch-down) or mount (stops) */
     int rebound;              /* stops: 0 bump stop, 1 rebound stop */
+    double x, xdot;           /* at the instant: tyre events the wheel's coordinate [m] and rate [m/s]; stop
+                                 events the mount's travel [m] and its rate [m/s] */
+    double y, ydot;           /* tyre events: the wheel's road height [m] and rate [m/s]; stop events 0 */
 } ds_limit_event;
 
 #ifdef __cplusplus

@@ -37,11 +37,16 @@ extern "C" {
  *       peak          max |H(f)| over the band's bins;  peak_hz  its frequency [Hz]
  * Record metrics (any road; no band):
  *   CHANNEL a recorded channel; KEY rms (over the whole record) or max_abs (largest |value|).
- * Ride metrics (any road but a step; ride.h; over the record after a random road's fade-in):
+ * Ride metrics (ride.h; over the record after a random road's fade-in; ride.* on any road but a step):
  *   ride.aw, ride.vdv, ride.mtvv, ride.crest  ISO 2631-1 Wk comfort of the body (bounce) acceleration
  *   tyre.dlc, tyre.min_load                   dynamic load coefficient (largest over the wheels) and the
  *                                             smallest total tyre load [N] (static load from gravity)
- *   travel.rms                                suspension travel RMS [m] (largest over the mounts)
+ *   tyre.lift_offs, tyre.lift_off_share       lift-offs over all wheels and the largest share of the window
+ *                                             a wheel spends in flight (ds_sim_options.lift_off; else 0)
+ *   travel.rms, travel.min, travel.max        suspension travel RMS [m] (largest over the mounts) and its
+ *                                             extremes over all mounts [m] (compare them with the stop gaps)
+ *   stops.contacts, stops.time                bump and rebound stop contacts over all mounts and the time
+ *                                             spent on them [s] (0 without stops)
  *
  * "Best" (used by compare.h): DS_BEST_LOWER for every RMS, peak, overshoot, undershoot, settling
  * time, acceleration, jerk, travel, damper velocity and force (the smallest |value| is best: a calmer
@@ -55,7 +60,7 @@ typedef enum ds_metric_source {
     DS_METRIC_STEP,   /* a step-metrics key of a coordinate or a mount */
     DS_METRIC_SWEEP,  /* a band metric of a sweep run */
     DS_METRIC_RECORD, /* a whole-record statistic of a channel */
-    DS_METRIC_RIDE    /* a ride figure (ride.h): ride.aw|vdv|mtvv|crest, tyre.dlc|min_load, travel.rms */
+    DS_METRIC_RIDE    /* a ride figure (ride.h): ride.*, tyre.*, travel.rms|min|max, stops.* */
 } ds_metric_source;
 
 typedef enum ds_metric_best {

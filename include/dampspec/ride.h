@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include <dampspec/export.h>
+#include <dampspec/limits.h>
 #include <dampspec/model.h>
 #include <dampspec/road.h>
 #include <dampspec/status.h>
@@ -61,6 +62,23 @@ typedef struct ds_road_holding {
 /* Road holding of the tyre force variation f[0..n) [N] over samples i0..n-1, static_load > 0 [N]. */
 DS_API ds_status ds_ride_road_holding(const double f[], size_t n, double rate, size_t i0, double static_load,
                                       ds_road_holding *out, ds_error *err);
+
+/* The exactly located tyre contact and stop events of a run (ds_channels.events, sim.h) summed over a
+ * window [t0, t_end]: per wheel the lift-offs, the time in flight and its share of the window; per mount
+ * and stop (0 bump, 1 rebound) the contacts and the time engaged. A phase open at t0 or at t_end counts
+ * its part inside the window (a contact or lift-off that began before t0 is not counted again). */
+typedef struct ds_limit_summary {
+    size_t lift_offs[DS_MAX_WHEELS];
+    double flight_time[DS_MAX_WHEELS];       /* [s] */
+    double flight_share[DS_MAX_WHEELS];      /* flight_time / window [-] */
+    size_t stop_contacts[DS_MAX_MOUNTS][2];
+    double stop_time[DS_MAX_MOUNTS][2];      /* [s] */
+    size_t total_lift_offs, total_contacts;  /* over wheels; over mounts and both stops */
+    double total_flight_time, max_flight_share, total_stop_time;
+} ds_limit_summary;
+
+DS_API void ds_ride_limit_summary(const ds_limit_event events[], size_t n_events, double t0, double t_end,
+                                  ds_limit_summary *out);
 
 /* RMS, minimum and maximum of x over samples i0..n-1. */
 DS_API void ds_ride_rms_range(const double x[], size_t n, size_t i0, double *rms, double *min, double *max);

@@ -11,6 +11,7 @@
 
 #include <dampspec/damper.h>
 #include <dampspec/export.h>
+#include <dampspec/limits.h>
 #include <dampspec/model.h>
 #include <dampspec/road.h>
 #include <dampspec/status.h>
@@ -30,6 +31,9 @@ typedef struct ds_channels {
     const char *name[DS_MAX_CHANNELS]; /* e.g. "body_displacement", "left_damper_force" */
     const char *unit[DS_MAX_CHANNELS]; /* e.g. "m", "m/s^2", "N", "rad", "" (region index) */
     double *data;                      /* n_ch * n values; channel c starts at data + c * n */
+    ds_limit_event *events;            /* tyre contact and stop events of the run, in time order (NULL when
+                                          none); owned, freed by ds_channels_free */
+    size_t n_events;
 } ds_channels;
 
 /* Channel by name, NULL if the run has none of that name. */
@@ -63,12 +67,17 @@ typedef struct ds_sim_options {
     /* The car's limits, all off by default (0), so the thesis's linear tyre and free travel stay as they are.
        Coordinates stay measured from static equilibrium; the static loads are ds_model_static_loads. */
     int gravity;          /* 1: static loads known (callers report the tyre force as total load too) */
-    int lift_off;         /* 1: a tyre only pushes: contact is lost where its total load would go negative
-                             and comes back where the wheel meets the road (needs a tyre). Reserved: lift-off
-                             and the stops below are not implemented yet; ds_sim_alloc refuses them (DS_EINVAL) */
-    double bump_gap;      /* bump stop: engaged when travel < -bump_gap [m] (> 0), rate bump_k [N/m]; k 0 = none */
+    int lift_off;         /* 1: a tyre only pushes: contact is lost where its total load (static load plus
+                             k_t (y - x_u) + c_t (ydot - xdot_u)) reaches zero, and comes back where the wheel
+                             meets the road again (compression and load both positive); in flight the tyre
+                             force variation is -static load. A road jump gives no pulling impulse. Needs a
+                             tyre (DS_EINVAL naming "lift_off" for quarter1) */
+    double bump_gap;      /* bump stop: a spring bump_k [N/m] engaged when travel < -bump_gap [m] (> 0),
+                             force bump_k (travel + bump_gap); bump_k 0 = none */
     double bump_k;
-    double rebound_gap;   /* rebound stop: engaged when travel > rebound_gap [m] (> 0), rate rebound_k [N/m] */
+    double rebound_gap;   /* rebound stop: engaged when travel > rebound_gap [m] (> 0), force
+                             rebound_k (travel - rebound_gap) [N]; rebound_k 0 = none. Travel is measured from
+                             static equilibrium. Each switch is located exactly, as a damper knee is. */
     double rebound_k;
 } ds_sim_options;
 
@@ -80,6 +89,7 @@ typedef struct ds_sim_stats {
     size_t crossings;  /* breakpoint crossings located (steps split) */
     size_t events;     /* road discontinuities stepped to */
     size_t regions;    /* distinct linear regions whose transitions were built */
+    size_t limit_events; /* tyre contact and stop events located (ds_sim_limit_events) */
 } ds_sim_stats;
 
 typedef struct ds_sim ds_sim; /* opaque: workspace, region cache, state */
@@ -103,6 +113,10 @@ DS_API void ds_sim_state(const ds_sim *sim, double q[], double qdot[]);
 DS_API ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err);
 
 DS_API void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *stats);
+
+/* The tyre contact and stop events located so far (lift-off, touch-down, stop engage and release), in time
+ * order; *n (OUT) their count. Borrowed: valid until the next step or ds_sim_free. NULL when none. */
+DS_API const ds_limit_event *ds_sim_limit_events(const ds_sim *sim, size_t *n);
 
 /* The streaming path: every recorded sample handed to a callback instead of stored (issue 15).
  * The channels a run records (the columns of ds_sim_run, in its order: channel 0 is "time"): their count,

@@ -217,9 +217,12 @@ static int ride_parse(const char *text, const ds_model *model, const ds_road *ro
     } defs[] = {
         {"ride", "aw", "m/s^2"}, {"ride", "vdv", "m/s^1.75"}, {"ride", "mtvv", "m/s^2"}, {"ride", "crest", ""},
         {"tyre", "dlc", ""},     {"tyre", "min_load", "N"},   {"travel", "rms", "m"},
+        {"tyre", "lift_offs", ""}, {"tyre", "lift_off_share", ""}, {"travel", "min", "m"}, {"travel", "max", "m"},
+        {"stops", "contacts", ""}, {"stops", "time", "s"},
     };
     const char *fam = out->channel;
-    if (strcmp(fam, "ride") != 0 && strcmp(fam, "tyre") != 0 && strcmp(fam, "travel") != 0) {
+    if (strcmp(fam, "ride") != 0 && strcmp(fam, "tyre") != 0 && strcmp(fam, "travel") != 0 &&
+        strcmp(fam, "stops") != 0) {
         return -1;
     }
     for (size_t k = 0; k < sizeof defs / sizeof defs[0]; k++) {
@@ -228,9 +231,9 @@ static int ride_parse(const char *text, const ds_model *model, const ds_road *ro
                 ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': ride metrics take no band", text);
                 return 1;
             }
-            if (road->kind == DS_ROAD_STEP) {
+            if (road->kind == DS_ROAD_STEP && strcmp(fam, "ride") == 0) {
                 ds_error_set(err, DS_EINVAL, "response", NAN,
-                             "response '%s': ride metrics need a road, a sweep or a profile, not a step", text);
+                             "response '%s': comfort metrics need a road, a sweep or a profile, not a step", text);
                 return 1;
             }
             if (strcmp(fam, "tyre") == 0 && !model->has_tyre) {
@@ -251,7 +254,8 @@ static int ride_parse(const char *text, const ds_model *model, const ds_road *ro
     }
     ds_error_set(err, DS_EINVAL, "response", NAN,
                  "unknown ride metric '%s'; accepted: ride.aw, ride.vdv, ride.mtvv, ride.crest, tyre.dlc, "
-                 "tyre.min_load, travel.rms",
+                 "tyre.min_load, tyre.lift_offs, tyre.lift_off_share, travel.rms, travel.min, travel.max, "
+                 "stops.contacts, stops.time",
                  text);
     return 1;
 }
@@ -268,6 +272,18 @@ static ds_status ride_value(const ds_model *model, const ds_road *road, const ds
         i0 = 0;
     }
     const int quarter = model->kind == DS_MODEL_QUARTER1 || model->kind == DS_MODEL_QUARTER2;
+    const int counted = strcmp(m->key, "lift_offs") == 0 || strcmp(m->key, "lift_off_share") == 0 ||
+                        strcmp(m->channel, "stops") == 0;
+    if (counted) {
+        /* From the exactly located events (no limits: none, so 0). */
+        ds_limit_summary ls;
+        ds_ride_limit_summary(ch->events, ch->n_events, (double)i0 / ch->rate, (double)(ch->n - 1) / ch->rate, &ls);
+        *value = strcmp(m->key, "lift_offs") == 0        ? (double)ls.total_lift_offs
+                 : strcmp(m->key, "lift_off_share") == 0 ? ls.max_flight_share
+                 : strcmp(m->key, "contacts") == 0       ? (double)ls.total_contacts
+                                                         : ls.total_stop_time;
+        return DS_OK;
+    }
     if (strcmp(m->channel, "ride") == 0) {
         const double *a = ds_channels_get(ch, quarter ? "body_acceleration" : "bounce_acceleration");
         if (a == NULL) {
@@ -309,7 +325,8 @@ static ds_status ride_value(const ds_model *model, const ds_road *road, const ds
         *value = worst;
         return DS_OK;
     }
-    double worst = 0.0;
+    /* travel.rms: the largest RMS over the mounts; travel.min / max: the extremes over all mounts. */
+    double worst = strcmp(m->key, "min") == 0 ? INFINITY : (strcmp(m->key, "max") == 0 ? -INFINITY : 0.0);
     for (size_t j = 0; j < model->n_mounts; j++) {
         char name[64];
         if (model->mount[j][0]) {
@@ -319,9 +336,10 @@ static ds_status ride_value(const ds_model *model, const ds_road *road, const ds
         }
         const double *x = ds_channels_get(ch, name);
         if (x != NULL) {
-            double rms;
-            ds_ride_rms_range(x, ch->n, i0, &rms, NULL, NULL);
-            worst = fmax(worst, rms);
+            double rms, lo, hi;
+            ds_ride_rms_range(x, ch->n, i0, &rms, &lo, &hi);
+            worst = strcmp(m->key, "min") == 0 ? fmin(worst, lo) : (strcmp(m->key, "max") == 0 ? fmax(worst, hi)
+                                                                                                  : fmax(worst, rms));
         }
     }
     *value = worst;

@@ -181,6 +181,72 @@ ds_status ds_ride_road_holding(const double f[], size_t n, double rate, size_t i
     return DS_OK;
 }
 
+void ds_ride_limit_summary(const ds_limit_event events[], size_t n_events, double t0, double t_end,
+                           ds_limit_summary *out)
+{
+    memset(out, 0, sizeof *out);
+    double since_w[DS_MAX_WHEELS], since_s[DS_MAX_MOUNTS][2];
+    int on_w[DS_MAX_WHEELS] = {0}, on_s[DS_MAX_MOUNTS][2] = {{0}};
+    for (size_t e = 0; e < n_events && events != NULL; e++) {
+        const ds_limit_event *ev = &events[e];
+        if (ev->t > t_end) {
+            break;
+        }
+        const double t = fmax(ev->t, t0);
+        const size_t i = ev->index;
+        const int r = ev->rebound ? 1 : 0;
+        if ((ev->kind == DS_EVENT_LIFT_OFF || ev->kind == DS_EVENT_TOUCH_DOWN) && i >= DS_MAX_WHEELS) {
+            continue;
+        }
+        if ((ev->kind == DS_EVENT_STOP_ENGAGE || ev->kind == DS_EVENT_STOP_RELEASE) && i >= DS_MAX_MOUNTS) {
+            continue;
+        }
+        switch (ev->kind) {
+        case DS_EVENT_LIFT_OFF:
+            on_w[i] = 1;
+            since_w[i] = t;
+            out->lift_offs[i] += ev->t >= t0;
+            break;
+        case DS_EVENT_TOUCH_DOWN:
+            if (on_w[i]) {
+                out->flight_time[i] += t - since_w[i];
+            }
+            on_w[i] = 0;
+            break;
+        case DS_EVENT_STOP_ENGAGE:
+            on_s[i][r] = 1;
+            since_s[i][r] = t;
+            out->stop_contacts[i][r] += ev->t >= t0;
+            break;
+        case DS_EVENT_STOP_RELEASE:
+            if (on_s[i][r]) {
+                out->stop_time[i][r] += t - since_s[i][r];
+            }
+            on_s[i][r] = 0;
+            break;
+        }
+    }
+    const double window = t_end - t0;
+    for (size_t w = 0; w < DS_MAX_WHEELS; w++) {
+        if (on_w[w]) {
+            out->flight_time[w] += t_end - since_w[w];
+        }
+        out->flight_share[w] = window > 0.0 ? out->flight_time[w] / window : 0.0;
+        out->total_lift_offs += out->lift_offs[w];
+        out->total_flight_time += out->flight_time[w];
+        out->max_flight_share = fmax(out->max_flight_share, out->flight_share[w]);
+    }
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        for (int r = 0; r < 2; r++) {
+            if (on_s[j][r]) {
+                out->stop_time[j][r] += t_end - since_s[j][r];
+            }
+            out->total_contacts += out->stop_contacts[j][r];
+            out->total_stop_time += out->stop_time[j][r];
+        }
+    }
+}
+
 /* Cross-spectrum over auto-spectrum of the two tracks at f [Hz]. */
 static double track_coherence(const ds_road_lines *l, double f_hz)
 {

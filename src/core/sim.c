@@ -9,6 +9,7 @@
 #include <dampspec/sim.h>
 
 #include <dampspec/budget.h>
+#include <dampspec/limits.h>
 
 #include <complex.h>
 #include <math.h>
@@ -24,125 +25,6 @@
 #define CROSSING_SIGMA_TOLERANCE 1e-14 /* crossing instant resolved to this fraction of a segment */
 #define MAX_REGION_POOL 4096
 
-/* What a recorded channel measures. */
-typedef enum ch_kind {
-    CH_TIME,
-    CH_ROAD,
-    CH_ROAD_RATE,
-    CH_Q,
-    CH_QDOT,
-    CH_QDDOT,
-    CH_JERK,
-    CH_TRAVEL,
-    CH_DAMPER_VELOCITY,
-    CH_DAMPER_FORCE,
-    CH_DAMPER_REGION,
-    CH_TYRE_FORCE
-} ch_kind;
-
-/* Where each kind of quantity sits in the per-sample value table of record(). */
-enum value_slot {
-    SLOT_TIME = 0,
-    SLOT_ROAD = 1,
-    SLOT_ROAD_RATE = SLOT_ROAD + DS_MAX_WHEELS,
-    SLOT_Q = SLOT_ROAD_RATE + DS_MAX_WHEELS,
-    SLOT_QDOT = SLOT_Q + DS_MAX_DOF,
-    SLOT_QDDOT = SLOT_QDOT + DS_MAX_DOF,
-    SLOT_JERK = SLOT_QDDOT + DS_MAX_DOF,
-    SLOT_TRAVEL = SLOT_JERK + DS_MAX_DOF,
-    SLOT_DAMPER_VELOCITY = SLOT_TRAVEL + DS_MAX_MOUNTS,
-    SLOT_DAMPER_FORCE = SLOT_DAMPER_VELOCITY + DS_MAX_MOUNTS,
-    SLOT_DAMPER_REGION = SLOT_DAMPER_FORCE + DS_MAX_MOUNTS,
-    SLOT_TYRE = SLOT_DAMPER_REGION + DS_MAX_MOUNTS,
-    VALUE_SLOTS = SLOT_TYRE + DS_MAX_WHEELS
-};
-
-typedef struct ch_desc {
-    const char *name;
-    const char *unit;
-    ch_kind kind;
-    size_t index; /* coordinate, mount or wheel */
-} ch_desc;
-
-static const ch_desc channels_quarter1[] = {
-    {"time", "s", CH_TIME, 0},
-    {"road", "m", CH_ROAD, 0},
-    {"road_velocity", "m/s", CH_ROAD_RATE, 0},
-    {"body_displacement", "m", CH_Q, 0},
-    {"body_velocity", "m/s", CH_QDOT, 0},
-    {"body_acceleration", "m/s^2", CH_QDDOT, 0},
-    {"body_jerk", "m/s^3", CH_JERK, 0},
-    {"travel", "m", CH_TRAVEL, 0},
-    {"damper_velocity", "m/s", CH_DAMPER_VELOCITY, 0},
-    {"damper_force", "N", CH_DAMPER_FORCE, 0},
-    {"damper_region", "", CH_DAMPER_REGION, 0},
-};
-
-static const ch_desc channels_quarter2[] = {
-    {"time", "s", CH_TIME, 0},
-    {"road", "m", CH_ROAD, 0},
-    {"road_velocity", "m/s", CH_ROAD_RATE, 0},
-    {"body_displacement", "m", CH_Q, 0},
-    {"body_velocity", "m/s", CH_QDOT, 0},
-    {"body_acceleration", "m/s^2", CH_QDDOT, 0},
-    {"body_jerk", "m/s^3", CH_JERK, 0},
-    {"wheel_displacement", "m", CH_Q, 1},
-    {"wheel_velocity", "m/s", CH_QDOT, 1},
-    {"wheel_acceleration", "m/s^2", CH_QDDOT, 1},
-    {"travel", "m", CH_TRAVEL, 0},
-    {"damper_velocity", "m/s", CH_DAMPER_VELOCITY, 0},
-    {"damper_force", "N", CH_DAMPER_FORCE, 0},
-    {"damper_region", "", CH_DAMPER_REGION, 0},
-    {"tyre_force", "N", CH_TYRE_FORCE, 0},
-};
-
-#define HALF_CAR_CHANNELS(ANGLE, ANGLE_RATE, ANGLE_ACC, W0, W1)                                                  \
-    {                                                                                                         \
-        {"time", "s", CH_TIME, 0}, {W0 "_road", "m", CH_ROAD, 0}, {W0 "_road_velocity", "m/s", CH_ROAD_RATE, 0}, \
-            {W1 "_road", "m", CH_ROAD, 1}, {W1 "_road_velocity", "m/s", CH_ROAD_RATE, 1},                        \
-            {"bounce_displacement", "m", CH_Q, 0}, {"bounce_velocity", "m/s", CH_QDOT, 0},                      \
-            {"bounce_acceleration", "m/s^2", CH_QDDOT, 0}, {"bounce_jerk", "m/s^3", CH_JERK, 0},                \
-            {ANGLE, "rad", CH_Q, 1}, {ANGLE_RATE, "rad/s", CH_QDOT, 1}, {ANGLE_ACC, "rad/s^2", CH_QDDOT, 1},    \
-            {W0 "_wheel_displacement", "m", CH_Q, 2}, {W0 "_wheel_velocity", "m/s", CH_QDOT, 2},                \
-            {W0 "_wheel_acceleration", "m/s^2", CH_QDDOT, 2}, {W1 "_wheel_displacement", "m", CH_Q, 3},         \
-            {W1 "_wheel_velocity", "m/s", CH_QDOT, 3}, {W1 "_wheel_acceleration", "m/s^2", CH_QDDOT, 3},        \
-            {W0 "_travel", "m", CH_TRAVEL, 0}, {W0 "_damper_velocity", "m/s", CH_DAMPER_VELOCITY, 0},           \
-            {W0 "_damper_force", "N", CH_DAMPER_FORCE, 0}, {W0 "_damper_region", "", CH_DAMPER_REGION, 0},      \
-            {W1 "_travel", "m", CH_TRAVEL, 1}, {W1 "_damper_velocity", "m/s", CH_DAMPER_VELOCITY, 1},           \
-            {W1 "_damper_force", "N", CH_DAMPER_FORCE, 1}, {W1 "_damper_region", "", CH_DAMPER_REGION, 1},      \
-            {W0 "_tyre_force", "N", CH_TYRE_FORCE, 0}, {W1 "_tyre_force", "N", CH_TYRE_FORCE, 1},               \
-    }
-
-/* Full car: the body's bounce, pitch and roll, then per wheel (FL FR RL RR) its road, wheel and tyre,
- * per mount its travel and damper. */
-#define FULL_WHEEL(W, I)                                                                                        \
-    {W "_road", "m", CH_ROAD, I}, {W "_road_velocity", "m/s", CH_ROAD_RATE, I},                                \
-        {W "_wheel_displacement", "m", CH_Q, 3 + I}, {W "_wheel_velocity", "m/s", CH_QDOT, 3 + I},             \
-        {W "_wheel_acceleration", "m/s^2", CH_QDDOT, 3 + I}, {W "_travel", "m", CH_TRAVEL, I},                 \
-        {W "_damper_velocity", "m/s", CH_DAMPER_VELOCITY, I}, {W "_damper_force", "N", CH_DAMPER_FORCE, I},    \
-        {W "_damper_region", "", CH_DAMPER_REGION, I}, {W "_tyre_force", "N", CH_TYRE_FORCE, I}
-
-static const ch_desc channels_full[] = {
-    {"time", "s", CH_TIME, 0},
-    {"bounce_displacement", "m", CH_Q, 0},
-    {"bounce_velocity", "m/s", CH_QDOT, 0},
-    {"bounce_acceleration", "m/s^2", CH_QDDOT, 0},
-    {"bounce_jerk", "m/s^3", CH_JERK, 0},
-    {"pitch", "rad", CH_Q, 1},
-    {"pitch_rate", "rad/s", CH_QDOT, 1},
-    {"pitch_acceleration", "rad/s^2", CH_QDDOT, 1},
-    {"roll", "rad", CH_Q, 2},
-    {"roll_rate", "rad/s", CH_QDOT, 2},
-    {"roll_acceleration", "rad/s^2", CH_QDDOT, 2},
-    FULL_WHEEL("fl", 0),
-    FULL_WHEEL("fr", 1),
-    FULL_WHEEL("rl", 2),
-    FULL_WHEEL("rr", 3),
-};
-
-static const ch_desc channels_half_roll[] = HALF_CAR_CHANNELS("roll", "roll_rate", "roll_acceleration", "left", "right");
-static const ch_desc channels_half_pitch[] =
-    HALF_CAR_CHANNELS("pitch", "pitch_rate", "pitch_acceleration", "front", "rear");
 
 struct ds_sim {
     ds_model model;
@@ -159,7 +41,13 @@ struct ds_sim {
     double J[DS_MAX_WHEELS][3]; /* road y, ydot, yddot per wheel at the current time (right limits) */
     size_t n_region_slots;     /* product of piece counts */
     size_t radix[DS_MAX_MOUNTS];
-    int32_t *slot;             /* region slot -> pool index, -1 unbuilt */
+    uint64_t *hash_key;        /* region key -> pool index by open addressing; index -1: empty */
+    int32_t *hash_index;
+    size_t hash_mask;          /* table size - 1 (a power of two) */
+    ds_region_limits limits;   /* lift-off and stops (sim_limits.c) */
+    int limited;               /* 1 when lift-off or a stop is on */
+    ds_limit_event *events;    /* contact and stop events located so far */
+    size_t n_events, cap_events;
     ds_region_sys *pool;
     size_t pool_used, pool_cap;
     const ch_desc *ch;
@@ -167,6 +55,7 @@ struct ds_sim {
     size_t slot_of_channel[DS_MAX_CHANNELS]; /* value table index of each channel */
     ds_sim_stats stats;
     int started;
+    int started_regions;       /* 1 once the first region is chosen (changes after it are events) */
 };
 
 void ds_sim_options_default(ds_sim_options *opt)
@@ -183,6 +72,58 @@ void ds_sim_options_default(ds_sim_options *opt)
     opt->rebound_gap = 0.0;
     opt->rebound_k = 0.0;
     opt->max_bytes = 0.0;
+}
+
+/* ---- the car's limits: switching functions beside the damper breakpoints ---- */
+
+/* What a region watches: a damper velocity against a breakpoint, a tyre's total load in contact, its
+ * touch-down function in flight (min of load and k_t x compression: contact is both positive), or a
+ * mount's travel against a stop gap. The region is left when side (value - B) > 0. */
+typedef enum watch_kind { W_DAMPER, W_LOAD, W_TOUCH, W_TRAVEL } watch_kind;
+
+typedef struct watch {
+    watch_kind kind;
+    size_t index; /* mount or wheel */
+    double B;
+    double side;
+} watch;
+
+#define MAX_WATCHES (2 * DS_MAX_MOUNTS + DS_MAX_WHEELS + 2 * DS_MAX_MOUNTS)
+
+/* The switching functions of region sys. */
+static size_t region_watches(const ds_sim *s, const ds_region_sys *sys, watch out[MAX_WATCHES])
+{
+    size_t n = 0;
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        if (isfinite(sys->hi[j])) {
+            out[n++] = (watch){W_DAMPER, j, sys->hi[j], 1.0};
+        }
+        if (isfinite(sys->lo[j])) {
+            out[n++] = (watch){W_DAMPER, j, sys->lo[j], -1.0};
+        }
+    }
+    if (!s->limited) {
+        return n;
+    }
+    for (size_t w = 0; s->limits.lift_off && w < s->model.n_wheels; w++) {
+        out[n++] = sys->flying[w] ? (watch){W_TOUCH, w, 0.0, 1.0} : (watch){W_LOAD, w, 0.0, -1.0};
+    }
+    const ds_region_limits *L = &s->limits;
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        if (sys->stop[j] == DS_STOP_BUMP) {
+            out[n++] = (watch){W_TRAVEL, j, -L->bump_gap, 1.0};
+        } else if (sys->stop[j] == DS_STOP_REBOUND) {
+            out[n++] = (watch){W_TRAVEL, j, L->rebound_gap, -1.0};
+        } else {
+            if (L->bump_k > 0.0) {
+                out[n++] = (watch){W_TRAVEL, j, -L->bump_gap, -1.0};
+            }
+            if (L->rebound_k > 0.0) {
+                out[n++] = (watch){W_TRAVEL, j, L->rebound_gap, 1.0};
+            }
+        }
+    }
+    return n;
 }
 
 const double *ds_channels_get(const ds_channels *ch, const char *name)
@@ -210,6 +151,7 @@ void ds_channels_free(ds_channels *ch)
         return;
     }
     free(ch->data);
+    free(ch->events);
     free(ch);
 }
 
@@ -261,20 +203,52 @@ static void jets_at(const ds_sim *s, double t, int left, double j[DS_MAX_WHEELS]
 
 /* ---- regions ---- */
 
-static size_t slot_of(const ds_sim *s, const size_t piece[])
+/* A region: the piece of every damper, the contact of every wheel and the state of every stop. */
+typedef struct region_key {
+    size_t piece[DS_MAX_MOUNTS];
+    int flying[DS_MAX_WHEELS];
+    int stop[DS_MAX_MOUNTS];
+} region_key;
+
+static region_key key_of(const ds_sim *s, const ds_region_sys *sys)
 {
-    size_t idx = 0;
+    region_key k;
+    memset(&k, 0, sizeof k);
     for (size_t j = 0; j < s->model.n_mounts; j++) {
-        idx += piece[j] * s->radix[j];
+        k.piece[j] = sys->piece[j];
+        k.stop[j] = sys->stop[j];
     }
-    return idx;
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        k.flying[w] = sys->flying[w];
+    }
+    return k;
 }
 
-static ds_status region_get(ds_sim *s, const size_t piece[], size_t *pool_index, ds_error *err)
+static uint64_t code_of(const ds_sim *s, const region_key *k)
 {
-    size_t slot = slot_of(s, piece);
-    if (s->slot[slot] >= 0) {
-        *pool_index = (size_t)s->slot[slot];
+    uint64_t code = 0;
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        code += (uint64_t)k->piece[j] * s->radix[j];
+    }
+    uint64_t limits = 0;
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        limits = 2 * limits + (uint64_t)k->flying[w];
+    }
+    for (size_t j = 0; j < s->model.n_mounts; j++) {
+        limits = 3 * limits + (uint64_t)k->stop[j];
+    }
+    return code + (uint64_t)s->n_region_slots * limits;
+}
+
+static ds_status region_get(ds_sim *s, const region_key *key, size_t *pool_index, ds_error *err)
+{
+    uint64_t code = code_of(s, key);
+    size_t h = (size_t)((code * UINT64_C(0x9E3779B97F4A7C15)) >> 20) & s->hash_mask;
+    while (s->hash_index[h] >= 0 && s->hash_key[h] != code) {
+        h = (h + 1) & s->hash_mask;
+    }
+    if (s->hash_index[h] >= 0) {
+        *pool_index = (size_t)s->hash_index[h];
         return DS_OK;
     }
     if (s->pool_used == s->pool_cap) {
@@ -284,13 +258,18 @@ static ds_status region_get(ds_sim *s, const size_t piece[], size_t *pool_index,
     ds_region_sys *sys = &s->pool[s->pool_used];
     memset(sys, 0, sizeof *sys);
     for (size_t j = 0; j < s->model.n_mounts; j++) {
-        sys->piece[j] = piece[j];
+        sys->piece[j] = key->piece[j];
+        sys->stop[j] = key->stop[j];
     }
-    ds_status st = ds_region_build(sys, &s->ws, &s->model, s->damper, s->h, err);
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        sys->flying[w] = key->flying[w];
+    }
+    ds_status st = ds_region_build(sys, &s->ws, &s->model, s->damper, s->limited ? &s->limits : NULL, s->h, err);
     if (st != DS_OK) {
         return st;
     }
-    s->slot[slot] = (int32_t)s->pool_used;
+    s->hash_key[h] = code;
+    s->hash_index[h] = (int32_t)s->pool_used;
     *pool_index = s->pool_used++;
     s->stats.regions++;
     return DS_OK;
@@ -342,18 +321,133 @@ static double damper_acceleration(const ds_sim *s, const ds_region_sys *sys, siz
     return mount_rate(s, j, xd + s->model.dof, ydd);
 }
 
-/* The piece of each damper for state x: by velocity, ties at a breakpoint broken by the direction of
- * motion (F is continuous, so the acceleration there does not depend on the piece chosen). */
-static ds_status select_region(ds_sim *s, const double x[], const double y[], const double yd[],
+/* Total load of tyre w [N] (static load plus the linear tyre's force variation) and k_t times its
+ * compression, for state x and road y, yd; rates from xd (the state's derivative) and yd, ydd. */
+static void tyre_contact(const ds_sim *s, size_t w, const double x[], const double xd[], const double y[],
+                         const double yd[], const double ydd[], double out[4])
+{
+    const ds_model *m = &s->model;
+    size_t q = m->wheel_dof[w];
+    double S = s->limits.static_load[w];
+    out[0] = S + m->k_tyre[w] * (y[w] - x[q]) + m->c_tyre[w] * (yd[w] - x[m->dof + q]);
+    out[1] = S + m->k_tyre[w] * (y[w] - x[q]);
+    if (xd != NULL) {
+        out[2] = m->k_tyre[w] * (yd[w] - xd[q]) + m->c_tyre[w] * (ydd[w] - xd[m->dof + q]);
+        out[3] = m->k_tyre[w] * (yd[w] - xd[q]);
+    }
+}
+
+/* Travel of mount j [m]: g_j . q + gy_j . y. */
+static double mount_travel(const ds_sim *s, size_t j, const double x[], const double y[])
+{
+    return mount_rate(s, j, x, y);
+}
+
+/* Value of a switching function at state x in region sys, and (rate != NULL) its time derivative. */
+static double watch_value(const ds_sim *s, const ds_region_sys *sys, const watch *wt, const double x[],
+                          const double y[], const double yd[], const double ydd[], double *rate)
+{
+    double xd[DS_MAX_STATE];
+    if (rate != NULL) {
+        state_derivative(s, sys, x, y, yd, xd);
+    }
+    switch (wt->kind) {
+    case W_DAMPER:
+        if (rate != NULL) {
+            *rate = mount_rate(s, wt->index, xd + s->model.dof, ydd);
+        }
+        return damper_velocity(s, wt->index, x, yd);
+    case W_TRAVEL:
+        if (rate != NULL) {
+            *rate = mount_rate(s, wt->index, xd, yd);
+        }
+        return mount_travel(s, wt->index, x, y);
+    default: {
+        double c[4] = {0.0, 0.0, 0.0, 0.0};
+        tyre_contact(s, wt->index, x, rate != NULL ? xd : NULL, y, yd, ydd, c);
+        int load = wt->kind == W_LOAD || c[0] <= c[1];
+        if (rate != NULL) {
+            *rate = load ? c[2] : c[3];
+        }
+        return load ? c[0] : c[1];
+    }
+    }
+}
+
+/* Record a contact or stop event at state x and road y, yd; DS_ENOMEM if the log cannot grow. */
+static ds_status log_event(ds_sim *s, double t, ds_limit_event_kind kind, size_t index, int rebound, const double x[],
+                           const double y[], const double yd[], ds_error *err)
+{
+    if (s->n_events == s->cap_events) {
+        size_t cap = s->cap_events ? 2 * s->cap_events : 64;
+        ds_limit_event *e = realloc(s->events, cap * sizeof *e);
+        if (e == NULL) {
+            return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the contact and stop events");
+        }
+        s->events = e;
+        s->cap_events = cap;
+    }
+    ds_limit_event *e = &s->events[s->n_events++];
+    *e = (ds_limit_event){.t = t, .kind = kind, .index = index, .rebound = rebound};
+    if (kind == DS_EVENT_LIFT_OFF || kind == DS_EVENT_TOUCH_DOWN) {
+        size_t q = s->model.wheel_dof[index];
+        e->x = x[q];
+        e->xdot = x[s->model.dof + q];
+        e->y = y[index];
+        e->ydot = yd[index];
+    } else {
+        e->x = mount_travel(s, index, x, y);
+        e->xdot = mount_rate(s, index, x + s->model.dof, yd);
+    }
+    return DS_OK;
+}
+
+/* Events between the limit states of two regions, at time t, state x, road y, yd. */
+static ds_status log_changes(ds_sim *s, const ds_region_sys *a, const ds_region_sys *b, double t, const double x[],
+                             const double y[], const double yd[], ds_error *err)
+{
+    ds_status st = DS_OK;
+    for (size_t w = 0; w < s->model.n_wheels && st == DS_OK; w++) {
+        if (a->flying[w] != b->flying[w]) {
+            st = log_event(s, t, b->flying[w] ? DS_EVENT_LIFT_OFF : DS_EVENT_TOUCH_DOWN, w, 0, x, y, yd, err);
+        }
+    }
+    for (size_t j = 0; j < s->model.n_mounts && st == DS_OK; j++) {
+        if (a->stop[j] != DS_STOP_FREE && a->stop[j] != b->stop[j]) {
+            st = log_event(s, t, DS_EVENT_STOP_RELEASE, j, a->stop[j] == DS_STOP_REBOUND, x, y, yd, err);
+        }
+        if (st == DS_OK && b->stop[j] != DS_STOP_FREE && a->stop[j] != b->stop[j]) {
+            st = log_event(s, t, DS_EVENT_STOP_ENGAGE, j, b->stop[j] == DS_STOP_REBOUND, x, y, yd, err);
+        }
+    }
+    return st;
+}
+
+/* The region of state x: each damper's piece by velocity, ties at a breakpoint broken by the direction of
+ * motion (F is continuous, so the acceleration there does not depend on the piece chosen); each tyre in
+ * contact when its load and compression are both positive; each stop engaged past its gap. */
+static ds_status select_region(ds_sim *s, double t, const double x[], const double y[], const double yd[],
                                const double ydd[], size_t *pool_index, ds_error *err)
 {
-    size_t piece[DS_MAX_MOUNTS];
+    region_key key;
+    memset(&key, 0, sizeof key);
     for (size_t j = 0; j < s->model.n_mounts; j++) {
         double v = damper_velocity(s, j, x, yd);
-        piece[j] = ds_damper_piece(&s->damper[j], v);
+        key.piece[j] = ds_damper_piece(&s->damper[j], v);
+        double tr = mount_travel(s, j, x, y);
+        if (s->limits.bump_k > 0.0 && tr < -s->limits.bump_gap) {
+            key.stop[j] = DS_STOP_BUMP;
+        } else if (s->limits.rebound_k > 0.0 && tr > s->limits.rebound_gap) {
+            key.stop[j] = DS_STOP_REBOUND;
+        }
+    }
+    for (size_t w = 0; s->limits.lift_off && w < s->model.n_wheels; w++) {
+        double c[4];
+        tyre_contact(s, w, x, NULL, y, yd, ydd, c);
+        key.flying[w] = !(c[0] > 0.0 && c[1] > 0.0);
     }
     size_t idx;
-    ds_status st = region_get(s, piece, &idx, err);
+    ds_status st = region_get(s, &key, &idx, err);
     if (st != DS_OK) {
         return st;
     }
@@ -361,17 +455,23 @@ static ds_status select_region(ds_sim *s, const double x[], const double y[], co
     for (size_t j = 0; j < s->model.n_mounts; j++) {
         const ds_damper *d = &s->damper[j];
         double v = damper_velocity(s, j, x, yd);
-        size_t p = piece[j];
+        size_t p = key.piece[j];
         if (p > 0 && v == d->bp[p - 1]) {
             double a = damper_acceleration(s, &s->pool[idx], j, x, y, yd, ydd);
             if (a < 0.0) {
-                piece[j] = p - 1;
+                key.piece[j] = p - 1;
                 changed = 1;
             }
         }
     }
     if (changed) {
-        st = region_get(s, piece, &idx, err);
+        st = region_get(s, &key, &idx, err);
+        if (st != DS_OK) {
+            return st;
+        }
+    }
+    if (s->limited && s->started_regions) {
+        st = log_changes(s, &s->pool[*pool_index], &s->pool[idx], t, x, y, yd, err);
         if (st != DS_OK) {
             return st;
         }
@@ -389,11 +489,12 @@ static void poly_rates(const ds_sim *s, const ds_road_poly *p, double sigma, dou
     }
 }
 
-/* g(sigma) = side (v_j(sigma) - B) and its derivative, from the exact solution. With known != NULL the
- * state at sigma is already known and is used as x instead of being evaluated again. */
+/* g(sigma) = side (value(sigma) - B) of switching function wt and its derivative, from the exact solution.
+ * With known != NULL the state at sigma is already known and is used as x instead of being evaluated
+ * again. */
 static void crossing_function(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
-                              const ds_road_poly *p, size_t j, double B, double side, double sigma,
-                              const double known[], double *g, double *dg, double x[])
+                              const ds_road_poly *p, const watch *wt, double sigma, const double known[],
+                              double *g, double *dg, double x[])
 {
     if (known != NULL) {
         memcpy(x, known, s->n * sizeof x[0]);
@@ -402,10 +503,10 @@ static void crossing_function(const ds_sim *s, const ds_region_sys *sys, const d
     }
     double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS], ydd[DS_MAX_WHEELS];
     poly_rates(s, p, sigma, y, yd, ydd);
-    double v = damper_velocity(s, j, x, yd);
-    double a = damper_acceleration(s, sys, j, x, y, yd, ydd);
-    *g = side * (v - B);
-    *dg = side * a * p->length; /* d/dsigma */
+    double a;
+    double v = watch_value(s, sys, wt, x, y, yd, ydd, &a);
+    *g = wt->side * (v - wt->B);
+    *dg = wt->side * a * p->length; /* d/dsigma */
 }
 
 /* Start for the crossing search: the root in (lo, hi) of the cubic Hermite interpolant of g from its
@@ -446,13 +547,13 @@ static double hermite_root(double lo, double hi, double glo, double ghi, double 
 /* Earliest sigma in (lo, hi] where g crosses zero, with g(lo) <= 0 < g(hi): safeguarded Newton. The state
  * at the returned instant (the last one evaluated) goes to x_out. */
 static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const ds_modal_forcing *mf,
-                              const ds_road_poly *p, size_t j, double B, double side, double lo, double hi,
-                              double glo, double ghi, double dglo, double dghi, double x_out[])
+                              const ds_road_poly *p, const watch *wt, double lo, double hi, double glo, double ghi,
+                              double dglo, double dghi, double x_out[])
 {
     double sig = hermite_root(lo, hi, glo, ghi, dglo, dghi);
     for (int it = 0; it < NEWTON_MAX_ITERATIONS; it++) {
         double g, dg;
-        crossing_function(s, sys, mf, p, j, B, side, sig, NULL, &g, &dg, x_out);
+        crossing_function(s, sys, mf, p, wt, sig, NULL, &g, &dg, x_out);
         if (g > 0.0) {
             hi = sig;
         } else {
@@ -475,10 +576,48 @@ static double locate_crossing(const ds_sim *s, const ds_region_sys *sys, const d
     return sig;
 }
 
-/* Advance x over one segment of length L = p->length from sigma = 0 to 1 in region *ridx, splitting at
- * every breakpoint crossing. x_end (may be NULL) is the end state in the starting region when already known. */
-static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], size_t *ridx, const double x_end[],
-                                 ds_error *err)
+/* The region entered when switching function wt of region sys is crossed. */
+static region_key neighbour(const ds_sim *s, const ds_region_sys *sys, const watch *wt)
+{
+    region_key k = key_of(s, sys);
+    size_t i = wt->index;
+    switch (wt->kind) {
+    case W_DAMPER:
+        k.piece[i] = wt->side > 0.0 ? k.piece[i] + 1 : k.piece[i] - 1;
+        break;
+    case W_LOAD:
+        k.flying[i] = 1;
+        break;
+    case W_TOUCH:
+        k.flying[i] = 0;
+        break;
+    case W_TRAVEL:
+        k.stop[i] = k.stop[i] != DS_STOP_FREE ? DS_STOP_FREE : (wt->side < 0.0 ? DS_STOP_BUMP : DS_STOP_REBOUND);
+        break;
+    }
+    return k;
+}
+
+/* 1 when state x with road y, yd at a step's end is outside region sys (some switching function crossed). */
+static int outside_region(const ds_sim *s, const ds_region_sys *sys, const double x[], const double y[],
+                          const double yd[])
+{
+    watch wl[MAX_WATCHES];
+    size_t nw = region_watches(s, sys, wl);
+    for (size_t k = 0; k < nw; k++) {
+        double v = watch_value(s, sys, &wl[k], x, y, yd, NULL, NULL);
+        if (wl[k].side * (v - wl[k].B) > 0.0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Advance x over one segment of length L = p->length, starting at time t0, from sigma = 0 to 1 in region
+ * *ridx, splitting at every crossing of a switching function (damper breakpoint, tyre contact, stop gap).
+ * x_end (may be NULL) is the end state in the starting region when already known. */
+static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double t0, double x[], size_t *ridx,
+                                 const double x_end[], ds_error *err)
 {
     double sigma0 = 0.0;
     double xa[DS_MAX_STATE];
@@ -498,33 +637,28 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
 
         double best = INFINITY;
         double xbest[DS_MAX_STATE] = {0};
-        size_t best_j = 0;
-        double best_side = 0.0;
-        for (size_t j = 0; j < s->model.n_mounts; j++) {
-            double v = damper_velocity(s, j, xe, yd);
-            double B, side;
-            if (v > sys->hi[j]) {
-                B = sys->hi[j];
-                side = 1.0;
-            } else if (v < sys->lo[j]) {
-                B = sys->lo[j];
-                side = -1.0;
-            } else {
+        watch wl[MAX_WATCHES];
+        size_t n_watch = region_watches(s, sys, wl);
+        size_t best_k = 0;
+        for (size_t k = 0; k < n_watch; k++) {
+            const watch *wt = &wl[k];
+            double v = watch_value(s, sys, wt, xe, y, yd, ydd, NULL);
+            if (!(wt->side * (v - wt->B) > 0.0)) {
                 continue;
             }
             double xt[DS_MAX_STATE], xc[DS_MAX_STATE];
             double glo, dglo, ghi, dghi;
-            crossing_function(s, sys, &mf, p, j, B, side, sigma0, xa, &glo, &dglo, xt);
-            crossing_function(s, sys, &mf, p, j, B, side, 1.0, xe, &ghi, &dghi, xt);
+            crossing_function(s, sys, &mf, p, wt, sigma0, xa, &glo, &dglo, xt);
+            crossing_function(s, sys, &mf, p, wt, 1.0, xe, &ghi, &dghi, xt);
             double lo = sigma0;
             if (glo >= 0.0) {
                 /* We start on (or, by rounding, just past) this boundary, having just come in through it:
                  * find an instant strictly inside before searching for the exit. */
                 int found = 0;
-                for (int k = 1; k <= 50; k++) {
-                    double cand = sigma0 + (1.0 - sigma0) * ldexp(1.0, -k);
+                for (int i = 1; i <= 50; i++) {
+                    double cand = sigma0 + (1.0 - sigma0) * ldexp(1.0, -i);
                     double gc, dgc;
-                    crossing_function(s, sys, &mf, p, j, B, side, cand, NULL, &gc, &dgc, xt);
+                    crossing_function(s, sys, &mf, p, wt, cand, NULL, &gc, &dgc, xt);
                     if (gc < 0.0) {
                         lo = cand;
                         glo = gc;
@@ -543,12 +677,11 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
                 sc = sigma0;
                 memcpy(xc, xa, sizeof xc);
             } else {
-                sc = locate_crossing(s, sys, &mf, p, j, B, side, lo, 1.0, glo, ghi, dglo, dghi, xc);
+                sc = locate_crossing(s, sys, &mf, p, wt, lo, 1.0, glo, ghi, dglo, dghi, xc);
             }
             if (sc < best) {
                 best = sc;
-                best_j = j;
-                best_side = side;
+                best_k = k;
                 memcpy(xbest, xc, sizeof xbest);
             }
         }
@@ -556,18 +689,25 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
             memcpy(x, xe, sizeof xe);
             return DS_OK;
         }
-        /* Move to the crossing and switch the damper to its neighbouring piece. */
+        /* Move to the crossing and switch to the neighbouring region. */
         memcpy(xa, xbest, sizeof xa);
-        size_t piece[DS_MAX_MOUNTS];
-        for (size_t j = 0; j < s->model.n_mounts; j++) {
-            piece[j] = sys->piece[j];
-        }
-        piece[best_j] = best_side > 0.0 ? piece[best_j] + 1 : piece[best_j] - 1;
-        ds_status st = region_get(s, piece, ridx, err);
+        const watch *wt = &wl[best_k];
+        region_key key = neighbour(s, sys, wt);
+        size_t from = *ridx;
+        ds_status st = region_get(s, &key, ridx, err);
         if (st != DS_OK) {
             return st;
         }
-        s->stats.crossings++;
+        if (wt->kind == W_DAMPER) {
+            s->stats.crossings++;
+        } else {
+            double yb[DS_MAX_WHEELS], ydb[DS_MAX_WHEELS], yddb[DS_MAX_WHEELS];
+            poly_rates(s, p, best, yb, ydb, yddb);
+            st = log_changes(s, &s->pool[from], &s->pool[*ridx], t0 + best * p->length, xbest, yb, ydb, err);
+            if (st != DS_OK) {
+                return st;
+            }
+        }
         sigma0 = best;
     }
     /* Chattering: with a mode far faster than the step (a tiny mass next to a stiff damper piece) the damper
@@ -587,7 +727,7 @@ static ds_status advance_segment(ds_sim *s, const ds_road_poly *p, double x[], s
 /* Velocity jump from a jump dy of the road heights at one instant: the road-rate terms carry dy delta(t).
  * A damper tied to the road (quarter1) sees an unbounded velocity during the impulse, so it acts with the
  * slope of its outermost piece in that direction. */
-static ds_status apply_jump(ds_sim *s, const double dy[], ds_error *err)
+static ds_status apply_jump(ds_sim *s, const double dy[], const double y_after[], ds_error *err)
 {
     double c[DS_MAX_MOUNTS];
     for (size_t j = 0; j < s->model.n_mounts; j++) {
@@ -600,9 +740,21 @@ static ds_status apply_jump(ds_sim *s, const double dy[], ds_error *err)
     }
     double A[DS_MAX_STATE][DS_MAX_STATE], B0[DS_MAX_STATE][DS_MAX_WHEELS], B1[DS_MAX_STATE][DS_MAX_WHEELS];
     ds_model_state_space(&s->model, c, NULL, A, B0, B1, NULL);
+    double dy_eff[DS_MAX_WHEELS];
+    for (size_t w = 0; w < s->model.n_wheels; w++) {
+        dy_eff[w] = dy[w];
+        if (s->limits.lift_off) {
+            /* A tyre only pushes: a road falling away gives no (pulling) impulse, and a road rising into
+             * the wheel only the part of its rise that ends in compression (d_after, the tyre's compression
+             * just after the jump). */
+            size_t q = s->model.wheel_dof[w];
+            double d_after = s->limits.static_load[w] / s->model.k_tyre[w] + y_after[w] - s->x[q];
+            dy_eff[w] = dy[w] > 0.0 ? fmax(0.0, fmin(dy[w], d_after)) : 0.0;
+        }
+    }
     for (size_t i = 0; i < s->n; i++) {
         for (size_t w = 0; w < s->model.n_wheels; w++) {
-            s->x[i] += B1[i][w] * dy[w];
+            s->x[i] += B1[i][w] * dy_eff[w];
         }
     }
     (void)err;
@@ -622,7 +774,11 @@ static ds_status cross_event(ds_sim *s, double t, ds_error *err)
         jump |= dy[w] != 0.0;
     }
     if (jump) {
-        ds_status st = apply_jump(s, dy, err);
+        double y_after[DS_MAX_WHEELS];
+        for (size_t w = 0; w < s->model.n_wheels; w++) {
+            y_after[w] = jr[w][0];
+        }
+        ds_status st = apply_jump(s, dy, y_after, err);
         if (st != DS_OK) {
             return st;
         }
@@ -634,7 +790,7 @@ static ds_status cross_event(ds_sim *s, double t, ds_error *err)
         yd[w] = jr[w][1];
         ydd[w] = jr[w][2];
     }
-    return select_region(s, s->x, y, yd, ydd, &s->region, err);
+    return select_region(s, t, s->x, y, yd, ydd, &s->region, err);
 }
 
 /* Road events of every wheel that belong to the step (ta, tb]: those in (ta + tol, tb + tol], so an
@@ -711,15 +867,20 @@ static ds_status internal_step(ds_sim *s, ds_error *err)
             }
             xe[i] = v;
         }
-        double yd[DS_MAX_WHEELS];
+        double y[DS_MAX_WHEELS], yd[DS_MAX_WHEELS];
         for (size_t w = 0; w < s->model.n_wheels; w++) {
+            y[w] = jb[w][0];
             yd[w] = jb[w][1];
         }
         int inside = 1;
-        for (size_t j = 0; j < s->model.n_mounts; j++) {
-            double v = damper_velocity(s, j, xe, yd);
-            if (v > sys->hi[j] || v < sys->lo[j]) {
-                inside = 0;
+        if (s->limited) {
+            inside = !outside_region(s, sys, xe, y, yd);
+        } else {
+            for (size_t j = 0; j < s->model.n_mounts; j++) {
+                double v = damper_velocity(s, j, xe, yd);
+                if (v > sys->hi[j] || v < sys->lo[j]) {
+                    inside = 0;
+                }
             }
         }
         if (inside) {
@@ -727,7 +888,7 @@ static ds_status internal_step(ds_sim *s, ds_error *err)
         } else {
             ds_road_poly p;
             ds_road_poly_from_jets(&p, &s->ws, Jseg, s->h);
-            st = advance_segment(s, &p, s->x, &s->region, xe, err);
+            st = advance_segment(s, &p, ta, s->x, &s->region, xe, err);
             if (st != DS_OK) {
                 return st;
             }
@@ -753,7 +914,7 @@ static ds_status internal_step(ds_sim *s, ds_error *err)
                 segment_jets(s, ja, jb, Jseg);
                 ds_road_poly p;
                 ds_road_poly_from_jets(&p, &s->ws, Jseg, tn - t);
-                st = advance_segment(s, &p, s->x, &s->region, NULL, err);
+                st = advance_segment(s, &p, t, s->x, &s->region, NULL, err);
                 if (st != DS_OK) {
                     return st;
                 }
@@ -790,9 +951,18 @@ static ds_status check_options(const ds_sim_options *opt, size_t n_ch, ds_error 
         return ds_error_set(err, DS_EINVAL, "substeps", (double)opt->substeps,
                             "substeps = %u: must be 1 to 10000", opt->substeps);
     }
-    if (opt->lift_off || opt->bump_k != 0.0 || opt->rebound_k != 0.0) {
-        return ds_error_set(err, DS_EINVAL, opt->lift_off ? "lift_off" : "bump_k", NAN,
-                            "tyre lift-off and travel stops are not supported by the simulator yet");
+    if (!(opt->bump_k >= 0.0) || !isfinite(opt->bump_k) || !(opt->rebound_k >= 0.0) || !isfinite(opt->rebound_k)) {
+        int b = !(opt->bump_k >= 0.0) || !isfinite(opt->bump_k);
+        return ds_error_set(err, DS_EINVAL, b ? "bump_k" : "rebound_k", b ? opt->bump_k : opt->rebound_k,
+                            "%s = %g N/m: must be a finite number > 0 (0: no stop)", b ? "bump_k" : "rebound_k",
+                            b ? opt->bump_k : opt->rebound_k);
+    }
+    if ((opt->bump_k > 0.0 && !(opt->bump_gap > 0.0 && isfinite(opt->bump_gap))) ||
+        (opt->rebound_k > 0.0 && !(opt->rebound_gap > 0.0 && isfinite(opt->rebound_gap)))) {
+        int b = opt->bump_k > 0.0 && !(opt->bump_gap > 0.0 && isfinite(opt->bump_gap));
+        return ds_error_set(err, DS_EINVAL, b ? "bump_gap" : "rebound_gap", b ? opt->bump_gap : opt->rebound_gap,
+                            "%s = %g m: must be a finite number > 0 (travel from static equilibrium)",
+                            b ? "bump_gap" : "rebound_gap", b ? opt->bump_gap : opt->rebound_gap);
     }
     if (opt->input_order != 1 && opt->input_order != 3 && opt->input_order != 5) {
         return ds_error_set(err, DS_EINVAL, "input_order", (double)opt->input_order,
@@ -824,30 +994,8 @@ ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_
                      ds_model_kind_name(model->kind), model->n_mounts);
         return NULL;
     }
-    const ch_desc *ch;
     size_t n_ch;
-    switch (model->kind) {
-    case DS_MODEL_QUARTER1:
-        ch = channels_quarter1;
-        n_ch = sizeof channels_quarter1 / sizeof channels_quarter1[0];
-        break;
-    case DS_MODEL_QUARTER2:
-        ch = channels_quarter2;
-        n_ch = sizeof channels_quarter2 / sizeof channels_quarter2[0];
-        break;
-    case DS_MODEL_HALF_ROLL:
-        ch = channels_half_roll;
-        n_ch = sizeof channels_half_roll / sizeof channels_half_roll[0];
-        break;
-    case DS_MODEL_FULL:
-        ch = channels_full;
-        n_ch = sizeof channels_full / sizeof channels_full[0];
-        break;
-    default:
-        ch = channels_half_pitch;
-        n_ch = sizeof channels_half_pitch / sizeof channels_half_pitch[0];
-        break;
-    }
+    const ch_desc *ch = ds_sim_channel_table(model->kind, &n_ch);
     if (check_options(opt, n_ch, err) != DS_OK) {
         return NULL;
     }
@@ -889,16 +1037,47 @@ ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_
         s->radix[j] = s->n_region_slots;
         s->n_region_slots *= s->damper[j].n_bp + 1;
     }
-    s->pool_cap = s->n_region_slots < MAX_REGION_POOL ? s->n_region_slots : MAX_REGION_POOL;
-    s->slot = malloc(s->n_region_slots * sizeof *s->slot);
+    /* The car's limits: each wheel that may fly doubles the regions, each mount with stops triples them. */
+    double n_regions = (double)s->n_region_slots;
+    if (opt->lift_off || opt->bump_k > 0.0 || opt->rebound_k > 0.0) {
+        if (opt->lift_off && !model->has_tyre) {
+            ds_error_set(err, DS_EINVAL, "lift_off", 1.0, "lift-off needs a tyre: the %s model has none",
+                         ds_model_kind_name(model->kind));
+            free(s);
+            return NULL;
+        }
+        s->limited = 1;
+        s->limits.lift_off = opt->lift_off;
+        s->limits.bump_gap = opt->bump_gap;
+        s->limits.bump_k = opt->bump_k;
+        s->limits.rebound_gap = opt->rebound_gap;
+        s->limits.rebound_k = opt->rebound_k;
+        n_regions *= pow(opt->lift_off ? 2.0 : 1.0, (double)model->n_wheels) *
+                     pow(opt->bump_k > 0.0 || opt->rebound_k > 0.0 ? 3.0 : 1.0, (double)model->n_mounts);
+    }
+    if (model->has_tyre) {
+        ds_static_state ss;
+        ds_model_static_state(model, &ss);
+        for (size_t w = 0; w < model->n_wheels; w++) {
+            s->limits.static_load[w] = ss.tyre_load[w];
+        }
+    }
+    s->pool_cap = n_regions < MAX_REGION_POOL ? (size_t)n_regions : MAX_REGION_POOL;
+    size_t table = 16;
+    while (table < 2 * s->pool_cap) {
+        table *= 2;
+    }
+    s->hash_mask = table - 1;
+    s->hash_key = malloc(table * sizeof *s->hash_key);
+    s->hash_index = malloc(table * sizeof *s->hash_index);
     s->pool = malloc(s->pool_cap * sizeof *s->pool);
-    if (s->slot == NULL || s->pool == NULL) {
+    if (s->hash_key == NULL || s->hash_index == NULL || s->pool == NULL) {
         ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the damper regions");
         ds_sim_free(s);
         return NULL;
     }
-    for (size_t i = 0; i < s->n_region_slots; i++) {
-        s->slot[i] = -1;
+    for (size_t i = 0; i < table; i++) {
+        s->hash_index[i] = -1;
     }
     if (ds_region_ws_init(&s->ws, s->n, model->n_wheels, opt->input_order, err) != DS_OK) {
         ds_sim_free(s);
@@ -913,10 +1092,11 @@ ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_
         yd[w] = s->J[w][1];
         ydd[w] = s->J[w][2];
     }
-    if (select_region(s, s->x, y, yd, ydd, &s->region, err) != DS_OK) {
+    if (select_region(s, 0.0, s->x, y, yd, ydd, &s->region, err) != DS_OK) {
         ds_sim_free(s);
         return NULL;
     }
+    s->started_regions = 1;
     double ev[8];
     size_t n0 = 0;
     for (size_t w = 0; w < model->n_wheels; w++) {
@@ -939,8 +1119,10 @@ void ds_sim_free(ds_sim *sim)
         return;
     }
     ds_region_ws_free(&sim->ws);
-    free(sim->slot);
+    free(sim->hash_key);
+    free(sim->hash_index);
     free(sim->pool);
+    free(sim->events);
     free(sim);
 }
 
@@ -972,6 +1154,13 @@ void ds_sim_state(const ds_sim *sim, double q[], double qdot[])
 void ds_sim_get_stats(const ds_sim *sim, ds_sim_stats *stats)
 {
     *stats = sim->stats;
+    stats->limit_events = sim->n_events;
+}
+
+const ds_limit_event *ds_sim_limit_events(const ds_sim *sim, size_t *n)
+{
+    *n = sim->n_events;
+    return sim->n_events ? sim->events : NULL;
 }
 
 /* Every channel's value at the current instant, in channel order, into row[0..n_ch). */
@@ -1020,7 +1209,8 @@ static void sample_row(const ds_sim *s, double row[])
         size_t q = m->wheel_dof[w];
         val[SLOT_ROAD + w] = y[w];
         val[SLOT_ROAD_RATE + w] = yd[w];
-        val[SLOT_TYRE + w] = m->k_tyre[w] * (y[w] - s->x[q]) + m->c_tyre[w] * (yd[w] - s->x[dof + q]);
+        val[SLOT_TYRE + w] = sys->flying[w] ? -s->limits.static_load[w] /* in flight: no load at all */
+                                            : m->k_tyre[w] * (y[w] - s->x[q]) + m->c_tyre[w] * (yd[w] - s->x[dof + q]);
     }
     for (size_t k = 0; k < dof; k++) {
         val[SLOT_Q + k] = s->x[k];
@@ -1140,6 +1330,15 @@ ds_status ds_sim_run(ds_sim *sim, ds_channels **out, ds_error *err)
             }
         }
         record(sim, ch, i);
+    }
+    if (sim->n_events > 0) {
+        ch->events = malloc(sim->n_events * sizeof *ch->events);
+        if (ch->events == NULL) {
+            ds_channels_free(ch);
+            return ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the contact and stop events");
+        }
+        memcpy(ch->events, sim->events, sim->n_events * sizeof *ch->events);
+        ch->n_events = sim->n_events;
     }
     *out = ch;
     return DS_OK;

@@ -24,12 +24,27 @@ typedef struct ds_road_poly {
     double length; /* L [s] */
 } ds_road_poly;
 
+/* The car's limits a region is built with (sim.h: lift-off, bump and rebound stops), from the options. */
+typedef struct ds_region_limits {
+    int lift_off;                          /* tyres may leave the road */
+    double static_load[DS_MAX_WHEELS];     /* static tyre load [N]: in flight the tyre's force variation is -this */
+    double bump_gap, bump_k;               /* bump stop: engaged at travel < -bump_gap [m], rate [N/m]; k 0 none */
+    double rebound_gap, rebound_k;         /* rebound stop: engaged at travel > rebound_gap [m] */
+} ds_region_limits;
+
+/* Stop state of a mount in a region. */
+enum { DS_STOP_FREE = 0, DS_STOP_BUMP = 1, DS_STOP_REBOUND = 2 };
+
 /* One linear region: xdot = A x + B0 y + B1 ydot + b, with A = V diag(lam) W, W = V^-1.
  * Phi, G and Gam give the exact transition over the nominal step h for the Hermite road data J:
  * x(h) = Phi x(0) + sum_w sum_m G[w][m] J[w][m] + Gam. */
 typedef struct ds_region_sys {
     int built;
     size_t piece[DS_MAX_MOUNTS];      /* piece index of each damper */
+    int flying[DS_MAX_WHEELS];        /* 1: wheel w is off the road (its tyre carries nothing) */
+    int stop[DS_MAX_MOUNTS];          /* DS_STOP_* of each mount */
+    int expm;                         /* 1: no modal form (a free rigid-body motion in flight): evaluated by
+                                         the matrix exponential of the augmented system instead */
     double lo[DS_MAX_MOUNTS];         /* velocity interval of the pieces [m/s] */
     double hi[DS_MAX_MOUNTS];
     double A[DS_MAX_STATE][DS_MAX_STATE];
@@ -67,7 +82,17 @@ void ds_region_ws_free(ds_region_ws *ws);
 
 /* Build region sys for the damper pieces already stored in sys->piece, over nominal step h. */
 ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *model, const ds_damper dampers[],
-                          double h, ds_error *err);
+                          const ds_region_limits *limits, double h, ds_error *err);
+
+/* The model of a region's contact and stop state: a flying wheel loses its tyre's rows (k_t, c_t out of
+ * K, C, Kt, Ct) and gains the constant force -static_load on its coordinate (gen_force); an engaged stop
+ * adds its rate along the mount (k g g^T to K, -k g gy^T to Kt) and its preload to f_mount[j]. */
+void ds_region_limit_model(const ds_region_sys *sys, const ds_region_limits *limits, const ds_model *model,
+                           ds_model *out, double f_mount[DS_MAX_MOUNTS], double gen_force[DS_MAX_DOF]);
+
+/* Matrix exponential e = exp(a) of an n x n matrix, n <= DS_EXPM_MAX (expm.c). */
+#define DS_EXPM_MAX (DS_MAX_STATE + DS_SIM_MAX_JET)
+void ds_expm(size_t n, const double a[DS_EXPM_MAX][DS_EXPM_MAX], double e[DS_EXPM_MAX][DS_EXPM_MAX]);
 
 /* Road polynomial from Hermite data: J[w][m] are the unscaled derivatives y, ydot, yddot at the two ends
  * (layout: order 1: y0 y1; order 3: y0 yd0 y1 yd1; order 5: y0 yd0 ydd0 y1 yd1 ydd1). */
@@ -81,6 +106,8 @@ void ds_road_poly_eval(const ds_road_poly *p, size_t w, unsigned order, double s
 /* A region's forcing in modal coordinates, re-expanded about sigma_a: g(sigma_a + u) = sum_k gh[i][k] u^k. */
 typedef struct ds_modal_forcing {
     double sigma_a;
+    double x_a[DS_MAX_STATE];                          /* expm regions: the state at sigma_a */
+    double F[DS_SIM_MAX_JET][DS_MAX_STATE];            /* expm regions: forcing f(sigma) = sum_k F_k sigma^k */
     double complex xi_a[DS_MAX_STATE];                 /* W x(sigma_a) */
     double complex gh[DS_MAX_STATE][DS_SIM_MAX_JET];
 } ds_modal_forcing;
@@ -94,5 +121,48 @@ void ds_modal_eval(const ds_modal_forcing *mf, const ds_region_sys *sys, const d
 
 /* phi_k(z) = int_0^1 e^{z (1 - v)} v^k dv for k = 0..kmax (kmax <= DS_SIM_MAX_ORDER). */
 void ds_phi_functions(double complex z, size_t kmax, double complex phi[]);
+
+/* What a recorded channel measures. */
+typedef enum ch_kind {
+    CH_TIME,
+    CH_ROAD,
+    CH_ROAD_RATE,
+    CH_Q,
+    CH_QDOT,
+    CH_QDDOT,
+    CH_JERK,
+    CH_TRAVEL,
+    CH_DAMPER_VELOCITY,
+    CH_DAMPER_FORCE,
+    CH_DAMPER_REGION,
+    CH_TYRE_FORCE
+} ch_kind;
+
+/* Where each kind of quantity sits in the per-sample value table of record(). */
+enum value_slot {
+    SLOT_TIME = 0,
+    SLOT_ROAD = 1,
+    SLOT_ROAD_RATE = SLOT_ROAD + DS_MAX_WHEELS,
+    SLOT_Q = SLOT_ROAD_RATE + DS_MAX_WHEELS,
+    SLOT_QDOT = SLOT_Q + DS_MAX_DOF,
+    SLOT_QDDOT = SLOT_QDOT + DS_MAX_DOF,
+    SLOT_JERK = SLOT_QDDOT + DS_MAX_DOF,
+    SLOT_TRAVEL = SLOT_JERK + DS_MAX_DOF,
+    SLOT_DAMPER_VELOCITY = SLOT_TRAVEL + DS_MAX_MOUNTS,
+    SLOT_DAMPER_FORCE = SLOT_DAMPER_VELOCITY + DS_MAX_MOUNTS,
+    SLOT_DAMPER_REGION = SLOT_DAMPER_FORCE + DS_MAX_MOUNTS,
+    SLOT_TYRE = SLOT_DAMPER_REGION + DS_MAX_MOUNTS,
+    VALUE_SLOTS = SLOT_TYRE + DS_MAX_WHEELS
+};
+
+typedef struct ch_desc {
+    const char *name;
+    const char *unit;
+    ch_kind kind;
+    size_t index; /* coordinate, mount or wheel */
+} ch_desc;
+
+/* The channel table of a model kind and its length (sim_channels.c). */
+const ch_desc *ds_sim_channel_table(ds_model_kind kind, size_t *n_ch);
 
 #endif

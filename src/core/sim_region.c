@@ -178,6 +178,44 @@ static void forcing_coefficients(const ds_region_sys *sys, const ds_region_ws *w
     }
 }
 
+/* The exact solution of a region without a modal form, dx/dsigma = L (A x + f(sigma)), f = sum_k F_k sigma^k,
+ * from x_a at sigma_a to sigma_a + u: the augmented state z = [x; w_k = sigma^k / k!] obeys dz/dsigma = Z z
+ * with Z = [[L A, L F_k k!], [0, shift]] (dw_k/dsigma = w_(k-1)), so z(sigma_a + u) = exp(u Z) z(sigma_a). */
+static void expm_solution(const ds_region_sys *sys, size_t n, size_t nj, const double F[DS_SIM_MAX_JET][DS_MAX_STATE],
+                          double L, double sigma_a, double u, const double x_a[], double x[])
+{
+    double Z[DS_EXPM_MAX][DS_EXPM_MAX] = {{0}}, E[DS_EXPM_MAX][DS_EXPM_MAX];
+    size_t N = n + nj;
+    for (size_t i = 0; i < n; i++) {
+        for (size_t k = 0; k < n; k++) {
+            Z[i][k] = u * L * sys->A[i][k];
+        }
+        double fact = 1.0;
+        for (size_t k = 0; k < nj; k++) {
+            fact *= k > 0 ? (double)k : 1.0;
+            Z[i][n + k] = u * L * F[k][i] * fact;
+        }
+    }
+    for (size_t k = 1; k < nj; k++) {
+        Z[n + k][n + k - 1] = u;
+    }
+    ds_expm(N, Z, E);
+    double z0[DS_EXPM_MAX];
+    memcpy(z0, x_a, n * sizeof z0[0]);
+    double w = 1.0;
+    for (size_t k = 0; k < nj; k++) {
+        w *= k > 0 ? sigma_a / (double)k : 1.0;
+        z0[n + k] = w;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double v = 0.0;
+        for (size_t k = 0; k < N; k++) {
+            v += E[i][k] * z0[k];
+        }
+        x[i] = v;
+    }
+}
+
 void ds_modal_forcing_init(ds_modal_forcing *mf, const ds_region_sys *sys, const ds_region_ws *ws,
                            const ds_road_poly *p, double sigma_a, const double x_a[])
 {
@@ -186,6 +224,11 @@ void ds_modal_forcing_init(ds_modal_forcing *mf, const ds_region_sys *sys, const
     double F[DS_SIM_MAX_JET][DS_MAX_STATE];
     forcing_coefficients(sys, ws, p, F);
     mf->sigma_a = sigma_a;
+    if (sys->expm) {
+        memcpy(mf->F, F, sizeof F);
+        memcpy(mf->x_a, x_a, n * sizeof x_a[0]);
+        return;
+    }
     for (size_t i = 0; i < n; i++) {
         double complex xi = 0.0;
         for (size_t j = 0; j < n; j++) {
@@ -219,6 +262,10 @@ void ds_modal_eval(const ds_modal_forcing *mf, const ds_region_sys *sys, const d
     size_t nj = ws->n_jet;
     double u = sigma - mf->sigma_a;
     double L = p->length;
+    if (sys->expm) {
+        expm_solution(sys, n, nj, mf->F, L, mf->sigma_a, u, mf->x_a, x);
+        return;
+    }
     double complex xi[DS_MAX_STATE];
     for (size_t i = 0; i < n; i++) {
         double complex z = sys->lam[i] * L * u;
@@ -241,22 +288,141 @@ void ds_modal_eval(const ds_modal_forcing *mf, const ds_region_sys *sys, const d
     }
 }
 
-ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *model, const ds_damper dampers[],
-                          double h, ds_error *err)
+/* The nominal transition of a region without a modal form (sys->expm): Phi = exp(h A), and the forced
+ * responses to b and to each unit Hermite datum by the augmented exponential. */
+static void build_by_expm(ds_region_sys *sys, const ds_region_ws *ws, double h)
 {
     size_t n = ws->n;
     size_t nj = ws->n_jet;
+    double Z[DS_EXPM_MAX][DS_EXPM_MAX] = {{0}}, E[DS_EXPM_MAX][DS_EXPM_MAX];
+    for (size_t i = 0; i < n; i++) {
+        for (size_t k = 0; k < n; k++) {
+            Z[i][k] = h * sys->A[i][k];
+        }
+    }
+    ds_expm(n, Z, E);
+    for (size_t r = 0; r < n; r++) {
+        for (size_t col = 0; col < n; col++) {
+            sys->Phi[r][col] = E[r][col];
+        }
+    }
+    const double zero[DS_MAX_STATE] = {0};
+    double F[DS_SIM_MAX_JET][DS_MAX_STATE] = {{0}};
+    for (size_t i = 0; i < n; i++) {
+        F[0][i] = sys->b[i];
+    }
+    expm_solution(sys, n, nj, F, h, 0.0, 1.0, zero, sys->Gam);
+    for (size_t w = 0; w < ws->n_wheels; w++) {
+        for (size_t m = 0; m < nj; m++) {
+            double J[DS_MAX_WHEELS][DS_SIM_MAX_JET] = {{0}};
+            J[w][m] = 1.0;
+            ds_road_poly p;
+            ds_road_poly_from_jets(&p, ws, J, h);
+            for (size_t k = 0; k < nj; k++) {
+                double a_next = k + 1 < nj ? p.a[w][k + 1] : 0.0;
+                for (size_t i = 0; i < n; i++) {
+                    F[k][i] = sys->B0[i][w] * p.a[w][k] + sys->B1[i][w] * (double)(k + 1) * a_next / h;
+                }
+            }
+            double x[DS_MAX_STATE];
+            expm_solution(sys, n, nj, F, h, 0.0, 1.0, zero, x);
+            for (size_t r = 0; r < n; r++) {
+                sys->G[w][m][r] = x[r];
+            }
+        }
+    }
+}
+
+/* A region's equations with its contact and stop state: the damper pieces' slopes and offsets on the
+ * model of ds_region_limit_model, plus M^-1 times the constant generalised force of a wheel in flight. */
+static ds_status region_equations(ds_region_sys *sys, const ds_model *model, const ds_damper dampers[],
+                                  const ds_region_limits *limits, ds_error *err)
+{
     double c[DS_MAX_MOUNTS], f[DS_MAX_MOUNTS];
+    ds_model lm;
+    double f_stop[DS_MAX_MOUNTS], gen[DS_MAX_DOF];
+    ds_region_limit_model(sys, limits, model, &lm, f_stop, gen);
     for (size_t j = 0; j < model->n_mounts; j++) {
         const ds_damper *d = &dampers[j];
         size_t pc = sys->piece[j];
         c[j] = d->slope[pc];
-        f[j] = d->offset[pc];
+        f[j] = d->offset[pc] + f_stop[j];
         sys->lo[j] = pc == 0 ? -INFINITY : d->bp[pc - 1];
         sys->hi[j] = pc == d->n_bp ? INFINITY : d->bp[pc];
     }
-    ds_model_state_space(model, c, f, sys->A, sys->B0, sys->B1, sys->b);
+    ds_model_state_space(&lm, c, f, sys->A, sys->B0, sys->B1, sys->b);
+    int any = 0;
+    for (size_t i = 0; i < model->dof; i++) {
+        any |= gen[i] != 0.0;
+    }
+    if (any) {
+        const size_t dof = model->dof;
+        double Mlu[DS_MAX_DOF * DS_MAX_DOF], acc[DS_MAX_DOF];
+        size_t perm[DS_MAX_DOF];
+        for (size_t i = 0; i < dof; i++) {
+            for (size_t k = 0; k < dof; k++) {
+                Mlu[i * dof + k] = model->M[i][k];
+            }
+        }
+        if (ds_lu_decomp(dof, Mlu, dof, perm, NULL, NULL) != DS_OK) {
+            return ds_error_set(err, DS_ENUMERIC, "M", NAN, "mass matrix is singular");
+        }
+        ds_lu_solve(dof, Mlu, dof, perm, gen, acc);
+        for (size_t i = 0; i < dof; i++) {
+            sys->b[dof + i] += acc[i];
+        }
+    }
+    return DS_OK;
+}
 
+/* Modal decomposition of the region: 0 when it exists and is well conditioned, else a status (the
+ * message in err). */
+static ds_status region_modes(ds_region_sys *sys, ds_region_ws *ws, ds_error *err);
+static void modal_transition(ds_region_sys *sys, const ds_region_ws *ws, double h);
+
+ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *model, const ds_damper dampers[],
+                          const ds_region_limits *limits, double h, ds_error *err)
+{
+    ds_status st = region_equations(sys, model, dampers, limits, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    int flying = 0;
+    for (size_t w = 0; w < model->n_wheels; w++) {
+        flying |= sys->flying[w];
+    }
+    if (flying) {
+        /* A wheel in flight can leave a free rigid-body motion (a whole quarter car in the air): a Jordan
+         * block at zero, no modal form, or a nearly defective one that would lose digits. The matrix
+         * exponential needs none. */
+        sys->expm = 1;
+        build_by_expm(sys, ws, h);
+    } else {
+        st = region_modes(sys, ws, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        sys->expm = 0;
+        modal_transition(sys, ws, h);
+    }
+    size_t n = ws->n;
+    for (size_t r = 0; r < n; r++) {
+        for (size_t col = 0; col < n; col++) {
+            sys->T[r][col] = sys->Phi[r][col];
+        }
+        for (size_t w = 0; w < ws->n_wheels; w++) {
+            for (size_t m = 0; m < ws->n_jet; m++) {
+                sys->T[r][n + w * ws->n_jet + m] = sys->G[w][m][r];
+            }
+        }
+    }
+    sys->built = 1;
+    return DS_OK;
+}
+
+static ds_status region_modes(ds_region_sys *sys, ds_region_ws *ws, ds_error *err)
+{
+    size_t n = ws->n;
     for (size_t i = 0; i < n; i++) {
         for (size_t j = 0; j < n; j++) {
             gsl_matrix_set(ws->A, i, j, sys->A[i][j]);
@@ -313,7 +479,14 @@ ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *
         }
         sys->Wb[i] = sb;
     }
+    return DS_OK;
+}
 
+/* The modal region's nominal transition over h. */
+static void modal_transition(ds_region_sys *sys, const ds_region_ws *ws, double h)
+{
+    size_t n = ws->n;
+    size_t nj = ws->n_jet;
     /* Nominal transition: Phi = V e^{lam h} W, and the forced response to each unit Hermite datum, the
      * polynomial it defines pushed through the modal formula at u = 1. */
     double complex ez[DS_MAX_STATE];
@@ -370,16 +543,4 @@ ds_status ds_region_build(ds_region_sys *sys, ds_region_ws *ws, const ds_model *
             }
         }
     }
-    for (size_t r = 0; r < n; r++) {
-        for (size_t col = 0; col < n; col++) {
-            sys->T[r][col] = sys->Phi[r][col];
-        }
-        for (size_t w = 0; w < ws->n_wheels; w++) {
-            for (size_t m = 0; m < nj; m++) {
-                sys->T[r][n + w * nj + m] = sys->G[w][m][r];
-            }
-        }
-    }
-    sys->built = 1;
-    return DS_OK;
 }
