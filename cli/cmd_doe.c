@@ -520,6 +520,15 @@ int cmd_doe(int argc, char **argv)
             }
         }
         free(effects_file);
+        for (size_t i = 0; rc == 0 && i < r->k; i++) {
+            if (ds_doe_factor_unexercised(r, i)) {
+                fprintf(stderr,
+                        "dampspec: warning: doe: no run exercised %s (%g / %g %s): the runs that differ only in it "
+                        "are identical (a knee reached at neither level leaves it and the slope above it without "
+                        "effect), so its effects are zero by construction\n",
+                        r->factors[i].name, r->factors[i].low, r->factors[i].high, r->factors[i].unit);
+            }
+        }
     }
     ds_doe_result_free(r);
     free(responses);

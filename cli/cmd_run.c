@@ -340,6 +340,20 @@ static void wait_for_watcher(void)
     }
 }
 
+/* Warnings the analyses find while they run (a DoE factor no run exercised), printed after the run. */
+typedef struct run_warnings {
+    char msg[8][480];
+    size_t n;
+} run_warnings;
+
+static void on_run_warning(void *user, const char *analysis, const char *msg)
+{
+    run_warnings *w = user;
+    if (w->n < sizeof w->msg / sizeof w->msg[0]) {
+        snprintf(w->msg[w->n++], sizeof w->msg[0], "%s: %s", analysis, msg);
+    }
+}
+
 static int json_incomplete(void *user)
 {
     (void)user;
@@ -566,6 +580,9 @@ int cmd_run(int argc, char **argv)
     ds_report_options_default(&opt);
     opt.threads = (unsigned)threads;
     opt.incomplete = json_incomplete; /* a failed jansson allocation: no folder that may lack a key */
+    run_warnings later = {0};
+    opt.warning = on_run_warning;
+    opt.warning_user = &later;
     if (!quiet && isatty(2)) {
         opt.progress = on_progress;
         opt.progress_user = &b;
@@ -602,6 +619,9 @@ int cmd_run(int argc, char **argv)
     }
     for (size_t k = 0; rc != 2 && k < warnings.n; k++) {
         fprintf(stderr, "dampspec: warning: %s: %s\n", warnings.w[k].param, warnings.w[k].msg);
+    }
+    for (size_t k = 0; rc == 0 && k < later.n; k++) {
+        fprintf(stderr, "dampspec: warning: %s\n", later.msg[k]);
     }
     ds_study_free(study);
     return rc;

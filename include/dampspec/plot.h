@@ -62,7 +62,7 @@ typedef struct ds_plot_note {
 /* Grouped bars: for each group g (a category on the x axis) one bar per set s, value[s * n_groups + g]. */
 typedef struct ds_plot_bars {
     size_t n_groups;
-    const char *const *group_labels; /* n_groups short labels under the axis */
+    const char *const *group_labels; /* n_groups short labels under the axis; a '\n' starts a second line */
     size_t n_sets;
     const char *const *set_labels; /* legend text per set (NULL allowed) */
     const double *value;           /* n_sets * n_groups */

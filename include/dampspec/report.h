@@ -29,9 +29,14 @@ typedef struct ds_report_options {
      * that may be incomplete. */
     int (*incomplete)(void *user);
     void *incomplete_user;
+    /* Called for each warning an analysis finds while it runs (e.g. a DoE factor no run exercised), with
+     * the analysis ("doe") and a one-line message; NULL: not told. The report and results.json's
+     * "warnings" list them too. */
+    void (*warning)(void *user, const char *analysis, const char *msg);
+    void *warning_user;
 } ds_report_options;
 
-/* No progress, threads 0, no incomplete check. */
+/* No progress, threads 0, no incomplete check, no warning callback. */
 DS_API void ds_report_options_default(ds_report_options *opt);
 
 /* Run every analysis the study names and write the folder dir (NULL: study->output_folder).

@@ -306,6 +306,8 @@ static void draw_reflines(const ds_plot_panel *p, const double w[4])
             plschr(0, 0.6);
             if (r->vertical) {
                 plptex(at, w[2] + 0.97 * (w[3] - w[2]), 0, 1, 1.05, r->label); /* along the line, at the top */
+            } else if (p->bars != NULL) { /* at the right end, over the smallest bars of a Pareto order */
+                plptex(w[1] - 0.01 * (w[1] - w[0]), at + 0.012 * (w[3] - w[2]), 1, 0, 1, r->label);
             } else if (label_below(p, i, 2.5 * label_h + 0.012 * (w[3] - w[2]))) {
                 plptex(w[0] + 0.01 * (w[1] - w[0]), at - 0.012 * (w[3] - w[2]) - label_h, 1, 0, 0, r->label);
             } else {
@@ -339,8 +341,15 @@ static void draw_bars(const ds_plot_bars *b, const double w[4])
     plschr(0, 0.7);
     for (size_t g = 0; g < b->n_groups; g++) {
         double pos = ((double)g + 0.5) / (double)b->n_groups;
-        plmtex("b", 1.4 + (b->n_groups > 8 ? 1.2 * (double)(g % 2) : 0), pos, 0.5,
-               b->group_labels != NULL && b->group_labels[g] != NULL ? b->group_labels[g] : "");
+        const char *label = b->group_labels != NULL && b->group_labels[g] != NULL ? b->group_labels[g] : "";
+        const char *nl = strchr(label, '\n'); /* a second line under the first */
+        char first[128];
+        snprintf(first, sizeof first, "%.*s", nl != NULL ? (int)(nl - label) : (int)strlen(label), label);
+        double disp = 1.4 + (b->n_groups > 8 ? 1.2 * (double)(g % 2) * (nl != NULL ? 2 : 1) : 0);
+        plmtex("b", disp, pos, 0.5, first);
+        if (nl != NULL) {
+            plmtex("b", disp + 1.2, pos, 0.5, nl + 1);
+        }
     }
     plschr(0, 0.8);
 }
@@ -711,10 +720,10 @@ static ds_status draw_panel(const ds_plot_panel *p)
     } else {
         plbox("", 0, 0, yo, 0, 0);
     }
-    draw_reflines(p, w);
     if (p->bars != NULL) {
         draw_bars(p->bars, w);
     }
+    draw_reflines(p, w); /* over the bars: a significance line stays visible */
     for (size_t s = 0; s < p->n_series; s++) {
         const ds_plot_series *se = &p->series[s];
         double *x = NULL, *y = NULL;

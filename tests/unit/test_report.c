@@ -991,6 +991,96 @@ static void doe_effects_in_results_json_follow_from_its_run_table(void **state)
     remove_tree(dir);
 }
 
+static void count_warning(void *user, const char *analysis, const char *msg)
+{
+    (void)msg;
+    *(int *)user += strcmp(analysis, "doe") == 0;
+}
+
+/* A 5 mm step keeps the damper far below knees at 1.2 / 1.8 m/s: the knee and the slope above it are never
+ * exercised (warned on the page, in results.json and to the caller); the low-speed slope is. Lenth's margin
+ * in results.json equals its definition recomputed from the listed effects. */
+static void doe_warns_of_factors_no_run_exercised_and_lists_lenths_margin(void **state)
+{
+    (void)state;
+    char dir[64], out[128], file[256];
+    make_scratch(dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    ds_study *s = study_from("vehicle: {model: quarter2}\n"
+                             "dampers: {lin: {cs: 2113.62}}\n"
+                             "load_cases: {bump: {step: 0.005, duration: 2, rate: 500}}\n"
+                             "analyses: {doe: {load_case: bump, ls: [1268.172, 3381.792], hs: [422.724, 2113.62], "
+                             "knee: [1.2, 1.8]}}\n"
+                             "output: {formats: []}\n");
+    ds_error err;
+    ds_report_options opt;
+    ds_report_options_default(&opt);
+    int told = 0;
+    opt.warning = count_warning;
+    opt.warning_user = &told;
+    assert_int_equal(ds_report_run(s, out, &opt, &err), DS_OK);
+    assert_int_equal(told, 2); /* HS and KP */
+    snprintf(file, sizeof file, "%s/results.json", out);
+    json_t *res = load_json(file);
+    const json_t *doe = json_object_get(res, "doe"), *factors = json_object_get(doe, "factors");
+    const char *names[3] = {"hs", "ls", "knee"};
+    const int exercised[3] = {0, 1, 0};
+    for (size_t k = 0; k < 3; k++) {
+        const json_t *fk = json_array_get(factors, k);
+        assert_string_equal(json_string_value(json_object_get(fk, "name")), names[k]);
+        assert_int_equal(json_is_true(json_object_get(fk, "exercised")), exercised[k]);
+    }
+    size_t n_warn = 0;
+    const json_t *warnings = json_object_get(res, "warnings");
+    for (size_t i = 0; i < json_array_size(warnings); i++) {
+        const char *code = json_string_value(json_object_get(json_array_get(warnings, i), "code"));
+        n_warn += code != NULL && strcmp(code, "doe_factor_unexercised") == 0;
+    }
+    assert_int_equal(n_warn, 2);
+    const json_t *resp = json_object_get(doe, "responses");
+    size_t checked = 0;
+    for (size_t j = 0; j < json_array_size(resp); j++) {
+        const json_t *e = json_array_get(resp, j);
+        const json_t *eff = json_object_get(e, "effects"), *me = json_object_get(e, "lenth_me");
+        if (json_is_null(me)) {
+            continue;
+        }
+        /* By hand: sorted |effects|, median, trim at 2.5 s0, median again. */
+        double a[7], t[7];
+        for (size_t col = 0; col < 7; col++) {
+            a[col] = fabs(json_number_value(json_array_get(eff, col)));
+        }
+        for (size_t i = 1; i < 7; i++) { /* insertion sort */
+            double v = a[i];
+            size_t k = i;
+            for (; k > 0 && a[k - 1] > v; k--) {
+                a[k] = a[k - 1];
+            }
+            a[k] = v;
+        }
+        double s0 = 1.5 * a[3];
+        size_t n = 0;
+        for (size_t i = 0; i < 7; i++) {
+            if (a[i] < 2.5 * s0) {
+                t[n++] = a[i];
+            }
+        }
+        double pse = n == 0 ? 0 : 1.5 * (n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]));
+        ds_check_weighted(json_number_value(json_object_get(e, "lenth_pse")), pse, 1e-15, 1e-300, "PSE %zu", j);
+        ds_check_weighted(json_number_value(me), 3.7636 * pse, 1e-4, 1e-300, "ME %zu (t from Lenth's table)", j);
+        checked++;
+    }
+    assert_true(checked > 0);
+    snprintf(file, sizeof file, "%s/report.html", out);
+    char *html = read_text(file);
+    assert_non_null(strstr(html, "never exercised KP"));
+    assert_non_null(strstr(html, "never exercised HS"));
+    free(html);
+    json_decref(res);
+    ds_study_free(s);
+    remove_tree(dir);
+}
+
 /* Names in dir that start with prefix. */
 static size_t count_prefixed(const char *dir, const char *prefix)
 {
@@ -1225,6 +1315,7 @@ int main(void)
         cmocka_unit_test(html_matching_and_modes_tables_show_results_json_numbers),
         cmocka_unit_test(keep_body_parameter_study_says_so_and_records_it),
         cmocka_unit_test(doe_effects_in_results_json_follow_from_its_run_table),
+        cmocka_unit_test(doe_warns_of_factors_no_run_exercised_and_lists_lenths_margin),
         cmocka_unit_test(a_failed_run_leaves_no_folder_and_no_temporary),
         cmocka_unit_test(only_an_empty_or_dampspec_folder_is_replaced),
         cmocka_unit_test(every_listed_file_exists_and_the_page_is_self_contained),
