@@ -263,8 +263,10 @@ DS_API ds_status ds_doe_lenth_compute(const double effects[], size_t m, ds_doe_l
 
 /* 1 when the runs never exercised factor i: every pair of factorial runs that differ only in factor i
  * gives the same value of every finite response (to DS_DOE_ROUNDING_REL of that response's largest
- * |y|), e.g. a knee velocity the damper reaches at neither level (its slope above the knee is then not
- * exercised either). 0 otherwise, when no response is finite in every run, or for a bad index. */
+ * |y|) while another factor does change one, e.g. a knee velocity the damper reaches at neither level (its
+ * slope above the knee is then not exercised either). 0 otherwise: when no factor changes any response
+ * (the responses are inert, e.g. a static final value), when no response is finite in every run, or for a
+ * bad index. */
 DS_API int ds_doe_factor_unexercised(const ds_doe_result *r, size_t factor);
 
 #ifdef __cplusplus

@@ -60,11 +60,10 @@ ds_status ds_doe_lenth_compute(const double effects[], size_t m, ds_doe_lenth *o
     return DS_OK;
 }
 
-int ds_doe_factor_unexercised(const ds_doe_result *r, size_t factor)
+/* 1 when some finite response differs between runs that differ only in factor i; 0 when none does;
+ * -1 when no response is finite in every run. */
+static int factor_moves(const ds_doe_result *r, size_t factor)
 {
-    if (r == NULL || factor >= r->k || r->n_responses == 0) {
-        return 0;
-    }
     const size_t bit = (size_t)1 << factor;
     int compared = 0;
     for (size_t j = 0; j < r->n_responses; j++) {
@@ -84,10 +83,24 @@ int ds_doe_factor_unexercised(const ds_doe_result *r, size_t factor)
             }
             double lo = r->values[run * r->n_responses + j], hi = r->values[(run | bit) * r->n_responses + j];
             if (fabs(hi - lo) > DS_DOE_ROUNDING_REL * y_max) {
-                return 0;
+                return 1;
             }
         }
         compared = 1;
     }
-    return compared;
+    return compared ? 0 : -1;
+}
+
+int ds_doe_factor_unexercised(const ds_doe_result *r, size_t factor)
+{
+    if (r == NULL || factor >= r->k || r->n_responses == 0 || factor_moves(r, factor) != 0) {
+        return 0;
+    }
+    /* Responses that no factor moves (a static final value) are inert; that says nothing of the factor. */
+    for (size_t i = 0; i < r->k; i++) {
+        if (i != factor && factor_moves(r, i) == 1) {
+            return 1;
+        }
+    }
+    return 0;
 }

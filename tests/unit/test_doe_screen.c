@@ -83,6 +83,20 @@ static int response(void *user, size_t run, const double x[], const double coded
     return 0;
 }
 
+static int inert_response(void *user, size_t run, const double x[], const double coded[], size_t k, double y[],
+                          size_t n, ds_error *err)
+{
+    (void)user;
+    (void)run;
+    (void)x;
+    (void)coded;
+    (void)k;
+    (void)n;
+    (void)err;
+    y[0] = 0.05;
+    return 0;
+}
+
 static void a_factor_no_run_responds_to_is_unexercised(void **state)
 {
     (void)state;
@@ -100,6 +114,13 @@ static void a_factor_no_run_responds_to_is_unexercised(void **state)
         assert_int_equal(ds_doe_factor_unexercised(r, 3), 0); /* no such factor */
         ds_doe_result_free(r);
     }
+    /* A response no factor moves says nothing about any factor. */
+    ds_doe_result *r = NULL;
+    assert_int_equal(ds_doe_run(f, 3, 1, inert_response, NULL, NULL, &r, NULL), DS_OK);
+    for (size_t i = 0; i < 3; i++) {
+        assert_int_equal(ds_doe_factor_unexercised(r, i), 0);
+    }
+    ds_doe_result_free(r);
 }
 
 /* A 5 mm step moves the damper well below 0.5 m/s: knees at 1 and 2 m/s are never reached, so the knee and
