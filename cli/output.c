@@ -3,6 +3,7 @@
  * JSON document on stdout and a text file written atomically, each with the same messages everywhere.
  * SPDX-License-Identifier: MIT */
 #include "args.h"
+#include <dampspec/number_text.h>
 
 #include <ctype.h>
 #include <math.h>
@@ -20,11 +21,7 @@ void cli_format_number(char *buf, size_t len, double x, const char *non_finite)
         snprintf(buf, len, "%s", non_finite);
         return;
     }
-    /* 15 significant digits when they read back as the same double, else 17 (always enough). */
-    snprintf(buf, len, "%.15g", x);
-    if (strtod(buf, NULL) != x) {
-        snprintf(buf, len, "%.17g", x);
-    }
+    ds_number_format(buf, len, x); /* 15 significant digits when they read back exactly, else 17 */
 }
 
 json_t *cli_input_json(const ds_model *model, const ds_road *r, const ds_sim_options *sim, size_t samples)

@@ -8,6 +8,7 @@
  *   /api/jobs...         long runs in a worker thread (jobs.c)
  * SPDX-License-Identifier: MIT */
 #include "api.h"
+#include <dampspec/number_text.h>
 
 #include <errno.h>
 #include <math.h>
@@ -498,10 +499,7 @@ static void api_table(serve_state *s, const char *body, size_t len, serve_reply 
 /* A number as the shortest text that reads back exactly. */
 static void exact(char *buf, size_t len, double x)
 {
-    snprintf(buf, len, "%.15g", x);
-    if (strtod(buf, NULL) != x) {
-        snprintf(buf, len, "%.17g", x);
-    }
+    ds_number_format(buf, len, x);
 }
 
 /* The request fields of a damper (cs | rebound, compression | damper-table). */

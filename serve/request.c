@@ -4,6 +4,7 @@
  * their JSON types, alternatives given together, and the sizes a shared server bounds.
  * SPDX-License-Identifier: MIT */
 #include "request.h"
+#include <dampspec/number_text.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -173,10 +174,7 @@ static ds_status get_text(const json_t *root, const char *key, char *out, size_t
     }
     if (numbers_ok && json_is_number(v)) {
         double x = json_number_value(v);
-        snprintf(out, len, "%.15g", x);
-        if (strtod(out, NULL) != x) {
-            snprintf(out, len, "%.17g", x);
-        }
+        ds_number_format(out, len, x);
         return DS_OK;
     }
     return ds_error_set(err, DS_EINVAL, key, NAN, "%s: must be %s", key, numbers_ok ? "text or a number" : "text");

@@ -3,6 +3,7 @@
  * (thesis sections 3.3, 4.3 and Figs. 4.12-4.13).
  * SPDX-License-Identifier: MIT */
 #include <dampspec/bandrms.h>
+#include <dampspec/number_text.h>
 
 #include <ctype.h>
 #include <math.h>
@@ -25,14 +26,8 @@ size_t ds_bandrms_format_band(const ds_band *band, char *buf, size_t len)
 {
     /* Shortest of %.15g / %.17g that reads back exactly, for each edge. */
     char lo[32], hi[32];
-    snprintf(lo, sizeof lo, "%.15g", band->lo_hz);
-    if (strtod(lo, NULL) != band->lo_hz) {
-        snprintf(lo, sizeof lo, "%.17g", band->lo_hz);
-    }
-    snprintf(hi, sizeof hi, "%.15g", band->hi_hz);
-    if (strtod(hi, NULL) != band->hi_hz) {
-        snprintf(hi, sizeof hi, "%.17g", band->hi_hz);
-    }
+    ds_number_format(lo, sizeof lo, band->lo_hz);
+    ds_number_format(hi, sizeof hi, band->hi_hz);
     int w = snprintf(buf, len, "%s:%s", lo, hi);
     return w < 0 ? 0 : (size_t)w;
 }

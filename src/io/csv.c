@@ -575,10 +575,7 @@ static void format_number(double x, char buf[32])
         strcpy(buf, x > 0 ? "inf" : "-inf");
         return;
     }
-    snprintf(buf, 32, "%.15g", x);
-    if (strtod(buf, NULL) != x) {
-        snprintf(buf, 32, "%.17g", x);
-    }
+    ds_number_format(buf, 32, x);
 }
 
 static ds_status check_header_text(const char *h, size_t c, ds_error *err)

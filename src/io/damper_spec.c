@@ -240,10 +240,7 @@ ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
 /* Shortest of 15 / 17 significant digits that reads back exactly. */
 static void fmt_num(double x, char out[32])
 {
-    snprintf(out, 32, "%.15g", x);
-    if (strtod(out, NULL) != x) {
-        snprintf(out, 32, "%.17g", x);
-    }
+    ds_number_format(out, 32, x);
 }
 
 /* Append text at *used if it fits in buf (len bytes with the NUL); count its length either way. */

@@ -2,6 +2,7 @@
  * by --damper-table), the F-v chart with the tolerance band and the Pareto chart.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/design_io.h>
+#include <dampspec/number_text.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -200,11 +201,7 @@ const char *ds_design_band_limit_text(const ds_design_problem *p, const ds_desig
 static void put_number(ds_strbuf *b, double x)
 {
     char t[40];
-    snprintf(t, sizeof t, "%.15g", x);
-    if (strtod(t, NULL) != x) {
-        snprintf(t, sizeof t, "%.17g", x);
-    }
-    ds_strbuf_puts(b, t);
+    ds_strbuf_puts(b, ds_number_format(t, sizeof t, x));
 }
 
 char *ds_design_spec_csv(const ds_design_problem *p, const ds_design_result *r)

@@ -3,6 +3,7 @@
  * back exactly (15 significant digits when they round-trip through strtod, else 17), NaN/Inf -> null.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/json.h>
+#include <dampspec/number_text.h>
 
 #include <dampspec/atomic_file.h>
 #include <dampspec/damper.h>
@@ -55,20 +56,7 @@ static void sb_indent(ds_strbuf *b, int indent, int depth)
  * whatever the locale, and ".0" appended to integral values so a reader keeps them real. */
 static void format_real(double x, char out[40])
 {
-    snprintf(out, 40, "%.15g", x);
-    if (strtod(out, NULL) != x) {
-        snprintf(out, 40, "%.17g", x);
-    }
-    const char *dp = localeconv()->decimal_point;
-    if (dp != NULL && dp[0] != '\0' && strcmp(dp, ".") != 0) {
-        /* Replace the locale's decimal point (possibly multi-byte) by '.'. */
-        char *p = strstr(out, dp);
-        if (p != NULL) {
-            size_t k = strlen(dp);
-            *p = '.';
-            memmove(p + 1, p + k, strlen(p + k) + 1);
-        }
-    }
+    ds_number_format(out, 40, x);
     if (strpbrk(out, ".eE") == NULL) {
         strcat(out, ".0");
     }

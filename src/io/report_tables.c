@@ -2,6 +2,7 @@
  * tables, tables with named rows, run channels), each written only when CSV is an output format.
  * SPDX-License-Identifier: MIT */
 #include "report_impl.h"
+#include <dampspec/number_text.h>
 
 /* ---- numbers ------------------------------------------------------------------------------------ */
 
@@ -63,11 +64,7 @@ static void csv_number(FILE *f, double x)
         return;
     }
     char t[40];
-    snprintf(t, sizeof t, "%.15g", x);
-    if (strtod(t, NULL) != x) {
-        snprintf(t, sizeof t, "%.17g", x);
-    }
-    fputs(t, f);
+    fputs(ds_number_format(t, sizeof t, x), f);
 }
 
 /* A table whose rows are named: n_lab text columns first (labels[row * n_lab + j]), then the numeric
