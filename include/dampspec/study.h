@@ -25,6 +25,7 @@ extern "C" {
 #define DS_STUDY_MAX_CASES 8      /* most named load cases */
 #define DS_STUDY_MAX_RATIOS 32    /* most mass ratios of a matching analysis */
 #define DS_STUDY_MAX_BANDS 8      /* most frequency sectors */
+#define DS_STUDY_MAX_FREQ 1000    /* most frequencies of an frf `freq:` list */
 #define DS_STUDY_MAX_RESPONSES 32 /* most metric names a comparison lists */
 #define DS_STUDY_METRIC_MAX 96    /* longest metric name (metrics.h grammar), with the NUL */
 
@@ -52,6 +53,8 @@ typedef struct ds_study_analyses {
     double frf_fmin_hz, frf_fmax_hz;    /* [Hz], default 0.1 and 20 */
     size_t frf_points;                  /* log-spaced points, default 300 */
     int frf_anti;                       /* `phase: anti`: half cars, second wheel driven with -y (roll) */
+    size_t n_frf_freq;                  /* `freq: [F, ...]` (the CLI's --freq) instead of the log grid; 0 none */
+    double frf_freq[DS_STUDY_MAX_FREQ]; /* [Hz], > 0 */
     int step;                           /* every damper on a step load case, overlaid, with step metrics */
     char step_case[DS_STUDY_NAME_MAX];  /* load case name (must be a step) */
     int sweep;                          /* every damper on a sweep: band RMS per sector, estimated Bode */
@@ -60,6 +63,9 @@ typedef struct ds_study_analyses {
     double bands[DS_STUDY_MAX_BANDS + 1];
     int sweep_welch;   /* `estimator: welch` (default sweep: whole-record spectra) */
     size_t sweep_nfft; /* `nfft`: Welch segment length (0 = spectral.h default 8192) */
+    double sweep_overlap; /* `overlap`: Welch segment overlap fraction, 0 <= x < 1 (default 0.5) */
+    int sweep_window;     /* `window: hann|hamming|rect` (ds_window_kind, default hann) */
+    int sweep_detrend;    /* `detrend: none|mean|linear` (ds_detrend_kind, default none) */
     int compare;       /* chosen dampers side by side on one load case, every metric */
     char compare_case[DS_STUDY_NAME_MAX];
     size_t n_compare; /* dampers compared (0 = all, in study order; first = baseline) */
@@ -74,7 +80,8 @@ typedef struct ds_study_analyses {
     int match;                            /* response matching of the reference damper for other masses */
     char match_damper[DS_STUDY_NAME_MAX]; /* reference damper name (default: the first damper) */
     int match_1dof;                       /* `method: 1dof` (default 2dof) */
-    size_t n_ratios;                      /* sprung-mass ratios m_s'/m_s */
+    size_t n_ratios;                      /* sprung-mass ratios m_s'/m_s (`new-ms: [M, ...]` kg, the CLI's
+                                             --new-ms, is read as M / the study car's sprung mass) */
     double ratios[DS_STUDY_MAX_RATIOS];
     int vary;                            /* modes while one vehicle parameter varies */
     char vary_param[16];                 /* CLI short name ("ms", "ks", ...) */

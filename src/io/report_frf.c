@@ -8,7 +8,8 @@ ds_status rp_frf(rctx *c)
 {
     const ds_study *s = c->s;
     const ds_study_analyses *a = &s->analyses;
-    size_t n = a->frf_points, nd = s->n_dampers;
+    /* The log grid fmin..fmax, or the study's own `freq:` list (the CLI's --freq). */
+    size_t n = a->n_frf_freq > 0 ? a->n_frf_freq : a->frf_points, nd = s->n_dampers;
     double *f = malloc(n * sizeof *f);
     double *mag = malloc(4 * nd * n * sizeof *mag), *ph = malloc(nd * n * sizeof *ph);
     ds_frf_point *pts = malloc(n * sizeof *pts);
@@ -19,7 +20,12 @@ ds_status rp_frf(rctx *c)
         free(pts);
         return rp_oom(c, "frf");
     }
-    ds_status st = ds_frf_log_grid(a->frf_fmin_hz, a->frf_fmax_hz, n, f, c->err);
+    ds_status st = DS_OK;
+    if (a->n_frf_freq > 0) {
+        memcpy(f, a->frf_freq, n * sizeof *f);
+    } else {
+        st = ds_frf_log_grid(a->frf_fmin_hz, a->frf_fmax_hz, n, f, c->err);
+    }
     json_t *o = json_object();
     json_object_set_new(c->root, "frf", o);
     int has_tyre = c->model.has_tyre;

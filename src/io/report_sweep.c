@@ -73,6 +73,9 @@ static ds_status sweep_damper(rctx *c, sweep_view *v, size_t i, const char *cons
     if (s->analyses.sweep_nfft > 0) {
         so.spectral.nfft = s->analyses.sweep_nfft;
     }
+    so.spectral.overlap = s->analyses.sweep_overlap;
+    so.spectral.window = (ds_window_kind)s->analyses.sweep_window;
+    so.spectral.detrend = (ds_detrend_kind)s->analyses.sweep_detrend;
     so.bands = v->bands;
     so.channels = cand;
     so.n_channels = 4;
@@ -421,13 +424,18 @@ static ds_status sweep_bode(rctx *c, sweep_view *v)
     q[ne_used].n_lines = ne;
     q[ne_used].legend = DS_LEGEND_NONE;
     ne_used++;
-    char cap[400];
+    static const char *const windows[] = {"Hann", "Hamming", "rectangular"};
+    static const char *const detrends[] = {"", ", each segment's mean removed", ", each segment's trend removed"};
+    char est[160];
+    snprintf(est, sizeof est, "Welch H1 = Pxy/Pxx, %s window, %g %% overlap%s",
+             windows[s->analyses.sweep_window % 3], 100.0 * s->analyses.sweep_overlap,
+             detrends[s->analyses.sweep_detrend % 3]);
+    char cap[500];
     snprintf(cap, sizeof cap,
              "Bode magnitude and phase estimated from the sweep (solid; %s) against the analytic response of "
              "each curve linearised at v = 0 (dashed); dotted lines are the sector edges. Where they part, "
              "the curve's non-linearity matters.",
-             s->analyses.sweep_welch ? "Welch H1 = Pxy/Pxx, Hann window, 50 % overlap"
-                                     : "ratio of the whole records' spectra");
+             s->analyses.sweep_welch ? est : "ratio of the whole records' spectra");
     ds_plot_figure fig = {q, ne_used, 1, FIG_W, 380 * (int)ne_used + 40};
     return rp_figure(c, "sweep_bode", &fig, cap);
 }
@@ -498,6 +506,13 @@ ds_status rp_sweep(rctx *c)
         ds_jappend(jb, ds_json_array(&v->bands.band[b].lo_hz, 2), &ok);
     }
     ds_jput(o, "estimator", json_string(s->analyses.sweep_welch ? "welch" : "sweep"), &ok);
+    if (s->analyses.sweep_welch) {
+        static const char *const windows[] = {"hann", "hamming", "rect"};
+        static const char *const detrends[] = {"none", "mean", "linear"};
+        ds_jput(o, "window", json_string(windows[s->analyses.sweep_window % 3]), &ok);
+        ds_jput(o, "overlap", ds_json_number(s->analyses.sweep_overlap), &ok);
+        ds_jput(o, "detrend", json_string(detrends[s->analyses.sweep_detrend % 3]), &ok);
+    }
     json_t *md = ds_jput(o, "dampers", json_object(), &ok);
     if (st == DS_OK && !ok) {
         st = rp_oom(c, "sweep");

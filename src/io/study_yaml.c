@@ -156,6 +156,7 @@ static void defaults(ds_study *s)
     s->analyses.frf_fmin_hz = 0.1;
     s->analyses.frf_fmax_hz = 20;
     s->analyses.frf_points = 300;
+    s->analyses.sweep_overlap = 0.5; /* spectral.h defaults: Hann, no detrending */
     static const double bands[] = {0, 1, 3, 8, 15};
     memcpy(s->analyses.bands, bands, sizeof bands);
     s->analyses.n_bands = 4;

@@ -124,10 +124,9 @@ static const char *not_yet(const char *path, const char *key, const char **cmd)
     static const struct {
         const char *path, *key, *cmd;
     } table[] = {
-        {"analyses.frf", "freq", "frf"},         {"analyses.sweep", "overlap", "sweep"},
-        {"analyses.sweep", "window", "sweep"},   {"analyses.sweep", "detrend", "sweep"},
-        {"analyses.doe", "factor", "doe"},       {"analyses.doe", "response", "doe"},
-        {"analyses.compare", "load", "compare"}, {"analyses.match", "new-ms", "match"},
+        {"analyses.doe", "factor", "doe"},
+        {"analyses.doe", "response", "doe"},
+        {"analyses.compare", "load", "compare"},
         {"analyses.match", "verify", "match"},
     };
     for (size_t i = 0; path != NULL && i < sizeof table / sizeof table[0]; i++) {

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <dampspec/damper_spec.h>
+#include <dampspec/spectral.h>
 #include <dampspec/study.h>
 
 #include "ds_check.h"
@@ -516,14 +517,9 @@ static void cli_options_without_a_study_field_point_to_the_command_line(void **s
     static const struct {
         const char *analysis, *body, *cmd;
     } cases[] = {
-        {"frf", "{freq: [1, 2]}", "dampspec frf --freq"},
-        {"sweep", "{load_case: w, overlap: 0.5}", "dampspec sweep --overlap"},
-        {"sweep", "{load_case: w, window: hann}", "dampspec sweep --window"},
-        {"sweep", "{load_case: w, detrend: mean}", "dampspec sweep --detrend"},
         {"doe", "{load_case: w, factor: 'ls=1:2'}", "dampspec doe --factor"},
         {"doe", "{load_case: w, response: [body.rms]}", "dampspec doe --response"},
         {"compare", "{load_case: w, load: [k]}", "dampspec compare --load"},
-        {"match", "{new-ms: 500}", "dampspec match --new-ms"},
         {"match", "{verify: true}", "dampspec match --verify"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -537,6 +533,64 @@ static void cli_options_without_a_study_field_point_to_the_command_line(void **s
         snprintf(path, sizeof path, "analyses.%s.%s", cases[i].analysis, flag);
         const char *f[] = {key, cases[i].cmd, NULL};
         expect_error_without(text, DS_EINVAL, path, f, no_guess);
+    }
+}
+
+/* The CLI options that study files now take, each with the CLI's meaning: frf --freq, sweep --window,
+ * --overlap, --detrend, match --new-ms (a mass, read as the ratio to the study car's sprung mass). */
+static void study_files_take_the_cli_analysis_options(void **state)
+{
+    (void)state;
+    ds_error err;
+    ds_study *s = parse("vehicle: {model: quarter2, ms: 400}\ndampers: {a: {cs: 2000}}\n"
+                        "load_cases: {w: {sweep: 0.5:15:60, velocity: 0.1}}\n"
+                        "analyses:\n"
+                        "  frf: {freq: [0.5, 1.25, 10]}\n"
+                        "  sweep: {load_case: w, estimator: welch, nfft: 4096, window: hamming, overlap: 0.75,"
+                        " detrend: linear}\n"
+                        "  match: {new-ms: [300, 500]}\n",
+                        &err);
+    if (s == NULL) {
+        print_error("%s\n", err.msg);
+    }
+    assert_non_null(s);
+    const ds_study_analyses *a = &s->analyses;
+    assert_int_equal(a->n_frf_freq, 3);
+    ds_check_rel(a->frf_freq[1], 1.25, EXACT, "freq[1]");
+    assert_int_equal(a->sweep_window, DS_WINDOW_HAMMING);
+    assert_int_equal(a->sweep_detrend, DS_DETREND_LINEAR);
+    ds_check_rel(a->sweep_overlap, 0.75, EXACT, "overlap");
+    assert_int_equal(a->n_ratios, 2);
+    ds_check_rel(a->ratios[0], 300.0 / 400.0, EXACT, "new-ms 300 kg on a 400 kg car");
+    ds_check_rel(a->ratios[1], 500.0 / 400.0, EXACT, "new-ms 500 kg");
+    ds_study_free(s);
+    /* left out: the spectral defaults (Hann, 50 %, no detrending), the log grid */
+    s = parse("vehicle: {model: quarter2}\ndampers: {a: {cs: 2000}}\nanalyses: {frf: true}\n", &err);
+    assert_non_null(s);
+    assert_int_equal(s->analyses.n_frf_freq, 0);
+    assert_int_equal(s->analyses.sweep_window, DS_WINDOW_HANN);
+    assert_int_equal(s->analyses.sweep_detrend, DS_DETREND_NONE);
+    ds_check_rel(s->analyses.sweep_overlap, 0.5, EXACT, "default overlap");
+    ds_study_free(s);
+    static const struct {
+        const char *analysis, *body, *param, *fragment;
+    } bad[] = {
+        {"frf", "{freq: [1, 2], fmin: 0.5}", "analyses.frf.freq", "alternatives"},
+        {"frf", "{freq: [1, -2]}", "analyses.frf.freq[1]", "must be a number > 0 (Hz)"},
+        {"sweep", "{load_case: w, window: hanning}", "analyses.sweep.window", "did you mean 'hamming'?"},
+        {"sweep", "{load_case: w, detrend: quadratic}", "analyses.sweep.detrend", "accepted: none, mean, linear"},
+        {"sweep", "{load_case: w, overlap: 1}", "analyses.sweep.overlap", "from 0 to below 1"},
+        {"match", "{new-ms: 500, mass-ratio: 1.1}", "analyses.match.new-ms", "alternatives"},
+        {"match", "{new-ms: [500, 0]}", "analyses.match.new-ms[1]", "must be a number > 0 (kg)"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "vehicle: {model: quarter2}\ndampers: {a: {cs: 1}, b: {cs: 2}}\n"
+                 "load_cases: {w: {sweep: 0.5:15:60, velocity: 0.1}}\nanalyses: {%s: %s}\n",
+                 bad[i].analysis, bad[i].body);
+        const char *f[] = {bad[i].fragment, NULL};
+        expect_error(text, DS_EINVAL, bad[i].param, f);
     }
 }
 
@@ -784,6 +838,7 @@ int main(void)
         cmocka_unit_test(every_example_study_loads),
         cmocka_unit_test(an_interrupted_run_removes_its_temporary_folder),
         cmocka_unit_test(free_accepts_null),
+        cmocka_unit_test(study_files_take_the_cli_analysis_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
