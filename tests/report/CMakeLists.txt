@@ -12,3 +12,18 @@ add_test(NAME report_html_check_catches_an_outside_image
                  ${CMAKE_CURRENT_BINARY_DIR}/out_selftest "${DS_CHROMIUM}")
 set_tests_properties(report_html_check_catches_an_outside_image PROPERTIES LABELS report WILL_FAIL TRUE
                      ENVIRONMENT DS_CHECK_SELFTEST=1)
+# A screenshot of every section of the default study's report and of the design example's (saved under
+# sections/screens in the build tree), each checked to have rendered (tests/report/sections.mjs); needs node
+# and playwright-core (serve/web, npm ci), else skipped. Its twin breaks one image and must fail.
+find_program(DS_NODE_REPORT NAMES node nodejs)
+if(DS_NODE_REPORT)
+  add_test(NAME report_sections_screenshots
+           COMMAND ${DS_NODE_REPORT} ${CMAKE_CURRENT_SOURCE_DIR}/sections.mjs $<TARGET_FILE:dampspec>
+                   ${CMAKE_CURRENT_BINARY_DIR}/sections "${DS_CHROMIUM}" ${PROJECT_SOURCE_DIR}/examples/design_knee.yaml)
+  set_tests_properties(report_sections_screenshots PROPERTIES LABELS report SKIP_RETURN_CODE 77)
+  add_test(NAME report_sections_check_catches_a_broken_image
+           COMMAND ${DS_NODE_REPORT} ${CMAKE_CURRENT_SOURCE_DIR}/sections.mjs $<TARGET_FILE:dampspec>
+                   ${CMAKE_CURRENT_BINARY_DIR}/sections_broken "${DS_CHROMIUM}")
+  set_tests_properties(report_sections_check_catches_a_broken_image PROPERTIES LABELS report WILL_FAIL TRUE
+                       SKIP_RETURN_CODE 77 ENVIRONMENT DS_BREAK_SECTION=1)
+endif()
