@@ -1,4 +1,4 @@
 vehicle: {model: quarter2}
 dampers: {ref: {cs: 2113.62}}
 analyses:
-  match: {damper: ref, new-ms: 500}
+  match: {damper: ref, verify: true}
