@@ -27,3 +27,17 @@ if(DS_NODE_REPORT)
   set_tests_properties(report_sections_check_catches_a_broken_image PROPERTIES LABELS report WILL_FAIL TRUE
                        SKIP_RETURN_CODE 77 ENVIRONMENT DS_BREAK_SECTION=1)
 endif()
+# Every SVG plot of the default study's and the design example's reports: axis titles carry a unit, no
+# x10^k multiplier remains (tests/report/check_svgs.py); its twin adds a bad title and must fail.
+find_program(DS_PYTHON3_REPORT NAMES python3)
+if(DS_PYTHON3_REPORT)
+  add_test(NAME report_svg_axes_carry_units
+           COMMAND ${DS_PYTHON3_REPORT} ${CMAKE_CURRENT_SOURCE_DIR}/check_svgs.py $<TARGET_FILE:dampspec>
+                   ${CMAKE_CURRENT_BINARY_DIR}/svgs ${PROJECT_SOURCE_DIR}/examples/design_knee.yaml)
+  set_tests_properties(report_svg_axes_carry_units PROPERTIES LABELS report)
+  add_test(NAME report_svg_check_catches_a_unitless_title
+           COMMAND ${DS_PYTHON3_REPORT} ${CMAKE_CURRENT_SOURCE_DIR}/check_svgs.py $<TARGET_FILE:dampspec>
+                   ${CMAKE_CURRENT_BINARY_DIR}/svgs_selftest)
+  set_tests_properties(report_svg_check_catches_a_unitless_title PROPERTIES LABELS report WILL_FAIL TRUE
+                       ENVIRONMENT DS_SVG_SELFTEST=1)
+endif()
