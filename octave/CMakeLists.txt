@@ -21,4 +21,6 @@ add_custom_target(dampspec_octave ALL DEPENDS ${ds_mex})
 add_test(NAME octave_mex
          COMMAND ${DS_OCTAVE_CLI} --no-gui --quiet --norc --eval
                  "addpath('${CMAKE_CURRENT_BINARY_DIR}'); cd('${CMAKE_CURRENT_SOURCE_DIR}/tests'); test_dampspec('$<TARGET_FILE:dampspec>')")
-set_tests_properties(octave_mex PROPERTIES LABELS bindings)
+# GSL's own cblas first: with Octave's OpenBLAS bound to GSL's cblas_* calls, results move by a few ulp and
+# a design search (whose path follows every digit) can end elsewhere (test_dampspec.m's header).
+set_tests_properties(octave_mex PROPERTIES LABELS bindings ENVIRONMENT "LD_PRELOAD=libgslcblas.so.0")

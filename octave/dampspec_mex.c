@@ -22,6 +22,8 @@
 #include <dampspec/dampspec.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
+#include <dampspec/design_io.h>
+#include <dampspec/metric.h>
 
 /* ---- errors ------------------------------------------------------------------------------------------ */
 
@@ -187,7 +189,8 @@ static int get_number(const mxArray *opt, const char *name, double *x)
 static const char *const own_fields[] = {"model", "damper", "cs", "rebound", "compression", "step", "ramp",
                                          "sweep", "sweep_law", "amplitude", "velocity", "phase", "duration",
                                          "rate", "fmin", "fmax", "points", "freq", "estimator", "nfft",
-                                         "overlap", "bands", "max_crossings"};
+                                         "overlap", "bands", "max_crossings", "free", "target", "minimize",
+                                         "maximize", "pareto", "seed", "budget", "threads", "spec_velocities"};
 
 static int is_own(const char *name)
 {
@@ -200,6 +203,7 @@ static int is_own(const char *name)
 }
 
 typedef struct car {
+    ds_vehicle vehicle;
     ds_model model;
     ds_damper dampers[DS_MAX_MOUNTS];
 } car;
@@ -227,6 +231,7 @@ static void read_car(const mxArray *opt, car *c, ds_error *err)
             check(ds_vehicle_set(&v, name, x, err), err);
         }
     }
+    c->vehicle = v;
     check(ds_model_build(&c->model, &v, err), err);
     char spec[1100] = "2113.62"; /* the CLI's default: thesis Table 3.2 */
     char rb[512], cp[512];
@@ -416,6 +421,122 @@ static mxArray *do_sweep(const mxArray *opt, ds_error *err)
     return r;
 }
 
+/* Field name as a list of texts: one char row, or a cell of them; at most cap, each under 256 bytes. */
+static size_t get_texts(const mxArray *opt, const char *name, char (*out)[256], size_t cap)
+{
+    const mxArray *f = field(opt, name);
+    if (f == NULL) {
+        return 0;
+    }
+    if (mxIsChar(f)) {
+        get_text(opt, name, out[0], 256);
+        return 1;
+    }
+    size_t n = mxIsCell(f) ? mxGetNumberOfElements(f) : cap + 1;
+    if (n > cap) {
+        mexErrMsgIdAndTxt("dampspec:usage", "field '%s' must be text or a cell of at most %zu texts", name, cap);
+    }
+    for (size_t k = 0; k < n; k++) {
+        const mxArray *e = mxGetCell(f, (mwIndex)k);
+        if (e == NULL || !mxIsChar(e) || mxGetString(e, out[k], 256) != 0) {
+            mexErrMsgIdAndTxt("dampspec:usage", "field '%s' must be text or a cell of texts", name);
+        }
+    }
+    return n;
+}
+
+/* dampspec('design', struct('free', {...}, 'target', {...}, 'minimize', M, ...)): `dampspec design --json`
+ * on one step or sweep load case; the base damper is the car's (damper, cs, rebound/compression). */
+static mxArray *do_design(const mxArray *opt, ds_error *err)
+{
+    car c;
+    read_car(opt, &c, err);
+    /* mxCalloc: Octave frees it when a check below raises the error (mexErrMsgIdAndTxt does not return) */
+    ds_design_problem *pp = mxCalloc(1, sizeof *pp);
+    char(*texts)[256] = mxCalloc(DS_DESIGN_MAX_TARGETS + 1, sizeof *texts);
+    ds_design_problem_init(pp);
+#define p (*pp)
+    p.vehicle = c.vehicle;
+    p.base = c.dampers[0];
+    p.n_free = get_texts(opt, "free", texts, DS_DESIGN_MAX_FREE);
+    if (p.n_free == 0) {
+        usage_error("design needs field 'free' (text 'NAME=LO:HI' or a cell of them)");
+    }
+    for (size_t k = 0; k < p.n_free; k++) {
+        check(ds_design_free_parse(texts[k], c.model.kind, &p.free[k], err), err);
+    }
+    check(ds_doe_factors_check(p.free, p.n_free, err), err);
+    ds_design_load *load = &p.loads[0];
+    read_road(opt, &load->road, 0, err);
+    read_sim(opt, &load->sim);
+    if (load->road.kind == DS_ROAD_SWEEP && field(opt, "duration") == NULL) {
+        load->sim.duration = DS_METRICS_DURATION_AUTO; /* each run records its own ring-out */
+    }
+    snprintf(load->name, sizeof load->name, "%s", load->road.kind == DS_ROAD_STEP ? "step" : "sweep");
+    p.n_loads = 1;
+    const char *names[1] = {load->name};
+    ds_metric_context ctx = {&c.model, &p.base, names, &load->road, 1, 1, 1};
+    p.n_targets = get_texts(opt, "target", texts, DS_DESIGN_MAX_TARGETS);
+    for (size_t i = 0; i < p.n_targets; i++) {
+        check(ds_design_target_parse("target", texts[i], &ctx, &p.targets[i], err), err);
+    }
+    static const char *const goals[] = {"minimize", "maximize", "pareto"};
+    for (int g = 0; g < 3; g++) {
+        size_t n = get_texts(opt, goals[g], texts, 2);
+        if (n == 0) {
+            continue;
+        }
+        if (p.goal != DS_DESIGN_FEASIBLE) {
+            usage_error("give one objective: field 'minimize', 'maximize' or 'pareto'");
+        }
+        p.goal = g == 0 ? DS_DESIGN_MINIMIZE : g == 1 ? DS_DESIGN_MAXIMIZE : DS_DESIGN_PARETO;
+        char *comma = g == 2 && n == 1 ? strchr(texts[0], ',') : NULL;
+        if (comma != NULL) { /* 'M1,M2' as the CLI's --pareto */
+            *comma = '\0';
+            snprintf(texts[1], sizeof texts[1], "%s", comma + 1);
+            n = 2;
+        }
+        if (n != (g == 2 ? 2u : 1u)) {
+            usage_error(g == 2 ? "field 'pareto' needs two metrics ({M1, M2} or 'M1,M2')"
+                               : "field 'minimize' / 'maximize' is one metric");
+        }
+        for (size_t j = 0; j < n; j++) {
+            check(ds_metric_grammar_parse(texts[j], &ctx, &p.objective[j], err), err);
+        }
+    }
+    double x;
+    if (get_number(opt, "points", &x)) {
+        p.pareto_points = (size_t)x;
+    }
+    if (get_number(opt, "seed", &x)) {
+        p.seed = (unsigned long)x;
+    }
+    if (get_number(opt, "budget", &x)) {
+        p.budget = (size_t)x;
+    }
+    if (get_number(opt, "threads", &x)) {
+        p.threads = (unsigned)x;
+    }
+    const mxArray *sv = field(opt, "spec_velocities");
+    if (sv != NULL) {
+        if (!mxIsDouble(sv) || mxIsComplex(sv) || mxGetNumberOfElements(sv) < 1 ||
+            mxGetNumberOfElements(sv) > DS_DESIGN_MAX_SPEC) {
+            usage_error("field 'spec_velocities' must be a real vector of 1 to 32 velocities (m/s)");
+        }
+        p.n_spec = mxGetNumberOfElements(sv);
+        memcpy(p.spec_velocities, mxGetPr(sv), p.n_spec * sizeof(double));
+    }
+    check(ds_design_check(&p, err), err);
+    ds_design_result *r = NULL;
+    check(ds_design_run(&p, &r, err), err);
+    json_t *tree = ds_design_json(&p, r);
+    free(r);
+#undef p
+    mxFree(texts);
+    mxFree(pp);
+    return take_tree(tree);
+}
+
 void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
 {
     static int ready = 0;
@@ -426,7 +547,7 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     char cmd[32];
     if (nrhs < 1 || !mxIsChar(prhs[0]) || mxGetString(prhs[0], cmd, sizeof cmd) != 0) {
         usage_error("usage: r = dampspec(COMMAND, struct(...)), COMMAND one of modes, frf, simulate, sweep, "
-                    "version");
+                    "design, version");
     }
     const mxArray *opt = nrhs > 1 ? prhs[1] : NULL;
     if (opt != NULL && (!mxIsStruct(opt) || mxGetNumberOfElements(opt) != 1)) {
@@ -445,8 +566,10 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
         plhs[0] = do_simulate(opt, &err);
     } else if (strcmp(cmd, "sweep") == 0) {
         plhs[0] = do_sweep(opt, &err);
+    } else if (strcmp(cmd, "design") == 0) {
+        plhs[0] = do_design(opt, &err);
     } else {
-        mexErrMsgIdAndTxt("dampspec:usage", "unknown command '%s': accepted modes, frf, simulate, sweep, version",
-                          cmd);
+        mexErrMsgIdAndTxt("dampspec:usage",
+                          "unknown command '%s': accepted modes, frf, simulate, sweep, design, version", cmd);
     }
 }

@@ -93,13 +93,41 @@ json_t *ds_json_doe(ds_model_kind kind, const char *base_damper, json_t *input, 
 char *ds_json_dumps(const json_t *root, int indent);
 void json_decref(json_t *json);
 void free(void *p);
+#define DS_DESIGN_MAX_FREE ...
+#define DS_DESIGN_MAX_SPEC ...
+#define DS_DESIGN_MAX_TARGETS ...
+typedef int... ds_design_goal;
+typedef struct { ...; } ds_design_metric;
+typedef struct { ...; } ds_design_target;
+typedef struct { char name[...]; ds_road road; ds_sim_options sim; ...; } ds_design_load;
+typedef struct { ds_vehicle vehicle; ds_damper base; ds_doe_factor free[...]; size_t n_free;
+                 ds_design_load loads[...]; size_t n_loads; ds_design_target targets[...]; size_t n_targets;
+                 ds_design_goal goal; ds_design_metric objective[2]; size_t pareto_points;
+                 double spec_velocities[...]; size_t n_spec; unsigned long seed; size_t budget;
+                 unsigned threads; ...; } ds_design_problem;
+typedef struct { ds_status status; ...; } ds_design_result;
+typedef struct { const ds_model *model; const ds_damper *base; const char *const *load_names;
+                 const ds_road *roads; size_t n_loads; int allow_modal; int suggest; ...; } ds_metric_context;
+void ds_design_problem_init(ds_design_problem *p);
+ds_status ds_design_free_parse(const char *text, ds_model_kind kind, ds_doe_factor *f, ds_error *err);
+ds_status ds_design_target_parse(const char *what, const char *text, const ds_metric_context *ctx,
+                                 ds_design_target *out, ds_error *err);
+ds_status ds_metric_grammar_parse(const char *text, const ds_metric_context *ctx, ds_design_metric *out,
+                                  ds_error *err);
+ds_status ds_design_check(const ds_design_problem *p, ds_error *err);
+ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_error *err);
+json_t *ds_design_json(const ds_design_problem *p, const ds_design_result *r);
+int ds_glue_design_goal(const char *word);
+int ds_glue_road_kind(const ds_road *r);
 void ds_glue_set_spectral(ds_spectral_options *o, ds_spectral_method method, size_t nfft, double overlap);
 int ds_glue_is_sweep_method(ds_spectral_method method);
 """
 
 SOURCE = r"""
 #include <stdlib.h>
+#include <string.h>
 #include <dampspec/dampspec.h>
+#include <dampspec/design_io.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
 #include <dampspec/metric.h>
@@ -114,6 +142,21 @@ static void ds_glue_set_spectral(ds_spectral_options *o, ds_spectral_method meth
     if (overlap >= 0) {
         o->overlap = overlap;
     }
+}
+
+/* DS_DESIGN_MINIMIZE / MAXIMIZE / PARETO for "minimize" / "maximize" / "pareto", else FEASIBLE. */
+static int ds_glue_design_goal(const char *word)
+{
+    return strcmp(word, "minimize") == 0   ? DS_DESIGN_MINIMIZE
+           : strcmp(word, "maximize") == 0 ? DS_DESIGN_MAXIMIZE
+           : strcmp(word, "pareto") == 0   ? DS_DESIGN_PARETO
+                                           : DS_DESIGN_FEASIBLE;
+}
+
+/* 0 step, 1 sweep, 2 any other road (the CLI names a lone load case after its kind). */
+static int ds_glue_road_kind(const ds_road *r)
+{
+    return r->kind == DS_ROAD_STEP ? 0 : r->kind == DS_ROAD_SWEEP ? 1 : 2;
 }
 
 static int ds_glue_is_sweep_method(ds_spectral_method method)

@@ -4,7 +4,9 @@
 % Octave the same library code gives results a few ulp apart (up to 5e-12 relative, on small shares),
 % because GSL's cblas_* calls bind to Octave's OpenBLAS, which the process loaded first (with GSL's own
 % cblas preloaded, LD_PRELOAD=libgslcblas.so.0, what remains is at most 3e-16); round-off zeros (1e-31
-% energy shares) differ in every digit, hence the absolute part. Channels' extremes equal the JSON
+% energy shares) differ in every digit, hence the absolute part. A design search follows every digit of
+% its evaluations, so under OpenBLAS it can end at another point (1999.84 instead of 1998.23 N s/m on the
+% Pareto case below); ctest runs this file with GSL's cblas preloaded, where design equals the CLI. Channels' extremes equal the JSON
 % summary's exactly; errors carry the library's parameter. Run by ctest (octave_mex) as
 %   octave-cli --eval "addpath(MEXDIR); cd(THIS_DIR); test_dampspec(CLI)"
 function test_dampspec(cli)
@@ -18,6 +20,23 @@ function test_dampspec(cli)
                                    'duration', 3), ...
                 {'--step', '0.05', '--rebound', '3000,1200,0.1', '--compression', '1500,800,0.1', '--duration', '3'}, cli);
   n = n + check('sweep', struct('sweep', '0.5:15:30', 'velocity', 0.1), {'--sweep', '0.5:15:30', '--velocity', '0.1'}, cli);
+  n = n + check_design(struct('step', 0.05, 'duration', 3, 'rate', 200, 'free', 'cs=1000:4000', ...
+                              'target', 'body.overshoot_pct <= 40', 'minimize', 'body.peak_acceleration', ...
+                              'budget', 30), ...
+                       {'--step', '0.05', '--duration', '3', '--rate', '200', '--free', 'cs=1000:4000', ...
+                        '--target', '''body.overshoot_pct <= 40''', '--minimize', 'body.peak_acceleration', ...
+                        '--budget', '30'}, cli);
+  n = n + check_design(struct('step', 0.05, 'duration', 3, 'rate', 200, 'rebound', '3000,1200,0.1', ...
+                              'compression', '1500,800,0.1', ...
+                              'free', {{'hs_rebound=500:2000', 'ls_compression=800:3000'}}, ...
+                              'target', 'body.overshoot_pct <= 45', ...
+                              'pareto', {{'body.peak_acceleration', 'body.settling_time'}}, 'points', 3, ...
+                              'budget', 40, 'seed', 3, 'spec_velocities', [0.1 0.3 1]), ...
+                       {'--step', '0.05', '--duration', '3', '--rate', '200', '--rebound', '3000,1200,0.1', ...
+                        '--compression', '1500,800,0.1', '--free', 'hs_rebound=500:2000', '--free', ...
+                        'ls_compression=800:3000', '--target', '''body.overshoot_pct <= 45''', '--pareto', ...
+                        'body.peak_acceleration,body.settling_time', '--points', '3', '--budget', '40', ...
+                        '--seed', '3', '--spec-velocities', '0.1,0.3,1'}, cli);
   s = dampspec('simulate', struct('sweep', '0.5:10:10', 'amplitude', 0.01, 'duration', 12));
   assert(max(s.channels.body_displacement) == s.summary.body_displacement.max, 'channel max vs summary');
   assert(min(s.channels.body_displacement) == s.summary.body_displacement.min, 'channel min vs summary');
@@ -38,6 +57,20 @@ function n = check(cmd, opt, args, cli)
   [st, text] = system(sprintf('%s %s%s --json', cli, cmd, line));
   assert(st == 0, sprintf('%s%s failed: %s', cmd, line, text));
   same(r, jsondecode(text), cmd);
+  n = 1;
+end
+
+% design: as check, without solver.wall_s (the one wall-clock number of the document); the CLI exits 3
+% when the targets cannot all be met and still prints the document.
+function n = check_design(opt, args, cli)
+  r = dampspec('design', opt);
+  line = sprintf(' %s', args{:});
+  [st, text] = system(sprintf('%s design%s --json', cli, line));
+  assert(st == 0 || st == 3, sprintf('design%s failed: %s', line, text));
+  b = jsondecode(text);
+  r.solver = rmfield(r.solver, 'wall_s');
+  b.solver = rmfield(b.solver, 'wall_s');
+  same(r, b, 'design');
   n = 1;
 end
 
@@ -64,6 +97,9 @@ function same(a, b, path)
       assert(isfield(b, fa{k}), [path, '.', fa{k}, ' missing in the CLI''s JSON']);
       same(a.(fa{k}), b.(fa{k}), [path, '.', fa{k}]);
     end
+  elseif ischar(a) && numel(path) > 5 && strcmp(path(end-4:end), '.spec')
+    % a damper SPEC prints every digit of its numbers: the words exactly, the numbers as numbers below
+    same_spec(a, b, path);
   elseif ischar(a)
     assert(ischar(b) && strcmp(a, b), [path, ': text']);
   elseif isempty(b)
@@ -80,4 +116,11 @@ function same(a, b, path)
     % Rounding only: see the header. A difference above this is a real one.
     assert(all(err <= 1e-11 * abs(y(ok)) + 1e-14), sprintf('%s: numbers differ by %.3g', path, max(err)));
   end
+end
+
+% SPEC texts a and b: the same words and separators, and numbers equal to rounding as in same.
+function same_spec(a, b, path)
+  pat = '[-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?';
+  assert(ischar(b) && strcmp(regexprep(a, pat, '#'), regexprep(b, pat, '#')), [path, ': spec words']);
+  same(str2double(regexp(a, pat, 'match')), str2double(regexp(b, pat, 'match')), [path, ' (numbers)']);
 end

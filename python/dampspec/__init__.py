@@ -19,7 +19,7 @@ import numpy as np
 
 from ._dampspec_ffi import ffi, lib
 
-__all__ = ["Error", "version", "modes", "frf", "simulate", "sweep", "doe"]
+__all__ = ["Error", "version", "modes", "frf", "simulate", "sweep", "doe", "design"]
 
 
 class Error(Exception):
@@ -250,6 +250,78 @@ def doe(factors, response=None, center=False, threads=0, step=None, ramp=0.0, sw
         return _to_dict(lib.ds_json_doe(c.model.kind, spec, lib.ds_json_input(ffi.NULL, road, sim, 0), res[0]))
     finally:
         lib.ds_doe_result_free(res[0])
+
+
+def design(free, target=(), minimize=None, maximize=None, pareto=None, points=None, seed=None, budget=None,
+           threads=0, spec_velocities=None, step=None, ramp=0.0, sweep=None, sweep_law="log", amplitude=None,
+           velocity=None, phase="in", duration=None, rate=None, **car):
+    """`dampspec design --json` as a dict: the damper (free "NAME=LO:HI" variables of the base car and
+    damper) that meets the targets ("METRIC OP VALUE [+- X%]") on one step or sweep load case, with the
+    objective minimize=/maximize=METRIC or pareto=(M1, M2), its specification and tolerance band. The
+    base damper is the car's (damper=, cs=, rebound=/compression=), as --base. When the targets cannot
+    all be met the dict holds the closest design and its "infeasible" block (the command exits 3)."""
+    c = _Car(**car)
+    road = _road(c.err, step, ramp, sweep, sweep_law, amplitude, velocity, phase)
+    p = ffi.new("ds_design_problem *")
+    lib.ds_design_problem_init(p)
+    p.vehicle = c.vehicle[0]
+    p.base = c.dampers[0]
+    free = [free] if isinstance(free, str) else list(free)
+    if not 1 <= len(free) <= lib.DS_DESIGN_MAX_FREE:
+        raise Error(1, "free", "give 1 to %d free variables NAME=LO:HI" % lib.DS_DESIGN_MAX_FREE)
+    for k, text in enumerate(free):
+        _check(lib.ds_design_free_parse(text.encode(), c.model.kind, ffi.addressof(p.free[k]), c.err), c.err)
+    p.n_free = len(free)
+    _check(lib.ds_doe_factors_check(p.free, p.n_free, c.err), c.err)
+    load = p.loads[0]
+    load.name = (b"step", b"sweep", b"profile")[lib.ds_glue_road_kind(road)]
+    load.road = road[0]
+    load.sim = _sim(duration, rate)[0]
+    if sweep is not None and duration is None:
+        load.sim.duration = 0.0  # DS_METRICS_DURATION_AUTO: each run records its own ring-out
+    p.n_loads = 1
+    names = ffi.new("const char *[]", [ffi.cast("const char *", load.name)])
+    ctx = ffi.new("ds_metric_context *", {"model": c.model, "base": ffi.addressof(p.base), "load_names": names,
+                                           "roads": ffi.addressof(load.road), "n_loads": 1, "allow_modal": 1,
+                                           "suggest": 1})
+    targets = [target] if isinstance(target, str) else list(target)
+    if len(targets) > lib.DS_DESIGN_MAX_TARGETS:
+        raise Error(1, "target", "at most %d targets" % lib.DS_DESIGN_MAX_TARGETS)
+    for i, text in enumerate(targets):
+        _check(lib.ds_design_target_parse(b"--target", text.encode(), ctx, ffi.addressof(p.targets[i]), c.err), c.err)
+    p.n_targets = len(targets)
+    goals = [(w, m) for w, m in (("minimize", minimize), ("maximize", maximize), ("pareto", pareto)) if m is not None]
+    if len(goals) > 1:
+        raise Error(1, "objective", "give one objective: minimize=, maximize= or pareto=")
+    if goals:
+        word, metrics = goals[0]
+        metrics = (metrics.split(",") if isinstance(metrics, str) else list(metrics)) if word == "pareto" else [metrics]
+        if len(metrics) != (2 if word == "pareto" else 1):
+            raise Error(1, "pareto", "pareto needs two metrics (M1, M2)")
+        p.goal = lib.ds_glue_design_goal(word.encode())
+        for j, text in enumerate(metrics):
+            _check(lib.ds_metric_grammar_parse(text.encode(), ctx, ffi.addressof(p.objective[j]), c.err), c.err)
+    if spec_velocities is not None:
+        v = [float(x) for x in spec_velocities]
+        if not 1 <= len(v) <= lib.DS_DESIGN_MAX_SPEC:
+            raise Error(1, "spec_velocities", "give 1 to %d velocities" % lib.DS_DESIGN_MAX_SPEC)
+        for k, x in enumerate(v):
+            p.spec_velocities[k] = x
+        p.n_spec = len(v)
+    if points is not None:
+        p.pareto_points = int(points)
+    if seed is not None:
+        p.seed = int(seed)
+    if budget is not None:
+        p.budget = int(budget)
+    p.threads = int(threads)
+    _check(lib.ds_design_check(p, c.err), c.err)
+    res = ffi.new("ds_design_result **")
+    _check(lib.ds_design_run(p, res, c.err), c.err)
+    try:
+        return _to_dict(lib.ds_design_json(p, res[0]))
+    finally:
+        lib.free(res[0])
 
 
 lib.ds_init(ffi.NULL)

@@ -104,6 +104,45 @@ def test_doe_equals_the_cli():
                              "--rebound", "3000,1200,0.1")
 
 
+def without_wall_time(result):
+    """The design dict without solver.wall_s, the one wall-clock number in it (it differs run to run)."""
+    rest = json.loads(json.dumps(result))
+    rest["solver"].pop("wall_s")
+    return rest
+
+
+def design_cli_json(*args):
+    """`dampspec design ... --json` parsed; exit 3 (targets not all met) still prints the document."""
+    r = subprocess.run([CLI, "design", *args, "--json"], capture_output=True, text=True)
+    assert r.returncode in (0, 3), r.stderr
+    return json.loads(r.stdout)
+
+
+def test_design_equals_the_cli():
+    py = dampspec.design("cs=1000:4000", target="body.overshoot_pct <= 40", minimize="body.peak_acceleration",
+                         budget=30, step=0.05, duration=3, rate=200)
+    cli = design_cli_json("--step", "0.05", "--duration", "3", "--rate", "200", "--free", "cs=1000:4000",
+                          "--target", "body.overshoot_pct <= 40", "--minimize", "body.peak_acceleration",
+                          "--budget", "30")
+    assert without_wall_time(py) == without_wall_time(cli)
+    assert py["objective"]["goal"] == "minimize" and py["free"][0]["name"] == "cs"
+    # a knee curve, two free variables, a Pareto pair, seed and spec velocities
+    py = dampspec.design(["hs_rebound=500:2000", "ls_compression=800:3000"], target=["body.overshoot_pct <= 45"],
+                         pareto=("body.peak_acceleration", "body.settling_time"), points=3, budget=40, seed=3,
+                         spec_velocities=[0.1, 0.3, 1], step=0.05, duration=3, rate=200,
+                         rebound="3000,1200,0.1", compression="1500,800,0.1")
+    cli = design_cli_json("--step", "0.05", "--duration", "3", "--rate", "200", "--rebound", "3000,1200,0.1",
+                          "--compression", "1500,800,0.1", "--free", "hs_rebound=500:2000", "--free",
+                          "ls_compression=800:3000", "--target", "body.overshoot_pct <= 45", "--pareto",
+                          "body.peak_acceleration,body.settling_time", "--points", "3", "--budget", "40",
+                          "--seed", "3", "--spec-velocities", "0.1,0.3,1")
+    assert without_wall_time(py) == without_wall_time(cli)
+    assert len(py["pareto"]) == 3
+    with pytest.raises(dampspec.Error) as e:
+        dampspec.design("cs=1000:4000", target="body.overshot_pct <= 40", step=0.05)
+    assert e.value.param != ""
+
+
 def test_errors_name_the_parameter():
     with pytest.raises(dampspec.Error) as e:
         dampspec.modes(ms=-5)
