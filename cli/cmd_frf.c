@@ -13,6 +13,7 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/equiv.h>
+#include <dampspec/equiv_doc.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
 
@@ -581,32 +582,12 @@ int cmd_frf(int argc, char **argv)
         }
     }
     if (rc == 0) {
-        if (quasi) {
-            json_t *q = json_object();
-            json_object_set_new(q, "law", json_string(vel_given ? "velocity" : "amplitude"));
-            json_object_set_new(q, vel_given ? "velocity" : "amplitude", ds_json_number(road_amp));
-            json_object_set_new(root, "quasi_linear", q);
-            const size_t nm = c.model.n_mounts;
-            for (size_t q2 = 0; q2 < 2; q2++) {
-                const double *src = q2 == 0 ? ql.v_amp : ql.c_eq;
-                json_t *val;
-                if (nm == 1) {
-                    val = ds_json_array(src, n_freq);
-                } else {
-                    /* Half cars: one array per mount, keyed by the mount's name as travel is. */
-                    val = json_object();
-                    double *tmp = malloc(n_freq * sizeof *tmp);
-                    for (size_t j = 0; j < nm && tmp != NULL; j++) {
-                        for (size_t i = 0; i < n_freq; i++) {
-                            tmp[i] = src[i * nm + j];
-                        }
-                        json_object_set_new(val, c.model.mount[j], ds_json_array(tmp, n_freq));
-                    }
-                    free(tmp);
-                }
-                json_object_set_new(root, q2 == 0 ? "damper_velocity_amplitude" : "c_eq", val);
-            }
+        if (quasi && ds_json_frf_quasilinear(root, &c.model, &ql.law, ql.v_amp, ql.c_eq, n_freq) != 0) {
+            fprintf(stderr, "dampspec: error: out of memory building the response\n");
+            rc = 1;
         }
+    }
+    if (rc == 0) {
         cli_add_mount_dampers_json(&c, root);
         add_body_points(&c.model, pts, n_freq, body_point, n_body_points, root);
         column cols[MAX_COLS];

@@ -12,6 +12,7 @@
 
 #include <dampspec/damper_spec.h>
 #include <dampspec/equiv.h>
+#include <dampspec/equiv_doc.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
 
@@ -263,21 +264,10 @@ int cmd_modes(int argc, char **argv)
     }
     if (c.json) {
         json_t *root = ds_json_modes_doc(&c.model, &c.damper, &modes);
-        if (root != NULL && equiv_given) {
-            json_t *eq = json_object();
-            json_t *list = json_object_get(root, "modes");
-            int ok = eq != NULL && json_object_set_new(eq, "kind", json_string(ds_equiv_kind_name(kind))) == 0 &&
-                     json_object_set_new(eq, "level", ds_json_number(level)) == 0 &&
-                     json_object_set_new(eq, "c_eq", ds_json_array(c_eq, c.model.n_mounts)) == 0 &&
-                     json_object_set_new(eq, "slope_at_zero", ds_json_array(at_zero.c_mount, c.model.n_mounts)) == 0 &&
-                     json_object_set_new(root, "equivalent", eq) == 0;
-            for (size_t i = 0; ok && i < modes.n; i++) {
-                ok = json_object_set_new(json_array_get(list, i), "zeta_at_zero", ds_json_number(z2.zeta[i])) == 0;
-            }
-            if (!ok) {
-                json_decref(root);
-                root = NULL;
-            }
+        if (root != NULL && equiv_given &&
+            ds_json_modes_equivalent(root, &c.model, kind, level, c_eq, &at_zero, &modes) != 0) {
+            json_decref(root);
+            root = NULL;
         }
         cli_add_mount_dampers_json(&c, root);
         char *text = root ? ds_json_dumps(root, 2) : NULL;

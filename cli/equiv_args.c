@@ -2,6 +2,8 @@
  * SPDX-License-Identifier: MIT */
 #include "equiv_args.h"
 
+#include <dampspec/equiv_doc.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,23 +68,11 @@ int cli_parse_levels(const char *flag, const char *text, double **out, size_t *n
 
 int cli_parse_equivalent(const char *flag, const char *text, ds_equiv_kind *kind, double *level)
 {
-    const char *colon = strchr(text, ':');
-    char word[16];
-    size_t len = colon ? (size_t)(colon - text) : strlen(text);
-    if (len < sizeof word) {
-        memcpy(word, text, len);
-        word[len] = '\0';
-    } else {
-        word[0] = '\0';
-    }
-    ds_equiv_kind k;
-    if (ds_equiv_kind_parse(word, &k, NULL) != DS_OK || colon == NULL || !positive(colon + 1, level)) {
-        fprintf(stderr,
-                "dampspec: error: %s = %s: must be harmonic:V (velocity amplitude V > 0 m/s) or gaussian:SIGMA "
-                "(RMS velocity SIGMA > 0 m/s), e.g. harmonic:0.3\n",
-                flag, text);
+    ds_error err;
+    ds_error_clear(&err);
+    if (ds_equiv_level_parse(flag, text, kind, level, &err) != DS_OK) {
+        fprintf(stderr, "dampspec: error: %s\n", err.msg);
         return 2;
     }
-    *kind = k;
     return 0;
 }

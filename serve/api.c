@@ -19,6 +19,7 @@
 
 #include <dampspec/csv.h>
 #include <dampspec/equiv.h>
+#include <dampspec/equiv_doc.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
 #include <dampspec/json_doc.h>
@@ -101,54 +102,146 @@ static json_t *parse_body(const char *body, size_t len, serve_reply *out)
     return root;
 }
 
-static void fill_dampers(const ds_damper *d, ds_damper out[DS_MAX_MOUNTS])
+/* The request's curve at each mount (the base, or its mount-damper). */
+static void fill_dampers(const serve_request *r, ds_damper out[DS_MAX_MOUNTS])
 {
     for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        out[j] = *d;
+        out[j] = r->dampers[j];
     }
 }
 
+/* "mount_dampers": {MOUNT: SPEC} when a mount-damper was given, as the CLI adds it (root NULL: nothing). */
+static json_t *with_mounts(json_t *root, const serve_request *r)
+{
+    if (root == NULL || !r->any_mount_given) {
+        return root;
+    }
+    json_t *obj = json_object();
+    for (size_t j = 0; obj != NULL && j < r->model.n_mounts; j++) {
+        char spec[512];
+        ds_damper_spec_format(&r->dampers[j], spec, sizeof spec);
+        if (json_object_set_new(obj, r->model.mount[j], json_string(spec)) != 0) {
+            json_decref(obj);
+            obj = NULL;
+        }
+    }
+    if (obj == NULL || json_object_set_new(root, "mount_dampers", obj) != 0) {
+        json_decref(root);
+        return NULL;
+    }
+    return root;
+}
+
+/* A copy of req without key (NULL when out of memory: the reply says so). */
+static json_t *without(const json_t *req, const char *key, serve_reply *out)
+{
+    json_t *rest = json_deep_copy(req);
+    if (rest == NULL) {
+        serve_reply_error(out, 500, NULL, "out of memory");
+        return NULL;
+    }
+    json_object_del(rest, key);
+    return rest;
+}
+
+/* = dampspec modes --json; with "equivalent": "harmonic:V" | "gaussian:SIGMA" = modes --equivalent. */
 static void api_modes(serve_state *s, const json_t *req, serve_reply *out)
 {
-    serve_request r;
+    const json_t *eqv = json_object_get(req, "equivalent");
+    ds_equiv_kind kind = DS_EQUIV_HARMONIC;
+    double level = NAN;
     ds_error err;
     ds_error_clear(&err);
-    if (serve_request_read(req, SERVE_KEYS_CAR, s->temp_dir, &r, &err) != DS_OK) {
+    if (eqv != NULL && (!json_is_string(eqv) || ds_equiv_level_parse("equivalent", json_string_value(eqv), &kind,
+                                                                      &level, &err) != DS_OK)) {
+        if (!json_is_string(eqv)) {
+            ds_error_set(&err, DS_EINVAL, "equivalent", NAN, "equivalent: must be harmonic:V or gaussian:SIGMA (text)");
+        }
+        reply_status(out, &err);
+        return;
+    }
+    json_t *rest = without(req, "equivalent", out);
+    if (rest == NULL) {
+        return;
+    }
+    serve_request r;
+    ds_status st = serve_request_read(rest, SERVE_KEYS_CAR, s->temp_dir, &r, &err);
+    json_decref(rest);
+    if (st != DS_OK) {
         reply_status(out, &err);
         return;
     }
     ds_damper dampers[DS_MAX_MOUNTS];
-    fill_dampers(&r.damper, dampers);
-    ds_modes modes;
-    if (ds_modes_compute(&r.model, dampers, r.model.n_mounts, &modes, &err) != DS_OK) {
+    fill_dampers(&r, dampers);
+    ds_modes modes, at_zero;
+    double c_eq[DS_MAX_MOUNTS] = {0};
+    if (ds_modes_compute(&r.model, dampers, r.model.n_mounts, &at_zero, &err) != DS_OK ||
+        (eqv != NULL &&
+         ds_modes_equivalent(&r.model, dampers, r.model.n_mounts, kind, level, &modes, c_eq, &err) != DS_OK)) {
         reply_status(out, &err);
     } else {
-        reply_json(out, ds_json_modes_doc(&r.model, &r.damper, &modes));
+        json_t *root = ds_json_modes_doc(&r.model, &r.damper, eqv != NULL ? &modes : &at_zero);
+        if (root != NULL && eqv != NULL &&
+            ds_json_modes_equivalent(root, &r.model, kind, level, c_eq, &at_zero, &modes) != 0) {
+            json_decref(root);
+            root = NULL;
+        }
+        reply_json(out, with_mounts(root, &r));
     }
     serve_request_free(&r);
 }
 
+/* = dampspec frf --json; with "quasi-linear": true and velocity V | amplitude A = frf --quasi-linear. */
 static void api_frf(serve_state *s, const json_t *req, serve_reply *out)
 {
+    const json_t *ql = json_object_get(req, "quasi-linear");
+    if (ql != NULL && !json_is_boolean(ql)) {
+        serve_reply_error(out, 400, "quasi-linear", "quasi-linear: true or false");
+        return;
+    }
+    const int quasi = ql != NULL && json_is_true(ql);
+    if (quasi && (json_object_get(req, "velocity") != NULL) == (json_object_get(req, "amplitude") != NULL)) {
+        serve_reply_error(out, 400, "quasi-linear",
+                          "quasi-linear needs the road: give one of amplitude A (m) or velocity V (m/s)");
+        return;
+    }
+    json_t *rest = without(req, "quasi-linear", out);
+    if (rest == NULL) {
+        return;
+    }
     serve_request r;
     ds_error err;
     ds_error_clear(&err);
-    if (serve_request_read(req, SERVE_KEYS_CAR | SERVE_KEYS_GRID, s->temp_dir, &r, &err) != DS_OK) {
+    ds_status st = serve_request_read(rest, SERVE_KEYS_CAR | SERVE_KEYS_GRID | (quasi ? SERVE_KEYS_LAW : 0u),
+                                      s->temp_dir, &r, &err);
+    json_decref(rest);
+    if (st != DS_OK) {
         reply_status(out, &err);
         return;
     }
+    const size_t nm = r.model.n_mounts;
     ds_frf_point *pts = malloc(r.n_freq * sizeof *pts);
+    double *qbuf = quasi ? malloc(2 * r.n_freq * nm * sizeof *qbuf) : NULL;
     ds_damper dampers[DS_MAX_MOUNTS];
-    fill_dampers(&r.damper, dampers);
+    fill_dampers(&r, dampers);
     int linearised = 0;
-    if (pts == NULL) {
+    if (pts == NULL || (quasi && qbuf == NULL)) {
         serve_reply_error(out, 500, "points", "out of memory");
-    } else if (ds_frf_compute(&r.model, dampers, r.model.n_mounts, r.anti_phase, r.freq, r.n_freq, pts, &linearised,
-                              &err) != DS_OK) {
+    } else if ((quasi ? ds_frf_quasilinear(&r.model, dampers, nm, &r.law, r.freq, r.n_freq, pts, qbuf,
+                                           qbuf + r.n_freq * nm, &err)
+                      : ds_frf_compute(&r.model, dampers, nm, r.anti_phase, r.freq, r.n_freq, pts, &linearised,
+                                       &err)) != DS_OK) {
         reply_status(out, &err);
     } else {
-        reply_json(out, ds_json_frf_doc(&r.model, &r.damper, pts, r.n_freq, linearised, r.anti_phase));
+        json_t *root = ds_json_frf_doc(&r.model, &r.damper, pts, r.n_freq, linearised, r.anti_phase);
+        if (root != NULL && quasi &&
+            ds_json_frf_quasilinear(root, &r.model, &r.law, qbuf, qbuf + r.n_freq * nm, r.n_freq) != 0) {
+            json_decref(root);
+            root = NULL;
+        }
+        reply_json(out, with_mounts(root, &r));
     }
+    free(qbuf);
     free(pts);
     serve_request_free(&r);
 }
@@ -173,7 +266,7 @@ static ds_channels *run(serve_state *s, const json_t *req, unsigned extra, serve
         return NULL;
     }
     ds_damper dampers[DS_MAX_MOUNTS];
-    fill_dampers(&r->damper, dampers);
+    fill_dampers(r, dampers);
     ds_channels *ch = NULL;
     if (ds_simulate(&r->model, dampers, r->model.n_mounts, &r->road, &r->sim, &ch, &err) != DS_OK) {
         serve_request_free(r);
@@ -197,7 +290,8 @@ static void api_simulate(serve_state *s, const json_t *req, serve_reply *out)
     if (is_step && ds_step_metrics_compute(&r.model, ch, r.road.amplitude, &metrics, &err) != DS_OK) {
         reply_status(out, &err);
     } else {
-        reply_json(out, ds_json_simulate_doc(&r.model, &r.damper, &r.road, &r.sim, ch, is_step ? &metrics : NULL));
+        json_t *root = ds_json_simulate_doc(&r.model, &r.damper, &r.road, &r.sim, ch, is_step ? &metrics : NULL);
+        reply_json(out, with_mounts(root, &r));
     }
     ds_channels_free(ch);
     serve_request_free(&r);
@@ -272,7 +366,7 @@ static void api_sweep(serve_state *s, const json_t *req, serve_reply *out)
     char msg[300];
     const double nyquist = 0.5 * r.sim.rate;
     ds_damper dampers[DS_MAX_MOUNTS];
-    fill_dampers(&r.damper, dampers);
+    fill_dampers(&r, dampers);
     if (!r.road_given || r.road.kind != DS_ROAD_SWEEP) {
         serve_reply_error(out, 400, "sweep", "sweep needs sweep F0:F1:T (Hz, Hz, s) with amplitude A (m) or velocity V (m/s)");
     } else if (!(r.road.f1_hz < nyquist)) {
@@ -305,7 +399,7 @@ static void api_sweep(serve_state *s, const json_t *req, serve_reply *out)
             reply_status(out, &err);
         } else {
             json_t *input = ds_json_input(&r.model, &r.road, &r.sim, res->run->n);
-            reply_json(out, ds_json_sweep(&r.model, &r.damper, input, res));
+            reply_json(out, with_mounts(ds_json_sweep(&r.model, &r.damper, input, res), &r));
             ds_sweep_result_free(res);
         }
     }
@@ -344,7 +438,7 @@ static void api_equiv(serve_state *s, const json_t *req, serve_reply *out)
     double *v_amp = malloc(r.n_freq * nm * sizeof *v_amp);
     double *c_eq = malloc(r.n_freq * nm * sizeof *c_eq);
     ds_damper dampers[DS_MAX_MOUNTS];
-    fill_dampers(&r.damper, dampers);
+    fill_dampers(&r, dampers);
     json_t *root = NULL;
     if (pts == NULL || v_amp == NULL || c_eq == NULL) {
         serve_reply_error(out, 500, "points", "out of memory");
@@ -629,6 +723,21 @@ static void api_info(serve_state *s, serve_reply *out)
         json_object_set_new(models, ds_model_kind_name((ds_model_kind)k), list);
     }
     json_object_set_new(root, "models", models);
+    /* Each model's mounts, in the order of its dampers (the names mount-damper takes, with the groups). */
+    json_t *mounts = json_object();
+    for (int k = 0; k < DS_MODEL_COUNT; k++) {
+        ds_vehicle v;
+        ds_model m;
+        ds_vehicle_default(&v, (ds_model_kind)k);
+        json_t *list = json_array();
+        if (ds_model_build(&m, &v, NULL) == DS_OK) {
+            for (size_t j = 0; j < m.n_mounts; j++) {
+                json_array_append_new(list, json_string(m.mount[j]));
+            }
+        }
+        json_object_set_new(mounts, ds_model_kind_name((ds_model_kind)k), list);
+    }
+    json_object_set_new(root, "mounts", mounts);
     json_t *limits = json_object();
     json_object_set_new(limits, "body_bytes", json_integer(SERVE_MAX_BODY));
     json_object_set_new(limits, "samples", json_integer(SERVE_MAX_SAMPLES));
@@ -695,7 +804,7 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
     if (strcmp(kind, "sweep") == 0 && q.road_given && q.road.kind == DS_ROAD_SWEEP && !q.duration_given) {
         /* The record the run will take: the sweep and its ring-out, as api_sweep sizes it. */
         ds_damper dampers[DS_MAX_MOUNTS];
-        fill_dampers(&q.damper, dampers);
+        fill_dampers(&q, dampers);
         const double t = ds_metrics_sweep_duration(&q.model, dampers, q.model.n_mounts, &q.road);
         oversized = !(floor(t * q.sim.rate + 1e-9) + 1.0 <= (double)SERVE_MAX_SAMPLES);
     }

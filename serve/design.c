@@ -84,6 +84,10 @@ static int problem(serve_state *s, const json_t *req, ds_design_problem *p, serv
     if (st != DS_OK) {
         return fail(out, &err);
     }
+    if (r.any_mount_given) {
+        serve_request_free(&r);
+        return bad(out, "mount-damper", "mount-damper does not apply to a design: it keeps one curve at every mount");
+    }
     ds_design_problem_init(p);
     p->vehicle = r.vehicle;
     p->base = r.damper;

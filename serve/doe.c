@@ -193,7 +193,7 @@ void serve_doe_run(serve_state *s, const json_t *req, const serve_watch *w, serv
     ds_error_clear(&err);
     ds_damper dampers[DS_MAX_MOUNTS];
     for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
-        dampers[j] = r->damper;
+        dampers[j] = r->dampers[j]; /* the base curve, or a mount-damper's */
     }
     ds_doe_result *res = NULL;
     if (ds_doe_simulate_mounts(a->factors, a->n_factors, &r->vehicle, dampers, r->model.n_mounts, &r->road, &r->sim, a->responses,

@@ -39,7 +39,7 @@ static int is_vehicle_param(const char *key)
     }
     return 0;
 }
-static const char *const car_keys[] = {"model", "cs", "rebound", "compression", "damper-table", NULL};
+static const char *const car_keys[] = {"model", "cs", "rebound", "compression", "damper-table", "mount-damper", NULL};
 static const char *const input_keys[] = {"step",     "ramp", "sweep",    "sweep-law",   "amplitude", "velocity",
                                          "duration", "rate", "substeps", "input-order", NULL};
 static const char *const grid_keys[] = {"freq", "fmin", "fmax", "points", NULL};
@@ -567,6 +567,64 @@ static ds_status read_sweep(const json_t *root, serve_request *r, ds_error *err)
     return DS_OK;
 }
 
+/* "mount-damper": "MOUNT=SPEC" or a list of them, over the base curve at every mount (the CLI's
+ * --mount-damper: same names, same order rule, same messages). */
+static ds_status read_mounts(const json_t *root, serve_request *r, ds_error *err)
+{
+    for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+        r->dampers[j] = r->damper;
+    }
+    const json_t *v = json_object_get(root, "mount-damper");
+    if (v == NULL) {
+        return DS_OK;
+    }
+    const size_t n = json_is_array(v) ? json_array_size(v) : 1;
+    if (!(json_is_string(v) || json_is_array(v)) || n > 4 * DS_MAX_MOUNTS) {
+        return ds_error_set(err, DS_EINVAL, "mount-damper", NAN,
+                            "mount-damper: must be MOUNT=SPEC or a list of at most %d of them", 4 * DS_MAX_MOUNTS);
+    }
+    char names[160];
+    ds_model_mount_names(&r->model, names, sizeof names);
+    for (size_t k = 0; k < n; k++) {
+        const json_t *item = json_is_array(v) ? json_array_get(v, k) : v;
+        if (!json_is_string(item)) {
+            return ds_error_set(err, DS_EINVAL, "mount-damper", NAN, "mount-damper[%zu]: must be MOUNT=SPEC", k);
+        }
+        const char *text = json_string_value(item);
+        const char *eq = strchr(text, '=');
+        char mount[32];
+        const size_t len = eq != NULL ? (size_t)(eq - text) : 0;
+        if (eq == NULL || len == 0 || len >= sizeof mount || eq[1] == '\0') {
+            return ds_error_set(err, DS_EINVAL, "mount-damper", NAN,
+                                "mount-damper %.60s: must be MOUNT=SPEC, MOUNT one of the %s model's: %s", text,
+                                ds_model_kind_name(r->model.kind), names);
+        }
+        memcpy(mount, text, len);
+        mount[len] = '\0';
+        int sel[DS_MAX_MOUNTS];
+        if (ds_model_mount_select(&r->model, mount, sel) == 0) {
+            return ds_error_set(err, DS_EINVAL, "mount-damper", NAN,
+                                "mount-damper %.60s: the %s model has no mount '%s' (its mounts: %s)", text,
+                                ds_model_kind_name(r->model.kind), mount, names);
+        }
+        ds_damper d;
+        if (ds_damper_spec_parse(eq + 1, &d, err) != DS_OK) {
+            char pre[96];
+            snprintf(pre, sizeof pre, "mount-damper %.60s", text);
+            ds_error_prefix(err, pre);
+            snprintf(err->param, sizeof err->param, "mount-damper");
+            return err->code;
+        }
+        for (size_t j = 0; j < r->model.n_mounts; j++) {
+            if (sel[j]) {
+                r->dampers[j] = d;
+                r->any_mount_given = 1;
+            }
+        }
+    }
+    return DS_OK;
+}
+
 static ds_status read_channels(const json_t *root, serve_request *r, ds_error *err)
 {
     const json_t *list = json_object_get(root, "channels");
@@ -608,6 +666,9 @@ ds_status serve_request_read(const json_t *root, unsigned keys, const char *tabl
         }
     }
     ds_status st = read_car(root, tables_dir, r, err);
+    if (st == DS_OK) {
+        st = read_mounts(root, r, err);
+    }
     if (st == DS_OK && (keys & (SERVE_KEYS_INPUT | SERVE_KEYS_GRID | SERVE_KEYS_LAW))) {
         st = read_phase(root, r, err);
     }

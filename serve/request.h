@@ -22,7 +22,7 @@
 
 /* Which groups of keys an endpoint takes. */
 enum {
-    SERVE_KEYS_CAR = 1,     /* model, vehicle parameters, cs / rebound / compression / damper-table */
+    SERVE_KEYS_CAR = 1,     /* model, vehicle parameters, cs / rebound / compression / damper-table, mount-damper */
     SERVE_KEYS_INPUT = 2,   /* step ramp sweep sweep-law amplitude velocity phase duration rate substeps input-order */
     SERVE_KEYS_GRID = 4,    /* freq | fmin fmax points, phase */
     SERVE_KEYS_CURVE = 8,   /* vmax, points: the F-v curve */
@@ -34,7 +34,10 @@ enum {
 typedef struct serve_request {
     ds_vehicle vehicle;
     ds_model model;
-    ds_damper damper;          /* at every mount (default linear 2113.62 N s/m) */
+    ds_damper damper;          /* the base curve (default linear 2113.62 N s/m) */
+    ds_damper dampers[DS_MAX_MOUNTS]; /* per mount: the base, then "mount-damper": ["MOUNT=SPEC", ...] in
+                                         order (a later one wins on a mount both name), as the CLI's flag */
+    int any_mount_given;       /* 1 when a mount-damper was given */
     int road_given;
     ds_road road;
     ds_sim_options sim;

@@ -16,7 +16,8 @@ const KNOBS = [
 
 const state = {
   info: null,
-  current: null,     // the setting being edited
+  current: null,     // the setting being edited: {model, params, damper (every mount), mounts {MOUNT: damper}, load}
+  editing: '',       // the mount whose curve the editor shows ('' = the curve at every mount)
   baseline: null,    // {name, setting}
   candidates: [],    // [{name, setting, color}]
   results: new Map(),// request text -> answer
@@ -50,7 +51,19 @@ async function api(path, body) {
   return answer;
 }
 
-// The request fields of a setting: the CLI's flag names (numbers as text read back exactly).
+const sideText = (d) => `${d.ls},${d.hs},${d.knee}`;
+const specText = (d) => `rebound:${sideText(d.rebound)}/compression:${sideText(d.compression)}`;
+// The mounts of a setting with their own curve (only the model's own: a model change drops the others).
+function ownMounts(s) {
+  const names = (state.info && state.info.mounts[s.model]) || [];
+  return Object.keys(s.mounts || {}).filter((m) => names.includes(m));
+}
+// The curve the editor and the F-v plot show for a setting: the edited mount's own, else the base.
+function shownDamper(s) {
+  return (state.editing && s.mounts && s.mounts[state.editing] && ownMounts(s).includes(state.editing)) ? s.mounts[state.editing] : s.damper;
+}
+// The request fields of a setting: the CLI's flag names (numbers as text read back exactly); mounts with
+// their own curve as mount-damper MOUNT=SPEC (the CLI's --mount-damper).
 function carFields(s) {
   const f = { model: s.model };
   for (const [k, v] of Object.entries(s.params)) f[k] = v;
@@ -62,6 +75,16 @@ function carFields(s) {
       f[side] = `${d.ls},${d.hs},${d.knee}`;
     }
   }
+  const own = ownMounts(s);
+  if (own.length) f['mount-damper'] = own.map((m) => `${m}=${specText(s.mounts[m])}`);
+  return f;
+}
+// The car with the shown curve at every mount: the F-v curve's request.
+function curveFields(s) {
+  const f = carFields(s);
+  delete f['mount-damper'];
+  const d = shownDamper(s);
+  if (d !== s.damper) { delete f['damper-table']; for (const side of SIDES) f[side] = sideText(d[side]); }
   return f;
 }
 function requests(s) {
@@ -71,7 +94,7 @@ function requests(s) {
   return {
     modes: ['/api/modes', car],
     frf: ['/api/frf', { ...car, ...FREQ }],
-    curve: ['/api/curve', { ...car, vmax: 0.6, points: 241 }],
+    curve: ['/api/curve', { ...curveFields(s), vmax: 0.6, points: 241 }],
     step: ['/api/simulate', { ...car, step: s.load.step, duration: s.load.duration }],
     channels: ['/api/channels', { ...car, step: s.load.step, duration: s.load.duration, channels }],
     equiv: ['/api/equiv', { ...car, velocity: s.load.velocity, ...FREQ }],
@@ -122,6 +145,9 @@ function buildVehicle() {
     const m = sel.value;
     const study = state.info.study.vehicle;
     state.current.model = m;
+    state.current.mounts = {};
+    state.editing = '';
+    buildMounts();
     state.current.params = {};
     for (const p of state.info.models[m]) state.current.params[p.name] = m === study.model ? study[p.name] : p.default;
     buildParams();
@@ -147,7 +173,10 @@ function buildDamper() {
   src.innerHTML = '';
   state.info.study.dampers.forEach((d, i) => src.append(el('option', { value: String(i) }, d.name)));
   src.onchange = () => {
-    state.current.damper = damperFromFields(state.info.study.dampers[Number(src.value)].fields);
+    const d = damperFromFields(state.info.study.dampers[Number(src.value)].fields);
+    const s = state.current;
+    if (state.editing && s.mounts[state.editing] && !d.table) s.mounts[state.editing] = { rebound: d.rebound, compression: d.compression };
+    else s.damper = d;
     syncDamper();
     changed();
   };
@@ -160,7 +189,7 @@ function buildDamper() {
       const num = el('input', { type: 'number', id: `${side}-${k.key}-value`, min: k.min, max: k.max, step: 'any' });
       const set = (x, from) => {
         if (!Number.isFinite(x)) return;
-        state.current.damper[side][k.key] = x;
+        shownDamper(state.current)[side][k.key] = x;
         if (from !== range) range.value = String(x);
         if (from !== num) num.value = String(x);
         changed();
@@ -188,8 +217,41 @@ function buildDamper() {
   });
   syncDamper();
 }
+// The mount editor: which curve the sliders edit (every mount, or one mount's own curve, made from the
+// base curve the first time that mount is chosen) and a reset of the mounts' own curves.
+function buildMounts() {
+  const sel = $('damper-mount');
+  const names = state.info.mounts[state.current.model] || [];
+  sel.innerHTML = '';
+  sel.append(el('option', { value: '' }, 'every mount'));
+  if (names.length > 1) for (const m of names) sel.append(el('option', { value: m }, `mount ${m}`));
+  sel.disabled = names.length < 2;
+  sel.value = state.editing;
+  sel.onchange = () => {
+    state.editing = sel.value;
+    const s = state.current;
+    if (state.editing && !s.mounts[state.editing]) {
+      if (s.damper.table) { showError('a mount curve starts from a knee curve: choose one first, not a dyno table'); state.editing = ''; sel.value = ''; return; }
+      s.mounts[state.editing] = clone({ rebound: s.damper.rebound, compression: s.damper.compression });
+    }
+    syncDamper();
+    changed();
+  };
+  $('reset-mounts').onclick = () => {
+    state.current.mounts = {};
+    state.editing = '';
+    sel.value = '';
+    syncDamper();
+    changed();
+  };
+}
+function mountNote() {
+  const own = ownMounts(state.current);
+  $('mount-note').textContent = own.length ? `own curves: ${own.map((m) => `${m} ${specText(state.current.mounts[m])}`).join('; ')}` : '';
+}
 function syncDamper() {
-  const d = state.current.damper;
+  const d = shownDamper(state.current);
+  mountNote();
   for (const side of SIDES) {
     for (const k of KNOBS) {
       $(`${side}-${k.key}`).value = String(d[side][k.key]);
@@ -228,9 +290,10 @@ function buildCompare() {
   };
 }
 function describe(s) {
-  if (s.damper.table) return `table ${s.damper.table}`;
+  const own = ownMounts(s).map((m) => ` | ${m}: R ${s.mounts[m].rebound.ls}/${s.mounts[m].rebound.hs}@${s.mounts[m].rebound.knee}`).join('');
+  if (s.damper.table) return `table ${s.damper.table}${own}`;
   const r = s.damper.rebound, c = s.damper.compression;
-  return `R ${r.ls}/${r.hs}@${r.knee} C ${c.ls}/${c.hs}@${c.knee}`;
+  return `R ${r.ls}/${r.hs}@${r.knee} C ${c.ls}/${c.hs}@${c.knee}${own}`;
 }
 function renderCandidates() {
   const ul = $('candidates');
@@ -256,6 +319,7 @@ function renderCandidates() {
 let pending = false;
 function changed() {
   state.seq++;
+  if (state.info) mountNote();
   if (pending) return;
   pending = true;
   requestAnimationFrame(() => { pending = false; update(); });
@@ -337,7 +401,6 @@ function draw(shown) {
   }, fvData);
 
   // Transmissibility: linear at v = 0 (solid) and quasi-linear (dashed) per setting.
-  const half = !state.current.model.startsWith('quarter');
   for (const [id, pick] of [['plot-body', (f) => f.transmissibility], ['plot-wheel', (f) => (wheelKey(f) ? f[wheelKey(f)] : null)]]) {
     const f = shown[0].res.frf.frequency_hz;
     const s = [{ label: 'f [Hz]' }];
@@ -354,11 +417,11 @@ function draw(shown) {
     }
     // The exact swept-sine estimate of each setting whose sweep has run, as points (every few bins).
     let data = d, ser = s;
-    const chName = id === 'plot-body' ? (half ? 'bounce_displacement' : 'body_displacement') : wheelChannel();
+    const chOf = (x) => (id === 'plot-body' ? `${x.setting.model.startsWith('quarter') ? 'body' : 'bounce'}_displacement` : wheelChannel(x.setting.model));
     const extra = [];
     for (const x of shown) {
       const sw = state.sweeps.get(sweepKey(x.setting));
-      const est = sw && sw.tfestimate[chName];
+      const est = sw && chOf(x) && sw.tfestimate[chOf(x)];
       if (!est) continue;
       const fx = sw.tfestimate.frequency_hz;
       const keep = [];
@@ -374,15 +437,16 @@ function draw(shown) {
   }
 
   // Step time histories.
-  const body = half ? 'bounce' : 'body';
-  for (const [id, ch, unit] of [['plot-step', `${body}_displacement`, 'm'], ['plot-acc', `${body}_acceleration`, 'm/s²']]) {
+  // Each setting's own body channel (the baseline may be another model: body for quarter cars, bounce else).
+  const bodyOf = (x) => (x.setting.model.startsWith('quarter') ? 'body' : 'bounce');
+  for (const [id, what, unit] of [['plot-step', 'displacement', 'm'], ['plot-acc', 'acceleration', 'm/s²']]) {
     const t = shown[0].res.channels.channels.time.data;
     const s = [{ label: 't [s]' }];
     const d = [t];
     const tables = [];
     for (const x of shown) {
       s.push(series(x));
-      tables.push([x.res.channels.channels.time.data, x.res.channels.channels[ch].data]);
+      tables.push([x.res.channels.channels.time.data, x.res.channels.channels[`${bodyOf(x)}_${what}`].data]);
     }
     const joined = tables.every((tb) => tb[0].length === t.length) ? [t, ...tables.map((tb) => tb[1])] : uPlot.join(tables);
     chart(id, { series: s, scales: { x: { time: false } }, axes: [{ label: 't [s]' }, { label: unit, size: 60 }] }, joined.length ? joined : d);
@@ -412,7 +476,7 @@ function placeKnees(u) {
   const over = u.over;
   for (const side of SIDES) {
     let h = over.querySelector(`.knee[data-side=${side}]`);
-    const d = state.current.damper;
+    const d = shownDamper(state.current);
     if (d.table) { if (h) h.remove(); continue; }
     if (!h) {
       h = el('div', { class: 'knee', 'data-side': side, title: `${side} knee: drag` });
@@ -427,7 +491,7 @@ function placeKnees(u) {
         const vel = Math.abs(u.posToVal(ev.clientX - r.left, 'x'));
         const force = Math.abs(u.posToVal(ev.clientY - r.top, 'y'));
         if (!(vel > 0.005)) return;
-        const s = state.current.damper[side];
+        const s = shownDamper(state.current)[side];
         s.knee = Number(vel.toPrecision(4));
         s.ls = Number((force / s.knee).toPrecision(5));
         syncDamper();
@@ -520,8 +584,7 @@ function drawPareto() {
 function sweepKey(setting) {
   return JSON.stringify([carFields(setting), setting.load.velocity]);
 }
-function wheelChannel() {
-  const m = state.current.model;
+function wheelChannel(m = state.current.model) {
   return m === 'quarter1' ? null : m === 'quarter2' ? 'wheel_displacement' : m === 'half-roll' ? 'left_wheel_displacement' : 'front_wheel_displacement';
 }
 function bandLabel(b) { return `${b.lo_hz}-${b.hi_hz} Hz`; }
@@ -662,6 +725,7 @@ async function startJob(kind, request, done) {
   const poll = async () => {
     if (!state.job || state.job.id !== a.id) return;
     const st = await (await fetch(`/api/jobs/${a.id}`)).json();
+    if (!state.job || state.job.id !== a.id) return; // cancelled while asking
     $('job-progress').max = st.total || 1;
     $('job-progress').value = st.done || 0;
     if (st.state === 'running') {
@@ -719,7 +783,9 @@ function buildJobs() {
   };
   $('run-design').onclick = () => {
     const list = (id) => $(id).value.split(/[,;]\s*(?=[a-z_]+[=.])/i).map((x) => x.trim()).filter(Boolean);
-    const req = { ...carFields(state.current), step: state.current.load.step, duration: state.current.load.duration,
+    const car = carFields(state.current);
+    delete car['mount-damper']; // a design keeps one curve at every mount
+    const req = { ...car, step: state.current.load.step, duration: state.current.load.duration,
                   free: list('design-free'), target: $('design-target').value.split(';').map((x) => x.trim()).filter(Boolean),
                   budget: 200 };
     req.budget = Number($('design-budget').value) || 200;
@@ -763,6 +829,11 @@ function studyYaml() {
       const x = d.setting.damper[side];
       lines.push(`    ${side}: {ls: ${x.ls}, hs: ${x.hs}, knee: ${x.knee}}`);
     }
+  }
+  for (const d of all) {
+    const own = ownMounts(d.setting);
+    // Study files take one curve at every mount; a mount's own curve is the CLI's --mount-damper.
+    if (own.length) lines.push(`# ${d.name}: ${own.map((m) => `--mount-damper ${m}=${specText(d.setting.mounts[m])}`).join(' ')}`);
   }
   lines.push('load_cases:', '  step:', `    step: ${s.load.step}`, `    duration: ${s.load.duration}`);
   lines.push('analyses:', '  modes: true', '  frf: {fmin: 0.1, fmax: 30, points: 300}', '  step: {load_case: step}');
@@ -815,6 +886,7 @@ async function start() {
   state.current = {
     model: st.vehicle.model, params,
     damper: damperFromFields(knee ? knee.fields : { cs: 2113.62 }),
+    mounts: {},
     load: { step: step ? step.fields.step : 0.05, duration: step ? step.fields.duration : 5,
             velocity: sweep && sweep.fields.velocity !== undefined ? sweep.fields.velocity : 0.3 },
   };
@@ -822,6 +894,7 @@ async function start() {
   buildVehicle();
   buildLoad();
   buildDamper();
+  buildMounts();
   if (knee) $('damper-source').value = String(st.dampers.indexOf(knee));
   buildCompare();
   buildJobs();

@@ -32,7 +32,7 @@ function check(ok, name, detail) {
 function flags(req) {
   const out = [];
   for (const [k, v] of Object.entries(req)) {
-    if (k === 'factor' || k === 'response') v.forEach((x) => out.push(`--${k}`, x));
+    if (k === 'factor' || k === 'response' || k === 'mount-damper') v.forEach((x) => out.push(`--${k}`, x));
     else if (v === true) out.push(`--${k}`);
     else out.push(`--${k}`, Array.isArray(v) ? v.map(String).join(',') : String(v));
   }
@@ -58,6 +58,19 @@ try {
     ['modes', { model: 'half-pitch', speed: 17.5, rebound: '2536.344', compression: '1690.896' }],
     ['modes', { model: 'full', 'k-front': 25000, ...knee }],
     ['frf', { model: 'full', points: 20 }],
+    ['modes', { ...knee, equivalent: 'harmonic:0.3' }],
+    ['modes', { model: 'full', ...knee, equivalent: 'gaussian:0.2' }],
+    ['frf', { ...knee, 'quasi-linear': true, velocity: 0.2, points: 30 }],
+    ['frf', { model: 'half-roll', ...knee, 'quasi-linear': true, amplitude: 0.01, phase: 'anti', fmin: 0.5, fmax: 12, points: 20 }],
+    ['frf', { model: 'full', ...knee, 'quasi-linear': true, velocity: 0.1, points: 12 }],
+    ['modes', { model: 'full', ...knee, 'mount-damper': ['front=rebound:3500,1400,0.1/compression:1700,700,0.1', 'rl=2500'] }],
+    ['modes', { model: 'half-pitch', 'mount-damper': ['rear=2500'], equivalent: 'harmonic:0.2' }],
+    ['frf', { model: 'half-roll', 'mount-damper': ['left=3000'], points: 20 }],
+    ['frf', { model: 'half-pitch', ...knee, 'mount-damper': ['rear=1800'], 'quasi-linear': true, velocity: 0.2, points: 15 }],
+    ['simulate', { model: 'half-pitch', step: 0.04, duration: 2, 'mount-damper': ['rear=rebound:3000,1200,0.1/compression:1500,600,0.1'] }],
+    ['sweep', { model: 'half-roll', sweep: '0.5:10:20', velocity: 0.05, rate: 200, 'mount-damper': ['right=2500'] }],
+    ['doe', { model: 'half-pitch', step: 0.04, duration: 2, rebound: '2113.62,1000,0.1', 'mount-damper': ['rear=rebound:2500,1000,0.1/compression:1500,600,0.1'],
+              factor: ['ls=1500:3000', 'm=900:1100'] }],
     ['simulate', { model: 'full', step: 0.03, duration: 1 }],
     ['frf', { fmin: 0.5, fmax: 15, points: 37, ...knee }],
     ['frf', { freq: [0.5, 1.1, 10, 11.3] }],
@@ -237,6 +250,15 @@ try {
     ['/api/frf', { points: 1000000 }, 'points', 'too many frequencies'],
     ['/api/frf', { fmin: 10, fmax: 1 }, 'fmin', 'fmin above fmax'],
     ['/api/frf', { phase: 'anti' }, 'phase', 'phase on a quarter car'],
+    ['/api/modes', { equivalent: 'harmonic:-1' }, 'equivalent', 'a bad equivalent level'],
+    ['/api/modes', { model: 'half-roll', 'mount-damper': ['front=2000'] }, 'mount-damper', 'a mount the model lacks'],
+    ['/api/modes', { model: 'half-roll', 'mount-damper': 'left=abc' }, 'mount-damper', 'a bad curve at a mount'],
+    ['/api/modes', { model: 'half-roll', 'mount-damper': ['left'] }, 'mount-damper', 'a mount-damper without its curve'],
+    ['/api/design', { model: 'half-roll', step: 0.05, 'mount-damper': ['left=2500'], free: 'ls=1500:4000', minimize: 'bounce.peak' }, 'mount-damper', 'a mount-damper in a design'],
+    ['/api/modes', { equivalent: 0.3 }, 'equivalent', 'a number for the equivalent level'],
+    ['/api/frf', { 'quasi-linear': true }, 'quasi-linear', 'quasi-linear without its road'],
+    ['/api/frf', { 'quasi-linear': 'yes', velocity: 0.2 }, 'quasi-linear', 'quasi-linear not a boolean'],
+    ['/api/frf', { velocity: 0.2 }, 'velocity', 'a road velocity without quasi-linear'],
     ['/api/simulate', { step: 0.05, duration: 10000 }, 'duration', 'an oversized run'],
     ['/api/simulate', { step: 0.05, rate: -1 }, 'rate', 'a negative rate'],
     ['/api/simulate', {}, 'step', 'no road input'],

@@ -181,6 +181,27 @@ try {
   check(job.state === 'cancelled' && job.stopped === true && job.done < 200 && /design cancelled after \d+ of \d+/.test(note),
         `the cancelled design stopped after ${job.done} of its ${job.total} evaluations; the page says "${note}"`, JSON.stringify(job));
 
+  // Any model, a curve per mount: the half-pitch car with its own rear curve; the table holds the API's modes.
+  {
+    const seq0 = await page.evaluate(() => window.dampspec.seq);
+    await page.selectOption('#model', 'half-pitch');
+    await page.selectOption('#damper-mount', 'rear');
+    await page.fill('#rebound-ls-value', '4500');
+    await page.waitForFunction((seq) => document.body.dataset.state === 'ready' && window.dampspec.last.seq > seq &&
+                                        window.dampspec.last.seq === window.dampspec.seq, seq0, { timeout: WAIT_MS });
+    const m = await page.evaluate(() => {
+      const cur = window.dampspec.last.shown.find((x) => x.name === 'current');
+      const cell = (k) => document.querySelector(`#metrics tr[data-metric="${k}"] td[data-col=current]`)?.dataset.value;
+      return { req: cur.res.requests.modes[1], pitch: cell('pitch zeta'), bounce: cell('bounce zeta') };
+    });
+    const api = await (await fetch(server.url + '/api/modes', { method: 'POST', body: JSON.stringify(m.req) })).json();
+    const z = (label) => String(api.modes.find((x) => x.label === label).zeta);
+    check(m.req.model === 'half-pitch' && m.req['mount-damper'].length === 1 && m.req['mount-damper'][0].startsWith('rear=rebound:4500,') &&
+          api.mount_dampers && m.pitch === z('pitch') && m.bounce === z('bounce'),
+          'a half-pitch car with its own rear curve: the request names the mount, the table holds the API\'s zetas',
+          JSON.stringify(m));
+  }
+
   await page.screenshot({ path: path.join(scratch, 'serve.png'), fullPage: false });
   await page.screenshot({ path: path.join(scratch, 'serve-full.png'), fullPage: true });
   check(outside.length === 0, 'nothing was fetched from outside the server', outside.join(' '));
