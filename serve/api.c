@@ -792,6 +792,19 @@ int serve_api_job_check(serve_state *s, const char *kind, const json_t *req, ser
     if (strcmp(kind, "doe") == 0) {
         return serve_doe_check(s, req, out);
     }
+    if (strcmp(kind, "modes") == 0 || strcmp(kind, "frf") == 0) {
+        /* Answered in milliseconds (at most SERVE_MAX_POINTS frequencies): checked by answering it, so
+           equivalent and quasi-linear are read exactly as the endpoint reads them. */
+        serve_reply tmp;
+        memset(&tmp, 0, sizeof tmp);
+        r->fn(s, req, &tmp);
+        if (tmp.status != 200) {
+            *out = tmp;
+            return -1;
+        }
+        free(tmp.body);
+        return 0;
+    }
     serve_request q;
     ds_error err;
     ds_error_clear(&err);

@@ -119,6 +119,22 @@ try {
           'a design job\'s progress counts its exact evaluations', JSON.stringify(fin) + ` evaluations ${evals}`);
   }
 
+  // A quasi-linear frf as a job: the endpoint's keys, the CLI's answer.
+  {
+    const req = { ...knee, 'quasi-linear': true, velocity: 0.25, points: 25 };
+    const job = JSON.parse((await post(server, '/api/jobs', { kind: 'frf', request: req })).text);
+    let st = 'running';
+    for (let i = 0; i < 400 && st === 'running'; i++) {
+      st = JSON.parse(await (await fetch(`${server.url}/api/jobs/${job.id}`)).text()).state;
+      if (st === 'running') await new Promise((r) => setTimeout(r, 10));
+    }
+    const res = await (await fetch(`${server.url}/api/jobs/${job.id}/result`)).text();
+    check(st === 'done' && res === cli('frf', flags(req)), 'a quasi-linear frf job equals dampspec frf --quasi-linear --json');
+    await fetch(`${server.url}/api/jobs/${job.id}`, { method: 'DELETE' });
+    const bad = await post(server, '/api/jobs', { kind: 'modes', request: { equivalent: 'harmonic:0' } });
+    check(bad.status === 400 && JSON.parse(bad.text).field === 'equivalent', 'a modes job with a bad equivalent level: 400 naming it');
+  }
+
   // A DoE job: progress counts its runs; the result equals dampspec doe --json.
   {
     const req = { step: 0.05, duration: 2, rebound: '2113.62,1000,0.1', factor: ['hs=500:2000', 'ls=1500:4000', 'knee=0.05:0.15'] };
