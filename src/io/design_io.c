@@ -270,23 +270,23 @@ ds_status ds_design_plot_band(const ds_design_result *r, const char *path, ds_pl
     size_t m = 0;
     for (size_t i = r->n_spec; i-- > 0;) {
         lo_v[m] = -r->spec[i].velocity;
-        nom_f[m] = r->spec[i].compression;
-        lo_f[m] = r->spec[i].compression_min;
-        hi_f[m++] = r->spec[i].compression_max;
+        nom_f[m] = 1e-3 * r->spec[i].compression; /* kN */
+        lo_f[m] = 1e-3 * r->spec[i].compression_min;
+        hi_f[m++] = 1e-3 * r->spec[i].compression_max;
     }
     lo_v[m] = 0.0;
     nom_f[m] = lo_f[m] = hi_f[m] = 0.0;
     m++;
     for (size_t i = 0; i < r->n_spec; i++) {
         lo_v[m] = r->spec[i].velocity;
-        nom_f[m] = r->spec[i].rebound;
-        lo_f[m] = r->spec[i].rebound_min;
-        hi_f[m++] = r->spec[i].rebound_max;
+        nom_f[m] = 1e-3 * r->spec[i].rebound;
+        lo_f[m] = 1e-3 * r->spec[i].rebound_min;
+        hi_f[m++] = 1e-3 * r->spec[i].rebound_max;
     }
     for (size_t i = 0; i < NC; i++) {
         v[i] = -vmax + 2.0 * vmax * (double)i / (NC - 1);
-        f[i] = ds_damper_force(&r->best.damper, v[i]);
-        fo[i] = ds_damper_force(&r->optimum.damper, v[i]);
+        f[i] = 1e-3 * ds_damper_force(&r->best.damper, v[i]);
+        fo[i] = 1e-3 * ds_damper_force(&r->optimum.damper, v[i]);
     }
     const int moved = r->nominal_scale[0] != 1.0 || r->nominal_scale[1] != 1.0;
     char title[160];
@@ -304,7 +304,7 @@ ds_status ds_design_plot_band(const ds_design_result *r, const char *path, ds_pl
     ds_plot_panel_init(&pn);
     pn.title = title;
     pn.xlabel = "damper velocity v [m/s] (rebound > 0)";
-    pn.ylabel = "damper force F [N]";
+    pn.ylabel = "damper force F [kN]";
     pn.series = s;
     pn.n_series = moved ? 5 : 4;
     pn.lines = zero;

@@ -134,7 +134,7 @@ ds_status rp_fv_figure(rctx *c)
     vmax = rp_nice_ceil(vmax);
     enum { NV = 801 };
     double *v = malloc(NV * sizeof *v), *f = malloc(NV * s->n_dampers * sizeof *f);
-    double *fp = malloc(NV * s->n_dampers * sizeof *fp); /* plotted force: N or kN */
+    double *fp = malloc(NV * s->n_dampers * sizeof *fp); /* plotted force [kN] */
     if (v == NULL || f == NULL || fp == NULL) {
         free(v);
         free(f);
@@ -150,16 +150,12 @@ ds_status rp_fv_figure(rctx *c)
     for (size_t k = 0; k < NV; k++) {
         v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
     }
-    double fmax = 0;
     for (size_t i = 0; i < s->n_dampers; i++) {
         for (size_t k = 0; k < NV; k++) {
             f[i * NV + k] = ds_damper_force(&s->dampers[i].damper, v[k]);
-            if (fabs(f[i * NV + k]) > fmax) {
-                fmax = fabs(f[i * NV + k]);
-            }
         }
     }
-    double fscale = fmax > 2000 ? 1e-3 : 1; /* kN beyond ~2 kN: fewer digits on the axis */
+    const double fscale = 1e-3; /* kN on every F-v chart (the spec band's and the requirement chart's too) */
     for (size_t k = 0; k < NV * s->n_dampers; k++) {
         fp[k] = f[k] * fscale;
     }
@@ -191,7 +187,7 @@ ds_status rp_fv_figure(rctx *c)
     ds_plot_panel_init(&p);
     p.title = "Damper force-velocity curves (rebound v > 0, force positive in rebound)";
     p.xlabel = "damper velocity v = xdot_s - xdot_u [m/s]";
-    p.ylabel = fscale < 1 ? "damper force F [kN]" : "damper force F [N]";
+    p.ylabel = "damper force F [kN]";
     p.xmin = -vmax;
     p.xmax = vmax;
     p.series = series;

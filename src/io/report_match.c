@@ -164,6 +164,8 @@ ds_status rp_match(rctx *c)
         size_t np = 3;
         /* Step responses of the matched cars (thesis Fig. 4.10): body lines coincide, wheels differ. */
         ds_plot_series bs[DS_STUDY_MAX_RATIOS], ws[DS_STUDY_MAX_RATIOS];
+        double *mm[DS_STUDY_MAX_RATIOS][2] = {{NULL}}; /* displacements in mm, for the plot */
+        int oom = 0;
         char lab[DS_STUDY_MAX_RATIOS][32];
         size_t nruns = 0;
         for (size_t i = 0; i < n; i++) {
@@ -184,6 +186,18 @@ ds_status rp_match(rctx *c)
                 ws[nruns].n = 0;
                 ws[nruns].x = ws[nruns].y = bs[nruns].y;
             }
+            for (int q = 0; q < 2; q++) {
+                ds_plot_series *se = q ? &ws[nruns] : &bs[nruns];
+                mm[nruns][q] = se->n > 0 && se->y != NULL ? malloc(se->n * sizeof(double)) : NULL;
+                for (size_t k = 0; mm[nruns][q] != NULL && k < se->n; k++) {
+                    mm[nruns][q][k] = 1e3 * se->y[k];
+                }
+                if (mm[nruns][q] != NULL) {
+                    se->y = mm[nruns][q];
+                } else if (se->n > 0) {
+                    oom = 1;
+                }
+            }
             nruns++;
         }
         if (nruns > 0) {
@@ -191,14 +205,14 @@ ds_status rp_match(rctx *c)
             ds_plot_panel_init(&p[4]);
             p[3].title = "Body displacement of the matched cars (step)";
             p[3].xlabel = "time t [s]";
-            p[3].ylabel = "x_body [m]";
+            p[3].ylabel = "body displacement x_s [mm]";
             p[3].series = bs;
             p[3].n_series = nruns;
             p[3].xmax = step->sim.duration < 2 ? step->sim.duration : 2;
             p[3].legend = DS_LEGEND_BOTTOM_RIGHT;
             p[4].title = "Wheel displacement of the matched cars (step)";
             p[4].xlabel = "time t [s]";
-            p[4].ylabel = "x_wheel [m]";
+            p[4].ylabel = "wheel displacement x_u [mm]";
             p[4].series = ws;
             p[4].n_series = nruns;
             p[4].xmax = step->sim.duration < 2 ? step->sim.duration : 1;
@@ -206,10 +220,14 @@ ds_status rp_match(rctx *c)
             np = 5;
         }
         ds_plot_figure fig = {p, np, 2, FIG_W, np > 3 ? 1000 : 680};
-        st = rp_figure(
-            c, "matching", &fig,
-            "Matched spring rate and damping against the sprung-mass ratio, the damping ratios they give, and "
-            "the step responses of the matched cars.");
+        st = oom ? rp_oom(c, "match")
+                 : rp_figure(c, "matching", &fig,
+                             "Matched spring rate and damping against the sprung-mass ratio, the damping ratios they "
+                             "give, and the step responses of the matched cars.");
+        for (size_t i = 0; i < nruns; i++) {
+            free(mm[i][0]);
+            free(mm[i][1]);
+        }
         if (st == DS_OK) {
             static const char *const header[] = {"mass ratio [-]",
                                                  "k_new [N/m]",

@@ -116,7 +116,7 @@ ds_status rp_requirement(rctx *c)
     double v[NV], fref[NV];
     for (size_t k = 0; k < NV; k++) {
         v[k] = -vmax + 2 * vmax * (double)k / (NV - 1);
-        fref[k] = ds_damper_force(mid, v[k]);
+        fref[k] = 1e-3 * ds_damper_force(mid, v[k]); /* kN */
     }
     double(*freq)[2][NV] = calloc(nb, sizeof *freq);
     ds_plot_panel *p = calloc(nb, sizeof *p);
@@ -138,7 +138,7 @@ ds_status rp_requirement(rctx *c)
                 double a = fabs(v[k]), sgn = v[k] < 0 ? -1 : 1;
                 double f = a <= knee ? g_ls * mid->rebound.ls * a
                                      : g_ls * mid->rebound.ls * knee + g_hs * mid->rebound.hs * (a - knee);
-                freq[b][w][k] = sgn * f;
+                freq[b][w][k] = 1e-3 * sgn * f; /* kN */
             }
         }
         se[b][0] = (ds_plot_series){"DoE centre curve", v, fref, NV, DS_PLOT_LINE, 7};
@@ -148,7 +148,7 @@ ds_status rp_requirement(rctx *c)
         snprintf(titles[b], sizeof titles[b], "sector %g-%g Hz", lo[b], hi[b]);
         p[b].title = titles[b];
         p[b].xlabel = "damper velocity v [m/s]";
-        p[b].ylabel = "damper force F [N]";
+        p[b].ylabel = "damper force F [kN]";
         p[b].series = se[b];
         p[b].n_series = 3;
         p[b].lines = knees;

@@ -269,10 +269,27 @@ static void sweep_tables(rctx *c, const sweep_view *v, char gtext[][32])
 
 /* Band RMS bars (one panel per response, sectors on the x axis, one bar per damper), the band mean chart
  * and band_rms.csv. */
+/* The bar values of response r scaled to its engineering unit (metres as millimetres) into out[nd * nb]. */
+static const char *band_values_eng(const sweep_view *v, size_t r, const double *values, double *out)
+{
+    size_t idx = ds_channels_index(v->runs[0], v->resp[r]);
+    const char *unit = v->runs[0]->unit[idx];
+    const int mm = strcmp(unit, "m") == 0;
+    for (size_t k = 0; k < v->nd * v->nb; k++) {
+        out[k] = mm ? 1e3 * values[k] : values[k];
+    }
+    return mm ? "mm" : unit;
+}
+
 static ds_status sweep_band_charts(rctx *c, const sweep_view *v, const char *const glabels[])
 {
     const ds_study *s = c->s;
     size_t nd = v->nd, nb = v->nb, nr = v->nr;
+    double *eng = malloc(2 * (nr ? nr : 1) * nd * nb * sizeof *eng);
+    if (eng == NULL) {
+        return rp_oom(c, "sweep");
+    }
+    double *eng_mean = eng + nr * nd * nb;
     ds_plot_panel p[4];
     ds_plot_bars bars[4];
     const char *set_labels[DS_STUDY_MAX_DAMPERS];
@@ -281,12 +298,13 @@ static ds_status sweep_band_charts(rctx *c, const sweep_view *v, const char *con
         set_labels[i] = s->dampers[i].name;
     }
     for (size_t r = 0; r < nr; r++) {
-        bars[r] = (ds_plot_bars){nb, glabels, nd, set_labels, v->bvib + r * nd * nb, NULL};
+        const char *unit = band_values_eng(v, r, v->bvib + r * nd * nb, eng + r * nd * nb);
+        band_values_eng(v, r, v->bmean + r * nd * nb, eng_mean + r * nd * nb);
+        bars[r] = (ds_plot_bars){nb, glabels, nd, set_labels, eng + r * nd * nb, NULL};
         ds_plot_panel_init(&p[r]);
-        size_t idx = ds_channels_index(v->runs[0], v->resp[r]);
         snprintf(titles[r], sizeof titles[r], "%s", v->resp[r]);
         p[r].title = titles[r];
-        snprintf(yl[r], sizeof yl[r], "vibration RMS [%s]", v->runs[0]->unit[idx]);
+        snprintf(yl[r], sizeof yl[r], "vibration RMS [%s]", unit);
         p[r].ylabel = yl[r];
         p[r].xlabel = "";
         p[r].bars = &bars[r];
@@ -297,21 +315,22 @@ static ds_status sweep_band_charts(rctx *c, const sweep_view *v, const char *con
                              "Vibration per frequency sector (mean-removed RMS of the samples in the sector), one bar "
                              "per damper.");
     if (st != DS_OK) {
+        free(eng);
         return st;
     }
     /* The band mean offsets on their own chart: the same panels, the mean instead of the vibration. */
     char mt[4][96], myl[4][64];
     for (size_t r = 0; r < nr; r++) {
-        bars[r].value = v->bmean + r * nd * nb;
-        size_t idx = ds_channels_index(v->runs[0], v->resp[r]);
+        bars[r].value = eng_mean + r * nd * nb;
         snprintf(mt[r], sizeof mt[r], "%s: band mean offset", v->resp[r]);
-        snprintf(myl[r], sizeof myl[r], "band mean [%s]", v->runs[0]->unit[idx]);
+        snprintf(myl[r], sizeof myl[r], "band mean [%s]", band_values_eng(v, r, v->bmean + r * nd * nb, eng_mean + r * nd * nb));
         p[r].title = mt[r];
         p[r].ylabel = myl[r];
     }
     st = rp_figure(c, "band_mean", &fig,
                    "Band mean offset per frequency sector (the mean of the samples in the sector), one bar "
                    "per damper: non-zero where a damper's asymmetry jacks the car.");
+    free(eng);
     if (st != DS_OK) {
         return st;
     }

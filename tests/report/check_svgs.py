@@ -2,7 +2,8 @@
 # check_svgs.py: every SVG plot the report writes carries its units and no PLplot "x10^k" multiplier.
 # Writes the default study (dampspec init) and each given study with output.formats [svg], runs them, and
 # in every .svg reads the text PLplot wrote: the axis titles (the font size of the rotated y-axis titles,
-# which the x-axis titles share) must each end in a bracketed unit ("[mm]", "[-]" for a ratio), and no text
+# which the x-axis titles share) must each end in a bracketed unit ("[mm]", "[-]" for a ratio; engineering
+# units: displacements in mm and forces in kN, never a bare [m] or [N]), and no text
 # may hold a multiplier ("x10" before a superscript). usage: check_svgs.py DAMPSPEC SCRATCH [STUDY.yaml ...]
 # DS_SVG_SELFTEST=1 adds an axis title without a unit and a multiplier to one SVG: the check must then fail.
 # SPDX-License-Identifier: MIT
@@ -67,6 +68,8 @@ for out in runs:
                     print(f"{svg}: {words}")
                 if not re.search(r"\[[^\]]+\]$", words):
                     failures.append(f"{os.path.basename(out)}/{svg}: axis title '{words}' carries no unit")
+                elif re.search(r"\[(m|N)\]$", words):  # engineering units: mm for displacements, kN for forces
+                    failures.append(f"{os.path.basename(out)}/{svg}: axis title '{words}' in m or N, not mm or kN")
 for f in failures:
     print("FAIL", f)
 print(f"check_svgs: {files} SVG files, {titles} axis titles, {len(failures)} problems")
