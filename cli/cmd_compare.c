@@ -69,74 +69,6 @@ static void usage(FILE *out)
     cli_help_common(out, 1);
 }
 
-/* The rows of one load case [first, first + n). */
-static json_t *rows_json(const ds_compare_result *r, size_t first, size_t n)
-{
-    json_t *rows = json_array();
-    for (size_t m = first; m < first + n; m++) {
-        json_t *o = json_object();
-        json_object_set_new(o, "name", json_string(r->metrics[m].name));
-        json_object_set_new(o, "unit", json_string(r->metrics[m].unit));
-        const int lower = r->metrics[m].best == DS_BEST_LOWER;
-        json_object_set_new(o, "best_rule", json_string(lower ? "lower" : "none"));
-        json_object_set_new(o, "relative_of", json_string(lower ? "magnitude" : "value"));
-        json_t *values = json_object(), *rel = json_object(), *all = json_array();
-        for (size_t d = 0; d < r->n_dampers; d++) {
-            json_object_set_new(values, r->dampers[d].name, ds_json_number(r->values[m * r->n_dampers + d]));
-            json_object_set_new(rel, r->dampers[d].name, ds_json_number(r->relative_pct[m * r->n_dampers + d]));
-            if (r->is_best[m * r->n_dampers + d]) {
-                json_array_append_new(all, json_string(r->dampers[d].name));
-            }
-        }
-        json_object_set_new(o, "values", values);
-        json_object_set_new(o, "relative_pct", rel);
-        /* "best": the one best damper (null when several tie or none is); "best_all": every tied one. */
-        json_object_set_new(o, "best",
-                            r->best[m] == DS_COMPARE_NO_BEST ? json_null() : json_string(r->dampers[r->best[m]].name));
-        json_object_set_new(o, "best_all", all);
-        json_array_append_new(rows, o);
-    }
-    return rows;
-}
-
-/* Old form (one INPUT): {"model", "input", "dampers", "metrics"}; --load: {"model", "dampers",
-   "load_cases": [{"name", "input" (+ "anti_phase" on half cars), "metrics"}]}. */
-static json_t *result_json(const cli_common *c, const ds_compare_result *r, char specs[][256], int grouped)
-{
-    json_t *root = json_object();
-    json_object_set_new(root, "model", json_string(ds_model_kind_name(c->model.kind)));
-    if (!grouped) {
-        json_object_set_new(root, "input", cli_input_json(NULL, &r->cases[0].road, &r->cases[0].sim, 0));
-    }
-    json_t *dampers = json_array();
-    for (size_t d = 0; d < r->n_dampers; d++) {
-        json_t *o = json_object();
-        json_object_set_new(o, "name", json_string(r->dampers[d].name));
-        json_object_set_new(o, "spec", json_string(specs[d]));
-        json_array_append_new(dampers, o);
-    }
-    json_object_set_new(root, "dampers", dampers);
-    if (!grouped) {
-        json_object_set_new(root, "metrics", rows_json(r, 0, r->n_metrics));
-        return root;
-    }
-    json_t *cases = json_array();
-    for (size_t k = 0; k < r->n_cases; k++) {
-        const ds_compare_case *lc = &r->cases[k];
-        json_t *o = json_object();
-        json_object_set_new(o, "name", json_string(lc->name));
-        json_t *input = cli_input_json(NULL, &lc->road, &lc->sim, 0);
-        if (input != NULL && c->model.n_wheels > 1) {
-            json_object_set_new(input, "anti_phase", json_boolean(lc->road.anti_phase));
-        }
-        json_object_set_new(o, "input", input);
-        json_object_set_new(o, "metrics", rows_json(r, (size_t)(lc->metrics - r->metrics), lc->n_metrics));
-        json_array_append_new(cases, o);
-    }
-    json_object_set_new(root, "load_cases", cases);
-    return root;
-}
-
 static int append(char **s, size_t *len, size_t *cap, const char *text)
 {
     size_t n = strlen(text);
@@ -569,7 +501,11 @@ int cmd_compare(int argc, char **argv)
         rc = cli_write_text(c.csv_path, result_csv(r, grouped));
     }
     if (rc == 0 && c.json) {
-        json_t *root = result_json(&c, r, specs, grouped);
+        const char *spec_ptr[DS_COMPARE_MAX_DAMPERS];
+        for (size_t d = 0; d < r->n_dampers && d < DS_COMPARE_MAX_DAMPERS; d++) {
+            spec_ptr[d] = specs[d];
+        }
+        json_t *root = ds_json_compare(&c.model, r, spec_ptr, grouped);
         rc = cli_print_json(root);
         json_decref(root);
     } else if (rc == 0) {

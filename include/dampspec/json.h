@@ -11,6 +11,7 @@
 #include <jansson.h>
 
 #include <dampspec/export.h>
+#include <dampspec/compare.h>
 #include <dampspec/freq.h>
 #include <dampspec/model.h>
 #include <dampspec/modes.h>
@@ -86,6 +87,19 @@ DS_API json_t *ds_json_sweep(const ds_model *model, const ds_damper *damper, jso
  * [{"column", "effect", "magnitude", "normalised", "rank", "state", "reading"} in Pareto order]},
  * "undefined": {response: {"run" (from 1), "reason"}}}. New reference; NULL on ENOMEM or a NULL argument. */
 DS_API json_t *ds_json_doe(ds_model_kind kind, const char *base_damper, json_t *input, const ds_doe_result *r);
+
+/* The rows [first, first + n) of a comparison (compare.h): [{"name", "unit", "best_rule" ("lower" |
+ * "none"), "relative_of" ("magnitude" | "value"), "values", "relative_pct", "best": NAME | null (null when
+ * several tie), "best_all": [every tied best NAME]}]; values and relative_pct keyed by damper name when
+ * keyed (the CLI's shape), else arrays in damper order (results.json). New reference; NULL on ENOMEM or a
+ * bad range. */
+DS_API json_t *ds_json_compare_rows(const ds_compare_result *r, size_t first, size_t n, int keyed);
+
+/* `dampspec compare --json`: one load case (grouped 0): {"model", "input", "dampers": [{"name", "spec":
+ * specs[d]}], "metrics": rows}; named load cases (grouped 1): {"model", "dampers", "load_cases": [{"name",
+ * "input" (+ "anti_phase" on cars with more than one wheel), "metrics"}]}. New reference; NULL on ENOMEM. */
+DS_API json_t *ds_json_compare(const ds_model *model, const ds_compare_result *r, const char *const specs[],
+                               int grouped);
 
 #ifdef __cplusplus
 }

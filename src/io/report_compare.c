@@ -52,25 +52,7 @@ ds_status rp_compare(rctx *c)
         json_array_append_new(jd, json_string(r->dampers[i].name));
     }
     json_object_set_new(o, "dampers", jd);
-    json_t *jm = json_array();
-    for (size_t k = 0; k < r->n_metrics; k++) {
-        json_t *x = json_object();
-        json_object_set_new(x, "name", json_string(r->metrics[k].name));
-        json_object_set_new(x, "unit", json_string(r->metrics[k].unit));
-        json_object_set_new(x, "values", ds_json_array(r->values + k * r->n_dampers, r->n_dampers));
-        json_object_set_new(x, "relative_pct", ds_json_array(r->relative_pct + k * r->n_dampers, r->n_dampers));
-        json_object_set_new(x, "best",
-                            r->best[k] == DS_COMPARE_NO_BEST ? json_null() : json_string(r->dampers[r->best[k]].name));
-        json_t *all = json_array();
-        for (size_t i = 0; i < r->n_dampers; i++) {
-            if (r->is_best[k * r->n_dampers + i]) {
-                json_array_append_new(all, json_string(r->dampers[i].name));
-            }
-        }
-        json_object_set_new(x, "best_all", all);
-        json_array_append_new(jm, x);
-    }
-    json_object_set_new(o, "metrics", jm);
+    json_object_set_new(o, "metrics", ds_json_compare_rows(r, 0, r->n_metrics, 0));
     char read[300];
     snprintf(read, sizeof read,
              "Every metric of load case '%s' for each damper, with its change against the baseline '%s' in %%; "
