@@ -621,7 +621,7 @@ function drawBands(shown) {
   const centers = labels.map((_, i) => i * (m + 1) + (m + 1) / 2);
   chart('plot-bands', {
     series: s, scales: { x: { time: false, range: [0, labels.length * (m + 1)] }, y: { range: (u, lo, hi) => [0, hi * 1.05] } },
-    axes: [{ label: 'sector', splits: () => centers, values: () => labels }, { label: `${state.bandChannel} time RMS`, size: 60 }],
+    axes: [{ label: 'sector', splits: () => centers, values: () => labels }, { label: 'time RMS [SI]', size: 70 }],
   }, d);
 }
 
