@@ -102,6 +102,8 @@ typedef struct ds_plot_panel {
                            filled glyph (1 disc, 2 square, 3 triangle, 4 down, 5 left, 6 right triangle, then
                            again), -k the larger open glyph of slot k (circle, square, triangle, diamond, star,
                            cross): open glyphs at one point all stay visible, and a filled one fits inside */
+    const unsigned char *faint; /* NULL, or one per series: nonzero draws that line thin in a light tint of its
+                                   colour (a raw estimate under its smoothed curve) */
     ds_plot_legend legend;
 } ds_plot_panel;
 

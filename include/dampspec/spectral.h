@@ -184,6 +184,15 @@ DS_API ds_status ds_spectral_estimate_complex(ds_spectral *sp, const double y[],
 DS_API ds_status ds_spectral_psd(ds_spectral *sp, const double x[], size_t n_record, double psd[], size_t n_bins,
                                  ds_error *err);
 
+/* Fractional-octave smoothing of a magnitude spectrum: out[k] = sqrt(mean of mag[j]^2 over the bins j with
+ * f_hz[k] / 2^(fraction/2) <= f_hz[j] <= f_hz[k] 2^(fraction/2)) (a power mean, so a flat spectrum stays
+ * flat and the energy of a narrow peak is spread, not lost), for fraction octaves (1/6: sixth-octave).
+ * f_hz increasing [Hz]; a bin at f <= 0 is copied; non-finite magnitudes are left out of the means (NaN
+ * where a window holds none). out may not alias mag. DS_EINVAL for fraction outside (0, 4] or f_hz
+ * not increasing. Does not allocate. */
+DS_API ds_status ds_spectral_smooth_octave(const double f_hz[], const double mag[], size_t n, double fraction,
+                                           double out[], ds_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -25,7 +25,8 @@ enum {
     COL_REF = 3,
     COL_SOLID = 4,
     COL_SHADE = COL_SOLID + DS_PLOT_PALETTE,
-    COL_COUNT = COL_SHADE + DS_PLOT_PALETTE
+    COL_FAINT = COL_SHADE + DS_PLOT_PALETTE, /* lines in a light tint: FAINT_ALPHA */
+    COL_COUNT = COL_FAINT + DS_PLOT_PALETTE
 };
 
 /* Okabe & Ito (2008) palette, reordered so the first three read apart in grey too. */
@@ -34,6 +35,7 @@ static const unsigned char palette[DS_PLOT_PALETTE][3] = {
     {230, 159, 0}, {86, 180, 233}, {0, 0, 0},     {120, 120, 120},
 };
 
+#define FAINT_ALPHA 0.35 /* a raw estimate under its smoothed curve: seen, not read */
 #define SHADE_ALPHA 0.16 /* region shading stays behind the data and lets the grid show */
 
 const char *ds_plot_format_ext(ds_plot_format format)
@@ -731,8 +733,9 @@ static ds_status draw_panel(const ds_plot_panel *p)
         if (series_points(se, p->logx, p->logy, &x, &y, &n) != DS_OK) {
             return DS_ENOMEM;
         }
-        plcol0(COL_SOLID + color_of(se->color, s));
-        plwidth(1.6);
+        const int faint = p->faint != NULL && p->faint[s];
+        plcol0((faint ? COL_FAINT : COL_SOLID) + color_of(se->color, s));
+        plwidth(faint ? 0.8 : 1.6);
         pllsty(se->style == DS_PLOT_DASH ? 2 : 1);
         if (se->style != DS_PLOT_MARKERS) {
             size_t start = 0;
@@ -902,6 +905,7 @@ static ds_status plot_to(const ds_plot_figure *fig, const char *path, ds_plot_fo
     for (int i = 0; i < DS_PLOT_PALETTE; i++) {
         plscol0(COL_SOLID + i, palette[i][0], palette[i][1], palette[i][2]);
         plscol0a(COL_SHADE + i, palette[i][0], palette[i][1], palette[i][2], SHADE_ALPHA);
+        plscol0a(COL_FAINT + i, palette[i][0], palette[i][1], palette[i][2], FAINT_ALPHA);
     }
     size_t rows = (fig->n_panels + fig->cols - 1) / fig->cols;
     fig_cols = fig->cols;

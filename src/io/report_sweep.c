@@ -384,7 +384,7 @@ static ds_status sweep_bode(rctx *c, sweep_view *v)
 {
     const ds_study *s = c->s;
     size_t nd = v->nd, nb = v->nb, nbins = v->nbins;
-    ds_plot_series se[3][2 * DS_STUDY_MAX_DAMPERS];
+    ds_plot_series se[3][3 * DS_STUDY_MAX_DAMPERS];
     char lab[DS_STUDY_MAX_DAMPERS][DS_STUDY_NAME_MAX + 24];
     ds_plot_panel q[3];
     char etitle[2][96], eylab[2][96];
@@ -396,16 +396,36 @@ static ds_status sweep_bode(rctx *c, sweep_view *v)
             edges[ne++] = (ds_plot_refline){1, e, NULL, -1};
         }
     }
-    size_t ne_used = 0;
+    /* A non-linear curve's estimate is noisy (harmonics, the sweep's own transients): its raw estimate is
+     * drawn faint and its sixth-octave smoothing on top. */
+    double *smooth = malloc(2 * nd * (nbins ? nbins : 1) * sizeof *smooth);
+    if (smooth == NULL) {
+        return rp_oom(c, "sweep");
+    }
+    unsigned char faint[2][3 * DS_STUDY_MAX_DAMPERS] = {{0}};
+    int any_nonlinear = 0;
+    size_t ne_used = 0, ns[2] = {0, 0};
     for (size_t e = 0; e < 2; e++) {
         if (v->est_ch[e] == NULL) {
             continue;
         }
         for (size_t i = 0; i < nd; i++) {
+            const int nonlinear = s->dampers[i].damper.kind != DS_DAMPER_LINEAR;
+            double *sm = smooth + (e * nd + i) * nbins;
+            if (nonlinear && ds_spectral_smooth_octave(v->fbin, v->est[e][i], nbins, 1.0 / 6.0, sm, NULL) != DS_OK) {
+                free(smooth);
+                return ds_error_set(c->err, DS_ENUMERIC, "sweep", NAN, "sweep: the estimate cannot be smoothed");
+            }
+            any_nonlinear |= nonlinear;
             snprintf(lab[i], sizeof lab[i], "%s (linearised, analytic)", s->dampers[i].name);
-            se[e][2 * i] = (ds_plot_series){s->dampers[i].name, v->fbin, v->est[e][i], nbins, DS_PLOT_LINE, (int)i};
-            se[e][2 * i + 1] = (ds_plot_series){e == 0 ? lab[i] : NULL, v->fbin, v->ana + (e * nd + i) * nbins, nbins,
-                                                DS_PLOT_DASH,           (int)i};
+            if (nonlinear) {
+                faint[e][ns[e]] = 1;
+                se[e][ns[e]++] = (ds_plot_series){NULL, v->fbin, v->est[e][i], nbins, DS_PLOT_LINE, (int)i};
+            }
+            se[e][ns[e]++] = (ds_plot_series){s->dampers[i].name, v->fbin, nonlinear ? sm : v->est[e][i], nbins,
+                                              DS_PLOT_LINE, (int)i};
+            se[e][ns[e]++] = (ds_plot_series){e == 0 ? lab[i] : NULL, v->fbin, v->ana + (e * nd + i) * nbins, nbins,
+                                              DS_PLOT_DASH, (int)i};
         }
         ds_plot_panel_init(&q[ne_used]);
         snprintf(etitle[e], sizeof etitle[e], "%s: swept-sine estimate vs analytic", v->est_ch[e]);
@@ -417,7 +437,8 @@ static ds_status sweep_bode(rctx *c, sweep_view *v)
         q[ne_used].logx = 1;
         q[ne_used].logy = 1;
         q[ne_used].series = se[e];
-        q[ne_used].n_series = 2 * nd;
+        q[ne_used].n_series = ns[e];
+        q[ne_used].faint = faint[e];
         q[ne_used].lines = edges;
         q[ne_used].n_lines = ne;
         q[ne_used].legend = e == 0 ? DS_LEGEND_BOTTOM_LEFT : DS_LEGEND_NONE;
@@ -449,14 +470,19 @@ static ds_status sweep_bode(rctx *c, sweep_view *v)
     snprintf(est, sizeof est, "Welch H1 = Pxy/Pxx, %s window, %g %% overlap%s",
              windows[s->analyses.sweep_window % 3], 100.0 * s->analyses.sweep_overlap,
              detrends[s->analyses.sweep_detrend % 3]);
-    char cap[500];
+    char cap[700];
     snprintf(cap, sizeof cap,
              "Bode magnitude and phase estimated from the sweep (solid; %s) against the analytic response of "
              "each curve linearised at v = 0 (dashed); dotted lines are the sector edges. Where they part, "
-             "the curve's non-linearity matters.",
-             s->analyses.sweep_welch ? est : "ratio of the whole records' spectra");
+             "the curve's non-linearity matters.%s",
+             s->analyses.sweep_welch ? est : "ratio of the whole records' spectra",
+             any_nonlinear ? " Non-linear curves: the raw estimate faint, its sixth-octave smoothing (power mean over "
+                             "f / 2^(1/12) .. f 2^(1/12)) solid on top."
+                           : "");
     ds_plot_figure fig = {q, ne_used, 1, FIG_W, 380 * (int)ne_used + 40};
-    return rp_figure(c, "sweep_bode", &fig, cap);
+    ds_status st = rp_figure(c, "sweep_bode", &fig, cap);
+    free(smooth);
+    return st;
 }
 
 /* The damper velocity over the sweep with the sector edges in time, and sweep_estimate.csv. */
