@@ -13,6 +13,7 @@
 #include <dampspec/road.h>
 #include <dampspec/sim.h>
 #include <dampspec/status.h>
+#include <dampspec/stepinfo.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -156,6 +157,25 @@ DS_API double ds_metrics_sweep_duration(const ds_model *model, const ds_damper d
 DS_API ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
                                           const ds_road *road, const ds_channels *ch, const ds_metric m[],
                                           size_t n, double values[], ds_error *err);
+
+/* The value of step metric m (source DS_METRIC_STEP) in the step metrics sm of a run of model; *found = 0
+ * (and NaN) when sm has no such coordinate or mount. */
+DS_API double ds_metric_step_value(const ds_step_metrics *sm, const ds_model *model, const ds_metric *m,
+                                   int *found);
+
+/* 1 when every metric of m[0..n) can be computed on a streamed run (ds_metrics_evaluate_streamed): step
+ * metrics, record rms / max_abs, and sweep time_rms whose bands are equal or disjoint (at most
+ * DS_BANDS_MAX of them); 0 when one needs the stored record (the swept-sine estimate, ride metrics). */
+DS_API int ds_metrics_streamable(const ds_metric m[], size_t n);
+
+/* ds_metrics_evaluate without storing a channel: the run's samples go to a stream (stream.h) that keeps
+ * the step metrics (step_live), the record statistics and the band sums as it goes. The same values as
+ * ds_metrics_evaluate, bit for bit. DS_EINVAL when ds_metrics_streamable(m, n) is 0 or a metric does not
+ * fit the road; the statuses of ds_sim_alloc, the stream and the step metrics (DS_ENUMERIC when the last
+ * road sample is not the final height predicted before the run: call ds_metrics_evaluate then). */
+DS_API ds_status ds_metrics_evaluate_streamed(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
+                                              const ds_road *road, const ds_sim_options *opt, const ds_metric m[],
+                                              size_t n, double values[], ds_error *err);
 
 /* Simulate (ds_simulate, sim.h) and evaluate: the values of n metrics for model with dampers[] on road
  * with options opt; a sweep with opt->duration == DS_METRICS_DURATION_AUTO is recorded for

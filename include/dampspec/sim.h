@@ -140,6 +140,11 @@ typedef int (*ds_sim_observer)(void *user, size_t i, const double row[], size_t 
 DS_API ds_status ds_sim_run_observed(ds_sim *sim, ds_sim_observer observer, void *user, size_t *n_done,
                                      ds_error *err);
 
+/* Road height [m] under wheel w at time t [s] as the simulation sees it (the wheel's sign, track and
+ * wheelbase delay applied; the right limit at a jump): what its "road" / "<w>_road" channel records at a
+ * sample at t. NaN for a wheel out of range. */
+DS_API double ds_sim_road_height(const ds_sim *sim, size_t w, double t);
+
 /* One call: alloc, run, free. */
 DS_API ds_status ds_simulate(const ds_model *model, const ds_damper dampers[], size_t n_dampers,
                              const ds_road *road, const ds_sim_options *opt, ds_channels **out,

@@ -3,8 +3,9 @@
  * the share of samples in each region of its curve; and for a sweep, per frequency sector, each channel's
  * time RMS and mean and each damper's region occupancy, over the samples whose instantaneous sweep
  * frequency lies in the sector (the definitions of bandrms.h, sample for sample). Step metrics (stepinfo)
- * need the whole displacement record (the final approach decides the settling time): ask for the channels
- * they read to be kept (keep) and call ds_stream_step_metrics at the end.
+ * are accumulated too (step_live: the final values come from the road before the run, so the settling
+ * time is the last sample outside the band so far), or computed from kept channels (keep_step); either
+ * way call ds_stream_step_metrics at the end.
  * A ds_stream is the observer of ds_sim_run_observed (sim.h).
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_STREAM_H
@@ -27,6 +28,10 @@ extern "C" {
 typedef struct ds_stream_options {
     const ds_bands *bands; /* sweep sectors to accumulate (NULL: none); needs a sweep road */
     int keep_step;         /* 1: keep the channels ds_step_metrics_compute reads, for ds_stream_step_metrics */
+    int step_live;         /* 1: accumulate the step metrics while the run goes, storing nothing (needs a
+                              step road and the model; the final values from the road's height at the last
+                              sample, known before the run); ds_stream_step_metrics then gives the same
+                              numbers as ds_step_metrics_compute on the stored run */
 } ds_stream_options;
 
 /* Per-channel summary over every sample seen. */
@@ -81,8 +86,10 @@ DS_API double ds_stream_band_mean(const ds_stream *st, size_t c, size_t b);
 DS_API size_t ds_stream_band_samples(const ds_stream *st, size_t b);
 DS_API double ds_stream_band_region_share(const ds_stream *st, size_t c, size_t b, ds_region r);
 
-/* Step metrics (ds_step_metrics_compute with the road's amplitude) from the channels kept (keep_step):
- * DS_EINVAL naming "keep_step" if they were not kept, else the statuses of ds_step_metrics_compute. */
+/* Step metrics (ds_step_metrics_compute with the road's amplitude) from the channels kept (keep_step), or
+ * the accumulated ones (step_live, without keep_step; model and amplitude are then those given at alloc):
+ * DS_EINVAL naming "keep_step" if neither was asked, else the statuses of ds_step_metrics_compute or
+ * DS_ENUMERIC when the last road sample is not the final height predicted before the run. */
 DS_API ds_status ds_stream_step_metrics(const ds_stream *st, const ds_model *model, double amplitude,
                                         ds_step_metrics *out, ds_error *err);
 

@@ -1,6 +1,7 @@
 /* design.c: the design problem (defaults, free variables, checks) and the exact evaluation of one design
  * point: the free variables applied to the base car and curve (the DoE's rules, doe.h), every load case
- * simulated with its run metrics, the modes computed for the modal metrics, each target judged.
+ * simulated with its run metrics (streamed, storing no channel, where they allow: step metrics, record
+ * statistics, sweep time RMS), the modes computed for the modal metrics, each target judged.
  * SPDX-License-Identifier: MIT */
 #include "design_impl.h"
 
@@ -208,8 +209,21 @@ static ds_status evaluate_with(const ds_design_problem *p, const ds_vehicle *veh
             continue;
         }
         double v[DS_DESIGN_MAX_TARGETS + 2];
-        st = ds_metrics_evaluate(&model, dampers, model.n_mounts, &p->loads[l].road, &p->loads[l].sim, ms, n, v,
-                                 err);
+        /* Streamed (nothing stored) where the metrics allow; the same numbers as the stored run's. */
+        st = DS_ENUMERIC;
+        if (ds_metrics_streamable(ms, n)) {
+            ds_error inner;
+            ds_error_clear(&inner);
+            st = ds_metrics_evaluate_streamed(&model, dampers, model.n_mounts, &p->loads[l].road, &p->loads[l].sim,
+                                              ms, n, v, &inner);
+            if (st != DS_OK && st != DS_ENUMERIC && err != NULL) {
+                *err = inner;
+            }
+        }
+        if (st == DS_ENUMERIC) {
+            st = ds_metrics_evaluate(&model, dampers, model.n_mounts, &p->loads[l].road, &p->loads[l].sim, ms, n,
+                                     v, err);
+        }
         if (st != DS_OK) {
             char pre[96];
             snprintf(pre, sizeof pre, "load case %s", p->loads[l].name);

@@ -815,7 +815,7 @@ size_t ds_metrics_all(const ds_model *model, const ds_road *road, ds_metric out[
 
 /* ---------------------------------------------------------------- evaluation */
 
-static double step_value(const ds_step_metrics *sm, const ds_model *model, const ds_metric *m, int *found)
+double ds_metric_step_value(const ds_step_metrics *sm, const ds_model *model, const ds_metric *m, int *found)
 {
     *found = 1;
     for (size_t i = 0; i < sm->n_bodies; i++) {
@@ -1035,7 +1035,7 @@ ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper damper
         for (size_t i = 0; i < n; i++) {
             if (m[i].source == DS_METRIC_STEP) {
                 int found = 0;
-                tmp[i] = step_value(&sm, model, &m[i], &found);
+                tmp[i] = ds_metric_step_value(&sm, model, &m[i], &found);
                 if (!found) {
                     return ds_error_set(err, DS_EINVAL, "response", NAN, "the step metrics have no '%s'", m[i].name);
                 }

@@ -5,6 +5,8 @@
  * SPDX-License-Identifier: MIT */
 #include <dampspec/stream.h>
 
+#include "stream_step_impl.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,8 +29,9 @@ struct ds_stream {
     double *band_ss;   /* n_bands * n_ch */
     double *band_sum;  /* n_bands * n_ch */
     size_t *band_reg;  /* n_bands * n_ch * DS_REGION_COUNT */
-    /* kept channels for the step metrics */
+    /* kept channels for the step metrics, or the step metrics accumulated as the run goes */
     ds_channels *kept;
+    ds_step_live *live;
 };
 
 static int region_name(const char *name)
@@ -60,6 +63,7 @@ void ds_stream_free(ds_stream *st)
     free(st->band_sum);
     free(st->band_reg);
     ds_channels_free(st->kept);
+    ds_step_live_free(st->live);
     free(st);
 }
 
@@ -67,7 +71,6 @@ ds_stream *ds_stream_alloc(const ds_sim *sim, const ds_model *model, const ds_da
                            const ds_road *road, const ds_sim_options *opt, const ds_stream_options *sopt,
                            ds_error *err)
 {
-    (void)model;
     (void)dampers;
     (void)n_dampers;
     if (sim == NULL || road == NULL || opt == NULL) {
@@ -123,6 +126,19 @@ ds_stream *ds_stream_alloc(const ds_sim *sim, const ds_model *model, const ds_da
         st->band_reg = calloc(bands->n * st->n_ch * DS_REGION_COUNT, sizeof *st->band_reg);
         if (st->band_ss == NULL || st->band_sum == NULL || st->band_reg == NULL) {
             ds_error_set(err, DS_ENOMEM, NULL, NAN, "out of memory for the band accumulators");
+            ds_stream_free(st);
+            return NULL;
+        }
+    }
+    if (sopt != NULL && sopt->step_live) {
+        if (model == NULL || road->kind != DS_ROAD_STEP) {
+            ds_error_set(err, DS_EINVAL, model == NULL ? "model" : "road", NAN,
+                         "step_live: step metrics need %s", model == NULL ? "the model" : "a step road");
+            ds_stream_free(st);
+            return NULL;
+        }
+        st->live = ds_step_live_alloc(sim, model, road->amplitude, opt->rate, err);
+        if (st->live == NULL) {
             ds_stream_free(st);
             return NULL;
         }
@@ -193,6 +209,9 @@ int ds_stream_observe(void *user, size_t i, const double row[], size_t n_ch)
                 bsum[c] += x;
             }
         }
+    }
+    if (st->live != NULL) {
+        ds_step_live_observe(st->live, i, row);
     }
     if (st->kept != NULL) {
         double *col = st->kept->data + st->n;
@@ -318,9 +337,13 @@ double ds_stream_band_region_share(const ds_stream *st, size_t c, size_t b, ds_r
 ds_status ds_stream_step_metrics(const ds_stream *st, const ds_model *model, double amplitude, ds_step_metrics *out,
                                  ds_error *err)
 {
+    if (st != NULL && st->kept == NULL && st->live != NULL) {
+        return ds_step_live_finish(st->live, out, err);
+    }
     if (st == NULL || st->kept == NULL) {
         return ds_error_set(err, DS_EINVAL, "keep_step", 0.0,
-                            "step metrics need the run's channels: allocate the stream with keep_step = 1");
+                            "step metrics need the run's channels or step_live: allocate the stream with keep_step = 1 "
+                            "or step_live = 1");
     }
     return ds_step_metrics_compute(model, st->kept, amplitude, out, err);
 }

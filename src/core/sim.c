@@ -171,6 +171,16 @@ static void wheel_jet(const ds_sim *s, size_t w, double t, int left, double jet_
     jet_out[2] = sign * jet.yddot;
 }
 
+double ds_sim_road_height(const ds_sim *sim, size_t w, double t)
+{
+    if (sim == NULL || w >= sim->model.n_wheels) {
+        return NAN;
+    }
+    double jet[3];
+    wheel_jet(sim, w, t, 0, jet);
+    return jet[0];
+}
+
 /* Hermite data for the segment [ta, tb] from the jets at both ends (ja right limits at ta, jb left at tb). */
 static void segment_jets(const ds_sim *s, const double ja[DS_MAX_WHEELS][3], const double jb[DS_MAX_WHEELS][3],
                          double J[DS_MAX_WHEELS][DS_SIM_MAX_JET])

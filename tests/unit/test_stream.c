@@ -196,6 +196,175 @@ static void step_metrics_from_kept_channels_equal_the_stored_run(void **state)
     ds_channels_free(ch);
 }
 
+/* Bit for bit, or both NaN. */
+static void same(double got, double want, const char *what, size_t k)
+{
+    if (isnan(want)) {
+        if (!isnan(got)) {
+            fprintf(stderr, "%s %zu: %.17g, stored NaN\n", what, k, got);
+        }
+        assert_true(isnan(got));
+        return;
+    }
+    if (got != want) {
+        fprintf(stderr, "%s %zu: streamed %.17g, stored %.17g\n", what, k, got, want);
+    }
+    assert_true(got == want);
+}
+
+/* The step metrics accumulated while the run goes (step_live: no channel stored) equal those of the
+ * stored run, field by field and bit for bit, on every model (the half-pitch car's rear wheel delayed, the
+ * half-roll car's anti-phase step), a ramped and an instant step, a run that ends before it settles. */
+static void step_metrics_streamed_live_equal_the_stored_run(void **state)
+{
+    (void)state;
+    static const struct {
+        ds_model_kind kind;
+        double amplitude, ramp, duration;
+        int anti;
+    } cases[] = {
+        {DS_MODEL_QUARTER2, 0.0473, 0.013, 3.1, 0}, {DS_MODEL_QUARTER2, 0.05, 0.0, 0.4, 0},
+        {DS_MODEL_QUARTER1, -0.03, 0.0, 2.0, 0},    {DS_MODEL_HALF_PITCH, 0.05, 0.01, 3.0, 0},
+        {DS_MODEL_HALF_ROLL, 0.04, 0.0, 3.0, 1},    {DS_MODEL_HALF_ROLL, 0.04, 0.0, 3.0, 0},
+        {DS_MODEL_FULL, 0.05, 0.005, 2.5, 0},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        ds_vehicle veh;
+        ds_vehicle_default(&veh, cases[k].kind);
+        ds_model m;
+        assert_int_equal(ds_model_build(&m, &veh, NULL), DS_OK);
+        ds_damper d[DS_MAX_MOUNTS];
+        for (size_t j = 0; j < DS_MAX_MOUNTS; j++) {
+            assert_int_equal(ds_damper_knee(&d[j], &REB, &COMP, NULL), DS_OK);
+        }
+        ds_road road;
+        assert_int_equal(ds_road_step(&road, cases[k].amplitude, cases[k].ramp, NULL), DS_OK);
+        road.anti_phase = cases[k].anti;
+        ds_sim_options opt;
+        ds_sim_options_default(&opt);
+        opt.duration = cases[k].duration;
+        ds_channels *ch = NULL;
+        assert_int_equal(ds_simulate(&m, d, m.n_mounts, &road, &opt, &ch, NULL), DS_OK);
+        ds_step_metrics ref, got;
+        assert_int_equal(ds_step_metrics_compute(&m, ch, road.amplitude, &ref, NULL), DS_OK);
+        ds_sim *sim = ds_sim_alloc(&m, d, m.n_mounts, &road, &opt, NULL);
+        assert_non_null(sim);
+        const ds_stream_options sopt = {.bands = NULL, .keep_step = 0, .step_live = 1};
+        ds_error err;
+        ds_error_clear(&err);
+        ds_stream *st = ds_stream_alloc(sim, &m, d, m.n_mounts, &road, &opt, &sopt, &err);
+        if (st == NULL) {
+            fprintf(stderr, "case %zu: %s\n", k, err.msg);
+        }
+        assert_non_null(st);
+        assert_int_equal(ds_stream_run(st, sim, NULL), DS_OK);
+        assert_int_equal(ds_stream_step_metrics(st, &m, road.amplitude, &got, &err), DS_OK);
+        assert_int_equal(got.n_bodies, ref.n_bodies);
+        assert_int_equal(got.n_mounts, ref.n_mounts);
+        int unsettled = 0;
+        for (size_t b = 0; b < ref.n_bodies; b++) {
+            const ds_step_body *g = &got.body[b], *r = &ref.body[b];
+            assert_string_equal(g->name, r->name);
+            same(g->info.final, r->info.final, "final", b);
+            same(g->info.peak, r->info.peak, "peak", b);
+            same(g->info.peak_time, r->info.peak_time, "peak_time", b);
+            same(g->info.overshoot_pct, r->info.overshoot_pct, "overshoot", b);
+            same(g->info.undershoot_pct, r->info.undershoot_pct, "undershoot", b);
+            same(g->info.rise_time, r->info.rise_time, "rise", b);
+            same(g->info.settling_time, r->info.settling_time, "settling", b);
+            assert_int_equal(g->info.settled, r->info.settled);
+            unsettled |= !r->info.settled && r->info.final != 0.0;
+            same(g->peak_acceleration, r->peak_acceleration, "peak_acceleration", b);
+            same(g->peak_acceleration_time, r->peak_acceleration_time, "peak_acceleration_time", b);
+            same(g->peak_jerk, r->peak_jerk, "peak_jerk", b);
+            same(g->rms_acceleration, r->rms_acceleration, "rms_acceleration", b);
+        }
+        if (k == 1) {
+            assert_true(unsettled); /* the 0.4 s run ends before the body settles */
+        }
+        for (size_t j = 0; j < ref.n_mounts; j++) {
+            const ds_step_mount *g = &got.mount[j], *r = &ref.mount[j];
+            assert_string_equal(g->name, r->name);
+            same(g->travel_min, r->travel_min, "travel_min", j);
+            same(g->travel_max, r->travel_max, "travel_max", j);
+            same(g->velocity_min, r->velocity_min, "velocity_min", j);
+            same(g->velocity_max, r->velocity_max, "velocity_max", j);
+            same(g->force_min, r->force_min, "force_min", j);
+            same(g->force_max, r->force_max, "force_max", j);
+        }
+        ds_stream_free(st);
+        ds_sim_free(sim);
+        ds_channels_free(ch);
+    }
+}
+
+/* ds_metrics_evaluate_streamed gives ds_metrics_evaluate's numbers bit for bit: every step metric of the
+ * catalogue on a step; time RMS in the default bands and record statistics on a sweep (its own ring-out);
+ * the swept-sine metrics are not streamable. */
+static void streamed_metrics_equal_the_stored_run(void **state)
+{
+    (void)state;
+    ds_vehicle veh;
+    ds_vehicle_default(&veh, DS_MODEL_QUARTER2);
+    ds_model m;
+    assert_int_equal(ds_model_build(&m, &veh, NULL), DS_OK);
+    ds_damper d[2];
+    for (int j = 0; j < 2; j++) {
+        assert_int_equal(ds_damper_knee(&d[j], &REB, &COMP, NULL), DS_OK);
+    }
+    ds_road roads[2];
+    assert_int_equal(ds_road_step(&roads[0], 0.05, 0.01, NULL), DS_OK);
+    assert_int_equal(ds_road_sweep(&roads[1], 0.5, 15.0, 20.0, DS_SWEEP_LOG, DS_AMPLITUDE_VELOCITY, 0.15, NULL), DS_OK);
+    for (int k = 0; k < 2; k++) {
+        ds_sim_options opt;
+        ds_sim_options_default(&opt);
+        opt.duration = k == 0 ? 3.0 : DS_METRICS_DURATION_AUTO;
+        static ds_metric all[DS_METRICS_MAX];
+        ds_metric ms[64];
+        size_t n = 0;
+        const size_t total = ds_metrics_all(&m, &roads[k], all, DS_METRICS_MAX);
+        for (size_t i = 0; i < total && i < DS_METRICS_MAX && n < 60; i++) {
+            if (ds_metrics_streamable(&all[i], 1) && (k == 0 || all[i].lo_hz < 1.0 || all[i].lo_hz >= 3.0)) {
+                ms[n++] = all[i];
+            }
+        }
+        if (k == 1) {
+            /* keep one band layout: 0-1, 3-8, 8-15 Hz (disjoint) and the record statistics */
+            static const char *const rec[] = {"body_acceleration.rms", "wheel_displacement.max_abs",
+                                              "damper_velocity.rms"};
+            for (int r = 0; r < 3; r++) {
+                assert_int_equal(ds_metric_parse(rec[r], &m, &roads[k], &ms[n++], NULL), DS_OK);
+            }
+        }
+        assert_true(n > 10);
+        assert_true(ds_metrics_streamable(ms, n));
+        double want[64], got[64];
+        ds_error e1;
+        ds_error_clear(&e1);
+        ds_status s1 = ds_metrics_evaluate(&m, d, m.n_mounts, &roads[k], &opt, ms, n, want, &e1);
+        if (s1 != DS_OK) {
+            fprintf(stderr, "stored, case %d: %s\n", k, e1.msg);
+        }
+        assert_int_equal(s1, DS_OK);
+        s1 = ds_metrics_evaluate_streamed(&m, d, m.n_mounts, &roads[k], &opt, ms, n, got, &e1);
+        if (s1 != DS_OK) {
+            fprintf(stderr, "streamed, case %d: %s\n", k, e1.msg);
+        }
+        assert_int_equal(s1, DS_OK);
+        for (size_t i = 0; i < n; i++) {
+            same(got[i], want[i], ms[i].name, i);
+        }
+    }
+    ds_metric spec;
+    assert_int_equal(ds_metric_parse("body_acceleration.spectral_rms@1:3", &m, &roads[1], &spec, NULL), DS_OK);
+    assert_false(ds_metrics_streamable(&spec, 1));
+    double v;
+    ds_error err;
+    ds_sim_options opt;
+    ds_sim_options_default(&opt);
+    assert_int_equal(ds_metrics_evaluate_streamed(&m, d, m.n_mounts, &roads[1], &opt, &spec, 1, &v, &err), DS_EINVAL);
+}
+
 static void bad_streams_name_their_parameter(void **state)
 {
     (void)state;
@@ -236,6 +405,8 @@ int main(void)
         cmocka_unit_test(streamed_summary_equals_the_stored_channels),
         cmocka_unit_test(observer_sees_the_stored_samples_and_can_stop),
         cmocka_unit_test(step_metrics_from_kept_channels_equal_the_stored_run),
+        cmocka_unit_test(step_metrics_streamed_live_equal_the_stored_run),
+        cmocka_unit_test(streamed_metrics_equal_the_stored_run),
         cmocka_unit_test(bad_streams_name_their_parameter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
