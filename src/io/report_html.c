@@ -131,7 +131,8 @@ static const char css[] =
     "td:first-child,th:first-child{text-align:left}code{font-size:.9em}"
     "figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}"
     "figcaption{font-size:.9em;color:#444}nav a{margin-right:1em}.meta{color:#555}"
-    "tr.warning td{background:#fff4e0;text-align:left}";
+    "tr.warning td{background:#fff4e0;text-align:left}"
+    ".group{border-left:2px solid #888}";
 
 void rp_page_head(rctx *c)
 {

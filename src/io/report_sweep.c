@@ -189,9 +189,31 @@ static ds_status sweep_damper(rctx *c, sweep_view *v, size_t i, const char *cons
 }
 
 /* The section's opening text and its two tables: vibration / mean / time RMS per sector, spectral RMS. */
-static void sweep_tables(rctx *c, const sweep_view *v, char gtext[][32])
+/* The head of a sector table: the row labels, then a column group per sector with one column per damper. */
+static void sector_table_head(rctx *c, const char *label1, const char *label2, char gtext[][32], size_t nb)
 {
     const ds_study *s = c->s;
+    const int rows = 2;
+    ds_strbuf_printf(&c->html, "<table><tr><th rowspan=\"%d\">%s</th>", rows, label1);
+    if (label2 != NULL) {
+        ds_strbuf_printf(&c->html, "<th rowspan=\"%d\">%s</th>", rows, label2);
+    }
+    for (size_t b = 0; b < nb; b++) {
+        ds_strbuf_printf(&c->html, "<th colspan=\"%zu\" class=\"group\">%s</th>", s->n_dampers, gtext[b]);
+    }
+    ds_strbuf_printf(&c->html, "</tr>\n<tr>");
+    for (size_t b = 0; b < nb; b++) {
+        for (size_t i = 0; i < s->n_dampers; i++) {
+            ds_strbuf_printf(&c->html, "<th%s>", i == 0 ? " class=\"group\"" : "");
+            rp_html(&c->html, s->dampers[i].name);
+            ds_strbuf_printf(&c->html, "</th>");
+        }
+    }
+    ds_strbuf_printf(&c->html, "</tr>\n");
+}
+
+static void sweep_tables(rctx *c, const sweep_view *v, char gtext[][32])
+{
     const ds_study_case *lc = v->lc;
     const ds_road *road = &lc->road;
     size_t nd = v->nd, nb = v->nb;
@@ -211,58 +233,47 @@ static void sweep_tables(rctx *c, const sweep_view *v, char gtext[][32])
              lc->name, road->law == DS_SWEEP_LOG ? "log" : "linear", road->f0_hz, road->f1_hz, road->sweep_time,
              lc->sim.rate);
     rp_para(c, t);
-    /* Table: rows damper x response x quantity (vibration, mean offset, time RMS), columns bands. */
-    ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>response</th><th>quantity</th>");
+    /* Tables with the dampers side by side: a column group per sector, one column per damper in it. */
     for (size_t b = 0; b < nb; b++) {
         snprintf(gtext[b], 32, "%g-%g Hz", v->bands.band[b].lo_hz, v->bands.band[b].hi_hz);
-        ds_strbuf_printf(&c->html, "<th>%s</th>", gtext[b]);
     }
-    ds_strbuf_printf(&c->html, "</tr>\n");
-    for (size_t i = 0; i < nd; i++) {
-        for (size_t r = 0; r < v->nr; r++) {
-            static const char *const qname[3] = {"vibration (mean-removed RMS)", "band mean offset",
-                                                 "time RMS (about zero)"};
-            const double *qval[3] = {v->bvib + (r * nd + i) * nb, v->bmean + (r * nd + i) * nb,
-                                     v->time_rms + (r * nd + i) * nb};
-            size_t idx = ds_channels_index(v->runs[i], v->resp[r]);
-            for (int q = 0; q < 3; q++) {
-                ds_strbuf_printf(&c->html, "<tr><td>");
-                rp_html(&c->html, s->dampers[i].name);
-                ds_strbuf_printf(&c->html, "</td><td>%s [%s]</td><td>%s</td>", v->resp[r], v->runs[i]->unit[idx],
-                                 qname[q]);
-                for (size_t b = 0; b < nb; b++) {
+    sector_table_head(c, "response", "quantity", gtext, nb);
+    for (size_t r = 0; r < v->nr; r++) {
+        static const char *const qname[3] = {"vibration", "mean offset", "time RMS"}; /* defined above */
+        size_t idx = ds_channels_index(v->runs[0], v->resp[r]);
+        for (int q = 0; q < 3; q++) {
+            ds_strbuf_printf(&c->html, "<tr><td>%s [%s]</td><td>%s</td>", v->resp[r], v->runs[0]->unit[idx],
+                             qname[q]);
+            for (size_t b = 0; b < nb; b++) {
+                for (size_t i = 0; i < nd; i++) {
+                    const double *qv = q == 0 ? v->bvib : q == 1 ? v->bmean : v->time_rms;
                     char x[40];
-                    ds_strbuf_printf(&c->html, "<td>%s</td>", rp_cell(qval[q][b], x));
+                    ds_strbuf_printf(&c->html, "<td%s>%s</td>", i == 0 ? " class=\"group\"" : "",
+                                     rp_cell(qv[(r * nd + i) * nb + b], x));
                 }
-                ds_strbuf_printf(&c->html, "</tr>\n");
             }
+            ds_strbuf_printf(&c->html, "</tr>\n");
         }
     }
     ds_strbuf_printf(&c->html, "</table>\n");
     /* Spectral RMS table: the RMS of the swept-sine estimate |H| over each sector's bins. */
     rp_para(c, "Spectral RMS per sector: RMS of the swept-sine estimate |H(f)| over the sector's frequency bins, "
                "per metre of road.");
-    ds_strbuf_printf(&c->html, "<table><tr><th>damper</th><th>response (spectral RMS)</th>");
-    for (size_t b = 0; b < nb; b++) {
-        ds_strbuf_printf(&c->html, "<th>%s</th>", gtext[b]);
-    }
-    ds_strbuf_printf(&c->html, "</tr>\n");
-    for (size_t i = 0; i < nd; i++) {
-        for (size_t e = 0; e < 2; e++) {
-            if (v->est_ch[e] == NULL) {
-                continue;
-            }
-            ds_strbuf_printf(&c->html, "<tr><td>");
-            rp_html(&c->html, s->dampers[i].name);
-            ds_strbuf_printf(&c->html, "</td><td>|%s / y| [%s/m]</td>", v->est_ch[e],
-                             c->model.angular[v->est_coord[e]] ? "rad" : "m");
-            const double *sr = v->spec_rms + (e * nd + i) * nb;
-            for (size_t b = 0; b < nb; b++) {
-                char x[40];
-                ds_strbuf_printf(&c->html, "<td>%s</td>", rp_cell(sr[b], x));
-            }
-            ds_strbuf_printf(&c->html, "</tr>\n");
+    sector_table_head(c, "response (spectral RMS)", NULL, gtext, nb);
+    for (size_t e = 0; e < 2; e++) {
+        if (v->est_ch[e] == NULL) {
+            continue;
         }
+        ds_strbuf_printf(&c->html, "<tr><td>|%s / y| [%s/m]</td>", v->est_ch[e],
+                         c->model.angular[v->est_coord[e]] ? "rad" : "m");
+        for (size_t b = 0; b < nb; b++) {
+            for (size_t i = 0; i < nd; i++) {
+                char x[40];
+                ds_strbuf_printf(&c->html, "<td%s>%s</td>", i == 0 ? " class=\"group\"" : "",
+                                 rp_cell(v->spec_rms[(e * nd + i) * nb + b], x));
+            }
+        }
+        ds_strbuf_printf(&c->html, "</tr>\n");
     }
     ds_strbuf_printf(&c->html, "</table>\n");
 }
