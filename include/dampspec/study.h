@@ -44,6 +44,7 @@ typedef struct ds_study_case {
                                              substeps, input-order (the CLI's defaults, sim.h) */
     double *profile_t, *profile_y;        /* owned by the study for `profile:` cases, else NULL */
     char profile_path[DS_STUDY_TEXT_MAX]; /* resolved CSV path of a profile, else "" */
+    ds_road_lines *lines;                 /* owned by the study for `road:` cases (ISO 8608 / psd), else NULL */
 } ds_study_case;
 
 /* The analyses, each off unless the study names it (`modes: true`, `frf: {...}`, ...). */
@@ -83,6 +84,8 @@ typedef struct ds_study_analyses {
     size_t n_ratios;                      /* sprung-mass ratios m_s'/m_s (`new-ms: [M, ...]` kg, the CLI's
                                              --new-ms, is read as M / the study car's sprung mass) */
     double ratios[DS_STUDY_MAX_RATIOS];
+    int ride;                            /* every damper on a random-road case: ISO 2631-1 comfort, DLC */
+    char ride_case[DS_STUDY_NAME_MAX];   /* load case name (must be a `road:` case) */
     int vary;                            /* modes while one vehicle parameter varies */
     char vary_param[16];                 /* CLI short name ("ms", "ks", ...) */
     double vary_from, vary_to;           /* range in the parameter's unit */

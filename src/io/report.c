@@ -160,6 +160,12 @@ static ds_status run_all(rctx *c)
             ds_error_prefix(c->err, "sweep");
         }
     }
+    if (st == DS_OK && a->ride) {
+        st = rp_ride(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "ride");
+        }
+    }
     if (st == DS_OK && a->doe) {
         st = rp_doe(c);
         if (st != DS_OK) {
@@ -205,6 +211,7 @@ static double total_units(const ds_study *s)
     t += a->frf ? 1 : 0;
     t += a->step ? (double)s->n_dampers : 0;
     t += a->sweep ? (double)s->n_dampers : 0;
+    t += a->ride ? (double)s->n_dampers : 0;
     t += a->compare ? 1 : 0;
     t += a->doe ? 9 : 0;
     t += a->match ? (double)a->n_ratios : 0;

@@ -151,6 +151,10 @@ ds_status rp_match(rctx *c);
 
 ds_status rp_design(rctx *c);
 
+/* ---- sections (report_ride.c) ---- */
+
+ds_status rp_ride(rctx *c);
+
 /* ---- sections (report_requirement.c) ---- */
 
 ds_status rp_requirement(rctx *c);

@@ -45,7 +45,8 @@ static const char default_text[] =
     "\n"
     "# Named load cases: `step: A` [m] (+ `ramp: T` [s]); `sweep: F0:F1:T` [Hz:Hz:s] with\n"
     "# `sweep-law: log|linear` and `amplitude: A` [m] or `velocity: V` [m/s] (A = V / (2 pi f));\n"
-    "# `profile: FILE.csv` (time,height). `duration` [s] and `rate` [Hz] set the recording,\n"
+    "# `profile: FILE.csv` (time,height); `road: iso8608:A..H` or `psd:GD0[,W]` (a random road,\n"
+    "# with `speed` [m/s] and `seed`). `duration` [s] and `rate` [Hz] set the recording,\n"
     "# `substeps` and `input-order` (1|3|5) the road inside a step, as the CLI's flags;\n"
     "# `phase: anti` drives the second wheel of a half car with -y.\n"
     "load_cases:\n"
@@ -59,6 +60,11 @@ static const char default_text[] =
     "    velocity: 0.1       # constant road velocity amplitude [m/s]: decaying displacement\n"
     "    duration: 203       # 3 s to ring out after the sweep\n"
     "    rate: 300           # 20 samples per cycle at 15 Hz: estimate within 0.15 % of analytic\n"
+    "  rough_road:\n"
+    "    road: iso8608:C     # ISO 8608 class C (average road), harmonic superposition, seed 1\n"
+    "    speed: 20           # [m/s]\n"
+    "    duration: 32        # 2 s fade-in, then 30 s of road\n"
+    "    rate: 500\n"
     "\n"
     "analyses:\n"
     "  modes: true           # poles, natural frequencies, damping ratios (dampers linearised at v = 0)\n"
@@ -78,6 +84,8 @@ static const char default_text[] =
     "    ls: [1268.172, 3381.792]  # low-speed slope, thesis 0.3 / 0.8 [N s/m]\n"
     "    hs: [422.724, 2113.62]    # high-speed slope, thesis 0.1 / 0.5 [N s/m]\n"
     "    knee: [0.05, 0.15]        # knee velocity [m/s]\n"
+    "  ride:                 # every damper on the rough road: ISO 2631-1 comfort, road holding\n"
+    "    load_case: rough_road\n"
     "  match:                # keep the body response for 0.7 to 1.3 x the sprung mass\n"
     "    damper: linear\n"
     "    mass-ratio: [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3]\n"
@@ -322,6 +330,7 @@ void ds_study_free(ds_study *study)
     }
     for (size_t i = 0; i < study->n_cases; i++) {
         free(study->cases[i].profile_t);
+        ds_road_lines_free(study->cases[i].lines);
         free(study->cases[i].profile_y);
     }
     free(study);

@@ -76,7 +76,7 @@ static ds_status get_case_ref(const pctx *c, const yaml_node_t *m, const char *p
     }
     if (kind >= 0 && (int)lc->road.kind != kind) {
         return sy_fail(c, DS_EINVAL, where, full, NAN, "load case '%s' is not a %s", out,
-                       kind == DS_ROAD_STEP ? "step" : "sweep");
+                       kind == DS_ROAD_STEP ? "step" : (kind == DS_ROAD_RANDOM ? "random road (road:)" : "sweep"));
     }
     return DS_OK;
 }
@@ -389,6 +389,23 @@ static ds_status parse_step(const pctx *c, const yaml_node_t *v, ds_study *s)
     return st;
 }
 
+/* `ride: {load_case}`: every damper on a random-road (`road:`) load case. */
+static ds_status parse_ride(const pctx *c, const yaml_node_t *v, ds_study *s)
+{
+    ds_study_analyses *a = &s->analyses;
+    const yaml_node_t *o = NULL;
+    static const char *const rk[] = {"load_case"};
+    ds_status st = analysis_switch(c, v, "analyses.ride", &a->ride, &o, "load_case",
+                                   "`ride: {load_case: NAME}` naming a `road:` load case");
+    if (st == DS_OK) {
+        st = sy_check_keys(c, o, "analyses.ride", rk, 1);
+    }
+    if (st == DS_OK) {
+        st = get_case_ref(c, o, "analyses.ride", s, DS_ROAD_RANDOM, a->ride_case);
+    }
+    return st;
+}
+
 /* `sweep: {load_case, bands, estimator, nfft, overlap, window, detrend}` as the CLI's sweep options. */
 static ds_status parse_sweep(const pctx *c, const yaml_node_t *v, ds_study *s)
 {
@@ -624,7 +641,8 @@ ds_status sy_parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s)
         ds_status (*parse)(const pctx *c, const yaml_node_t *v, ds_study *s);
     } parts[] = {{"modes", parse_modes}, {"frf", parse_frf},   {"step", parse_step},
                  {"sweep", parse_sweep}, {"compare", parse_compare}, {"doe", parse_doe},
-                 {"match", parse_match}, {"vary", parse_vary},   {"design", sy_parse_design}};
+                 {"match", parse_match}, {"vary", parse_vary},   {"design", sy_parse_design},
+                 {"ride", parse_ride}};
     const char *keys[sizeof parts / sizeof parts[0]];
     for (size_t k = 0; k < sizeof parts / sizeof parts[0]; k++) {
         keys[k] = parts[k].key;

@@ -48,10 +48,60 @@ static ds_status parse_sweep_spec(const pctx *c, const yaml_node_t *v, const cha
     return sy_fail(c, DS_EINVAL, v, path, NAN, "expected F0:F1:T (start Hz, end Hz, duration s), e.g. 0.1:20:200");
 }
 
+/* `road: iso8608:CLASS` or `road: psd:GD0[,W]` with `speed` [m/s] (default 20) and `seed` (default 1): the
+ * CLI's --road on one track (the band 0.011-2.83 cycles/m, 64 lines per octave, a 2 s fade-in). */
+static ds_status parse_random_road(const pctx *c, const yaml_node_t *n, const char *path, const yaml_node_t *road,
+                                   ds_study_case *out)
+{
+    char full[160];
+    sy_join(full, sizeof full, path, "road");
+    const char *text = road->type == YAML_SCALAR_NODE ? sy_scalar(road) : "";
+    double gd0 = NAN, w = 2.0;
+    ds_error e;
+    if (strncmp(text, "iso8608:", 8) == 0) {
+        if (ds_iso8608_class_gd0(text + 8, &gd0, &e) != DS_OK) {
+            return sy_fail(c, DS_EINVAL, road, full, NAN, "'%s': ISO 8608 classes are A to H", text);
+        }
+    } else if (strncmp(text, "psd:", 4) == 0) {
+        char *end = NULL;
+        gd0 = strtod(text + 4, &end);
+        if (end != NULL && *end == ',') {
+            w = strtod(end + 1, &end);
+        }
+        if (end == NULL || *end != '\0' || !(gd0 > 0.0) || !(w > 0.0) || !isfinite(gd0) || !isfinite(w)) {
+            return sy_fail(c, DS_EINVAL, road, full, NAN, "'%s': expected psd:GD0[,W] with Gd(n0) > 0 m^3, W > 0",
+                           text);
+        }
+    } else {
+        return sy_fail(c, DS_EINVAL, road, full, NAN,
+                       "'%s' is not a road (accepted: iso8608:A..H, psd:GD0[,W])", text);
+    }
+    double speed = 20.0, seed = 1.0;
+    ds_status st = sy_get_number(c, n, path, "speed", 0, POSITIVE, "m/s", &speed, NULL);
+    if (st == DS_OK) {
+        st = sy_get_number(c, n, path, "seed", 0, NONNEG, "", &seed, NULL);
+    }
+    if (st == DS_OK && (seed != floor(seed) || seed > 4294967295.0)) {
+        sy_join(full, sizeof full, path, "seed");
+        st = sy_fail(c, DS_EINVAL, sy_map_find(c, n, "seed"), full, seed, "= %g: must be an integer 0 to 4294967295",
+                     seed);
+    }
+    if (st != DS_OK) {
+        return st;
+    }
+    if (ds_road_lines_alloc(gd0, w, 0.011, 2.83, speed, 2.0, 64, (unsigned long)seed, DS_TRACKS_IDENTICAL, 1.0,
+                            &out->lines, &e) != DS_OK ||
+        ds_road_random(&out->road, out->lines, &e) != DS_OK) {
+        return sy_fail(c, e.code == DS_ENOMEM ? DS_ENOMEM : DS_EINVAL, road, full, NAN, "%s", e.msg);
+    }
+    return DS_OK;
+}
+
 static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, ds_study_case *out)
 {
-    static const char *const keys[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude", "velocity",
-                                       "phase", "profile", "duration", "rate",      "substeps",  "input-order"};
+    static const char *const keys[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude",   "velocity",
+                                       "phase", "profile", "duration", "rate",      "substeps",    "input-order",
+                                       "road",  "speed",   "seed"};
     ds_status st = sy_need_mapping(c, n, path);
     if (st == DS_OK) {
         st = sy_check_keys(c, n, path, keys, sizeof keys / sizeof keys[0]);
@@ -60,12 +110,18 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
         return st;
     }
     yaml_node_t *step = sy_map_find(c, n, "step"), *sweep = sy_map_find(c, n, "sweep"),
-                *prof = sy_map_find(c, n, "profile");
-    int forms = (step != NULL) + (sweep != NULL) + (prof != NULL);
+                *prof = sy_map_find(c, n, "profile"), *road = sy_map_find(c, n, "road");
+    int forms = (step != NULL) + (sweep != NULL) + (prof != NULL) + (road != NULL);
     if (forms != 1) {
         return sy_fail(c, DS_EINVAL, n, path, NAN,
-                       forms == 0 ? "missing required field: give one of step, sweep, profile"
-                                  : "give only one of step, sweep, profile");
+                       forms == 0 ? "missing required field: give one of step, sweep, profile, road"
+                                  : "give only one of step, sweep, profile, road");
+    }
+    if (road != NULL) {
+        st = parse_random_road(c, n, path, road, out);
+        if (st != DS_OK) {
+            return st;
+        }
     }
     ds_error e;
     char full[160];
@@ -84,6 +140,8 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
         if (st == DS_OK && ds_road_step(&out->road, a, ramp, &e) != DS_OK) {
             st = sy_fail(c, DS_EINVAL, step, full, a, "%s", e.msg);
         }
+    } else if (road != NULL) {
+        default_duration = out->lines->fade + 30.0; /* 30 s of the road after its fade-in */
     } else if (sweep != NULL) {
         double f[3];
         sy_join(full, sizeof full, path, "sweep");
