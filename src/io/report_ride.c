@@ -9,7 +9,8 @@
 #include <dampspec/limits.h>
 #include <dampspec/ride.h>
 
-#define RIDE_NFFT 1024      /* Welch segment: 2 s at 500 Hz, 0.49 Hz bins (smooth enough to read) */
+#define RIDE_NFFT 2048      /* Welch segment: 4.1 s at 500 Hz, 0.24 Hz bins */
+#define RIDE_BANDS_PER_OCTAVE 6 /* the plotted spectrum: bin averages over 1/6-octave bands (smooth, small) */
 #define RIDE_PSD_FMIN 0.5   /* plotted band [Hz]: the Wk weighting's range of interest */
 #define RIDE_PSD_FMAX 30.0
 
@@ -106,8 +107,36 @@ static json_t *ride_json(const rctx *c, const ds_study_case *lc, const ride_row 
     return o;
 }
 
-/* The weighted spectrum of every damper, the spectral route beside each linear one. */
-static ds_status spectrum_figure(rctx *c, const ds_study_case *lc, const double *f, const double *psd, size_t nb)
+/* Average psd[0..nb) (bins f) over 1/RIDE_BANDS_PER_OCTAVE-octave bands from RIDE_PSD_FMIN to
+ * RIDE_PSD_FMAX: band centres into fc, means into out; returns the band count (bands holding no bin are
+ * skipped). */
+static size_t octave_average(const double *f, const double *psd, size_t nb, double fc[], double out[], size_t cap)
+{
+    size_t n = 0;
+    const double step = pow(2.0, 1.0 / RIDE_BANDS_PER_OCTAVE);
+    for (double lo = RIDE_PSD_FMIN; lo < RIDE_PSD_FMAX && n < cap; lo *= step) {
+        double hi = lo * step, sum = 0.0;
+        size_t k = 0;
+        for (size_t i = 0; i < nb; i++) {
+            if (f[i] >= lo && f[i] < hi) {
+                sum += psd[i];
+                k++;
+            }
+        }
+        if (k > 0) {
+            fc[n] = sqrt(lo * hi);
+            out[n++] = sum / (double)k;
+        }
+    }
+    return n;
+}
+
+#define RIDE_MAX_BANDS 64
+
+/* The plot: f[0..nb) band centres, psd of damper i at psd + i * stride; the spectral route for linear
+ * dampers evaluated at the same centres. */
+static ds_status spectrum_plot(rctx *c, const ds_study_case *lc, const double *f, const double *psd, size_t nb,
+                               size_t stride)
 {
     const ds_study *s = c->s;
     size_t nd = s->n_dampers;
@@ -126,7 +155,7 @@ static ds_status spectrum_figure(rctx *c, const ds_study_case *lc, const double 
     }
     ds_status st = DS_OK;
     for (size_t i = 0; i < nd && st == DS_OK; i++) {
-        ser[ns++] = (ds_plot_series){s->dampers[i].name, f + k0, psd + i * nb + k0, nb - k0, DS_PLOT_LINE, (int)i};
+        ser[ns++] = (ds_plot_series){s->dampers[i].name, f + k0, psd + i * stride + k0, nb - k0, DS_PLOT_LINE, (int)i};
         ds_damper m[DS_MAX_MOUNTS];
         rp_fill_mounts(c, &s->dampers[i].damper, m);
         int linear = 1;
@@ -155,15 +184,33 @@ static ds_status spectrum_figure(rctx *c, const ds_study_case *lc, const double 
         p.series = ser;
         p.n_series = ns;
         p.legend = DS_LEGEND_AUTO;
-        ds_plot_figure fig = {&p, 1, 1, FIG_W, 440};
+        ds_plot_figure fig = {&p, 1, 1, 1000, 420};
         st = rp_figure(c, "ride_spectrum", &fig,
                        "Power spectral density of the Wk-weighted body acceleration on the rough road, per damper "
-                       "(Welch, Hann, 1024-point segments, over the record after the fade-in); dashed: the "
-                       "spectral route |W H|^2 G(f) for a linear damper.");
+                       "(Welch, Hann, 2048-point segments over the record after the fade-in, averaged in "
+                       "1/6-octave bands); dashed: the spectral route |W H|^2 G(f) for a linear damper.");
     }
     free(ser);
     free(route);
     free(labels);
+    return st;
+}
+
+/* The weighted spectrum of every damper, the spectral route beside each linear one. */
+static ds_status spectrum_figure(rctx *c, const ds_study_case *lc, const double *f_bins, const double *psd_bins,
+                                 size_t n_bins)
+{
+    double f[RIDE_MAX_BANDS];
+    double *psd = calloc(c->s->n_dampers * RIDE_MAX_BANDS, sizeof *psd);
+    if (psd == NULL) {
+        return rp_oom(c, "ride");
+    }
+    size_t nb = 0;
+    for (size_t i = 0; i < c->s->n_dampers; i++) {
+        nb = octave_average(f_bins, psd_bins + i * n_bins, n_bins, f, psd + i * RIDE_MAX_BANDS, RIDE_MAX_BANDS);
+    }
+    ds_status st = spectrum_plot(c, lc, f, psd, nb, RIDE_MAX_BANDS);
+    free(psd);
     return st;
 }
 
@@ -193,7 +240,7 @@ static ds_status bars_figure(rctx *c, const ride_row rows[])
     p.ymin = 0.0;
     p.bars = &b;
     p.legend = DS_LEGEND_NONE;
-    ds_plot_figure fig = {&p, 1, 1, 700, 360};
+    ds_plot_figure fig = {&p, 1, 1, 640, 320};
     ds_status st = rp_figure(c, "ride_dlc", &fig,
                              "The dynamic load coefficient (RMS tyre load variation over the static load, largest over "
                              "the tyres) per damper on the rough road: lower keeps the grip steadier. Read it beside "

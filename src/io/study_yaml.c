@@ -71,7 +71,7 @@ static const char default_text[] =
     "  frf:                  # analytic frequency response of the linearised car\n"
     "    fmin: 0.1\n"
     "    fmax: 20\n"
-    "    points: 300\n"
+    "    points: 150         # log-spaced: 65 per decade resolve every peak; results.json stays small\n"
     "  step:                 # every damper on the step, overlaid, with stepinfo metrics\n"
     "    load_case: step_5cm\n"
     "  compare:              # every metric of the step, damper by damper, best marked\n"
