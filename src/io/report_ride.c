@@ -240,7 +240,7 @@ static ds_status bars_figure(rctx *c, const ride_row rows[])
     p.ymin = 0.0;
     p.bars = &b;
     p.legend = DS_LEGEND_NONE;
-    ds_plot_figure fig = {&p, 1, 1, 640, 320};
+    ds_plot_figure fig = {&p, 1, 1, 1000, 340};
     ds_status st = rp_figure(c, "ride_dlc", &fig,
                              "The dynamic load coefficient (RMS tyre load variation over the static load, largest over "
                              "the tyres) per damper on the rough road: lower keeps the grip steadier. Read it beside "
