@@ -917,6 +917,8 @@ static int finish_mounts(cli_common *c)
             return cli_error(&err, 2);
         }
         c->excitation_given = 1;
+        c->excitation = (int)e;
+        c->excite_wheel = wheel;
     }
     return 0;
 }
@@ -1212,6 +1214,12 @@ int cli_common_finish(cli_common *c)
     }
     if (rc == 0) {
         rc = cli_finish_road_extra(c);
+    }
+    if (rc == 0 && c->excitation_given) {
+        /* The pattern travels with the road, so every model a command builds for it (DoE runs, matched and
+         * compared cars) drives the same wheels as c->model. */
+        c->road.excitation = c->excitation;
+        c->road.excite_wheel = c->excite_wheel;
     }
     if (rc == 0 && c->csv_path != NULL) {
         rc = check_output_path("--csv", c->csv_path);

@@ -23,6 +23,8 @@ typedef struct cli_common {
     int mount_given[DS_MAX_MOUNTS];     /* 1 where --mount-damper set the mount's curve */
     int any_mount_given;                /* 1 if any --mount-damper was given */
     int excitation_given;               /* --excitation given (c->model's sign/delay set by it) */
+    int excitation;                     /* its ds_excitation, also in c->road.excitation */
+    size_t excite_wheel;                /* its wheel (DS_EXCITE_WHEEL) */
     ds_road road; int road_given;       /* --step / --sweep / --profile */
     double *profile_t, *profile_y;      /* owned storage for --profile */
     ds_sim_options sim;                 /* --duration --rate (defaults 5 s, 1000 Hz) */

@@ -112,6 +112,9 @@ static size_t verify_cases(const cli_common *c, verify_case cases[3])
     if (w->opt.duration < w->road.sweep_time + VERIFY_RING_OUT) {
         w->opt.duration = w->road.sweep_time + VERIFY_RING_OUT;
     }
+    /* --excitation drives the default cases' wheels too. */
+    s->road.excitation = w->road.excitation = c->road.excitation;
+    s->road.excite_wheel = w->road.excite_wheel = c->road.excite_wheel;
     if (c->road_given && c->road.kind == DS_ROAD_PROFILE) {
         verify_case *p = &cases[n++];
         memset(p, 0, sizeof *p);

@@ -428,6 +428,12 @@ int cmd_vary(int argc, char **argv)
         if (rc == 0) {
             rc = cli_refuse_mount_dampers(&c, "vary", "the parameter study keeps one curve at every mount");
         }
+        if (rc == 0 && c.excitation_given) {
+            fprintf(stderr, "dampspec: error: --excitation %s does not apply to 'dampspec vary': the parameter study "
+                            "computes modes, which no input changes\n",
+                    c.pending.excitation);
+            rc = 2;
+        }
     }
     if (rc != 0) {
         cli_common_free(&c);

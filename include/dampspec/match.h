@@ -104,7 +104,7 @@ typedef struct ds_match_diff {
 } ds_match_diff;
 
 typedef struct ds_match_verification {
-    ds_match_diff body;  /* body (bounce) displacement */
+    ds_match_diff body;  /* body displacement: the coordinate of the pair kept (bounce; pitch, roll with --mode) */
     int has_wheel;       /* 0 for quarter1 */
     ds_match_diff wheel; /* first wheel's displacement (zeros when has_wheel = 0) */
 } ds_match_verification;

@@ -177,6 +177,21 @@ typedef enum ds_excitation {
  * warp both; wheel must be < n_wheels). model unchanged on failure. */
 DS_API ds_status ds_model_excite(ds_model *model, ds_excitation e, size_t wheel, ds_error *err);
 
+/* The name ds_model_excitation_parse reads back: "road", "bounce", "pitch", "roll", "warp", or the model's
+ * name of the wheel (DS_EXCITE_WHEEL); "" for an unknown value. Static storage. */
+DS_API const char *ds_excitation_name(const ds_model *model, ds_excitation e, size_t wheel);
+
+/* Apply a road's wheel pattern (road->excitation, road->excite_wheel; road.h) to a built model: nothing
+ * when it is DS_EXCITE_ROAD (0) or road is NULL, else ds_model_excite. Every analysis that builds a model
+ * from a vehicle for a run on a road goes through this (or ds_model_build_for_road), so a pattern chosen
+ * once (--excitation, a study's load case) reaches every run of a DoE, comparison, match or design. */
+struct ds_road;
+DS_API ds_status ds_model_excite_road(ds_model *model, const struct ds_road *road, ds_error *err);
+
+/* ds_model_build, then ds_model_excite_road. model unspecified on failure. */
+DS_API ds_status ds_model_build_for_road(ds_model *model, const ds_vehicle *v, const struct ds_road *road,
+                                         ds_error *err);
+
 /* Parse "road", "bounce", "pitch", "roll", "warp" or a wheel name of the model ("fl", "left", ...)
  * into an excitation and wheel; DS_EINVAL listing the accepted names. */
 DS_API ds_status ds_model_excitation_parse(const ds_model *model, const char *text, ds_excitation *e, size_t *wheel,

@@ -91,6 +91,10 @@ typedef enum ds_amplitude_law { DS_AMPLITUDE_DISPLACEMENT, DS_AMPLITUDE_VELOCITY
 typedef struct ds_road {
     ds_road_kind kind;
     int anti_phase;        /* half cars: second wheel gets -y (roll excitation, thesis Fig. 3.14) */
+    int excitation;        /* which wheels the road drives: a ds_excitation (model.h) as int; 0 = the road as
+                              driven (every wheel, the rear delayed). Every model built for a run on this road
+                              takes it (ds_model_build_for_road; ds_sim_alloc applies it to its copy) */
+    size_t excite_wheel;   /* the wheel of DS_EXCITE_WHEEL */
     /* step */
     double amplitude;      /* step height [m]; sweep displacement amplitude A0 [m] */
     double ramp;           /* step ramp time [s]; 0 = ideal step at t = 0 */

@@ -88,7 +88,9 @@ typedef struct ds_sim_stats {
     size_t steps;      /* internal steps taken */
     size_t crossings;  /* breakpoint crossings located (steps split) */
     size_t events;     /* road discontinuities stepped to */
-    size_t regions;    /* distinct linear regions whose transitions were built */
+    size_t regions;    /* linear regions whose transitions were built (a region rebuilt after a flush
+                          counts again) */
+    size_t region_flushes; /* times the region cache (4096 regions) was full and started afresh */
     size_t limit_events; /* tyre contact and stop events located (ds_sim_limit_events) */
 } ds_sim_stats;
 

@@ -1079,7 +1079,7 @@ ds_status ds_doe_simulate_mounts(const ds_doe_factor f[], size_t k, const ds_veh
     /* Why a response is undefined, for the readings (the base car decides whether a coordinate settles
      * at 0: the factors change sizes, not which coordinates a load case moves). */
     ds_model base;
-    if (ds_model_build(&base, base_vehicle, NULL) == DS_OK) {
+    if (ds_model_build_for_road(&base, base_vehicle, road, NULL) == DS_OK) {
         for (size_t j = 0; j < n_responses; j++) {
             if (r->undefined_run[j] < r->n_runs) {
                 ds_metric_undefined_reason(&responses[j], &base, road, r->undefined_reason[j],

@@ -645,6 +645,10 @@ static const double *coord_channel(const ds_channels *ch, const char *coord, con
     snprintf(buf, sizeof buf, "%s_displacement", coord);
     size_t idx = ds_channels_index(ch, buf);
     if (idx == (size_t)-1) {
+        snprintf(buf, sizeof buf, "%s", coord); /* an angle (pitch, roll) is its own channel [rad] */
+        idx = ds_channels_index(ch, buf);
+    }
+    if (idx == (size_t)-1) {
         *name = NULL;
         return NULL;
     }
@@ -674,7 +678,7 @@ static void diff_channel(const double *x_ref, const double *x_new, size_t n, con
 static ds_status run_car(const ds_vehicle *v, const ds_damper *d, const ds_road *road, const ds_sim_options *opt,
                          ds_model *model, ds_channels **ch, ds_error *err)
 {
-    ds_status st = ds_model_build(model, v, err);
+    ds_status st = ds_model_build_for_road(model, v, road, err);
     if (st != DS_OK) {
         return st;
     }
@@ -701,11 +705,18 @@ ds_status ds_match_verify(const ds_match_result *m, const ds_road *road, const d
     ds_match_verification v;
     memset(&v, 0, sizeof v);
     const char *name_ref = NULL, *name_new = NULL;
-    const double *xr = coord_channel(ch_ref, model_ref.coord[0], &name_ref);
-    const double *xn = coord_channel(ch_new, model_new.coord[0], &name_new);
+    /* The body coordinate of the pair kept (match --mode pitch or roll: that angle), else the first. */
+    size_t body = 0;
+    for (size_t i = 0; m->body_label != NULL && i < model_ref.dof; i++) {
+        if (strcmp(model_ref.coord[i], m->body_label) == 0) {
+            body = i;
+        }
+    }
+    const double *xr = coord_channel(ch_ref, model_ref.coord[body], &name_ref);
+    const double *xn = coord_channel(ch_new, model_new.coord[body], &name_new);
     if (xr == NULL || xn == NULL || ch_ref->n != ch_new->n) {
         st = ds_error_set(err, DS_ENUMERIC, NULL, NAN, "simulation lacks the %s displacement channel",
-                          model_ref.coord[0]);
+                          model_ref.coord[body]);
     } else {
         diff_channel(xr, xn, ch_ref->n, name_ref, &v.body);
         if (model_ref.has_tyre) {

@@ -998,6 +998,15 @@ ds_status ds_metrics_from_channels(const ds_model *model, const ds_damper damper
     if (model == NULL || road == NULL || ch == NULL || (n > 0 && (m == NULL || values == NULL))) {
         return ds_error_set(err, DS_EINVAL, "metrics", NAN, "ds_metrics_from_channels: NULL argument");
     }
+    ds_model excited; /* the road's wheel pattern, as the run had it (ds_sim_alloc applies it too) */
+    if (road->excitation != 0) {
+        excited = *model;
+        ds_status st = ds_model_excite_road(&excited, road, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        model = &excited;
+    }
     if (n > DS_METRICS_MAX) {
         return ds_error_set(err, DS_EINVAL, "metrics", (double)n, "%zu metrics: at most %d per evaluation", n,
                             DS_METRICS_MAX);
@@ -1091,6 +1100,17 @@ ds_status ds_metrics_evaluate(const ds_model *model, const ds_damper dampers[], 
 {
     ds_channels *ch = NULL;
     ds_sim_options o;
+    /* The road's wheel pattern (road.h excitation) on a copy of the model, so the run and every figure read
+     * from it (a step's final values, the quiet coordinates, the spectral inputs) see the same wheels. */
+    ds_model excited;
+    if (model != NULL && road != NULL && road->excitation != 0) {
+        excited = *model;
+        ds_status st = ds_model_excite_road(&excited, road, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        model = &excited;
+    }
     if (opt != NULL && road != NULL && road->kind == DS_ROAD_SWEEP && opt->duration == DS_METRICS_DURATION_AUTO) {
         /* The sweep plus its ring-out, so the whole-record estimate sees the response die away. */
         o = *opt;

@@ -208,6 +208,15 @@ ds_status ds_sweep_run(const ds_model *m, const ds_damper dampers[], size_t n_da
     if (road->kind != DS_ROAD_SWEEP) {
         return ds_error_set(err, DS_EINVAL, "road", NAN, "a sweep analysis needs a sine-sweep road");
     }
+    ds_model excited; /* the road's wheel pattern (road.h excitation) for the run and its estimates alike */
+    if (road->excitation != 0) {
+        excited = *m;
+        ds_status est = ds_model_excite_road(&excited, road, err);
+        if (est != DS_OK) {
+            return est;
+        }
+        m = &excited;
+    }
     if (n_dampers != m->n_mounts) {
         return ds_error_set(err, DS_EBADLEN, "dampers", (double)n_dampers, "%zu dampers for a model with %zu mounts",
                             n_dampers, m->n_mounts);

@@ -3,6 +3,7 @@
  * chosen point, and the damper mounts by name or group (front, rear, left, right).
  * SPDX-License-Identifier: MIT */
 #include <dampspec/model.h>
+#include <dampspec/road.h>
 
 #include <assert.h>
 #include <math.h>
@@ -94,6 +95,35 @@ ds_status ds_model_excite(ds_model *model, ds_excitation e, size_t wheel, ds_err
         model->delay[w] = delay[w];
     }
     return DS_OK;
+}
+
+const char *ds_excitation_name(const ds_model *model, ds_excitation e, size_t wheel)
+{
+    static const char *const names[] = {"road", "bounce", "pitch", "roll", "warp"};
+    if ((size_t)e < sizeof names / sizeof names[0]) {
+        return names[e];
+    }
+    if (e == DS_EXCITE_WHEEL && model != NULL && wheel < model->n_wheels) {
+        return model->wheel[wheel];
+    }
+    return "";
+}
+
+ds_status ds_model_excite_road(ds_model *model, const ds_road *road, ds_error *err)
+{
+    if (road == NULL || road->excitation == (int)DS_EXCITE_ROAD) {
+        return DS_OK;
+    }
+    return ds_model_excite(model, (ds_excitation)road->excitation, road->excite_wheel, err);
+}
+
+ds_status ds_model_build_for_road(ds_model *model, const ds_vehicle *v, const ds_road *road, ds_error *err)
+{
+    ds_status st = ds_model_build(model, v, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    return ds_model_excite_road(model, road, err);
 }
 
 ds_status ds_model_excitation_parse(const ds_model *model, const char *text, ds_excitation *e, size_t *wheel,

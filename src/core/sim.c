@@ -23,7 +23,7 @@
 #define EVENT_TIME_TOLERANCE 1e-9    /* events this close to a step end (in steps) count as at the end */
 #define NEWTON_MAX_ITERATIONS 60
 #define CROSSING_SIGMA_TOLERANCE 1e-14 /* crossing instant resolved to this fraction of a segment */
-#define MAX_REGION_POOL 4096
+#define MAX_REGION_POOL 4096 /* regions kept at once; past it the cache starts afresh (flush_regions) */
 
 
 struct ds_sim {
@@ -162,6 +162,13 @@ static void wheel_jet(const ds_sim *s, size_t w, double t, int left, double jet_
     double sign = ds_model_wheel_sign(&s->model, w, s->road.anti_phase);
     ds_road_jet jet;
     double tw = t - s->model.delay[w];
+    /* A limit at a delayed wheel's event is asked for at t = event + delay, rounded, and t - delay may then
+     * fall a rounding error on the wrong side of the event (a rear step or sweep end seen one step late, as
+     * a ramp). Snap tw onto a road event within the event tolerance so the side asked for is the side taken. */
+    double tol = EVENT_TIME_TOLERANCE * s->h, at[1];
+    if (ds_road_events(&s->road, tw - tol, tw + tol, at, 1) > 0) {
+        tw = at[0];
+    }
     /* The half-roll car's wheels run on the road's two tracks (left, right), the full car's too (fl, fr, rl,
      * rr: left wheels on track 0, right on 1, the rear delayed); the other cars on one. */
     size_t track = s->model.kind == DS_MODEL_HALF_ROLL ? w : (s->model.kind == DS_MODEL_FULL ? w % 2 : 0);
@@ -250,20 +257,52 @@ static uint64_t code_of(const ds_sim *s, const region_key *k)
     return code + (uint64_t)s->n_region_slots * limits;
 }
 
-static ds_status region_get(ds_sim *s, const region_key *key, size_t *pool_index, ds_error *err)
+/* The table slot of code: its own, or the empty one where it would go. */
+static size_t probe(const ds_sim *s, uint64_t code)
 {
-    uint64_t code = code_of(s, key);
     size_t h = (size_t)((code * UINT64_C(0x9E3779B97F4A7C15)) >> 20) & s->hash_mask;
     while (s->hash_index[h] >= 0 && s->hash_key[h] != code) {
         h = (h + 1) & s->hash_mask;
     }
+    return h;
+}
+
+/* The cache is full (many-point curves at several mounts, e.g. four 255-point dyno tables on a full car:
+ * about 4e9 possible regions, thousands visited): start it afresh. A region's matrices depend on its key
+ * and the step alone, so one rebuilt on a later visit is the same to the bit and no result changes. The
+ * current region (s->region) is kept, moved to slot 0; the slots above keep their old contents until
+ * rebuilt over, and the first new region avoids the current one's old slot, so an index a caller copied
+ * before the call (advance_segment's `from`) still reads the region it named. */
+static void flush_regions(ds_sim *s)
+{
+    const size_t cur = s->region;
+    if (cur != 0) {
+        memcpy(&s->pool[0], &s->pool[cur], sizeof s->pool[0]);
+    }
+    for (size_t i = 0; i <= s->hash_mask; i++) {
+        s->hash_index[i] = -1;
+    }
+    region_key k = key_of(s, &s->pool[0]);
+    uint64_t code = code_of(s, &k);
+    size_t h = probe(s, code);
+    s->hash_key[h] = code;
+    s->hash_index[h] = 0;
+    s->region = 0;
+    s->pool_used = cur == 1 ? 2 : 1;
+    s->stats.region_flushes++;
+}
+
+static ds_status region_get(ds_sim *s, const region_key *key, size_t *pool_index, ds_error *err)
+{
+    uint64_t code = code_of(s, key);
+    size_t h = probe(s, code);
     if (s->hash_index[h] >= 0) {
         *pool_index = (size_t)s->hash_index[h];
         return DS_OK;
     }
     if (s->pool_used == s->pool_cap) {
-        return ds_error_set(err, DS_ENOMEM, NULL, (double)s->pool_cap,
-                            "more than %zu linear regions visited; use curves with fewer breakpoints", s->pool_cap);
+        flush_regions(s);
+        h = probe(s, code);
     }
     ds_region_sys *sys = &s->pool[s->pool_used];
     memset(sys, 0, sizeof *sys);
@@ -1015,6 +1054,11 @@ ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_
         return NULL;
     }
     s->model = *model;
+    /* The road's wheel pattern (road.h excitation), when it names one, on the simulator's copy. */
+    if (ds_model_excite_road(&s->model, road, err) != DS_OK) {
+        free(s);
+        return NULL;
+    }
     for (size_t j = 0; j < n_dampers; j++) {
         s->damper[j] = dampers[j];
     }

@@ -80,6 +80,9 @@ json_t *ds_json_input(const ds_model *model, const ds_road *r, const ds_sim_opti
     if (model != NULL && model->n_wheels > 1) {
         put(&o, "anti_phase", json_boolean(r->anti_phase));
     }
+    if (r->excitation != 0) {
+        put(&o, "excitation", json_string(ds_excitation_name(model, (ds_excitation)r->excitation, r->excite_wheel)));
+    }
     put(&o, "duration", ds_json_number(sim->duration));
     put(&o, "rate", ds_json_number(sim->rate));
     if (model != NULL) {
