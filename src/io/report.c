@@ -94,6 +94,13 @@ static json_t *cases_json(const ds_study *s)
             json_object_set_new(e, "points", json_integer((json_int_t)r->n));
         }
         json_object_set_new(e, "anti_phase", json_boolean(r->anti_phase));
+        if (r->excitation != 0) {
+            ds_model m;
+            if (ds_model_build(&m, &s->vehicle, NULL) == DS_OK) {
+                json_object_set_new(e, "excitation",
+                                    json_string(ds_excitation_name(&m, (ds_excitation)r->excitation, r->excite_wheel)));
+            }
+        }
         json_object_set_new(e, "duration", ds_json_number(lc->sim.duration));
         json_object_set_new(e, "rate", ds_json_number(lc->sim.rate));
         json_object_set_new(o, lc->name, e);

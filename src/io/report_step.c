@@ -32,7 +32,11 @@ ds_status rp_step(rctx *c)
         st = ds_simulate(&c->model, m, c->model.n_mounts, &lc->road, &lc->sim, &runs[i], c->err);
         if (st == DS_OK) {
             rp_note_velocities(c, runs[i]);
-            st = ds_step_metrics_compute(&c->model, runs[i], lc->road.amplitude, &met[i], c->err);
+            ds_model driven = c->model; /* the load case's wheel pattern (road.h excitation) */
+            st = ds_model_excite_road(&driven, &lc->road, c->err);
+            if (st == DS_OK) {
+                st = ds_step_metrics_compute(&driven, runs[i], lc->road.amplitude, &met[i], c->err);
+            }
         }
         if (st == DS_OK) {
             json_object_set_new(md, s->dampers[i].name, ds_json_step_metrics(&met[i]));

@@ -53,6 +53,11 @@ static void candidates(const rctx *c, const ds_road *road, sweep_view *v, const 
                        : "bounce_acceleration";
         v->est_coord[0] = angle ? 1 : 0;
     }
+    if (m->kind == DS_MODEL_FULL && (road->excitation == (int)DS_EXCITE_ROLL || road->excitation == (int)DS_EXCITE_WARP)) {
+        body_d = "roll"; /* a roll or warp input leaves the bounce of a symmetric car at rest */
+        body_a = "roll_acceleration";
+        v->est_coord[0] = 2;
+    }
     const char *wheel = m->has_tyre ? m->coord[m->wheel_dof[0]] : "";
     snprintf(v->wheel_names[0], sizeof v->wheel_names[0], "%s_displacement", wheel);
     snprintf(v->wheel_names[1], sizeof v->wheel_names[1], "%s_acceleration", wheel);
@@ -150,7 +155,13 @@ static ds_status sweep_damper(rctx *c, sweep_view *v, size_t i, const char *cons
         json_decref(jvib);
         return rp_oom(c, "sweep");
     }
-    st = ds_frf_compute(&c->model, m, c->model.n_mounts, road->anti_phase, v->fbin, v->nbins, pts, NULL, c->err);
+    ds_model driven = c->model; /* the load case's wheel pattern (road.h excitation) */
+    if (st == DS_OK) {
+        st = ds_model_excite_road(&driven, road, c->err);
+    }
+    if (st == DS_OK) {
+        st = ds_frf_compute(&driven, m, driven.n_mounts, road->anti_phase, v->fbin, v->nbins, pts, NULL, c->err);
+    }
     for (size_t k = 0; k < v->nbins && st == DS_OK; k++) {
         for (size_t e = 0; e < 2; e++) {
             size_t q = v->est_coord[e];

@@ -97,11 +97,38 @@ static ds_status parse_random_road(const pctx *c, const yaml_node_t *n, const ch
     return DS_OK;
 }
 
-static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, ds_study_case *out)
+/* `excitation: NAME` (the CLI's --excitation): which wheels the case drives, checked against the car. */
+static ds_status parse_excitation(const pctx *c, const yaml_node_t *n, const char *path, const ds_vehicle *vehicle,
+                                  ds_study_case *out)
+{
+    char text[32] = "";
+    const yaml_node_t *where = NULL;
+    ds_status st = sy_get_string(c, n, path, "excitation", 0, text, sizeof text, &where);
+    if (st != DS_OK || where == NULL) {
+        return st;
+    }
+    char full[160];
+    sy_join(full, sizeof full, path, "excitation");
+    ds_model model;
+    ds_error e;
+    ds_error_clear(&e);
+    ds_excitation x = DS_EXCITE_ROAD;
+    size_t wheel = 0;
+    if (ds_model_build(&model, vehicle, &e) != DS_OK ||
+        ds_model_excitation_parse(&model, text, &x, &wheel, &e) != DS_OK) {
+        return sy_fail(c, DS_EINVAL, where, full, NAN, "%s", e.msg);
+    }
+    out->road.excitation = (int)x;
+    out->road.excite_wheel = wheel;
+    return DS_OK;
+}
+
+static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *path, const ds_vehicle *vehicle,
+                            ds_study_case *out)
 {
     static const char *const keys[] = {"step",  "ramp",    "sweep",    "sweep-law", "amplitude",   "velocity",
                                        "phase", "profile", "duration", "rate",      "substeps",    "input-order",
-                                       "road",  "speed",   "seed"};
+                                       "road",  "speed",   "seed",     "excitation"};
     ds_status st = sy_need_mapping(c, n, path);
     if (st == DS_OK) {
         st = sy_check_keys(c, n, path, keys, sizeof keys / sizeof keys[0]);
@@ -214,6 +241,9 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
             st = sy_fail(c, DS_EINVAL, where, full, NAN, "'%s' is not a phase (accepted: in, anti)", phase);
         }
     }
+    if (st == DS_OK) {
+        st = parse_excitation(c, n, path, vehicle, out);
+    }
     out->sim.duration = default_duration > 0 ? default_duration : 5;
     if (st == DS_OK) {
         st = sy_get_number(c, n, path, "duration", 0, POSITIVE, "s", &out->sim.duration, NULL);
@@ -265,7 +295,7 @@ ds_status sy_parse_cases(const pctx *c, const yaml_node_t *n, ds_study *s)
         snprintf(lc->name, sizeof lc->name, "%s", sy_scalar(k));
         char path[128];
         sy_join(path, sizeof path, "load_cases", lc->name);
-        st = parse_case(c, sy_node_at(c, p->value), path, lc);
+        st = parse_case(c, sy_node_at(c, p->value), path, &s->vehicle, lc);
         s->n_cases++; /* counted even on failure so ds_study_free releases its profile */
         if (st != DS_OK) {
             return st;
