@@ -97,10 +97,14 @@ static void front_rear_doe_on_the_pitch_excitation(void **state)
     ds_doe_result *r = NULL;
     ds_error err;
     ds_error_clear(&err);
-    assert_int_equal(ds_doe_simulate_mounts(f, 3, &v, base, 4, &road, &opt, resp, 2, &dopt, &r, &err), DS_OK);
+    /* The DoE on the named pitch excitation (--excitation pitch), the runs by hand on the road as driven:
+     * the two are one input (the front-rear phase of pitch is the wheelbase delay). */
+    ds_road pitch_road = road;
+    pitch_road.excitation = DS_EXCITE_PITCH;
+    assert_int_equal(ds_doe_simulate_mounts(f, 3, &v, base, 4, &pitch_road, &opt, resp, 2, &dopt, &r, &err), DS_OK);
 
     /* The runs by hand. */
-    double y[8][2];
+    double y[8][2], v_front = 0.0, v_rear = 0.0;
     for (size_t run = 0; run < 8; run++) {
         const double fls = ds_doe_coded(run, 0) > 0 ? 3000.0 : 1000.0;
         const double rls = ds_doe_coded(run, 1) > 0 ? 3000.0 : 1000.0;
@@ -118,6 +122,10 @@ static void front_rear_doe_on_the_pitch_excitation(void **state)
         for (size_t j = 0; j < 2; j++) {
             y[run][j] = band_rms(ch, resp_channel[j]);
             ds_check_rel(r->values[run * 2 + j], y[run][j], TOL_EFFECT, "run %zu %s", run + 1, resp_text[j]);
+        }
+        if (run == 0) { /* every factor low: where the damper motion of pitch sits */
+            v_front = band_rms(ch, "fl_damper_velocity");
+            v_rear = band_rms(ch, "rl_damper_velocity");
         }
         ds_channels_free(ch);
     }
@@ -139,12 +147,22 @@ static void front_rear_doe_on_the_pitch_excitation(void **state)
             }
         }
     }
-    /* Physics: more front damping, low- or high-speed, damps the body's pitch in 0.5-3 Hz; the front
-     * low-speed slope outweighs the rear one there (see the readings below the assertions). */
+    /* Physics (docs/examples.md): every damping factor lowers the body's pitch in 0.5-3 Hz (columns A
+     * front.ls, B rear.ls, C front.hs): more damping takes more energy out of the motion. The front dampers
+     * move faster than the rear ones there (the front axle meets the road first and its corners travel
+     * further in the lower body mode), so a front slope acts on more damper power (c v^2) than the rear
+     * one; their velocities are mostly above the 0.1 m/s knee, so the high-speed slope counts most. The
+     * FRONT.LS*FRONT.HS interaction (column AC) is positive: each front slope helps less when the other is
+     * already high (diminishing returns: the firmer front moves slower). */
+    assert_true(v_front > 1.2 * v_rear);
+    assert_true(v_front > 3.0 * 0.1);
     const ds_doe_effect *pitch = &r->effects[0];
     assert_true(pitch[0].effect < 0.0);
+    assert_true(pitch[1].effect < 0.0);
     assert_true(pitch[3].effect < 0.0);
     assert_true(fabs(pitch[0].effect) > fabs(pitch[1].effect));
+    assert_true(fabs(pitch[3].effect) > fabs(pitch[1].effect));
+    assert_true(pitch[4].effect > 0.0);
     /* The Pareto order is the order of the recomputed magnitudes. */
     for (size_t j = 0; j < 2; j++) {
         size_t order[7];
