@@ -173,6 +173,12 @@ static ds_status run_all(rctx *c)
             ds_error_prefix(c->err, "ride");
         }
     }
+    if (st == DS_OK && c->model.kind == DS_MODEL_FULL) {
+        st = rp_fullcar(c);
+        if (st != DS_OK) {
+            ds_error_prefix(c->err, "full car");
+        }
+    }
     if (st == DS_OK && a->doe) {
         st = rp_doe(c);
         if (st != DS_OK) {

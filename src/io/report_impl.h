@@ -135,6 +135,10 @@ ds_status rp_step(rctx *c);
 
 ds_status rp_sweep(rctx *c);
 
+/* ---- sections (report_fullcar.c): the full car's modes with energy shares and per-corner results ---- */
+
+ds_status rp_fullcar(rctx *c);
+
 /* ---- sections (report_compare.c) ---- */
 
 ds_status rp_compare(rctx *c);

@@ -22,13 +22,14 @@
 
 /* The library is exact for piecewise-linear curves; the reference's tolerances (1e-13 relative per
  * step) and crossing instants (to 1e-15 s) put its own error far below this bar (the issue's 1e-6). */
-#define TOL_TRAJECTORY 1e-6 /* measured (largest difference / peak over the 14 states): knee step 1.4e-12,
-                               knee sweep 1.9e-12, tables 1.3e-9 (the reference's thousands of bisected
-                               crossings); the sweep was 2.2e-5 while a delayed wheel's event could be taken
-                               on the wrong side of itself by rounding (sim.c wheel_jet) */
+#define TOL_TRAJECTORY                                                                                                 \
+    1e-6 /* measured (largest difference / peak over the 14 states): knee step 1.4e-12,                                \
+            knee sweep 1.9e-12, tables 1.3e-9 (the reference's thousands of bisected                                   \
+            crossings); the sweep was 2.2e-5 while a delayed wheel's event could be taken                              \
+            on the wrong side of itself by rounding (sim.c wheel_jet) */
 
-#define NS 14        /* state: q = [x, theta, phi, x_fl, x_fr, x_rl, x_rr] and its rates */
-#define MAX_BP 256   /* breakpoints of one reference curve */
+#define NS 14      /* state: q = [x, theta, phi, x_fl, x_fr, x_rl, x_rr] and its rates */
+#define MAX_BP 256 /* breakpoints of one reference curve */
 #define TABLE_POINTS 255
 
 static const double TWO_PI = 6.283185307179586476925286766559;
@@ -117,12 +118,12 @@ static void road_at(const road_def *r, double t, double t_branch, double *y, dou
 
 typedef struct full_sys {
     const ds_vehicle *v;
-    double xc[4], yc[4];        /* corner positions: forward of and left of the CoG [m] */
+    double xc[4], yc[4]; /* corner positions: forward of and left of the CoG [m] */
     double k[4], mu[4], delay[4];
     const curve *d[4];
     int piece[4];
     const road_def *road;
-    double t_branch;            /* an instant inside the current interval between road events [s] */
+    double t_branch; /* an instant inside the current interval between road events [s] */
 } full_sys;
 
 static void setup(full_sys *h, const ds_vehicle *v, const curve *d[4], const road_def *road)
@@ -353,12 +354,20 @@ static void compare(const ds_vehicle *v, const ds_damper lib[4], const curve *re
     full_sys h;
     setup(&h, v, ref, rd);
     reference(&h, opt.rate, n, out);
-    static const char *const names[NS] = {
-        "bounce_displacement",   "pitch",                 "roll",
-        "fl_wheel_displacement", "fr_wheel_displacement", "rl_wheel_displacement",
-        "rr_wheel_displacement", "bounce_velocity",       "pitch_rate",
-        "roll_rate",             "fl_wheel_velocity",     "fr_wheel_velocity",
-        "rl_wheel_velocity",     "rr_wheel_velocity"};
+    static const char *const names[NS] = {"bounce_displacement",
+                                          "pitch",
+                                          "roll",
+                                          "fl_wheel_displacement",
+                                          "fr_wheel_displacement",
+                                          "rl_wheel_displacement",
+                                          "rr_wheel_displacement",
+                                          "bounce_velocity",
+                                          "pitch_rate",
+                                          "roll_rate",
+                                          "fl_wheel_velocity",
+                                          "fr_wheel_velocity",
+                                          "rl_wheel_velocity",
+                                          "rr_wheel_velocity"};
     for (size_t c = 0; c < NS; c++) {
         const double *x = ds_channels_get(ch, names[c]);
         assert_non_null(x);
@@ -368,8 +377,8 @@ static void compare(const ds_vehicle *v, const ds_damper lib[4], const curve *re
             worst = fmax(worst, fabs(x[i] - out[NS * i + c]));
         }
         assert_true(peak > 0.0);
-        ds_check_abs(worst / peak, 0.0, TOL_TRAJECTORY, "%s %s: largest difference / peak", rd->sweep ? "sweep" : "step",
-                     names[c]);
+        ds_check_abs(worst / peak, 0.0, TOL_TRAJECTORY, "%s %s: largest difference / peak",
+                     rd->sweep ? "sweep" : "step", names[c]);
     }
     free(out);
     ds_channels_free(ch);
