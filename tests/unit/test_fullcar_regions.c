@@ -460,7 +460,7 @@ static void dyno_tables_at_four_corners_step_matches_event_located_rk8pd(void **
     ds_sim_stats st;
     compare(&v, lib, ref, &rd, 1.5, &st);
     assert_true(st.crossings > 1000);
-    assert_true(st.regions > 100);
+    assert_true(st.region_flushes > 0); /* more regions than the cache holds: it started afresh */
 }
 
 int main(void)
