@@ -24,7 +24,7 @@ static void usage(FILE *out)
         out,
         "usage: dampspec compare [MODEL] (--step A | --sweep F0:F1:T ... | --load NAME=SPEC ...)\n"
         "                        --damper NAME=SPEC --damper NAME=SPEC ...\n"
-        "                        [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json] [--csv FILE]\n\n"
+        "                        [--response CHANNEL.KEY[@LO:HI]] ... [--threads N] [--json | --csv FILE]\n\n"
         "Simulates each damper (2 to %d; the first is the baseline) at every mount of the same car on the same\n"
         "load case(s) and lists every metric side by side: the value, and in brackets the change relative to the\n"
         "baseline. Where best is the smallest |value| it is the relative change of the magnitude,\n"
@@ -52,7 +52,7 @@ static void usage(FILE *out)
         "  --threads N            worker threads (0 = every core); results do not depend on it\n"
         "  --csv FILE             one row per metric: metric, unit, each damper's value, each relative %%, best\n"
         "                         (tied best dampers joined by ';'; with --load the metric column reads\n"
-        "                         NAME.metric); with --json both are given\n"
+        "                         NAME.metric); the alternative to --json\n"
         "  --json                 {\"model\", \"input\", \"dampers\": [{\"name\", \"spec\"}], \"metrics\": "
         "[{\"name\",\n"
         "                         \"unit\", \"best_rule\": \"lower\"|\"none\", \"relative_of\": "
@@ -378,6 +378,11 @@ int cmd_compare(int argc, char **argv)
         if (rc == 0) {
             rc = cli_refuse_mount_dampers(&c, "compare", "each candidate (--damper NAME=SPEC) goes on every mount");
         }
+    }
+    if (rc == 0 && c.json && c.csv_path != NULL) {
+        /* The help lists them as alternatives: the JSON and the CSV hold the same table. */
+        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
+        rc = 2;
     }
     if (rc == 0 && n_loads > 0 && c.road_given) {
         fprintf(stderr, "dampspec: error: --load and --step/--sweep/--profile are alternatives: give every load case "
