@@ -104,6 +104,9 @@ static void row_label(const ds_compare_result *r, size_t m, int grouped, char *b
 
 /* Every tied best damper of row m joined by sep ("a,b"); when there is none, none_text, or "all equal"
    for a smallest-|value| row whose dampers all tie (text only: all_equal_text NULL in CSV). */
+/* Room for every damper's name joined by one separator each (the tied best of a row). */
+#define DS_COMPARE_NAMES_TEXT (DS_COMPARE_MAX_DAMPERS * DS_COMPARE_NAME_MAX + 16)
+
 static void best_names(const ds_compare_result *r, size_t m, const char *sep, const char *none_text,
                        const char *all_equal_text, char *buf, size_t len)
 {
@@ -154,10 +157,11 @@ static char *result_csv(const ds_compare_result *r, int grouped)
             snprintf(cell, sizeof cell, ",%s", n);
             append(&s, &len, &cap, cell);
         }
-        char names[512];
+        char names[DS_COMPARE_NAMES_TEXT];
         best_names(r, m, ";", "", NULL, names, sizeof names);
-        snprintf(cell, sizeof cell, ",%s\n", names);
-        append(&s, &len, &cap, cell);
+        append(&s, &len, &cap, ",");
+        append(&s, &len, &cap, names);
+        append(&s, &len, &cap, "\n");
     }
     return s;
 }
@@ -217,7 +221,7 @@ static void print_text(const cli_common *c, const ds_compare_result *r, char spe
             }
             printf(" %21s%c", cell, r->is_best[m * r->n_dampers + d] ? '*' : ' ');
         }
-        char names[512];
+        char names[DS_COMPARE_NAMES_TEXT];
         best_names(r, m, ",", "-", "all equal", names, sizeof names);
         printf("  %s\n", names);
     }
@@ -455,7 +459,8 @@ int cmd_compare(int argc, char **argv)
                 rc = 2;
             }
         }
-        snprintf(cases[k].name, sizeof cases[k].name, "%s", loads[k].name);
+        _Static_assert(sizeof cases[k].name == sizeof loads[k].name, "load-case names of one size");
+        memcpy(cases[k].name, loads[k].name, sizeof cases[k].name);
         cases[k].road = loads[k].road;
         cases[k].sim = loads[k].sim;
         if (loads[k].road.kind == DS_ROAD_SWEEP && !loads[k].duration_given && !duration_given) {

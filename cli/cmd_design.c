@@ -449,7 +449,8 @@ int cmd_design(int argc, char **argv)
                 rc = 2;
             }
         }
-        snprintf(p.loads[k].name, sizeof p.loads[k].name, "%s", loads[k].name);
+        _Static_assert(sizeof p.loads[k].name == sizeof loads[k].name, "load-case names of one size");
+        memcpy(p.loads[k].name, loads[k].name, sizeof p.loads[k].name);
         p.loads[k].road = loads[k].road;
         p.loads[k].sim = loads[k].sim;
         if (loads[k].road.kind == DS_ROAD_SWEEP && !loads[k].duration_given && !duration_given) {

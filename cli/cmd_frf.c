@@ -195,7 +195,7 @@ static void add_body_points(const ds_model *model, const ds_frf_point pts[], siz
         json_object_set_new(obj, "y", ds_json_number(xy[p][1]));
         json_object_set_new(obj, "displacement", disp);
         json_object_set_new(obj, "acceleration", acc);
-        char key[16];
+        char key[32]; /* "point_" and a size_t's 20 digits */
         snprintf(key, sizeof key, "point_%zu", p + 1);
         json_object_set_new(root, key, obj);
     }

@@ -21,7 +21,7 @@ extern "C" {
 #endif
 
 #define DS_COMPARE_MAX_DAMPERS 32
-#define DS_COMPARE_NAME_MAX 48
+#define DS_COMPARE_NAME_MAX 64
 #define DS_COMPARE_MAX_CASES 16
 #define DS_COMPARE_NO_BEST ((size_t)-1) /* best[] of a row without a "best" */
 /* Two magnitudes of a row tie when they differ by at most this fraction of the row's largest |value|:

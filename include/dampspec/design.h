@@ -30,7 +30,7 @@ extern "C" {
 #define DS_DESIGN_MAX_TARGETS 32  /* targets */
 #define DS_DESIGN_MAX_SPEC 32     /* spec velocities */
 #define DS_DESIGN_MAX_PARETO 64   /* Pareto points */
-#define DS_DESIGN_NAME_MAX 48     /* load-case names */
+#define DS_DESIGN_NAME_MAX 64     /* load-case names */
 #define DS_DESIGN_EQ_TOL_DEFAULT 0.005 /* relative tolerance of an `=` target without "+- X%" */
 /* With no objective, the search drives each `=` target to its value; it stops when every relative
  * residual is at or below this (or the budget is spent); the residual is reported either way. */

@@ -49,7 +49,8 @@ DS_API void ds_error_clear(ds_error *err);
 
 /* The one error funnel: fill err (if not NULL) and return code, so `return ds_error_set(...)` is one line.
  * param may be NULL; value is stored with has_value = 1 unless it is NaN and param is NULL.
- * fmt is a printf format for msg. */
+ * fmt is a printf format for msg. A message longer than msg holds keeps its head and its tail around
+ * "..." (the location's start, then its end, the line and the cause), never only its start. */
 DS_API ds_status ds_error_set(ds_error *err, ds_status code, const char *param, double value,
                               const char *fmt, ...)
 #ifdef __GNUC__
@@ -57,7 +58,8 @@ DS_API ds_status ds_error_set(ds_error *err, ds_status code, const char *param, 
 #endif
     ;
 
-/* Prefix the message of err with "prefix: " (used to add context such as a study path). */
+/* Prefix the message of err with "prefix: " (used to add context such as a study path); when the whole
+ * no longer fits, its middle gives way as in ds_error_set, so the cause at the end stays. */
 DS_API void ds_error_prefix(ds_error *err, const char *prefix);
 
 /* The system's text for errno value e in buf (len bytes, "error E" when the system has none), returned:

@@ -455,10 +455,14 @@ ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road
             snprintf(out.unit, sizeof out.unit, "%s", ch.unit[idx]);
         }
     }
-    if (out.has_band) {
-        snprintf(out.name, sizeof out.name, "%s.%s@%.15g:%.15g", out.channel, out.key, out.lo_hz, out.hi_hz);
-    } else {
-        snprintf(out.name, sizeof out.name, "%s.%s", out.channel, out.key);
+    int w = out.has_band ? snprintf(out.name, sizeof out.name, "%s.%s@%.15g:%.15g", out.channel, out.key,
+                                    out.lo_hz, out.hi_hz)
+                         : snprintf(out.name, sizeof out.name, "%s.%s", out.channel, out.key);
+    if (w < 0 || (size_t)w >= sizeof out.name) {
+        /* The canonical name identifies the row (compare, doe, design): never a cut one. */
+        return ds_error_set(err, DS_EINVAL, "response", NAN,
+                            "response '%s': its canonical name would be longer than %zu characters", text,
+                            sizeof out.name - 1);
     }
     *m = out;
     return DS_OK;

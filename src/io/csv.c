@@ -511,13 +511,14 @@ ds_status ds_csv_read_damper_table(const char *path, ds_damper *d, ds_error *err
     ds_damper tmp;
     st = ds_damper_table_locate(&tmp, c.c0, c.c1, c.n, &bad_row, err);
     if (st != DS_OK) {
-        char where[320];
+        /* The location in front of the cause; ds_error_prefix shortens a long path, never the cause. */
         if (bad_row < c.n) {
-            snprintf(where, sizeof where, "%s:%zu", path, c.line[bad_row]);
+            char where[4096 + 32];
+            int w = snprintf(where, sizeof where, "%s:%zu", path, c.line[bad_row]);
+            ds_error_prefix(err, w >= 0 && (size_t)w < sizeof where ? where : path);
         } else {
-            snprintf(where, sizeof where, "%s", path);
+            ds_error_prefix(err, path);
         }
-        ds_error_prefix(err, where);
     } else {
         *d = tmp;
     }

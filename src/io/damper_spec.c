@@ -68,7 +68,7 @@ static ds_status bad_spec(ds_error *err, const char *text, const char *why)
 static ds_status parse_side(const char *whole, const char *name, const char *values, side_text *side, ds_error *err)
 {
     char buf[SPEC_MAX];
-    char why[160];
+    char why[SPEC_MAX + 80]; /* the longest part of a SPEC and the words around it */
     if (side->given) {
         snprintf(why, sizeof why, "%s is given twice", name);
         return bad_spec(err, whole, why);
@@ -149,7 +149,7 @@ static ds_status parse_sides(const char *whole, const char *body, ds_damper *d, 
         } else if (strncmp(part, "compression:", 12) == 0) {
             st = parse_side(whole, "compression", part + 12, &compression, err);
         } else {
-            char why[160];
+            char why[SPEC_MAX + 80];
             snprintf(why, sizeof why, "'%s' is not 'rebound:...' or 'compression:...'", part);
             st = bad_spec(err, whole, why);
         }

@@ -210,7 +210,7 @@ char *ds_design_spec_csv(const ds_design_problem *p, const ds_design_result *r)
         return NULL;
     }
     ds_strbuf b = {NULL, 0, 0, 0};
-    char line[1024];
+    char line[1024]; /* the header below (about 300 bytes) with a spec of up to 511 */
     char spec[512];
     ds_damper_spec_format(&r->best.damper, spec, sizeof spec);
     snprintf(line, sizeof line,

@@ -2,6 +2,8 @@
  * SPDX-License-Identifier: MIT */
 #include "report_impl.h"
 
+#include <string.h>
+
 /* ---- damper comparison ------------------------------------------------------------------------------ */
 
 ds_status rp_compare(rctx *c)
@@ -19,7 +21,8 @@ ds_status rp_compare(rctx *c)
     }
     for (size_t i = 0; i < nd; i++) {
         const ds_study_damper *sd = a->n_compare ? ds_study_find_damper(s, a->compare_dampers[i]) : &s->dampers[i];
-        snprintf(e[i].name, sizeof e[i].name, "%s", sd->name);
+        _Static_assert(sizeof e[i].name == sizeof sd->name, "a study's damper names fit a comparison's");
+        memcpy(e[i].name, sd->name, sizeof e[i].name);
         e[i].damper = sd->damper;
     }
     ds_status st = DS_OK;
@@ -53,7 +56,7 @@ ds_status rp_compare(rctx *c)
     }
     json_object_set_new(o, "dampers", jd);
     json_object_set_new(o, "metrics", ds_json_compare_rows(r, 0, r->n_metrics, 0));
-    char read[300];
+    char read[512]; /* the sentence below (about 250 bytes) and two names of up to 63 */
     snprintf(read, sizeof read,
              "Every metric of load case '%s' for each damper, with its change against the baseline '%s' in %%; "
              "the best value of a row (smallest magnitude, where smaller is better; every tied one) is in bold; "

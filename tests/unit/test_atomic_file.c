@@ -151,7 +151,7 @@ static void a_symbolic_link_is_kept_and_its_target_replaced(void **state)
     char real[128], link[128], sub[128];
     in_dir(sub, sizeof sub, "elsewhere");
     assert_int_equal(mkdir(sub, 0700), 0);
-    snprintf(real, sizeof real, "%s/real.csv", sub);
+    assert_true(snprintf(real, sizeof real, "%s/real.csv", sub) < (int)sizeof real);
     in_dir(link, sizeof link, "link.csv");
     write_raw(real, "old\n");
     assert_int_equal(chmod(real, 0640), 0);
@@ -195,7 +195,7 @@ static void a_socket_and_a_folder_are_refused(void **state)
     struct sockaddr_un a;
     memset(&a, 0, sizeof a);
     a.sun_family = AF_UNIX;
-    snprintf(a.sun_path, sizeof a.sun_path, "%s", sock);
+    assert_true(snprintf(a.sun_path, sizeof a.sun_path, "%s", sock) < (int)sizeof a.sun_path);
     assert_int_equal(bind(fd, (struct sockaddr *)&a, sizeof a), 0);
     ds_error err;
     ds_atomic_file af;

@@ -51,7 +51,7 @@ static void every_bound_passes_and_just_outside_fails(void **state)
                     }
                 }
                 dropped[m] = '\0';
-                snprintf(dashed, sizeof dashed, "%s", err.param);
+                assert_true(snprintf(dashed, sizeof dashed, "%s", err.param) < (int)sizeof dashed);
                 for (char *q = dashed; *q != '\0'; q++) {
                     *q = *q == '_' ? '-' : *q;
                 }

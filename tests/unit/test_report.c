@@ -171,7 +171,7 @@ static void cli_path(char out[1024])
     char *slash = strrchr(self, '/');
     assert_non_null(slash);
     *slash = '\0';
-    snprintf(out, 1024, "%s/../dampspec", self);
+    assert_true(snprintf(out, 1024, "%s/../dampspec", self) < 1024);
     if (access(out, X_OK) != 0) {
         print_error("the dampspec executable is not at %s: build the 'dampspec' target first\n", out);
     }
