@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dampspec/budget.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/json.h>
 #include <dampspec/match.h>
@@ -494,14 +495,28 @@ int cmd_match(int argc, char **argv)
         cli_common_free(&c);
         return cli_error(&err, 2);
     }
+    verify_case cases[3];
+    size_t n_cases = verify ? verify_cases(&c, cases) : 0;
+    /* The shared budget (budget.h) before any work: a verification holds both cars' records at once. */
+    for (size_t i = 0; i < n_cases; i++) {
+        double bytes = 2.0 * ds_budget_model_run_bytes(c.model.kind, &cases[i].opt, 0);
+        if (ds_budget_check(bytes, c.max_memory, "duration", "the verification (both cars' records)", &err) != DS_OK) {
+            char pre[96];
+            snprintf(pre, sizeof pre, "--verify %s: %g s at %g Hz", cases[i].name, cases[i].opt.duration,
+                     cases[i].opt.rate);
+            ds_error_prefix(&err, pre);
+            fprintf(stderr, "dampspec: error: %s; shorten --duration, lower --rate or raise --max-memory\n",
+                    err.msg);
+            cli_common_free(&c);
+            return 2;
+        }
+    }
     ds_status st = ds_match_compute(&c.vehicle, &c.damper, &target, &opt, &r, &err);
     if (st != DS_OK) {
         cli_common_free(&c);
         return cli_error(&err, st == DS_EUNREACHABLE ? 3 : st == DS_EINVAL ? 2 : 1);
     }
 
-    verify_case cases[3];
-    size_t n_cases = verify ? verify_cases(&c, cases) : 0;
     for (size_t i = 0; i < n_cases; i++) {
         st = ds_match_verify(&r, &cases[i].road, &cases[i].opt, &cases[i].v, &err);
         if (st != DS_OK) {

@@ -423,6 +423,12 @@ int cmd_vary(int argc, char **argv)
         ds_error_prefix(&err, "--param");
         rc = cli_error(&err, 2);
     }
+    if (rc == 0 && ds_vary_budget(&spec, c.max_memory, &err) != DS_OK) {
+        char pre[300];
+        snprintf(pre, sizeof pre, "--param %s", param_text);
+        ds_error_prefix(&err, pre);
+        rc = cli_error(&err, 2);
+    }
     if (rc == 0) {
         rc = cli_common_finish(&c);
         if (rc == 0) {

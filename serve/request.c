@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dampspec/budget.h>
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 
@@ -41,7 +42,7 @@ static int is_vehicle_param(const char *key)
 }
 static const char *const car_keys[] = {"model", "cs", "rebound", "compression", "damper-table", "mount-damper", NULL};
 static const char *const input_keys[] = {"step",     "ramp", "sweep",    "sweep-law",   "amplitude", "velocity",
-                                         "duration", "rate", "substeps", "input-order", NULL};
+                                         "duration", "rate", "substeps", "input-order", "max-memory", NULL};
 static const char *const grid_keys[] = {"freq", "fmin", "fmax", "points", NULL};
 static const char *const curve_keys[] = {"vmax", "points", NULL};
 static const char *const channel_keys[] = {"channels", NULL};
@@ -368,6 +369,16 @@ static ds_status read_input(const json_t *root, serve_request *r, ds_error *err)
         }
         r->sim.rate = x;
     }
+    /* The CLI's --max-memory: the budget of the shared estimate (budget.h), checked below. */
+    if ((st = get_number(root, "max-memory", &x, &given, err)) != DS_OK) {
+        return st;
+    }
+    if (given) {
+        if (!(x > 0.0) || !isfinite(x)) {
+            return ds_error_set(err, DS_EINVAL, "max-memory", x, "max-memory = %.17g: must be a number > 0 (bytes)", x);
+        }
+        r->sim.max_bytes = x;
+    }
     size_t n = 0;
     if ((st = get_count(root, "substeps", 1, 1000, &n, &given, err)) != DS_OK) {
         return st;
@@ -459,6 +470,11 @@ static ds_status read_input(const json_t *root, serve_request *r, ds_error *err)
             return ds_error_set(err, DS_ETOOBIG, "duration", r->sim.duration,
                                 "duration %.6g s at rate %.6g Hz records %.6g samples: at most %u per run", r->sim.duration,
                                 r->sim.rate, samples, SERVE_MAX_SAMPLES);
+        }
+        /* The one budget every front end shares (a 400 naming "duration" when over it). */
+        ds_status b = ds_budget_runs(r->model.kind, &r->sim, r->road.kind == DS_ROAD_SWEEP, 1, "the job", NULL, err);
+        if (b != DS_OK) {
+            return b;
         }
     }
     return DS_OK;

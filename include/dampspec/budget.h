@@ -9,6 +9,8 @@
 #include <stddef.h>
 
 #include <dampspec/export.h>
+#include <dampspec/model.h>
+#include <dampspec/sim.h>
 #include <dampspec/status.h>
 
 #ifdef __cplusplus
@@ -35,6 +37,20 @@ DS_API double ds_budget_spectral_bytes(double n_record);
  * and saying "<what> needs X GB, more than the Y GB allowed". bytes NaN or infinite is refused too. */
 DS_API ds_status ds_budget_check(double bytes, double max_bytes, const char *param, const char *what,
                                  ds_error *err);
+
+/* Bytes of one run of a model of this kind with these options: its recorded channels
+ * (ds_sim_model_channels) and, when spectral is nonzero (a sweep analysed from its whole record), the
+ * spectral estimate's buffers. */
+DS_API double ds_budget_model_run_bytes(ds_model_kind kind, const ds_sim_options *sim, int spectral);
+
+/* The shared up-front check of a command that holds up to `threads` such runs at once (0 = one per
+ * core), against the budget sim->max_bytes (0: the default): DS_OK with *fit (may be NULL) the number of
+ * threads whose runs all fit (1 to threads; threads lowered rather than refused), or DS_ETOOBIG naming
+ * "duration" when one run alone does not fit: "<what>: duration D s at rate R Hz: one run records N
+ * samples of C channels, X GB, more than the Y GB allowed; shorten the run, lower the rate or raise
+ * --max-memory". */
+DS_API ds_status ds_budget_runs(ds_model_kind kind, const ds_sim_options *sim, int spectral, unsigned threads,
+                                const char *what, unsigned *fit, ds_error *err);
 
 #ifdef __cplusplus
 }

@@ -96,6 +96,10 @@ typedef struct ds_sim_stats {
 
 typedef struct ds_sim ds_sim; /* opaque: workspace, region cache, state */
 
+/* The number of channels a simulation of a model of this kind records (ds_sim_channel_count), known
+ * before any run: what the memory estimates of budget.h multiply by. */
+DS_API size_t ds_sim_model_channels(ds_model_kind kind);
+
 /* A simulation of model with dampers[j] at mount j (n_dampers == model->n_mounts, else DS_EBADLEN),
  * on road (copied; a profile's arrays stay borrowed), starting at rest at t = 0. Returns NULL and fills
  * err on bad options (DS_EINVAL naming "duration", "rate", ...), DS_ETOOBIG, DS_ENOMEM, DS_ENUMERIC. */

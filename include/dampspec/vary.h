@@ -87,6 +87,17 @@ typedef struct ds_vary_result {
 DS_API ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_vary_spec *spec,
                              ds_vary_point points[], size_t n_points, ds_vary_result *out, ds_error *err);
 
+/* Bytes a study of spec->points points holds: the points array and the text written from it (JSON or
+ * CSV, DS_VARY_TEXT_BYTES per point, an upper estimate), for the shared budget (budget.h) before the
+ * points are allocated. */
+#define DS_VARY_TEXT_BYTES 2048.0
+DS_API double ds_vary_bytes(const ds_vary_spec *spec);
+
+/* The shared budget check of a study: DS_OK when ds_vary_bytes(spec) fits max_bytes (0: the default),
+ * else DS_ETOOBIG naming "points": "N points hold X GB, more than the Y GB allowed; fewer points or
+ * raise --max-memory". */
+DS_API ds_status ds_vary_budget(const ds_vary_spec *spec, double max_bytes, ds_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -6,6 +6,7 @@
 #include <dampspec/compare.h>
 
 #include <dampspec/batch.h>
+#include <dampspec/budget.h>
 
 #include <ctype.h>
 #include <math.h>
@@ -247,6 +248,19 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
     if (st != DS_OK) {
         return st;
     }
+    /* The shared memory budget (budget.h), before any run: each thread holds one run's record (and a
+     * sweep's spectral estimate); fewer threads when they do not all fit, refused when one does not. */
+    unsigned nt = threads > DS_COMPARE_MAX_DAMPERS ? DS_COMPARE_MAX_DAMPERS : threads;
+    for (size_t c = 0; c < n_cases; c++) {
+        unsigned fit = 0;
+        char what[DS_COMPARE_NAME_MAX + 16];
+        snprintf(what, sizeof what, n_cases > 1 ? "load case %s" : "the comparison", cases[c].name);
+        st = ds_budget_runs(model.kind, &cases[c].sim, cases[c].road.kind == DS_ROAD_SWEEP, nt, what, &fit, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        nt = fit;
+    }
     const size_t n_jobs = n * n_cases;
     ds_compare_result *r = calloc(1, sizeof *r);
     compare_pool p;
@@ -298,7 +312,7 @@ ds_status ds_compare_run_cases(const ds_vehicle *vehicle, const ds_compare_entry
      * the first failure in (case, damper) order is reported whatever the thread count. */
     ds_batch_options bo;
     ds_batch_options_default(&bo);
-    bo.threads = threads > DS_COMPARE_MAX_DAMPERS ? DS_COMPARE_MAX_DAMPERS : threads;
+    bo.threads = nt;
     bo.keep_going = 1;
     (void)ds_batch_run(n_jobs, compare_job, &p, &bo, NULL, NULL);
     for (size_t j = 0; j < n_jobs; j++) {

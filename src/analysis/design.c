@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <dampspec/batch.h>
+#include <dampspec/budget.h>
 #include <dampspec/compare.h>
 #include <dampspec/equiv.h>
 
@@ -84,6 +85,38 @@ ds_status ds_design_free_parse(const char *text, ds_model_kind kind, ds_doe_fact
 static int name_ok(const char *s)
 {
     return ds_compare_case_name_ok(s);
+}
+
+/* The shared memory budget (budget.h) before any evaluation: each thread holds one run's record (a
+ * sweep's spectral estimate too) of a load case at a time; fewer threads when they do not all fit, and
+ * refused, naming the load case, when one run does not. A sweep whose duration is left to the ring-out
+ * is estimated on its sweep time (each run is checked again when it is allocated). */
+ds_status ds_design_budget(const ds_design_problem *q, unsigned *threads, ds_error *err)
+{
+    ds_model model;
+    ds_status st = ds_model_build(&model, &q->vehicle, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    unsigned nt = q->threads;
+    for (size_t l = 0; l < q->n_loads; l++) {
+        ds_sim_options o = q->loads[l].sim;
+        if (o.duration == DS_METRICS_DURATION_AUTO && q->loads[l].road.kind == DS_ROAD_SWEEP) {
+            o.duration = q->loads[l].road.sweep_time;
+        }
+        char what[DS_DESIGN_NAME_MAX + 32];
+        snprintf(what, sizeof what, "design load case %s", q->loads[l].name);
+        unsigned fit = 0;
+        st = ds_budget_runs(model.kind, &o, q->loads[l].road.kind == DS_ROAD_SWEEP, nt, what, &fit, err);
+        if (st != DS_OK) {
+            return st;
+        }
+        nt = fit;
+    }
+    if (threads != NULL) {
+        *threads = nt;
+    }
+    return DS_OK;
 }
 
 ds_status ds_design_check(const ds_design_problem *p, ds_error *err)
@@ -170,7 +203,7 @@ ds_status ds_design_check(const ds_design_problem *p, ds_error *err)
         return ds_error_set(err, DS_EINVAL, "budget", (double)p->budget, "--budget %zu: accepted >= 10 evaluations",
                             p->budget);
     }
-    return DS_OK;
+    return ds_design_budget(p, NULL, err); /* the memory budget too, before any output folder is made */
 }
 
 /* ---------------------------------------------------------------- evaluation */

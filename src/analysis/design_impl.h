@@ -52,6 +52,9 @@ double ds_design_objective_loss(const ds_design_ctx *c, const ds_design_point *o
 /* The spec rows, the band and the robust nominal (r->best) around r->optimum (design_band.c); the
  * evaluations in r->band_evaluations. */
 ds_status ds_design_band(const ds_design_ctx *c, ds_design_result *r, ds_error *err);
+/* The shared memory budget of a problem (budget.h): DS_ETOOBIG when one run of a load case does not fit;
+ * else DS_OK with *threads (may be NULL) the number of p->threads whose runs fit at once. */
+ds_status ds_design_budget(const ds_design_problem *p, unsigned *threads, ds_error *err);
 
 /* Worker threads for a request (0 = online cores), at most n, at least 1. */
 unsigned ds_design_threads(unsigned requested, size_t n);

@@ -394,16 +394,22 @@ static size_t best_task(const task *ts, size_t n)
     return b;
 }
 
-ds_status ds_design_run(const ds_design_problem *p, ds_design_result **out, ds_error *err)
+ds_status ds_design_run(const ds_design_problem *problem, ds_design_result **out, ds_error *err)
 {
     if (out == NULL) {
         return ds_error_set(err, DS_EINVAL, "design", NAN, "ds_design_run: NULL output");
     }
     *out = NULL;
-    ds_status st = ds_design_check(p, err);
+    ds_status st = ds_design_check(problem, err);
     if (st != DS_OK) {
         return st;
     }
+    ds_design_problem q = *problem; /* the caller's problem, with as many threads as the budget holds */
+    st = ds_design_budget(&q, &q.threads, err);
+    if (st != DS_OK) {
+        return st;
+    }
+    const ds_design_problem *p = &q;
     const double t0 = now_s();
     ds_design_result *r = calloc(1, sizeof *r);
     if (r == NULL) {

@@ -448,8 +448,11 @@ ds_status ds_metric_parse(const char *text, const ds_model *model, const ds_road
                 snprintf(out.unit, sizeof out.unit, "%s", ch.unit[idx]);
             } else if (strcmp(out.key, "peak_hz") == 0) {
                 snprintf(out.unit, sizeof out.unit, "Hz");
-            } else {
-                snprintf(out.unit, sizeof out.unit, "%s/m", ch.unit[idx][0] ? ch.unit[idx] : "1");
+            } else if (snprintf(out.unit, sizeof out.unit, "%s/m", ch.unit[idx][0] ? ch.unit[idx] : "1") >=
+                       (int)sizeof out.unit) {
+                /* Gains per metre of road: every channel unit of the models is short enough. */
+                return ds_error_set(err, DS_EINVAL, "response", NAN, "response '%s': unit '%s/m' is too long", text,
+                                    ch.unit[idx]);
             }
         } else {
             snprintf(out.unit, sizeof out.unit, "%s", ch.unit[idx]);

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include <dampspec/batch.h>
+#include <dampspec/budget.h>
 #include <dampspec/match.h>
 
 #define MAX_POINTS 1000000u /* a range of more points is a typo, not a study */
@@ -423,4 +424,24 @@ ds_status ds_vary_run(const ds_vehicle *v, const ds_damper *damper, const ds_var
         }
     }
     return DS_OK;
+}
+
+double ds_vary_bytes(const ds_vary_spec *spec)
+{
+    return spec == NULL ? NAN : (double)spec->points * ((double)sizeof(ds_vary_point) + DS_VARY_TEXT_BYTES);
+}
+
+ds_status ds_vary_budget(const ds_vary_spec *spec, double max_bytes, ds_error *err)
+{
+    if (spec == NULL) {
+        return ds_error_set(err, DS_EINVAL, "points", NAN, "ds_vary_budget: no study");
+    }
+    const double bytes = ds_vary_bytes(spec), budget = ds_budget_bytes(max_bytes);
+    if (bytes <= budget) {
+        return DS_OK;
+    }
+    return ds_error_set(err, DS_ETOOBIG, "points", (double)spec->points,
+                        "%zu points hold %.3g GB, more than the %.3g GB allowed; give fewer points or raise "
+                        "--max-memory",
+                        spec->points, bytes / 1e9, budget / 1e9);
 }

@@ -1030,6 +1030,13 @@ static ds_status check_options(const ds_sim_options *opt, size_t n_ch, ds_error 
     return DS_OK;
 }
 
+size_t ds_sim_model_channels(ds_model_kind kind)
+{
+    size_t n_ch = 0;
+    (void)ds_sim_channel_table(kind, &n_ch);
+    return n_ch;
+}
+
 ds_sim *ds_sim_alloc(const ds_model *model, const ds_damper dampers[], size_t n_dampers, const ds_road *road,
                      const ds_sim_options *opt, ds_error *err)
 {

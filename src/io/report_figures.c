@@ -295,7 +295,8 @@ ds_status rp_velocity_figure(rctx *c, const char *name, ds_channels *const runs[
     ds_plot_series *series = calloc(nd, sizeof *series);
     ds_plot_shade *shades = calloc(nd * 3, sizeof *shades);
     ds_plot_refline *lines = calloc(nd * (2 + n_extra), sizeof *lines);
-    char(*labels)[3][96] = calloc(nd, sizeof *labels), (*titles)[96] = calloc(nd, sizeof *titles);
+    /* titles: the longest one with a 63-byte damper name fits 128 */
+    char(*labels)[3][96] = calloc(nd, sizeof *labels), (*titles)[128] = calloc(nd, sizeof *titles);
     char(*klab)[2][40] = calloc(nd, sizeof *klab);
     ds_status st = DS_OK;
     if (p == NULL || series == NULL || shades == NULL || lines == NULL || labels == NULL || titles == NULL ||

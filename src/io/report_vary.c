@@ -16,12 +16,17 @@ ds_status rp_vary(rctx *c)
     spec.points = a->vary_points;
     spec.spacing = a->vary_log ? DS_VARY_LOG : DS_VARY_LINEAR;
     spec.keep_body = a->vary_keep_body;
+    ds_status st = ds_vary_budget(&spec, c->s->max_memory, c->err); /* before the points are allocated */
+    if (st != DS_OK) {
+        ds_error_prefix(c->err, "analyses.vary");
+        return st;
+    }
     ds_vary_point *pts = calloc(spec.points, sizeof *pts);
     if (pts == NULL) {
         return rp_oom(c, "vary");
     }
     ds_vary_result res;
-    ds_status st = ds_vary_run(&c->s->vehicle, &sd->damper, &spec, pts, spec.points, &res, c->err);
+    st = ds_vary_run(&c->s->vehicle, &sd->damper, &spec, pts, spec.points, &res, c->err);
     if (st != DS_OK) {
         free(pts);
         return st;

@@ -9,8 +9,10 @@
 # Anything else counts: crash (killed by a signal), hang (no end within the timeout), wrong success
 # (exit 0, different output), wrong status (exit 2 as if the input were bad, or another code), no memory
 # message, left on disk (files in the folder after a failure).
-# DS_ALLOC_STRIDE=K runs only N = 1, 1 + K, 1 + 2K, ... and the last (for commands whose one run is
-# slow, such as `run`, whose report starts the font stack); DS_ALLOC_ALL=1 overrides it (every N).
+# DS_ALLOC_SHARD=I/K runs only the N with (N - 1) mod K = I (0 <= I < K), so a slow command (`run`, whose
+# report starts the font stack) is split over K ctest tests that run side by side and together fail
+# every N. DS_ALLOC_STRIDE=K runs only N = 1, 1 + K, ... and the last (a quick look by hand);
+# DS_ALLOC_ALL=1 overrides the stride.
 # usage: run.sh SHIM DAMPSPEC NAME -- ARGS...
 set -u
 shim=$1 exe=$2 name=$3
@@ -36,8 +38,10 @@ count=$(cat "$work/count")
 crash=0 hang=0 wrong=0 status=0 nomsg=0 left=0 failed=0 same=0
 stride=${DS_ALLOC_STRIDE:-1}
 [ "${DS_ALLOC_ALL:-0}" = 1 ] && stride=1
+shard=${DS_ALLOC_SHARD:-0/1}
+shard_i=${shard%/*} shard_k=${shard#*/}
 tried=0
-for n in $( (seq 1 "$stride" "$count"; echo "$count") | sort -un); do
+for n in $( (seq 1 "$stride" "$count"; [ "$stride" -eq 1 ] || echo "$count") | sort -un | awk -v i="$shard_i" -v k="$shard_k" '($1 - 1) % k == i'); do
     tried=$((tried + 1))
     d="$work/n"
     rm -rf "$d"
@@ -72,6 +76,6 @@ for n in $( (seq 1 "$stride" "$count"; echo "$count") | sort -un); do
     fi
 done
 bad=$((crash + hang + wrong + status + nomsg + left))
-echo "alloc $name: $count allocations, $tried failed one at a time: crash $crash, hang $hang, wrong success $wrong, wrong status $status," \
+echo "alloc $name: $count allocations, $tried failed one at a time (shard $shard): crash $crash, hang $hang, wrong success $wrong, wrong status $status," \
      "no memory message $nomsg, left on disk $left; failed cleanly $failed, recovered identical $same"
 [ $bad -eq 0 ]

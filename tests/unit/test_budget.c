@@ -80,6 +80,53 @@ static void simulator_and_spectral_refuse_at_once(void **state)
     ds_spectral_free(sp);
 }
 
+/* The shared estimate of a command's runs: one run is its recorded channels (the simulator's own count)
+ * plus, for a sweep, the spectral buffers; threads are lowered to floor(budget / run) and a run that alone
+ * does not fit is refused naming the duration. */
+static void runs_lower_threads_and_refuse_one_too_big(void **state)
+{
+    (void)state;
+    ds_vehicle v;
+    ds_vehicle_default(&v, DS_MODEL_QUARTER2);
+    ds_model model;
+    assert_int_equal(ds_model_build(&model, &v, NULL), DS_OK);
+    ds_damper d;
+    ds_damper_linear(&d, 1500.0, NULL);
+    ds_road road;
+    ds_road_step(&road, 0.05, 0.0, NULL);
+    ds_sim_options o;
+    ds_sim_options_default(&o);
+    o.duration = 2.0;
+    o.rate = 1000.0;
+    ds_sim *sim = ds_sim_alloc(&model, &d, 1, &road, &o, NULL);
+    assert_non_null(sim);
+    const size_t n_ch = ds_sim_channel_count(sim);
+    ds_sim_free(sim);
+    assert_int_equal(ds_sim_model_channels(DS_MODEL_QUARTER2), n_ch);
+    const double one = 2001.0 * (double)n_ch * 8.0;
+    ds_check_rel(ds_budget_model_run_bytes(DS_MODEL_QUARTER2, &o, 0), one, 0.0, "run bytes");
+    ds_check_rel(ds_budget_model_run_bytes(DS_MODEL_QUARTER2, &o, 1), one + ds_budget_spectral_bytes(2001.0), 0.0,
+                 "run and spectral bytes");
+    unsigned fit = 0;
+    o.max_bytes = 3.5 * one; /* three runs fit, four do not */
+    assert_int_equal(ds_budget_runs(DS_MODEL_QUARTER2, &o, 0, 8, "test", &fit, NULL), DS_OK);
+    assert_int_equal(fit, 3);
+    assert_int_equal(ds_budget_runs(DS_MODEL_QUARTER2, &o, 0, 2, "test", &fit, NULL), DS_OK);
+    assert_int_equal(fit, 2);
+    o.max_bytes = one; /* exactly one */
+    assert_int_equal(ds_budget_runs(DS_MODEL_QUARTER2, &o, 0, 8, "test", &fit, NULL), DS_OK);
+    assert_int_equal(fit, 1);
+    o.max_bytes = one * (1.0 - 1e-12);
+    ds_error err;
+    ds_error_clear(&err);
+    assert_int_equal(ds_budget_runs(DS_MODEL_QUARTER2, &o, 0, 8, "test", &fit, &err), DS_ETOOBIG);
+    assert_string_equal(err.param, "duration");
+    assert_non_null(strstr(err.msg, "test: duration 2 s at rate 1000 Hz"));
+    assert_non_null(strstr(err.msg, "--max-memory"));
+    o.duration = NAN; /* not yet checked: refused, not waved through */
+    assert_int_equal(ds_budget_runs(DS_MODEL_QUARTER2, &o, 0, 1, "test", NULL, NULL), DS_ETOOBIG);
+}
+
 int main(void)
 {
     ds_check_setup();
@@ -87,6 +134,7 @@ int main(void)
         cmocka_unit_test(estimates_follow_their_definitions),
         cmocka_unit_test(check_refuses_above_the_budget_only),
         cmocka_unit_test(simulator_and_spectral_refuse_at_once),
+        cmocka_unit_test(runs_lower_threads_and_refuse_one_too_big),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
