@@ -179,7 +179,8 @@ static char *effects_csv(const ds_doe_result *r)
         free(s);
         return NULL;
     }
-    char col[DS_DOE_MAX_FACTORS * 34], reading[320], field[700], e1[40], e2[40], e3[40], line[1200];
+    /* line: a response name and unit, the column, three numbers and the quoted reading, with room */
+    char col[DS_DOE_MAX_FACTORS * 34], reading[320], field[700], e1[40], e2[40], e3[40], line[2048];
     static const char *const header = "response,unit,rank,column,effect,magnitude,normalised,reading\n";
     size_t need = strlen(header);
     for (size_t j = 0; s != NULL && j <= r->n_responses; j++) {

@@ -154,7 +154,7 @@ static atomic_int interrupted;
 typedef struct watch {
     sigset_t set;
     char parent[4096]; /* folder holding dir */
-    char base[1024];   /* dir's last component */
+    char base[4096];   /* dir's last component */
     char full[4096];   /* dir without trailing slashes */
     char lock[4200];   /* "<full>.lock" */
     int lock_fd;       /* held lock, or -1 */

@@ -132,7 +132,7 @@ static int doe_read(serve_state *s, const json_t *req, doe_args *a, serve_reply 
         goto done;
     }
     o->center = center != NULL && json_is_true(center);
-    o->memory_budget = r.sim.max_bytes; /* the request's max-memory (0: the shared default) */
+    o->memory_budget = r->sim.max_bytes; /* the request's max-memory (0: the shared default) */
     if (threads != NULL) {
         double x = json_is_number(threads) ? json_number_value(threads) : -1.0;
         if (!(x >= 0.0 && x <= 256.0 && x == floor(x))) {

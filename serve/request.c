@@ -184,7 +184,7 @@ static ds_status get_text(const json_t *root, const char *key, char *out, size_t
 static ds_status read_car(const json_t *root, const char *tables_dir, serve_request *r, ds_error *err)
 {
     ds_model_kind kind = DS_MODEL_QUARTER2;
-    char text[512];
+    char text[600]; /* "rebound:" + 255 + "/compression:" + 255 */
     int given = 0;
     ds_status st = get_text(root, "model", text, sizeof text, 0, &given, err);
     if (st == DS_OK && given && ds_model_kind_parse(text, &kind, err) != DS_OK) {

@@ -36,7 +36,8 @@ extern "C" {
 typedef struct ds_warning {
     char code[32];   /* stable identifier: "body_f_n", "wheel_f_n", "body_zeta", "knee", "step",
                         "sweep_amplitude" */
-    char param[64];  /* what it is about: "body", "wheel_hop", "rebound knee", "step", "sweep" */
+    char param[80];  /* what it is about: "body", "wheel_hop", "rebound knee", "step", "sweep"; in a
+                        study "damper NAME" or "load case NAME" (room for a 63-byte name) */
     double value;    /* the implausible value, in SI units (Hz, -, m/s, m) */
     char msg[256];   /* one sentence with the value, the plausible range and the likely slip */
 } ds_warning;

@@ -577,8 +577,11 @@ static ds_status parse_vary(const pctx *c, const yaml_node_t *v, ds_study *s)
             a->vary_to = vs.to;
             a->vary_points = vs.points;
         }
+    } else if (st == DS_OK && strlen(ptext) >= sizeof a->vary_param) {
+        st = sy_fail(c, DS_EINVAL, where, "analyses.vary.param", NAN,
+                     "'%s' is longer than any parameter name (at most %zu characters)", ptext, sizeof a->vary_param - 1);
     } else if (st == DS_OK) {
-        snprintf(a->vary_param, sizeof a->vary_param, "%s", ptext);
+        memcpy(a->vary_param, ptext, strlen(ptext) + 1);
     }
     if (st == DS_OK) {
         st = sy_get_bool(c, o, "analyses.vary", "keep-body", &a->vary_keep_body);
