@@ -10,6 +10,7 @@
 #include <dampspec/csv.h>
 #include <dampspec/damper_spec.h>
 #include <dampspec/number_text.h>
+#include <dampspec/ranges.h>
 
 #include <ctype.h>
 #include <errno.h>
@@ -69,18 +70,19 @@ int cli_parse_size(const char *flag, const char *text, size_t *out)
 /* Wide but finite ranges of the inputs (issue 9): beyond them a run loses its digits or means nothing
  * (a 1e300 m step, a 1e-300 m/s knee), so they are refused up front naming the option. --help states
  * them. The vehicle's ranges live with the vehicle (ds_vehicle_param_bounds). */
-#define SLOPE_MAX 1e8    /* damper slope [N s/m] */
-#define KNEE_MIN 1e-6    /* knee velocity [m/s] */
-#define KNEE_MAX 1e2     /* [m/s] */
-#define HEIGHT_MIN 1e-9  /* |step|, sweep amplitude [m] */
-#define HEIGHT_MAX 10.0  /* [m] */
-#define VEL_MIN 1e-9     /* sweep velocity [m/s] */
-#define VEL_MAX 1e2      /* [m/s] */
-#define FREQ_MIN 1e-4    /* sweep frequencies [Hz] */
-#define FREQ_MAX 1e6     /* [Hz] */
-#define TIME_MAX 1e7     /* duration, ramp, sweep time [s] (116 days) */
-#define RATE_MIN 1e-3    /* recording rate [Hz] */
-#define RATE_MAX 1e8     /* [Hz] */
+/* The same numbers as study files check (ranges.h). */
+#define SLOPE_MAX DS_RANGE_SLOPE_MAX   /* damper slope [N s/m] */
+#define KNEE_MIN DS_RANGE_KNEE_MIN     /* knee velocity [m/s] */
+#define KNEE_MAX DS_RANGE_KNEE_MAX     /* [m/s] */
+#define HEIGHT_MIN DS_RANGE_HEIGHT_MIN /* |step|, sweep amplitude [m] */
+#define HEIGHT_MAX DS_RANGE_HEIGHT_MAX /* [m] */
+#define VEL_MIN DS_RANGE_VEL_MIN       /* sweep velocity [m/s] */
+#define VEL_MAX DS_RANGE_VEL_MAX       /* [m/s] */
+#define FREQ_MIN DS_RANGE_FREQ_MIN     /* sweep frequencies [Hz] */
+#define FREQ_MAX DS_RANGE_FREQ_MAX     /* [Hz] */
+#define TIME_MAX DS_RANGE_TIME_MAX     /* duration, ramp, sweep time [s] (116 days) */
+#define RATE_MIN DS_RANGE_RATE_MIN     /* recording rate [Hz] */
+#define RATE_MAX DS_RANGE_RATE_MAX     /* [Hz] */
 
 /* A number with a sign rule and |x| within [lo, hi] (hi = 0: no range), read by the option table's one
  * reader (options.h): "--ks = -5: must be a number > 0 (N/m)". */

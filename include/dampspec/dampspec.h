@@ -59,6 +59,7 @@
 #include <dampspec/weighting.h>
 #include <dampspec/ride.h>
 #include <dampspec/limits.h>
+#include <dampspec/ranges.h>
 #include <dampspec/design.h>
 #include <dampspec/metric.h>
 /* design_io.h, json.h, json_doc.h and json_stream.h name jansson types: include them yourself (opt-in). */

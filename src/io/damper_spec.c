@@ -6,6 +6,7 @@
 #include <dampspec/number_text.h>
 
 #include <dampspec/csv.h>
+#include <dampspec/ranges.h>
 
 #include <ctype.h>
 #include <math.h>
@@ -189,6 +190,37 @@ static ds_status parse_sides(const char *whole, const char *body, ds_damper *d, 
     return st;
 }
 
+/* The accepted ranges (ranges.h, the CLI's --cs/--rebound/--compression): slopes up to
+ * DS_RANGE_SLOPE_MAX, knees within [DS_RANGE_KNEE_MIN, DS_RANGE_KNEE_MAX], for a SPEC given on the
+ * command line (--damper), in a study (spec:) or to the server alike. */
+static ds_status check_side_ranges(const char *text, const char *name, const ds_damper_side *s, ds_error *err)
+{
+    char why[160];
+    if (s->ls > DS_RANGE_SLOPE_MAX || s->hs > DS_RANGE_SLOPE_MAX) {
+        snprintf(why, sizeof why, "%s slope %g N s/m outside the accepted range [0, %g] N s/m", name,
+                 s->ls > DS_RANGE_SLOPE_MAX ? s->ls : s->hs, DS_RANGE_SLOPE_MAX);
+        return ds_error_set(err, DS_EINVAL, "damper", NAN, "damper '%s': %s", text, why);
+    }
+    if (isfinite(s->knee) && s->hs != s->ls && (s->knee < DS_RANGE_KNEE_MIN || s->knee > DS_RANGE_KNEE_MAX)) {
+        snprintf(why, sizeof why, "%s knee %g m/s outside the accepted range [%g, %g] m/s", name, s->knee,
+                 DS_RANGE_KNEE_MIN, DS_RANGE_KNEE_MAX);
+        return ds_error_set(err, DS_EINVAL, "damper", NAN, "damper '%s': %s", text, why);
+    }
+    return DS_OK;
+}
+
+static ds_status check_ranges(const char *text, const ds_damper *d, ds_error *err)
+{
+    if (d->kind == DS_DAMPER_TABLE) {
+        return DS_OK; /* a dyno table is measured data, read under its own checks */
+    }
+    if (d->kind == DS_DAMPER_LINEAR) {
+        return check_side_ranges(text, "linear", &d->rebound, err);
+    }
+    ds_status st = check_side_ranges(text, "rebound", &d->rebound, err);
+    return st != DS_OK ? st : check_side_ranges(text, "compression", &d->compression, err);
+}
+
 ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
 {
     if (text == NULL || d == NULL) {
@@ -215,7 +247,15 @@ ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
         return st;
     }
     if (strstr(s, "rebound:") != NULL || strstr(s, "compression:") != NULL) {
-        return parse_sides(text, s, d, err);
+        ds_damper tmp;
+        ds_status st = parse_sides(text, s, &tmp, err);
+        if (st == DS_OK) {
+            st = check_ranges(text, &tmp, err);
+        }
+        if (st == DS_OK) {
+            *d = tmp;
+        }
+        return st;
     }
     const char *num = s;
     if (strncmp(s, "linear:", 7) == 0) {
@@ -228,7 +268,10 @@ ds_status ds_damper_spec_parse(const char *text, ds_damper *d, ds_error *err)
     ds_damper tmp;
     ds_status st = ds_damper_linear(&tmp, c, err);
     if (st == DS_OK) {
-        *d = tmp;
+        st = check_ranges(text, &tmp, err);
+        if (st == DS_OK) {
+            *d = tmp;
+        }
     } else {
         prefix_spec(err, text);
     }

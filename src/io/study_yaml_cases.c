@@ -157,12 +157,12 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
     if (step != NULL) {
         double a, ramp = 0;
         sy_join(full, sizeof full, path, "step");
-        st = sy_get_number(c, n, path, "step", 1, ANY, "m", &a, NULL);
+        st = sy_get_bounded(c, n, path, "step", 1, ANY, DS_RANGE_HEIGHT_MIN, DS_RANGE_HEIGHT_MAX, "m", &a, NULL);
         if (st == DS_OK && a == 0) {
             st = sy_fail(c, DS_EINVAL, step, full, a, "= 0 m: a step height must be non-zero");
         }
         if (st == DS_OK) {
-            st = sy_get_number(c, n, path, "ramp", 0, NONNEG, "s", &ramp, NULL);
+            st = sy_get_bounded(c, n, path, "ramp", 0, NONNEG, 0.0, DS_RANGE_TIME_MAX, "s", &ramp, NULL);
         }
         if (st == DS_OK && ds_road_step(&out->road, a, ramp, &e) != DS_OK) {
             st = sy_fail(c, DS_EINVAL, step, full, a, "%s", e.msg);
@@ -178,6 +178,13 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
         }
         if (st == DS_OK && !(f[2] > 0)) {
             st = sy_fail(c, DS_EINVAL, sweep, full, f[2], "T = %g s: must be > 0", f[2]);
+        }
+        if (st == DS_OK && (f[0] < DS_RANGE_FREQ_MIN || f[1] > DS_RANGE_FREQ_MAX || f[2] > DS_RANGE_TIME_MAX)) {
+            /* the CLI's --sweep ranges */
+            st = sy_fail(c, DS_EINVAL, sweep, full, f[1],
+                         "F0 = %g Hz, F1 = %g Hz, T = %g s: outside the accepted ranges (F0 >= %g Hz, F1 <= %g Hz, "
+                         "T <= %g s)",
+                         f[0], f[1], f[2], DS_RANGE_FREQ_MIN, DS_RANGE_FREQ_MAX, DS_RANGE_TIME_MAX);
         }
         ds_sweep_law law = DS_SWEEP_LOG;
         char text[32] = "log";
@@ -198,10 +205,12 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
         double amp = 0, vel = 0;
         int g_amp = 0, g_vel = 0;
         if (st == DS_OK) {
-            st = sy_get_number(c, n, path, "amplitude", 0, POSITIVE, "m", &amp, &g_amp);
+            st = sy_get_bounded(c, n, path, "amplitude", 0, POSITIVE, DS_RANGE_HEIGHT_MIN, DS_RANGE_HEIGHT_MAX, "m", &amp,
+                                &g_amp);
         }
         if (st == DS_OK) {
-            st = sy_get_number(c, n, path, "velocity", 0, POSITIVE, "m/s", &vel, &g_vel);
+            st = sy_get_bounded(c, n, path, "velocity", 0, POSITIVE, DS_RANGE_VEL_MIN, DS_RANGE_VEL_MAX, "m/s", &vel,
+                                &g_vel);
         }
         if (st == DS_OK && g_amp + g_vel != 1) {
             sy_join(full, sizeof full, path, g_amp ? "velocity" : "amplitude");
@@ -246,10 +255,11 @@ static ds_status parse_case(const pctx *c, const yaml_node_t *n, const char *pat
     }
     out->sim.duration = default_duration > 0 ? default_duration : 5;
     if (st == DS_OK) {
-        st = sy_get_number(c, n, path, "duration", 0, POSITIVE, "s", &out->sim.duration, NULL);
+        st = sy_get_bounded(c, n, path, "duration", 0, POSITIVE, 0.0, DS_RANGE_TIME_MAX, "s", &out->sim.duration, NULL);
     }
     if (st == DS_OK) {
-        st = sy_get_number(c, n, path, "rate", 0, POSITIVE, "Hz", &out->sim.rate, NULL);
+        st = sy_get_bounded(c, n, path, "rate", 0, POSITIVE, DS_RANGE_RATE_MIN, DS_RANGE_RATE_MAX, "Hz", &out->sim.rate,
+                            NULL);
     }
     /* The CLI's --substeps N (1 to 1e6) and --input-order 1|3|5 (sim.h), same ranges as there. */
     size_t k = out->sim.substeps;

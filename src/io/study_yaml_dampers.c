@@ -53,6 +53,16 @@ ds_status sy_parse_vehicle(const pctx *c, const yaml_node_t *n, ds_vehicle *v)
             return st;
         }
         if (given) {
+            /* The parameter's physical range, as the CLI's --NAME: named at its own line. */
+            double lo = 0.0, hi = 0.0;
+            if (ds_vehicle_param_bounds(names[i], &lo, &hi) == DS_OK) {
+                char full[128];
+                sy_join(full, sizeof full, "vehicle", names[i]);
+                st = sy_check_range(c, sy_map_find(c, n, names[i]), full, x, lo, hi, unit);
+                if (st != DS_OK) {
+                    return st;
+                }
+            }
             ds_vehicle_set(v, names[i], x, NULL);
         }
     }
@@ -176,16 +186,29 @@ static ds_status parse_side(const pctx *c, const yaml_node_t *n, const char *pat
     if (!(out->s.ls >= 0)) {
         return sy_fail(c, DS_EINVAL, value_node(c, n, "ls", 0), full, out->s.ls, "= %g N s/m: must be >= 0", out->s.ls);
     }
+    ds_status rs = sy_check_range(c, value_node(c, n, "ls", 0), full, out->s.ls, 0.0, DS_RANGE_SLOPE_MAX, "N s/m");
+    if (rs != DS_OK) {
+        return rs;
+    }
     if (out->has_knee) {
         sy_join(full, sizeof full, path, "hs");
         if (!(out->s.hs >= 0)) {
             return sy_fail(c, DS_EINVAL, value_node(c, n, "hs", 1), full, out->s.hs, "= %g N s/m: must be >= 0",
                            out->s.hs);
         }
+        rs = sy_check_range(c, value_node(c, n, "hs", 1), full, out->s.hs, 0.0, DS_RANGE_SLOPE_MAX, "N s/m");
+        if (rs != DS_OK) {
+            return rs;
+        }
         sy_join(full, sizeof full, path, "knee");
         if (!(out->s.knee > 0)) {
             return sy_fail(c, DS_EINVAL, value_node(c, n, "knee", 2), full, out->s.knee, "= %g m/s: must be > 0",
                            out->s.knee);
+        }
+        rs = sy_check_range(c, value_node(c, n, "knee", 2), full, out->s.knee, DS_RANGE_KNEE_MIN, DS_RANGE_KNEE_MAX,
+                            "m/s");
+        if (rs != DS_OK) {
+            return rs;
         }
     }
     return DS_OK;
@@ -224,7 +247,7 @@ static ds_status parse_damper(const pctx *c, const yaml_node_t *n, const char *p
     if (cs != NULL) {
         sy_join(full, sizeof full, path, "cs");
         double x;
-        st = sy_get_number(c, n, path, "cs", 1, NONNEG, "N s/m", &x, NULL);
+        st = sy_get_bounded(c, n, path, "cs", 1, NONNEG, 0.0, DS_RANGE_SLOPE_MAX, "N s/m", &x, NULL);
         if (st == DS_OK && ds_damper_linear(&out->damper, x, &e) != DS_OK) {
             st = sy_relay(&cc, cs, full, e.code);
         }

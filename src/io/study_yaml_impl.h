@@ -26,6 +26,7 @@
 #include <dampspec/damper_spec.h>
 #include <dampspec/metrics.h>
 #include <dampspec/number_text.h>
+#include <dampspec/ranges.h>
 #include <dampspec/suggest.h>
 #include <dampspec/text_input.h>
 #include <dampspec/vary.h>
@@ -80,6 +81,13 @@ ds_status sy_node_number(const pctx *c, const yaml_node_t *n, const char *path, 
 /* Number at key of map; *given says whether it was there (required ones fail when absent). */
 ds_status sy_get_number(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required, bound b,
                         const char *unit, double *out, int *given);
+/* The accepted range of an input (ranges.h, as the CLI checks it): |x| within [lo, hi], zero left to the
+ * sign rule; else DS_EINVAL at the node `at` naming path, the value and the range. */
+ds_status sy_check_range(const pctx *c, const yaml_node_t *at, const char *path, double x, double lo, double hi,
+                         const char *unit);
+/* sy_get_number, then sy_check_range on the value when it is given. */
+ds_status sy_get_bounded(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required,
+                         bound b, double lo, double hi, const char *unit, double *out, int *given);
 
 ds_status sy_get_string(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required,
                         char *out, size_t cap, const yaml_node_t **where);

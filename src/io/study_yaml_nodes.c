@@ -223,6 +223,32 @@ ds_status sy_get_number(const pctx *c, const yaml_node_t *map, const char *path,
     return DS_OK;
 }
 
+ds_status sy_check_range(const pctx *c, const yaml_node_t *at, const char *path, double x, double lo, double hi,
+                         const char *unit)
+{
+    if (x == 0.0 || (fabs(x) >= lo && fabs(x) <= hi)) {
+        return DS_OK;
+    }
+    return sy_fail(c, DS_EINVAL, at, path, x, "= %g %s: outside the accepted range %s[%g, %g] %s", x, unit,
+                   x < 0.0 ? "|value| " : "", lo, hi, unit);
+}
+
+ds_status sy_get_bounded(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required,
+                         bound b, double lo, double hi, const char *unit, double *out, int *given)
+{
+    int g = 0;
+    ds_status st = sy_get_number(c, map, path, key, required, b, unit, out, &g);
+    if (given != NULL) {
+        *given = g;
+    }
+    if (st != DS_OK || !g) {
+        return st;
+    }
+    char full[128];
+    sy_join(full, sizeof full, path, key);
+    return sy_check_range(c, sy_map_find(c, map, key), full, *out, lo, hi, unit);
+}
+
 ds_status sy_get_string(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int required,
                         char *out, size_t cap, const yaml_node_t **where)
 {
