@@ -6,7 +6,9 @@
 # suppressed by tests/lsan.supp; anything else fails the job.
 set -eu
 cd "$(dirname "$0")/.."
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDS_SANITIZE=ON >/dev/null
+# -O1 in the Debug build, as the sanitizers' own documentation advises: the suite runs about twice as fast
+# as at -O0 and every report keeps its line numbers.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="-g -O1" -DDS_SANITIZE=ON >/dev/null
 cmake --build build-asan -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
