@@ -29,7 +29,7 @@ static void usage(FILE *out)
     fprintf(out, "usage: dampspec frf [MODEL] [DAMPER] (--freq F1,F2,... | --fmin HZ --fmax HZ --points N)\n"
                  "                    [--phase in|anti] [--quasi-linear (--amplitude A | --velocity V)]\n"
                  "                    [--json | --csv FILE]\n\n"
-                 "Steady-state response per unit road height (DESIGN 4): transmissibility x_s/y (m/m), body\n"
+                 "Steady-state response per unit road height (docs/models.md): transmissibility x_s/y (m/m), body\n"
                  "acceleration (m/s^2 per m), tyre force variation (N/m), suspension travel (m/m) and every\n"
                  "other coordinate, magnitude and phase (deg). Non-linear curves are linearised at v = 0.\n\n"
                  "FREQUENCIES (Hz, > 0):\n"

@@ -25,7 +25,7 @@
 static void usage(FILE *out)
 {
     fprintf(out, "usage: dampspec simulate [MODEL] [DAMPER] INPUT [--duration S] [--rate HZ] [--csv FILE] [--json]\n\n"
-                 "Simulates the car from rest, exactly between the damper curve's breakpoints (DESIGN 4).\n"
+                 "Simulates the car from rest, exactly between the damper curve's breakpoints (docs/simulation.md).\n"
                  "A step prints stepinfo metrics (final, peak, overshoot %%, rise 10-90 %%, settling 2 %%) for\n"
                  "body and wheel, peak acceleration and jerk, RMS acceleration, and the extremes of travel,\n"
                  "damper velocity and force. A sweep or profile prints min / max / RMS of every channel and\n"

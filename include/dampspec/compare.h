@@ -26,7 +26,7 @@ extern "C" {
 #define DS_COMPARE_NO_BEST ((size_t)-1) /* best[] of a row without a "best" */
 /* Two magnitudes of a row tie when they differ by at most this fraction of the row's largest |value|:
  * differences that small are double rounding of the same arithmetic (the simulation itself is accurate
- * to ~1e-9, DESIGN 6), never a physical difference between dampers. */
+ * to ~1e-9), never a physical difference between dampers. */
 #define DS_COMPARE_TIE_REL 1e-12
 
 /* A named candidate: a plain value. */

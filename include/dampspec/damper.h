@@ -1,7 +1,7 @@
 /* damper.h: damper force-velocity (F-v) curves: linear, asymmetric linear, piecewise-linear knee
  * curves per direction, and tabulated dyno points. Every curve is stored in one piecewise-linear
  * form (breakpoints, slope and offset per piece), which is what the exact integrator needs.
- * Convention (DESIGN 1): v = xdot_s - xdot_u, extension (v > 0) is rebound, force positive in rebound.
+ * Convention (docs/conventions.md): v = xdot_s - xdot_u, extension (v > 0) is rebound, force positive in rebound.
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_DAMPER_H
 #define DAMPSPEC_DAMPER_H

@@ -1,4 +1,4 @@
-/* doe.h: two-level full factorial Design of Experiments (thesis sections 3.3.5, 4.3.2; DESIGN 4):
+/* doe.h: two-level full factorial Design of Experiments (thesis sections 3.3.5, 4.3.2; docs/doe-and-matching.md):
  * the design matrix in standard (Yates) order with every interaction column, effects
  * mean(+1) - mean(-1), magnitudes, normalised magnitudes and Pareto ranks, an optional centre point
  * for curvature, and the runs of a vehicle + damper + load case executed on N threads.
@@ -106,7 +106,7 @@ DS_API size_t ds_doe_column_name(const ds_doe_factor f[], size_t k, size_t colum
 /* Rounding floor of an effect: |effect| <= DS_DOE_ROUNDING_REL * max_r |y_r| of its response is what
  * summing 2^k values in double precision can produce from responses that do not change at all (runs
  * equal to 15 digits give effects ~1e-15 of them), not physics; simulated responses are accurate to far
- * better than 1e-9 relative (DESIGN 6), so a real effect is never this small. */
+ * better than 1e-9 relative, so a real effect is never this small. */
 #define DS_DOE_ROUNDING_REL 1e-9
 
 /* What an effect is. */

@@ -1,5 +1,5 @@
 /* freq.h: frequency response of the linear(ised) model, solved directly at each frequency
- * (DESIGN 4): (-w^2 M + i w C + K) X = sum_w s_w e^{-i w tau_w} (i w Ct + Kt)_w, per unit road height,
+ * (docs/models.md): (-w^2 M + i w C + K) X = sum_w s_w e^{-i w tau_w} (i w Ct + Kt)_w, per unit road height,
  * then acceleration -w^2 X, tyre force variation and suspension travel (thesis eqs. 2.14-2.16).
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_FREQ_H

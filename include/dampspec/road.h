@@ -2,7 +2,7 @@
  * constant displacement or constant velocity amplitude), a sampled profile (time,height), an ISO 8608
  * random road (harmonic superposition, ds_road_lines), a (1 - cos) bump and a rectangular pothole, with
  * height, rate and second derivative at any instant and the sweep's instantaneous frequency.
- * Sweep (DESIGN 1): y(t) = A(f(t)) sin(phi(t)), phi(t) = 2 pi int_0^t f, zero after the sweep ends.
+ * Sweep (docs/conventions.md): y(t) = A(f(t)) sin(phi(t)), phi(t) = 2 pi int_0^t f, zero after the sweep ends.
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_ROAD_H
 #define DAMPSPEC_ROAD_H

@@ -1,5 +1,5 @@
 /* sim.h: time simulation of a model with its dampers on a road input, exact where the physics is
- * piecewise linear (DESIGN 4): between breakpoints of every F-v curve the system is linear and is
+ * piecewise linear (docs/simulation.md): between breakpoints of every F-v curve the system is linear and is
  * advanced with its exact transition, with the road represented inside each step by a Hermite
  * polynomial of its closed-form height, rate and acceleration; a step that crosses a breakpoint is
  * split at the crossing instant, found on the region's closed-form (modal) solution.

@@ -1,5 +1,5 @@
 /* spectral.h: transfer-function estimates of an output channel against the road input, from time
- * records, with FFTW3 (DESIGN 4, thesis sections 3.3 and 4.3): the swept-sine estimate (ratio of the
+ * records, with FFTW3 (docs/estimators.md, thesis sections 3.3 and 4.3): the swept-sine estimate (ratio of the
  * whole record's spectra, response rung out) and MATLAB tfestimate-style H1 = Pxy / Pxx by Welch's
  * method with coherence; plus Welch's one-sided power spectral density.
  * SPDX-License-Identifier: MIT */

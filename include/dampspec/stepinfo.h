@@ -1,4 +1,4 @@
-/* stepinfo.h: step-response metrics with MATLAB stepinfo definitions (DESIGN 4): rise time 10 % -> 90 %
+/* stepinfo.h: step-response metrics with MATLAB stepinfo definitions (docs/metrics.md): rise time 10 % -> 90 %
  * of the final value, settling time = last instant outside a +-2 % band of the final value, overshoot in
  * % of the final value, peak and peak time; and the run-level metrics of a step simulation.
  * SPDX-License-Identifier: MIT */

@@ -1,5 +1,5 @@
 /* study.h: a study file (YAML, read with libyaml): the vehicle, its named candidate dampers, named load
- * cases, the analyses to run and the output folder, with the same names as the CLI flags (DESIGN 2).
+ * cases, the analyses to run and the output folder, with the same names as the CLI flags (docs/examples.md).
  * Bad input is reported as FILE:LINE:COLUMN plus the key's path in the study ("dampers.soft.rebound.knee").
  * SPDX-License-Identifier: MIT */
 #ifndef DAMPSPEC_STUDY_H

@@ -1,4 +1,4 @@
-/* doe.c: two-level full factorial Design of Experiments (thesis 3.3.5, 4.3.2; DESIGN 4): factors and
+/* doe.c: two-level full factorial Design of Experiments (thesis 3.3.5, 4.3.2; docs/doe-and-matching.md): factors and
  * their application to a vehicle and damper, the Yates-ordered design, effects by Yates' algorithm,
  * Pareto ranks, and the runs executed on the shared batch runner (batch.h) into per-run slots (bit-identical
  * for any thread count).

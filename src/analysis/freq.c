@@ -1,5 +1,5 @@
 /* freq.c: frequency response of the linear(ised) model by a direct complex solve at each frequency
- * (DESIGN 4; thesis eq. 2.14): (-w^2 M + i w C_lin + K) X = sum_w Y_w (Kt_w + i w Ct_lin_w), with the
+ * (docs/models.md; thesis eq. 2.14): (-w^2 M + i w C_lin + K) X = sum_w Y_w (Kt_w + i w Ct_lin_w), with the
  * wheel inputs Y_w = s_w exp(-i w delay_w); then tyre force variation (eq. 2.16) and suspension travel.
  * SPDX-License-Identifier: MIT */
 #include <dampspec/freq.h>

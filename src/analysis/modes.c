@@ -1,6 +1,6 @@
 /* modes.c: poles and modes of the linear(ised) vehicle model. The eigenvalues of the first-order state
  * matrix A (ds_model_state_space) come from GSL's non-symmetric eigen-solver; a complex pair p, p* gives
- * omega_n = |p|, zeta = -Re(p)/|p| (DESIGN 4); each mode is labelled by where its kinetic energy sits, a
+ * omega_n = |p|, zeta = -Re(p)/|p| (docs/models.md); each mode is labelled by where its kinetic energy sits, a
  * half car's wheel mode by its shape (one wheel, or both in / anti-phase), and a body mode locked on the
  * tyres by where its potential energy sits.
  * SPDX-License-Identifier: MIT */

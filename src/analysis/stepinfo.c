@@ -1,4 +1,4 @@
-/* stepinfo.c: step-response metrics with MATLAB stepinfo definitions (DESIGN 4, thesis 2.5): rise time
+/* stepinfo.c: step-response metrics with MATLAB stepinfo definitions (docs/metrics.md, thesis 2.5): rise time
  * 10 % -> 90 % of the final value, settling time = last instant outside +-2 %, overshoot, undershoot, peak;
  * and the run-level metrics of a step simulation, per coordinate and per damper mount, read from the
  * recorded channels by name. The final values come from the static equilibrium K q = Kt y_end.

@@ -1,7 +1,7 @@
 /* road.c: closed-form road inputs (include/dampspec/road.h): ideal and ramped steps, log and linear
  * sine sweeps with constant-displacement or constant-velocity amplitude, sampled profiles, random roads
  * (lines in road_random.c), (1 - cos) bumps and rectangular potholes, each with
- * analytic height, rate and second derivative and one-sided limits at its discontinuities (DESIGN 1).
+ * analytic height, rate and second derivative and one-sided limits at its discontinuities (docs/conventions.md).
  * SPDX-License-Identifier: MIT */
 #include <dampspec/road.h>
 

@@ -1,4 +1,4 @@
-/* sim.c: the simulation driver (DESIGN 4). Each internal step advances the state with the exact
+/* sim.c: the simulation driver (docs/simulation.md). Each internal step advances the state with the exact
  * transition of the current linear region (every damper on one piece of its curve) and the road as a
  * Hermite polynomial of its closed-form jets; when a damper velocity leaves its piece, the step is split
  * at the crossing instant, located by safeguarded Newton iteration on the region's closed-form solution,

@@ -1,6 +1,6 @@
 /* atomic_file.c: all-or-nothing file output (include/dampspec/atomic_file.h). A regular target gets
  * "<path>.tmp", every write and the close checked, then rename() over it; rename() within one directory
- * is atomic on POSIX, so readers never see a half-written output (DESIGN 6). A symbolic link is resolved
+ * is atomic on POSIX, so readers never see a half-written output. A symbolic link is resolved
  * first so the link survives and its target is replaced; character devices and FIFOs are written in
  * place, since renaming over them would replace the device node itself (as root, `--csv /dev/full` once
  * turned /dev/full into a regular file). No fsync: the guarantee is against our own failures and crashes
