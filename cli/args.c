@@ -1278,6 +1278,15 @@ int cli_not_applicable(const char *cmd, const char *arg)
     return 2;
 }
 
+int cli_json_or_csv(const cli_common *c)
+{
+    if (c->json && c->csv_path != NULL) {
+        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
+        return 2;
+    }
+    return 0;
+}
+
 void cli_help_load(FILE *out)
 {
     fprintf(out,

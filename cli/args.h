@@ -93,6 +93,9 @@ void cli_help_common(FILE *out, int with_input);       /* the MODEL / DAMPER / I
 int  cli_flag_in(const char *arg, const char *const names[]);
 /* Prints "dampspec: error: --step does not apply to 'dampspec modes'" (+ hint), returns 2. */
 int  cli_not_applicable(const char *cmd, const char *arg);
+/* For the commands whose help lists --json and --csv FILE as alternatives: 0 when at most one is given,
+ * otherwise prints the one message and returns 2. */
+int  cli_json_or_csv(const cli_common *c);
 /* The road-input and simulation flag names (NULL-terminated), for commands without a time run. */
 extern const char *const cli_input_flags[];
 /* Writes text to path atomically (path.tmp then rename); 0 or exit status 1 with a message. */

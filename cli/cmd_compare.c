@@ -383,10 +383,8 @@ int cmd_compare(int argc, char **argv)
             rc = cli_refuse_mount_dampers(&c, "compare", "each candidate (--damper NAME=SPEC) goes on every mount");
         }
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        /* The help lists them as alternatives: the JSON and the CSV hold the same table. */
-        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0 && n_loads > 0 && c.road_given) {
         fprintf(stderr, "dampspec: error: --load and --step/--sweep/--profile are alternatives: give every load case "

@@ -99,9 +99,8 @@ int cmd_damper(int argc, char **argv)
         }
         rc = cli_take_common_or_fail(&c, "damper", argc, argv, &i);
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);

@@ -394,10 +394,8 @@ int cmd_doe(int argc, char **argv)
         duration_given |= cli_flag_in(arg, duration_flag);
         rc = cli_take_common_or_fail(&c, "doe", argc, argv, &i);
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        /* The help lists them as alternatives: --json prints everything, --csv writes the table(s). */
-        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);

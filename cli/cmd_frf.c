@@ -513,9 +513,8 @@ int cmd_frf(int argc, char **argv)
                 amp_given ? ", not both" : "");
         rc = 2;
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);

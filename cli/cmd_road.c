@@ -45,10 +45,8 @@ int cmd_road(int argc, char **argv)
                         "--step A | --sweep F0:F1:T ... | --profile FILE\n");
         rc = 2;
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        /* The help lists them as alternatives (--csv FILE | --json): give one. */
-        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0 && c.csv_path == NULL && !c.json) {
         fprintf(stderr, "dampspec: error: road needs --csv FILE or --json (where to write the road)\n");

@@ -491,10 +491,8 @@ int cmd_sweep(int argc, char **argv)
             rc = 2;
         }
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        /* The help lists them as alternatives: --json prints everything, --csv writes the table(s). */
-        fprintf(stderr, "dampspec: error: --json and --csv are alternatives: give one\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0) {
         rc = cli_common_finish(&c);

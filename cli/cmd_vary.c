@@ -415,9 +415,8 @@ int cmd_vary(int argc, char **argv)
         fprintf(stderr, "dampspec: error: vary needs --param NAME=FROM:TO[:POINTS], e.g. --param cs=500:8000:41\n");
         rc = 2;
     }
-    if (rc == 0 && c.json && c.csv_path != NULL) {
-        fprintf(stderr, "dampspec: error: give one of --json or --csv FILE, not both\n");
-        rc = 2;
+    if (rc == 0) {
+        rc = cli_json_or_csv(&c);
     }
     if (rc == 0 && ds_vary_parse(param_text, &spec, &err) != DS_OK) {
         ds_error_prefix(&err, "--param");
