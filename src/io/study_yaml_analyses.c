@@ -171,7 +171,7 @@ static ds_status parse_compare(const pctx *c, const yaml_node_t *v, ds_study *s)
     }
     yaml_node_t *d = st == DS_OK ? sy_map_find(c, o, "dampers") : NULL;
     if (d != NULL) {
-        st = sy_get_names(c, d, "analyses.compare.dampers", DS_STUDY_MAX_DAMPERS, DS_STUDY_NAME_MAX,
+        st = sy_get_names(c, d, "analyses.compare.dampers", DS_STUDY_MAX_DAMPERS, DS_STUDY_NAME_MAX, "name",
                           &a->compare_dampers[0][0], &a->n_compare);
         for (size_t i = 0; st == DS_OK && i < a->n_compare; i++) {
             if (ds_study_find_damper(s, a->compare_dampers[i]) == NULL) {
@@ -194,7 +194,7 @@ static ds_status parse_compare(const pctx *c, const yaml_node_t *v, ds_study *s)
     }
     yaml_node_t *r = st == DS_OK ? sy_map_find(c, o, "response") : NULL;
     if (r != NULL) {
-        st = sy_get_names(c, r, "analyses.compare.response", DS_STUDY_MAX_RESPONSES, DS_STUDY_METRIC_MAX,
+        st = sy_get_names(c, r, "analyses.compare.response", DS_STUDY_MAX_RESPONSES, DS_STUDY_METRIC_MAX, "metric",
                           &a->responses[0][0], &a->n_responses);
         ds_model model;
         ds_error e;
@@ -266,7 +266,7 @@ static ds_status get_choice(const pctx *c, const yaml_node_t *o, const char *pat
 /* The Welch options of the sweep analysis, as the CLI's --overlap, --window, --detrend. */
 static ds_status get_welch_options(const pctx *c, const yaml_node_t *o, ds_study_analyses *a)
 {
-    static const char *const windows[] = {"hann", "hamming", "rect"};  /* ds_window_kind order */
+    static const char *const windows[] = {"hann", "hamming", "rect"}; /* ds_window_kind order */
     static const char *const detrends[] = {"none", "mean", "linear"}; /* ds_detrend_kind order */
     ds_status st = get_choice(c, o, "analyses.sweep", "window", windows, 3, "a window", &a->sweep_window);
     if (st == DS_OK) {
@@ -347,8 +347,8 @@ static ds_status parse_frf(const pctx *c, const yaml_node_t *v, ds_study *s)
             if (strcmp(phase, "in") == 0 || strcmp(phase, "anti") == 0) {
                 a->frf_anti = strcmp(phase, "anti") == 0;
             } else {
-                st = sy_fail(c, DS_EINVAL, where, "analyses.frf.phase", NAN,
-                             "'%s' is not a phase (accepted: in, anti)", phase);
+                st = sy_fail(c, DS_EINVAL, where, "analyses.frf.phase", NAN, "'%s' is not a phase (accepted: in, anti)",
+                             phase);
             }
         }
         if (st == DS_OK) {
@@ -364,8 +364,8 @@ static ds_status parse_frf(const pctx *c, const yaml_node_t *v, ds_study *s)
             st = get_freq_list(c, o, a);
         }
         if (st == DS_OK && !(a->frf_fmin_hz < a->frf_fmax_hz)) {
-            st = sy_fail(c, DS_EINVAL, o, "analyses.frf.fmax", a->frf_fmax_hz,
-                         "= %g Hz: must be above fmin = %g Hz", a->frf_fmax_hz, a->frf_fmin_hz);
+            st = sy_fail(c, DS_EINVAL, o, "analyses.frf.fmax", a->frf_fmax_hz, "= %g Hz: must be above fmin = %g Hz",
+                         a->frf_fmax_hz, a->frf_fmin_hz);
         }
     }
     return st;
@@ -578,8 +578,9 @@ static ds_status parse_vary(const pctx *c, const yaml_node_t *v, ds_study *s)
             a->vary_points = vs.points;
         }
     } else if (st == DS_OK && strlen(ptext) >= sizeof a->vary_param) {
-        st = sy_fail(c, DS_EINVAL, where, "analyses.vary.param", NAN,
-                     "'%s' is longer than any parameter name (at most %zu characters)", ptext, sizeof a->vary_param - 1);
+        st =
+            sy_fail(c, DS_EINVAL, where, "analyses.vary.param", NAN,
+                    "'%s' is longer than any parameter name (at most %zu characters)", ptext, sizeof a->vary_param - 1);
     } else if (st == DS_OK) {
         memcpy(a->vary_param, ptext, strlen(ptext) + 1);
     }
@@ -617,8 +618,7 @@ static ds_status parse_vary(const pctx *c, const yaml_node_t *v, ds_study *s)
         }
     }
     if (st == DS_OK && !inline_range) {
-        st = sy_get_number(c, o, "analyses.vary", "from", 1, POSITIVE, param_unit(a->vary_param), &a->vary_from,
-                           NULL);
+        st = sy_get_number(c, o, "analyses.vary", "from", 1, POSITIVE, param_unit(a->vary_param), &a->vary_from, NULL);
     }
     if (st == DS_OK && !inline_range) {
         st = sy_get_number(c, o, "analyses.vary", "to", 1, POSITIVE, param_unit(a->vary_param), &a->vary_to, NULL);
@@ -642,10 +642,9 @@ ds_status sy_parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s)
     static const struct {
         const char *key;
         ds_status (*parse)(const pctx *c, const yaml_node_t *v, ds_study *s);
-    } parts[] = {{"modes", parse_modes}, {"frf", parse_frf},   {"step", parse_step},
-                 {"sweep", parse_sweep}, {"compare", parse_compare}, {"doe", parse_doe},
-                 {"match", parse_match}, {"vary", parse_vary},   {"design", sy_parse_design},
-                 {"ride", parse_ride}};
+    } parts[] = {{"modes", parse_modes},      {"frf", parse_frf},  {"step", parse_step},   {"sweep", parse_sweep},
+                 {"compare", parse_compare},  {"doe", parse_doe},  {"match", parse_match}, {"vary", parse_vary},
+                 {"design", sy_parse_design}, {"ride", parse_ride}};
     const char *keys[sizeof parts / sizeof parts[0]];
     for (size_t k = 0; k < sizeof parts / sizeof parts[0]; k++) {
         keys[k] = parts[k].key;
@@ -662,4 +661,3 @@ ds_status sy_parse_analyses(const pctx *c, const yaml_node_t *n, ds_study *s)
     }
     return st;
 }
-

@@ -3,30 +3,6 @@
  * SPDX-License-Identifier: MIT */
 #include "study_yaml_impl.h"
 
-/* A list of strings (1..n_max, each shorter than cap) into out (n_max x cap). */
-static ds_status get_texts(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap, char *out,
-                           size_t *count)
-{
-    if (n->type != YAML_SEQUENCE_NODE) {
-        return sy_fail(c, DS_EINVAL, n, path, NAN, "expected a list like ['a', 'b'], got %s", sy_type_name(n));
-    }
-    size_t k = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
-    if (k < 1 || k > n_max) {
-        return sy_fail(c, DS_EINVAL, n, path, (double)k, "list of %zu items: must have 1 to %zu", k, n_max);
-    }
-    for (size_t i = 0; i < k; i++) {
-        yaml_node_t *x = sy_node_at(c, n->data.sequence.items.start[i]);
-        char item[140];
-        snprintf(item, sizeof item, "%s[%zu]", path, i);
-        if (x->type != YAML_SCALAR_NODE || sy_scalar(x)[0] == '\0' || strlen(sy_scalar(x)) >= cap) {
-            return sy_fail(c, DS_EINVAL, x, item, NAN, "expected a text of 1 to %zu characters", cap - 1);
-        }
-        snprintf(out + i * cap, cap, "%s", sy_scalar(x));
-    }
-    *count = k;
-    return DS_OK;
-}
-
 /* The design's problem context for checking its words: the study car, the base damper, the load cases. */
 static ds_status design_context(const ds_study *s, const ds_study_analyses *a, ds_model *model, const char *names[],
                                 ds_road roads[], ds_metric_context *ctx, ds_error *err)
@@ -77,7 +53,7 @@ ds_status sy_parse_design(const pctx *c, const yaml_node_t *v, ds_study *s)
     }
     yaml_node_t *x;
     if (st == DS_OK && (x = sy_map_find(c, v, "load_cases")) != NULL) {
-        st = sy_get_names(c, x, "analyses.design.load_cases", 8, DS_STUDY_NAME_MAX, &a->design_loads[0][0],
+        st = sy_get_names(c, x, "analyses.design.load_cases", 8, DS_STUDY_NAME_MAX, "name", &a->design_loads[0][0],
                           &a->n_design_loads);
         for (size_t i = 0; st == DS_OK && i < a->n_design_loads; i++) {
             if (ds_study_find_case(s, a->design_loads[i]) == NULL) {
@@ -103,7 +79,8 @@ ds_status sy_parse_design(const pctx *c, const yaml_node_t *v, ds_study *s)
         return sy_fail(c, DS_EINVAL, v, "analyses.design.free", NAN,
                        "missing required field 'free': a list of NAME=LO:HI (e.g. [cs=500:8000])");
     }
-    st = get_texts(c, x, "analyses.design.free", 10, 64, &a->design_free[0][0], &a->n_design_free);
+    st =
+        sy_get_names(c, x, "analyses.design.free", 10, 64, "parameter range", &a->design_free[0][0], &a->n_design_free);
     for (size_t i = 0; st == DS_OK && i < a->n_design_free; i++) {
         ds_doe_factor f;
         ds_error e;
@@ -115,7 +92,8 @@ ds_status sy_parse_design(const pctx *c, const yaml_node_t *v, ds_study *s)
         }
     }
     if (st == DS_OK && (x = sy_map_find(c, v, "targets")) != NULL) {
-        st = get_texts(c, x, "analyses.design.targets", 32, 160, &a->design_targets[0][0], &a->n_design_targets);
+        st = sy_get_names(c, x, "analyses.design.targets", 32, 160, "target", &a->design_targets[0][0],
+                          &a->n_design_targets);
         for (size_t i = 0; st == DS_OK && i < a->n_design_targets; i++) {
             ds_design_target t;
             ds_error e;
@@ -140,7 +118,7 @@ ds_status sy_parse_design(const pctx *c, const yaml_node_t *v, ds_study *s)
         a->design_goal = g + 1;
         size_t k = 1;
         if (g == 2) {
-            st = get_texts(c, x, path, 2, sizeof a->design_objective[0], &a->design_objective[0][0], &k);
+            st = sy_get_names(c, x, path, 2, sizeof a->design_objective[0], "metric", &a->design_objective[0][0], &k);
             if (st == DS_OK && k != 2) {
                 st = sy_fail(c, DS_EINVAL, x, path, NAN, "expected two metrics [M1, M2]");
             }

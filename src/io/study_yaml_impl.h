@@ -97,9 +97,9 @@ int sy_parse_bool(const char *s, int *out);
 
 ds_status sy_get_bool(const pctx *c, const yaml_node_t *map, const char *path, const char *key, int *out);
 
-/* A list of names (each a scalar of at most cap - 1 characters); 1..n_max items. */
-ds_status sy_get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap, char *out,
-                       size_t *count);
+/* A list of texts (each a scalar of at most cap - 1 characters), 1..n_max items; what names an item. */
+ds_status sy_get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap,
+                       const char *what, char *out, size_t *count);
 
 /* A list of numbers; n_min..n_max items. */
 ds_status sy_get_list(const pctx *c, const yaml_node_t *n, const char *path, size_t n_min, size_t n_max, double out[],

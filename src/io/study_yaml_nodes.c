@@ -308,23 +308,24 @@ ds_status sy_get_bool(const pctx *c, const yaml_node_t *map, const char *path, c
     return DS_OK;
 }
 
-/* A list of names (each a scalar of at most cap - 1 characters); 1..n_max items. */
-ds_status sy_get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap, char *out,
-                       size_t *count)
+/* A list of texts (each a scalar of at most cap - 1 characters); 1..n_max items; what names one item in
+ * the error ("name", "metric", "target"). */
+ds_status sy_get_names(const pctx *c, const yaml_node_t *n, const char *path, size_t n_max, size_t cap,
+                       const char *what, char *out, size_t *count)
 {
     if (n->type != YAML_SEQUENCE_NODE) {
         return sy_fail(c, DS_EINVAL, n, path, NAN, "expected a list like [a, b], got %s", sy_type_name(n));
     }
     size_t k = (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
     if (k < 1 || k > n_max) {
-        return sy_fail(c, DS_EINVAL, n, path, (double)k, "list of %zu names: must have 1 to %zu", k, n_max);
+        return sy_fail(c, DS_EINVAL, n, path, (double)k, "list of %zu items: must have 1 to %zu", k, n_max);
     }
     for (size_t i = 0; i < k; i++) {
         yaml_node_t *x = sy_node_at(c, n->data.sequence.items.start[i]);
         char item[140];
         snprintf(item, sizeof item, "%s[%zu]", path, i);
         if (x->type != YAML_SCALAR_NODE || sy_scalar(x)[0] == '\0' || strlen(sy_scalar(x)) >= cap) {
-            return sy_fail(c, DS_EINVAL, x, item, NAN, "expected a name of 1 to %zu characters", cap - 1);
+            return sy_fail(c, DS_EINVAL, x, item, NAN, "expected a %s of 1 to %zu characters", what, cap - 1);
         }
         snprintf(out + i * cap, cap, "%s", sy_scalar(x));
     }
